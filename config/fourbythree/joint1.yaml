@@ -1,0 +1,30 @@
+# FourByThree SEA joint 1: Eq. 1 and Table 10 of Ghidini et al. (seeds/002), SI units.
+# Reduced values (Eq. 6, sqrt(k/J_m) = 28.858 rad/s): h^ = 0.3097 (Table 10 prints 0.301, see
+# DESIGN.md), f_m^ = 0.2734, J_l^ = 0.736 without payload.
+name: fourbythree_joint1
+sample_time: 0.001      # [s]
+
+motor:
+  inertia: 0.883024          # J_m [kg m^2], motor + harmonic drive
+  viscous_friction: 6.966257 # f_m [N m s/rad]
+  coulomb_friction: 2.3      # C_m [N m], Sec. 4 (a model mismatch for the tuning rules)
+
+spring:
+  stiffness: 735.343764      # k [N m/rad]
+  damping: 7.8928            # h [N m s/rad]
+
+backlash: 0.015              # total width [rad], Sec. 4 ("around 1 deg")
+
+drive:
+  max_torque: 40.0           # [N m]; not in the paper, equals the URDF effort limit
+
+sensors:
+  motor_encoder:             # after the harmonic drive (Sec. 4)
+    counts_per_rev: 131072   # 17 bit; not in the paper
+  link_encoder:              # after the spring
+    counts_per_rev: 131072
+
+urdf:
+  file: ../urdf/fourbythree_joint1.urdf
+  joint: joint1
+  link: joint1_link

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <span>
+
+#include "seactl/hal/drive.h"
+#include "seactl/hal/encoder_reader.h"
+#include "seactl/hal/potentiometer_reader.h"
+
+namespace seactl::hal {
+
+/// The set of components of one rig that share a bus or a plant. The loop sees only this.
+/// A rig has one drive and a motor encoder; the SRPAR adds the spring potentiometer, the rotary
+/// joint a link encoder.
+class HardwareBackend {
+ public:
+  virtual ~HardwareBackend() = default;
+
+  virtual Drive& drive() = 0;
+  virtual EncoderReader& motor_encoder() = 0;
+  virtual EncoderReader* link_encoder() { return nullptr; }
+  virtual PotentiometerReader* spring_potentiometer() { return nullptr; }
+
+  /// Every component, for lifecycle transitions.
+  virtual std::span<HardwareComponent* const> components() = 0;
+
+  /// End of a control cycle, after every write(): a CANopen master sends SYNC here; the simulated
+  /// plant advances one sample with the commands written. Real-time safe.
+  virtual HalStatus sync() = 0;
+
+  /// Lifecycle of all components at once; the first failure is returned (not real-time).
+  HalStatus configure_all();
+  HalStatus activate_all();
+  HalStatus deactivate_all();
+};
+
+}  // namespace seactl::hal

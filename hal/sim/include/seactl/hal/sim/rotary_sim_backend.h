@@ -1,0 +1,52 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "seactl/config/run_config.h"
+#include "seactl/hal/hardware_backend.h"
+#include "seactl/hal/sim/rotary_joint_plant.h"
+#include "seactl/hal/sim/sim_drive.h"
+#include "seactl/hal/sim/sim_sensors.h"
+
+namespace seactl::hal::sim {
+
+/// The FourByThree joint as the loop sees it, simulated: a torque drive (the FPGA current loop,
+/// taken as a unit gain as in Sec. 4 of the paper), the motor encoder after the harmonic drive and
+/// the link encoder after the spring. A torque drive has no velocity loop to brake with, so its
+/// quick stop removes the torque; braking is the supervisor's job with the cascade.
+class RotarySimBackend final : public HardwareBackend {
+ public:
+  RotarySimBackend(const config::RotaryRig& rig, const config::SimOptions& options);
+
+  Drive& drive() override { return drive_; }
+  EncoderReader& motor_encoder() override { return motor_encoder_; }
+  EncoderReader* link_encoder() override { return &link_encoder_; }
+  std::span<HardwareComponent* const> components() override { return components_; }
+  HalStatus sync() override;
+
+  SimDrive& sim_drive() { return drive_; }
+  const RotaryJointPlant& plant() const { return plant_; }
+  RotaryJointPlant& plant() { return plant_; }
+  std::uint64_t sample() const { return sample_; }
+  double time() const { return static_cast<double>(sample_) * plant_.sample_time(); }
+
+ private:
+  void measure();
+
+  config::SimOptions options_;
+  RotaryJointPlant plant_;
+  SimDrive drive_;
+  SimEncoder motor_encoder_;
+  SimEncoder link_encoder_;
+  std::array<HardwareComponent*, 3> components_;
+  std::uint64_t sample_ = 0;
+  double torque_ = 0.0;
+  struct Measured {
+    double theta, q, velocity, torque;
+  };
+  Measured previous_{};
+  bool have_previous_ = false;
+};
+
+}  // namespace seactl::hal::sim

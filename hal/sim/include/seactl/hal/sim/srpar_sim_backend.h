@@ -1,0 +1,67 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <random>
+
+#include "seactl/config/run_config.h"
+#include "seactl/hal/hardware_backend.h"
+#include "seactl/hal/sim/sim_drive.h"
+#include "seactl/hal/sim/sim_sensors.h"
+#include "seactl/hal/sim/srpar_plant.h"
+
+namespace seactl::hal::sim {
+
+/// The SRPAR as the loop sees it, simulated: an EPOS-like velocity drive, the motor encoder and
+/// the spring potentiometer, over SrparPlant; the patient switches operation modes by a schedule
+/// or by the Markov chain of Eq. 36 and applies tau_h. Deterministic for a given seed.
+class SrparSimBackend final : public HardwareBackend {
+ public:
+  SrparSimBackend(const config::SrparRig& rig, const config::SimOptions& options);
+
+  Drive& drive() override { return drive_; }
+  EncoderReader& motor_encoder() override { return encoder_; }
+  PotentiometerReader* spring_potentiometer() override { return &pot_; }
+  std::span<HardwareComponent* const> components() override { return components_; }
+  HalStatus sync() override;
+
+  // Simulation side: truth and fault injection, for tests and run reports.
+  SimDrive& sim_drive() { return drive_; }
+  const SrparPlant& plant() const { return plant_; }
+  SrparPlant& plant() { return plant_; }
+  std::uint64_t sample() const { return sample_; }
+  double time() const { return static_cast<double>(sample_) * plant_.sample_time(); }
+  OperationMode mode() const { return plant_.mode(); }
+  double patient_torque() const { return tau_h_; }
+
+ private:
+  void update_mode();
+  void measure();
+
+  config::SimOptions options_;
+  config::ModeSwitching switching_;
+  Eigen::Matrix3d transition_;
+  SrparPlant plant_;
+  SimDrive drive_;
+  SimEncoder encoder_;
+  SimPotentiometer pot_;
+  std::array<HardwareComponent*, 3> components_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::uint64_t sample_ = 0;
+  std::uint64_t markov_period_samples_ = 1;
+  std::size_t schedule_index_ = 0;
+  double tau_h_ = 0.0;
+  double quick_stop_velocity_ = 0.0;
+  DriveState last_state_ = DriveState::kDisabled;
+
+  // One-sample measurement delay: what the sensors saw at the previous sample.
+  struct Measured {
+    double motor_angle, pot_voltage, velocity, torque, current;
+  };
+  Measured previous_{};
+  bool have_previous_ = false;
+};
+
+}  // namespace seactl::hal::sim

@@ -1,0 +1,37 @@
+#include "seactl/hal/sim/rotary_sim_backend.h"
+
+namespace seactl::hal::sim {
+
+RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig,
+                                   const config::SimOptions& options)
+    : options_(options),
+      plant_(rig.joint, rig.link_inertia, options.substeps, options.coulomb_friction,
+             options.backlash),
+      drive_("joint_torque_drive", DriveMode::kTorque, rig.joint.max_torque),
+      motor_encoder_("motor_encoder", rig.joint.motor_encoder.counts_per_rev),
+      link_encoder_("link_encoder", rig.joint.link_encoder.counts_per_rev),
+      components_{&drive_, &motor_encoder_, &link_encoder_} {
+  measure();
+}
+
+void RotarySimBackend::measure() {
+  const Measured now{plant_.motor_angle(), plant_.link_angle(), plant_.motor_velocity(), torque_};
+  const bool delayed = options_.measurement_delay == 1 && have_previous_;
+  const Measured& m = delayed ? previous_ : now;
+  const std::uint64_t stamp = delayed ? sample_ - 1 : sample_;
+  motor_encoder_.measure(m.theta, options_.quantize, stamp);
+  link_encoder_.measure(m.q, options_.quantize, stamp);
+  drive_.set_measurements(m.velocity, m.torque, 0.0, stamp);
+  previous_ = now;
+  have_previous_ = true;
+}
+
+HalStatus RotarySimBackend::sync() {
+  torque_ = drive_.power_state() == DriveState::kEnabled ? drive_.applied_command() : 0.0;
+  plant_.step(torque_, options_.disturbance_torque.value_at(time()));
+  ++sample_;
+  measure();
+  return HalStatus::kOk;
+}
+
+}  // namespace seactl::hal::sim

@@ -1,0 +1,101 @@
+#include "seactl/hal/sim/srpar_sim_backend.h"
+
+#include <cmath>
+
+namespace seactl::hal::sim {
+
+SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimOptions& options)
+    : options_(options),
+      switching_(options.mode_switching),
+      transition_(rig.patient.transition_matrix),
+      plant_(rig.platform, rig.patient, options.substeps),
+      drive_("epos_velocity_drive", DriveMode::kVelocity, rig.platform.drive.max_speed),
+      encoder_("motor_encoder", rig.platform.motor_encoder.counts_per_rev),
+      pot_("spring_potentiometer",
+           LogTaperCalibration(rig.platform.spring_potentiometer.supply_voltage,
+                               rig.platform.spring_potentiometer.travel,
+                               rig.platform.spring_potentiometer.taper_base),
+           static_cast<int>(rig.platform.spring_potentiometer.adc_bits)),
+      components_{&drive_, &encoder_, &pot_},
+      rng_(options.seed) {
+  if (switching_.type == config::ModeSwitching::Type::kSchedule) {
+    plant_.set_mode(switching_.modes.front());
+  } else {
+    plant_.set_mode(switching_.initial_mode);
+    markov_period_samples_ = static_cast<std::uint64_t>(
+        std::llround(switching_.markov_period / plant_.sample_time()));
+  }
+  measure();
+}
+
+void SrparSimBackend::update_mode() {
+  if (switching_.type == config::ModeSwitching::Type::kSchedule) {
+    const double t = time();
+    while (schedule_index_ + 1 < switching_.times.size() &&
+           switching_.times[schedule_index_ + 1] <= t + 1e-12) {
+      ++schedule_index_;
+    }
+    plant_.set_mode(switching_.modes[schedule_index_]);
+    return;
+  }
+  if (sample_ % markov_period_samples_ != 0) return;
+  // One Markov transition: draw the next mode from row theta of P (Eq. 35-36).
+  const std::size_t row = mode_index(plant_.mode());
+  const double r = uniform_(rng_);
+  double cumulative = 0.0;
+  std::size_t next = row;
+  for (std::size_t j = 0; j < kNumOperationModes; ++j) {
+    cumulative += transition_(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(j));
+    if (r < cumulative) {
+      next = j;
+      break;
+    }
+  }
+  plant_.set_mode(mode_from_index(next));
+}
+
+void SrparSimBackend::measure() {
+  const Measured now{plant_.motor_angle(),
+                     pot_.calibration().deflection_to_voltage(plant_.spring_deflection()) +
+                         options_.potentiometer_noise * noise_(rng_),
+                     plant_.motor_velocity(), plant_.current() * plant_.platform().torque_constant,
+                     plant_.current()};
+  const Measured& m = (options_.measurement_delay == 1 && have_previous_) ? previous_ : now;
+  const std::uint64_t stamp =
+      (options_.measurement_delay == 1 && have_previous_) ? sample_ - 1 : sample_;
+  encoder_.measure(m.motor_angle, options_.quantize, stamp);
+  pot_.measure(m.pot_voltage, options_.quantize, stamp);
+  drive_.set_measurements(m.velocity, m.torque, m.current, stamp);
+  previous_ = now;
+  have_previous_ = true;
+}
+
+HalStatus SrparSimBackend::sync() {
+  const DriveState state = drive_.power_state();
+  double command = 0.0;
+  SrparPlant::PowerStage stage = SrparPlant::PowerStage::kOff;
+  if (state == DriveState::kEnabled) {
+    command = drive_.applied_command();
+    stage = SrparPlant::PowerStage::kVelocityLoop;
+  } else if (state == DriveState::kQuickStopActive) {
+    // Quick stop: the setpoint ramps from the speed at entry to zero, then holds zero.
+    if (last_state_ != DriveState::kQuickStopActive) {
+      quick_stop_velocity_ = plant_.motor_velocity();
+    }
+    const double dv = plant_.platform().drive.quick_stop_deceleration * plant_.sample_time();
+    quick_stop_velocity_ = std::abs(quick_stop_velocity_) <= dv
+                               ? 0.0
+                               : quick_stop_velocity_ - std::copysign(dv, quick_stop_velocity_);
+    command = quick_stop_velocity_;
+    stage = SrparPlant::PowerStage::kVelocityLoop;
+  }
+  last_state_ = state;
+  tau_h_ = options_.disturbance_torque.value_at(time());
+  plant_.step(command, tau_h_, stage);
+  ++sample_;
+  update_mode();
+  measure();
+  return HalStatus::kOk;
+}
+
+}  // namespace seactl::hal::sim

@@ -1,0 +1,89 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "seactl/config/config_node.h"
+#include "seactl/config/patient.h"
+#include "seactl/config/rotary_joint.h"
+#include "seactl/config/srpar_platform.h"
+#include "seactl/config/urdf_model.h"
+#include "seactl/model/operation_mode.h"
+#include "seactl/model/signal_profile.h"
+
+namespace seactl::config {
+
+/// Reads a SignalProfile from a mapping such as {type: sine, amplitude: 60, frequency: 0.5}.
+SignalProfile parse_signal_profile(const Node& node, const std::string& unit);
+
+/// The SRPAR rig: platform, its URDF ankle joint, and the patient strapped to it.
+struct SrparRig {
+  SrparPlatform platform;
+  UrdfJoint ankle;
+  Patient patient;
+};
+
+/// The FourByThree joint with its payload; link_inertia = URDF link axis inertia + payload.
+struct RotaryRig {
+  RotaryJoint joint;
+  UrdfJoint urdf_joint;
+  Payload payload;
+  double link_inertia = 0.0;  ///< J_l [kg m^2]
+};
+
+struct LoopSpec {
+  double rate_hz = 0.0;   ///< the control loop rate; must match the platform's sample time
+  double duration = 0.0;  ///< run length [s]
+};
+
+/// How the simulated patient switches between operation modes.
+struct ModeSwitching {
+  enum class Type { kSchedule, kMarkov };
+  Type type = Type::kSchedule;
+  /// kSchedule: mode i from times[i] on; times strictly increasing, times[0] == 0.
+  std::vector<double> times;
+  std::vector<OperationMode> modes;
+  /// kMarkov: the patient's transition matrix is applied once every `markov_period` seconds.
+  OperationMode initial_mode = OperationMode::kPassive;
+  double markov_period = 0.0;
+};
+
+/// Options of the simulated-plant backend.
+struct SimOptions {
+  std::uint64_t seed = 0;
+  int substeps = 0;                    ///< integration sub-steps per sample
+  ModeSwitching mode_switching;        ///< SRPAR only
+  SignalProfile disturbance_torque;    ///< tau_h (SRPAR) or external link torque (rotary) [N m]
+  bool quantize = true;                ///< encoder counts and ADC quantization
+  double potentiometer_noise = 0.0;    ///< ADC input noise, standard deviation [V]
+  int measurement_delay = 0;           ///< 0 or 1 sample of sensor delay
+  bool coulomb_friction = true;        ///< rotary joint: C_m on/off
+  bool backlash = true;                ///< rotary joint: backlash on/off
+};
+
+/// Until the force and cascade controllers land, the run drives the actuator open loop.
+struct ControllerSpec {
+  std::string type;         ///< "open_loop"
+  SignalProfile command;    ///< motor velocity [rad/s] (SRPAR) or motor torque [N m] (rotary)
+};
+
+/// A run file composes a platform, a patient or payload, a backend and a controller.
+struct RunConfig {
+  std::filesystem::path file;
+  std::optional<SrparRig> srpar;
+  std::optional<RotaryRig> rotary;
+  LoopSpec loop;
+  std::string backend;  ///< "sim" (the EPOS CANopen backend comes later)
+  SimOptions sim;
+  ControllerSpec controller;
+
+  double sample_time() const { return 1.0 / loop.rate_hz; }
+};
+
+/// Loads a run file and every file it names, validating all of it. Throws ConfigError.
+RunConfig load_run_config(const std::filesystem::path& file);
+
+}  // namespace seactl::config

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+namespace seactl {
+
+/// A scalar reference or disturbance signal of time: zero, constant, sinusoid, linear chirp, or a
+/// piecewise-constant step sequence. Fixed-size storage, so evaluating it allocates nothing.
+struct SignalProfile {
+  enum class Type { kZero, kConstant, kSine, kChirp, kSteps };
+  static constexpr std::size_t kMaxSteps = 32;
+
+  Type type = Type::kZero;
+  double offset = 0.0;      ///< constant part (all types but kSteps)
+  double amplitude = 0.0;   ///< kSine, kChirp
+  double frequency = 0.0;   ///< kSine [Hz]
+  double phase = 0.0;       ///< kSine [rad]
+  double f_start = 0.0;     ///< kChirp [Hz]
+  double f_end = 0.0;       ///< kChirp [Hz]
+  double sweep_time = 0.0;  ///< kChirp: f goes linearly from f_start to f_end over this [s]
+  std::size_t num_steps = 0;
+  std::array<double, kMaxSteps> step_times{};   ///< kSteps: strictly increasing [s]
+  std::array<double, kMaxSteps> step_values{};  ///< value from step_times[i] on
+
+  double value_at(double t) const;
+};
+
+}  // namespace seactl

@@ -1,0 +1,265 @@
+#include "seactl/config/config_node.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace seactl::config {
+namespace {
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (min_inclusive ? v < min : v <= min) return false;
+  if (max_inclusive ? v > max : v >= max) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  std::string out = "a finite number";
+  const bool has_min = std::isfinite(min);
+  const bool has_max = std::isfinite(max);
+  if (has_min && has_max) {
+    out += std::string(" in ") + (min_inclusive ? "[" : "(") + format_number(min) + ", " +
+           format_number(max) + (max_inclusive ? "]" : ")");
+  } else if (has_min) {
+    if (min == 0.0 && !min_inclusive) {
+      out = "a positive finite number";
+    } else if (min == 0.0) {
+      out = "a non-negative finite number";
+    } else {
+      out += std::string(min_inclusive ? " >= " : " > ") + format_number(min);
+    }
+  } else if (has_max) {
+    out += std::string(max_inclusive ? " <= " : " < ") + format_number(max);
+  }
+  if (!unit.empty()) out += " [" + unit + "]";
+  return out;
+}
+
+Node Node::load_file(const std::filesystem::path& path) {
+  const std::string label = path.lexically_normal().string();
+  std::ifstream in(path);
+  if (!in) throw ConfigError(label, "", "cannot open the file (does it exist?)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse(buffer.str(), label);
+}
+
+Node Node::parse(const std::string& text, const std::string& file_label) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file_label, "",
+                      "not valid YAML (line " + std::to_string(e.mark.line + 1) + ", column " +
+                          std::to_string(e.mark.column + 1) + "): " + e.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(file_label, "", "expected a YAML mapping at the top level");
+  return Node(root, file_label, "");
+}
+
+std::string Node::child_path(std::string_view key) const {
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+std::string Node::location() const {
+  const YAML::Mark mark = yaml_.Mark();
+  if (mark.line < 0) return "";
+  return " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+std::string Node::describe_value() const {
+  switch (yaml_.Type()) {
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "'" + yaml_.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(yaml_.size()) + " items";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Undefined:
+      return "nothing";
+  }
+  return "something else";
+}
+
+void Node::fail(const std::string& problem) const {
+  throw ConfigError(file_, path_, problem + location());
+}
+
+void Node::fail_expected(const std::string& expected) const {
+  fail("expected " + expected + ", got " + describe_value());
+}
+
+void Node::expect_map() const {
+  if (!yaml_.IsMap()) fail_expected("a mapping");
+}
+
+void Node::expect_sequence() const {
+  if (!yaml_.IsSequence()) fail_expected("a list");
+}
+
+bool Node::has(std::string_view key) const {
+  return yaml_.IsMap() && yaml_[std::string(key)].IsDefined();
+}
+
+std::optional<Node> Node::find(std::string_view key) const {
+  expect_map();
+  const YAML::Node child = yaml_[std::string(key)];
+  if (!child.IsDefined()) return std::nullopt;
+  return Node(child, file_, child_path(key));
+}
+
+Node Node::at(std::string_view key) const {
+  expect_map();
+  const YAML::Node child = yaml_[std::string(key)];
+  if (!child.IsDefined()) {
+    throw ConfigError(file_, child_path(key), "missing (required)");
+  }
+  return Node(child, file_, child_path(key));
+}
+
+Node Node::operator[](std::size_t i) const {
+  expect_sequence();
+  if (i >= yaml_.size()) fail("index " + std::to_string(i) + " is out of range");
+  return Node(yaml_[i], file_, path_ + "[" + std::to_string(i) + "]");
+}
+
+std::size_t Node::size() const {
+  expect_sequence();
+  return yaml_.size();
+}
+
+void Node::expect_keys(std::initializer_list<std::string_view> allowed) const {
+  expect_map();
+  for (const auto& kv : yaml_) {
+    const std::string key = kv.first.as<std::string>();
+    bool ok = false;
+    for (auto a : allowed) ok = ok || (a == key);
+    if (!ok) {
+      std::string list;
+      for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw ConfigError(file_, child_path(key),
+                        "unknown key (expected one of: " + list + ")" +
+                            Node(kv.first, file_, "").location());
+    }
+  }
+}
+
+double Node::as_number(const Range& range) const {
+  if (!yaml_.IsScalar()) fail_expected(range.describe());
+  double v = 0.0;
+  const std::string& s = yaml_.Scalar();
+  try {
+    std::size_t used = 0;
+    v = std::stod(s, &used);
+    if (used != s.size()) fail_expected(range.describe());
+  } catch (const std::logic_error&) {
+    fail_expected(range.describe());
+  }
+  if (!range.contains(v)) fail_expected(range.describe());
+  return v;
+}
+
+double Node::number_or(std::string_view key, double fallback, const Range& range) const {
+  const auto child = find(key);
+  return child ? child->as_number(range) : fallback;
+}
+
+long long Node::as_integer(long long min, long long max) const {
+  const std::string expected =
+      "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (!yaml_.IsScalar()) fail_expected(expected);
+  const std::string& s = yaml_.Scalar();
+  long long v = 0;
+  try {
+    std::size_t used = 0;
+    v = std::stoll(s, &used);
+    if (used != s.size()) fail_expected(expected);
+  } catch (const std::logic_error&) {
+    fail_expected(expected);
+  }
+  if (v < min || v > max) fail_expected(expected);
+  return v;
+}
+
+bool Node::as_bool() const {
+  if (yaml_.IsScalar()) {
+    const std::string& s = yaml_.Scalar();
+    if (s == "true") return true;
+    if (s == "false") return false;
+  }
+  fail_expected("true or false");
+}
+
+std::string Node::as_string() const {
+  if (!yaml_.IsScalar() || yaml_.Scalar().empty()) fail_expected("a non-empty string");
+  return yaml_.Scalar();
+}
+
+std::string Node::as_enum(std::initializer_list<std::string_view> choices) const {
+  std::string list;
+  for (auto c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
+  if (yaml_.IsScalar()) {
+    for (auto c : choices) {
+      if (c == yaml_.Scalar()) return yaml_.Scalar();
+    }
+  }
+  fail_expected("one of: " + list);
+}
+
+std::vector<double> Node::numbers(std::string_view key, std::size_t expected_size,
+                                  const Range& range) const {
+  const Node list = at(key);
+  const std::string expected =
+      (expected_size ? "a list of " + std::to_string(expected_size) : std::string("a list of")) +
+      " numbers, each " + range.describe();
+  if (!list.yaml_.IsSequence() || list.yaml_.size() == 0 ||
+      (expected_size != 0 && list.yaml_.size() != expected_size)) {
+    list.fail_expected(expected);
+  }
+  std::vector<double> out;
+  out.reserve(list.yaml_.size());
+  for (std::size_t i = 0; i < list.yaml_.size(); ++i) out.push_back(list[i].as_number(range));
+  return out;
+}
+
+Eigen::MatrixXd Node::matrix(std::string_view key, Eigen::Index rows, Eigen::Index cols,
+                             const Range& range) const {
+  const Node m = at(key);
+  const std::string shape = std::to_string(rows) + "x" + std::to_string(cols);
+  if (!m.yaml_.IsSequence() || m.yaml_.size() != static_cast<std::size_t>(rows)) {
+    m.fail_expected("a " + shape + " matrix written as a list of " + std::to_string(rows) +
+                    " rows");
+  }
+  Eigen::MatrixXd out(rows, cols);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const Node row = m[static_cast<std::size_t>(r)];
+    if (!row.yaml_.IsSequence() || row.yaml_.size() != static_cast<std::size_t>(cols)) {
+      row.fail_expected("a row of " + std::to_string(cols) + " numbers (matrix " + shape + ")");
+    }
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      out(r, c) = row[static_cast<std::size_t>(c)].as_number(range);
+    }
+  }
+  return out;
+}
+
+std::filesystem::path Node::path(std::string_view key) const {
+  const std::string rel = string(key);
+  std::filesystem::path p(rel);
+  if (p.is_relative()) p = directory() / p;
+  return p.lexically_normal();
+}
+
+}  // namespace seactl::config

@@ -1,0 +1,98 @@
+#include "seactl/config/patient.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace seactl::config {
+namespace {
+
+AnkleImpedance parse_impedance(const Node& n, bool allow_zero_inertia) {
+  n.expect_keys({"inertia", "damping", "stiffness"});
+  AnkleImpedance a;
+  a.inertia = n.number("inertia", allow_zero_inertia ? Range::non_negative("kg m^2")
+                                                     : Range::positive("kg m^2"));
+  a.damping = n.number("damping", Range::non_negative("N m s/rad"));
+  a.stiffness = n.number("stiffness", Range::non_negative("N m/rad"));
+  return a;
+}
+
+}  // namespace
+
+void validate_transition_matrix(const Node& node, const Eigen::MatrixXd& p) {
+  for (Eigen::Index r = 0; r < p.rows(); ++r) {
+    const double sum = p.row(r).sum();
+    if (std::abs(sum - 1.0) > 1e-9) {
+      node.fail("row " + std::to_string(r + 1) + " sums to " + std::to_string(sum) +
+                ", expected every row of a transition matrix to sum to 1");
+    }
+  }
+}
+
+Patient parse_patient(const Node& root, double sample_time) {
+  root.expect_keys({"name", "modes", "lower_limits", "transition_matrix", "impedance",
+                    "mode_detector"});
+  Patient p;
+  p.name = root.string("name");
+
+  const Node modes = root.at("modes");
+  modes.expect_keys({"fixed", "resistive", "passive"});
+  const Node limits_node = root.at("lower_limits");
+  p.lower_limits = parse_impedance(limits_node, true);
+  for (OperationMode m : kAllOperationModes) {
+    const Node mn = modes.at(mode_name(m));
+    const AnkleImpedance a = parse_impedance(mn, false);
+    if (a.inertia < p.lower_limits.inertia) {
+      mn.at("inertia").fail_expected("an inertia >= lower_limits.inertia (" +
+                                     std::to_string(p.lower_limits.inertia) + " kg m^2)");
+    }
+    if (a.damping < p.lower_limits.damping) {
+      mn.at("damping").fail_expected("a damping >= lower_limits.damping (" +
+                                     std::to_string(p.lower_limits.damping) + " N m s/rad)");
+    }
+    if (a.stiffness < p.lower_limits.stiffness) {
+      mn.at("stiffness").fail_expected("a stiffness >= lower_limits.stiffness (" +
+                                       std::to_string(p.lower_limits.stiffness) + " N m/rad)");
+    }
+    p.modes[mode_index(m)] = a;
+  }
+
+  const Eigen::MatrixXd tm =
+      root.matrix("transition_matrix", 3, 3, Range::closed(0.0, 1.0, "probability"));
+  validate_transition_matrix(root.at("transition_matrix"), tm);
+  p.transition_matrix = tm;
+
+  const Node imp = root.at("impedance");
+  imp.expect_keys({"stiffness", "damping"});
+  p.impedance.stiffness = imp.number("stiffness", Range::non_negative("N m/rad"));
+  p.impedance.damping = imp.number("damping", Range::non_negative("N m s/rad"));
+
+  const Node md = root.at("mode_detector");
+  md.expect_keys({"cutoff_frequency", "fixed_max_velocity", "resistive_max_velocity",
+                  "angle_threshold", "dwell_time"});
+  const double nyquist = 0.5 / sample_time;
+  p.mode_detector.cutoff_frequency =
+      md.number("cutoff_frequency", Range{0.0, nyquist, false, false, "Hz, below Nyquist"});
+  // Eq. 38's rho = 2 pi f_c T_s must lie in (0, 1) for the filter to be a stable low-pass.
+  if (2.0 * std::numbers::pi * p.mode_detector.cutoff_frequency * sample_time >= 1.0) {
+    md.at("cutoff_frequency")
+        .fail_expected("f_c with 2 pi f_c T_s < 1 (Eq. 38), i.e. f_c < " +
+                       std::to_string(1.0 / (2.0 * std::numbers::pi * sample_time)) + " Hz");
+  }
+  p.mode_detector.fixed_max_velocity =
+      md.number("fixed_max_velocity", Range::positive("rad/s"));
+  p.mode_detector.resistive_max_velocity =
+      md.number("resistive_max_velocity", Range::positive("rad/s"));
+  if (p.mode_detector.resistive_max_velocity < p.mode_detector.fixed_max_velocity) {
+    md.at("resistive_max_velocity")
+        .fail_expected("a threshold >= fixed_max_velocity (Eq. 37 orders them)");
+  }
+  p.mode_detector.angle_threshold = md.number("angle_threshold", Range::positive("rad"));
+  p.mode_detector.dwell_time = md.number("dwell_time", Range::non_negative("s"));
+  return p;
+}
+
+Patient load_patient(const std::filesystem::path& file, double sample_time) {
+  return parse_patient(Node::load_file(file), sample_time);
+}
+
+}  // namespace seactl::config

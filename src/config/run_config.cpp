@@ -1,0 +1,201 @@
+#include "seactl/config/run_config.h"
+
+#include <cmath>
+
+namespace seactl::config {
+
+SignalProfile parse_signal_profile(const Node& node, const std::string& unit) {
+  SignalProfile s;
+  const std::string type = node.choice("type", {"zero", "constant", "sine", "chirp", "steps"});
+  if (type == "zero") {
+    node.expect_keys({"type"});
+    s.type = SignalProfile::Type::kZero;
+  } else if (type == "constant") {
+    node.expect_keys({"type", "value"});
+    s.type = SignalProfile::Type::kConstant;
+    s.offset = node.number("value", Range::any(unit));
+  } else if (type == "sine") {
+    node.expect_keys({"type", "amplitude", "frequency", "offset", "phase"});
+    s.type = SignalProfile::Type::kSine;
+    s.amplitude = node.number("amplitude", Range::non_negative(unit));
+    s.frequency = node.number("frequency", Range::positive("Hz"));
+    s.offset = node.number_or("offset", 0.0, Range::any(unit));
+    s.phase = node.number_or("phase", 0.0, Range::any("rad"));
+  } else if (type == "chirp") {
+    node.expect_keys({"type", "amplitude", "f_start", "f_end", "sweep_time", "offset"});
+    s.type = SignalProfile::Type::kChirp;
+    s.amplitude = node.number("amplitude", Range::non_negative(unit));
+    s.f_start = node.number("f_start", Range::non_negative("Hz"));
+    s.f_end = node.number("f_end", Range::non_negative("Hz"));
+    s.sweep_time = node.number("sweep_time", Range::positive("s"));
+    s.offset = node.number_or("offset", 0.0, Range::any(unit));
+  } else {
+    node.expect_keys({"type", "times", "values"});
+    s.type = SignalProfile::Type::kSteps;
+    const auto times = node.numbers("times", 0, Range::non_negative("s"));
+    const auto values = node.numbers("values", times.size(), Range::any(unit));
+    if (times.size() > SignalProfile::kMaxSteps) {
+      node.at("times").fail_expected("at most " + std::to_string(SignalProfile::kMaxSteps) +
+                                     " steps");
+    }
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      if (i > 0 && !(times[i] > times[i - 1])) {
+        node.at("times")[i].fail_expected("times strictly increasing");
+      }
+      s.step_times[i] = times[i];
+      s.step_values[i] = values[i];
+    }
+    s.num_steps = times.size();
+  }
+  return s;
+}
+
+namespace {
+
+OperationMode parse_mode(const Node& n) {
+  const std::string name = n.as_enum({"fixed", "resistive", "passive"});
+  return *mode_from_name(name);
+}
+
+ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
+  ModeSwitching ms;
+  const std::string type = n.choice("type", {"schedule", "markov"});
+  if (type == "schedule") {
+    n.expect_keys({"type", "times", "modes"});
+    ms.type = ModeSwitching::Type::kSchedule;
+    ms.times = n.numbers("times", 0, Range::non_negative("s"));
+    const Node modes = n.at("modes");
+    if (!modes.is_sequence() || modes.size() != ms.times.size()) {
+      modes.fail_expected("a list of " + std::to_string(ms.times.size()) +
+                          " modes (one per entry of 'times')");
+    }
+    for (std::size_t i = 0; i < ms.times.size(); ++i) {
+      if (i == 0 && ms.times[0] != 0.0) n.at("times")[0].fail_expected("0 (the schedule starts at t = 0)");
+      if (i > 0 && !(ms.times[i] > ms.times[i - 1])) {
+        n.at("times")[i].fail_expected("times strictly increasing");
+      }
+      ms.modes.push_back(parse_mode(modes[i]));
+    }
+  } else {
+    n.expect_keys({"type", "initial_mode", "period"});
+    ms.type = ModeSwitching::Type::kMarkov;
+    ms.initial_mode = parse_mode(n.at("initial_mode"));
+    ms.markov_period = n.number("period", Range::positive("s"));
+    const double ratio = ms.markov_period / sample_time;
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      n.at("period").fail_expected("a whole number of sample times (" +
+                                   std::to_string(sample_time) + " s)");
+    }
+  }
+  return ms;
+}
+
+SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
+  SimOptions s;
+  if (srpar) {
+    n.expect_keys({"seed", "substeps", "mode_switching", "patient_torque", "sensors"});
+  } else {
+    n.expect_keys({"seed", "substeps", "external_torque", "sensors", "coulomb_friction",
+                   "backlash"});
+  }
+  s.seed = static_cast<std::uint64_t>(n.integer("seed", 0, (1LL << 62)));
+  s.substeps = static_cast<int>(n.integer("substeps", 1, 1000));
+  if (srpar) {
+    s.mode_switching = parse_mode_switching(n.at("mode_switching"), sample_time);
+    s.disturbance_torque = parse_signal_profile(n.at("patient_torque"), "N m");
+  } else {
+    s.disturbance_torque = parse_signal_profile(n.at("external_torque"), "N m");
+    s.coulomb_friction = n.boolean("coulomb_friction");
+    s.backlash = n.boolean("backlash");
+  }
+  const Node sensors = n.at("sensors");
+  if (srpar) {
+    sensors.expect_keys({"quantize", "potentiometer_noise", "measurement_delay"});
+    s.potentiometer_noise = sensors.number("potentiometer_noise", Range::non_negative("V"));
+  } else {
+    sensors.expect_keys({"quantize", "measurement_delay"});
+  }
+  s.quantize = sensors.boolean("quantize");
+  s.measurement_delay = static_cast<int>(sensors.integer("measurement_delay", 0, 1));
+  return s;
+}
+
+}  // namespace
+
+RunConfig load_run_config(const std::filesystem::path& file) {
+  const Node root = Node::load_file(file);
+  RunConfig rc;
+  rc.file = file;
+  const std::string rig = root.choice("rig", {"srpar", "fourbythree_joint"});
+  const bool srpar = rig == "srpar";
+  if (srpar) {
+    root.expect_keys({"rig", "platform", "patient", "loop", "backend", "sim", "controller"});
+  } else {
+    root.expect_keys({"rig", "joint", "payload", "loop", "backend", "sim", "controller"});
+  }
+
+  const Node loop = root.at("loop");
+  loop.expect_keys({"rate", "duration"});
+  rc.loop.rate_hz = loop.number("rate", Range::closed(1.0, 20000.0, "Hz"));
+  rc.loop.duration = loop.number("duration", Range::positive("s"));
+
+  double platform_ts = 0.0;
+  std::string platform_file;
+  if (srpar) {
+    SrparRig r;
+    platform_file = root.path("platform").string();
+    r.platform = load_srpar_platform(root.path("platform"));
+    platform_ts = r.platform.sample_time;
+    r.patient = load_patient(root.path("patient"), platform_ts);
+    r.ankle = load_urdf_joint(r.platform.urdf_file, r.platform.ankle_joint);
+    if (r.ankle.child_link != r.platform.foot_link) {
+      throw ConfigError(r.platform.urdf_file.string(),
+                        "joint[@name='" + r.ankle.name + "']/child",
+                        "expected the foot link '" + r.platform.foot_link + "' named by " +
+                            platform_file + ", got '" + r.ankle.child_link + "'");
+    }
+    // One source of truth, checked: the URDF's foot-plate inertia must be Table 1's J_plat.
+    if (std::abs(r.ankle.child_axis_inertia - r.platform.platform_inertia) >
+        1e-9 * r.platform.platform_inertia) {
+      throw ConfigError(r.platform.urdf_file.string(),
+                        "link[@name='" + r.ankle.child_link + "']/inertial",
+                        "inertia about the ankle axis is " +
+                            std::to_string(r.ankle.child_axis_inertia) + " kg m^2, expected " +
+                            std::to_string(r.platform.platform_inertia) +
+                            " (platform.inertia of " + platform_file + ")");
+    }
+    rc.srpar = std::move(r);
+  } else {
+    RotaryRig r;
+    platform_file = root.path("joint").string();
+    r.joint = load_rotary_joint(root.path("joint"));
+    platform_ts = r.joint.sample_time;
+    r.payload = load_payload(root.path("payload"));
+    r.urdf_joint = load_urdf_joint(r.joint.urdf_file, r.joint.joint);
+    if (r.urdf_joint.child_link != r.joint.link) {
+      throw ConfigError(r.joint.urdf_file.string(), "joint[@name='" + r.joint.joint + "']/child",
+                        "expected the link '" + r.joint.link + "' named by " + platform_file +
+                            ", got '" + r.urdf_joint.child_link + "'");
+    }
+    r.link_inertia = r.urdf_joint.child_axis_inertia + r.payload.axis_inertia;
+    rc.rotary = std::move(r);
+  }
+
+  // The loop rate and the sample time the models were designed for must agree exactly.
+  if (std::abs(rc.loop.rate_hz * platform_ts - 1.0) > 1e-9) {
+    loop.at("rate").fail_expected(std::to_string(1.0 / platform_ts) +
+                                  " Hz, the rate of sample_time " + std::to_string(platform_ts) +
+                                  " s in " + platform_file);
+  }
+
+  rc.backend = root.choice("backend", {"sim"});
+  rc.sim = parse_sim(root.at("sim"), srpar, platform_ts);
+
+  const Node ctl = root.at("controller");
+  ctl.expect_keys({"type", "command"});
+  rc.controller.type = ctl.choice("type", {"open_loop"});
+  rc.controller.command = parse_signal_profile(ctl.at("command"), srpar ? "rad/s" : "N m");
+  return rc;
+}
+
+}  // namespace seactl::config

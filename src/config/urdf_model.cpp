@@ -1,0 +1,73 @@
+#include "seactl/config/urdf_model.h"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <sstream>
+
+#include "seactl/config/config_error.h"
+
+namespace seactl::config {
+
+UrdfJoint load_urdf_joint(const std::filesystem::path& file, const std::string& joint_name) {
+  const std::string label = file.lexically_normal().string();
+  std::ifstream in(file);
+  if (!in) throw ConfigError(label, "", "cannot open the URDF file (does it exist?)");
+  std::stringstream text;
+  text << in.rdbuf();
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  if (!model) throw ConfigError(label, "", "not a valid URDF (urdfdom could not parse it)");
+
+  const urdf::JointConstSharedPtr joint = model->getJoint(joint_name);
+  const std::string where = "joint[@name='" + joint_name + "']";
+  if (!joint) throw ConfigError(label, where, "missing: the URDF has no joint of that name");
+  if (joint->type != urdf::Joint::REVOLUTE) {
+    throw ConfigError(label, where, "expected a revolute joint (with position limits)");
+  }
+  if (!joint->limits) throw ConfigError(label, where + "/limit", "missing (required)");
+  UrdfJoint out;
+  out.name = joint_name;
+  out.lower = joint->limits->lower;
+  out.upper = joint->limits->upper;
+  out.effort = joint->limits->effort;
+  out.velocity = joint->limits->velocity;
+  if (!(out.lower < out.upper)) {
+    throw ConfigError(label, where + "/limit", "expected lower < upper");
+  }
+  if (!(out.effort > 0.0) || !(out.velocity > 0.0)) {
+    throw ConfigError(label, where + "/limit", "expected positive effort and velocity limits");
+  }
+  out.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
+  if (!(out.axis.norm() > 0.0)) throw ConfigError(label, where + "/axis", "expected a non-zero axis");
+  out.axis.normalize();
+
+  out.child_link = joint->child_link_name;
+  const urdf::LinkConstSharedPtr link = model->getLink(out.child_link);
+  const std::string link_where = "link[@name='" + out.child_link + "']";
+  if (!link) throw ConfigError(label, link_where, "missing: the joint's child link is not defined");
+  if (!link->inertial) {
+    throw ConfigError(label, link_where + "/inertial", "missing: the link has no inertia");
+  }
+  const urdf::Inertial& in_l = *link->inertial;
+  Eigen::Matrix3d ic;
+  ic << in_l.ixx, in_l.ixy, in_l.ixz, in_l.ixy, in_l.iyy, in_l.iyz, in_l.ixz, in_l.iyz, in_l.izz;
+  double qx, qy, qz, qw;
+  in_l.origin.rotation.getQuaternion(qx, qy, qz, qw);
+  const Eigen::Matrix3d r = Eigen::Quaterniond(qw, qx, qy, qz).toRotationMatrix();
+  const Eigen::Vector3d c(in_l.origin.position.x, in_l.origin.position.y,
+                          in_l.origin.position.z);
+  // Inertia about the joint origin in the link frame (parallel-axis theorem), then about the axis.
+  const Eigen::Matrix3d i_origin =
+      r * ic * r.transpose() +
+      in_l.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  out.child_mass = in_l.mass;
+  out.child_axis_inertia = out.axis.dot(i_origin * out.axis);
+  if (!(out.child_axis_inertia > 0.0)) {
+    throw ConfigError(label, link_where + "/inertial",
+                      "expected a positive inertia about the joint axis");
+  }
+  return out;
+}
+
+}  // namespace seactl::config

@@ -1,0 +1,33 @@
+#include "seactl/model/signal_profile.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace seactl {
+
+double SignalProfile::value_at(double t) const {
+  switch (type) {
+    case Type::kZero:
+      return 0.0;
+    case Type::kConstant:
+      return offset;
+    case Type::kSine:
+      return offset + amplitude * std::sin(2.0 * std::numbers::pi * frequency * t + phase);
+    case Type::kChirp: {
+      // Linear chirp: instantaneous frequency f0 + (f1 - f0) t / T, held at f1 after T.
+      const double tt = t < sweep_time ? t : sweep_time;
+      const double k = (f_end - f_start) / sweep_time;
+      double ph = 2.0 * std::numbers::pi * (f_start * tt + 0.5 * k * tt * tt);
+      if (t > sweep_time) ph += 2.0 * std::numbers::pi * f_end * (t - sweep_time);
+      return offset + amplitude * std::sin(ph);
+    }
+    case Type::kSteps: {
+      double v = 0.0;
+      for (std::size_t i = 0; i < num_steps && step_times[i] <= t; ++i) v = step_values[i];
+      return v;
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace seactl
