@@ -1,1 +1,41 @@
+function(seactl_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main seactl_warnings)
+  target_compile_definitions(${name} PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
 
+seactl_test(seactl_config_tests
+  SOURCES config/config_errors_test.cpp config/config_node_test.cpp config/urdf_test.cpp
+  LIBS seactl_core)
+seactl_test(seactl_model_tests
+  SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp
+  LIBS seactl_core)
+seactl_test(seactl_hal_tests
+  SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp
+  LIBS seactl_hal_sim)
+seactl_test(seactl_sim_tests
+  SOURCES sim/srpar_plant_test.cpp sim/srpar_backend_test.cpp sim/rotary_joint_test.cpp
+  LIBS seactl_hal_sim)
+
+# The program itself: exit codes and messages a user sees.
+add_test(NAME cli.run_default_srpar
+  COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml --json)
+set_tests_properties(cli.run_default_srpar PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
+add_test(NAME cli.run_default_fourbythree
+  COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/fourbythree/run_default.yaml --json)
+set_tests_properties(cli.run_default_fourbythree PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
+add_test(NAME cli.bad_config_exits_2
+  COMMAND ${CMAKE_COMMAND} -DSEACTL=$<TARGET_FILE:seactl> -DCONFIG_DIR=${PROJECT_SOURCE_DIR}/config
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_config -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_config.cmake)
+add_test(NAME cli.no_config_exits_2 COMMAND seactl run)
+set_tests_properties(cli.no_config_exits_2 PROPERTIES PASS_REGULAR_EXPRESSION "needs --config FILE")
+add_test(NAME cli.help COMMAND seactl --help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "check-config")
+
+if(SEACTL_BUILD_BENCHMARKS)
+  add_executable(seactl_sim_benchmark bench/sim_benchmark.cpp)
+  target_link_libraries(seactl_sim_benchmark PRIVATE seactl_hal_sim benchmark::benchmark seactl_warnings)
+  target_compile_definitions(seactl_sim_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endif()

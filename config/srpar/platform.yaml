@@ -34,7 +34,9 @@ drive:
   # an integral gain. Read as 1.23 A/(rad ms) = 1230 A/rad: then K_i/K_p = 40.4 rad/s, which is
   # the -40.45 pole of the paper's own Eq. 53 (DESIGN.md errata), i.e. the value the authors used.
   velocity_ki: 1230.0
-  current_limit: 10.0         # [A], EPOS 24/5 maximum output current
+  # [A]: EPOS2 70/10 peak current. With Table 1's C_m the paper's 2,000 rpm identification
+  # chirp (Sec. 2.3) alone needs C_m w / K_t = 0.00287 * 209.4 / 0.0302 = 19.9 A.
+  current_limit: 25.0
   max_speed: 523.6            # [rad/s] = 5,000 rpm, M_u of Eq. 52
   quick_stop_deceleration: 5236.0  # [rad/s^2]: 5,000 rpm to standstill in 0.1 s
 

@@ -1,6 +1,9 @@
 #include "seactl/model/transfer_function.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <numbers>
 
 namespace seactl {
@@ -32,6 +35,34 @@ std::complex<double> poly_eval(const Polynomial& p, std::complex<double> x) {
   std::complex<double> acc = 0.0;
   for (double c : p) acc = acc * x + c;
   return acc;
+}
+
+std::vector<std::complex<double>> poly_roots(const Polynomial& p) {
+  std::size_t first = 0;
+  while (first < p.size() && p[first] == 0.0) ++first;
+  if (first == p.size()) throw std::invalid_argument("poly_roots: zero polynomial");
+  const auto n = static_cast<Eigen::Index>(p.size() - first - 1);
+  if (n == 0) return {};
+  // Substitute s = sigma s' so the coefficients of the monic polynomial in s' are balanced
+  // (sigma^n = |p_n / p_0|, the geometric mean of the root magnitudes): the SRPAR polynomials
+  // span twenty decades otherwise.
+  std::size_t last = p.size() - 1;
+  while (p[last] == 0.0) --last;
+  const double sigma =
+      std::pow(std::abs(p[last] / p[first]), 1.0 / static_cast<double>(last - first == 0 ? 1 : last - first));
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    // coefficient of s'^(n-1-j) divided by the leading one: p_{j+1} sigma^{-(j+1)} / p_0
+    c(0, j) = -p[first + 1 + static_cast<std::size_t>(j)] / p[first] /
+              std::pow(sigma, static_cast<double>(j + 1));
+  }
+  for (Eigen::Index i = 1; i < n; ++i) c(i, i - 1) = 1.0;
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(c, false);
+  std::vector<std::complex<double>> out(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    out[static_cast<std::size_t>(i)] = sigma * es.eigenvalues()(i);
+  }
+  return out;
 }
 
 std::complex<double> TransferFunction::sampled_zoh_response(double w, double t,

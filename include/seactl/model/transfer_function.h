@@ -12,6 +12,8 @@ Polynomial poly_multiply(const Polynomial& a, const Polynomial& b);
 Polynomial poly_add(const Polynomial& a, const Polynomial& b);
 Polynomial poly_scale(const Polynomial& a, double k);
 std::complex<double> poly_eval(const Polynomial& p, std::complex<double> x);
+/// Roots of p (eigenvalues of its companion matrix); leading zeros are dropped.
+std::vector<std::complex<double>> poly_roots(const Polynomial& p);
 
 /// A continuous-time SISO transfer function num(s)/den(s).
 struct TransferFunction {

@@ -1,0 +1,161 @@
+// Every configuration mistake is an error that names the file, the key and what was expected,
+// raised while loading: before anything moves.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../support/config_sandbox.h"
+#include "seactl/config/run_config.h"
+
+namespace seactl::config {
+namespace {
+
+struct Mistake {
+  const char* name;
+  const char* file;      // file edited, relative to config/
+  const char* from;      // text replaced
+  const char* to;
+  const char* run_file;  // run file loaded
+  const char* error_file;  // the file the error must name (suffix)
+  const char* key;         // the key path it must name
+  const char* says;        // a phrase of the explanation
+};
+
+void PrintTo(const Mistake& m, std::ostream* os) { *os << m.name; }
+
+class ConfigMistake : public ::testing::TestWithParam<Mistake> {};
+
+TEST_P(ConfigMistake, IsANamedError) {
+  const Mistake& m = GetParam();
+  test::ConfigSandbox box;
+  box.replace(m.file, m.from, m.to);
+  try {
+    load_run_config(box.path(m.run_file));
+    FAIL() << m.name << ": loaded without an error";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(e.file().ends_with(m.error_file)) << m.name << ": names file " << e.file();
+    EXPECT_EQ(e.key_path(), m.key) << m.name << ": " << what;
+    EXPECT_NE(what.find(m.says), std::string::npos) << m.name << ": " << what;
+    // The message itself carries file and key, so a user sees both on one line.
+    EXPECT_NE(what.find(m.error_file), std::string::npos) << what;
+    if (*m.key) {
+      EXPECT_NE(what.find(m.key), std::string::npos) << what;
+    }
+  }
+}
+
+constexpr const char* kSrparRun = "srpar/run_default.yaml";
+constexpr const char* kPlatform = "srpar/platform.yaml";
+constexpr const char* kPatient = "srpar/patients/table1_subject.yaml";
+constexpr const char* kRotaryRun = "fourbythree/run_default.yaml";
+
+const Mistake kMistakes[] = {
+    {"missing key", kPlatform,
+     "  jacobian: 0.03              # J ~ l_1 [m/rad], Eq. 6 linearised for |phi_l| < 0.35 rad\n",
+     "", kSrparRun, kPlatform, "transmission.jacobian", "missing"},
+    {"negative inertia", kPlatform, "inertia: 0.0000138", "inertia: -0.0000138", kSrparRun,
+     kPlatform, "motor.inertia", "expected a positive finite number [kg m^2]"},
+    {"word for a number", kPlatform, "torque_constant: 0.0302", "torque_constant: lots",
+     kSrparRun, kPlatform, "motor.torque_constant", "got 'lots'"},
+    {"misspelt key", kPlatform, "  stiffness: 320000.0", "  stifness: 320000.0", kSrparRun,
+     kPlatform, "spring.stifness", "unknown key"},
+    {"sample time not 1 ms at 1 kHz", kPlatform, "sample_time: 0.001 ", "sample_time: 0.002 ",
+     kSrparRun, kSrparRun, "loop.rate", "expected 500"},
+    {"transition row does not sum to 1", kPatient, "  - [0.0,  0.9,  0.1]",
+     "  - [0.0,  0.9,  0.2]", kSrparRun, kPatient, "transition_matrix",
+     "row 2 sums to 1.1"},
+    {"probability above 1", kPatient, "  - [0.95, 0.05, 0.0]", "  - [1.5, -0.5, 0.0]", kSrparRun,
+     kPatient, "transition_matrix[0][0]", "expected a finite number in [0, 1]"},
+    {"mode below the patient's lower limit", kPatient,
+     "    inertia: 0.02\n", "    inertia: 0.00001\n", kSrparRun, kPatient,
+     "modes.passive.inertia", "lower_limits.inertia"},
+    {"thresholds out of order", kPatient, "resistive_max_velocity: 2.0",
+     "resistive_max_velocity: 0.5", kSrparRun, kPatient,
+     "mode_detector.resistive_max_velocity", "fixed_max_velocity"},
+    {"cut-off beyond Eq. 38's range", kPatient, "cutoff_frequency: 0.1 ",
+     "cutoff_frequency: 200.0 ", kSrparRun, kPatient, "mode_detector.cutoff_frequency",
+     "2 pi f_c T_s < 1"},
+    {"patient file missing", kSrparRun, "patients/table1_subject.yaml",
+     "patients/nobody.yaml", kSrparRun, "patients/nobody.yaml", "", "cannot open"},
+    {"unknown operation mode", kSrparRun, "modes: [passive]", "modes: [asleep]", kSrparRun,
+     kSrparRun, "sim.mode_switching.modes[0]", "one of: fixed, resistive, passive"},
+    {"two samples of delay", kSrparRun, "measurement_delay: 0 ", "measurement_delay: 2 ",
+     kSrparRun, kSrparRun, "sim.sensors.measurement_delay", "an integer in [0, 1]"},
+    {"URDF without the named joint", kPlatform, "ankle_joint: ankle", "ankle_joint: knee",
+     kSrparRun, "urdf/srpar.urdf", "joint[@name='knee']", "no joint of that name"},
+    {"URDF inertia contradicts Table 1", "urdf/srpar.urdf", "iyy=\"0.0013\"", "iyy=\"0.0026\"",
+     kSrparRun, "urdf/srpar.urdf", "link[@name='foot_plate']/inertial", "expected 0.0013"},
+    {"URDF link without inertia", "urdf/fourbythree_joint1.urdf",
+     "    <inertial>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <mass value=\"1.0\"/>\n"
+     "      <inertia ixx=\"0.650\" ixy=\"0\" ixz=\"0\" iyy=\"0.650\" iyz=\"0\" izz=\"0.650\"/>\n"
+     "    </inertial>",
+     "    <visual><geometry><box size=\"0.1 0.1 0.1\"/></geometry></visual>",
+     kRotaryRun, "urdf/fourbythree_joint1.urdf", "link[@name='joint1_link']/inertial",
+     "no inertia"},
+    {"negative payload inertia", "fourbythree/payloads/disk_0.5kg.yaml", "axis_inertia: 0.09",
+     "axis_inertia: -0.09", kRotaryRun, "fourbythree/payloads/disk_0.5kg.yaml", "axis_inertia",
+     "non-negative"},
+    {"not YAML", kPlatform, "name: srpar", "name: [srpar", kSrparRun, kPlatform, "",
+     "not valid YAML"},
+    {"Markov period off the sample grid", "srpar/run_markov.yaml", "period: 0.5 ",
+     "period: 0.0005 ", "srpar/run_markov.yaml", "srpar/run_markov.yaml",
+     "sim.mode_switching.period", "whole number of sample times"},
+    {"chirp without its sweep time", kSrparRun,
+     "    type: sine\n    amplitude: 60.0\n    frequency: 0.5\n    phase: 1.5707963",
+     "    type: chirp\n    amplitude: 60.0\n    f_start: 0.1\n    f_end: 5.0", kSrparRun,
+     kSrparRun, "controller.command.sweep_time", "missing"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),
+                         [](const ::testing::TestParamInfo<Mistake>& p) {
+                           std::string n = p.param.name;
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
+
+TEST(ConfigDefaults, ShippedRunFilesLoad) {
+  for (const char* f : {"srpar/run_default.yaml", "srpar/run_markov.yaml",
+                        "fourbythree/run_default.yaml"}) {
+    EXPECT_NO_THROW(load_run_config(std::string(SEACTL_CONFIG_DIR) + "/" + f)) << f;
+  }
+}
+
+TEST(ConfigDefaults, Table1IsLoadedAsPrinted) {
+  const RunConfig rc =
+      load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  ASSERT_TRUE(rc.srpar);
+  const SrparPlatform& p = rc.srpar->platform;
+  EXPECT_DOUBLE_EQ(p.spring_stiffness, 320000.0);
+  EXPECT_DOUBLE_EQ(p.drive.kp, 30.42);
+  // Eq. 2 by hand: rho = 2 pi / 0.0025, M_meq = rho^2 (5.5e-5 + 4 * 1.38e-5).
+  const double rho = 2.0 * 3.14159265358979323846 / 0.0025;
+  EXPECT_NEAR(p.m_meq(), rho * rho * (0.000055 + 4 * 0.0000138), 1e-9);
+  EXPECT_NEAR(p.m_meq(), 696.08, 0.01);
+  EXPECT_NEAR(p.b_meq(), rho * rho * 4 * 0.00287, 1e-6);
+  const Patient& pt = rc.srpar->patient;
+  EXPECT_DOUBLE_EQ(pt.mode(OperationMode::kFixed).stiffness, 4e5);
+  EXPECT_DOUBLE_EQ(pt.mode(OperationMode::kPassive).damping, 0.5);
+  EXPECT_DOUBLE_EQ(pt.transition_matrix(2, 1), 0.1);
+  EXPECT_DOUBLE_EQ(rc.srpar->ankle.upper, 0.35);
+  EXPECT_DOUBLE_EQ(rc.srpar->ankle.lower, -0.35);
+}
+
+TEST(ConfigDefaults, PayloadAddsToTheUrdfLinkInertia) {
+  // Table 11: J_l with the 0.5 kg disk is 0.740 kg m^2, of which 0.650 is the link (URDF).
+  const RunConfig rc =
+      load_run_config(std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml");
+  ASSERT_TRUE(rc.rotary);
+  EXPECT_NEAR(rc.rotary->urdf_joint.child_axis_inertia, 0.650, 1e-12);
+  EXPECT_NEAR(rc.rotary->link_inertia, 0.740, 1e-12);
+  // Reduced values of Table 10: J_l^ = J_l / J_m, h^ = h / sqrt(k J_m).
+  const RotaryJoint& j = rc.rotary->joint;
+  EXPECT_NEAR(0.650 / j.motor_inertia, 0.736, 5e-4);
+  EXPECT_NEAR(j.spring_damping / std::sqrt(j.spring_stiffness * j.motor_inertia), 0.3097, 5e-5);
+  EXPECT_NEAR(j.motor_viscous / std::sqrt(j.spring_stiffness * j.motor_inertia), 0.2734, 5e-5);
+}
+
+}  // namespace
+}  // namespace seactl::config
