@@ -17,7 +17,7 @@ struct PotentiometerSample {
 /// read() returns kOutOfRange when the ADC sits at a rail (the deflection is then unknown).
 class PotentiometerReader : public HardwareComponent {
  public:
-  PotentiometerReader(std::string name, LogTaperCalibration calibration)
+  PotentiometerReader(std::string name, const LogTaperCalibration& calibration)
       : HardwareComponent(std::move(name)), calibration_(calibration) {}
 
   const LogTaperCalibration& calibration() const { return calibration_; }

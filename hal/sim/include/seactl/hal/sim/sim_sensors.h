@@ -35,7 +35,7 @@ class SimEncoder final : public EncoderReader {
 /// plant sets once per sample.
 class SimPotentiometer final : public PotentiometerReader {
  public:
-  SimPotentiometer(std::string name, LogTaperCalibration cal, int adc_bits)
+  SimPotentiometer(std::string name, const LogTaperCalibration& cal, int adc_bits)
       : PotentiometerReader(std::move(name), cal),
         full_scale_code_(static_cast<double>((std::int64_t{1} << adc_bits) - 1)) {}
 

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Every test: set up, then
+#   1. the release build (warnings are errors) and all its tests,
+#   2. the sanitizer build (ASan + UBSan) and all its tests,
+#   3. the static check (cppcheck) of the core, the HAL and the apps,
+#   4. the simulation benchmark, once, for the record (a report, not a pass/fail criterion).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup.sh
+
+jobs=$(nproc)
+
+echo "== release build and tests"
+cmake --preset release
+cmake --build --preset release -j "$jobs"
+ctest --preset release -j "$jobs"
+
+echo "== sanitizer build and tests"
+cmake --preset sanitize
+cmake --build --preset sanitize -j "$jobs"
+ctest --preset sanitize -j "$jobs"
+
+echo "== static check"
+cppcheck --enable=warning,performance,portability --inline-suppr --error-exitcode=1 \
+  --std=c++20 --quiet -I include -I hal/include -I hal/sim/include src hal apps
+
+echo "== simulation benchmark (report only)"
+build/release/test/seactl_sim_benchmark --benchmark_min_time=0.2
+
+echo "all tests passed"
