@@ -53,7 +53,7 @@ bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
       s.stop_reason = std::string("sensor or drive read failed: ") +
                       std::string(hal::to_string(se != hal::HalStatus::kOk   ? se
                                                  : sp != hal::HalStatus::kOk ? sp
-                                                                              : sd));
+                                                                             : sd));
       break;
     }
     const SrparEstimate est = estimator.estimate(enc.angle, pot.deflection);

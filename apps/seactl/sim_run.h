@@ -14,18 +14,18 @@ struct RunSummary {
   std::string backend;
   std::string controller;
   std::uint64_t cycles = 0;
-  double simulated_time = 0.0;    ///< [s]
-  double wall_time = 0.0;         ///< [s]
-  double max_abs_command = 0.0;   ///< rad/s or N m
+  double simulated_time = 0.0;   ///< [s]
+  double wall_time = 0.0;        ///< [s]
+  double max_abs_command = 0.0;  ///< rad/s or N m
   std::uint64_t command_limited_cycles = 0;
   std::uint64_t hal_errors = 0;
   std::string stop_reason;
   // SRPAR
-  double max_abs_spring_force = 0.0;     ///< true F_s [N]
-  double force_estimate_rms_error = 0.0; ///< estimate from the sensors vs truth [N]
+  double max_abs_spring_force = 0.0;                    ///< true F_s [N]
+  double force_estimate_rms_error = 0.0;                ///< estimate from the sensors vs truth [N]
   double ankle_angle_min = 0.0, ankle_angle_max = 0.0;  ///< true phi_l [rad]
-  double max_abs_motor_velocity = 0.0;   ///< [rad/s]
-  double max_abs_current = 0.0;          ///< [A]
+  double max_abs_motor_velocity = 0.0;                  ///< [rad/s]
+  double max_abs_current = 0.0;                         ///< [A]
   std::uint64_t current_limited_cycles = 0;
   std::array<double, 3> mode_fraction{};  ///< time share of fixed, resistive, passive
   std::uint64_t mode_changes = 0;

@@ -149,9 +149,9 @@ void Node::expect_keys(std::initializer_list<std::string_view> allowed) const {
     if (!ok) {
       std::string list;
       for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw ConfigError(file_, child_path(key),
-                        "unknown key (expected one of: " + list + ")" +
-                            Node(kv.first, file_, "").location());
+      throw ConfigError(
+          file_, child_path(key),
+          "unknown key (expected one of: " + list + ")" + Node(kv.first, file_, "").location());
     }
   }
 }

@@ -9,8 +9,8 @@ namespace {
 AnkleImpedance parse_impedance(const Node& n, bool allow_zero_inertia) {
   n.expect_keys({"inertia", "damping", "stiffness"});
   AnkleImpedance a;
-  a.inertia = n.number("inertia", allow_zero_inertia ? Range::non_negative("kg m^2")
-                                                     : Range::positive("kg m^2"));
+  a.inertia = n.number(
+      "inertia", allow_zero_inertia ? Range::non_negative("kg m^2") : Range::positive("kg m^2"));
   a.damping = n.number("damping", Range::non_negative("N m s/rad"));
   a.stiffness = n.number("stiffness", Range::non_negative("N m/rad"));
   return a;
@@ -29,8 +29,8 @@ void validate_transition_matrix(const Node& node, const Eigen::MatrixXd& p) {
 }
 
 Patient parse_patient(const Node& root, double sample_time) {
-  root.expect_keys({"name", "modes", "lower_limits", "transition_matrix", "impedance",
-                    "mode_detector"});
+  root.expect_keys(
+      {"name", "modes", "lower_limits", "transition_matrix", "impedance", "mode_detector"});
   Patient p;
   p.name = root.string("name");
 
@@ -50,8 +50,9 @@ Patient parse_patient(const Node& root, double sample_time) {
                                      std::to_string(p.lower_limits.damping) + " N m s/rad)");
     }
     if (a.stiffness < p.lower_limits.stiffness) {
-      mn.at("stiffness").fail_expected("a stiffness >= lower_limits.stiffness (" +
-                                       std::to_string(p.lower_limits.stiffness) + " N m/rad)");
+      mn.at("stiffness")
+          .fail_expected("a stiffness >= lower_limits.stiffness (" +
+                         std::to_string(p.lower_limits.stiffness) + " N m/rad)");
     }
     p.modes[mode_index(m)] = a;
   }
@@ -78,8 +79,7 @@ Patient parse_patient(const Node& root, double sample_time) {
         .fail_expected("f_c with 2 pi f_c T_s < 1 (Eq. 38), i.e. f_c < " +
                        std::to_string(1.0 / (2.0 * std::numbers::pi * sample_time)) + " Hz");
   }
-  p.mode_detector.fixed_max_velocity =
-      md.number("fixed_max_velocity", Range::positive("rad/s"));
+  p.mode_detector.fixed_max_velocity = md.number("fixed_max_velocity", Range::positive("rad/s"));
   p.mode_detector.resistive_max_velocity =
       md.number("resistive_max_velocity", Range::positive("rad/s"));
   if (p.mode_detector.resistive_max_velocity < p.mode_detector.fixed_max_velocity) {

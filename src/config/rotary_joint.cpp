@@ -3,8 +3,8 @@
 namespace seactl::config {
 
 RotaryJoint parse_rotary_joint(const Node& root) {
-  root.expect_keys({"name", "sample_time", "motor", "spring", "backlash", "drive", "sensors",
-                    "urdf"});
+  root.expect_keys(
+      {"name", "sample_time", "motor", "spring", "backlash", "drive", "sensors", "urdf"});
   RotaryJoint j;
   j.name = root.string("name");
   j.sample_time = root.number("sample_time", Range::closed(1e-5, 0.1, "s"));

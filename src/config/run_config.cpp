@@ -70,7 +70,8 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
                           " modes (one per entry of 'times')");
     }
     for (std::size_t i = 0; i < ms.times.size(); ++i) {
-      if (i == 0 && ms.times[0] != 0.0) n.at("times")[0].fail_expected("0 (the schedule starts at t = 0)");
+      if (i == 0 && ms.times[0] != 0.0)
+        n.at("times")[0].fail_expected("0 (the schedule starts at t = 0)");
       if (i > 0 && !(ms.times[i] > ms.times[i - 1])) {
         n.at("times")[i].fail_expected("times strictly increasing");
       }
@@ -95,8 +96,8 @@ SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   if (srpar) {
     n.expect_keys({"seed", "substeps", "mode_switching", "patient_torque", "sensors"});
   } else {
-    n.expect_keys({"seed", "substeps", "external_torque", "sensors", "coulomb_friction",
-                   "backlash"});
+    n.expect_keys(
+        {"seed", "substeps", "external_torque", "sensors", "coulomb_friction", "backlash"});
   }
   s.seed = static_cast<std::uint64_t>(n.integer("seed", 0, (1LL << 62)));
   s.substeps = static_cast<int>(n.integer("substeps", 1, 1000));
@@ -149,20 +150,18 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     r.patient = load_patient(root.path("patient"), platform_ts);
     r.ankle = load_urdf_joint(r.platform.urdf_file, r.platform.ankle_joint);
     if (r.ankle.child_link != r.platform.foot_link) {
-      throw ConfigError(r.platform.urdf_file.string(),
-                        "joint[@name='" + r.ankle.name + "']/child",
+      throw ConfigError(r.platform.urdf_file.string(), "joint[@name='" + r.ankle.name + "']/child",
                         "expected the foot link '" + r.platform.foot_link + "' named by " +
                             platform_file + ", got '" + r.ankle.child_link + "'");
     }
     // One source of truth, checked: the URDF's foot-plate inertia must be Table 1's J_plat.
     if (std::abs(r.ankle.child_axis_inertia - r.platform.platform_inertia) >
         1e-9 * r.platform.platform_inertia) {
-      throw ConfigError(r.platform.urdf_file.string(),
-                        "link[@name='" + r.ankle.child_link + "']/inertial",
-                        "inertia about the ankle axis is " +
-                            std::to_string(r.ankle.child_axis_inertia) + " kg m^2, expected " +
-                            std::to_string(r.platform.platform_inertia) +
-                            " (platform.inertia of " + platform_file + ")");
+      throw ConfigError(
+          r.platform.urdf_file.string(), "link[@name='" + r.ankle.child_link + "']/inertial",
+          "inertia about the ankle axis is " + std::to_string(r.ankle.child_axis_inertia) +
+              " kg m^2, expected " + std::to_string(r.platform.platform_inertia) +
+              " (platform.inertia of " + platform_file + ")");
     }
     rc.srpar = std::move(r);
   } else {

@@ -39,7 +39,8 @@ UrdfJoint load_urdf_joint(const std::filesystem::path& file, const std::string& 
     throw ConfigError(label, where + "/limit", "expected positive effort and velocity limits");
   }
   out.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
-  if (!(out.axis.norm() > 0.0)) throw ConfigError(label, where + "/axis", "expected a non-zero axis");
+  if (!(out.axis.norm() > 0.0))
+    throw ConfigError(label, where + "/axis", "expected a non-zero axis");
   out.axis.normalize();
 
   out.child_link = joint->child_link_name;
@@ -55,8 +56,7 @@ UrdfJoint load_urdf_joint(const std::filesystem::path& file, const std::string& 
   double qx, qy, qz, qw;
   in_l.origin.rotation.getQuaternion(qx, qy, qz, qw);
   const Eigen::Matrix3d r = Eigen::Quaterniond(qw, qx, qy, qz).toRotationMatrix();
-  const Eigen::Vector3d c(in_l.origin.position.x, in_l.origin.position.y,
-                          in_l.origin.position.z);
+  const Eigen::Vector3d c(in_l.origin.position.x, in_l.origin.position.y, in_l.origin.position.z);
   // Inertia about the joint origin in the link frame (parallel-axis theorem), then about the axis.
   const Eigen::Matrix3d i_origin =
       r * ic * r.transpose() +

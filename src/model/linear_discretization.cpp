@@ -5,8 +5,7 @@
 
 namespace seactl {
 
-DiscreteLinearSystem zoh_discretize(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                                    double h) {
+DiscreteLinearSystem zoh_discretize(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double h) {
   if (a.rows() != a.cols() || b.rows() != a.rows() || !(h > 0.0)) {
     throw std::invalid_argument("zoh_discretize: A must be n x n, B n x m, h > 0");
   }

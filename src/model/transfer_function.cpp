@@ -3,8 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <numbers>
+#include <stdexcept>
 
 namespace seactl {
 
@@ -48,8 +48,8 @@ std::vector<std::complex<double>> poly_roots(const Polynomial& p) {
   // span twenty decades otherwise.
   std::size_t last = p.size() - 1;
   while (p[last] == 0.0) --last;
-  const double sigma =
-      std::pow(std::abs(p[last] / p[first]), 1.0 / static_cast<double>(last - first == 0 ? 1 : last - first));
+  const double sigma = std::pow(std::abs(p[last] / p[first]),
+                                1.0 / static_cast<double>(last - first == 0 ? 1 : last - first));
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     // coefficient of s'^(n-1-j) divided by the leading one: p_{j+1} sigma^{-(j+1)} / p_0

@@ -35,8 +35,8 @@ void BM_SrparSimulatedMillisecond(benchmark::State& state) {
     hw.sync();
     benchmark::DoNotOptimize(p.deflection);
   }
-  state.counters["x_real_time"] = benchmark::Counter(
-      1e-3 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["x_real_time"] = benchmark::Counter(1e-3 * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SrparSimulatedMillisecond)->Arg(10)->Arg(50);
 
@@ -56,8 +56,8 @@ void BM_RotarySimulatedMillisecond(benchmark::State& state) {
     hw.sync();
     benchmark::DoNotOptimize(l.angle);
   }
-  state.counters["x_real_time"] = benchmark::Counter(
-      1e-3 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["x_real_time"] = benchmark::Counter(1e-3 * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RotarySimulatedMillisecond);
 

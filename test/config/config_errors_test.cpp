@@ -12,10 +12,10 @@ namespace {
 
 struct Mistake {
   const char* name;
-  const char* file;      // file edited, relative to config/
-  const char* from;      // text replaced
+  const char* file;  // file edited, relative to config/
+  const char* from;  // text replaced
   const char* to;
-  const char* run_file;  // run file loaded
+  const char* run_file;    // run file loaded
   const char* error_file;  // the file the error must name (suffix)
   const char* key;         // the key path it must name
   const char* says;        // a phrase of the explanation
@@ -56,32 +56,31 @@ const Mistake kMistakes[] = {
      "", kSrparRun, kPlatform, "transmission.jacobian", "missing"},
     {"negative inertia", kPlatform, "inertia: 0.0000138", "inertia: -0.0000138", kSrparRun,
      kPlatform, "motor.inertia", "expected a positive finite number [kg m^2]"},
-    {"word for a number", kPlatform, "torque_constant: 0.0302", "torque_constant: lots",
-     kSrparRun, kPlatform, "motor.torque_constant", "got 'lots'"},
+    {"word for a number", kPlatform, "torque_constant: 0.0302", "torque_constant: lots", kSrparRun,
+     kPlatform, "motor.torque_constant", "got 'lots'"},
     {"misspelt key", kPlatform, "  stiffness: 320000.0", "  stifness: 320000.0", kSrparRun,
      kPlatform, "spring.stifness", "unknown key"},
     {"sample time not 1 ms at 1 kHz", kPlatform, "sample_time: 0.001 ", "sample_time: 0.002 ",
      kSrparRun, kSrparRun, "loop.rate", "expected 500"},
-    {"transition row does not sum to 1", kPatient, "  - [0.0,  0.9,  0.1]",
-     "  - [0.0,  0.9,  0.2]", kSrparRun, kPatient, "transition_matrix",
-     "row 2 sums to 1.1"},
+    {"transition row does not sum to 1", kPatient, "  - [0.0,  0.9,  0.1]", "  - [0.0,  0.9,  0.2]",
+     kSrparRun, kPatient, "transition_matrix", "row 2 sums to 1.1"},
     {"probability above 1", kPatient, "  - [0.95, 0.05, 0.0]", "  - [1.5, -0.5, 0.0]", kSrparRun,
      kPatient, "transition_matrix[0][0]", "expected a finite number in [0, 1]"},
-    {"mode below the patient's lower limit", kPatient,
-     "    inertia: 0.02\n", "    inertia: 0.00001\n", kSrparRun, kPatient,
-     "modes.passive.inertia", "lower_limits.inertia"},
+    {"mode below the patient's lower limit", kPatient, "    inertia: 0.02\n",
+     "    inertia: 0.00001\n", kSrparRun, kPatient, "modes.passive.inertia",
+     "lower_limits.inertia"},
     {"thresholds out of order", kPatient, "resistive_max_velocity: 2.0",
-     "resistive_max_velocity: 0.5", kSrparRun, kPatient,
-     "mode_detector.resistive_max_velocity", "fixed_max_velocity"},
+     "resistive_max_velocity: 0.5", kSrparRun, kPatient, "mode_detector.resistive_max_velocity",
+     "fixed_max_velocity"},
     {"cut-off beyond Eq. 38's range", kPatient, "cutoff_frequency: 0.1 ",
      "cutoff_frequency: 200.0 ", kSrparRun, kPatient, "mode_detector.cutoff_frequency",
      "2 pi f_c T_s < 1"},
-    {"patient file missing", kSrparRun, "patients/table1_subject.yaml",
-     "patients/nobody.yaml", kSrparRun, "patients/nobody.yaml", "", "cannot open"},
+    {"patient file missing", kSrparRun, "patients/table1_subject.yaml", "patients/nobody.yaml",
+     kSrparRun, "patients/nobody.yaml", "", "cannot open"},
     {"unknown operation mode", kSrparRun, "modes: [passive]", "modes: [asleep]", kSrparRun,
      kSrparRun, "sim.mode_switching.modes[0]", "one of: fixed, resistive, passive"},
-    {"two samples of delay", kSrparRun, "measurement_delay: 0 ", "measurement_delay: 2 ",
-     kSrparRun, kSrparRun, "sim.sensors.measurement_delay", "an integer in [0, 1]"},
+    {"two samples of delay", kSrparRun, "measurement_delay: 0 ", "measurement_delay: 2 ", kSrparRun,
+     kSrparRun, "sim.sensors.measurement_delay", "an integer in [0, 1]"},
     {"URDF without the named joint", kPlatform, "ankle_joint: ankle", "ankle_joint: knee",
      kSrparRun, "urdf/srpar.urdf", "joint[@name='knee']", "no joint of that name"},
     {"URDF inertia contradicts Table 1", "urdf/srpar.urdf", "iyy=\"0.0013\"", "iyy=\"0.0026\"",
@@ -90,9 +89,8 @@ const Mistake kMistakes[] = {
      "    <inertial>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <mass value=\"1.0\"/>\n"
      "      <inertia ixx=\"0.650\" ixy=\"0\" ixz=\"0\" iyy=\"0.650\" iyz=\"0\" izz=\"0.650\"/>\n"
      "    </inertial>",
-     "    <visual><geometry><box size=\"0.1 0.1 0.1\"/></geometry></visual>",
-     kRotaryRun, "urdf/fourbythree_joint1.urdf", "link[@name='joint1_link']/inertial",
-     "no inertia"},
+     "    <visual><geometry><box size=\"0.1 0.1 0.1\"/></geometry></visual>", kRotaryRun,
+     "urdf/fourbythree_joint1.urdf", "link[@name='joint1_link']/inertial", "no inertia"},
     {"negative payload inertia", "fourbythree/payloads/disk_0.5kg.yaml", "axis_inertia: 0.09",
      "axis_inertia: -0.09", kRotaryRun, "fourbythree/payloads/disk_0.5kg.yaml", "axis_inertia",
      "non-negative"},
@@ -103,8 +101,8 @@ const Mistake kMistakes[] = {
      "sim.mode_switching.period", "whole number of sample times"},
     {"chirp without its sweep time", kSrparRun,
      "    type: sine\n    amplitude: 60.0\n    frequency: 0.5\n    phase: 1.5707963",
-     "    type: chirp\n    amplitude: 60.0\n    f_start: 0.1\n    f_end: 5.0", kSrparRun,
-     kSrparRun, "controller.command.sweep_time", "missing"},
+     "    type: chirp\n    amplitude: 60.0\n    f_start: 0.1\n    f_end: 5.0", kSrparRun, kSrparRun,
+     "controller.command.sweep_time", "missing"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),
@@ -117,15 +115,14 @@ INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes)
                          });
 
 TEST(ConfigDefaults, ShippedRunFilesLoad) {
-  for (const char* f : {"srpar/run_default.yaml", "srpar/run_markov.yaml",
-                        "fourbythree/run_default.yaml"}) {
+  for (const char* f :
+       {"srpar/run_default.yaml", "srpar/run_markov.yaml", "fourbythree/run_default.yaml"}) {
     EXPECT_NO_THROW(load_run_config(std::string(SEACTL_CONFIG_DIR) + "/" + f)) << f;
   }
 }
 
 TEST(ConfigDefaults, Table1IsLoadedAsPrinted) {
-  const RunConfig rc =
-      load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  const RunConfig rc = load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
   ASSERT_TRUE(rc.srpar);
   const SrparPlatform& p = rc.srpar->platform;
   EXPECT_DOUBLE_EQ(p.spring_stiffness, 320000.0);

@@ -35,8 +35,9 @@ TEST(ConfigNode, RejectsNonFiniteAndTrailingGarbage) {
 
 TEST(ConfigNode, RangeBoundsAreExplained) {
   const Node n = yaml("p: 0\nq: 2\n");
-  EXPECT_NE(error_of([&] { n.number("p", Range::positive("kg")); })
-                .find("expected a positive finite number [kg], got '0'"),
+  EXPECT_NE(error_of([&] {
+              n.number("p", Range::positive("kg"));
+            }).find("expected a positive finite number [kg], got '0'"),
             std::string::npos);
   EXPECT_NE(error_of([&] { n.number("q", Range::closed(0, 1, "-")); }).find("in [0, 1]"),
             std::string::npos);
@@ -51,8 +52,7 @@ TEST(ConfigNode, MissingAndUnknownKeys) {
 
 TEST(ConfigNode, MatrixShapeIsChecked) {
   const Node n = yaml("m: [[1, 2], [3]]\n");
-  EXPECT_NE(error_of([&] { n.matrix("m", 2, 2, Range::any("")); }).find("m[1]"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { n.matrix("m", 2, 2, Range::any("")); }).find("m[1]"), std::string::npos);
 }
 
 TEST(ConfigNode, IntegersAndBooleansAreStrict) {

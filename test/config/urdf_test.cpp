@@ -1,19 +1,19 @@
-#include "seactl/config/urdf_model.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "seactl/config/config_error.h"
+#include "seactl/config/urdf_model.h"
 
 namespace seactl::config {
 namespace {
 
 std::filesystem::path write_urdf(const std::string& body) {
-  const auto p = std::filesystem::temp_directory_path() /
-                 ("seactl_urdf_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".urdf");
+  const auto p =
+      std::filesystem::temp_directory_path() /
+      ("seactl_urdf_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+       ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".urdf");
   std::ofstream(p) << "<?xml version=\"1.0\"?><robot name=\"r\">" << body << "</robot>";
   return p;
 }
@@ -32,9 +32,12 @@ TEST(Urdf, ParallelAxisTheoremAboutTheJointAxis) {
   // A 2 kg link whose centre is 0.3 m off the z axis, rotated 90 deg about x so that its
   // principal izz' = 0.1 lands on y: about z the joint sees iyy' + m r^2 = 0.05 + 2 * 0.09.
   const auto p = write_urdf(
-      "<link name=\"base\"/><link name=\"l\"><inertial><origin xyz=\"0.3 0 0\" rpy=\"1.5707963267948966 0 0\"/>"
-      "<mass value=\"2\"/><inertia ixx=\"0.02\" ixy=\"0\" ixz=\"0\" iyy=\"0.05\" iyz=\"0\" izz=\"0.1\"/>"
-      "</inertial></link><joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"l\"/>"
+      "<link name=\"base\"/><link name=\"l\"><inertial><origin xyz=\"0.3 0 0\" "
+      "rpy=\"1.5707963267948966 0 0\"/>"
+      "<mass value=\"2\"/><inertia ixx=\"0.02\" ixy=\"0\" ixz=\"0\" iyy=\"0.05\" iyz=\"0\" "
+      "izz=\"0.1\"/>"
+      "</inertial></link><joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child "
+      "link=\"l\"/>"
       "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"5\" velocity=\"2\"/></joint>");
   const UrdfJoint j = load_urdf_joint(p, "j");
   EXPECT_NEAR(j.child_axis_inertia, 0.05 + 2.0 * 0.09, 1e-12);

@@ -11,8 +11,7 @@ inline config::RunConfig srpar_default() {
   return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
 }
 inline config::RunConfig rotary_default() {
-  return config::load_run_config(std::string(SEACTL_CONFIG_DIR) +
-                                 "/fourbythree/run_default.yaml");
+  return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml");
 }
 
 }  // namespace seactl::test

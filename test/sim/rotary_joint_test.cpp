@@ -1,7 +1,5 @@
 // The simulated FourByThree joint against Eq. 2 of Ghidini et al. and against the physics of
 // its two model mismatches, Coulomb friction and backlash.
-#include "seactl/hal/sim/rotary_joint_plant.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <numbers>
 
 #include "rig_fixtures.h"
+#include "seactl/hal/sim/rotary_joint_plant.h"
 #include "seactl/hal/sim/rotary_sim_backend.h"
 #include "seactl/model/rotary_joint_transfer_function.h"
 

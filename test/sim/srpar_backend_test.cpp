@@ -1,6 +1,4 @@
 // The simulated SRPAR as the loop sees it: sensors, delay, drive states, mode switching.
-#include "seactl/hal/sim/srpar_sim_backend.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "rig_fixtures.h"
+#include "seactl/hal/sim/srpar_sim_backend.h"
 
 namespace seactl::hal::sim {
 namespace {
@@ -163,7 +162,7 @@ TEST(SrparSim, ScheduleSwitchesAtItsTimes) {
   start(hw);
   for (int k = 0; k < 1000; ++k) {
     const double t = hw.time();
-    const OperationMode expect = t < 0.25 - 1e-9   ? OperationMode::kResistive
+    const OperationMode expect = t < 0.25 - 1e-9  ? OperationMode::kResistive
                                  : t < 0.5 - 1e-9 ? OperationMode::kPassive
                                                   : OperationMode::kResistive;
     ASSERT_EQ(hw.mode(), expect) << "t = " << t;

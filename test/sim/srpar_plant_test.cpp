@@ -203,7 +203,8 @@ TEST(SrparPlant, SubstepsDoNotChangeTheLinearRegime) {
     fine.step(u, 1.0, PowerStage::kVelocityLoop);
     ASSERT_FALSE(fine.current_limited());
   }
-  EXPECT_NEAR(coarse.spring_force(), fine.spring_force(), 1e-8 * std::abs(fine.spring_force()) + 1e-9);
+  EXPECT_NEAR(coarse.spring_force(), fine.spring_force(),
+              1e-8 * std::abs(fine.spring_force()) + 1e-9);
 }
 
 }  // namespace

@@ -2,8 +2,7 @@
 
 namespace seactl::hal::sim {
 
-RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig,
-                                   const config::SimOptions& options)
+RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig, const config::SimOptions& options)
     : options_(options),
       plant_(rig.joint, rig.link_inertia, options.substeps, options.coulomb_friction,
              options.backlash),

@@ -22,8 +22,8 @@ SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimO
     plant_.set_mode(switching_.modes.front());
   } else {
     plant_.set_mode(switching_.initial_mode);
-    markov_period_samples_ = static_cast<std::uint64_t>(
-        std::llround(switching_.markov_period / plant_.sample_time()));
+    markov_period_samples_ =
+        static_cast<std::uint64_t>(std::llround(switching_.markov_period / plant_.sample_time()));
   }
   measure();
 }

@@ -25,11 +25,11 @@ struct ImpedanceGains {
 
 /// Mode detector of Eqs. 37-38, with Table 1 numbering.
 struct ModeDetectorSpec {
-  double cutoff_frequency = 0.0;     ///< f_c of the |w_l| low-pass, Eq. 38 [Hz]
-  double fixed_max_velocity = 0.0;   ///< w_l^f <= this and |phi_l| < angle_threshold: fixed
+  double cutoff_frequency = 0.0;        ///< f_c of the |w_l| low-pass, Eq. 38 [Hz]
+  double fixed_max_velocity = 0.0;      ///< w_l^f <= this and |phi_l| < angle_threshold: fixed
   double resistive_max_velocity = 0.0;  ///< w_l^f <= this and |phi_l| >= angle_threshold: resistive
-  double angle_threshold = 0.0;      ///< [rad]
-  double dwell_time = 0.0;           ///< a new mode must persist this long before it is taken [s]
+  double angle_threshold = 0.0;         ///< [rad]
+  double dwell_time = 0.0;  ///< a new mode must persist this long before it is taken [s]
 };
 
 /// One patient: per-mode ankle parameters, the Markov chain of Eq. 36, impedance gains and the
@@ -37,8 +37,8 @@ struct ModeDetectorSpec {
 struct Patient {
   std::string name;
   std::array<AnkleImpedance, kNumOperationModes> modes;  ///< indexed by mode_index()
-  AnkleImpedance lower_limits;                          ///< Table 1, last column
-  Eigen::Matrix3d transition_matrix;                    ///< P of Eq. 36 (rows sum to 1), per T_s
+  AnkleImpedance lower_limits;                           ///< Table 1, last column
+  Eigen::Matrix3d transition_matrix;                     ///< P of Eq. 36 (rows sum to 1), per T_s
   ImpedanceGains impedance;
   ModeDetectorSpec mode_detector;
 

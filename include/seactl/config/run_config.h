@@ -54,20 +54,20 @@ struct ModeSwitching {
 /// Options of the simulated-plant backend.
 struct SimOptions {
   std::uint64_t seed = 0;
-  int substeps = 0;                    ///< integration sub-steps per sample
-  ModeSwitching mode_switching;        ///< SRPAR only
-  SignalProfile disturbance_torque;    ///< tau_h (SRPAR) or external link torque (rotary) [N m]
-  bool quantize = true;                ///< encoder counts and ADC quantization
-  double potentiometer_noise = 0.0;    ///< ADC input noise, standard deviation [V]
-  int measurement_delay = 0;           ///< 0 or 1 sample of sensor delay
-  bool coulomb_friction = true;        ///< rotary joint: C_m on/off
-  bool backlash = true;                ///< rotary joint: backlash on/off
+  int substeps = 0;                  ///< integration sub-steps per sample
+  ModeSwitching mode_switching;      ///< SRPAR only
+  SignalProfile disturbance_torque;  ///< tau_h (SRPAR) or external link torque (rotary) [N m]
+  bool quantize = true;              ///< encoder counts and ADC quantization
+  double potentiometer_noise = 0.0;  ///< ADC input noise, standard deviation [V]
+  int measurement_delay = 0;         ///< 0 or 1 sample of sensor delay
+  bool coulomb_friction = true;      ///< rotary joint: C_m on/off
+  bool backlash = true;              ///< rotary joint: backlash on/off
 };
 
 /// Until the force and cascade controllers land, the run drives the actuator open loop.
 struct ControllerSpec {
-  std::string type;         ///< "open_loop"
-  SignalProfile command;    ///< motor velocity [rad/s] (SRPAR) or motor torque [N m] (rotary)
+  std::string type;       ///< "open_loop"
+  SignalProfile command;  ///< motor velocity [rad/s] (SRPAR) or motor torque [N m] (rotary)
 };
 
 /// A run file composes a platform, a patient or payload, a backend and a controller.

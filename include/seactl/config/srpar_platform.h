@@ -10,10 +10,10 @@ namespace seactl::config {
 
 /// EPOS velocity-mode drive as the SRPAR uses it: the inner velocity PI of Eq. 3.
 struct EposVelocityLoop {
-  double kp = 0.0;             ///< K_p [A/(rad/s)], Table 1
-  double ki = 0.0;             ///< K_i [A/rad], Table 1 (read as 1.23 A/(rad ms), see platform.yaml)
-  double current_limit = 0.0;  ///< |i_m| limit [A]
-  double max_speed = 0.0;      ///< motor speed limit [rad/s] (5,000 rpm)
+  double kp = 0.0;  ///< K_p [A/(rad/s)], Table 1
+  double ki = 0.0;  ///< K_i [A/rad], Table 1 (read as 1.23 A/(rad ms), see platform.yaml)
+  double current_limit = 0.0;            ///< |i_m| limit [A]
+  double max_speed = 0.0;                ///< motor speed limit [rad/s] (5,000 rpm)
   double quick_stop_deceleration = 0.0;  ///< ramp of the quick-stop [rad/s^2]
 };
 
@@ -68,7 +68,8 @@ struct SrparPlatform {
   double motor_to_nut() const { return rho() * pulley_ratio; }
   /// M_meq = M_t + rho^2 (J_p + N_p^2 J_m), Eq. 2 [kg].
   double m_meq() const {
-    return nut_mass + rho() * rho() * (pulley_inertia + pulley_ratio * pulley_ratio * motor_inertia);
+    return nut_mass +
+           rho() * rho() * (pulley_inertia + pulley_ratio * pulley_ratio * motor_inertia);
   }
   /// B_meq = B_t + rho^2 (C_p + N_p^2 C_m), Eq. 2 [N s/m].
   double b_meq() const {

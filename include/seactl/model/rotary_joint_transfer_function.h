@@ -14,7 +14,8 @@ struct RotaryJointLinearModel {
 };
 
 /// Eq. 2: motor velocity per motor torque,
-///   (J_l s^2 + h s + k) / (J_l J_m s^3 + (J_l f_m + (J_m + J_l) h) s^2 + ((J_l + J_m) k + f_m h) s + f_m k).
+///   (J_l s^2 + h s + k) / (J_l J_m s^3 + (J_l f_m + (J_m + J_l) h) s^2 + ((J_l + J_m) k + f_m h) s
+///   + f_m k).
 TransferFunction rotary_motor_velocity_per_torque(const RotaryJointLinearModel& m);
 
 /// Eq. 3 with its garbled numerator read as "h s + k" (DESIGN.md errata): link position per torque,

@@ -10,11 +10,12 @@ namespace seactl {
 /// of Eqs. 1-10 (nut X_w, load X_l).
 struct SrparLumpedModel {
   double m_meq, b_meq;  ///< Eq. 2
-  double m_l, b_l, k_l; ///< Eq. 8 with J constant (dJ/dt = 0): M_l = J_l/J^2, B_l = C_l/J^2, K_l = K_h/J^2
-  double ks;            ///< K_s
-  double a;             ///< rho N_p: motor angle per metre of nut travel
-  double kt, kp, ki;    ///< K_t and the EPOS velocity PI
-  double jac;           ///< J [m/rad]
+  double m_l, b_l,
+      k_l;    ///< Eq. 8 with J constant (dJ/dt = 0): M_l = J_l/J^2, B_l = C_l/J^2, K_l = K_h/J^2
+  double ks;  ///< K_s
+  double a;   ///< rho N_p: motor angle per metre of nut travel
+  double kt, kp, ki;  ///< K_t and the EPOS velocity PI
+  double jac;         ///< J [m/rad]
 };
 
 SrparLumpedModel srpar_lumped_model(const config::SrparPlatform& platform,

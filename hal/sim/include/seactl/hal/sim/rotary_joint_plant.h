@@ -26,7 +26,10 @@ class RotaryJointPlant {
                    bool coulomb_friction, bool backlash);
 
   void reset();
-  void set_state(const State& x) { x_ = x; stuck_ = false; }
+  void set_state(const State& x) {
+    x_ = x;
+    stuck_ = false;
+  }
   const State& state() const { return x_; }
 
   void step(double motor_torque, double external_torque);

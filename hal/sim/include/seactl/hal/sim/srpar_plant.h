@@ -55,12 +55,12 @@ class SrparPlant {
   void step(double velocity_command, double patient_torque, PowerStage stage);
 
   // Ground truth.
-  double spring_force() const;     ///< F_s [N]
-  double spring_deflection() const;  ///< X_w - X_l [m]
-  double motor_angle() const;      ///< phi_m [rad]
-  double motor_velocity() const;   ///< w_m [rad/s]
-  double ankle_angle() const;      ///< phi_l [rad]
-  double ankle_velocity() const;   ///< w_l [rad/s]
+  double spring_force() const;                 ///< F_s [N]
+  double spring_deflection() const;            ///< X_w - X_l [m]
+  double motor_angle() const;                  ///< phi_m [rad]
+  double motor_velocity() const;               ///< w_m [rad/s]
+  double ankle_angle() const;                  ///< phi_l [rad]
+  double ankle_velocity() const;               ///< w_l [rad/s]
   double current() const { return current_; }  ///< current of the last sub-step [A]
   bool current_limited() const { return limited_; }
   /// Mechanical energy: kinetic of both masses + spring + ankle stiffness [J].
