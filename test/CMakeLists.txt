@@ -12,6 +12,9 @@ seactl_test(seactl_config_tests
 seactl_test(seactl_model_tests
   SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp
   LIBS seactl_core)
+seactl_test(seactl_control_tests
+  SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp
+  LIBS seactl_core)
 seactl_test(seactl_hal_tests
   SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp
   LIBS seactl_hal_sim)

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "seactl/config/config_node.h"
+#include "seactl/config/patient.h"
+#include "seactl/config/srpar_platform.h"
+#include "seactl/control/rrdmjls_design.h"
+#include "seactl/model/srpar_design_model.h"
+
+namespace seactl::config {
+
+/// A design file for `seactl design rrdmjls`: either the SRPAR (plant: srpar, the 5-state model
+/// of Eq. 24 built from a platform and a patient) or any MJLS written out (plant: explicit).
+struct RrDmjlsDesign {
+  std::filesystem::path file;
+  std::string plant;  ///< "srpar" or "explicit"
+  std::vector<std::string> mode_names;
+  RrDmjlsProblem problem;
+  // plant: srpar only
+  std::filesystem::path platform_file;
+  std::filesystem::path patient_file;
+  SrparDesignReading reading = SrparDesignReading::kVelocitySource;
+  SrparDiscretization discretization = SrparDiscretization::kExactZohJoint;
+};
+
+/// Loads and validates a design file. For plant: srpar, `platform` and `patient` override the
+/// files the design names (the runtime checks a gain table against its own run's platform and
+/// patient this way); pass nullptr to use the design's own.
+RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
+                                  const SrparPlatform* platform = nullptr,
+                                  const Patient* patient = nullptr);
+
+/// FNV-1a 64-bit hash of every number the design's problem is made of, printed with %.17g: the
+/// gain table records it, the runtime recomputes it.
+std::uint64_t rrdmjls_inputs_hash(const RrDmjlsProblem& problem);
+std::string hash_string(std::uint64_t h);
+
+}  // namespace seactl::config

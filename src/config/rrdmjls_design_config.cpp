@@ -1,0 +1,158 @@
+#include "seactl/config/rrdmjls_design_config.h"
+
+#include <cstdio>
+
+namespace seactl::config {
+namespace {
+
+Eigen::MatrixXd matrix_any(const Node& n, std::string_view key, Eigen::Index rows,
+                           Eigen::Index cols) {
+  return n.matrix(key, rows, cols, Range::any(""));
+}
+
+/// Reads a matrix whose shape is given by the YAML itself (a list of equal-length rows).
+Eigen::MatrixXd matrix_free(const Node& n, std::string_view key) {
+  const Node m = n.at(key);
+  m.expect_sequence();
+  if (m.size() == 0) m.fail_expected("a non-empty matrix");
+  const Node row0 = m[0];
+  row0.expect_sequence();
+  return matrix_any(n, key, static_cast<Eigen::Index>(m.size()),
+                    static_cast<Eigen::Index>(row0.size()));
+}
+
+RrDmjlsMode explicit_mode(const Node& md) {
+  md.expect_keys({"name", "f", "b", "h", "e_f", "e_b", "q", "r", "p_terminal"});
+  RrDmjlsMode m;
+  m.f = matrix_free(md, "f");
+  const Eigen::Index n = m.f.rows();
+  if (m.f.cols() != n) md.at("f").fail_expected("a square matrix");
+  m.b = matrix_free(md, "b");
+  if (m.b.rows() != n) md.at("b").fail_expected("a matrix with " + std::to_string(n) + " rows");
+  m.h = matrix_free(md, "h");
+  if (m.h.rows() != n) md.at("h").fail_expected("a matrix with " + std::to_string(n) + " rows");
+  m.e_f = matrix_free(md, "e_f");
+  if (m.e_f.cols() != n) {
+    md.at("e_f").fail_expected("a matrix with " + std::to_string(n) + " columns");
+  }
+  m.e_b = matrix_any(md, "e_b", m.e_f.rows(), m.b.cols());
+  m.q = matrix_any(md, "q", n, n);
+  m.r = matrix_any(md, "r", m.b.cols(), m.b.cols());
+  m.p_terminal = matrix_any(md, "p_terminal", n, n);
+  return m;
+}
+
+}  // namespace
+
+RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
+                                  const SrparPlatform* platform, const Patient* patient) {
+  const Node root = Node::load_file(file);
+  RrDmjlsDesign d;
+  d.file = file;
+  d.plant = root.choice("plant", {"srpar", "explicit"});
+  RrDmjlsProblem& pr = d.problem;
+  if (d.plant == "srpar") {
+    root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda",
+                      "terminal_p", "tolerance", "max_iterations", "weights", "uncertainty"});
+    d.platform_file = root.path("platform");
+    d.patient_file = root.path("patient");
+    const SrparPlatform own_platform =
+        platform ? *platform : load_srpar_platform(d.platform_file);
+    const Patient own_patient =
+        patient ? *patient : load_patient(d.patient_file, own_platform.sample_time);
+    const Node dm = root.at("design_model");
+    dm.expect_keys({"reading", "discretization"});
+    d.reading = dm.choice("reading", {"velocity_source", "paper_eq27"}) == "velocity_source"
+                    ? SrparDesignReading::kVelocitySource
+                    : SrparDesignReading::kPaperEq27;
+    d.discretization =
+        dm.choice("discretization", {"exact_zoh_joint", "omega_series_printed"}) ==
+                "exact_zoh_joint"
+            ? SrparDiscretization::kExactZohJoint
+            : SrparDiscretization::kOmegaSeriesPrinted;
+    const double p_n = root.number("terminal_p", Range::positive(""));
+    const Node wts = root.at("weights");
+    wts.expect_keys({"q", "r"});
+    const std::vector<double> q = wts.numbers("q", 5, Range::positive(""));
+    const double r = wts.number("r", Range::positive(""));
+    const Node unc = root.at("uncertainty");
+    unc.expect_keys({"fixed", "resistive", "passive"});
+    for (OperationMode mode : kAllOperationModes) {
+      const Node u = unc.at(mode_name(mode));
+      u.expect_keys({"h", "e_f", "e_b"});
+      const SrparDiscreteModel dmod = srpar_discrete_model(
+          srpar_design_model(own_platform, own_patient.mode(mode), d.reading),
+          own_platform.sample_time, d.discretization);
+      RrDmjlsMode m;
+      m.f = dmod.f;
+      m.b = dmod.b;
+      // H of Eq. 33 has four entries for five states: the integral state's is 0 (DESIGN.md).
+      const std::vector<double> h = u.numbers("h", 5, Range::any(""));
+      m.h = Eigen::Map<const Eigen::VectorXd>(h.data(), 5);
+      m.e_f = matrix_free(u, "e_f");
+      if (m.e_f.cols() != 5) u.at("e_f").fail_expected("rows of 5 numbers (one per state)");
+      m.e_b = matrix_any(u, "e_b", m.e_f.rows(), 1);
+      m.q = Eigen::Map<const Eigen::VectorXd>(q.data(), 5).asDiagonal();
+      m.r = Eigen::MatrixXd::Constant(1, 1, r);
+      m.p_terminal = p_n * Eigen::MatrixXd::Identity(5, 5);
+      pr.modes.push_back(std::move(m));
+      d.mode_names.emplace_back(mode_name(mode));
+    }
+    pr.transition = own_patient.transition_matrix;
+  } else {
+    root.expect_keys({"plant", "transition_matrix", "modes", "mu", "lambda", "tolerance",
+                      "max_iterations"});
+    const Node modes = root.at("modes");
+    modes.expect_sequence();
+    for (std::size_t i = 0; i < modes.size(); ++i) {
+      pr.modes.push_back(explicit_mode(modes[i]));
+      d.mode_names.push_back(modes[i].string("name"));
+    }
+    const auto s = static_cast<Eigen::Index>(pr.modes.size());
+    pr.transition = root.matrix("transition_matrix", s, s, Range::closed(0, 1, "probability"));
+    validate_transition_matrix(root.at("transition_matrix"), pr.transition);
+  }
+  pr.mu = root.number("mu", Range::positive(""));
+  pr.lambda = root.number("lambda", Range::positive(""));
+  pr.tolerance = root.number("tolerance", Range{0.0, 1.0, false, false, "relative"});
+  pr.max_iterations = static_cast<int>(root.integer("max_iterations", 1, 100000000));
+  const std::string problem = validate_rrdmjls(pr);
+  if (!problem.empty()) root.fail("the design is not well posed: " + problem);
+  return d;
+}
+
+std::uint64_t rrdmjls_inputs_hash(const RrDmjlsProblem& pr) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto feed = [&h](double v) {
+    char buf[40];
+    const int len = std::snprintf(buf, sizeof buf, "%.17g;", v);
+    for (int i = 0; i < len; ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ULL;
+    }
+  };
+  const auto feed_m = [&](const Eigen::MatrixXd& m) {
+    feed(static_cast<double>(m.rows()));
+    feed(static_cast<double>(m.cols()));
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      for (Eigen::Index j = 0; j < m.cols(); ++j) feed(m(i, j));
+    }
+  };
+  for (const RrDmjlsMode& m : pr.modes) {
+    for (const Eigen::MatrixXd* x : {&m.f, &m.b, &m.h, &m.e_f, &m.e_b, &m.q, &m.r, &m.p_terminal}) {
+      feed_m(*x);
+    }
+  }
+  feed_m(pr.transition);
+  feed(pr.mu);
+  feed(pr.lambda);
+  return h;
+}
+
+std::string hash_string(std::uint64_t h) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace seactl::config
