@@ -8,14 +8,22 @@ add_library(seactl_core
   config/rrdmjls_design_config.cpp
   control/rrdmjls_design.cpp
   control/mjls_stability.cpp
+  control/rrdmjls_gain_table.cpp
+  control/rrdmjls_force_controller.cpp
+  control/mode_detector.cpp
+  control/impedance_law.cpp
+  control/discrete_filter.cpp
+  estimation/srpar_estimator.cpp
+  control/srpar_controller.cpp
   model/signal_profile.cpp
   model/linear_discretization.cpp
   model/transfer_function.cpp
   model/srpar_transfer_function.cpp
   model/srpar_design_model.cpp
+  model/state_space.cpp
   model/rotary_joint_transfer_function.cpp
 )
 target_include_directories(seactl_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(seactl_core
-  PUBLIC Eigen3::Eigen yaml-cpp
+  PUBLIC Eigen3::Eigen yaml-cpp seactl_hal
   PRIVATE seactl_warnings urdfdom::urdfdom_model)

@@ -45,6 +45,8 @@ class JsonWriter {
     return *this;
   }
   JsonWriter& object() { return open('{'); }
+  JsonWriter& array() { return open('['); }
+  JsonWriter& end_array() { return close(']'); }
   JsonWriter& end_object() { return close('}'); }
   std::string str() const { return os_.str(); }
 

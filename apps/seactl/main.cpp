@@ -1,102 +1,63 @@
 // seactl: the SEA controller program. Wiring only: configuration, backend, report.
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "commands.h"
 #include "json_writer.h"
 #include "seactl/config/run_config.h"
 #include "sim_run.h"
 
+namespace seactl::apps {
 namespace {
-
-constexpr int kExitOk = 0;
-constexpr int kExitBadInput = 2;
-constexpr int kExitFault = 3;
 
 constexpr const char* kUsage = R"(seactl: real-time controller for series-elastic-actuator robots
 
-usage: seactl <command> --config FILE [--json]
-
-commands:
-  run            run the rig of FILE on its backend (sim: as fast as the CPU allows)
-                 and print a summary
-  check-config   load and validate FILE and everything it names, then exit
-  help           show this text
+usage:
+  seactl run --config RUN.yaml [--json]
+      run the rig of RUN.yaml on its backend (sim: as fast as the CPU allows), print a summary
+  seactl check-config --config RUN.yaml [--json]
+      load and validate RUN.yaml and every file it names, then exit
+  seactl design rrdmjls --config DESIGN.yaml [--out GAINS.yaml] [--json] [--force]
+      RR-DMJLS gain tables by the backward recursion of Eq. 43; refuses to write a table whose
+      closed loop is not mean-square stable unless --force
+  seactl design hinf --c2d --config CONTINUOUS.yaml [--out FILTER.yaml] [--sample-time 0.001]
+      exact ZOH discretization (double precision) of a continuous H-infinity controller, as
+      tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads
+  seactl experiment force-steps --controller rrdmjls|hinf --mode fixed|resistive|passive [--json]
+  seactl experiment markov-switch --controller rrdmjls|hinf [--json]
+  seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]
+      the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
+      Eq. 55, rise times, K_r and B_r of Eqs. 56-58); --config overrides the base run file
+  seactl help
 
 options:
-  --config FILE  a run file, e.g. config/srpar/run_default.yaml
+  --config FILE  input file, e.g. config/srpar/run_default.yaml
+  --out FILE     output file of a design command
   --json         machine-readable result on stdout
 
-exit codes: 0 ok, 2 bad input (usage or configuration), 3 fault during the run
+exit codes: 0 ok, 2 bad input (usage, configuration, or a design that fails its checks),
+            3 fault during a run
 )";
-
-struct Args {
-  std::string command;
-  std::string config;
-  bool json = false;
-};
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "seactl: %s\n\n%s", msg.c_str(), kUsage);
   return kExitBadInput;
 }
 
-int report_config_error(const seactl::config::ConfigError& e, bool json) {
-  if (json) {
-    seactl::apps::JsonWriter j;
-    j.begin().key("ok").value(false).key("error").value("config");
-    j.key("file").value(e.file()).key("key").value(e.key_path());
-    j.key("message").value(std::string_view(e.what())).end();
-    std::printf("%s\n", j.str().c_str());
-  }
-  std::fprintf(stderr, "seactl: configuration error: %s\n", e.what());
-  return kExitBadInput;
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  Args args;
-  std::vector<std::string_view> rest(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < rest.size(); ++i) {
-    const std::string_view a = rest[i];
-    if (a == "--help" || a == "-h" || a == "help") {
-      std::fputs(kUsage, stdout);
-      return kExitOk;
-    } else if (a == "--json") {
-      args.json = true;
-    } else if (a == "--config") {
-      if (i + 1 >= rest.size()) return usage_error("--config needs a file");
-      args.config = std::string(rest[++i]);
-    } else if (a.starts_with("--config=")) {
-      args.config = std::string(a.substr(9));
-    } else if (a.starts_with("-")) {
-      return usage_error("unknown option '" + std::string(a) + "'");
-    } else if (args.command.empty()) {
-      args.command = std::string(a);
-    } else {
-      return usage_error("unexpected argument '" + std::string(a) + "'");
-    }
-  }
-  if (args.command.empty()) return usage_error("no command given");
-  if (args.command != "run" && args.command != "check-config") {
-    return usage_error("unknown command '" + args.command + "'");
-  }
-  if (args.config.empty()) return usage_error("'" + args.command + "' needs --config FILE");
-
-  seactl::config::RunConfig rc;
+int run_or_check(const Args& args) {
+  if (args.config.empty()) return usage_error("'" + args.words[0] + "' needs --config FILE");
+  config::RunConfig rc;
   try {
-    rc = seactl::config::load_run_config(args.config);
-  } catch (const seactl::config::ConfigError& e) {
-    return report_config_error(e, args.json);
+    rc = config::load_run_config(args.config);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
   }
-
-  if (args.command == "check-config") {
+  if (args.words[0] == "check-config") {
     if (args.json) {
-      seactl::apps::JsonWriter j;
+      JsonWriter j;
       j.begin().key("ok").value(true).key("config").value(args.config).end();
       std::printf("%s\n", j.str().c_str());
     } else {
@@ -105,19 +66,84 @@ int main(int argc, char** argv) {
     }
     return kExitOk;
   }
-
-  seactl::apps::RunSummary summary;
+  RunSummary summary;
   bool ok = false;
   try {
-    ok = seactl::apps::run_simulation(rc, summary);
+    ok = run_simulation(rc, summary);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "seactl: run failed: %s\n", e.what());
     return kExitFault;
   }
   if (args.json) {
-    std::printf("%s\n", seactl::apps::summary_json(summary).c_str());
+    std::printf("%s\n", summary_json(summary).c_str());
   } else {
-    std::fputs(seactl::apps::summary_text(summary).c_str(), stdout);
+    std::fputs(summary_text(summary).c_str(), stdout);
   }
   return ok ? kExitOk : kExitFault;
 }
+
+}  // namespace
+
+int report_config_error(const std::exception& e, const std::string& file, const std::string& key,
+                        bool json) {
+  if (json) {
+    JsonWriter j;
+    j.begin().key("ok").value(false).key("error").value("config");
+    j.key("file").value(file).key("key").value(key);
+    j.key("message").value(std::string_view(e.what())).end();
+    std::printf("%s\n", j.str().c_str());
+  }
+  std::fprintf(stderr, "seactl: configuration error: %s\n", e.what());
+  return kExitBadInput;
+}
+
+int main_impl(int argc, char** argv) {
+  Args args;
+  const std::vector<std::string_view> rest(argv + 1, argv + argc);
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    const std::string_view a = rest[i];
+    const auto value = [&](std::string& out) {
+      if (i + 1 >= rest.size()) return false;
+      out = std::string(rest[++i]);
+      return true;
+    };
+    if (a == "--help" || a == "-h" || a == "help") {
+      std::fputs(kUsage, stdout);
+      return kExitOk;
+    } else if (a == "--json") {
+      args.json = true;
+    } else if (a == "--force") {
+      args.force = true;
+    } else if (a == "--c2d") {
+      args.c2d = true;
+    } else if (a == "--config") {
+      if (!value(args.config)) return usage_error("--config needs a file");
+    } else if (a == "--out") {
+      if (!value(args.out)) return usage_error("--out needs a file");
+    } else if (a.starts_with("--")) {
+      std::string v;
+      if (!value(v)) return usage_error("option '" + std::string(a) + "' needs a value");
+      args.options.emplace_back(std::string(a.substr(2)), v);
+    } else {
+      args.words.emplace_back(a);
+    }
+  }
+  if (args.words.empty()) return usage_error("no command given");
+  const std::string& cmd = args.words[0];
+  if (cmd == "run" || cmd == "check-config") {
+    if (args.words.size() > 1) return usage_error("unexpected argument '" + args.words[1] + "'");
+    return run_or_check(args);
+  }
+  if (cmd == "design") {
+    if (args.words.size() != 2) return usage_error("'design' needs one of: rrdmjls, hinf");
+    if (args.words[1] == "rrdmjls") return design_rrdmjls(args);
+    if (args.words[1] == "hinf") return design_hinf(args);
+    return usage_error("unknown design '" + args.words[1] + "'");
+  }
+  if (cmd == "experiment") return experiment(args);
+  return usage_error("unknown command '" + cmd + "'");
+}
+
+}  // namespace seactl::apps
+
+int main(int argc, char** argv) { return seactl::apps::main_impl(argc, argv); }

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "json_writer.h"
-#include "seactl/estimation/srpar_estimator.h"
+#include "seactl/control/srpar_controller.h"
 #include "seactl/hal/sim/rotary_sim_backend.h"
 #include "seactl/hal/sim/srpar_sim_backend.h"
 
@@ -32,13 +32,15 @@ void stop(hal::HardwareBackend& hw) {
 
 bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
   hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
-  const SrparEstimator estimator(rc.srpar->platform);
+  SrparController controller(*rc.srpar, rc.controller);
   if (!start(hw, s)) return false;
   const auto cycles = static_cast<std::uint64_t>(std::llround(rc.loop.duration * rc.loop.rate_hz));
   const double ts = rc.sample_time();
+  const bool closed_loop = rc.controller.type != "open_loop";
   std::array<std::uint64_t, 3> mode_samples{};
   OperationMode last_mode = hw.mode();
-  double sq_err = 0.0;
+  double sq_err = 0.0, sq_track = 0.0;
+  std::uint64_t detector_agrees = 0;
   s.ankle_angle_min = s.ankle_angle_max = hw.plant().ankle_angle();
   const auto t0 = Clock::now();
   for (std::uint64_t k = 0; k < cycles; ++k) {
@@ -53,14 +55,20 @@ bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
       s.stop_reason = std::string("sensor or drive read failed: ") +
                       std::string(hal::to_string(se != hal::HalStatus::kOk   ? se
                                                  : sp != hal::HalStatus::kOk ? sp
-                                                                             : sd));
+                                                                              : sd));
       break;
     }
-    const SrparEstimate est = estimator.estimate(enc.angle, pot.deflection);
+    const SrparControlOutput& o =
+        controller.step({static_cast<double>(k) * ts, enc.angle, pot.deflection});
     const double truth = hw.plant().spring_force();
-    sq_err += (est.spring_force - truth) * (est.spring_force - truth);
-
-    const double command = rc.controller.command.value_at(static_cast<double>(k) * ts);
+    sq_err += (o.estimate.spring_force - truth) * (o.estimate.spring_force - truth);
+    if (closed_loop) {
+      const double e = o.force_reference - o.estimate.spring_force;
+      sq_track += e * e;
+      detector_agrees += o.mode == hw.mode() ? 1 : 0;
+      s.force_limited_cycles += o.command_limited ? 1 : 0;
+    }
+    const double command = o.command;
     if (hw.drive().write({command}) != hal::HalStatus::kOk) {
       ++s.hal_errors;
       s.stop_reason = "the drive rejected a command";
@@ -91,6 +99,11 @@ bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
     s.force_estimate_rms_error = std::sqrt(sq_err / static_cast<double>(s.cycles));
     for (std::size_t i = 0; i < 3; ++i) {
       s.mode_fraction[i] = static_cast<double>(mode_samples[i]) / static_cast<double>(s.cycles);
+    }
+    if (closed_loop) {
+      s.force_tracking_rms_error = std::sqrt(sq_track / static_cast<double>(s.cycles));
+      s.detector_agreement =
+          static_cast<double>(detector_agrees) / static_cast<double>(s.cycles);
     }
   }
   return s.stop_reason.empty();
@@ -175,6 +188,11 @@ std::string summary_text(const RunSummary& s) {
     row("current limited", std::to_string(s.current_limited_cycles) + " cycles");
     row("max |spring force|", num(s.max_abs_spring_force, "N"));
     row("force estimate RMS error", num(s.force_estimate_rms_error, "N"));
+    if (s.controller != "open_loop") {
+      row("force tracking RMS error", num(s.force_tracking_rms_error, "N"));
+      row("force law at M_u", std::to_string(s.force_limited_cycles) + " cycles");
+      row("detector agrees with the patient", num(100.0 * s.detector_agreement, "%"));
+    }
     row("ankle angle range", num(s.ankle_angle_min, "") + "to " + num(s.ankle_angle_max, "rad"));
     char b[96];
     std::snprintf(b, sizeof b, "fixed %.1f %%, resistive %.1f %%, passive %.1f %%",
@@ -207,6 +225,11 @@ std::string summary_json(const RunSummary& s) {
     j.key("current_limited_cycles").value(static_cast<long long>(s.current_limited_cycles));
     j.key("max_abs_spring_force_n").value(s.max_abs_spring_force);
     j.key("force_estimate_rms_error_n").value(s.force_estimate_rms_error);
+    if (s.controller != "open_loop") {
+      j.key("force_tracking_rms_error_n").value(s.force_tracking_rms_error);
+      j.key("force_law_limited_cycles").value(static_cast<long long>(s.force_limited_cycles));
+      j.key("detector_agreement").value(s.detector_agreement);
+    }
     j.key("ankle_angle_min_rad").value(s.ankle_angle_min);
     j.key("ankle_angle_max_rad").value(s.ankle_angle_max);
     j.key("mode_fraction").object();

@@ -19,6 +19,8 @@ sim:
     measurement_delay: 0
 controller:
   type: open_loop
+  estimator:
+    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
   command:              # motor torque [N m]
     type: sine
     amplitude: 8.0

@@ -1,12 +1,13 @@
-# The default SRPAR run: the simulated platform with the Table 1 subject in the passive mode,
-# driven open loop by a 0.5 Hz motor-velocity sinusoid (until the force controllers land).
+# The default SRPAR run: RR-DMJLS force control under the impedance law (Eq. 22) following a
+# sinusoidal ankle trajectory; the simulated user resistive for 5 s, then passive (Sec. 4.2),
+# the mode detector (Eqs. 37-38) choosing the gain row.
 rig: srpar
 platform: platform.yaml
 patient: patients/table1_subject.yaml
 
 loop:
   rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
-  duration: 5.0       # [s]
+  duration: 10.0      # [s]
 
 backend: sim
 
@@ -15,8 +16,8 @@ sim:
   substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
   mode_switching:
     type: schedule
-    times: [0.0]
-    modes: [passive]
+    times: [0.0, 5.0]
+    modes: [resistive, passive]
   patient_torque:
     type: zero
   sensors:
@@ -25,9 +26,19 @@ sim:
     measurement_delay: 0          # samples (0 or 1)
 
 controller:
-  type: open_loop
-  command:            # motor velocity [rad/s]: +-3.8 mm of nut travel, about +-0.12 rad of ankle
-    type: sine
-    amplitude: 60.0
-    frequency: 0.5
-    phase: 1.5707963  # a cosine, so the nut swings about its start position
+  type: rrdmjls
+  estimator:
+    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
+  output_limit: 523.6       # M_u [rad/s], Eq. 52
+  rrdmjls:
+    design: design_rrdmjls.yaml
+    gains: gains_rrdmjls.yaml
+  mode:
+    source: detector
+    initial: resistive
+  reference:
+    type: impedance
+    trajectory:             # desired ankle angle [rad]
+      type: sine
+      amplitude: 0.15
+      frequency: 0.5

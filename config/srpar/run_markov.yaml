@@ -24,6 +24,8 @@ sim:
     measurement_delay: 1
 controller:
   type: open_loop
+  estimator:
+    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
   command:
     type: sine
     amplitude: 40.0

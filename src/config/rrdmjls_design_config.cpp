@@ -70,7 +70,26 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
                 "exact_zoh_joint"
             ? SrparDiscretization::kExactZohJoint
             : SrparDiscretization::kOmegaSeriesPrinted;
+    InputsHash hash;
+    hash.add(std::string("srpar"));
+    for (double v : {own_platform.sample_time, own_platform.pulley_ratio, own_platform.screw_lead,
+                     own_platform.jacobian, own_platform.nut_mass, own_platform.nut_damping,
+                     own_platform.pulley_inertia, own_platform.pulley_damping,
+                     own_platform.motor_inertia, own_platform.motor_damping,
+                     own_platform.torque_constant, own_platform.spring_stiffness,
+                     own_platform.platform_inertia, own_platform.platform_damping}) {
+      hash.add(v);
+    }
+    for (const AnkleImpedance& a : own_patient.modes) {
+      hash.add(a.inertia);
+      hash.add(a.damping);
+      hash.add(a.stiffness);
+    }
+    hash.add(Eigen::MatrixXd(own_patient.transition_matrix));
+    hash.add(dm.string("reading"));
+    hash.add(dm.string("discretization"));
     const double p_n = root.number("terminal_p", Range::positive(""));
+    hash.add(p_n);
     const Node wts = root.at("weights");
     wts.expect_keys({"q", "r"});
     const std::vector<double> q = wts.numbers("q", 5, Range::positive(""));
@@ -95,10 +114,12 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
       m.q = Eigen::Map<const Eigen::VectorXd>(q.data(), 5).asDiagonal();
       m.r = Eigen::MatrixXd::Constant(1, 1, r);
       m.p_terminal = p_n * Eigen::MatrixXd::Identity(5, 5);
+      for (const Eigen::MatrixXd* x : {&m.h, &m.e_f, &m.e_b, &m.q, &m.r}) hash.add(*x);
       pr.modes.push_back(std::move(m));
       d.mode_names.emplace_back(mode_name(mode));
     }
     pr.transition = own_patient.transition_matrix;
+    d.inputs_hash = hash.value();
   } else {
     root.expect_keys({"plant", "transition_matrix", "modes", "mu", "lambda", "tolerance",
                       "max_iterations"});
@@ -111,6 +132,15 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
     const auto s = static_cast<Eigen::Index>(pr.modes.size());
     pr.transition = root.matrix("transition_matrix", s, s, Range::closed(0, 1, "probability"));
     validate_transition_matrix(root.at("transition_matrix"), pr.transition);
+    InputsHash hash;
+    hash.add(std::string("explicit"));
+    for (const RrDmjlsMode& m : pr.modes) {
+      for (const Eigen::MatrixXd* x : {&m.f, &m.b, &m.h, &m.e_f, &m.e_b, &m.q, &m.r, &m.p_terminal}) {
+        hash.add(*x);
+      }
+    }
+    hash.add(pr.transition);
+    d.inputs_hash = hash.value();
   }
   pr.mu = root.number("mu", Range::positive(""));
   pr.lambda = root.number("lambda", Range::positive(""));
@@ -118,35 +148,38 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
   pr.max_iterations = static_cast<int>(root.integer("max_iterations", 1, 100000000));
   const std::string problem = validate_rrdmjls(pr);
   if (!problem.empty()) root.fail("the design is not well posed: " + problem);
+  InputsHash tail;
+  tail.add(std::to_string(d.inputs_hash));
+  tail.add(pr.mu);
+  tail.add(pr.lambda);
+  d.inputs_hash = tail.value();
   return d;
 }
 
-std::uint64_t rrdmjls_inputs_hash(const RrDmjlsProblem& pr) {
-  std::uint64_t h = 1469598103934665603ULL;
-  const auto feed = [&h](double v) {
-    char buf[40];
-    const int len = std::snprintf(buf, sizeof buf, "%.17g;", v);
-    for (int i = 0; i < len; ++i) {
-      h ^= static_cast<unsigned char>(buf[i]);
-      h *= 1099511628211ULL;
-    }
-  };
-  const auto feed_m = [&](const Eigen::MatrixXd& m) {
-    feed(static_cast<double>(m.rows()));
-    feed(static_cast<double>(m.cols()));
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      for (Eigen::Index j = 0; j < m.cols(); ++j) feed(m(i, j));
-    }
-  };
-  for (const RrDmjlsMode& m : pr.modes) {
-    for (const Eigen::MatrixXd* x : {&m.f, &m.b, &m.h, &m.e_f, &m.e_b, &m.q, &m.r, &m.p_terminal}) {
-      feed_m(*x);
-    }
+void InputsHash::bytes(const char* p, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    h_ ^= static_cast<unsigned char>(p[i]);
+    h_ *= 1099511628211ULL;
   }
-  feed_m(pr.transition);
-  feed(pr.mu);
-  feed(pr.lambda);
-  return h;
+}
+
+void InputsHash::add(double v) {
+  char buf[40];
+  const int len = std::snprintf(buf, sizeof buf, "%.17g;", v);
+  bytes(buf, static_cast<std::size_t>(len));
+}
+
+void InputsHash::add(const std::string& word) {
+  bytes(word.data(), word.size());
+  bytes(";", 1);
+}
+
+void InputsHash::add(const Eigen::MatrixXd& m) {
+  add(static_cast<double>(m.rows()));
+  add(static_cast<double>(m.cols()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) add(m(i, j));
+  }
 }
 
 std::string hash_string(std::uint64_t h) {

@@ -1,6 +1,9 @@
 #include "seactl/config/run_config.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "seactl/config/rrdmjls_design_config.h"
 
 namespace seactl::config {
 
@@ -121,6 +124,65 @@ SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   return s;
 }
 
+ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, double ts) {
+  ControllerSpec c;
+  const bool srpar = rc.srpar.has_value();
+  c.type = srpar ? ctl.choice("type", {"open_loop", "rrdmjls", "hinf"})
+                 : ctl.choice("type", {"open_loop"});
+  if (c.type == "open_loop") {
+    ctl.expect_keys({"type", "command", "estimator"});
+    c.command = parse_signal_profile(ctl.at("command"), srpar ? "rad/s" : "N m");
+  } else {
+    ctl.expect_keys({"type", "estimator", "output_limit", "rrdmjls", "hinf", "mode", "reference"});
+    c.output_limit = ctl.number("output_limit", Range::positive("rad/s"));
+    if (c.output_limit > rc.srpar->platform.drive.max_speed) {
+      ctl.at("output_limit")
+          .fail_expected("at most the drive's max_speed (" +
+                         std::to_string(rc.srpar->platform.drive.max_speed) + " rad/s)");
+    }
+    if (c.type == "rrdmjls") {
+      const Node r = ctl.at("rrdmjls");
+      r.expect_keys({"design", "gains"});
+      c.rrdmjls_design = r.path("design");
+      c.rrdmjls_gains = r.path("gains");
+      // The table must have been made from this run's platform and patient.
+      const RrDmjlsDesign d =
+          load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient);
+      c.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash));
+    } else {
+      const Node h = ctl.at("hinf");
+      h.expect_keys({"filter"});
+      c.hinf_filter = h.path("filter");
+      c.filter = load_discrete_filter(c.hinf_filter, ts);
+    }
+    const Node mode = ctl.at("mode");
+    mode.expect_keys({"source", "initial"});
+    c.mode_source = mode.choice("source", {"detector", "constant"});
+    c.initial_mode = parse_mode(mode.at("initial"));
+    const Node ref = ctl.at("reference");
+    c.reference = ref.choice("type", {"force", "impedance"});
+    if (c.reference == "force") {
+      ref.expect_keys({"type", "force"});
+      c.force_reference = parse_signal_profile(ref.at("force"), "N");
+    } else {
+      ref.expect_keys({"type", "trajectory"});
+      c.trajectory = parse_signal_profile(ref.at("trajectory"), "rad");
+      const UrdfJoint& ankle = rc.srpar->ankle;
+      if (c.trajectory.max_abs() > std::min(-ankle.lower, ankle.upper)) {
+        ref.at("trajectory")
+            .fail_expected("a trajectory within the ankle's URDF limits [" +
+                           std::to_string(ankle.lower) + ", " + std::to_string(ankle.upper) +
+                           "] rad");
+      }
+    }
+  }
+  const Node est = ctl.at("estimator");
+  est.expect_keys({"velocity_cutoff"});
+  c.velocity_cutoff =
+      est.number("velocity_cutoff", Range{0.0, 0.5 / ts, false, false, "Hz, below Nyquist"});
+  return c;
+}
+
 }  // namespace
 
 RunConfig load_run_config(const std::filesystem::path& file) {
@@ -190,10 +252,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   rc.backend = root.choice("backend", {"sim"});
   rc.sim = parse_sim(root.at("sim"), srpar, platform_ts);
 
-  const Node ctl = root.at("controller");
-  ctl.expect_keys({"type", "command"});
-  rc.controller.type = ctl.choice("type", {"open_loop"});
-  rc.controller.command = parse_signal_profile(ctl.at("command"), srpar ? "rad/s" : "N m");
+  rc.controller = parse_controller(root.at("controller"), rc, platform_ts);
   return rc;
 }
 

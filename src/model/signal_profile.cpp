@@ -1,5 +1,6 @@
 #include "seactl/model/signal_profile.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -25,6 +26,42 @@ double SignalProfile::value_at(double t) const {
       double v = 0.0;
       for (std::size_t i = 0; i < num_steps && step_times[i] <= t; ++i) v = step_values[i];
       return v;
+    }
+  }
+  return 0.0;
+}
+
+double SignalProfile::derivative_at(double t) const {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  switch (type) {
+    case Type::kSine:
+      return amplitude * kTwoPi * frequency * std::cos(kTwoPi * frequency * t + phase);
+    case Type::kChirp: {
+      const double tt = t < sweep_time ? t : sweep_time;
+      const double k = (f_end - f_start) / sweep_time;
+      double ph = kTwoPi * (f_start * tt + 0.5 * k * tt * tt);
+      if (t > sweep_time) ph += kTwoPi * f_end * (t - sweep_time);
+      const double f_now = t < sweep_time ? f_start + k * t : f_end;
+      return amplitude * std::cos(ph) * kTwoPi * f_now;
+    }
+    default:
+      return 0.0;
+  }
+}
+
+double SignalProfile::max_abs() const {
+  switch (type) {
+    case Type::kZero:
+      return 0.0;
+    case Type::kConstant:
+      return std::abs(offset);
+    case Type::kSine:
+    case Type::kChirp:
+      return std::abs(offset) + amplitude;
+    case Type::kSteps: {
+      double m = 0.0;
+      for (std::size_t i = 0; i < num_steps; ++i) m = std::max(m, std::abs(step_values[i]));
+      return m;
     }
   }
   return 0.0;

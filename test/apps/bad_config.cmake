@@ -5,7 +5,7 @@ file(COPY ${CONFIG_DIR} DESTINATION ${WORK})
 file(READ ${WORK}/config/srpar/platform.yaml text)
 string(REPLACE "stiffness: 320000.0" "stiffness: -320000.0" text "${text}")
 file(WRITE ${WORK}/config/srpar/platform.yaml "${text}")
-execute_process(COMMAND ${SEACTL} check-config --config ${WORK}/config/srpar/run_default.yaml
+execute_process(COMMAND ${SEACTL} check-config --config ${WORK}/config/srpar/run_open_loop.yaml
                 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "expected exit code 2, got ${rc}: ${err}")
@@ -13,7 +13,7 @@ endif()
 if(NOT err MATCHES "platform.yaml: key 'spring.stiffness': expected a positive finite number")
   message(FATAL_ERROR "message does not name file and key: ${err}")
 endif()
-execute_process(COMMAND ${SEACTL} run --config ${WORK}/config/srpar/run_default.yaml
+execute_process(COMMAND ${SEACTL} run --config ${WORK}/config/srpar/run_open_loop.yaml
                 RESULT_VARIABLE rc2 ERROR_VARIABLE err2 OUTPUT_VARIABLE out2)
 if(NOT rc2 EQUAL 2 OR out2 MATCHES "cycles")
   message(FATAL_ERROR "run on a bad config must exit 2 before running, got ${rc2}: ${out2}")

@@ -16,7 +16,7 @@ using namespace seactl;
 
 void BM_SrparSimulatedMillisecond(benchmark::State& state) {
   const config::RunConfig rc =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_open_loop.yaml");
   config::SimOptions o = rc.sim;
   o.substeps = static_cast<int>(state.range(0));
   hal::sim::SrparSimBackend hw(*rc.srpar, o);

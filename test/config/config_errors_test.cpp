@@ -45,7 +45,7 @@ TEST_P(ConfigMistake, IsANamedError) {
   }
 }
 
-constexpr const char* kSrparRun = "srpar/run_default.yaml";
+constexpr const char* kSrparRun = "srpar/run_open_loop.yaml";
 constexpr const char* kPlatform = "srpar/platform.yaml";
 constexpr const char* kPatient = "srpar/patients/table1_subject.yaml";
 constexpr const char* kRotaryRun = "fourbythree/run_default.yaml";
@@ -116,13 +116,13 @@ INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes)
 
 TEST(ConfigDefaults, ShippedRunFilesLoad) {
   for (const char* f :
-       {"srpar/run_default.yaml", "srpar/run_markov.yaml", "fourbythree/run_default.yaml"}) {
+       {"srpar/run_default.yaml", "srpar/run_open_loop.yaml", "srpar/run_markov.yaml", "fourbythree/run_default.yaml"}) {
     EXPECT_NO_THROW(load_run_config(std::string(SEACTL_CONFIG_DIR) + "/" + f)) << f;
   }
 }
 
 TEST(ConfigDefaults, Table1IsLoadedAsPrinted) {
-  const RunConfig rc = load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  const RunConfig rc = load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_open_loop.yaml");
   ASSERT_TRUE(rc.srpar);
   const SrparPlatform& p = rc.srpar->platform;
   EXPECT_DOUBLE_EQ(p.spring_stiffness, 320000.0);

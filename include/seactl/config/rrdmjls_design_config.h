@@ -25,6 +25,9 @@ struct RrDmjlsDesign {
   std::filesystem::path patient_file;
   SrparDesignReading reading = SrparDesignReading::kVelocitySource;
   SrparDiscretization discretization = SrparDiscretization::kExactZohJoint;
+  /// Hash of the inputs as written (the physical parameters, the design numbers and choices),
+  /// not of derived floating-point results, so that every build agrees on it.
+  std::uint64_t inputs_hash = 0;
 };
 
 /// Loads and validates a design file. For plant: srpar, `platform` and `patient` override the
@@ -34,9 +37,19 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
                                   const SrparPlatform* platform = nullptr,
                                   const Patient* patient = nullptr);
 
-/// FNV-1a 64-bit hash of every number the design's problem is made of, printed with %.17g: the
-/// gain table records it, the runtime recomputes it.
-std::uint64_t rrdmjls_inputs_hash(const RrDmjlsProblem& problem);
+/// FNV-1a 64-bit hash accumulator over numbers (printed with %.17g) and words.
+class InputsHash {
+ public:
+  void add(double v);
+  void add(const std::string& word);
+  void add(const Eigen::MatrixXd& m);
+  std::uint64_t value() const { return h_; }
+
+ private:
+  void bytes(const char* p, std::size_t n);
+  std::uint64_t h_ = 1469598103934665603ULL;
+};
+
 std::string hash_string(std::uint64_t h);
 
 }  // namespace seactl::config

@@ -11,6 +11,8 @@
 #include "seactl/config/rotary_joint.h"
 #include "seactl/config/srpar_platform.h"
 #include "seactl/config/urdf_model.h"
+#include "seactl/control/discrete_filter.h"
+#include "seactl/control/rrdmjls_gain_table.h"
 #include "seactl/model/operation_mode.h"
 #include "seactl/model/signal_profile.h"
 
@@ -64,10 +66,28 @@ struct SimOptions {
   bool backlash = true;              ///< rotary joint: backlash on/off
 };
 
-/// Until the force and cascade controllers land, the run drives the actuator open loop.
+/// The controller of a run. SRPAR: open loop, or a force law (RR-DMJLS or H-infinity) under a
+/// force reference or the impedance law of Eq. 22, with the gain row chosen by the mode detector
+/// or held. The rotary joint: open loop until the PD-PI cascade lands.
 struct ControllerSpec {
-  std::string type;       ///< "open_loop"
-  SignalProfile command;  ///< motor velocity [rad/s] (SRPAR) or motor torque [N m] (rotary)
+  std::string type;        ///< "open_loop", "rrdmjls", "hinf"
+  SignalProfile command;   ///< open_loop: motor velocity [rad/s] (SRPAR) or torque [N m]
+  double velocity_cutoff = 0.0;  ///< estimator rate filter [Hz]
+  double output_limit = 0.0;     ///< M_u [rad/s] of the force laws
+  // rrdmjls
+  std::filesystem::path rrdmjls_design;
+  std::filesystem::path rrdmjls_gains;
+  RrDmjlsGainTable gain_table;
+  // hinf
+  std::filesystem::path hinf_filter;
+  DiscreteFilterFile filter;
+  // gain row / Markov mode
+  std::string mode_source;  ///< "detector" or "constant"
+  OperationMode initial_mode = OperationMode::kFixed;
+  // outer loop
+  std::string reference;          ///< "force" or "impedance"
+  SignalProfile force_reference;  ///< [N]
+  SignalProfile trajectory;       ///< desired ankle angle [rad]
 };
 
 /// A run file composes a platform, a patient or payload, a backend and a controller.

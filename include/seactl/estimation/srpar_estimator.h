@@ -4,34 +4,37 @@
 
 namespace seactl {
 
-/// What the SRPAR's sensors say about the state of Eq. 20, before filtering.
+/// What the SRPAR's sensors say about the state of Eq. 20.
 struct SrparEstimate {
-  double spring_force = 0.0;  ///< F_s = K_s (X_w - X_l) [N]
-  double motor_angle = 0.0;   ///< phi_m [rad]
-  double nut_position = 0.0;  ///< X_w = phi_m / (rho N_p) [m]
-  double ankle_angle = 0.0;   ///< phi_l = X_l / J with X_l = X_w - F_s / K_s [rad]
+  double spring_force = 0.0;       ///< F_s = K_s (X_w - X_l) [N]
+  double motor_angle = 0.0;        ///< phi_m [rad]
+  double nut_position = 0.0;       ///< X_w = phi_m / (rho N_p) [m]
+  double ankle_angle = 0.0;        ///< phi_l = X_l / J with X_l = X_w - F_s / K_s [rad]
+  double spring_force_rate = 0.0;  ///< dF_s, filtered [N/s]
+  double ankle_velocity = 0.0;     ///< w_l, filtered [rad/s]
+  double load_spring_rate = 0.0;   ///< s_l = -K_s J w_l [N/s]
 };
 
 /// Turns the motor encoder angle and the potentiometer's spring deflection into the paper's
 /// variables. Sec. 2: the nut position comes from the motor rotation, the spring force from the
 /// deflection, and the ankle angle from both through the linearised Jacobian of Eq. 6 (there is
-/// no ankle sensor). Velocities and their filters come with the mode detector.
+/// no ankle sensor). Rates are backward differences through a first-order low-pass of cut-off
+/// f_v (one pole, exact discretization: y += (1 - e^{-2 pi f_v T_s}) (diff - y)).
 class SrparEstimator {
  public:
-  explicit SrparEstimator(const config::SrparPlatform& p)
-      : ks_(p.spring_stiffness), inv_a_(1.0 / p.motor_to_nut()), inv_jac_(1.0 / p.jacobian) {}
+  SrparEstimator(const config::SrparPlatform& p, double velocity_cutoff);
 
-  SrparEstimate estimate(double motor_angle, double spring_deflection) const {
-    SrparEstimate e;
-    e.motor_angle = motor_angle;
-    e.nut_position = motor_angle * inv_a_;
-    e.spring_force = ks_ * spring_deflection;
-    e.ankle_angle = (e.nut_position - spring_deflection) * inv_jac_;
-    return e;
-  }
+  void reset();
+  /// Positions and force only, no filter state (for one-off conversions).
+  SrparEstimate estimate(double motor_angle, double spring_deflection) const;
+  /// One sample: updates the filtered rates.
+  const SrparEstimate& update(double motor_angle, double spring_deflection);
+  const SrparEstimate& last() const { return e_; }
 
  private:
-  double ks_, inv_a_, inv_jac_;
+  double ks_, inv_a_, inv_jac_, jac_, ts_, alpha_;
+  SrparEstimate e_;
+  bool started_ = false;
 };
 
 }  // namespace seactl

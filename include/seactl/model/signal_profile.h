@@ -24,6 +24,10 @@ struct SignalProfile {
   std::array<double, kMaxSteps> step_values{};  ///< value from step_times[i] on
 
   double value_at(double t) const;
+  /// d/dt of value_at (0 for constants and between steps).
+  double derivative_at(double t) const;
+  /// Largest |value| the profile can take.
+  double max_abs() const;
 };
 
 }  // namespace seactl

@@ -1,0 +1,127 @@
+// seactl experiment ...: the paper's closed-loop experiments on the simulated plant.
+#include <cmath>
+#include <cstdio>
+
+#include "commands.h"
+#include "experiments.h"
+#include "json_writer.h"
+
+namespace seactl::apps {
+namespace {
+
+int bad(const std::string& msg) {
+  std::fprintf(stderr, "seactl: %s\n", msg.c_str());
+  return kExitBadInput;
+}
+
+void rise_json(JsonWriter& j, const std::array<double, 3>& r) {
+  j.key("rise_times_s").array();
+  for (double v : r) j.value(v);
+  j.end_array();
+}
+
+}  // namespace
+
+int experiment(const Args& args) {
+  if (args.words.size() != 2) {
+    return bad("'experiment' needs one of: force-steps, markov-switch, impedance");
+  }
+  const std::string& which = args.words[1];
+  const std::string* ctl = args.option("controller");
+  if (!ctl || (*ctl != "rrdmjls" && *ctl != "hinf")) {
+    return bad("'experiment " + which + "' needs --controller rrdmjls or --controller hinf");
+  }
+  const std::string file =
+      !args.config.empty()
+          ? args.config
+          : std::string(SEACTL_CONFIG_DIR) +
+                (*ctl == "rrdmjls" ? "/srpar/run_default.yaml" : "/srpar/run_hinf.yaml");
+  config::RunConfig rc;
+  try {
+    rc = config::load_run_config(file);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  }
+  if (!rc.srpar || rc.controller.type != *ctl) {
+    return bad(file + ": expected an SRPAR run file whose controller.type is " + *ctl);
+  }
+  JsonWriter j;
+  j.begin().key("experiment").value(which).key("controller").value(*ctl);
+  bool completed = false;
+  if (which == "force-steps") {
+    const std::string* m = args.option("mode");
+    const auto mode = m ? mode_from_name(*m) : std::nullopt;
+    if (!mode) return bad("'experiment force-steps' needs --mode fixed, resistive or passive");
+    const ForceStepReport r = experiment_force_steps(rc, *ctl, *mode);
+    completed = r.trace.completed;
+    if (args.json) {
+      j.key("mode").value(mode_name(*mode)).key("e_qc_percent").value(r.e_qc);
+      rise_json(j, r.rise_times);
+      j.key("max_abs_force_n").value(r.max_abs_force);
+      j.key("command_limited_samples").value(static_cast<long long>(r.trace.command_limited));
+      j.key("current_limited_samples").value(static_cast<long long>(r.trace.current_limited));
+    } else {
+      std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode:\n", ctl->c_str(),
+                  std::string(mode_name(*mode)).c_str());
+      std::printf("  e_qc (Eq. 55)        %8.2f %%\n", r.e_qc);
+      std::printf("  rise times 10-90 %%   %8.3f %8.3f %8.3f s\n", r.rise_times[0],
+                  r.rise_times[1], r.rise_times[2]);
+      std::printf("  max |F_s|            %8.1f N\n", r.max_abs_force);
+      std::printf("  command at M_u       %8llu samples\n",
+                  static_cast<unsigned long long>(r.trace.command_limited));
+    }
+  } else if (which == "markov-switch") {
+    const MarkovSwitchReport r = experiment_markov_switch(rc, *ctl);
+    completed = r.trace.completed;
+    if (args.json) {
+      j.key("e_qc_resistive_percent").value(r.e_qc_resistive);
+      j.key("e_qc_passive_percent").value(r.e_qc_passive);
+      j.key("max_error_before_jump_n").value(r.max_error_before_jump);
+      j.key("max_error_after_jump_n").value(r.max_error_after_jump);
+      j.key("detection_delay_s").value(r.detection_delay);
+    } else {
+      std::printf("resistive -> passive at 15 s, 50 N 0.2 Hz force reference, %s, detector in "
+                  "the loop:\n",
+                  ctl->c_str());
+      std::printf("  e_qc resistive / passive     %6.2f / %6.2f %%\n", r.e_qc_resistive,
+                  r.e_qc_passive);
+      std::printf("  max |F_d - F_s| 2 s before / after the jump   %6.2f / %6.2f N\n",
+                  r.max_error_before_jump, r.max_error_after_jump);
+      std::printf("  detector's passive decision after the jump    %6.3f s\n", r.detection_delay);
+    }
+  } else if (which == "impedance") {
+    double bv = 0.0;
+    if (const std::string* b = args.option("bv")) bv = std::stod(*b);
+    if (!(bv >= 0.0)) return bad("--bv must be >= 0");
+    const ImpedanceReport r = experiment_impedance(rc, *ctl, bv);
+    completed = r.trace.completed;
+    if (args.json) {
+      j.key("kv").value(r.kv).key("bv").value(r.bv);
+      for (int p = 0; p < 2; ++p) {
+        j.key(p == 0 ? "resistive" : "passive").object();
+        j.key("kr").value(r.kr[p]).key("e_kv_percent").value(r.e_kv[p]);
+        j.key("br").value(r.br[p]).key("e_bv_percent").value(r.e_bv[p]);
+        j.key("rms_angle_error_rad").value(r.rms_angle_error[p]);
+        j.key("rms_velocity_error_rad_s").value(r.rms_velocity_error[p]);
+        j.end_object();
+      }
+    } else {
+      std::printf("impedance K_v = %.1f N m/rad, B_v = %.1f N m s/rad, %s (Eqs. 56-58):\n", r.kv,
+                  r.bv, ctl->c_str());
+      for (int p = 0; p < 2; ++p) {
+        std::printf("  %-9s K_r %7.2f (e %6.2f %%)  B_r %7.2f (e %6.2f %%)  RMS phi_e %.4f rad\n",
+                    p == 0 ? "resistive" : "passive", r.kr[p], r.e_kv[p], r.br[p], r.e_bv[p],
+                    r.rms_angle_error[p]);
+      }
+    }
+  } else {
+    return bad("unknown experiment '" + which + "'");
+  }
+  if (args.json) {
+    j.key("completed").value(completed).end();
+    std::printf("%s\n", j.str().c_str());
+  }
+  return completed ? kExitOk : kExitFault;
+}
+
+}  // namespace seactl::apps

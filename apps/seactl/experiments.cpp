@@ -1,0 +1,231 @@
+#include "experiments.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "seactl/control/srpar_controller.h"
+#include "seactl/hal/sim/srpar_sim_backend.h"
+
+namespace seactl::apps {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+SignalProfile steps(std::initializer_list<double> times, std::initializer_list<double> values) {
+  SignalProfile s;
+  s.type = SignalProfile::Type::kSteps;
+  std::size_t i = 0;
+  for (double t : times) s.step_times[i++] = t;
+  i = 0;
+  for (double v : values) s.step_values[i++] = v;
+  s.num_steps = i;
+  return s;
+}
+
+void schedule(config::RunConfig& rc, std::vector<double> times,
+              std::vector<OperationMode> modes) {
+  rc.sim.mode_switching.type = config::ModeSwitching::Type::kSchedule;
+  rc.sim.mode_switching.times = std::move(times);
+  rc.sim.mode_switching.modes = std::move(modes);
+}
+
+std::size_t sample_at(const config::RunConfig& rc, double t) {
+  return static_cast<std::size_t>(std::llround(t * rc.loop.rate_hz));
+}
+
+double rms(const std::vector<double>& v, std::size_t b, std::size_t e) {
+  double s = 0.0;
+  for (std::size_t i = b; i < e; ++i) s += v[i] * v[i];
+  return std::sqrt(s / static_cast<double>(e - b));
+}
+
+}  // namespace
+
+SrparTrace run_srpar_closed_loop(const config::RunConfig& rc) {
+  SrparTrace tr;
+  hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
+  SrparController ctl(*rc.srpar, rc.controller);
+  if (hw.configure_all() != hal::HalStatus::kOk || hw.activate_all() != hal::HalStatus::kOk ||
+      hw.drive().enable() != hal::HalStatus::kOk) {
+    tr.stop_reason = "the HAL did not start";
+    return tr;
+  }
+  const auto n = static_cast<std::size_t>(std::llround(rc.loop.duration * rc.loop.rate_hz));
+  for (auto* v : {&tr.t, &tr.force_reference, &tr.force, &tr.true_force, &tr.ankle_angle,
+                  &tr.ankle_velocity, &tr.desired_angle, &tr.desired_velocity, &tr.command}) {
+    v->reserve(n);
+  }
+  const double ts = rc.sample_time();
+  for (std::size_t k = 0; k < n; ++k) {
+    hal::EncoderSample enc;
+    hal::PotentiometerSample pot;
+    if (hw.motor_encoder().read(enc) != hal::HalStatus::kOk ||
+        hw.spring_potentiometer()->read(pot) != hal::HalStatus::kOk) {
+      tr.stop_reason = "a sensor read failed (potentiometer at its rail?) at t = " +
+                       std::to_string(static_cast<double>(k) * ts) + " s";
+      break;
+    }
+    const double t = static_cast<double>(k) * ts;
+    const SrparControlOutput& o = ctl.step({t, enc.angle, pot.deflection});
+    if (!std::isfinite(o.command) || hw.drive().write({o.command}) != hal::HalStatus::kOk) {
+      tr.stop_reason = "the command was rejected";
+      break;
+    }
+    tr.t.push_back(t);
+    tr.force_reference.push_back(o.force_reference);
+    tr.force.push_back(o.estimate.spring_force);
+    tr.true_force.push_back(hw.plant().spring_force());
+    tr.ankle_angle.push_back(o.estimate.ankle_angle);
+    tr.ankle_velocity.push_back(o.estimate.ankle_velocity);
+    tr.desired_angle.push_back(o.desired_angle);
+    tr.desired_velocity.push_back(o.desired_velocity);
+    tr.command.push_back(o.command);
+    tr.plant_mode.push_back(static_cast<int>(hw.mode()));
+    tr.controller_mode.push_back(static_cast<int>(o.mode));
+    tr.command_limited += o.command_limited ? 1 : 0;
+    tr.reference_limited += o.reference_limited ? 1 : 0;
+    hw.sync();
+    tr.current_limited += hw.plant().current_limited() ? 1 : 0;
+  }
+  tr.completed = tr.stop_reason.empty();
+  hw.drive().disable();
+  hw.deactivate_all();
+  return tr;
+}
+
+double normalized_mean_error(const SrparTrace& tr, std::size_t b, std::size_t e) {
+  e = std::min(e, tr.t.size());
+  double fmax = 0.0;
+  for (std::size_t i = b; i < e; ++i) fmax = std::max(fmax, tr.force_reference[i]);
+  double sum = 0.0;
+  for (std::size_t i = b; i < e; ++i) sum += std::abs(tr.force_reference[i] - tr.force[i]);
+  return 100.0 * sum / (static_cast<double>(e - b) * fmax);
+}
+
+double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until) {
+  until = std::min(until, tr.t.size());
+  // The step is at the first change of the reference at or after `at`.
+  while (at > 0 && at < until && tr.force_reference[at] == tr.force_reference[at - 1]) ++at;
+  if (at == 0 || at >= until) return kNaN;
+  const double from = tr.force_reference[at - 1], to = tr.force_reference[at];
+  const double lo = from + 0.1 * (to - from), hi = from + 0.9 * (to - from);
+  const double sign = to > from ? 1.0 : -1.0;
+  double t10 = kNaN;
+  for (std::size_t i = at; i < until; ++i) {
+    if (std::isnan(t10) && sign * (tr.force[i] - lo) >= 0.0) t10 = tr.t[i];
+    if (sign * (tr.force[i] - hi) >= 0.0) return tr.t[i] - t10;
+  }
+  return kNaN;
+}
+
+ForceStepReport experiment_force_steps(config::RunConfig rc, const std::string& controller,
+                                       OperationMode mode) {
+  // 100, 0, -100 N over 8 s (Sec. 4.1), in thirds. The first sample holds 0 so the step at
+  // t = 1 ms has a defined start.
+  const double third = 8.0 / 3.0;
+  rc.loop.duration = 8.0;
+  rc.controller.reference = "force";
+  rc.controller.force_reference = steps({0.0, 0.001, third, 2.0 * third}, {0.0, 100.0, 0.0, -100.0});
+  rc.controller.mode_source = "constant";
+  rc.controller.initial_mode = mode;
+  schedule(rc, {0.0}, {mode});
+  ForceStepReport r;
+  r.controller = controller;
+  r.mode = mode;
+  r.trace = run_srpar_closed_loop(rc);
+  const std::size_t n = r.trace.t.size();
+  r.e_qc = normalized_mean_error(r.trace, 0, n);
+  const std::size_t s1 = 1, s2 = sample_at(rc, third), s3 = sample_at(rc, 2.0 * third);
+  r.rise_times = {rise_time(r.trace, s1, s2), rise_time(r.trace, s2, s3), rise_time(r.trace, s3, n)};
+  for (double f : r.trace.force) r.max_abs_force = std::max(r.max_abs_force, std::abs(f));
+  return r;
+}
+
+MarkovSwitchReport experiment_markov_switch(config::RunConfig rc, const std::string& controller) {
+  // Fig. 7: a sinusoidal force reference; the user resistive for 15 s, then passive.
+  rc.loop.duration = 30.0;
+  rc.controller.reference = "force";
+  rc.controller.force_reference = SignalProfile{};
+  rc.controller.force_reference.type = SignalProfile::Type::kSine;
+  rc.controller.force_reference.amplitude = 50.0;
+  rc.controller.force_reference.frequency = 0.2;
+  rc.controller.mode_source = "detector";
+  rc.controller.initial_mode = OperationMode::kResistive;
+  schedule(rc, {0.0, 15.0}, {OperationMode::kResistive, OperationMode::kPassive});
+  MarkovSwitchReport r;
+  r.controller = controller;
+  r.trace = run_srpar_closed_loop(rc);
+  const std::size_t jump = sample_at(rc, 15.0), n = r.trace.t.size();
+  r.e_qc_resistive = normalized_mean_error(r.trace, sample_at(rc, 5.0), jump);
+  r.e_qc_passive = normalized_mean_error(r.trace, sample_at(rc, 20.0), n);
+  for (std::size_t i = jump - sample_at(rc, 2.0); i < jump; ++i) {
+    r.max_error_before_jump =
+        std::max(r.max_error_before_jump, std::abs(r.trace.force_reference[i] - r.trace.force[i]));
+  }
+  for (std::size_t i = jump; i < std::min(n, jump + sample_at(rc, 2.0)); ++i) {
+    r.max_error_after_jump =
+        std::max(r.max_error_after_jump, std::abs(r.trace.force_reference[i] - r.trace.force[i]));
+  }
+  r.detection_delay = kNaN;
+  for (std::size_t i = jump; i < n; ++i) {
+    if (r.trace.controller_mode[i] == static_cast<int>(OperationMode::kPassive)) {
+      r.detection_delay = r.trace.t[i] - 15.0;
+      break;
+    }
+  }
+  return r;
+}
+
+ImpedanceReport experiment_impedance(config::RunConfig rc, const std::string& controller,
+                                     double bv) {
+  // Sec. 4.2: resistive for 10 s, then passive for 10 s, following a sinusoidal trajectory.
+  rc.loop.duration = 20.0;
+  rc.controller.reference = "impedance";
+  rc.controller.trajectory = SignalProfile{};
+  rc.controller.trajectory.type = SignalProfile::Type::kSine;
+  rc.controller.trajectory.amplitude = 0.2;
+  rc.controller.trajectory.frequency = 0.25;
+  rc.controller.mode_source = "detector";
+  rc.controller.initial_mode = OperationMode::kResistive;
+  rc.srpar->patient.impedance.damping = bv;
+  schedule(rc, {0.0, 10.0}, {OperationMode::kResistive, OperationMode::kPassive});
+  ImpedanceReport r;
+  r.controller = controller;
+  r.kv = rc.srpar->patient.impedance.stiffness;
+  r.bv = bv;
+  r.trace = run_srpar_closed_loop(rc);
+  const double jac = rc.srpar->platform.jacobian;
+  const SrparTrace& tr = r.trace;
+  const std::size_t n = tr.t.size();
+  std::vector<double> phi_e(n), w_e(n), tau_kv(n), tau_bv(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    phi_e[i] = tr.desired_angle[i] - tr.ankle_angle[i];
+    w_e[i] = tr.desired_velocity[i] - tr.ankle_velocity[i];
+    const double tau_plat = jac * tr.force[i];  // platform torque from the measured force
+    tau_kv[i] = tau_plat - bv * w_e[i];         // Eq. 56
+    tau_bv[i] = tau_plat - r.kv * phi_e[i];
+  }
+  // Each phase's RMS over its 10 s (Eq. 57), skipping the first second of each for the start
+  // transient and the jump.
+  const std::size_t bounds[2][2] = {{sample_at(rc, 1.0), sample_at(rc, 10.0)},
+                                    {sample_at(rc, 11.0), n}};
+  for (int p = 0; p < 2; ++p) {
+    const std::size_t b = bounds[p][0], e = std::min(bounds[p][1], n);
+    if (e <= b) continue;
+    r.rms_angle_error[p] = rms(phi_e, b, e);
+    r.rms_velocity_error[p] = rms(w_e, b, e);
+    r.kr[p] = rms(tau_kv, b, e) / r.rms_angle_error[p];  // Eq. 58
+    r.e_kv[p] = 100.0 * std::abs((r.kv - r.kr[p]) / r.kv);
+    if (bv > 0.0) {
+      r.br[p] = rms(tau_bv, b, e) / r.rms_velocity_error[p];
+      r.e_bv[p] = 100.0 * std::abs((bv - r.br[p]) / bv);
+    } else {
+      r.br[p] = kNaN;
+      r.e_bv[p] = kNaN;
+    }
+  }
+  return r;
+}
+
+}  // namespace seactl::apps

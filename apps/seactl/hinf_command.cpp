@@ -1,0 +1,73 @@
+// seactl design hinf --c2d: exact ZOH discretization of a continuous H-infinity controller.
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+
+#include "commands.h"
+#include "json_writer.h"
+#include "seactl/config/config_error.h"
+#include "seactl/control/discrete_filter.h"
+#include "seactl/model/state_space.h"
+
+namespace seactl::apps {
+
+int design_hinf(const Args& args) {
+  if (!args.c2d) {
+    std::fprintf(stderr,
+                 "seactl: 'design hinf' discretizes a continuous controller: pass --c2d "
+                 "(the synthesis itself is tools/hinf/hinf_synthesis.py)\n");
+    return kExitBadInput;
+  }
+  if (args.config.empty()) {
+    std::fprintf(stderr, "seactl: 'design hinf --c2d' needs --config CONTINUOUS.yaml\n");
+    return kExitBadInput;
+  }
+  double ts = 1e-3;
+  if (const std::string* s = args.option("sample-time")) ts = std::stod(*s);
+  ContinuousControllerFile c;
+  try {
+    c = load_continuous_controller(args.config);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  }
+  const StateSpace cont = realize(c.tf);
+  const StateSpace disc = c2d_zoh(cont, ts);
+  // Check: the discrete filter equals the sampled-data response of K_c(s) under a ZOH.
+  double worst = 0.0;
+  for (double f : {0.01, 0.1, 1.0, 10.0, 100.0, 400.0}) {
+    const double w = 2.0 * std::numbers::pi * f;
+    const std::complex<double> ref = c.tf.sampled_zoh_response(w, ts, 20000);
+    worst = std::max(worst, std::abs(discrete_response(disc, w, ts) - ref) / std::abs(ref));
+  }
+  const Eigen::VectorXcd poles = disc.a.eigenvalues();
+  double max_pole = 0.0;
+  for (Eigen::Index i = 0; i < poles.size(); ++i) max_pole = std::max(max_pole, std::abs(poles(i)));
+  const double dc_check = std::abs(discrete_response(disc, 2.0 * std::numbers::pi * 0.01, ts));
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("ok").value(true).key("name").value(c.name).key("order").value(
+        static_cast<long long>(disc.a.rows()));
+    j.key("sample_time").value(ts).key("max_pole_modulus").value(max_pole);
+    j.key("gain_at_0_01_hz").value(dc_check).key("worst_relative_error_vs_sampled").value(worst);
+    j.key("out").value(args.out).end();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf("%s: order %ld, T_s = %g s; max |pole| %.9f; |K| at 0.01 Hz %.6g; discrete vs "
+                "sampled-data response of K_c(s): worst relative error %.2e\n",
+                c.name.c_str(), static_cast<long>(disc.a.rows()), ts, max_pole, dc_check, worst);
+  }
+  if (!args.out.empty()) {
+    std::ofstream out(args.out);
+    out << discrete_filter_yaml(c, disc, ts);
+    if (!out) {
+      std::fprintf(stderr, "seactl: cannot write %s\n", args.out.c_str());
+      return kExitBadInput;
+    }
+    if (!args.json) std::printf("  wrote %s\n", args.out.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace seactl::apps

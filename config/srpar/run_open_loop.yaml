@@ -1,0 +1,35 @@
+# Open loop: the simulated platform with the Table 1 subject in the passive mode,
+# driven open loop by a 0.5 Hz motor-velocity sinusoid (until the force controllers land).
+rig: srpar
+platform: platform.yaml
+patient: patients/table1_subject.yaml
+
+loop:
+  rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
+  duration: 5.0       # [s]
+
+backend: sim
+
+sim:
+  seed: 1
+  substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
+  mode_switching:
+    type: schedule
+    times: [0.0]
+    modes: [passive]
+  patient_torque:
+    type: zero
+  sensors:
+    quantize: true
+    potentiometer_noise: 0.0005   # [V] rms at the ADC input
+    measurement_delay: 0          # samples (0 or 1)
+
+controller:
+  type: open_loop
+  estimator:
+    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
+  command:            # motor velocity [rad/s]: +-3.8 mm of nut travel, about +-0.12 rad of ankle
+    type: sine
+    amplitude: 60.0
+    frequency: 0.5
+    phase: 1.5707963  # a cosine, so the nut swings about its start position

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "seactl/config/patient.h"
+#include "seactl/model/operation_mode.h"
+
+namespace seactl {
+
+/// The jump-parameter detector of Eqs. 37-38, with Table 1's numbering.
+///
+/// w^f_k = (1 - rho) w^f_{k-1} + rho |w_l,k-1|, rho = 2 pi f_c T_s (Eq. 38), then
+///   fixed      if w^f <= v_fixed     and |phi_l| <  phi_th
+///   resistive  if w^f <= v_resistive and |phi_l| >= phi_th
+///   passive    if w^f >  v_resistive
+/// Eq. 37 prints the passive condition with "|phi_l| ~ 0", which contradicts its own text and the
+/// experiments (the passive foot swings); we read it as no condition on phi_l. Where none holds
+/// (v_fixed < w^f <= v_resistive near neutral) the mode is kept. A new candidate must persist for
+/// dwell_time before it is taken, so noise cannot make the detector chatter, and only jumps the
+/// Markov chain allows (p_ij > 0 in Eq. 36) are taken: the gains were designed for that chain, in
+/// which the fixed mode, once left, is never re-entered.
+class ModeDetector {
+ public:
+  ModeDetector(const config::ModeDetectorSpec& spec, const Eigen::Matrix3d& transition,
+               double sample_time, OperationMode initial);
+
+  void reset(OperationMode initial);
+  /// One sample with the ankle velocity w_l and angle phi_l; returns the detected mode.
+  OperationMode step(double ankle_velocity, double ankle_angle);
+
+  OperationMode mode() const { return mode_; }
+  double filtered_velocity() const { return wf_; }
+  bool changed() const { return changed_; }  ///< the last step() switched mode
+
+ private:
+  config::ModeDetectorSpec spec_;
+  Eigen::Matrix3d transition_;
+  double rho_;
+  int dwell_samples_;
+  double wf_ = 0.0;
+  double last_abs_w_ = 0.0;
+  OperationMode mode_;
+  OperationMode candidate_;
+  int candidate_count_ = 0;
+  bool changed_ = false;
+};
+
+}  // namespace seactl

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+
+#include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/control/mjls_stability.h"
+#include "seactl/control/rrdmjls_design.h"
+#include "seactl/model/operation_mode.h"
+
+namespace seactl {
+
+/// The precomputed RR-DMJLS gains of the SRPAR, one row per operation mode (Eq. 46, Table 2):
+/// u = K_a x_a + K_int x_int over x = [x_1, F_s, phi_m, phi_l, x_int], where x_1 is s_l =
+/// -K_s J w_l for the velocity-source reading and dF_s for the paper's.
+struct RrDmjlsGainTable {
+  static constexpr int kStates = 5;
+  std::array<std::array<double, kStates>, kNumOperationModes> gains{};
+  SrparDesignReading reading = SrparDesignReading::kVelocitySource;
+  std::string inputs_hash;
+  double reduced_radius = 0.0;  ///< mean-square spectral radius on the reduced state
+
+  const std::array<double, kStates>& row(OperationMode m) const { return gains[mode_index(m)]; }
+};
+
+/// Text of the gain-table YAML that `seactl design rrdmjls` writes.
+std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& design,
+                                    const RrDmjlsSolution& solution,
+                                    const MjlsStabilityReport& stability);
+
+/// Loads a gain table and checks it against `expected_hash` (the hash of the run's own design
+/// inputs): a table made from other inputs is a ConfigError that says to redesign.
+RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
+                                         const std::string& expected_hash);
+
+}  // namespace seactl

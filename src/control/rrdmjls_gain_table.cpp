@@ -1,0 +1,88 @@
+#include "seactl/control/rrdmjls_gain_table.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "seactl/config/config_node.h"
+
+namespace seactl {
+namespace {
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+}  // namespace
+
+std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol,
+                                    const MjlsStabilityReport& st) {
+  std::ostringstream os;
+  os << "# RR-DMJLS gain table, written by `seactl design rrdmjls` from "
+     << d.file.filename().string() << ".\n"
+     << "# Do not edit: the runtime recomputes the hash of its own design inputs and refuses a\n"
+     << "# table that does not match. Rows: u = K x, x = [x_1, F_s, phi_m, phi_l, x_int].\n";
+  os << "kind: rrdmjls_gain_table\n";
+  os << "inputs_hash: \"" << config::hash_string(d.inputs_hash) << "\"\n";
+  os << "reading: "
+     << (d.reading == SrparDesignReading::kVelocitySource ? "velocity_source" : "paper_eq27")
+     << "   # x_1 = " << (d.reading == SrparDesignReading::kVelocitySource ? "-K_s J w_l" : "dF_s")
+     << "\n";
+  os << "gains:\n";
+  for (std::size_t i = 0; i < d.mode_names.size(); ++i) {
+    os << "  " << d.mode_names[i] << ": [";
+    for (Eigen::Index j = 0; j < sol.k[i].cols(); ++j) {
+      os << (j ? ", " : "") << num(sol.k[i](0, j));
+    }
+    os << "]\n";
+  }
+  os << "convergence:\n"
+     << "  converged: " << (sol.converged ? "true" : "false") << "\n"
+     << "  iterations: " << sol.iterations << "\n"
+     << "  final_relative_change: " << num(sol.final_change) << "\n"
+     << "  tolerance: " << num(d.problem.tolerance) << "\n";
+  os << "mean_square_stability:\n"
+     << "  reduced_radius: " << num(st.reduced_radius) << "\n"
+     << "  full_radius: " << num(st.full_radius) << "\n"
+     << "  removed_states: " << st.removed_states << "\n";
+  return os.str();
+}
+
+RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
+                                         const std::string& expected_hash) {
+  const config::Node root = config::Node::load_file(file);
+  root.expect_keys({"kind", "inputs_hash", "reading", "gains", "convergence",
+                    "mean_square_stability"});
+  root.choice("kind", {"rrdmjls_gain_table"});
+  RrDmjlsGainTable t;
+  t.inputs_hash = root.string("inputs_hash");
+  if (t.inputs_hash != expected_hash) {
+    root.at("inputs_hash")
+        .fail("the table was made from other design inputs (" + t.inputs_hash +
+              ") than this configuration's (" + expected_hash +
+              "): run `seactl design rrdmjls` again for this platform and patient");
+  }
+  t.reading = root.choice("reading", {"velocity_source", "paper_eq27"}) == "velocity_source"
+                  ? SrparDesignReading::kVelocitySource
+                  : SrparDesignReading::kPaperEq27;
+  const config::Node g = root.at("gains");
+  g.expect_keys({"fixed", "resistive", "passive"});
+  for (OperationMode m : kAllOperationModes) {
+    const auto row = g.numbers(mode_name(m), RrDmjlsGainTable::kStates, config::Range::any(""));
+    for (int j = 0; j < RrDmjlsGainTable::kStates; ++j) {
+      t.gains[mode_index(m)][static_cast<std::size_t>(j)] = row[static_cast<std::size_t>(j)];
+    }
+  }
+  const config::Node conv = root.at("convergence");
+  if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");
+  const config::Node mss = root.at("mean_square_stability");
+  t.reduced_radius = mss.number("reduced_radius", config::Range::non_negative(""));
+  if (!(t.reduced_radius < 1.0)) {
+    mss.at("reduced_radius")
+        .fail_expected("a mean-square stable design (reduced radius < 1); it was forced");
+  }
+  return t;
+}
+
+}  // namespace seactl
