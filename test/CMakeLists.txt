@@ -14,7 +14,13 @@ seactl_test(seactl_model_tests
   LIBS seactl_core)
 seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp
+          control/mode_detector_test.cpp control/impedance_law_test.cpp
+          control/force_controller_test.cpp control/discrete_filter_test.cpp
   LIBS seactl_core)
+# Its own binary: it replaces the global operator new.
+seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp LIBS seactl_core)
+seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp
+  LIBS seactl_experiments)
 seactl_test(seactl_hal_tests
   SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp
   LIBS seactl_hal_sim)
@@ -41,4 +47,7 @@ if(SEACTL_BUILD_BENCHMARKS)
   add_executable(seactl_sim_benchmark bench/sim_benchmark.cpp)
   target_link_libraries(seactl_sim_benchmark PRIVATE seactl_hal_sim benchmark::benchmark seactl_warnings)
   target_compile_definitions(seactl_sim_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  add_executable(seactl_controller_benchmark bench/controller_benchmark.cpp)
+  target_link_libraries(seactl_controller_benchmark PRIVATE seactl_core benchmark::benchmark seactl_warnings)
+  target_compile_definitions(seactl_controller_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()

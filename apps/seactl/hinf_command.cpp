@@ -38,7 +38,7 @@ int design_hinf(const Args& args) {
   double worst = 0.0;
   for (double f : {0.01, 0.1, 1.0, 10.0, 100.0, 400.0}) {
     const double w = 2.0 * std::numbers::pi * f;
-    const std::complex<double> ref = c.tf.sampled_zoh_response(w, ts, 20000);
+    const std::complex<double> ref = c.tf.zoh_response_by_residues(w, ts);
     worst = std::max(worst, std::abs(discrete_response(disc, w, ts) - ref) / std::abs(ref));
   }
   const Eigen::VectorXcd poles = disc.a.eigenvalues();
@@ -55,7 +55,7 @@ int design_hinf(const Args& args) {
     std::printf("%s\n", j.str().c_str());
   } else {
     std::printf("%s: order %ld, T_s = %g s; max |pole| %.9f; |K| at 0.01 Hz %.6g; discrete vs "
-                "sampled-data response of K_c(s): worst relative error %.2e\n",
+                "partial-fraction ZOH of K_c(s): worst relative error %.2e\n",
                 c.name.c_str(), static_cast<long>(disc.a.rows()), ts, max_pole, dc_check, worst);
   }
   if (!args.out.empty()) {

@@ -40,5 +40,5 @@ controller:
     type: impedance
     trajectory:             # desired ankle angle [rad]
       type: sine
-      amplitude: 0.15
-      frequency: 0.5
+      amplitude: 0.2
+      frequency: 0.25

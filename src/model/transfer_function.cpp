@@ -79,4 +79,36 @@ std::complex<double> TransferFunction::sampled_zoh_response(double w, double t,
   return sum / t;
 }
 
+std::complex<double> TransferFunction::zoh_response_by_residues(double w, double t) const {
+  Polynomial d = den, n = num;
+  while (!d.empty() && d.front() == 0.0) d.erase(d.begin());
+  while (n.size() > 1 && n.front() == 0.0) n.erase(n.begin());
+  if (d.empty() || n.size() > d.size()) {
+    throw std::invalid_argument("zoh_response_by_residues: improper transfer function");
+  }
+  double direct = 0.0;
+  if (n.size() == d.size()) {  // split off the direct term: n = direct * d + remainder
+    direct = n.front() / d.front();
+    for (std::size_t i = 0; i < d.size(); ++i) n[i] -= direct * d[i];
+    n.erase(n.begin());
+  }
+  // d'(s)
+  Polynomial dd;
+  for (std::size_t i = 0; i + 1 < d.size(); ++i) {
+    dd.push_back(d[i] * static_cast<double>(d.size() - 1 - i));
+  }
+  const std::complex<double> z = std::exp(std::complex<double>(0.0, w * t));
+  std::complex<double> sum = direct;
+  for (const std::complex<double>& p : poly_roots(d)) {
+    const std::complex<double> r = poly_eval(n, p) / poly_eval(dd, p);
+    if (std::abs(p * t) < 1e-12) {
+      sum += r * t / (z - 1.0);
+    } else {
+      const std::complex<double> e = std::exp(p * t);
+      sum += r * (e - 1.0) / (p * (z - e));
+    }
+  }
+  return sum;
+}
+
 }  // namespace seactl

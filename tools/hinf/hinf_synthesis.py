@@ -144,10 +144,6 @@ class Zpk:
     def dc_gain(self) -> float:
         return float(np.real(self(0.0))) if not np.any(self.p == 0) else math.inf
 
-    def hf_gain(self) -> float:
-        """lim s^r K(s), r = relative degree: the leading num/den coefficient ratio."""
-        return self.k
-
     def ss(self):
         return zpk_to_ss(self)
 
@@ -436,19 +432,25 @@ def _margins(lfun, w):
 
 def analyze_loop(g: Zpk, k: Zpk, par: Params) -> dict:
     """Unit negative feedback, u = K (r - F_s), in continuous time and at 1/T_s with the plant
-    and the controller each discretized by ZOH."""
+    and the controller each discretized by ZOH: stability, margins, crossover, peak |S|,
+    peak |K S| and (continuous) the design objective ||[w_e S; w_u K S]||_inf of Eqs. 49-50."""
     we = weight_we(par)
-    res = {}
     gs, ks = g.ss(), k.ss()
-    pc = closed_loop_poles(gs, ks)
     gd, kd = c2d_zoh(gs, par.t_s), c2d_zoh(ks, par.t_s)
-    pd = closed_loop_poles(gd, kd)
 
-    for name, grid, lf, kf, poles in (
-        ("continuous", _grid(), lambda w: g(1j * w) * k(1j * w), lambda w: k(1j * w), pc),
-        ("sampled", _grid(par.t_s),
-         lambda w: ss_response(gd, np.exp(1j * w * par.t_s)) * ss_response(kd, np.exp(1j * w * par.t_s)),
-         lambda w: ss_response(kd, np.exp(1j * w * par.t_s)), pd)):
+    def zt(w):
+        return np.exp(1j * np.atleast_1d(w) * par.t_s)
+
+    modes = {   # name: (grid, K(w), L(w), closed-loop poles)
+        "continuous": (_grid(), lambda w: k(1j * np.atleast_1d(w)),
+                       lambda w: g(1j * np.atleast_1d(w)) * k(1j * np.atleast_1d(w)),
+                       closed_loop_poles(gs, ks)),
+        "sampled": (_grid(par.t_s), lambda w: ss_response(kd, zt(w)),
+                    lambda w: ss_response(gd, zt(w)) * ss_response(kd, zt(w)),
+                    closed_loop_poles(gd, kd)),
+    }
+    res = {}
+    for name, (grid, kf, lf, poles) in modes.items():
         d = {}
         if name == "continuous":
             d["max_real_pole"] = float(np.max(poles.real))
@@ -457,20 +459,24 @@ def analyze_loop(g: Zpk, k: Zpk, par: Params) -> dict:
             d["max_abs_pole"] = float(np.max(np.abs(poles)))
             d["stable"] = bool(d["max_abs_pole"] < 1)
         d.update(_margins(lf, grid))
-        sfun = lambda w: np.abs(1.0 / (1.0 + lf(np.atleast_1d(w))))[0] if np.ndim(w) == 0 else np.abs(1.0 / (1.0 + lf(w)))
-        ksfun = lambda w: (np.abs(kf(np.atleast_1d(w)) / (1.0 + lf(np.atleast_1d(w)))))
-        sv = np.abs(1.0 / (1.0 + lf(grid)))
-        d["peak_S"], d["w_peak_S"] = _refine_max(lambda w: float(sfun(np.array([w]))[0]), grid, sv)
+
+        def s_mag(w, lf=lf):
+            return np.abs(1.0 / (1.0 + lf(w)))
+
+        def ks_mag(w, lf=lf, kf=kf):
+            return np.abs(kf(w) / (1.0 + lf(w)))
+
+        def n_mag(w, lf=lf, kf=kf):   # Eq. 50
+            sens = 1.0 / (1.0 + lf(w))
+            return np.sqrt(np.abs(we(1j * np.atleast_1d(w)) * sens) ** 2
+                           + np.abs(kf(w) * sens / par.m_u) ** 2)
+
+        funcs = {"peak_S": s_mag, "peak_KS": ks_mag}
+        if name == "continuous":
+            funcs["mixsens_norm"] = n_mag
+        for key, f in funcs.items():
+            d[key], d["w_" + key] = _refine_max(lambda w, f=f: float(f(w)[0]), grid, f(grid))
         d["peak_S_db"] = 20 * math.log10(d["peak_S"])
-        ksv = ksfun(grid)
-        d["peak_KS"], d["w_peak_KS"] = _refine_max(lambda w: float(ksfun(np.array([w]))[0]), grid, ksv)
-        if name == "continuous":   # the design objective, Eqs. 49-50
-            def nfun(w):
-                w = np.atleast_1d(w)
-                l = lf(w)
-                sens = 1.0 / (1.0 + l)
-                return np.sqrt(np.abs(we(1j * w) * sens) ** 2 + np.abs(kf(w) * sens / par.m_u) ** 2)
-            d["mixsens_norm"], d["w_mixsens"] = _refine_max(lambda w: float(nfun(w)[0]), grid, nfun(grid))
         res[name] = d
     return res
 
@@ -624,12 +630,19 @@ def yaml_text(name: str, plant: str, num, den, comments, output_limit: float) ->
     lines = ["# H-infinity force controller K_c(s): force error [N] -> motor velocity command [rad/s]."]
     lines += [f"# {c}" for c in comments]
     lines += [f"name: {name}",
-              f"plant: {plant}         # the design plant",
+              f"{'plant: ' + plant:27s} # the design plant",
               "continuous:",
               "  num: [" + ", ".join(_yaml_float(x) for x in num) + "]",
               "  den: [" + ", ".join(_yaml_float(x) for x in den) + "]",
-              f"output_limit: {_yaml_float(output_limit)}         # M_u [rad/s]"]
+              f"{'output_limit: ' + _yaml_float(output_limit):27s} # M_u [rad/s]"]
     return "\n".join(lines) + "\n"
+
+
+def synthesized_polynomials(rep: dict):
+    """num, den (monic) of the shipped controller: the reduced one designed on physical_fixed."""
+    k = rep["_zpk"]["syn_physical_fixed"]
+    den = k.den()
+    return [float(x) for x in k.num() / den[0]], [float(x) for x in den / den[0]]
 
 
 def config_files(rep: dict, par: Params) -> dict:
@@ -637,25 +650,22 @@ def config_files(rep: dict, par: Params) -> dict:
     paper_loop = next(l for l in rep["loops"]
                       if l["controller"] == "hinf_paper" and l["plant"] == "eq48_printed")
     syn = rep["controllers"]["syn_physical_fixed"]
-    kred = rep["_zpk"]["syn_physical_fixed"]
-    den = kred.den()
-    num = kred.num() / den[0]
-    den = den / den[0]
+    num, den = synthesized_polynomials(rep)
     p0 = rep["plants"]["physical_fixed"]["synthesis_integrator_moved_to"]
     return {
         "hinf_paper.yaml": yaml_text(
             "hinf_paper", "eq48_printed", EQ53_NUM, EQ53_DEN,
-            ["Eq. 53 of Jutinico et al. 2017, coefficients as printed (3 digits); designed there on",
-             f"Eq. 48 (gamma not printed; ||[w_e S; w_u K S]||_inf on eq48_printed = "
-             f"{paper_loop['continuous']['mixsens_norm']:.4f}). Unstable with eq48_printed at 1 kHz."],
+            ["Eq. 53 of Jutinico et al. 2017, printed coefficients kept exactly; designed there on Eq. 48.",
+             f"gamma not printed; ||[w_e S; w_u K S]||_inf = "
+             f"{paper_loop['continuous']['mixsens_norm']:.4f} on eq48_printed, unstable with it at 1 kHz."],
             par.m_u),
         "hinf_synthesized.yaml": yaml_text(
             "hinf_synthesized", "physical_fixed", num, den,
             [f"tools/hinf/hinf_synthesis.py: control.mixsyn (Eqs. 49-52) on physical_fixed, "
-             f"gamma = {syn['gamma']:.6f} (integrator moved to {p0:.3e} for the synthesis);",
-             f"reduced from order {syn['full']['order']} to {syn['reduced']['order']} "
-             f"(dynamics > {10 * math.pi / par.t_s:.0f} rad/s residualized, near pole/zero "
-             f"pairs cancelled), ||Delta T||_inf = {syn['reduction_measure']:.1e}."],
+             f"gamma = {syn['gamma']:.6f};",
+             f"plant integrator moved to {p0:.4g} for the synthesis; reduced from order "
+             f"{syn['full']['order']} to {syn['reduced']['order']} (loop change ||Delta T||_inf = "
+             f"{syn['reduction_measure']:.1e})."],
             par.m_u)}
 
 

@@ -29,6 +29,12 @@ struct TransferFunction {
   /// aliasing sum  Y/U (e^{jwT}) = (1/T) sum_k G(j w_k) H0(j w_k),  w_k = w + 2 pi k / T,
   /// H0(s) = (1 - e^{-sT})/s, truncated at |k| <= alias_terms (G H0 must be strictly proper).
   std::complex<double> sampled_zoh_response(double w, double t, int alias_terms) const;
+
+  /// The same sampled-data response by partial fractions, K(s) = d + sum r_i / (s - p_i), each
+  /// term discretized in closed form, r (e^{pT} - 1) / (p (z - e^{pT})) (r T / (z - 1) for a pole
+  /// at the origin). Exact for distinct poles whatever the relative degree, where the aliasing
+  /// sum converges slowly (relative degree 1: as 1/alias_terms).
+  std::complex<double> zoh_response_by_residues(double w, double t) const;
 };
 
 }  // namespace seactl

@@ -1,0 +1,83 @@
+#include "seactl/control/discrete_filter.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "seactl/model/state_space.h"
+
+namespace seactl {
+namespace {
+
+// Eq. 53 of the paper, as printed: coefficients from 1 to 7e13.
+TransferFunction eq53() {
+  return {{2.78e9, 2.18e12, 6.95e13, 6.95e10}, {1.0, 5.52e6, 3.34e11, 1.35e13, 4.3e6}};
+}
+
+TEST(C2d, BalancedRealizationKeepsTheTransferFunction) {
+  const TransferFunction k = eq53();
+  const StateSpace ss = realize(k);
+  for (double f : {0.001, 1.0, 100.0, 1e4, 1e6}) {
+    const std::complex<double> s(0.0, 2.0 * std::numbers::pi * f);
+    const Eigen::MatrixXcd m =
+        s * Eigen::MatrixXcd::Identity(4, 4) - ss.a.cast<std::complex<double>>();
+    const std::complex<double> g =
+        (ss.c.cast<std::complex<double>>() * m.partialPivLu().solve(ss.b.cast<std::complex<double>>()))(0) +
+        ss.d;
+    EXPECT_LT(std::abs(g - k.eval(s)) / std::abs(k.eval(s)), 1e-9) << f << " Hz";
+  }
+}
+
+TEST(C2d, ExactZohOfEq53MatchesTheSampledDataResponse) {
+  // In double precision the ZOH equivalent keeps the integrator-like pole at -3.2e-7 and the
+  // DC gain 16163; the 3-digit Eq. 54 does not (its numerator sums to ~0 at z = 1).
+  const TransferFunction k = eq53();
+  const StateSpace d = c2d_zoh(realize(k), 1e-3);
+  for (double f : {0.01, 1.0, 10.0, 100.0, 400.0}) {
+    const double w = 2.0 * std::numbers::pi * f;
+    // Reference by partial fractions (independent of the companion form, the balancing and the
+    // matrix exponential): K_c(s) has relative degree 1, where the aliasing sum is too slow.
+    const std::complex<double> ref = k.zoh_response_by_residues(w, 1e-3);
+    EXPECT_LT(std::abs(discrete_response(d, w, 1e-3) - ref) / std::abs(ref), 1e-6) << f << " Hz";
+  }
+  const double dc = 6.95e10 / 4.3e6;  // 16163
+  EXPECT_NEAR(std::abs(discrete_response(d, 1e-9, 1e-3)), dc, 1e-3 * dc);
+  const Polynomial eq54_num = {6.16, -12.11, 5.95};
+  EXPECT_NEAR(poly_eval(eq54_num, 1.0).real(), 0.0, 1e-12);
+}
+
+TEST(DiscreteFilter, StepMatchesTheStateSpaceAndLimitsWithoutWindup) {
+  // A discrete PI: x+ = x + T e, u = 2 e + 50 x.
+  StateSpace pi;
+  pi.a = Eigen::MatrixXd::Identity(1, 1);
+  pi.b = Eigen::VectorXd::Constant(1, 1e-3);
+  pi.c = Eigen::RowVectorXd::Constant(1, 50.0);
+  pi.d = 2.0;
+  DiscreteFilter f(pi, 10.0);
+  EXPECT_NEAR(f.step(1.0), 2.0, 1e-15);
+  EXPECT_NEAR(f.step(1.0), 2.0 + 50.0 * 1e-3, 1e-15);
+  for (int k = 0; k < 10000; ++k) f.step(1.0);
+  EXPECT_TRUE(f.output_limited());
+  // Held at the limit: the integral stopped near (10 - 2)/50 = 0.16, so a reversed error
+  // brings the output off the limit immediately.
+  EXPECT_LT(f.step(-1.0), 10.0);
+}
+
+TEST(DiscreteFilter, RefusesANegativeGainOrTooHighOrder) {
+  StateSpace neg;
+  neg.a = Eigen::MatrixXd::Constant(1, 1, 0.5);
+  neg.b = Eigen::VectorXd::Constant(1, 1.0);
+  neg.c = Eigen::RowVectorXd::Constant(1, -1.0);
+  EXPECT_THROW(DiscreteFilter(neg, 1.0), std::invalid_argument);
+  StateSpace big;
+  big.a = Eigen::MatrixXd::Identity(13, 13) * 0.5;
+  big.b = Eigen::VectorXd::Ones(13);
+  big.c = Eigen::RowVectorXd::Ones(13);
+  EXPECT_THROW(DiscreteFilter(big, 1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace seactl

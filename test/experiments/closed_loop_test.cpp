@@ -1,0 +1,87 @@
+// The closed loops on the simulated plant. Asserted: what the physics guarantees (integral
+// action removes the steady-state error, the loops stay bounded, a run is reproducible); the
+// paper's figures are printed for the record, not asserted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "experiments.h"
+
+namespace seactl::apps {
+namespace {
+
+config::RunConfig base(const std::string& file) {
+  return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/" + file);
+}
+
+double mean(const std::vector<double>& v, std::size_t b, std::size_t e) {
+  return std::accumulate(v.begin() + static_cast<long>(b), v.begin() + static_cast<long>(e), 0.0) /
+         static_cast<double>(e - b);
+}
+
+class ForceSteps : public ::testing::TestWithParam<OperationMode> {};
+
+TEST_P(ForceSteps, RrDmjlsSettlesOnEveryLevel) {
+  const ForceStepReport r = experiment_force_steps(base("run_default.yaml"), "rrdmjls", GetParam());
+  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  std::printf("[ measured ] RR-DMJLS %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
+              std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0],
+              r.rise_times[1], r.rise_times[2]);
+  // Integral action: over the last 0.5 s of each 2.67 s level the mean force is the reference.
+  // 1 N covers the ~0.3 N RMS sensor noise averaged over 500 samples and the tail of the
+  // slowest closed-loop pole (~4 rad/s, e^-8 of a 100 N step).
+  const double third = 8.0 / 3.0;
+  const double levels[3] = {100.0, 0.0, -100.0};
+  for (int i = 0; i < 3; ++i) {
+    const auto e = static_cast<std::size_t>((i + 1) * third * 1000.0) - 1;
+    const std::size_t b = e - 500;
+    EXPECT_NEAR(mean(r.trace.force, b, e), levels[i], 1.0) << "level " << i;
+    EXPECT_NEAR(mean(r.trace.true_force, b, e), levels[i], 1.5) << "true force, level " << i;
+  }
+  for (double t : r.rise_times) EXPECT_TRUE(std::isfinite(t));
+  EXPECT_EQ(r.trace.command_limited, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModes, ForceSteps,
+                         ::testing::Values(OperationMode::kFixed, OperationMode::kResistive,
+                                           OperationMode::kPassive),
+                         [](const auto& p) { return std::string(mode_name(p.param)); });
+
+TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
+  const MarkovSwitchReport r = experiment_markov_switch(base("run_default.yaml"), "rrdmjls");
+  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  std::printf("[ measured ] RR-DMJLS resistive->passive: e_qc %.2f / %.2f %%, max error %.2f / "
+              "%.2f N before / after, detector delay %.3f s\n",
+              r.e_qc_resistive, r.e_qc_passive, r.max_error_before_jump, r.max_error_after_jump,
+              r.detection_delay);
+  // "Holds": the error after the jump stays within 1.5x (+2 N of noise) of the error before.
+  EXPECT_LT(r.max_error_after_jump, 1.5 * r.max_error_before_jump + 2.0);
+  EXPECT_LT(r.e_qc_passive, 1.5 * r.e_qc_resistive);
+}
+
+TEST(Impedance, PureStiffnessIsRendered) {
+  const ImpedanceReport r = experiment_impedance(base("run_default.yaml"), "rrdmjls", 0.0);
+  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  std::printf("[ measured ] RR-DMJLS K_v 15, B_v 0: K_r %.2f (%.2f %%) resistive, %.2f (%.2f %%) "
+              "passive\n",
+              r.kr[0], r.e_kv[0], r.kr[1], r.e_kv[1]);
+  // Below the force loop's bandwidth the platform renders tau = K_v phi_e: at 0.25 Hz against a
+  // ~0.7 Hz force loop the phase lag keeps K_r within 10 % of K_v.
+  for (int p = 0; p < 2; ++p) EXPECT_NEAR(r.kr[p], 15.0, 1.5) << (p ? "passive" : "resistive");
+}
+
+TEST(ClosedLoop, RunsAreBitIdenticalForTheSameSeed) {
+  config::RunConfig rc = base("run_default.yaml");
+  rc.loop.duration = 2.0;
+  const SrparTrace a = run_srpar_closed_loop(rc), b = run_srpar_closed_loop(rc);
+  ASSERT_EQ(a.force.size(), b.force.size());
+  EXPECT_EQ(a.force, b.force);
+  EXPECT_EQ(a.command, b.command);
+  rc.sim.seed = 2;
+  EXPECT_NE(run_srpar_closed_loop(rc).force, a.force);
+}
+
+}  // namespace
+}  // namespace seactl::apps

@@ -1,0 +1,161 @@
+#!/usr/bin/env python3
+"""Checks of tools/hinf/hinf_synthesis.py. A plain script (pytest is not in the venv):
+
+    .venv/bin/python tools/hinf/test_hinf_synthesis.py
+
+Runs every test_* function, prints PASS/FAIL per test and exits non-zero on any failure.
+Runtime: two synthesis runs, ~10 s.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import sys
+import tempfile
+import traceback
+
+import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hinf_synthesis as hs  # noqa: E402
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+PAR = hs.Params()
+REP = hs.run(PAR)   # shared by all tests (one synthesis)
+
+
+def _loop(controller, plant):
+    return next(l for l in REP["loops"] if l["controller"] == controller and l["plant"] == plant)
+
+
+def test_synthesized_stabilizes_physical_fixed_at_1khz():
+    # The shipped (reduced) controller and the full mixsyn one, with the TRUE plant (integrator
+    # at s = 0), ZOH of plant and controller at 1 kHz, unit negative feedback.
+    for name in ("syn_physical_fixed", "syn_physical_fixed_full"):
+        l = _loop(name, "physical_fixed")
+        assert l["continuous"]["stable"], (name, l["continuous"]["max_real_pole"])
+        assert l["sampled"]["stable"], (name, l["sampled"]["max_abs_pole"])
+        assert l["sampled"]["max_abs_pole"] < 1.0
+    d = _loop("syn_physical_fixed", "physical_fixed")["sampled"]
+    # Eq. 51 asks for a peak |S| of at most M_s = 2 dB; the sampled loop must still meet it,
+    # with the classical margins of a well-damped loop.
+    assert d["peak_S_db"] < PAR.m_s_db, d["peak_S_db"]
+    assert d["pm_deg"] > 60.0, d["pm_deg"]
+    assert d["gm_db"] > 20.0, d["gm_db"]
+    # crossover ~ 10^(Ms/20) w_b = 39.55 rad/s (the optimum makes |w_e S| flat, S = gamma/w_e)
+    assert abs(d["wc"] / (10 ** (PAR.m_s_db / 20) * PAR.w_b) - 1) < 0.01, d["wc"]
+
+
+def test_gamma_bound():
+    # Lower bound, exact for every controller: S -> 1 at high frequency (strictly proper G), so
+    # ||w_e S||_inf >= |w_e(inf)| = 10^(-Ms/20). The optimum makes |w_e S| flat at that level;
+    # w_u only matters far above the crossover, where K ~ s/G has to roll off (|K S| there is
+    # < 20 rad/s/N against gamma * M_u ~ 416). That costs 0.012 % on physical_fixed and 0.11 %
+    # on eq48_printed (relative degree 2 up to infinity); both gaps shrink ~10x per 10x M_u.
+    # So: physical_fixed within 0.1 % of the bound; eq48_printed only below 1 (specs met).
+    lb = REP["gamma_lower_bound"]
+    assert abs(lb - 10 ** (-PAR.m_s_db / 20)) < 1e-15
+    g = REP["controllers"]["syn_physical_fixed"]["gamma"]
+    assert lb * (1 - 1e-9) <= g <= 1.001 * lb, (g, lb)
+    g48 = REP["controllers"]["syn_eq48_printed"]["gamma"]
+    assert lb * (1 - 1e-9) <= g48 < 1.0, g48
+    # The shipped reduced controller on the TRUE plant: within the reduction tolerance (1 %, a
+    # bound on the relative change of S) of the bound, and below 1.
+    n = _loop("syn_physical_fixed", "physical_fixed")["continuous"]["mixsens_norm"]
+    assert n <= 1.01 * lb and n < 1.0, n
+    # peak |K S| far below 1/w_u = M_u, as said above
+    assert _loop("syn_physical_fixed_full", "physical_fixed")["continuous"]["peak_KS"] < 0.05 * PAR.m_u
+
+
+def test_yaml_round_trip():
+    with tempfile.TemporaryDirectory() as tmp:
+        with contextlib.redirect_stdout(io.StringIO()):
+            assert hs.main(["--write-config", tmp]) == 0
+        files = {f: yaml.safe_load(open(os.path.join(tmp, f), encoding="utf-8"))
+                 for f in ("hinf_paper.yaml", "hinf_synthesized.yaml")}
+        texts = {f: open(os.path.join(tmp, f), encoding="utf-8").read() for f in files}
+    num, den = hs.synthesized_polynomials(REP)
+    expect = {"hinf_paper.yaml": ("hinf_paper", "eq48_printed", hs.EQ53_NUM, hs.EQ53_DEN),
+              "hinf_synthesized.yaml": ("hinf_synthesized", "physical_fixed", num, den)}
+    for f, d in files.items():
+        name, plant, n, dd = expect[f]
+        assert set(d) == {"name", "plant", "continuous", "output_limit"}, d.keys()
+        assert set(d["continuous"]) == {"num", "den"}
+        assert d["name"] == name and d["plant"] == plant
+        assert d["output_limit"] == PAR.m_u
+        # bit-exact: repr() of every coefficient, read back as floats
+        assert all(isinstance(x, float) for x in d["continuous"]["num"] + d["continuous"]["den"])
+        assert d["continuous"]["num"] == list(n), (f, d["continuous"]["num"], n)
+        assert d["continuous"]["den"] == list(dd), (f, d["continuous"]["den"], dd)
+        assert d["continuous"]["den"][0] == 1.0
+        lines = texts[f].splitlines()
+        assert lines[0].startswith("# H-infinity force controller K_c(s)")
+        assert 2 <= sum(1 for x in lines if x.startswith("#")) <= 3
+    # Eq. 53 verbatim
+    assert files["hinf_paper.yaml"]["continuous"]["num"] == [2.78e9, 2.18e12, 6.95e13, 6.95e10]
+    assert files["hinf_paper.yaml"]["continuous"]["den"] == [1.0, 5.52e6, 3.34e11, 1.35e13, 4.3e6]
+    # exponent forms without a '.', which PyYAML would read as strings, get one
+    for x in (1e-05, 1e16, 3.0e-300, -2e-7, 0.1, 123.0):
+        assert yaml.safe_load(hs._yaml_float(x)) == x
+    # the committed files are the ones this tool writes (paper: identical text; synthesized:
+    # same coefficients to 1e-9, allowing for LAPACK differences between machines)
+    for f in files:
+        path = os.path.join(REPO, "config", "srpar", f)
+        assert os.path.exists(path), path
+        committed = yaml.safe_load(open(path, encoding="utf-8"))
+        for key in ("num", "den"):
+            a, b = committed["continuous"][key], files[f]["continuous"][key]
+            assert len(a) == len(b) and all(abs(x - y) <= 1e-9 * abs(y) for x, y in zip(a, b)), f
+    assert open(os.path.join(REPO, "config", "srpar", "hinf_paper.yaml"), encoding="utf-8").read() \
+        == texts["hinf_paper.yaml"]
+
+
+def test_claim_c_minus_40_45_pole():
+    # Eq. 53's denominator has a root at -K_i/K_p with K_i = 1230 A/rad. Tolerance: the
+    # first-order worst-case effect of the printed 3-digit rounding of Eq. 53's coefficients
+    # (+-0.5 in the third digit) on that root, ~0.21 rad/s (0.5 %).
+    c = REP["claim_c"]
+    assert abs(c["minus_ki_over_kp"] + 1230.0 / 30.42) < 1e-12
+    assert 0.0 < c["rounding_bound"] < 0.5, c["rounding_bound"]
+    assert abs(c["root"] - c["minus_ki_over_kp"]) <= c["rounding_bound"], c
+    assert abs(c["root"] + 40.45) < 0.005, c["root"]   # "-40.45"
+    # ...and Table 1's printed K_i = 1.23 matches no root
+    assert not c["printed_ki_holds"]
+    # The H-infinity controller's pole at the plant zero -K_i/K_p (mixsyn cancels it) is the
+    # mechanism: the synthesized full controllers carry it to solver precision.
+    for plant in ("eq48_printed", "physical_fixed"):
+        poles = REP["controllers"][f"syn_{plant}"]["full"]["poles"]
+        assert min(abs(p - c["minus_ki_over_kp"]) for p in poles if not isinstance(p, list)) < 1e-5
+
+
+def test_claim_b_and_eq54():
+    # Eq. 53 with Eq. 48, ZOH at 1 kHz: unstable (continuous: stable). With physical_fixed: stable.
+    l = _loop("hinf_paper", "eq48_printed")
+    assert l["continuous"]["stable"] and not l["sampled"]["stable"], l["sampled"]["max_abs_pole"]
+    assert _loop("hinf_paper", "physical_fixed")["sampled"]["stable"]
+    # Eq. 54 is the 3-digit print of ZOH(Eq. 53) but has lost its DC gain: never used
+    assert abs(REP["eq54_num_at_z1"]) < 1e-12
+    z = REP["zoh_eq53"]
+    assert all(abs(a - b) <= 0.011 for a, b in zip(z["num"], hs.EQ54_NUM))
+    assert all(abs(a - b) <= 0.006 for a, b in zip(z["den"], hs.EQ54_DEN))
+
+
+def main() -> int:
+    tests = [(n, f) for n, f in sorted(globals().items()) if n.startswith("test_") and callable(f)]
+    failed = 0
+    for name, fn in tests:
+        try:
+            fn()
+            print(f"PASS {name}")
+        except Exception:  # noqa: BLE001 - report every failure, then exit non-zero
+            failed += 1
+            print(f"FAIL {name}")
+            traceback.print_exc()
+    print(f"{len(tests) - failed}/{len(tests)} passed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
