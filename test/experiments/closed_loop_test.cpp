@@ -49,6 +49,30 @@ INSTANTIATE_TEST_SUITE_P(AllModes, ForceSteps,
                                            OperationMode::kPassive),
                          [](const auto& p) { return std::string(mode_name(p.param)); });
 
+TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
+  const ForceStepReport r = experiment_force_steps(base("run_hinf.yaml"), "hinf", GetParam());
+  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  std::printf("[ measured ] H-inf (synthesized) %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
+              std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0],
+              r.rise_times[1], r.rise_times[2]);
+  // The plant integrates (a held velocity winds the spring up in every mode with K_h > 0), so the
+  // loop is type 1: on each level the error decays. Assert that the last 0.5 s of every level is
+  // closer to the reference than its first 0.5 s, and within 2 N in the modes where the filter's
+  // crossover leaves the loop fast (fixed, resistive).
+  const double third = 8.0 / 3.0;
+  const double levels[3] = {100.0, 0.0, -100.0};
+  for (int i = 0; i < 3; ++i) {
+    const auto b0 = static_cast<std::size_t>(i * third * 1000.0) + 2;
+    const auto e = static_cast<std::size_t>((i + 1) * third * 1000.0) - 1;
+    const double early = std::abs(mean(r.trace.force, b0, b0 + 500) - levels[i]);
+    const double late = std::abs(mean(r.trace.force, e - 500, e) - levels[i]);
+    EXPECT_LT(late, early) << "level " << i;
+    if (GetParam() != OperationMode::kPassive) {
+      EXPECT_LT(late, 2.0) << "level " << i;
+    }
+  }
+}
+
 TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
   const MarkovSwitchReport r = experiment_markov_switch(base("run_default.yaml"), "rrdmjls");
   ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;

@@ -459,6 +459,7 @@ def analyze_loop(g: Zpk, k: Zpk, par: Params) -> dict:
             d["max_abs_pole"] = float(np.max(np.abs(poles)))
             d["stable"] = bool(d["max_abs_pole"] < 1)
         d.update(_margins(lf, grid))
+        d["K_at_wc"] = float(np.abs(kf(d["wc"]))[0]) if d["wc"] else None
 
         def s_mag(w, lf=lf):
             return np.abs(1.0 / (1.0 + lf(w)))
@@ -736,20 +737,21 @@ def text_report(rep: dict) -> str:
     o.append("\nLoops (unit negative feedback; 'sampled' = ZOH of plant and controller at 1 kHz; "
              "margins from L(jw) / L(e^jwT)):")
     o.append(f"  {'controller':26s} {'plant':15s} {'':4s} {'stable':6s} {'pole':>12s} {'w_c':>9s} "
-             f"{'PM':>7s} {'GM':>8s} {'GMlow':>8s} {'|S|pk':>7s} {'|KS|pk':>9s} {'N_inf':>8s}")
+             f"{'|K|wc':>8s} {'PM':>7s} {'GM':>8s} {'GMlow':>8s} {'|S|pk':>7s} {'|KS|pk':>9s} {'N_inf':>8s}")
     for l in rep["loops"]:
         for mode in ("continuous", "sampled"):
             d = l[mode]
             pole = (f"Re {d['max_real_pole']:.3g}" if mode == "continuous"
                     else f"|z| {d['max_abs_pole']:.9f}")
             wc = f"{d['wc']:.4g}" if d["wc"] else "-"
+            kwc = f"{d['K_at_wc']:.4g}" if d["wc"] else "-"
             gm = f"{d['gm_db']:.2f}" if math.isfinite(d["gm_db"]) else "inf"
             gml = f"{d['gm_lower_db']:.2f}" if math.isfinite(d["gm_lower_db"]) else "-"
             ns = f"{d['mixsens_norm']:.4f}" if "mixsens_norm" in d else ""
             o.append(f"  {l['controller']:26s} {l['plant']:15s} {mode[:4]:4s} "
-                     f"{'yes' if d['stable'] else 'NO':6s} {pole:>12s} {wc:>9s} {d['pm_deg']:7.2f} "
+                     f"{'yes' if d['stable'] else 'NO':6s} {pole:>12s} {wc:>9s} {kwc:>8s} {d['pm_deg']:7.2f} "
                      f"{gm:>8s} {gml:>8s} {d['peak_S']:7.3f} {d['peak_KS']:9.4g} {ns:>8s}")
-    o.append(f"  (w_c [rad/s], PM [deg], GM/GMlow [dB] (gain increase/reduction margin), "
+    o.append(f"  (w_c [rad/s], |K|wc = |K| there, PM [deg], GM/GMlow [dB] (gain increase/reduction margin), "
              f"|KS|pk [rad/s per N] vs 1/w_u = {wt['M_u']}, N_inf = ||[w_e S; w_u K S]||_inf)")
     o.append("\nHotness: |K53(jw)| / |K_syn(jw)| at the synthesized loop's crossover w_c, and at the "
              "Nyquist frequency pi/T_s (the highest frequency a 1 kHz loop sees):")

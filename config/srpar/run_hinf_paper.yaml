@@ -1,0 +1,43 @@
+# H-infinity force control with the paper's Eq. 53 (for comparison; see tools/hinf/README.md) under the impedance law (Eq. 22) following a
+# sinusoidal ankle trajectory; the simulated user resistive for 5 s, then passive (Sec. 4.2),
+# the mode detector (Eqs. 37-38) running for the record (a fixed filter has no gain rows).
+rig: srpar
+platform: platform.yaml
+patient: patients/table1_subject.yaml
+
+loop:
+  rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
+  duration: 10.0      # [s]
+
+backend: sim
+
+sim:
+  seed: 1
+  substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
+  mode_switching:
+    type: schedule
+    times: [0.0, 5.0]
+    modes: [resistive, passive]
+  patient_torque:
+    type: zero
+  sensors:
+    quantize: true
+    potentiometer_noise: 0.0005   # [V] rms at the ADC input
+    measurement_delay: 0          # samples (0 or 1)
+
+controller:
+  type: hinf
+  estimator:
+    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
+  output_limit: 523.6       # M_u [rad/s], Eq. 52
+  hinf:
+    filter: hinf_paper_1khz.yaml   # or hinf_paper_1khz.yaml (Eq. 53)
+  mode:                    # a fixed H-infinity filter has no gain rows; the detector only reports
+    source: detector
+    initial: resistive
+  reference:
+    type: impedance
+    trajectory:             # desired ankle angle [rad]
+      type: sine
+      amplitude: 0.2
+      frequency: 0.25
