@@ -51,3 +51,16 @@ if(SEACTL_BUILD_BENCHMARKS)
   target_link_libraries(seactl_controller_benchmark PRIVATE seactl_core benchmark::benchmark seactl_warnings)
   target_compile_definitions(seactl_controller_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
+
+add_test(NAME cli.design_rrdmjls COMMAND seactl design rrdmjls
+  --config ${PROJECT_SOURCE_DIR}/config/srpar/design_rrdmjls.yaml --json)
+set_tests_properties(cli.design_rrdmjls PROPERTIES PASS_REGULAR_EXPRESSION "\"ok\":true,\"converged\":true")
+add_test(NAME cli.design_hinf_c2d COMMAND seactl design hinf --c2d
+  --config ${PROJECT_SOURCE_DIR}/config/srpar/hinf_paper.yaml --json)
+set_tests_properties(cli.design_hinf_c2d PROPERTIES PASS_REGULAR_EXPRESSION "\"ok\":true")
+add_test(NAME cli.experiment_force_steps COMMAND seactl experiment force-steps
+  --controller rrdmjls --mode passive --json)
+set_tests_properties(cli.experiment_force_steps PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
+add_test(NAME cli.run_default_rrdmjls_impedance
+  COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml --json)
+set_tests_properties(cli.run_default_rrdmjls_impedance PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\":\"rrdmjls\".*\"completed\":true")

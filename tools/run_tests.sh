@@ -3,7 +3,8 @@
 #   1. the release build (warnings are errors) and all its tests,
 #   2. the sanitizer build (ASan + UBSan) and all its tests,
 #   3. the static check (cppcheck) of the core, the HAL and the apps,
-#   4. the simulation benchmark, once, for the record (a report, not a pass/fail criterion).
+#   4. the offline H-infinity synthesis checks (Python, tools/hinf),
+#   5. the benchmarks, once, for the record (a report, not a pass/fail criterion).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
@@ -24,7 +25,11 @@ echo "== static check"
 cppcheck --enable=warning,performance,portability --inline-suppr --error-exitcode=1 \
   --std=c++20 --quiet -I include -I hal/include -I hal/sim/include src hal apps
 
-echo "== simulation benchmark (report only)"
+echo "== offline H-infinity synthesis checks (tools/hinf)"
+.venv/bin/python tools/hinf/test_hinf_synthesis.py
+
+echo "== benchmarks (report only)"
 build/release/test/seactl_sim_benchmark --benchmark_min_time=0.2
+build/release/test/seactl_controller_benchmark
 
 echo "all tests passed"

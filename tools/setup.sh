@@ -25,3 +25,17 @@ if ((${#missing[@]})); then
 else
   echo "seactl setup: all system packages present"
 fi
+
+# The offline H-infinity synthesis (tools/hinf) runs in a project-local virtual environment.
+root=$(cd "$(dirname "$0")/.." && pwd)
+venv="$root/.venv"
+stamp="$venv/.requirements.sha256"
+want=$(sha256sum "$root/tools/requirements.txt" | cut -d' ' -f1)
+if [[ ! -x "$venv/bin/python" || ! -f "$stamp" || "$(cat "$stamp")" != "$want" ]]; then
+  echo "seactl setup: Python environment $venv"
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check -r "$root/tools/requirements.txt"
+  echo "$want" > "$stamp"
+else
+  echo "seactl setup: Python environment present"
+fi

@@ -81,3 +81,24 @@ TEST(DiscreteFilter, RefusesANegativeGainOrTooHighOrder) {
 
 }  // namespace
 }  // namespace seactl
+
+namespace seactl {
+namespace {
+
+TEST(ShippedFiles, DiscreteFiltersAreTheZohOfTheirContinuousControllers) {
+  for (const char* name : {"hinf_paper", "hinf_synthesized"}) {
+    const std::string dir = std::string(SEACTL_CONFIG_DIR) + "/srpar/";
+    const ContinuousControllerFile c = load_continuous_controller(dir + name + ".yaml");
+    const DiscreteFilterFile f = load_discrete_filter(dir + name + "_1khz.yaml", 1e-3);
+    EXPECT_EQ(f.source_hash, continuous_controller_hash(c)) << name;
+    for (double hz : {0.01, 1.0, 10.0, 100.0}) {
+      const double w = 2.0 * std::numbers::pi * hz;
+      const std::complex<double> ref = c.tf.zoh_response_by_residues(w, 1e-3);
+      EXPECT_LT(std::abs(discrete_response(f.model, w, 1e-3) - ref) / std::abs(ref), 1e-6)
+          << name << " " << hz << " Hz";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace seactl

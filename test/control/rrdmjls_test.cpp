@@ -10,6 +10,7 @@
 
 #include "seactl/config/rrdmjls_design_config.h"
 #include "seactl/control/mjls_stability.h"
+#include "seactl/control/rrdmjls_gain_table.h"
 
 namespace seactl {
 namespace {
@@ -210,6 +211,33 @@ TEST(MeanSquareStability, SrparClosedLoopOnTheReducedState) {
   expect << 0.0, 1.0 / (ks * jac), -1.0 / (a * jac), 1.0, 0.0;
   expect.normalize();
   EXPECT_NEAR(std::abs(v.col(0).dot(expect)), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace seactl
+
+namespace seactl {
+namespace {
+
+TEST(ShippedFiles, GainTableIsWhatTheDesignGives) {
+  const config::RrDmjlsDesign d = paper_design();
+  const RrDmjlsGainTable t = load_rrdmjls_gain_table(
+      std::string(SEACTL_CONFIG_DIR) + "/srpar/gains_rrdmjls.yaml", config::hash_string(d.inputs_hash));
+  const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_NEAR(t.gains[i][static_cast<std::size_t>(j)], sol.k[i](0, j),
+                  1e-9 * std::abs(sol.k[i](0, j)) + 1e-15);
+    }
+  }
+  EXPECT_LT(t.reduced_radius, 1.0);
+}
+
+TEST(ShippedFiles, AStaleGainTableIsRefused) {
+  const config::RrDmjlsDesign d = paper_design();
+  EXPECT_THROW(load_rrdmjls_gain_table(std::string(SEACTL_CONFIG_DIR) + "/srpar/gains_rrdmjls.yaml",
+                                       "fnv1a64:0000000000000000"),
+               config::ConfigError);
 }
 
 }  // namespace

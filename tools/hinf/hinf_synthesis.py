@@ -278,7 +278,10 @@ def synthesize(g_design: Zpk, par: Params, gamma_fixed: float | None = None):
     """control.mixsyn(G, w_e, w_u) (Eq. 49). With gamma_fixed, instead the central controller
     at that (suboptimal) gamma from the same generalized plant (control.augw + slycot sb10ad
     job=4): a cross-check that the optimal controller is not a numerical fluke."""
-    g = ct.ss(ct.tf(g_design.num(), g_design.den()))   # canonical form; see README
+    # Realized from the polynomials (python-control's canonical form): sb10ad's jw-axis rank
+    # tests pass with it, whereas they fail for the cascade realization of the same plant
+    # (their tolerance is relative to the matrix norms, and the slow poles are ~1e-5 rad/s).
+    g = ct.ss(ct.tf(g_design.num(), g_design.den()))
     we = ct.tf(weight_we(par).num(), weight_we(par).den())
     wu = ct.tf([1.0 / par.m_u], [1.0])
     if gamma_fixed is None:
@@ -608,7 +611,8 @@ def run(par: Params, perturb: float = 1e-6, fast_factor: float = 10.0, pz_tol: f
     rep["claim_c"] = claim_c(par)
     rep["zoh_eq53"] = zoh_eq53_vs_eq54(par)
     rep["claim_a_ratio_at_wc"] = rep["hotness"]["eq48_printed"]["ratio_at_wc"]
-    rep["claim_b_K53_eq48_sampled_max_abs_pole"] = loop("hinf_paper", "eq48_printed")["sampled"]["max_abs_pole"]
+    rep["claim_b_K53_eq48_sampled_max_abs_pole"] = \
+        loop("hinf_paper", "eq48_printed")["sampled"]["max_abs_pole"]
     rep["_zpk"] = ctrls   # internal (not serialized)
     return rep
 
@@ -704,7 +708,8 @@ def text_report(rep: dict) -> str:
              + _roots_str(zd["num"]) + ", den " + _roots_str(zd["den"]))
     o.append("\nPlants (true, used for every evaluation):")
     for n, p in rep["plants"].items():
-        o.append(f"  {n}: zeros {_roots_str(p['zeros'])}, poles {_roots_str(p['poles'])}, k = {p['gain_k']:.6g}")
+        o.append(f"  {n}: zeros {_roots_str(p['zeros'])}, poles {_roots_str(p['poles'])}, "
+                 f"k = {p['gain_k']:.6g}")
     p0 = next(iter(rep["plants"].values()))["synthesis_integrator_moved_to"]
     o.append(f"  NOTE: for the synthesis only, the plant integrator (s = 0) is moved to s = {p0:.4g} "
              f"(= -1e-6 w_b by default);\n        w_e's near-integrator is already at -w_b eps = "
