@@ -15,6 +15,12 @@ add_library(seactl_core
   control/discrete_filter.cpp
   estimation/srpar_estimator.cpp
   control/srpar_controller.cpp
+  loop/latency_histogram.cpp
+  loop/loop_clock.cpp
+  loop/realtime.cpp
+  loop/supervisor.cpp
+  loop/srpar_rig_loop.cpp
+  loop/rig_limits.cpp
   model/signal_profile.cpp
   model/linear_discretization.cpp
   model/transfer_function.cpp
@@ -27,3 +33,4 @@ target_include_directories(seactl_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(seactl_core
   PUBLIC Eigen3::Eigen yaml-cpp seactl_hal
   PRIVATE seactl_warnings urdfdom::urdfdom_model)
+add_subdirectory(telemetry)

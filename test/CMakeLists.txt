@@ -21,6 +21,9 @@ seactl_test(seactl_control_tests
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp LIBS seactl_core)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp
   LIBS seactl_experiments)
+seactl_test(seactl_loop_tests
+  SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
+  LIBS seactl_core seactl_hal_sim)
 seactl_test(seactl_hal_tests
   SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp
   LIBS seactl_hal_sim)
@@ -64,3 +67,4 @@ set_tests_properties(cli.experiment_force_steps PROPERTIES PASS_REGULAR_EXPRESSI
 add_test(NAME cli.run_default_rrdmjls_impedance
   COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml --json)
 set_tests_properties(cli.run_default_rrdmjls_impedance PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\":\"rrdmjls\".*\"completed\":true")
+add_subdirectory(telemetry)

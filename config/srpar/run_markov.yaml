@@ -6,6 +6,26 @@ patient: patients/table1_subject.yaml
 loop:
   rate: 1000.0
   duration: 10.0
+  clock: simulated       # realtime: absolute CLOCK_MONOTONIC deadlines; simulated: as fast as the CPU allows
+  realtime:
+    priority: 80        # SCHED_FIFO; without the privilege seactl says so once and runs anyway
+    cpu: -1             # pin the loop thread to this CPU (-1: no pinning)
+    lock_memory: true   # mlockall + a prefaulted stack
+    required: false     # true: refuse to run without SCHED_FIFO and mlockall
+  overrun:
+    policy: catch_up    # catch_up | skip | fault
+    fault_after: 5      # consecutive overruns that fault (policy: fault)
+supervisor:             # limits come from the URDF (angle, effort) and the platform (speed)
+  stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
+  stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
+  standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
+
+telemetry:
+  enabled: false
+  url: "udpm://239.255.76.67:7667?ttl=0"
+  channel_prefix: SEACTL_
+  accept_commands: false  # a rehabilitation robot must not move because of a network message
+
 backend: sim
 sim:
   seed: 7

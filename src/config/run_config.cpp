@@ -192,15 +192,46 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   const std::string rig = root.choice("rig", {"srpar", "fourbythree_joint"});
   const bool srpar = rig == "srpar";
   if (srpar) {
-    root.expect_keys({"rig", "platform", "patient", "loop", "backend", "sim", "controller"});
+    root.expect_keys({"rig", "platform", "patient", "loop", "supervisor", "telemetry", "backend",
+                      "sim", "controller"});
   } else {
-    root.expect_keys({"rig", "joint", "payload", "loop", "backend", "sim", "controller"});
+    root.expect_keys({"rig", "joint", "payload", "loop", "supervisor", "telemetry", "backend",
+                      "sim", "controller"});
   }
 
   const Node loop = root.at("loop");
-  loop.expect_keys({"rate", "duration"});
+  loop.expect_keys({"rate", "duration", "clock", "realtime", "overrun"});
   rc.loop.rate_hz = loop.number("rate", Range::closed(1.0, 20000.0, "Hz"));
   rc.loop.duration = loop.number("duration", Range::positive("s"));
+  rc.loop.clock = loop.choice("clock", {"realtime", "simulated"});
+  const Node rt = loop.at("realtime");
+  rt.expect_keys({"priority", "cpu", "lock_memory", "required"});
+  rc.loop.priority = static_cast<int>(rt.integer("priority", 0, 99));
+  rc.loop.cpu = static_cast<int>(rt.integer("cpu", -1, 1023));
+  rc.loop.lock_memory = rt.boolean("lock_memory");
+  rc.loop.realtime_required = rt.boolean("required");
+  const Node ov = loop.at("overrun");
+  ov.expect_keys({"policy", "fault_after"});
+  rc.loop.overrun_policy = ov.choice("policy", {"catch_up", "skip", "fault"});
+  rc.loop.overrun_fault_after = static_cast<int>(ov.integer("fault_after", 1, 1000000));
+
+  const Node sup = root.at("supervisor");
+  sup.expect_keys({"stale_cycles", "stop_timeout", "standstill_velocity"});
+  rc.supervisor.stale_cycles = static_cast<int>(sup.integer("stale_cycles", 1, 1000));
+  rc.supervisor.stop_timeout = sup.number("stop_timeout", Range::closed(0.001, 10.0, "s"));
+  rc.supervisor.standstill_velocity =
+      sup.number("standstill_velocity", Range::positive("rad/s"));
+
+  const Node tel = root.at("telemetry");
+  tel.expect_keys({"enabled", "url", "channel_prefix", "accept_commands"});
+  rc.telemetry.enabled = tel.boolean("enabled");
+  rc.telemetry.url = tel.string("url");
+  const std::string& url = rc.telemetry.url;
+  if (!(url.starts_with("udpm://") || url.starts_with("file://") || url.starts_with("memq://"))) {
+    tel.at("url").fail_expected("an LCM URL (udpm://..., file://..., memq://)");
+  }
+  rc.telemetry.channel_prefix = tel.string("channel_prefix");
+  rc.telemetry.accept_commands = tel.boolean("accept_commands");
 
   double platform_ts = 0.0;
   std::string platform_file;

@@ -39,6 +39,29 @@ struct RotaryRig {
 struct LoopSpec {
   double rate_hz = 0.0;   ///< the control loop rate; must match the platform's sample time
   double duration = 0.0;  ///< run length [s]
+  std::string clock;      ///< "realtime" (CLOCK_MONOTONIC deadlines) or "simulated"
+  // realtime clock only
+  int priority = 0;       ///< SCHED_FIFO priority (0: none)
+  int cpu = -1;           ///< CPU to pin the loop thread to (-1: none)
+  bool lock_memory = false;
+  bool realtime_required = false;  ///< refuse to run without SCHED_FIFO and mlockall
+  std::string overrun_policy;      ///< "catch_up", "skip" or "fault"
+  int overrun_fault_after = 0;
+};
+
+/// The supervisor's own settings; its limits come from the URDF and the platform.
+struct SupervisorSpec {
+  int stale_cycles = 0;
+  double stop_timeout = 0.0;         ///< [s]
+  double standstill_velocity = 0.0;  ///< [rad/s]
+};
+
+/// Telemetry over LCM.
+struct TelemetrySpec {
+  bool enabled = false;
+  std::string url;             ///< e.g. udpm://239.255.76.67:7667?ttl=0, file://x.lcmlog?mode=w
+  std::string channel_prefix;  ///< e.g. SEACTL_
+  bool accept_commands = false;  ///< LCM commands are refused unless this is true
 };
 
 /// How the simulated patient switches between operation modes.
@@ -96,6 +119,8 @@ struct RunConfig {
   std::optional<SrparRig> srpar;
   std::optional<RotaryRig> rotary;
   LoopSpec loop;
+  SupervisorSpec supervisor;
+  TelemetrySpec telemetry;
   std::string backend;  ///< "sim" (the EPOS CANopen backend comes later)
   SimOptions sim;
   ControllerSpec controller;

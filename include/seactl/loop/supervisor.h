@@ -1,0 +1,109 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "seactl/hal/drive.h"
+#include "seactl/hal/hal_status.h"
+#include "seactl/telemetry/telemetry_types.h"
+
+namespace seactl::loop {
+
+/// Why the supervisor stopped the rig (bits, so several can latch in one cycle).
+enum FaultFlag : std::uint32_t {
+  kFaultAnkleAngle = 1u << 0,       ///< ankle (link) angle outside the URDF limits
+  kFaultMotorSpeed = 1u << 1,       ///< measured motor speed above its limit
+  kFaultSpringForce = 1u << 2,      ///< spring force (joint torque) above its limit
+  kFaultStaleEncoder = 1u << 3,     ///< the motor encoder stopped producing new samples
+  kFaultStalePotentiometer = 1u << 4,
+  kFaultStaleDrive = 1u << 5,
+  kFaultNonFiniteCommand = 1u << 6,  ///< the control law produced NaN or inf
+  kFaultCommandLimit = 1u << 7,      ///< the control law asked for more than the limit
+  kFaultDrive = 1u << 8,             ///< the drive reports a fault
+  kFaultHal = 1u << 9,               ///< a HAL read or write failed
+  kFaultSensorRange = 1u << 10,      ///< a sensor at its rail (e.g. potentiometer end stop)
+  kFaultNonFiniteMeasurement = 1u << 11,
+  kFaultOverrun = 1u << 12,          ///< too many consecutive deadline overruns
+  kStopRequested = 1u << 13,         ///< SIGINT/SIGTERM or an operator stop: not a fault
+};
+
+/// Text of the lowest set flag.
+std::string_view fault_name(std::uint32_t flags);
+
+struct SupervisorLimits {
+  double angle_lower = 0.0;   ///< [rad], URDF
+  double angle_upper = 0.0;   ///< [rad], URDF
+  double motor_speed = 0.0;   ///< |w_m| [rad/s]
+  double spring_force = 0.0;  ///< |F_s| [N] (SRPAR: URDF effort / J) or |tau_s| [N m]
+  double command = 0.0;       ///< |command| let through to the drive
+  int stale_cycles = 2;       ///< a sensor not advancing for more cycles than this is stale
+  int stop_timeout_cycles = 200;    ///< quick stop allowed this long before the drive is disabled
+  double standstill_velocity = 1.0;  ///< |w_m| [rad/s] below which the quick stop is complete
+};
+
+/// What the supervisor saw this cycle.
+struct SupervisorObservation {
+  hal::HalStatus encoder_status = hal::HalStatus::kOk;
+  std::uint64_t encoder_sample = 0;
+  hal::HalStatus potentiometer_status = hal::HalStatus::kOk;  ///< kOk when the rig has none
+  std::uint64_t potentiometer_sample = 0;
+  bool has_potentiometer = false;
+  hal::HalStatus drive_status = hal::HalStatus::kOk;
+  hal::DriveStatus drive;
+  double angle = 0.0;         ///< ankle / link angle [rad]
+  double spring_force = 0.0;  ///< [N] or [N m]
+};
+
+/// What the loop must do to the drive this cycle.
+struct SupervisorAction {
+  double command = 0.0;       ///< to write (0 while stopping)
+  bool quick_stop = false;    ///< call drive.quick_stop() (once, on entering the stop)
+  bool disable = false;       ///< call drive.disable()
+};
+
+/// The safety supervisor: limits from the URDF and the configuration, a staleness watchdog on
+/// every sensor, a NaN/inf guard on the command, drive faults and HAL errors. Any of them
+/// latches a safe stop: zero command at once, the drive's quick stop (a velocity drive ramps to
+/// standstill), then disable when stopped or after the timeout. A latched stop needs reset().
+/// Checks are pure arithmetic on the cycle's observation: real-time safe.
+class Supervisor {
+ public:
+  explicit Supervisor(const SupervisorLimits& limits) : limits_(limits) {}
+
+  /// Start of cycle `cycle`, before the control law.
+  void observe(std::uint64_t cycle, const SupervisorObservation& o);
+  /// After the control law: the proposed command becomes the action for the drive.
+  SupervisorAction act(double proposed_command, double measured_motor_velocity);
+  /// A stop that is not a fault (signal, operator, end of run); latched at the next observe().
+  void request_stop() { stop_requested_ = true; }
+  /// A fault found outside the supervisor's own checks (e.g. the executor's overrun policy).
+  void report(std::uint32_t flags) { latch(flags); }
+
+  telemetry::SupervisorState state() const { return state_; }
+  bool running() const { return state_ == telemetry::SupervisorState::kRunning; }
+  bool stopped() const { return state_ == telemetry::SupervisorState::kStopped; }
+  std::uint32_t faults() const { return faults_; }
+  std::uint32_t first_faults() const { return first_faults_; }
+  std::uint64_t fault_cycle() const { return fault_cycle_; }
+  /// From kStopped back to running, only if the cause is gone (limits back in range, sensors
+  /// fresh, drive not faulted). Returns false otherwise.
+  bool reset();
+
+ private:
+  void latch(std::uint32_t flags);
+  void watch(std::uint64_t cycle, std::uint64_t sample, std::uint64_t& last_sample,
+             std::uint64_t& last_advance, std::uint32_t flag);
+
+  SupervisorLimits limits_;
+  telemetry::SupervisorState state_ = telemetry::SupervisorState::kRunning;
+  std::uint32_t faults_ = 0, first_faults_ = 0, active_ = 0;
+  std::uint64_t cycle_ = 0, fault_cycle_ = 0;
+  std::uint64_t stop_cycles_ = 0;
+  bool quick_stop_sent_ = false;
+  std::uint64_t enc_sample_ = 0, enc_advance_ = 0, pot_sample_ = 0, pot_advance_ = 0,
+                drv_sample_ = 0, drv_advance_ = 0;
+  bool watching_ = false;
+  bool stop_requested_ = false;
+};
+
+}  // namespace seactl::loop

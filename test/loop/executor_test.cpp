@@ -1,0 +1,103 @@
+#include "seactl/loop/fixed_rate_executor.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace seactl::loop {
+namespace {
+
+TEST(LatencyHistogram, PercentilesNeverUnderReport) {
+  LatencyHistogram h;
+  for (int i = 1; i <= 1000; ++i) h.add(i * 1000);  // 1 us .. 1 ms
+  EXPECT_EQ(h.count(), 1000u);
+  EXPECT_EQ(h.percentile(0.5), 501'000);  // upper edge of the 500 us bin holding rank 500
+  EXPECT_EQ(h.percentile(0.99), 991'000);
+  EXPECT_EQ(h.max(), 1'000'000);
+  h.add(80'000'000);  // overflow bin: reported as the exact max
+  EXPECT_EQ(h.percentile(1.0), 80'000'000);
+}
+
+TEST(FixedRateExecutor, DeadlinesAreStartPlusKPeriods) {
+  SimulatedClock clock;
+  clock.advance(123'456);
+  FixedRateExecutor ex(clock, {1'000'000, OverrunPolicy::kCatchUp, 5});
+  std::vector<std::int64_t> deadlines;
+  const auto r = ex.run(1000, [&](const CycleTiming& t) {
+    deadlines.push_back(t.deadline_ns);
+    clock.advance(300'000);  // 0.3 ms of work
+    return CycleVerdict::kContinue;
+  });
+  EXPECT_EQ(r.cycles, 1000u);
+  EXPECT_EQ(r.overruns, 0u);
+  EXPECT_EQ(r.start_ns, 1'000'000);  // the next whole period after 123 us
+  for (std::size_t k = 0; k < deadlines.size(); ++k) {
+    ASSERT_EQ(deadlines[k], r.start_ns + static_cast<std::int64_t>(k) * 1'000'000);
+  }
+  EXPECT_EQ(ex.compute_time().max(), 300'000);
+}
+
+TEST(FixedRateExecutor, CatchUpCountsOverrunsAndKeepsTheGrid) {
+  SimulatedClock clock;
+  FixedRateExecutor ex(clock, {1'000'000, OverrunPolicy::kCatchUp, 5});
+  std::vector<std::int64_t> wakes, deadlines;
+  const auto r = ex.run(10, [&](const CycleTiming& t) {
+    deadlines.push_back(t.deadline_ns);
+    wakes.push_back(t.wake_ns);
+    clock.advance(t.cycle == 3 ? 2'500'000 : 100'000);  // cycle 3 takes 2.5 periods
+    return CycleVerdict::kContinue;
+  });
+  EXPECT_EQ(r.overruns, 2u);  // cycle 3 ends 1.5 periods late; cycle 4, run at once, ends late too
+  for (std::size_t k = 0; k < deadlines.size(); ++k) {
+    EXPECT_EQ(deadlines[k], r.start_ns + static_cast<std::int64_t>(k) * 1'000'000);
+  }
+  EXPECT_GT(wakes[4], deadlines[4]);  // late, run back to back
+  EXPECT_EQ(wakes[7], deadlines[7]);  // back on schedule
+}
+
+TEST(FixedRateExecutor, SkipDropsTheMissedDeadlines) {
+  SimulatedClock clock;
+  FixedRateExecutor ex(clock, {1'000'000, OverrunPolicy::kSkip, 5});
+  std::vector<std::uint64_t> ks;
+  const auto r = ex.run(5, [&](const CycleTiming& t) {
+    ks.push_back(t.cycle);
+    clock.advance(t.cycle == 1 ? 2'500'000 : 100'000);
+    return CycleVerdict::kContinue;
+  });
+  EXPECT_EQ(r.overruns, 1u);
+  EXPECT_EQ(r.skipped, 2u);
+  EXPECT_EQ(ks, (std::vector<std::uint64_t>{0, 1, 4, 5, 6}));
+}
+
+TEST(FixedRateExecutor, FaultPolicyEndsTheRun) {
+  SimulatedClock clock;
+  FixedRateExecutor ex(clock, {1'000'000, OverrunPolicy::kFault, 3});
+  const auto r = ex.run(100, [&](const CycleTiming&) {
+    clock.advance(1'200'000);  // every cycle too long
+    return CycleVerdict::kContinue;
+  });
+  EXPECT_TRUE(r.overrun_fault);
+  EXPECT_EQ(r.cycles, 3u);
+}
+
+TEST(FixedRateExecutor, MonotonicClockKeepsTheGrid) {
+  // Real time: only the schedule is asserted, never the latency (this machine is noisy).
+  MonotonicClock clock;
+  FixedRateExecutor ex(clock, {1'000'000, OverrunPolicy::kCatchUp, 5});
+  std::int64_t first = 0, last = 0;
+  const auto r = ex.run(200, [&](const CycleTiming& t) {
+    if (t.cycle == 0) first = t.deadline_ns;
+    last = t.deadline_ns;
+    EXPECT_GE(t.wake_ns, t.deadline_ns);
+    return CycleVerdict::kContinue;
+  });
+  EXPECT_EQ(last - first, static_cast<std::int64_t>(r.cycles - 1 + r.skipped) * 1'000'000);
+  std::printf("[ measured ] 200 real-time cycles: wake latency p50 %lld ns, p99 %lld ns, max %lld "
+              "ns\n",
+              static_cast<long long>(ex.wake_latency().percentile(0.5)),
+              static_cast<long long>(ex.wake_latency().percentile(0.99)),
+              static_cast<long long>(ex.wake_latency().max()));
+}
+
+}  // namespace
+}  // namespace seactl::loop

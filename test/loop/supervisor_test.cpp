@@ -1,0 +1,251 @@
+// Every fault class on the simulated SRPAR: detected within 3 cycles, no command outside the
+// limits, no NaN ever written to the HAL, and the drive brought to a stop and disabled.
+#include "seactl/loop/supervisor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "../support/fault_injection.h"
+#include "seactl/hal/sim/srpar_sim_backend.h"
+#include "seactl/loop/rig_limits.h"
+#include "seactl/loop/srpar_rig_loop.h"
+
+namespace seactl::loop {
+namespace {
+
+using Fault = test::FaultInjectingBackend::Fault;
+
+config::RunConfig default_run() {
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  rc.loop.clock = "simulated";
+  return rc;
+}
+
+struct Rig {
+  config::RunConfig rc;
+  hal::sim::SrparSimBackend sim;
+  test::FaultInjectingBackend hw;
+  SrparController controller;
+  SupervisorLimits limits;
+  Supervisor supervisor;
+  SrparRigLoop loop;
+  SimulatedClock clock;
+  std::uint64_t cycle = 0;
+
+  explicit Rig(config::RunConfig c, std::function<void(SupervisorLimits&)> tweak = {})
+      : rc(std::move(c)),
+        sim(*rc.srpar, rc.sim),
+        hw(sim),
+        controller(*rc.srpar, rc.controller),
+        limits(make_limits(rc, tweak)),
+        supervisor(limits),
+        loop(hw, controller, supervisor, nullptr, {}) {
+    EXPECT_EQ(hw.configure_all(), hal::HalStatus::kOk);
+    EXPECT_EQ(hw.activate_all(), hal::HalStatus::kOk);
+    EXPECT_EQ(hw.drive().enable(), hal::HalStatus::kOk);
+  }
+  static SupervisorLimits make_limits(const config::RunConfig& c,
+                                      const std::function<void(SupervisorLimits&)>& tweak) {
+    SupervisorLimits l = srpar_supervisor_limits(c);
+    if (tweak) tweak(l);
+    return l;
+  }
+  CycleVerdict step() {
+    const CycleTiming t{cycle, static_cast<std::int64_t>(cycle) * 1'000'000,
+                        static_cast<std::int64_t>(cycle) * 1'000'000, 0, 0};
+    ++cycle;
+    return loop.cycle(t);
+  }
+  /// Runs until the supervisor latches; returns the cycle it latched at (or -1).
+  long run_until_fault(long max_cycles) {
+    for (long k = 0; k < max_cycles; ++k) {
+      step();
+      if (!supervisor.running()) return static_cast<long>(supervisor.fault_cycle());
+    }
+    return -1;
+  }
+  /// After a fault: the stop completes, the drive is disabled, and nothing bad was written.
+  void expect_safe_stop() {
+    for (int k = 0; k < 1000 && step() == CycleVerdict::kContinue; ++k) {
+    }
+    EXPECT_TRUE(supervisor.stopped());
+    hal::DriveStatus s;
+    sim.sim_drive().read(s);
+    EXPECT_TRUE(s.state == hal::DriveState::kDisabled || s.state == hal::DriveState::kFault)
+        << hal::to_string(s.state);
+    for (double c : hw.written) {
+      ASSERT_TRUE(std::isfinite(c));
+      ASSERT_LE(std::abs(c), limits.command);
+    }
+    // From the fault on, only zeros were written.
+    const auto fault = static_cast<std::size_t>(supervisor.fault_cycle());
+    for (std::size_t i = fault; i < hw.written.size(); ++i) ASSERT_EQ(hw.written[i], 0.0) << i;
+  }
+};
+
+TEST(Supervisor, RunsCleanWithoutFaults) {
+  Rig rig(default_run());
+  EXPECT_EQ(rig.run_until_fault(3000), -1) << fault_name(rig.supervisor.faults());
+}
+
+TEST(Supervisor, StaleEncoderWithin3Cycles) {
+  Rig rig(default_run());
+  rig.run_until_fault(500);
+  rig.hw.encoder_fault = Fault::kFreeze;
+  const long injected = static_cast<long>(rig.cycle);
+  const long detected = rig.run_until_fault(100);
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - injected, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultStaleEncoder);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, StalePotentiometerWithin3Cycles) {
+  Rig rig(default_run());
+  rig.run_until_fault(500);
+  rig.hw.pot_fault = Fault::kFreeze;
+  const long injected = static_cast<long>(rig.cycle);
+  const long detected = rig.run_until_fault(100);
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - injected, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultStalePotentiometer);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, StaleDriveStatusWithin3Cycles) {
+  Rig rig(default_run());
+  rig.run_until_fault(500);
+  rig.hw.drive_fault = Fault::kFreeze;
+  const long injected = static_cast<long>(rig.cycle);
+  const long detected = rig.run_until_fault(100);
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - injected, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultStaleDrive);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, HalReadErrorAtOnce) {
+  Rig rig(default_run());
+  rig.run_until_fault(500);
+  rig.hw.encoder_fault = Fault::kReadError;
+  const long injected = static_cast<long>(rig.cycle);
+  const long detected = rig.run_until_fault(100);
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - injected, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultHal);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, NaNMeasurementNeverBecomesACommand) {
+  Rig rig(default_run());
+  rig.run_until_fault(500);
+  rig.hw.pot_fault = Fault::kNaN;
+  const long injected = static_cast<long>(rig.cycle);
+  const long detected = rig.run_until_fault(100);
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - injected, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & (kFaultNonFiniteMeasurement | kFaultNonFiniteCommand));
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, DriveFaultWithin3Cycles) {
+  Rig rig(default_run());
+  rig.run_until_fault(500);
+  rig.sim.sim_drive().inject_fault(0x8611);
+  const long injected = static_cast<long>(rig.cycle);
+  const long detected = rig.run_until_fault(100);
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - injected, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultDrive);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, AngleLimitWithin3Cycles) {
+  // Tighten the URDF's +-0.35 rad to +-0.01 rad: the impedance-driven ankle crosses it.
+  Rig rig(default_run(), [](SupervisorLimits& l) {
+    l.angle_lower = -0.01;
+    l.angle_upper = 0.01;
+  });
+  long first_outside = -1;
+  for (long k = 0; k < 5000 && rig.supervisor.running(); ++k) {
+    rig.step();
+    if (first_outside < 0 && std::abs(rig.controller.output().estimate.ankle_angle) > 0.01) {
+      first_outside = static_cast<long>(rig.cycle);
+    }
+  }
+  ASSERT_FALSE(rig.supervisor.running());
+  ASSERT_GE(first_outside, 0);
+  EXPECT_LE(static_cast<long>(rig.supervisor.fault_cycle()) - first_outside, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultAnkleAngle);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, SpringForceLimit) {
+  Rig rig(default_run(), [](SupervisorLimits& l) { l.spring_force = 20.0; });
+  const long detected = rig.run_until_fault(5000);
+  ASSERT_GE(detected, 0);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultSpringForce);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, MotorSpeedLimit) {
+  Rig rig(default_run(), [](SupervisorLimits& l) { l.motor_speed = 5.0; });
+  const long detected = rig.run_until_fault(5000);
+  ASSERT_GE(detected, 0);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultMotorSpeed);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, CommandAboveTheLimitIsNotWritten) {
+  // A command limit below what the controller asks for: the command is refused, not clamped.
+  Rig rig(default_run(), [](SupervisorLimits& l) { l.command = 0.5; });
+  const long detected = rig.run_until_fault(5000);
+  ASSERT_GE(detected, 0);
+  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultCommandLimit);
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, StopRequestIsASafeStopNotAFault) {
+  Rig rig(default_run());
+  rig.run_until_fault(1000);
+  rig.loop.request_stop();
+  rig.step();
+  EXPECT_EQ(rig.supervisor.first_faults(), static_cast<std::uint32_t>(kStopRequested));
+  rig.expect_safe_stop();
+}
+
+TEST(Supervisor, LatchedUntilResetAndResetOnlyWhenClear) {
+  Rig rig(default_run());
+  rig.run_until_fault(500);
+  rig.hw.encoder_fault = Fault::kReadError;
+  rig.run_until_fault(100);
+  rig.expect_safe_stop();
+  EXPECT_FALSE(rig.supervisor.reset());  // the encoder still fails
+  rig.hw.encoder_fault = Fault::kNone;
+  rig.step();
+  EXPECT_TRUE(rig.supervisor.reset());
+  EXPECT_TRUE(rig.supervisor.running());
+}
+
+TEST(Supervisor, CommandGuardUnit) {
+  SupervisorLimits l;
+  l.command = 10.0;
+  l.angle_lower = -1;
+  l.angle_upper = 1;
+  l.motor_speed = 100;
+  l.spring_force = 100;
+  Supervisor s(l);
+  s.observe(0, {});
+  EXPECT_EQ(s.act(3.0, 0.0).command, 3.0);
+  const SupervisorAction a = s.act(std::nan(""), 0.0);
+  EXPECT_EQ(a.command, 0.0);
+  EXPECT_TRUE(a.quick_stop);
+  EXPECT_TRUE(s.faults() & kFaultNonFiniteCommand);
+}
+
+}  // namespace
+}  // namespace seactl::loop

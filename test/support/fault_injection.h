@@ -1,0 +1,130 @@
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "seactl/hal/hardware_backend.h"
+
+namespace seactl::test {
+
+/// Wraps a rig's backend and breaks it on purpose, the way hardware breaks: a sensor that stops
+/// updating, a read that fails, a NaN from a broken wire. Records every command that reached
+/// the drive.
+class FaultInjectingBackend final : public hal::HardwareBackend {
+ public:
+  enum class Fault { kNone, kFreeze, kReadError, kNaN };
+
+  explicit FaultInjectingBackend(hal::HardwareBackend& inner)
+      : inner_(inner),
+        drive_(*this),
+        encoder_(*this),
+        pot_(*this),
+        components_{&drive_, &encoder_, &pot_} {}
+
+  Fault encoder_fault = Fault::kNone;
+  Fault pot_fault = Fault::kNone;
+  Fault drive_fault = Fault::kNone;
+  std::vector<double> written;  ///< every command written to the real drive
+
+  hal::Drive& drive() override { return drive_; }
+  hal::EncoderReader& motor_encoder() override { return encoder_; }
+  hal::PotentiometerReader* spring_potentiometer() override {
+    return inner_.spring_potentiometer() ? &pot_ : nullptr;
+  }
+  std::span<hal::HardwareComponent* const> components() override { return components_; }
+  hal::HalStatus sync() override { return inner_.sync(); }
+
+ private:
+  struct Drive final : hal::Drive {
+    explicit Drive(FaultInjectingBackend& o) : hal::Drive("faulty_drive"), b(o) {}
+    FaultInjectingBackend& b;
+    hal::DriveStatus frozen;
+    bool have = false;
+    hal::DriveMode mode() const override { return b.inner_.drive().mode(); }
+    double command_limit() const override { return b.inner_.drive().command_limit(); }
+    hal::HalStatus read(hal::DriveStatus& s) override {
+      if (b.drive_fault == Fault::kReadError) return hal::HalStatus::kCommunicationError;
+      if (b.drive_fault == Fault::kFreeze && have) {
+        s = frozen;
+        return hal::HalStatus::kOk;
+      }
+      const hal::HalStatus st = b.inner_.drive().read(s);
+      frozen = s;
+      have = true;
+      return st;
+    }
+    hal::HalStatus write(const hal::DriveCommand& c) override {
+      b.written.push_back(c.value);
+      return b.inner_.drive().write(c);
+    }
+    hal::HalStatus enable() override { return b.inner_.drive().enable(); }
+    hal::HalStatus disable() override { return b.inner_.drive().disable(); }
+    hal::HalStatus quick_stop() override { return b.inner_.drive().quick_stop(); }
+    hal::HalStatus reset_fault() override { return b.inner_.drive().reset_fault(); }
+
+   protected:
+    hal::HalStatus on_configure() override { return b.inner_.drive().configure(); }
+    hal::HalStatus on_activate() override { return b.inner_.drive().activate(); }
+    hal::HalStatus on_deactivate() override { return b.inner_.drive().deactivate(); }
+  };
+  struct Encoder final : hal::EncoderReader {
+    explicit Encoder(FaultInjectingBackend& o)
+        : hal::EncoderReader("faulty_encoder", o.inner_.motor_encoder().counts_per_rev()), b(o) {}
+    FaultInjectingBackend& b;
+    hal::EncoderSample frozen;
+    bool have = false;
+    hal::HalStatus read(hal::EncoderSample& s) override {
+      if (b.encoder_fault == Fault::kReadError) return hal::HalStatus::kCommunicationError;
+      if (b.encoder_fault == Fault::kFreeze && have) {
+        s = frozen;
+        return hal::HalStatus::kOk;
+      }
+      const hal::HalStatus st = b.inner_.motor_encoder().read(s);
+      frozen = s;
+      have = true;
+      return st;
+    }
+
+   protected:
+    hal::HalStatus on_configure() override { return b.inner_.motor_encoder().configure(); }
+    hal::HalStatus on_activate() override { return b.inner_.motor_encoder().activate(); }
+    hal::HalStatus on_deactivate() override { return b.inner_.motor_encoder().deactivate(); }
+  };
+  struct Pot final : hal::PotentiometerReader {
+    explicit Pot(FaultInjectingBackend& o)
+        : hal::PotentiometerReader("faulty_pot", o.inner_.spring_potentiometer()->calibration()),
+          b(o) {}
+    FaultInjectingBackend& b;
+    hal::PotentiometerSample frozen;
+    bool have = false;
+    hal::HalStatus read(hal::PotentiometerSample& s) override {
+      if (b.pot_fault == Fault::kReadError) return hal::HalStatus::kCommunicationError;
+      if (b.pot_fault == Fault::kFreeze && have) {
+        s = frozen;
+        return hal::HalStatus::kOk;
+      }
+      const hal::HalStatus st = b.inner_.spring_potentiometer()->read(s);
+      if (b.pot_fault == Fault::kNaN) s.deflection = std::numeric_limits<double>::quiet_NaN();
+      frozen = s;
+      have = true;
+      return st;
+    }
+
+   protected:
+    hal::HalStatus on_configure() override { return b.inner_.spring_potentiometer()->configure(); }
+    hal::HalStatus on_activate() override { return b.inner_.spring_potentiometer()->activate(); }
+    hal::HalStatus on_deactivate() override {
+      return b.inner_.spring_potentiometer()->deactivate();
+    }
+  };
+
+  hal::HardwareBackend& inner_;
+  Drive drive_;
+  Encoder encoder_;
+  Pot pot_;
+  std::array<hal::HardwareComponent*, 3> components_;
+};
+
+}  // namespace seactl::test
