@@ -10,5 +10,5 @@ add_executable(seactl
   seactl/hinf_command.cpp
   seactl/experiment_command.cpp
 )
-target_link_libraries(seactl PRIVATE seactl_experiments seactl_warnings)
+target_link_libraries(seactl PRIVATE seactl_experiments seactl_telemetry seactl_warnings)
 target_compile_definitions(seactl PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

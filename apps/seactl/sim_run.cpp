@@ -1,6 +1,11 @@
 #include "sim_run.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +13,10 @@
 
 #include "json_writer.h"
 #include "seactl/control/srpar_controller.h"
+#include "seactl/loop/fixed_rate_executor.h"
+#include "seactl/loop/rig_limits.h"
+#include "seactl/loop/srpar_rig_loop.h"
+#include "telemetry_runtime.h"
 #include "seactl/hal/sim/rotary_sim_backend.h"
 #include "seactl/hal/sim/srpar_sim_backend.h"
 
@@ -30,57 +39,79 @@ void stop(hal::HardwareBackend& hw) {
   hw.deactivate_all();
 }
 
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
+
+/// What the loop thread shares with the terminal: written with relaxed stores each cycle.
+struct LiveStatus {
+  std::atomic<std::uint64_t> cycle{0};
+  std::atomic<double> force_reference{0.0}, force{0.0}, angle{0.0};
+  std::atomic<int> mode{0}, state{0};
+  std::atomic<bool> done{false};
+};
+
 bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
   hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
   SrparController controller(*rc.srpar, rc.controller);
+  loop::Supervisor supervisor(loop::srpar_supervisor_limits(rc));
+  std::array<char, 32> hash{};
+  std::snprintf(hash.data(), hash.size(), "%s", rc.config_hash.c_str());
+  TelemetryRuntime telemetry(rc);
+  loop::SrparRigLoop rig(hw, controller, supervisor, telemetry.sink(), hash);
   if (!start(hw, s)) return false;
+
+  const bool realtime = rc.loop.clock == "realtime";
+  loop::MonotonicClock monotonic;
+  loop::SimulatedClock simulated;
+  loop::LoopClock& clock = realtime ? static_cast<loop::LoopClock&>(monotonic) : simulated;
+  loop::ExecutorConfig ec;
+  ec.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.loop.rate_hz));
+  ec.policy = rc.loop.overrun_policy == "skip"    ? loop::OverrunPolicy::kSkip
+              : rc.loop.overrun_policy == "fault" ? loop::OverrunPolicy::kFault
+                                                  : loop::OverrunPolicy::kCatchUp;
+  ec.fault_after = rc.loop.overrun_fault_after;
+  loop::FixedRateExecutor executor(clock, ec);
+  rig.set_executor(&executor);
+
   const auto cycles = static_cast<std::uint64_t>(std::llround(rc.loop.duration * rc.loop.rate_hz));
-  const double ts = rc.sample_time();
   const bool closed_loop = rc.controller.type != "open_loop";
   std::array<std::uint64_t, 3> mode_samples{};
   OperationMode last_mode = hw.mode();
   double sq_err = 0.0, sq_track = 0.0;
-  std::uint64_t detector_agrees = 0;
+  std::uint64_t detector_agrees = 0, measured = 0;
   s.ankle_angle_min = s.ankle_angle_max = hw.plant().ankle_angle();
-  const auto t0 = Clock::now();
-  for (std::uint64_t k = 0; k < cycles; ++k) {
-    hal::EncoderSample enc;
-    hal::PotentiometerSample pot;
-    hal::DriveStatus ds;
-    const hal::HalStatus se = hw.motor_encoder().read(enc);
-    const hal::HalStatus sp = hw.spring_potentiometer()->read(pot);
-    const hal::HalStatus sd = hw.drive().read(ds);
-    if (se != hal::HalStatus::kOk || sp != hal::HalStatus::kOk || sd != hal::HalStatus::kOk) {
-      ++s.hal_errors;
-      s.stop_reason = std::string("sensor or drive read failed: ") +
-                      std::string(hal::to_string(se != hal::HalStatus::kOk   ? se
-                                                 : sp != hal::HalStatus::kOk ? sp
-                                                                              : sd));
-      break;
-    }
-    const SrparControlOutput& o =
-        controller.step({static_cast<double>(k) * ts, enc.angle, pot.deflection});
-    const double truth = hw.plant().spring_force();
-    sq_err += (o.estimate.spring_force - truth) * (o.estimate.spring_force - truth);
-    if (closed_loop) {
-      const double e = o.force_reference - o.estimate.spring_force;
-      sq_track += e * e;
-      detector_agrees += o.mode == hw.mode() ? 1 : 0;
-      s.force_limited_cycles += o.command_limited ? 1 : 0;
-    }
-    const double command = o.command;
-    if (hw.drive().write({command}) != hal::HalStatus::kOk) {
-      ++s.hal_errors;
-      s.stop_reason = "the drive rejected a command";
-      break;
-    }
-    hw.sync();
+  LiveStatus live;
+  loop::FixedRateExecutor::Result result;
+  std::string realtime_problems;
+  bool realtime_refused = false;
 
-    hal::DriveStatus after;
-    hw.drive().read(after);
-    s.command_limited_cycles += after.command_limited ? 1 : 0;
+  g_stop_requested = false;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  telemetry.start();
+  const auto t0 = Clock::now();
+  const auto body = [&](const loop::CycleTiming& t) {
+    if (g_stop_requested.load(std::memory_order_relaxed) || t.cycle >= cycles) {
+      rig.request_stop();
+    }
+    rig.set_overruns(result.overruns);
+    const loop::CycleVerdict v = rig.cycle(t);
+    const SrparControlOutput& o = controller.output();
+    if (supervisor.running()) {
+      const double truth = hw.plant().spring_force();
+      sq_err += (o.estimate.spring_force - truth) * (o.estimate.spring_force - truth);
+      if (closed_loop) {
+        const double e = o.force_reference - o.estimate.spring_force;
+        sq_track += e * e;
+        detector_agrees += o.mode == hw.mode() ? 1 : 0;
+        s.force_limited_cycles += o.command_limited ? 1 : 0;
+      }
+      ++measured;
+    }
+    const telemetry::CycleSample& cs = rig.last_sample();
+    s.max_abs_command = std::max(s.max_abs_command, std::abs(cs.command));
     s.current_limited_cycles += hw.plant().current_limited() ? 1 : 0;
-    s.max_abs_command = std::max(s.max_abs_command, std::abs(command));
     s.max_abs_spring_force = std::max(s.max_abs_spring_force, std::abs(hw.plant().spring_force()));
     s.max_abs_motor_velocity =
         std::max(s.max_abs_motor_velocity, std::abs(hw.plant().motor_velocity()));
@@ -90,21 +121,93 @@ bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
     ++mode_samples[mode_index(hw.mode())];
     if (hw.mode() != last_mode) ++s.mode_changes;
     last_mode = hw.mode();
-    ++s.cycles;
+    live.cycle.store(t.cycle, std::memory_order_relaxed);
+    live.force_reference.store(cs.force_reference, std::memory_order_relaxed);
+    live.force.store(cs.spring_force, std::memory_order_relaxed);
+    live.angle.store(cs.ankle_angle, std::memory_order_relaxed);
+    live.mode.store(cs.mode, std::memory_order_relaxed);
+    live.state.store(cs.supervisor_state, std::memory_order_relaxed);
+    return v;
+  };
+  const auto run_loop = [&] {
+    if (realtime) {
+      loop::RealtimeRequest req;
+      req.priority = rc.loop.priority;
+      req.cpu = rc.loop.cpu;
+      req.lock_memory = rc.loop.lock_memory;
+      const loop::RealtimeReport rep = loop::enter_realtime(req);
+      realtime_problems = rep.problems;
+      if (rc.loop.realtime_required && !rep.problems.empty()) {
+        realtime_refused = true;
+        live.done = true;
+        return;
+      }
+    }
+    // Generous bound: the stop sequence after the last cycle has its own timeout.
+    result = executor.run(cycles + 10 * static_cast<std::uint64_t>(rc.loop.rate_hz), body);
+    if (result.overrun_fault) supervisor.report(loop::kFaultOverrun);
+    live.done = true;
+  };
+  if (realtime) {
+    std::thread loop_thread(run_loop);
+    const bool tty = isatty(STDERR_FILENO) == 1;
+    while (!live.done.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      if (tty) {
+        std::fprintf(stderr, "\r  t %7.2f s  F_d %7.1f N  F_s %7.1f N  phi_l %+.3f rad  mode %-9s  %s ",
+                     static_cast<double>(live.cycle.load()) / rc.loop.rate_hz,
+                     live.force_reference.load(), live.force.load(), live.angle.load(),
+                     std::string(mode_name(static_cast<OperationMode>(live.mode.load()))).c_str(),
+                     live.state.load() == 1 ? "running" : "stopping");
+      }
+    }
+    loop_thread.join();
+    if (tty) std::fprintf(stderr, "\n");
+  } else {
+    run_loop();
   }
   s.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  telemetry.stop();
+  if (!realtime_problems.empty()) {
+    std::fprintf(stderr, "seactl: real-time set-up incomplete%s:\n%s",
+                 realtime_refused ? " (required by loop.realtime.required: not running)"
+                                  : ", running anyway",
+                 realtime_problems.c_str());
+  }
   stop(hw);
-  s.simulated_time = static_cast<double>(s.cycles) * ts;
+  s.cycles = result.cycles;
+  s.overruns = result.overruns;
+  s.skipped = result.skipped;
+  s.clock = rc.loop.clock;
+  s.wake_latency = executor.wake_latency().stats();
+  s.compute = executor.compute_time().stats();
+  s.telemetry_published = telemetry.published();
+  s.telemetry_drops = telemetry.drops();
+  s.simulated_time = static_cast<double>(s.cycles) / rc.loop.rate_hz;
+  if (measured > 0) {
+    s.force_estimate_rms_error = std::sqrt(sq_err / static_cast<double>(measured));
+    if (closed_loop) {
+      s.force_tracking_rms_error = std::sqrt(sq_track / static_cast<double>(measured));
+      s.detector_agreement = static_cast<double>(detector_agrees) / static_cast<double>(measured);
+    }
+  }
   if (s.cycles > 0) {
-    s.force_estimate_rms_error = std::sqrt(sq_err / static_cast<double>(s.cycles));
     for (std::size_t i = 0; i < 3; ++i) {
       s.mode_fraction[i] = static_cast<double>(mode_samples[i]) / static_cast<double>(s.cycles);
     }
-    if (closed_loop) {
-      s.force_tracking_rms_error = std::sqrt(sq_track / static_cast<double>(s.cycles));
-      s.detector_agreement =
-          static_cast<double>(detector_agrees) / static_cast<double>(s.cycles);
-    }
+  }
+  const std::uint32_t f = supervisor.first_faults();
+  s.supervisor = std::string(loop::fault_name(f));
+  if (realtime_refused) {
+    s.stop_reason = "real time required but not available";
+  } else if (f != loop::kStopRequested) {
+    s.stop_reason = "safe stop at cycle " + std::to_string(supervisor.fault_cycle()) + ": " +
+                    std::string(loop::fault_name(f));
+  } else if (g_stop_requested.load()) {
+    s.stop_reason = "";
+    s.interrupted = true;
   }
   return s.stop_reason.empty();
 }
@@ -179,6 +282,21 @@ std::string summary_text(const RunSummary& s) {
   row("simulated time", num(s.simulated_time, "s"));
   row("wall time", num(s.wall_time, "s"));
   if (s.wall_time > 0.0) row("faster than real time", num(s.simulated_time / s.wall_time, "x"));
+  if (!s.clock.empty()) {
+    row("clock", s.clock);
+    row("overruns (skipped)", std::to_string(s.overruns) + " (" + std::to_string(s.skipped) + ")");
+    char b[128];
+    std::snprintf(b, sizeof b, "p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f us",
+                  s.wake_latency.p50 / 1e3, s.wake_latency.p99 / 1e3, s.wake_latency.p999 / 1e3,
+                  s.wake_latency.max / 1e3);
+    row("wake-up latency", b);
+    std::snprintf(b, sizeof b, "p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f us", s.compute.p50 / 1e3,
+                  s.compute.p99 / 1e3, s.compute.p999 / 1e3, s.compute.max / 1e3);
+    row("compute time", b);
+    row("supervisor", s.supervisor);
+    row("telemetry published (dropped)", std::to_string(s.telemetry_published) + " (" +
+                                             std::to_string(s.telemetry_drops) + ")");
+  }
   row("command limited by the drive", std::to_string(s.command_limited_cycles) + " cycles");
   row("HAL errors", std::to_string(s.hal_errors));
   if (s.rig == "srpar") {
@@ -206,7 +324,9 @@ std::string summary_text(const RunSummary& s) {
     row("link angle range", num(s.link_angle_min, "") + "to " + num(s.link_angle_max, "rad"));
     row("link encoder max error", num(s.link_angle_estimate_max_error, "rad"));
   }
-  row("result", s.stop_reason.empty() ? "completed" : "stopped: " + s.stop_reason);
+  row("result", !s.stop_reason.empty() ? "stopped: " + s.stop_reason
+                : s.interrupted ? "interrupted by a signal, safe stop completed"
+                                : "completed");
   return os.str();
 }
 
@@ -219,6 +339,24 @@ std::string summary_json(const RunSummary& s) {
   j.key("command_limited_cycles").value(static_cast<long long>(s.command_limited_cycles));
   j.key("hal_errors").value(static_cast<long long>(s.hal_errors));
   j.key("max_abs_command").value(s.max_abs_command);
+  if (!s.clock.empty()) {
+    j.key("clock").value(s.clock);
+    j.key("overruns").value(static_cast<long long>(s.overruns));
+    j.key("skipped").value(static_cast<long long>(s.skipped));
+    for (const auto& [name, st] : {std::pair{"wake_latency_ns", s.wake_latency},
+                                   std::pair{"compute_ns", s.compute}}) {
+      j.key(name).object();
+      j.key("p50").value(static_cast<long long>(st.p50));
+      j.key("p99").value(static_cast<long long>(st.p99));
+      j.key("p999").value(static_cast<long long>(st.p999));
+      j.key("max").value(static_cast<long long>(st.max));
+      j.end_object();
+    }
+    j.key("supervisor").value(s.supervisor);
+    j.key("telemetry_published").value(static_cast<long long>(s.telemetry_published));
+    j.key("telemetry_drops").value(static_cast<long long>(s.telemetry_drops));
+    j.key("interrupted").value(s.interrupted);
+  }
   if (s.rig == "srpar") {
     j.key("max_abs_motor_velocity_rad_s").value(s.max_abs_motor_velocity);
     j.key("max_abs_current_a").value(s.max_abs_current);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "seactl/config/run_config.h"
+#include "seactl/telemetry/telemetry_types.h"
 
 namespace seactl::apps {
 
@@ -20,6 +21,13 @@ struct RunSummary {
   std::uint64_t command_limited_cycles = 0;
   std::uint64_t hal_errors = 0;
   std::string stop_reason;
+  bool interrupted = false;  ///< SIGINT/SIGTERM: safe stop, not a fault
+  // The loop (SRPAR)
+  std::string clock;
+  std::uint64_t overruns = 0, skipped = 0;
+  telemetry::LatencyStats wake_latency, compute;
+  std::string supervisor;  ///< what latched the stop
+  std::uint64_t telemetry_published = 0, telemetry_drops = 0;
   // SRPAR
   double max_abs_spring_force = 0.0;                    ///< true F_s [N]
   double force_estimate_rms_error = 0.0;                ///< estimate from the sensors vs truth [N]

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "seactl/config/rrdmjls_design_config.h"
 
@@ -284,6 +286,27 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   rc.sim = parse_sim(root.at("sim"), srpar, platform_ts);
 
   rc.controller = parse_controller(root.at("controller"), rc, platform_ts);
+
+  InputsHash hash;
+  const auto add_file = [&hash](const std::filesystem::path& f) {
+    std::ifstream in(f);
+    std::stringstream text;
+    text << in.rdbuf();
+    hash.add(text.str());
+  };
+  add_file(file);
+  if (rc.srpar) {
+    add_file(root.path("platform"));
+    add_file(root.path("patient"));
+    add_file(rc.srpar->platform.urdf_file);
+  } else {
+    add_file(root.path("joint"));
+    add_file(root.path("payload"));
+    add_file(rc.rotary->joint.urdf_file);
+  }
+  if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
+  if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);
+  rc.config_hash = hash_string(hash.value());
   return rc;
 }
 

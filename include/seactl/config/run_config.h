@@ -116,6 +116,8 @@ struct ControllerSpec {
 /// A run file composes a platform, a patient or payload, a backend and a controller.
 struct RunConfig {
   std::filesystem::path file;
+  /// Hash of the text of the run file and of every file it names (status telemetry, logs).
+  std::string config_hash;
   std::optional<SrparRig> srpar;
   std::optional<RotaryRig> rotary;
   LoopSpec loop;

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <memory>
+
+#include "seactl/config/run_config.h"
+#include "seactl/telemetry/lcm_telemetry_publisher.h"
+#include "seactl/telemetry/telemetry_channels.h"
+#include "seactl/telemetry/telemetry_sink.h"
+#include "seactl/telemetry/telemetry_thread.h"
+
+namespace seactl::apps {
+
+/// The rings the real-time thread pushes into, as the loop's TelemetrySink.
+class ChannelsSink final : public telemetry::TelemetrySink {
+ public:
+  explicit ChannelsSink(telemetry::TelemetryChannels& c) : c_(c) {}
+  bool push(const telemetry::CycleSample& s) noexcept override { return c_.push(s); }
+  bool push(const telemetry::StatusSample& s) noexcept override { return c_.push(s); }
+  bool push(const telemetry::EventSample& e) noexcept override { return c_.push(e); }
+  std::uint64_t sample_drops() const noexcept override { return c_.sample_drops(); }
+  std::uint64_t event_drops() const noexcept override { return c_.event_drops(); }
+
+ private:
+  telemetry::TelemetryChannels& c_;
+};
+
+/// Telemetry of a run, if the run file enables it: rings, the LCM publisher (its URL is opened
+/// here, before anything moves: a bad URL is an error at start-up) and the publishing thread.
+class TelemetryRuntime {
+ public:
+  explicit TelemetryRuntime(const config::RunConfig& rc) {
+    if (!rc.telemetry.enabled) return;
+    channels_ = std::make_unique<telemetry::TelemetryChannels>();
+    sink_ = std::make_unique<ChannelsSink>(*channels_);
+    publisher_ = std::make_unique<telemetry::LcmTelemetryPublisher>(rc.telemetry.url,
+                                                                     rc.telemetry.channel_prefix);
+    thread_ = std::make_unique<telemetry::TelemetryThread>(*channels_, *publisher_);
+  }
+  telemetry::TelemetrySink* sink() { return sink_.get(); }
+  void start() {
+    if (thread_) thread_->start();
+  }
+  void stop() {
+    if (thread_) thread_->stop();
+  }
+  std::uint64_t published() const { return thread_ ? thread_->published() : 0; }
+  std::uint64_t drops() const {
+    return channels_ ? channels_->sample_drops() + channels_->status_drops() +
+                           channels_->event_drops()
+                     : 0;
+  }
+
+ private:
+  std::unique_ptr<telemetry::TelemetryChannels> channels_;
+  std::unique_ptr<ChannelsSink> sink_;
+  std::unique_ptr<telemetry::LcmTelemetryPublisher> publisher_;
+  std::unique_ptr<telemetry::TelemetryThread> thread_;
+};
+
+}  // namespace seactl::apps
