@@ -18,7 +18,8 @@ seactl_test(seactl_control_tests
           control/force_controller_test.cpp control/discrete_filter_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
-seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp LIBS seactl_core)
+seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp
+  LIBS seactl_core seactl_hal_sim seactl_telemetry)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
@@ -51,7 +52,8 @@ if(SEACTL_BUILD_BENCHMARKS)
   target_link_libraries(seactl_sim_benchmark PRIVATE seactl_hal_sim benchmark::benchmark seactl_warnings)
   target_compile_definitions(seactl_sim_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   add_executable(seactl_controller_benchmark bench/controller_benchmark.cpp)
-  target_link_libraries(seactl_controller_benchmark PRIVATE seactl_core benchmark::benchmark seactl_warnings)
+  target_link_libraries(seactl_controller_benchmark PRIVATE seactl_core seactl_telemetry
+    benchmark::benchmark seactl_warnings)
   target_compile_definitions(seactl_controller_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
 

@@ -23,9 +23,9 @@ supervisor:             # limits come from the URDF (angle, effort) and the plat
   stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
   standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
 
-telemetry:
-  enabled: false
-  url: "udpm://239.255.76.67:7667?ttl=0"
+telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
+  enabled: true
+  url: "file://build/seactl_run.lcmlog?mode=w"   # this run's log; decode: tools/telemetry/decode_log.py
   channel_prefix: SEACTL_
   accept_commands: false  # a rehabilitation robot must not move because of a network message
 

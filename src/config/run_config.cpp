@@ -234,6 +234,11 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   }
   rc.telemetry.channel_prefix = tel.string("channel_prefix");
   rc.telemetry.accept_commands = tel.boolean("accept_commands");
+  if (rc.telemetry.accept_commands) {
+    tel.at("accept_commands")
+        .fail_expected("false: seactl does not take commands over LCM yet, and a rehabilitation "
+                       "robot must not move because a network message said so");
+  }
 
   double platform_ts = 0.0;
   std::string platform_file;

@@ -30,4 +30,145 @@ BENCHMARK(BM_RrDmjlsImpedanceStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 
+
+
+// ---- The loop around the control law (issue: loop overhead < 2 us, telemetry push < 200 ns).
+
+#include <array>
+#include <memory>
+
+#include "seactl/hal/hardware_backend.h"
+#include "seactl/loop/rig_limits.h"
+#include "seactl/loop/srpar_rig_loop.h"
+#include "seactl/telemetry/telemetry_channels.h"
+#include "seactl/telemetry/telemetry_sink.h"
+
+namespace {
+
+/// A HAL that answers at once, sensors advancing every sync: the loop's own cost, without a
+/// plant or a bus.
+class InstantBackend final : public hal::HardwareBackend {
+ public:
+  InstantBackend()
+      : pot_("pot", hal::LogTaperCalibration(5.0, 0.01, 10.0)), components_{&drive_, &enc_, &pot_} {}
+  hal::Drive& drive() override { return drive_; }
+  hal::EncoderReader& motor_encoder() override { return enc_; }
+  hal::PotentiometerReader* spring_potentiometer() override { return &pot_; }
+  std::span<hal::HardwareComponent* const> components() override { return components_; }
+  hal::HalStatus sync() override {
+    ++n_;
+    enc_.s.sample = pot_.s.sample = drive_.s.sample = n_;
+    enc_.s.angle = 1e-3 * static_cast<double>(n_ % 1000);
+    pot_.s.deflection = 1e-6 * static_cast<double>(n_ % 100);
+    return hal::HalStatus::kOk;
+  }
+
+ private:
+  struct Drive final : hal::Drive {
+    Drive() : hal::Drive("drive") {}
+    hal::DriveStatus s;
+    hal::DriveMode mode() const override { return hal::DriveMode::kVelocity; }
+    double command_limit() const override { return 523.6; }
+    hal::HalStatus read(hal::DriveStatus& o) override {
+      o = s;
+      o.state = hal::DriveState::kEnabled;
+      return hal::HalStatus::kOk;
+    }
+    hal::HalStatus write(const hal::DriveCommand& c) override {
+      benchmark::DoNotOptimize(c.value);
+      return hal::HalStatus::kOk;
+    }
+    hal::HalStatus enable() override { return hal::HalStatus::kOk; }
+    hal::HalStatus disable() override { return hal::HalStatus::kOk; }
+    hal::HalStatus quick_stop() override { return hal::HalStatus::kOk; }
+    hal::HalStatus reset_fault() override { return hal::HalStatus::kOk; }
+  };
+  struct Enc final : hal::EncoderReader {
+    Enc() : hal::EncoderReader("enc", 2000) {}
+    hal::EncoderSample s;
+    hal::HalStatus read(hal::EncoderSample& o) override {
+      o = s;
+      return hal::HalStatus::kOk;
+    }
+  };
+  struct Pot final : hal::PotentiometerReader {
+    using hal::PotentiometerReader::PotentiometerReader;
+    hal::PotentiometerSample s;
+    hal::HalStatus read(hal::PotentiometerSample& o) override {
+      o = s;
+      return hal::HalStatus::kOk;
+    }
+  };
+  Drive drive_;
+  Enc enc_;
+  Pot pot_;
+  std::array<hal::HardwareComponent*, 3> components_;
+  std::uint64_t n_ = 0;
+};
+
+class RingSink final : public telemetry::TelemetrySink {
+ public:
+  explicit RingSink(telemetry::TelemetryChannels& c) : c_(c) {}
+  bool push(const telemetry::CycleSample& s) noexcept override {
+    telemetry::CycleSample drop;
+    while (c_.samples.pop(drop)) {  // keep the ring from filling: the benchmark's consumer
+    }
+    return c_.push(s);
+  }
+  bool push(const telemetry::StatusSample& s) noexcept override {
+    telemetry::StatusSample d;
+    while (c_.statuses.pop(d)) {
+    }
+    return c_.push(s);
+  }
+  bool push(const telemetry::EventSample& e) noexcept override {
+    telemetry::EventSample d;
+    while (c_.events.pop(d)) {
+    }
+    return c_.push(e);
+  }
+  std::uint64_t sample_drops() const noexcept override { return c_.sample_drops(); }
+  std::uint64_t event_drops() const noexcept override { return c_.event_drops(); }
+
+ private:
+  telemetry::TelemetryChannels& c_;
+};
+
+void BM_RigLoopCycleInstantHal(benchmark::State& state) {
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  InstantBackend hw;
+  SrparController controller(*rc.srpar, rc.controller);
+  loop::SupervisorLimits limits = loop::srpar_supervisor_limits(rc);
+  limits.spring_force = 1e9;  // the synthetic sensors are not physical
+  limits.angle_lower = -1e9;
+  limits.angle_upper = 1e9;
+  limits.command = 1e9;
+  loop::Supervisor supervisor(limits);
+  auto channels = std::make_unique<telemetry::TelemetryChannels>();
+  RingSink sink(*channels);
+  loop::SrparRigLoop rig(hw, controller, supervisor, &sink, {});
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const auto t = static_cast<std::int64_t>(k) * 1'000'000;
+    benchmark::DoNotOptimize(rig.cycle({k, t, t, 0, 0}));
+    ++k;
+  }
+  if (!supervisor.running()) state.SkipWithError("the supervisor stopped the loop");
+}
+BENCHMARK(BM_RigLoopCycleInstantHal)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_TelemetryPushPop(benchmark::State& state) {
+  // One push and one pop in the same thread: an upper bound of the real-time thread's push
+  // (the pop is the telemetry thread's in the loop).
+  auto channels = std::make_unique<telemetry::TelemetryChannels>();
+  telemetry::CycleSample s, out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(channels->push(s));
+    channels->samples.pop(out);
+  }
+}
+BENCHMARK(BM_TelemetryPushPop)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
 BENCHMARK_MAIN();

@@ -7,14 +7,21 @@
 
 #include "../sim/rig_fixtures.h"
 #include "seactl/control/srpar_controller.h"
+#include "seactl/hal/sim/srpar_sim_backend.h"
+#include "seactl/loop/rig_limits.h"
+#include "seactl/loop/srpar_rig_loop.h"
+#include "seactl/telemetry/memory_telemetry_publisher.h"
+#include "seactl/telemetry/telemetry_channels.h"
+#include "seactl/telemetry/telemetry_thread.h"
+#include "../../apps/seactl/telemetry_runtime.h"
 
 namespace {
-std::atomic<bool> g_armed{false};
+thread_local bool g_armed = false;  // per thread: only the real-time thread is watched
 std::atomic<long> g_allocations{0};
 }  // namespace
 
 void* operator new(std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (g_armed) g_allocations.fetch_add(1);
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
@@ -71,6 +78,38 @@ TEST(RealTimePath, SrparControllerStepAllocatesNothing) {
   rc.controller.force_reference.frequency = 1.0;
   rc.controller.mode_source = "constant";
   expect_no_allocation(rc);
+}
+
+TEST(RealTimePath, RigLoopCycleWithTelemetryAllocatesNothing) {
+  // The whole cycle (HAL read, supervisor, controller, HAL write, sync, telemetry push) with the
+  // telemetry thread publishing concurrently: only the loop's thread is watched.
+  config::RunConfig rc = config::load_run_config(std::string(SEACTL_CONFIG_DIR) +
+                                                 "/srpar/run_default.yaml");
+  hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
+  SrparController controller(*rc.srpar, rc.controller);
+  loop::Supervisor supervisor(loop::srpar_supervisor_limits(rc));
+  auto channels = std::make_unique<telemetry::TelemetryChannels>();
+  apps::ChannelsSink sink(*channels);
+  telemetry::MemoryTelemetryPublisher publisher;
+  telemetry::TelemetryThread thread(*channels, publisher);
+  loop::SrparRigLoop rig(hw, controller, supervisor, &sink, {});
+  ASSERT_EQ(hw.configure_all(), hal::HalStatus::kOk);
+  ASSERT_EQ(hw.activate_all(), hal::HalStatus::kOk);
+  ASSERT_EQ(hw.drive().enable(), hal::HalStatus::kOk);
+  thread.start();
+  long allocations = 0;
+  {
+    CountAllocations c;
+    for (std::uint64_t k = 0; k < 5000; ++k) {
+      const auto t = static_cast<std::int64_t>(k) * 1'000'000;
+      rig.cycle({k, t, t, 0, 0});
+    }
+    allocations = c.count();
+  }
+  thread.stop();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(supervisor.running());
+  EXPECT_GT(thread.samples_published(), 0u);
 }
 
 }  // namespace

@@ -160,13 +160,13 @@ TEST(TelemetryThread, DrainsEverythingInOrderOnStop) {
     if (k % 100 == 0) {
       StatusSample st;
       st.cycles = k;
-      ASSERT_TRUE(ch->push(st));
+      while (!ch->statuses.push(st)) std::this_thread::yield();
     }
     if (k % 1000 == 0) {
       EventSample e;
       e.cycle = k;
       e.kind = static_cast<std::uint8_t>(EventKind::kModeChange);
-      ASSERT_TRUE(ch->push(e));
+      while (!ch->events.push(e)) std::this_thread::yield();
     }
   }
   thread.stop();

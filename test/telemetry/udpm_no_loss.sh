@@ -74,5 +74,5 @@ received=$("$python" -c 'import json,sys; print(json.loads(sys.stdin.read())["sa
   || die "cannot read the decoder's output: $summary"
 missing=$("$python" -c 'import json,sys; s=json.loads(sys.stdin.read())["samples"]; print(s["missing_count"], s["missing_ranges"][:10])' <<<"$summary")
 echo "udpm_no_loss: received $received of $count cycles (missing: $missing)"
-((complete)) || die "lost or duplicated samples over UDP multicast: $summary"
+((complete)) || die "lost, duplicated or undecodable samples over UDP multicast (see above)"
 echo "udpm_no_loss: PASS"
