@@ -1,9 +1,9 @@
 // seactl design rrdmjls: the offline gain-table design (Eqs. 41-46).
 #include <cstdio>
-#include <fstream>
 
 #include "commands.h"
 #include "json_writer.h"
+#include "output_file.h"
 #include "seactl/config/rrdmjls_design_config.h"
 #include "seactl/control/mjls_stability.h"
 #include "seactl/control/rrdmjls_gain_table.h"
@@ -34,8 +34,10 @@ int design_rrdmjls(const Args& args) {
   if (args.json) {
     JsonWriter j;
     j.begin().key("ok").value(sol.converged && stable);
-    j.key("converged").value(sol.converged).key("iterations").value(
-        static_cast<long long>(sol.iterations));
+    j.key("converged")
+        .value(sol.converged)
+        .key("iterations")
+        .value(static_cast<long long>(sol.iterations));
     j.key("final_relative_change").value(sol.final_change);
     j.key("tolerance").value(design.problem.tolerance);
     j.key("gains").object();
@@ -52,17 +54,19 @@ int design_rrdmjls(const Args& args) {
     j.end();
     std::printf("%s\n", j.str().c_str());
   } else {
-    std::printf("RR-DMJLS design %s: %s after %d iterations (relative change %.3g, tolerance %.3g)\n",
-                args.config.c_str(), sol.converged ? "converged" : "NOT converged",
-                sol.iterations, sol.final_change, design.problem.tolerance);
+    std::printf(
+        "RR-DMJLS design %s: %s after %d iterations (relative change %.3g, tolerance %.3g)\n",
+        args.config.c_str(), sol.converged ? "converged" : "NOT converged", sol.iterations,
+        sol.final_change, design.problem.tolerance);
     for (std::size_t i = 0; i < design.mode_names.size(); ++i) {
       std::printf("  K[%-9s] =", design.mode_names[i].c_str());
       for (Eigen::Index c = 0; c < sol.k[i].size(); ++c) std::printf(" %12.6g", sol.k[i](c));
       std::printf("\n");
     }
-    std::printf("  mean-square spectral radius: %.6f on the reduced state (%d invariant removed; "
-                "full state %.6f)\n",
-                st.reduced_radius, st.removed_states, st.full_radius);
+    std::printf(
+        "  mean-square spectral radius: %.6f on the reduced state (%d invariant removed; "
+        "full state %.6f)\n",
+        st.reduced_radius, st.removed_states, st.full_radius);
   }
   if (!sol.converged) {
     std::fprintf(stderr, "seactl: the recursion did not converge; no gain table written\n");
@@ -75,16 +79,7 @@ int design_rrdmjls(const Args& args) {
                  st.reduced_radius);
     return kExitBadInput;
   }
-  if (!args.out.empty()) {
-    std::ofstream out(args.out);
-    out << rrdmjls_gain_table_yaml(design, sol, st);
-    if (!out) {
-      std::fprintf(stderr, "seactl: cannot write %s\n", args.out.c_str());
-      return kExitBadInput;
-    }
-    if (!args.json) std::printf("  wrote %s\n", args.out.c_str());
-  }
-  return kExitOk;
+  return write_output_file(args.out, rrdmjls_gain_table_yaml(design, sol, st), args.json);
 }
 
 }  // namespace seactl::apps

@@ -31,11 +31,10 @@ int experiment(const Args& args) {
   if (!ctl || (*ctl != "rrdmjls" && *ctl != "hinf")) {
     return bad("'experiment " + which + "' needs --controller rrdmjls or --controller hinf");
   }
-  const std::string file =
-      !args.config.empty()
-          ? args.config
-          : std::string(SEACTL_CONFIG_DIR) +
-                (*ctl == "rrdmjls" ? "/srpar/run_default.yaml" : "/srpar/run_hinf.yaml");
+  const std::string file = !args.config.empty() ? args.config
+                                                : std::string(SEACTL_CONFIG_DIR) +
+                                                      (*ctl == "rrdmjls" ? "/srpar/run_default.yaml"
+                                                                         : "/srpar/run_hinf.yaml");
   config::RunConfig rc;
   try {
     rc = config::load_run_config(file);
@@ -64,8 +63,8 @@ int experiment(const Args& args) {
       std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode:\n", ctl->c_str(),
                   std::string(mode_name(*mode)).c_str());
       std::printf("  e_qc (Eq. 55)        %8.2f %%\n", r.e_qc);
-      std::printf("  rise times 10-90 %%   %8.3f %8.3f %8.3f s\n", r.rise_times[0],
-                  r.rise_times[1], r.rise_times[2]);
+      std::printf("  rise times 10-90 %%   %8.3f %8.3f %8.3f s\n", r.rise_times[0], r.rise_times[1],
+                  r.rise_times[2]);
       std::printf("  max |F_s|            %8.1f N\n", r.max_abs_force);
       std::printf("  command at M_u       %8llu samples\n",
                   static_cast<unsigned long long>(r.trace.command_limited));
@@ -80,9 +79,10 @@ int experiment(const Args& args) {
       j.key("max_error_after_jump_n").value(r.max_error_after_jump);
       j.key("detection_delay_s").value(r.detection_delay);
     } else {
-      std::printf("resistive -> passive at 15 s, 50 N 0.2 Hz force reference, %s, detector in "
-                  "the loop:\n",
-                  ctl->c_str());
+      std::printf(
+          "resistive -> passive at 15 s, 50 N 0.2 Hz force reference, %s, detector in "
+          "the loop:\n",
+          ctl->c_str());
       std::printf("  e_qc resistive / passive     %6.2f / %6.2f %%\n", r.e_qc_resistive,
                   r.e_qc_passive);
       std::printf("  max |F_d - F_s| 2 s before / after the jump   %6.2f / %6.2f N\n",

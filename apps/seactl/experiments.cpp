@@ -23,8 +23,7 @@ SignalProfile steps(std::initializer_list<double> times, std::initializer_list<d
   return s;
 }
 
-void schedule(config::RunConfig& rc, std::vector<double> times,
-              std::vector<OperationMode> modes) {
+void schedule(config::RunConfig& rc, std::vector<double> times, std::vector<OperationMode> modes) {
   rc.sim.mode_switching.type = config::ModeSwitching::Type::kSchedule;
   rc.sim.mode_switching.times = std::move(times);
   rc.sim.mode_switching.modes = std::move(modes);
@@ -126,7 +125,8 @@ ForceStepReport experiment_force_steps(config::RunConfig rc, const std::string& 
   const double third = 8.0 / 3.0;
   rc.loop.duration = 8.0;
   rc.controller.reference = "force";
-  rc.controller.force_reference = steps({0.0, 0.001, third, 2.0 * third}, {0.0, 100.0, 0.0, -100.0});
+  rc.controller.force_reference =
+      steps({0.0, 0.001, third, 2.0 * third}, {0.0, 100.0, 0.0, -100.0});
   rc.controller.mode_source = "constant";
   rc.controller.initial_mode = mode;
   schedule(rc, {0.0}, {mode});
@@ -137,7 +137,8 @@ ForceStepReport experiment_force_steps(config::RunConfig rc, const std::string& 
   const std::size_t n = r.trace.t.size();
   r.e_qc = normalized_mean_error(r.trace, 0, n);
   const std::size_t s1 = 1, s2 = sample_at(rc, third), s3 = sample_at(rc, 2.0 * third);
-  r.rise_times = {rise_time(r.trace, s1, s2), rise_time(r.trace, s2, s3), rise_time(r.trace, s3, n)};
+  r.rise_times = {rise_time(r.trace, s1, s2), rise_time(r.trace, s2, s3),
+                  rise_time(r.trace, s3, n)};
   for (double f : r.trace.force) r.max_abs_force = std::max(r.max_abs_force, std::abs(f));
   return r;
 }

@@ -34,7 +34,7 @@ double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until);
 struct ForceStepReport {
   std::string controller;
   OperationMode mode;
-  double e_qc = 0.0;                 ///< [%], Eq. 55
+  double e_qc = 0.0;                   ///< [%], Eq. 55
   std::array<double, 3> rise_times{};  ///< [s], at the 0->100, 100->0, 0->-100 steps
   double max_abs_force = 0.0;
   SrparTrace trace;
@@ -47,8 +47,8 @@ ForceStepReport experiment_force_steps(config::RunConfig base, const std::string
 struct MarkovSwitchReport {
   std::string controller;
   double e_qc_resistive = 0.0, e_qc_passive = 0.0;  ///< over the last 10 s of each phase
-  double max_error_after_jump = 0.0;                 ///< max |F_d - F_s| in the 2 s after it
-  double max_error_before_jump = 0.0;                ///< the same in the 2 s before
+  double max_error_after_jump = 0.0;                ///< max |F_d - F_s| in the 2 s after it
+  double max_error_before_jump = 0.0;               ///< the same in the 2 s before
   double detection_delay = 0.0;  ///< first passive decision after the jump [s] (NaN if none)
   SrparTrace trace;
 };

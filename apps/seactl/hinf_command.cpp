@@ -2,11 +2,11 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <numbers>
 
 #include "commands.h"
 #include "json_writer.h"
+#include "output_file.h"
 #include "seactl/config/config_error.h"
 #include "seactl/control/discrete_filter.h"
 #include "seactl/model/state_space.h"
@@ -54,20 +54,12 @@ int design_hinf(const Args& args) {
     j.key("out").value(args.out).end();
     std::printf("%s\n", j.str().c_str());
   } else {
-    std::printf("%s: order %ld, T_s = %g s; max |pole| %.9f; |K| at 0.01 Hz %.6g; discrete vs "
-                "partial-fraction ZOH of K_c(s): worst relative error %.2e\n",
-                c.name.c_str(), static_cast<long>(disc.a.rows()), ts, max_pole, dc_check, worst);
+    std::printf(
+        "%s: order %ld, T_s = %g s; max |pole| %.9f; |K| at 0.01 Hz %.6g; discrete vs "
+        "partial-fraction ZOH of K_c(s): worst relative error %.2e\n",
+        c.name.c_str(), static_cast<long>(disc.a.rows()), ts, max_pole, dc_check, worst);
   }
-  if (!args.out.empty()) {
-    std::ofstream out(args.out);
-    out << discrete_filter_yaml(c, disc, ts);
-    if (!out) {
-      std::fprintf(stderr, "seactl: cannot write %s\n", args.out.c_str());
-      return kExitBadInput;
-    }
-    if (!args.json) std::printf("  wrote %s\n", args.out.c_str());
-  }
-  return kExitOk;
+  return write_output_file(args.out, discrete_filter_yaml(c, disc, ts), args.json);
 }
 
 }  // namespace seactl::apps

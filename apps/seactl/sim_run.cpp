@@ -4,21 +4,21 @@
 
 #include <algorithm>
 #include <atomic>
-#include <csignal>
-#include <thread>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <sstream>
+#include <thread>
 
 #include "json_writer.h"
 #include "seactl/control/srpar_controller.h"
+#include "seactl/hal/sim/rotary_sim_backend.h"
+#include "seactl/hal/sim/srpar_sim_backend.h"
 #include "seactl/loop/fixed_rate_executor.h"
 #include "seactl/loop/rig_limits.h"
 #include "seactl/loop/srpar_rig_loop.h"
 #include "telemetry_runtime.h"
-#include "seactl/hal/sim/rotary_sim_backend.h"
-#include "seactl/hal/sim/srpar_sim_backend.h"
 
 namespace seactl::apps {
 namespace {
@@ -154,7 +154,8 @@ bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
     while (!live.done.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
       if (tty) {
-        std::fprintf(stderr, "\r  t %7.2f s  F_d %7.1f N  F_s %7.1f N  phi_l %+.3f rad  mode %-9s  %s ",
+        std::fprintf(stderr,
+                     "\r  t %7.2f s  F_d %7.1f N  F_s %7.1f N  phi_l %+.3f rad  mode %-9s  %s ",
                      static_cast<double>(live.cycle.load()) / rc.loop.rate_hz,
                      live.force_reference.load(), live.force.load(), live.angle.load(),
                      std::string(mode_name(static_cast<OperationMode>(live.mode.load()))).c_str(),
@@ -294,8 +295,8 @@ std::string summary_text(const RunSummary& s) {
                   s.compute.p99 / 1e3, s.compute.p999 / 1e3, s.compute.max / 1e3);
     row("compute time", b);
     row("supervisor", s.supervisor);
-    row("telemetry published (dropped)", std::to_string(s.telemetry_published) + " (" +
-                                             std::to_string(s.telemetry_drops) + ")");
+    row("telemetry published (dropped)",
+        std::to_string(s.telemetry_published) + " (" + std::to_string(s.telemetry_drops) + ")");
   }
   row("command limited by the drive", std::to_string(s.command_limited_cycles) + " cycles");
   row("HAL errors", std::to_string(s.hal_errors));
@@ -325,8 +326,8 @@ std::string summary_text(const RunSummary& s) {
     row("link encoder max error", num(s.link_angle_estimate_max_error, "rad"));
   }
   row("result", !s.stop_reason.empty() ? "stopped: " + s.stop_reason
-                : s.interrupted ? "interrupted by a signal, safe stop completed"
-                                : "completed");
+                : s.interrupted        ? "interrupted by a signal, safe stop completed"
+                                       : "completed");
   return os.str();
 }
 
@@ -343,8 +344,8 @@ std::string summary_json(const RunSummary& s) {
     j.key("clock").value(s.clock);
     j.key("overruns").value(static_cast<long long>(s.overruns));
     j.key("skipped").value(static_cast<long long>(s.skipped));
-    for (const auto& [name, st] : {std::pair{"wake_latency_ns", s.wake_latency},
-                                   std::pair{"compute_ns", s.compute}}) {
+    for (const auto& [name, st] :
+         {std::pair{"wake_latency_ns", s.wake_latency}, std::pair{"compute_ns", s.compute}}) {
       j.key(name).object();
       j.key("p50").value(static_cast<long long>(st.p50));
       j.key("p99").value(static_cast<long long>(st.p99));

@@ -29,9 +29,9 @@ struct RunSummary {
   std::string supervisor;  ///< what latched the stop
   std::uint64_t telemetry_published = 0, telemetry_drops = 0;
   // SRPAR
-  double max_abs_spring_force = 0.0;                    ///< true F_s [N]
-  double force_estimate_rms_error = 0.0;                ///< estimate from the sensors vs truth [N]
-  double force_tracking_rms_error = 0.0;  ///< F_d - F_s (measured) [N], closed loop
+  double max_abs_spring_force = 0.0;       ///< true F_s [N]
+  double force_estimate_rms_error = 0.0;   ///< estimate from the sensors vs truth [N]
+  double force_tracking_rms_error = 0.0;   ///< F_d - F_s (measured) [N], closed loop
   std::uint64_t force_limited_cycles = 0;  ///< the force law at M_u
   double detector_agreement = 0.0;  ///< share of cycles the detector named the patient's mode
   double ankle_angle_min = 0.0, ankle_angle_max = 0.0;  ///< true phi_l [rad]

@@ -33,7 +33,7 @@ class TelemetryRuntime {
     channels_ = std::make_unique<telemetry::TelemetryChannels>();
     sink_ = std::make_unique<ChannelsSink>(*channels_);
     publisher_ = std::make_unique<telemetry::LcmTelemetryPublisher>(rc.telemetry.url,
-                                                                     rc.telemetry.channel_prefix);
+                                                                    rc.telemetry.channel_prefix);
     thread_ = std::make_unique<telemetry::TelemetryThread>(*channels_, *publisher_);
   }
   telemetry::TelemetrySink* sink() { return sink_.get(); }
@@ -45,9 +45,9 @@ class TelemetryRuntime {
   }
   std::uint64_t published() const { return thread_ ? thread_->published() : 0; }
   std::uint64_t drops() const {
-    return channels_ ? channels_->sample_drops() + channels_->status_drops() +
-                           channels_->event_drops()
-                     : 0;
+    return channels_
+               ? channels_->sample_drops() + channels_->status_drops() + channels_->event_drops()
+               : 0;
   }
 
  private:

@@ -44,20 +44,19 @@ RrDmjlsMode explicit_mode(const Node& md) {
 
 }  // namespace
 
-RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
-                                  const SrparPlatform* platform, const Patient* patient) {
+RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const SrparPlatform* platform,
+                                  const Patient* patient) {
   const Node root = Node::load_file(file);
   RrDmjlsDesign d;
   d.file = file;
   d.plant = root.choice("plant", {"srpar", "explicit"});
   RrDmjlsProblem& pr = d.problem;
   if (d.plant == "srpar") {
-    root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda",
-                      "terminal_p", "tolerance", "max_iterations", "weights", "uncertainty"});
+    root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",
+                      "tolerance", "max_iterations", "weights", "uncertainty"});
     d.platform_file = root.path("platform");
     d.patient_file = root.path("patient");
-    const SrparPlatform own_platform =
-        platform ? *platform : load_srpar_platform(d.platform_file);
+    const SrparPlatform own_platform = platform ? *platform : load_srpar_platform(d.platform_file);
     const Patient own_patient =
         patient ? *patient : load_patient(d.patient_file, own_platform.sample_time);
     const Node dm = root.at("design_model");
@@ -65,19 +64,18 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
     d.reading = dm.choice("reading", {"velocity_source", "paper_eq27"}) == "velocity_source"
                     ? SrparDesignReading::kVelocitySource
                     : SrparDesignReading::kPaperEq27;
-    d.discretization =
-        dm.choice("discretization", {"exact_zoh_joint", "omega_series_printed"}) ==
-                "exact_zoh_joint"
-            ? SrparDiscretization::kExactZohJoint
-            : SrparDiscretization::kOmegaSeriesPrinted;
+    d.discretization = dm.choice("discretization", {"exact_zoh_joint", "omega_series_printed"}) ==
+                               "exact_zoh_joint"
+                           ? SrparDiscretization::kExactZohJoint
+                           : SrparDiscretization::kOmegaSeriesPrinted;
     InputsHash hash;
     hash.add(std::string("srpar"));
-    for (double v : {own_platform.sample_time, own_platform.pulley_ratio, own_platform.screw_lead,
-                     own_platform.jacobian, own_platform.nut_mass, own_platform.nut_damping,
-                     own_platform.pulley_inertia, own_platform.pulley_damping,
-                     own_platform.motor_inertia, own_platform.motor_damping,
-                     own_platform.torque_constant, own_platform.spring_stiffness,
-                     own_platform.platform_inertia, own_platform.platform_damping}) {
+    for (double v :
+         {own_platform.sample_time, own_platform.pulley_ratio, own_platform.screw_lead,
+          own_platform.jacobian, own_platform.nut_mass, own_platform.nut_damping,
+          own_platform.pulley_inertia, own_platform.pulley_damping, own_platform.motor_inertia,
+          own_platform.motor_damping, own_platform.torque_constant, own_platform.spring_stiffness,
+          own_platform.platform_inertia, own_platform.platform_damping}) {
       hash.add(v);
     }
     for (const AnkleImpedance& a : own_patient.modes) {
@@ -99,9 +97,9 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
     for (OperationMode mode : kAllOperationModes) {
       const Node u = unc.at(mode_name(mode));
       u.expect_keys({"h", "e_f", "e_b"});
-      const SrparDiscreteModel dmod = srpar_discrete_model(
-          srpar_design_model(own_platform, own_patient.mode(mode), d.reading),
-          own_platform.sample_time, d.discretization);
+      const SrparDiscreteModel dmod =
+          srpar_discrete_model(srpar_design_model(own_platform, own_patient.mode(mode), d.reading),
+                               own_platform.sample_time, d.discretization);
       RrDmjlsMode m;
       m.f = dmod.f;
       m.b = dmod.b;
@@ -121,8 +119,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
     pr.transition = own_patient.transition_matrix;
     d.inputs_hash = hash.value();
   } else {
-    root.expect_keys({"plant", "transition_matrix", "modes", "mu", "lambda", "tolerance",
-                      "max_iterations"});
+    root.expect_keys(
+        {"plant", "transition_matrix", "modes", "mu", "lambda", "tolerance", "max_iterations"});
     const Node modes = root.at("modes");
     modes.expect_sequence();
     for (std::size_t i = 0; i < modes.size(); ++i) {
@@ -135,7 +133,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
     InputsHash hash;
     hash.add(std::string("explicit"));
     for (const RrDmjlsMode& m : pr.modes) {
-      for (const Eigen::MatrixXd* x : {&m.f, &m.b, &m.h, &m.e_f, &m.e_b, &m.q, &m.r, &m.p_terminal}) {
+      for (const Eigen::MatrixXd* x :
+           {&m.f, &m.b, &m.h, &m.e_f, &m.e_b, &m.q, &m.r, &m.p_terminal}) {
         hash.add(*x);
       }
     }

@@ -221,8 +221,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   sup.expect_keys({"stale_cycles", "stop_timeout", "standstill_velocity"});
   rc.supervisor.stale_cycles = static_cast<int>(sup.integer("stale_cycles", 1, 1000));
   rc.supervisor.stop_timeout = sup.number("stop_timeout", Range::closed(0.001, 10.0, "s"));
-  rc.supervisor.standstill_velocity =
-      sup.number("standstill_velocity", Range::positive("rad/s"));
+  rc.supervisor.standstill_velocity = sup.number("standstill_velocity", Range::positive("rad/s"));
 
   const Node tel = root.at("telemetry");
   tel.expect_keys({"enabled", "url", "channel_prefix", "accept_commands"});
@@ -236,8 +235,9 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   rc.telemetry.accept_commands = tel.boolean("accept_commands");
   if (rc.telemetry.accept_commands) {
     tel.at("accept_commands")
-        .fail_expected("false: seactl does not take commands over LCM yet, and a rehabilitation "
-                       "robot must not move because a network message said so");
+        .fail_expected(
+            "false: seactl does not take commands over LCM yet, and a rehabilitation "
+            "robot must not move because a network message said so");
   }
 
   double platform_ts = 0.0;

@@ -8,9 +8,12 @@
 #include <stdexcept>
 
 #include "seactl/config/config_node.h"
+#include "seactl/config/number_text.h"
 #include "seactl/config/rrdmjls_design_config.h"
 
 namespace seactl {
+
+using config::exact_text;
 
 DiscreteFilter::DiscreteFilter(const StateSpace& m, double output_limit)
     : d_(m.d), limit_(output_limit) {
@@ -83,14 +86,6 @@ std::string continuous_controller_hash(const ContinuousControllerFile& c) {
   return config::hash_string(h.value());
 }
 
-namespace {
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-}  // namespace
-
 std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateSpace& d,
                                  double ts) {
   std::ostringstream os;
@@ -100,26 +95,26 @@ std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateS
      << "# motor velocity command [rad/s] out.\n";
   os << "kind: discrete_filter\nname: " << c.name << "\n";
   os << "source_hash: \"" << continuous_controller_hash(c) << "\"\n";
-  os << "sample_time: " << num(ts) << "\n";
-  os << "output_limit: " << num(c.output_limit) << "\n";
+  os << "sample_time: " << exact_text(ts) << "\n";
+  os << "output_limit: " << exact_text(c.output_limit) << "\n";
   os << "a:\n";
   for (Eigen::Index i = 0; i < d.a.rows(); ++i) {
     os << "  - [";
-    for (Eigen::Index j = 0; j < d.a.cols(); ++j) os << (j ? ", " : "") << num(d.a(i, j));
+    for (Eigen::Index j = 0; j < d.a.cols(); ++j) os << (j ? ", " : "") << exact_text(d.a(i, j));
     os << "]\n";
   }
   os << "b: [";
-  for (Eigen::Index i = 0; i < d.b.size(); ++i) os << (i ? ", " : "") << num(d.b(i));
+  for (Eigen::Index i = 0; i < d.b.size(); ++i) os << (i ? ", " : "") << exact_text(d.b(i));
   os << "]\nc: [";
-  for (Eigen::Index i = 0; i < d.c.size(); ++i) os << (i ? ", " : "") << num(d.c(i));
-  os << "]\nd: " << num(d.d) << "\n";
+  for (Eigen::Index i = 0; i < d.c.size(); ++i) os << (i ? ", " : "") << exact_text(d.c(i));
+  os << "]\nd: " << exact_text(d.d) << "\n";
   return os.str();
 }
 
 DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, double ts) {
   const config::Node root = config::Node::load_file(file);
-  root.expect_keys({"kind", "name", "source_hash", "sample_time", "output_limit", "a", "b", "c",
-                    "d"});
+  root.expect_keys(
+      {"kind", "name", "source_hash", "sample_time", "output_limit", "a", "b", "c", "d"});
   root.choice("kind", {"discrete_filter"});
   DiscreteFilterFile f;
   f.name = root.string("name");
@@ -127,7 +122,8 @@ DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, doubl
   f.sample_time = root.number("sample_time", config::Range::positive("s"));
   if (std::abs(f.sample_time - ts) > 1e-12) {
     root.at("sample_time")
-        .fail_expected(num(ts) + " s, the loop's sample time (re-run seactl design hinf --c2d)");
+        .fail_expected(exact_text(ts) +
+                       " s, the loop's sample time (re-run seactl design hinf --c2d)");
   }
   f.output_limit = root.number("output_limit", config::Range::positive("rad/s"));
   const std::vector<double> b = root.numbers("b", 0, config::Range::any(""));
@@ -137,8 +133,8 @@ DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, doubl
   }
   f.model.a = root.matrix("a", n, n, config::Range::any(""));
   f.model.b = Eigen::Map<const Eigen::VectorXd>(b.data(), n);
-  const std::vector<double> c = root.numbers("c", static_cast<std::size_t>(n),
-                                             config::Range::any(""));
+  const std::vector<double> c =
+      root.numbers("c", static_cast<std::size_t>(n), config::Range::any(""));
   f.model.c = Eigen::Map<const Eigen::RowVectorXd>(c.data(), n);
   f.model.d = root.number("d", config::Range::any(""));
   // A filter that is not stable on its own (beyond a pure integrator at z = 1) is a bad file.

@@ -50,7 +50,8 @@ Eigen::MatrixXd common_uncontrollable_invariants(const std::vector<Eigen::Matrix
   }
   Eigen::MatrixXd basis(n, static_cast<Eigen::Index>(null.size()));
   for (std::size_t j = 0; j < null.size(); ++j) {
-    basis.col(static_cast<Eigen::Index>(j)) = (d.asDiagonal() * svd.matrixV().col(null[j])).normalized();
+    basis.col(static_cast<Eigen::Index>(j)) =
+        (d.asDiagonal() * svd.matrixV().col(null[j])).normalized();
   }
   return basis;
 }

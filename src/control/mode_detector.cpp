@@ -5,9 +5,8 @@
 
 namespace seactl {
 
-ModeDetector::ModeDetector(const config::ModeDetectorSpec& spec,
-                           const Eigen::Matrix3d& transition, double sample_time,
-                           OperationMode initial)
+ModeDetector::ModeDetector(const config::ModeDetectorSpec& spec, const Eigen::Matrix3d& transition,
+                           double sample_time, OperationMode initial)
     : spec_(spec),
       transition_(transition),
       rho_(2.0 * std::numbers::pi * spec.cutoff_frequency * sample_time),

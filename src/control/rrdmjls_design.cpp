@@ -25,8 +25,8 @@ std::string validate_rrdmjls(const RrDmjlsProblem& pr) {
   if (pr.modes.empty()) return "no modes";
   const auto s = static_cast<Eigen::Index>(pr.modes.size());
   if (pr.transition.rows() != s || pr.transition.cols() != s) {
-    return "transition matrix is " + dims(pr.transition) + ", expected " + std::to_string(s) +
-           "x" + std::to_string(s);
+    return "transition matrix is " + dims(pr.transition) + ", expected " + std::to_string(s) + "x" +
+           std::to_string(s);
   }
   for (Eigen::Index i = 0; i < s; ++i) {
     if ((pr.transition.row(i).array() < 0.0).any() ||
@@ -56,8 +56,8 @@ std::string validate_rrdmjls(const RrDmjlsProblem& pr) {
     }
     const double bound = pr.mu * (md.h.transpose() * md.h).operatorNorm();
     if (!(pr.lambda > bound)) {
-      return w + "lambda = " + std::to_string(pr.lambda) + " must exceed ||mu H^T H|| = " +
-             std::to_string(bound) + " (Eq. 44)";
+      return w + "lambda = " + std::to_string(pr.lambda) +
+             " must exceed ||mu H^T H|| = " + std::to_string(bound) + " (Eq. 44)";
     }
   }
   return "";
@@ -71,8 +71,7 @@ RrDmjlsStep rrdmjls_step(const RrDmjlsMode& md, const Eigen::MatrixXd& psi, doub
   const Eigen::Index nl = n + l;
   // Auxiliary matrices of Eq. 44. B-hat is [B; E_B] (printed [B; B], DESIGN.md errata).
   Eigen::MatrixXd w = Eigen::MatrixXd::Zero(nl, nl);
-  w.topLeftCorner(n, n) =
-      Eigen::MatrixXd::Identity(n, n) / mu - md.h * md.h.transpose() / lambda;
+  w.topLeftCorner(n, n) = Eigen::MatrixXd::Identity(n, n) / mu - md.h * md.h.transpose() / lambda;
   w.bottomRightCorner(l, l) = Eigen::MatrixXd::Identity(l, l) / lambda;
   Eigen::MatrixXd i_hat = Eigen::MatrixXd::Zero(nl, n);
   i_hat.topRows(n).setIdentity();
@@ -133,8 +132,7 @@ RrDmjlsSolution solve_rrdmjls(const RrDmjlsProblem& pr) {
     for (std::size_t i = 0; i < s; ++i) {
       Eigen::MatrixXd psi = Eigen::MatrixXd::Zero(sol.p[0].rows(), sol.p[0].cols());
       for (std::size_t j = 0; j < s; ++j) {
-        psi += pr.transition(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) *
-               sol.p[j];
+        psi += pr.transition(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) * sol.p[j];
       }
       RrDmjlsStep st = rrdmjls_step(pr.modes[i], psi, pr.mu, pr.lambda);
       change = std::max(change, (st.p - sol.p[i]).norm() / st.p.norm());

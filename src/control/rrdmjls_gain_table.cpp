@@ -4,18 +4,11 @@
 #include <sstream>
 
 #include "seactl/config/config_node.h"
+#include "seactl/config/number_text.h"
 
 namespace seactl {
-namespace {
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
-}  // namespace
-
+using config::exact_text;
 std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol,
                                     const MjlsStabilityReport& st) {
   std::ostringstream os;
@@ -33,18 +26,18 @@ std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& d, const RrDmjl
   for (std::size_t i = 0; i < d.mode_names.size(); ++i) {
     os << "  " << d.mode_names[i] << ": [";
     for (Eigen::Index j = 0; j < sol.k[i].cols(); ++j) {
-      os << (j ? ", " : "") << num(sol.k[i](0, j));
+      os << (j ? ", " : "") << exact_text(sol.k[i](0, j));
     }
     os << "]\n";
   }
   os << "convergence:\n"
      << "  converged: " << (sol.converged ? "true" : "false") << "\n"
      << "  iterations: " << sol.iterations << "\n"
-     << "  final_relative_change: " << num(sol.final_change) << "\n"
-     << "  tolerance: " << num(d.problem.tolerance) << "\n";
+     << "  final_relative_change: " << exact_text(sol.final_change) << "\n"
+     << "  tolerance: " << exact_text(d.problem.tolerance) << "\n";
   os << "mean_square_stability:\n"
-     << "  reduced_radius: " << num(st.reduced_radius) << "\n"
-     << "  full_radius: " << num(st.full_radius) << "\n"
+     << "  reduced_radius: " << exact_text(st.reduced_radius) << "\n"
+     << "  full_radius: " << exact_text(st.full_radius) << "\n"
      << "  removed_states: " << st.removed_states << "\n";
   return os.str();
 }
@@ -52,8 +45,8 @@ std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& d, const RrDmjl
 RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
                                          const std::string& expected_hash) {
   const config::Node root = config::Node::load_file(file);
-  root.expect_keys({"kind", "inputs_hash", "reading", "gains", "convergence",
-                    "mean_square_stability"});
+  root.expect_keys(
+      {"kind", "inputs_hash", "reading", "gains", "convergence", "mean_square_stability"});
   root.choice("kind", {"rrdmjls_gain_table"});
   RrDmjlsGainTable t;
   t.inputs_hash = root.string("inputs_hash");

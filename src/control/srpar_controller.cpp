@@ -37,8 +37,7 @@ const SrparControlOutput& SrparController::step(const SrparSensorReadings& in) {
   }
   // Markov mode: the detector's decision, or held.
   const OperationMode previous = out_.mode;
-  out_.mode = use_detector_ ? detector_.step(e.ankle_velocity, e.ankle_angle)
-                                              : spec_.initial_mode;
+  out_.mode = use_detector_ ? detector_.step(e.ankle_velocity, e.ankle_angle) : spec_.initial_mode;
   out_.mode_changed = out_.mode != previous;
   // Outer law.
   if (impedance_) {

@@ -13,7 +13,8 @@ SupervisorLimits srpar_supervisor_limits(const config::RunConfig& rc) {
   l.motor_speed = r.platform.drive.max_speed;
   l.command = r.platform.drive.max_speed;
   l.stale_cycles = rc.supervisor.stale_cycles;
-  l.stop_timeout_cycles = static_cast<int>(std::lround(rc.supervisor.stop_timeout * rc.loop.rate_hz));
+  l.stop_timeout_cycles =
+      static_cast<int>(std::lround(rc.supervisor.stop_timeout * rc.loop.rate_hz));
   l.standstill_velocity = rc.supervisor.standstill_velocity;
   return l;
 }

@@ -21,11 +21,11 @@ SrparContinuousModel srpar_design_model(const config::SrparPlatform& p,
   m.ba(2) = 1.0;  // d phi_m = w_m
   if (reading == SrparDesignReading::kVelocitySource) {
     m.fa(0, 2) = kh * ks / (a * jl);
-    m.fa(1, 0) = 1.0;               // dF_s = s_l + K_s/(rho N_p) w_m
+    m.fa(1, 0) = 1.0;  // dF_s = s_l + K_s/(rho N_p) w_m
     m.ba(1) = ks / a;
     m.fa(3, 0) = -1.0 / (ks * jac);  // w_l = -s_l / (K_s J)
   } else {
-    m.fa(0, 2) = ks / (a * jl);      // as the paper computed it: no K_h
+    m.fa(0, 2) = ks / (a * jl);  // as the paper computed it: no K_h
     m.ba(0) = ks * cl / (a * jl);
     m.fa(1, 0) = 1.0;                // dF_s is the state itself
     m.fa(3, 0) = -1.0 / (ks * jac);  // w_l = -(K_s J)^-1 dF_s + (rho N_p J)^-1 w_m, Eq. 21

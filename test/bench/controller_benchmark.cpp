@@ -30,8 +30,6 @@ BENCHMARK(BM_RrDmjlsImpedanceStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 
-
-
 // ---- The loop around the control law (issue: loop overhead < 2 us, telemetry push < 200 ns).
 
 #include <array>
@@ -50,7 +48,8 @@ namespace {
 class InstantBackend final : public hal::HardwareBackend {
  public:
   InstantBackend()
-      : pot_("pot", hal::LogTaperCalibration(5.0, 0.01, 10.0)), components_{&drive_, &enc_, &pot_} {}
+      : pot_("pot", hal::LogTaperCalibration(5.0, 0.01, 10.0)),
+        components_{&drive_, &enc_, &pot_} {}
   hal::Drive& drive() override { return drive_; }
   hal::EncoderReader& motor_encoder() override { return enc_; }
   hal::PotentiometerReader* spring_potentiometer() override { return &pot_; }

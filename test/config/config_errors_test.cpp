@@ -115,14 +115,15 @@ INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes)
                          });
 
 TEST(ConfigDefaults, ShippedRunFilesLoad) {
-  for (const char* f :
-       {"srpar/run_default.yaml", "srpar/run_open_loop.yaml", "srpar/run_markov.yaml", "fourbythree/run_default.yaml"}) {
+  for (const char* f : {"srpar/run_default.yaml", "srpar/run_open_loop.yaml",
+                        "srpar/run_markov.yaml", "fourbythree/run_default.yaml"}) {
     EXPECT_NO_THROW(load_run_config(std::string(SEACTL_CONFIG_DIR) + "/" + f)) << f;
   }
 }
 
 TEST(ConfigDefaults, Table1IsLoadedAsPrinted) {
-  const RunConfig rc = load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_open_loop.yaml");
+  const RunConfig rc =
+      load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_open_loop.yaml");
   ASSERT_TRUE(rc.srpar);
   const SrparPlatform& p = rc.srpar->platform;
   EXPECT_DOUBLE_EQ(p.spring_stiffness, 320000.0);

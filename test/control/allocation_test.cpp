@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "../../apps/seactl/telemetry_runtime.h"
 #include "../sim/rig_fixtures.h"
 #include "seactl/control/srpar_controller.h"
 #include "seactl/hal/sim/srpar_sim_backend.h"
@@ -13,7 +14,6 @@
 #include "seactl/telemetry/memory_telemetry_publisher.h"
 #include "seactl/telemetry/telemetry_channels.h"
 #include "seactl/telemetry/telemetry_thread.h"
-#include "../../apps/seactl/telemetry_runtime.h"
 
 namespace {
 thread_local bool g_armed = false;  // per thread: only the real-time thread is watched
@@ -69,8 +69,8 @@ void expect_no_allocation(config::RunConfig rc) {
 }
 
 TEST(RealTimePath, SrparControllerStepAllocatesNothing) {
-  config::RunConfig rc = config::load_run_config(std::string(SEACTL_CONFIG_DIR) +
-                                                 "/srpar/run_default.yaml");
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
   expect_no_allocation(rc);  // RR-DMJLS, impedance, detector
   rc.controller.reference = "force";
   rc.controller.force_reference.type = SignalProfile::Type::kSine;
@@ -83,8 +83,8 @@ TEST(RealTimePath, SrparControllerStepAllocatesNothing) {
 TEST(RealTimePath, RigLoopCycleWithTelemetryAllocatesNothing) {
   // The whole cycle (HAL read, supervisor, controller, HAL write, sync, telemetry push) with the
   // telemetry thread publishing concurrently: only the loop's thread is watched.
-  config::RunConfig rc = config::load_run_config(std::string(SEACTL_CONFIG_DIR) +
-                                                 "/srpar/run_default.yaml");
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
   hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
   SrparController controller(*rc.srpar, rc.controller);
   loop::Supervisor supervisor(loop::srpar_supervisor_limits(rc));

@@ -24,9 +24,9 @@ TEST(C2d, BalancedRealizationKeepsTheTransferFunction) {
     const std::complex<double> s(0.0, 2.0 * std::numbers::pi * f);
     const Eigen::MatrixXcd m =
         s * Eigen::MatrixXcd::Identity(4, 4) - ss.a.cast<std::complex<double>>();
-    const std::complex<double> g =
-        (ss.c.cast<std::complex<double>>() * m.partialPivLu().solve(ss.b.cast<std::complex<double>>()))(0) +
-        ss.d;
+    const std::complex<double> g = (ss.c.cast<std::complex<double>>() *
+                                    m.partialPivLu().solve(ss.b.cast<std::complex<double>>()))(0) +
+                                   ss.d;
     EXPECT_LT(std::abs(g - k.eval(s)) / std::abs(k.eval(s)), 1e-9) << f << " Hz";
   }
 }

@@ -1,8 +1,8 @@
-#include "seactl/control/rrdmjls_force_controller.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "seactl/control/rrdmjls_force_controller.h"
 
 namespace seactl {
 namespace {

@@ -8,9 +8,7 @@
 namespace seactl {
 namespace {
 
-config::ModeDetectorSpec table1_spec(double dwell) {
-  return {0.1, 1.0, 2.0, 0.1, dwell};
-}
+config::ModeDetectorSpec table1_spec(double dwell) { return {0.1, 1.0, 2.0, 0.1, dwell}; }
 
 Eigen::Matrix3d eq36() {
   Eigen::Matrix3d p;
@@ -35,9 +33,9 @@ TEST(ModeDetector, Eq37WithTable1Numbering) {
   for (int k = 0; k < 30000; ++k) d.step(4.0, 0.2);  // w^f -> 4 > 2
   EXPECT_EQ(d.mode(), OperationMode::kPassive);
   for (int k = 0; k < 60000; ++k) d.step(0.0, 0.0);  // slow, neutral: Eq. 37 says fixed...
-  EXPECT_EQ(d.mode(), OperationMode::kPassive);     // ...but P(passive -> fixed) = 0
+  EXPECT_EQ(d.mode(), OperationMode::kPassive);      // ...but P(passive -> fixed) = 0
   for (int k = 0; k < 10; ++k) d.step(0.0, 0.3);
-  EXPECT_EQ(d.mode(), OperationMode::kResistive);   // P(passive -> resistive) = 0.1 > 0
+  EXPECT_EQ(d.mode(), OperationMode::kResistive);  // P(passive -> resistive) = 0.1 > 0
 }
 
 TEST(ModeDetector, DwellTimeStopsChatter) {

@@ -1,7 +1,5 @@
 // The RR-DMJLS recursion (Eq. 43) against Table 2, against its mu -> infinity limit (Eq. 45),
 // and, where the gains do not collapse, against an independent solution.
-#include "seactl/control/rrdmjls_design.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -10,14 +8,14 @@
 
 #include "seactl/config/rrdmjls_design_config.h"
 #include "seactl/control/mjls_stability.h"
+#include "seactl/control/rrdmjls_design.h"
 #include "seactl/control/rrdmjls_gain_table.h"
 
 namespace seactl {
 namespace {
 
 config::RrDmjlsDesign paper_design() {
-  return config::load_rrdmjls_design(std::string(SEACTL_CONFIG_DIR) +
-                                     "/srpar/design_rrdmjls.yaml");
+  return config::load_rrdmjls_design(std::string(SEACTL_CONFIG_DIR) + "/srpar/design_rrdmjls.yaml");
 }
 
 TEST(RrDmjls, ReproducesTable2) {
@@ -194,11 +192,13 @@ TEST(MeanSquareStability, SrparClosedLoopOnTheReducedState) {
     f.push_back(m.f);
     b.push_back(m.b);
   }
-  const MjlsStabilityReport rep = closed_loop_mean_square_stability(f, b, sol.k, d.problem.transition);
-  std::printf("[ measured ] MSS spectral radius: full %.12f, reduced %.6f (removed %d); per mode "
-              "%.6f %.6f %.6f\n",
-              rep.full_radius, rep.reduced_radius, rep.removed_states, rep.mode_radii[0],
-              rep.mode_radii[1], rep.mode_radii[2]);
+  const MjlsStabilityReport rep =
+      closed_loop_mean_square_stability(f, b, sol.k, d.problem.transition);
+  std::printf(
+      "[ measured ] MSS spectral radius: full %.12f, reduced %.6f (removed %d); per mode "
+      "%.6f %.6f %.6f\n",
+      rep.full_radius, rep.reduced_radius, rep.removed_states, rep.mode_radii[0], rep.mode_radii[1],
+      rep.mode_radii[2]);
   // The redundant phi_l leaves an eigenvalue at exactly 1 in the full state...
   EXPECT_EQ(rep.removed_states, 1);
   EXPECT_NEAR(rep.full_radius, 1.0, 1e-9);
@@ -221,8 +221,9 @@ namespace {
 
 TEST(ShippedFiles, GainTableIsWhatTheDesignGives) {
   const config::RrDmjlsDesign d = paper_design();
-  const RrDmjlsGainTable t = load_rrdmjls_gain_table(
-      std::string(SEACTL_CONFIG_DIR) + "/srpar/gains_rrdmjls.yaml", config::hash_string(d.inputs_hash));
+  const RrDmjlsGainTable t =
+      load_rrdmjls_gain_table(std::string(SEACTL_CONFIG_DIR) + "/srpar/gains_rrdmjls.yaml",
+                              config::hash_string(d.inputs_hash));
   const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
   for (std::size_t i = 0; i < 3; ++i) {
     for (int j = 0; j < 5; ++j) {

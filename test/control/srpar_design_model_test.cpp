@@ -43,15 +43,16 @@ TEST(SrparDesignModel, PaperReadingReproducesEq27) {
   EXPECT_NEAR(d.b(2), 0.001, 1e-12);
   EXPECT_NEAR(d.b(3), 6e-6, 0.5e-6);
   EXPECT_NEAR(d.b(4), -2e-6, 0.5e-6);  // only when x_int is discretized with the plant
-  std::printf("[ measured ] Eq. 27 reading: F(1,1..3) = %.4f %.3f %.4f, B = %.4f %.2e %.2e %.2e "
-              "%.2e\n",
-              d.f(0, 0), d.f(0, 1), d.f(0, 2), d.b(0), d.b(1), d.b(2), d.b(3), d.b(4));
+  std::printf(
+      "[ measured ] Eq. 27 reading: F(1,1..3) = %.4f %.3f %.4f, B = %.4f %.2e %.2e %.2e "
+      "%.2e\n",
+      d.f(0, 0), d.f(0, 1), d.f(0, 2), d.b(0), d.b(1), d.b(2), d.b(3), d.b(4));
 
   // The physical reading has K_h = 20 times the paper's F_a(1,3).
   const SrparContinuousModel v = srpar_design_model(s.p(), s.mode(OperationMode::kPassive),
                                                     SrparDesignReading::kVelocitySource);
-  const SrparContinuousModel pc = srpar_design_model(s.p(), s.mode(OperationMode::kPassive),
-                                                     SrparDesignReading::kPaperEq27);
+  const SrparContinuousModel pc =
+      srpar_design_model(s.p(), s.mode(OperationMode::kPassive), SrparDesignReading::kPaperEq27);
   EXPECT_NEAR(v.fa(0, 2) / pc.fa(0, 2), 20.0, 1e-12);
   // The printed augmentation [F_a,k 0; C_a T_s 1] leaves B(5) = 0: Eq. 27's -2e-6 rules it out.
   const SrparDiscreteModel printed = srpar_discrete_model(
@@ -73,11 +74,12 @@ TEST(SrparDesignModel, VelocitySourceModelHasThePhysicalTransferFunction) {
     const double kh = s.mode(mode).stiffness;
     for (double f : {0.1, 1.0, 10.0, 100.0}) {
       const std::complex<double> sj(0.0, 2.0 * std::numbers::pi * f);
-      const Eigen::Matrix4cd a_c = sj * Eigen::Matrix4cd::Identity() - m.fa.cast<std::complex<double>>();
+      const Eigen::Matrix4cd a_c =
+          sj * Eigen::Matrix4cd::Identity() - m.fa.cast<std::complex<double>>();
       const Eigen::Vector4cd x = a_c.partialPivLu().solve(m.ba.cast<std::complex<double>>());
       const std::complex<double> model = x(1);  // F_s
-      const std::complex<double> physics =
-          ks / (a * sj) * (jl * sj * sj + cl * sj + kh) / (jl * sj * sj + cl * sj + kh + ks * j * j);
+      const std::complex<double> physics = ks / (a * sj) * (jl * sj * sj + cl * sj + kh) /
+                                           (jl * sj * sj + cl * sj + kh + ks * j * j);
       EXPECT_LT(std::abs(model - physics) / std::abs(physics), 1e-9)
           << mode_name(mode) << " " << f << " Hz";
     }
@@ -98,9 +100,10 @@ TEST(SrparDesignModel, OmegaSeriesAgainstExactZoh) {
     const DiscreteLinearSystem exact = zoh_discretize(m.fa, m.ba, h);
     const double ea = (series.ad - exact.ad).norm() / exact.ad.norm();
     const double eb = (series.bd - exact.bd).norm() / exact.bd.norm();
-    std::printf("[ measured ] %s: ||F_a T_s|| = %.3g, Omega series vs exact ZOH: Ad %.3g, Bd %.3g "
-                "(relative)\n",
-                std::string(mode_name(mode)).c_str(), (m.fa * h).norm(), ea, eb);
+    std::printf(
+        "[ measured ] %s: ||F_a T_s|| = %.3g, Omega series vs exact ZOH: Ad %.3g, Bd %.3g "
+        "(relative)\n",
+        std::string(mode_name(mode)).c_str(), (m.fa * h).norm(), ea, eb);
     if (mode == OperationMode::kFixed) {
       EXPECT_GT(ea, 1e-6);
       EXPECT_LT(ea, 1e-3);

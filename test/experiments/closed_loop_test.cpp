@@ -27,8 +27,8 @@ TEST_P(ForceSteps, RrDmjlsSettlesOnEveryLevel) {
   const ForceStepReport r = experiment_force_steps(base("run_default.yaml"), "rrdmjls", GetParam());
   ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
   std::printf("[ measured ] RR-DMJLS %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
-              std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0],
-              r.rise_times[1], r.rise_times[2]);
+              std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
+              r.rise_times[2]);
   // Integral action: over the last 0.5 s of each 2.67 s level the mean force is the reference.
   // 1 N covers the ~0.3 N RMS sensor noise averaged over 500 samples and the tail of the
   // slowest closed-loop pole (~4 rad/s, e^-8 of a 100 N step).
@@ -53,8 +53,8 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
   const ForceStepReport r = experiment_force_steps(base("run_hinf.yaml"), "hinf", GetParam());
   ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
   std::printf("[ measured ] H-inf (synthesized) %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
-              std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0],
-              r.rise_times[1], r.rise_times[2]);
+              std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
+              r.rise_times[2]);
   // The plant integrates (a held velocity winds the spring up in every mode with K_h > 0), so the
   // loop is type 1: on each level the error decays. Assert that the last 0.5 s of every level is
   // closer to the reference than its first 0.5 s, and within 2 N in the modes where the filter's
@@ -76,10 +76,11 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
 TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
   const MarkovSwitchReport r = experiment_markov_switch(base("run_default.yaml"), "rrdmjls");
   ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
-  std::printf("[ measured ] RR-DMJLS resistive->passive: e_qc %.2f / %.2f %%, max error %.2f / "
-              "%.2f N before / after, detector delay %.3f s\n",
-              r.e_qc_resistive, r.e_qc_passive, r.max_error_before_jump, r.max_error_after_jump,
-              r.detection_delay);
+  std::printf(
+      "[ measured ] RR-DMJLS resistive->passive: e_qc %.2f / %.2f %%, max error %.2f / "
+      "%.2f N before / after, detector delay %.3f s\n",
+      r.e_qc_resistive, r.e_qc_passive, r.max_error_before_jump, r.max_error_after_jump,
+      r.detection_delay);
   // "Holds": the error after the jump stays within 1.5x (+2 N of noise) of the error before.
   EXPECT_LT(r.max_error_after_jump, 1.5 * r.max_error_before_jump + 2.0);
   EXPECT_LT(r.e_qc_passive, 1.5 * r.e_qc_resistive);
@@ -88,9 +89,10 @@ TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
 TEST(Impedance, PureStiffnessIsRendered) {
   const ImpedanceReport r = experiment_impedance(base("run_default.yaml"), "rrdmjls", 0.0);
   ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
-  std::printf("[ measured ] RR-DMJLS K_v 15, B_v 0: K_r %.2f (%.2f %%) resistive, %.2f (%.2f %%) "
-              "passive\n",
-              r.kr[0], r.e_kv[0], r.kr[1], r.e_kv[1]);
+  std::printf(
+      "[ measured ] RR-DMJLS K_v 15, B_v 0: K_r %.2f (%.2f %%) resistive, %.2f (%.2f %%) "
+      "passive\n",
+      r.kr[0], r.e_kv[0], r.kr[1], r.e_kv[1]);
   // Below the force loop's bandwidth the platform renders tau = K_v phi_e: at 0.25 Hz against a
   // ~0.7 Hz force loop the phase lag keeps K_r within 10 % of K_v.
   for (int p = 0; p < 2; ++p) EXPECT_NEAR(r.kr[p], 15.0, 1.5) << (p ? "passive" : "resistive");

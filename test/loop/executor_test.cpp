@@ -1,8 +1,8 @@
-#include "seactl/loop/fixed_rate_executor.h"
-
 #include <gtest/gtest.h>
 
 #include <vector>
+
+#include "seactl/loop/fixed_rate_executor.h"
 
 namespace seactl::loop {
 namespace {
@@ -92,11 +92,12 @@ TEST(FixedRateExecutor, MonotonicClockKeepsTheGrid) {
     return CycleVerdict::kContinue;
   });
   EXPECT_EQ(last - first, static_cast<std::int64_t>(r.cycles - 1 + r.skipped) * 1'000'000);
-  std::printf("[ measured ] 200 real-time cycles: wake latency p50 %lld ns, p99 %lld ns, max %lld "
-              "ns\n",
-              static_cast<long long>(ex.wake_latency().percentile(0.5)),
-              static_cast<long long>(ex.wake_latency().percentile(0.99)),
-              static_cast<long long>(ex.wake_latency().max()));
+  std::printf(
+      "[ measured ] 200 real-time cycles: wake latency p50 %lld ns, p99 %lld ns, max %lld "
+      "ns\n",
+      static_cast<long long>(ex.wake_latency().percentile(0.5)),
+      static_cast<long long>(ex.wake_latency().percentile(0.99)),
+      static_cast<long long>(ex.wake_latency().max()));
 }
 
 }  // namespace

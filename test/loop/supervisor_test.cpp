@@ -87,81 +87,53 @@ struct Rig {
   }
 };
 
+/// Runs the rig 0.5 s, breaks it with `inject`, and expects `flag` latched within 3 cycles and
+/// a clean safe stop.
+void expect_detected_within_3_cycles(const std::function<void(Rig&)>& inject, std::uint32_t flag) {
+  Rig rig(default_run());
+  ASSERT_EQ(rig.run_until_fault(500), -1);
+  inject(rig);
+  const long injected = static_cast<long>(rig.cycle);
+  const long detected = rig.run_until_fault(100);
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected - injected, 3);
+  EXPECT_TRUE(rig.supervisor.first_faults() & flag) << fault_name(rig.supervisor.first_faults());
+  rig.expect_safe_stop();
+}
+
 TEST(Supervisor, RunsCleanWithoutFaults) {
   Rig rig(default_run());
   EXPECT_EQ(rig.run_until_fault(3000), -1) << fault_name(rig.supervisor.faults());
 }
 
 TEST(Supervisor, StaleEncoderWithin3Cycles) {
-  Rig rig(default_run());
-  rig.run_until_fault(500);
-  rig.hw.encoder_fault = Fault::kFreeze;
-  const long injected = static_cast<long>(rig.cycle);
-  const long detected = rig.run_until_fault(100);
-  ASSERT_GE(detected, 0);
-  EXPECT_LE(detected - injected, 3);
-  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultStaleEncoder);
-  rig.expect_safe_stop();
+  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.encoder_fault = Fault::kFreeze; },
+                                  kFaultStaleEncoder);
 }
 
 TEST(Supervisor, StalePotentiometerWithin3Cycles) {
-  Rig rig(default_run());
-  rig.run_until_fault(500);
-  rig.hw.pot_fault = Fault::kFreeze;
-  const long injected = static_cast<long>(rig.cycle);
-  const long detected = rig.run_until_fault(100);
-  ASSERT_GE(detected, 0);
-  EXPECT_LE(detected - injected, 3);
-  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultStalePotentiometer);
-  rig.expect_safe_stop();
+  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.pot_fault = Fault::kFreeze; },
+                                  kFaultStalePotentiometer);
 }
 
 TEST(Supervisor, StaleDriveStatusWithin3Cycles) {
-  Rig rig(default_run());
-  rig.run_until_fault(500);
-  rig.hw.drive_fault = Fault::kFreeze;
-  const long injected = static_cast<long>(rig.cycle);
-  const long detected = rig.run_until_fault(100);
-  ASSERT_GE(detected, 0);
-  EXPECT_LE(detected - injected, 3);
-  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultStaleDrive);
-  rig.expect_safe_stop();
+  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.drive_fault = Fault::kFreeze; },
+                                  kFaultStaleDrive);
 }
 
 TEST(Supervisor, HalReadErrorAtOnce) {
-  Rig rig(default_run());
-  rig.run_until_fault(500);
-  rig.hw.encoder_fault = Fault::kReadError;
-  const long injected = static_cast<long>(rig.cycle);
-  const long detected = rig.run_until_fault(100);
-  ASSERT_GE(detected, 0);
-  EXPECT_LE(detected - injected, 3);
-  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultHal);
-  rig.expect_safe_stop();
+  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.encoder_fault = Fault::kReadError; },
+                                  kFaultHal);
 }
 
 TEST(Supervisor, NaNMeasurementNeverBecomesACommand) {
-  Rig rig(default_run());
-  rig.run_until_fault(500);
-  rig.hw.pot_fault = Fault::kNaN;
-  const long injected = static_cast<long>(rig.cycle);
-  const long detected = rig.run_until_fault(100);
-  ASSERT_GE(detected, 0);
-  EXPECT_LE(detected - injected, 3);
-  EXPECT_TRUE(rig.supervisor.first_faults() & (kFaultNonFiniteMeasurement | kFaultNonFiniteCommand));
-  rig.expect_safe_stop();
+  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.pot_fault = Fault::kNaN; },
+                                  (kFaultNonFiniteMeasurement | kFaultNonFiniteCommand));
 }
 
 TEST(Supervisor, DriveFaultWithin3Cycles) {
-  Rig rig(default_run());
-  rig.run_until_fault(500);
-  rig.sim.sim_drive().inject_fault(0x8611);
-  const long injected = static_cast<long>(rig.cycle);
-  const long detected = rig.run_until_fault(100);
-  ASSERT_GE(detected, 0);
-  EXPECT_LE(detected - injected, 3);
-  EXPECT_TRUE(rig.supervisor.first_faults() & kFaultDrive);
-  rig.expect_safe_stop();
+  expect_detected_within_3_cycles([](Rig& rig) { rig.sim.sim_drive().inject_fault(0x8611); },
+                                  kFaultDrive);
 }
 
 TEST(Supervisor, AngleLimitWithin3Cycles) {

@@ -41,8 +41,8 @@ struct LoopSpec {
   double duration = 0.0;  ///< run length [s]
   std::string clock;      ///< "realtime" (CLOCK_MONOTONIC deadlines) or "simulated"
   // realtime clock only
-  int priority = 0;       ///< SCHED_FIFO priority (0: none)
-  int cpu = -1;           ///< CPU to pin the loop thread to (-1: none)
+  int priority = 0;  ///< SCHED_FIFO priority (0: none)
+  int cpu = -1;      ///< CPU to pin the loop thread to (-1: none)
   bool lock_memory = false;
   bool realtime_required = false;  ///< refuse to run without SCHED_FIFO and mlockall
   std::string overrun_policy;      ///< "catch_up", "skip" or "fault"
@@ -59,8 +59,8 @@ struct SupervisorSpec {
 /// Telemetry over LCM.
 struct TelemetrySpec {
   bool enabled = false;
-  std::string url;             ///< e.g. udpm://239.255.76.67:7667?ttl=0, file://x.lcmlog?mode=w
-  std::string channel_prefix;  ///< e.g. SEACTL_
+  std::string url;               ///< e.g. udpm://239.255.76.67:7667?ttl=0, file://x.lcmlog?mode=w
+  std::string channel_prefix;    ///< e.g. SEACTL_
   bool accept_commands = false;  ///< LCM commands are refused unless this is true
 };
 
@@ -93,8 +93,8 @@ struct SimOptions {
 /// force reference or the impedance law of Eq. 22, with the gain row chosen by the mode detector
 /// or held. The rotary joint: open loop until the PD-PI cascade lands.
 struct ControllerSpec {
-  std::string type;        ///< "open_loop", "rrdmjls", "hinf"
-  SignalProfile command;   ///< open_loop: motor velocity [rad/s] (SRPAR) or torque [N m]
+  std::string type;              ///< "open_loop", "rrdmjls", "hinf"
+  SignalProfile command;         ///< open_loop: motor velocity [rad/s] (SRPAR) or torque [N m]
   double velocity_cutoff = 0.0;  ///< estimator rate filter [Hz]
   double output_limit = 0.0;     ///< M_u [rad/s] of the force laws
   // rrdmjls

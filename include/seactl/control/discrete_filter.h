@@ -53,8 +53,7 @@ struct ContinuousControllerFile {
 
 ContinuousControllerFile load_continuous_controller(const std::filesystem::path& file);
 std::string continuous_controller_hash(const ContinuousControllerFile& c);
-std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateSpace& d,
-                                 double ts);
+std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateSpace& d, double ts);
 /// Loads a discrete filter file; sample_time must equal `ts` (ConfigError otherwise).
 DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, double ts);
 

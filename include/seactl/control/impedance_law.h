@@ -16,8 +16,8 @@ class ImpedanceLaw {
                double jacobian, double effort_limit);
 
   struct Output {
-    double force = 0.0;           ///< F_d [N]
-    double desired_angle = 0.0;   ///< phi_l^d [rad]
+    double force = 0.0;          ///< F_d [N]
+    double desired_angle = 0.0;  ///< phi_l^d [rad]
     double desired_velocity = 0.0;
     bool limited = false;
   };

@@ -23,10 +23,11 @@ struct RrDmjlsMode {
 
 struct RrDmjlsProblem {
   std::vector<RrDmjlsMode> modes;
-  Eigen::MatrixXd transition;  ///< s x s, row-stochastic: p_ij = Prob[theta_{k+1} = j | theta_k = i]
-  double mu = 0.0;             ///< penalty, mu > 0 (Eq. 42)
-  double lambda = 0.0;         ///< lambda > ||mu H^T H|| (Eq. 44), the same for every mode
-  double tolerance = 0.0;      ///< stop when max_i ||P_i(k) - P_i(k+1)|| / ||P_i(k+1)|| < this
+  Eigen::MatrixXd
+      transition;          ///< s x s, row-stochastic: p_ij = Prob[theta_{k+1} = j | theta_k = i]
+  double mu = 0.0;         ///< penalty, mu > 0 (Eq. 42)
+  double lambda = 0.0;     ///< lambda > ||mu H^T H|| (Eq. 44), the same for every mode
+  double tolerance = 0.0;  ///< stop when max_i ||P_i(k) - P_i(k+1)|| / ||P_i(k+1)|| < this
   int max_iterations = 0;
 };
 
@@ -35,7 +36,7 @@ struct RrDmjlsSolution {
   std::vector<Eigen::MatrixXd> l;  ///< L_i: closed loop x_{k+1} = L_i x_k (n x n)
   std::vector<Eigen::MatrixXd> p;  ///< P_i at convergence (n x n)
   int iterations = 0;
-  double final_change = 0.0;       ///< the relative change of P at the last step
+  double final_change = 0.0;  ///< the relative change of P at the last step
   bool converged = false;
 };
 

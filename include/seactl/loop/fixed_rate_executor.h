@@ -22,7 +22,7 @@ struct ExecutorConfig {
 };
 
 struct CycleTiming {
-  std::uint64_t cycle = 0;          ///< k: the k-th deadline is start + k * period
+  std::uint64_t cycle = 0;  ///< k: the k-th deadline is start + k * period
   std::int64_t deadline_ns = 0;
   std::int64_t wake_ns = 0;
   std::int64_t wake_latency_ns = 0;  ///< wake - deadline

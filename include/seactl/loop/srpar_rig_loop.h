@@ -33,8 +33,7 @@ class SrparRigLoop {
   void set_overruns(std::uint64_t n) { overruns_ = n; }
 
  private:
-  void event(const CycleTiming& t, telemetry::EventKind kind, std::int32_t code,
-             const char* text);
+  void event(const CycleTiming& t, telemetry::EventKind kind, std::int32_t code, const char* text);
   void status(const CycleTiming& t);
 
   hal::HardwareBackend& hw_;

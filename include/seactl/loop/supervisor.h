@@ -11,10 +11,10 @@ namespace seactl::loop {
 
 /// Why the supervisor stopped the rig (bits, so several can latch in one cycle).
 enum FaultFlag : std::uint32_t {
-  kFaultAnkleAngle = 1u << 0,       ///< ankle (link) angle outside the URDF limits
-  kFaultMotorSpeed = 1u << 1,       ///< measured motor speed above its limit
-  kFaultSpringForce = 1u << 2,      ///< spring force (joint torque) above its limit
-  kFaultStaleEncoder = 1u << 3,     ///< the motor encoder stopped producing new samples
+  kFaultAnkleAngle = 1u << 0,    ///< ankle (link) angle outside the URDF limits
+  kFaultMotorSpeed = 1u << 1,    ///< measured motor speed above its limit
+  kFaultSpringForce = 1u << 2,   ///< spring force (joint torque) above its limit
+  kFaultStaleEncoder = 1u << 3,  ///< the motor encoder stopped producing new samples
   kFaultStalePotentiometer = 1u << 4,
   kFaultStaleDrive = 1u << 5,
   kFaultNonFiniteCommand = 1u << 6,  ///< the control law produced NaN or inf
@@ -23,21 +23,21 @@ enum FaultFlag : std::uint32_t {
   kFaultHal = 1u << 9,               ///< a HAL read or write failed
   kFaultSensorRange = 1u << 10,      ///< a sensor at its rail (e.g. potentiometer end stop)
   kFaultNonFiniteMeasurement = 1u << 11,
-  kFaultOverrun = 1u << 12,          ///< too many consecutive deadline overruns
-  kStopRequested = 1u << 13,         ///< SIGINT/SIGTERM or an operator stop: not a fault
+  kFaultOverrun = 1u << 12,   ///< too many consecutive deadline overruns
+  kStopRequested = 1u << 13,  ///< SIGINT/SIGTERM or an operator stop: not a fault
 };
 
 /// Text of the lowest set flag.
 std::string_view fault_name(std::uint32_t flags);
 
 struct SupervisorLimits {
-  double angle_lower = 0.0;   ///< [rad], URDF
-  double angle_upper = 0.0;   ///< [rad], URDF
-  double motor_speed = 0.0;   ///< |w_m| [rad/s]
-  double spring_force = 0.0;  ///< |F_s| [N] (SRPAR: URDF effort / J) or |tau_s| [N m]
-  double command = 0.0;       ///< |command| let through to the drive
-  int stale_cycles = 2;       ///< a sensor not advancing for more cycles than this is stale
-  int stop_timeout_cycles = 200;    ///< quick stop allowed this long before the drive is disabled
+  double angle_lower = 0.0;          ///< [rad], URDF
+  double angle_upper = 0.0;          ///< [rad], URDF
+  double motor_speed = 0.0;          ///< |w_m| [rad/s]
+  double spring_force = 0.0;         ///< |F_s| [N] (SRPAR: URDF effort / J) or |tau_s| [N m]
+  double command = 0.0;              ///< |command| let through to the drive
+  int stale_cycles = 2;              ///< a sensor not advancing for more cycles than this is stale
+  int stop_timeout_cycles = 200;     ///< quick stop allowed this long before the drive is disabled
   double standstill_velocity = 1.0;  ///< |w_m| [rad/s] below which the quick stop is complete
 };
 
@@ -56,9 +56,9 @@ struct SupervisorObservation {
 
 /// What the loop must do to the drive this cycle.
 struct SupervisorAction {
-  double command = 0.0;       ///< to write (0 while stopping)
-  bool quick_stop = false;    ///< call drive.quick_stop() (once, on entering the stop)
-  bool disable = false;       ///< call drive.disable()
+  double command = 0.0;     ///< to write (0 while stopping)
+  bool quick_stop = false;  ///< call drive.quick_stop() (once, on entering the stop)
+  bool disable = false;     ///< call drive.disable()
 };
 
 /// The safety supervisor: limits from the URDF and the configuration, a staleness watchdog on

@@ -25,7 +25,8 @@ enum class SrparDesignReading {
   ///   x_a = [s_l, F_s, phi_m, phi_l],  s_l = dF_s - K_s/(rho N_p) w_m = -K_s J w_l,
   /// the part of the spring-force rate that the load's motion makes (Eq. 21), which needs no
   /// input derivative:
-  ///   ds_l   = -C_l/J_l s_l - (K_h + K_s J^2)/J_l F_s + K_h K_s/(rho N_p J_l) phi_m + K_s J/J_l tau_h
+  ///   ds_l   = -C_l/J_l s_l - (K_h + K_s J^2)/J_l F_s + K_h K_s/(rho N_p J_l) phi_m + K_s J/J_l
+  ///   tau_h
   ///   dF_s   = s_l + K_s/(rho N_p) w_m,  dphi_m = w_m,  dphi_l = -s_l/(K_s J).
   /// Its F_s/w_m is K_s/(rho N_p s) (J_l s^2 + C_l s + K_h)/(J_l s^2 + C_l s + K_h + K_s J^2).
   /// The gain K_1 multiplies s_l; the runtime feeds it -K_s J w_l. The default design model.

@@ -17,17 +17,17 @@ enum class SupervisorState : std::uint8_t {
 struct CycleSample {
   std::int64_t time_ns = 0;  ///< CLOCK_MONOTONIC (or simulated) time of the cycle's deadline
   std::uint64_t cycle = 0;
-  std::uint8_t mode = 0;     ///< the controller's Markov mode (1 fixed, 2 resistive, 3 passive)
+  std::uint8_t mode = 0;  ///< the controller's Markov mode (1 fixed, 2 resistive, 3 passive)
   std::uint8_t supervisor_state = 0;
-  std::uint32_t fault_flags = 0;  ///< bit set of FaultFlag
-  double force_reference = 0.0;   ///< F_d [N] (SRPAR) or desired torque [N m]
-  double spring_force = 0.0;      ///< measured F_s [N] (SRPAR) or spring torque [N m]
-  double ankle_angle = 0.0;       ///< phi_l [rad] (SRPAR) or link angle q [rad]
-  double ankle_velocity = 0.0;    ///< [rad/s]
-  double desired_angle = 0.0;     ///< [rad]
-  double motor_angle = 0.0;       ///< [rad]
-  double motor_velocity = 0.0;    ///< [rad/s], as the drive reports it
-  double command = 0.0;           ///< what was written to the drive [rad/s] or [N m]
+  std::uint32_t fault_flags = 0;     ///< bit set of FaultFlag
+  double force_reference = 0.0;      ///< F_d [N] (SRPAR) or desired torque [N m]
+  double spring_force = 0.0;         ///< measured F_s [N] (SRPAR) or spring torque [N m]
+  double ankle_angle = 0.0;          ///< phi_l [rad] (SRPAR) or link angle q [rad]
+  double ankle_velocity = 0.0;       ///< [rad/s]
+  double desired_angle = 0.0;        ///< [rad]
+  double motor_angle = 0.0;          ///< [rad]
+  double motor_velocity = 0.0;       ///< [rad/s], as the drive reports it
+  double command = 0.0;              ///< what was written to the drive [rad/s] or [N m]
   std::int32_t wake_latency_ns = 0;  ///< this cycle's wake-up latency
   std::int32_t compute_ns = 0;       ///< this cycle's compute time
 };
@@ -57,8 +57,8 @@ enum class EventKind : std::uint8_t { kInfo = 0, kFault = 1, kModeChange = 2, kG
 struct EventSample {
   std::int64_t time_ns = 0;
   std::uint64_t cycle = 0;
-  std::uint8_t kind = 0;   ///< EventKind
-  std::int32_t code = 0;   ///< FaultFlag bit for faults, new mode for mode changes
+  std::uint8_t kind = 0;        ///< EventKind
+  std::int32_t code = 0;        ///< FaultFlag bit for faults, new mode for mode changes
   std::array<char, 96> text{};  ///< NUL-terminated, human-readable
 };
 

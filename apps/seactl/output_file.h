@@ -1,0 +1,24 @@
+#pragma once
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "commands.h"
+
+namespace seactl::apps {
+
+/// Writes a design command's output file if one was asked for; returns an exit code.
+inline int write_output_file(const std::string& path, const std::string& text, bool quiet) {
+  if (path.empty()) return kExitOk;
+  std::ofstream out(path);
+  out << text;
+  if (!out) {
+    std::fprintf(stderr, "seactl: cannot write %s\n", path.c_str());
+    return kExitBadInput;
+  }
+  if (!quiet) std::printf("  wrote %s\n", path.c_str());
+  return kExitOk;
+}
+
+}  // namespace seactl::apps
