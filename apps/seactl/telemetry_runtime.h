@@ -1,6 +1,8 @@
 #pragma once
 
+#include <filesystem>
 #include <memory>
+#include <string>
 
 #include "seactl/config/run_config.h"
 #include "seactl/telemetry/lcm_telemetry_publisher.h"
@@ -30,6 +32,12 @@ class TelemetryRuntime {
  public:
   explicit TelemetryRuntime(const config::RunConfig& rc) {
     if (!rc.telemetry.enabled) return;
+    const std::string& url = rc.telemetry.url;
+    if (url.starts_with("file://")) {  // a log file: make its folder (relative to the CWD)
+      const std::string path = url.substr(7, url.find('?') - 7);
+      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent);
+    }
     channels_ = std::make_unique<telemetry::TelemetryChannels>();
     sink_ = std::make_unique<ChannelsSink>(*channels_);
     publisher_ = std::make_unique<telemetry::LcmTelemetryPublisher>(rc.telemetry.url,
