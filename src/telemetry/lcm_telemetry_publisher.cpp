@@ -3,7 +3,6 @@
 #include <cstring>
 #include <lcm/lcm-cpp.hpp>
 #include <stdexcept>
-#include <utility>
 
 #include "seactl_lcm/cycle_sample_t.hpp"
 #include "seactl_lcm/event_t.hpp"
@@ -29,14 +28,16 @@ seactl_lcm::latency_stats_t to_lcm(const LatencyStats& l) {
 
 }  // namespace
 
-LcmTelemetryPublisher::LcmTelemetryPublisher(const std::string& url, std::string channel_prefix)
+LcmTelemetryPublisher::LcmTelemetryPublisher(const std::string& url,
+                                             const std::string& channel_prefix)
     : url_(url),
       sample_channel_(channel_prefix + "SAMPLE"),
       status_channel_(channel_prefix + "STATUS"),
       event_channel_(channel_prefix + "EVENT"),
       lcm_(std::make_unique<lcm::LCM>(url)) {
   if (!lcm_->good()) {
-    throw std::runtime_error("LcmTelemetryPublisher: cannot initialise LCM with URL \"" + url + "\"");
+    throw std::runtime_error("LcmTelemetryPublisher: cannot initialise LCM with URL \"" + url +
+                             "\"");
   }
 }
 

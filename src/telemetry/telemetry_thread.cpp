@@ -42,11 +42,14 @@ void TelemetryThread::publish_one(const T& v, std::atomic<std::uint64_t>& counte
 std::size_t TelemetryThread::drain_once(std::size_t budget) {
   std::size_t popped = 0;
   EventSample e;
-  for (std::size_t i = 0; i < budget && channels_.events.pop(e); ++i, ++popped) publish_one(e, events_);
+  for (std::size_t i = 0; i < budget && channels_.events.pop(e); ++i, ++popped)
+    publish_one(e, events_);
   StatusSample st;
-  for (std::size_t i = 0; i < budget && channels_.statuses.pop(st); ++i, ++popped) publish_one(st, statuses_);
+  for (std::size_t i = 0; i < budget && channels_.statuses.pop(st); ++i, ++popped)
+    publish_one(st, statuses_);
   CycleSample s;
-  for (std::size_t i = 0; i < budget && channels_.samples.pop(s); ++i, ++popped) publish_one(s, samples_);
+  for (std::size_t i = 0; i < budget && channels_.samples.pop(s); ++i, ++popped)
+    publish_one(s, samples_);
   return popped;
 }
 

@@ -78,15 +78,18 @@ void expect_equal(const seactl_lcm::event_t& m, const EventSample& e) {
 /// LCM 1.3.1 C++ handlers are member functions.
 class Receiver {
  public:
-  void on_sample(const lcm::ReceiveBuffer*, const std::string& channel, const seactl_lcm::cycle_sample_t* m) {
+  void on_sample(const lcm::ReceiveBuffer*, const std::string& channel,
+                 const seactl_lcm::cycle_sample_t* m) {
     channels.push_back(channel);
     samples.push_back(*m);
   }
-  void on_status(const lcm::ReceiveBuffer*, const std::string& channel, const seactl_lcm::status_t* m) {
+  void on_status(const lcm::ReceiveBuffer*, const std::string& channel,
+                 const seactl_lcm::status_t* m) {
     channels.push_back(channel);
     statuses.push_back(*m);
   }
-  void on_event(const lcm::ReceiveBuffer*, const std::string& channel, const seactl_lcm::event_t* m) {
+  void on_event(const lcm::ReceiveBuffer*, const std::string& channel,
+                const seactl_lcm::event_t* m) {
     channels.push_back(channel);
     events.push_back(*m);
   }
@@ -119,7 +122,8 @@ TEST(TelemetryLcm, BadUrlThrowsNamingTheUrl) {
     LcmTelemetryPublisher pub("nosuchprovider://nowhere");
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("nosuchprovider://nowhere"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nosuchprovider://nowhere"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,5 +1,7 @@
 // SpscRing: single-thread semantics and a two-thread stress test; TelemetryChannels drop
 // counting; TelemetryThread draining into a MemoryTelemetryPublisher.
+#include "seactl/telemetry/spsc_ring.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,7 +13,6 @@
 #include <thread>
 
 #include "seactl/telemetry/memory_telemetry_publisher.h"
-#include "seactl/telemetry/spsc_ring.h"
 #include "seactl/telemetry/telemetry_channels.h"
 #include "seactl/telemetry/telemetry_thread.h"
 
@@ -106,10 +107,12 @@ TEST(TelemetryRing, TwoThreadStressLosesNothing) {
   EXPECT_FALSE(ring->pop(extra)) << "element after the last: " << extra;
   EXPECT_EQ(out_of_order, 0u);
   EXPECT_EQ(expected, kCount);
-  std::printf("[ ring stress ] %llu elements in %.3f s: %.1f M/s (producer full %llu, consumer empty %llu)\n",
-              static_cast<unsigned long long>(kCount), s, kCount / s / 1e6,
-              static_cast<unsigned long long>(producer_full),
-              static_cast<unsigned long long>(consumer_empty));
+  std::printf(
+      "[ ring stress ] %llu elements in %.3f s: %.1f M/s (producer full %llu, consumer empty "
+      "%llu)\n",
+      static_cast<unsigned long long>(kCount), s, kCount / s / 1e6,
+      static_cast<unsigned long long>(producer_full),
+      static_cast<unsigned long long>(consumer_empty));
   RecordProperty("throughput_Mps", std::to_string(kCount / s / 1e6));
 }
 

@@ -57,7 +57,8 @@ TEST(TelemetryAllocation, PushAndDropAllocateNothing) {
   }
   g_armed = false;
   EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_EQ(accepted, static_cast<int>(TelemetryChannels::kSampleCapacity + TelemetryChannels::kStatusCapacity +
+  EXPECT_EQ(accepted, static_cast<int>(TelemetryChannels::kSampleCapacity +
+                                       TelemetryChannels::kStatusCapacity +
                                        TelemetryChannels::kEventCapacity));
   EXPECT_EQ(ch->sample_drops(), 20000u - TelemetryChannels::kSampleCapacity);
   EXPECT_EQ(ch->status_drops(), 20000u - TelemetryChannels::kStatusCapacity);

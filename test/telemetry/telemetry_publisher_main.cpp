@@ -66,14 +66,22 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) usage("option needs a value");
       return argv[++i];
     };
-    if (a == "--url") o.url = value();
-    else if (a == "--prefix") o.prefix = value();
-    else if (a == "--count") o.count = number(value());
-    else if (a == "--period-us") o.period_us = number(value());
-    else if (a == "--skip") o.skip.insert(number(value()));
-    else if (a == "--status-every") o.status_every = number(value());
-    else if (a == "--event-every") o.event_every = number(value());
-    else usage(("unknown argument " + a).c_str());
+    if (a == "--url")
+      o.url = value();
+    else if (a == "--prefix")
+      o.prefix = value();
+    else if (a == "--count")
+      o.count = number(value());
+    else if (a == "--period-us")
+      o.period_us = number(value());
+    else if (a == "--skip")
+      o.skip.insert(number(value()));
+    else if (a == "--status-every")
+      o.status_every = number(value());
+    else if (a == "--event-every")
+      o.event_every = number(value());
+    else
+      usage(("unknown argument " + a).c_str());
   }
   return o;
 }
@@ -85,16 +93,22 @@ void wait_push(Ring& ring, const T& v) {
   while (!ring.push(v)) std::this_thread::sleep_for(std::chrono::microseconds(100));
 }
 void push(TelemetryChannels& ch, const CycleSample& v, bool wait) {
-  if (wait) wait_push(ch.samples, v);
-  else ch.push(v);
+  if (wait)
+    wait_push(ch.samples, v);
+  else
+    ch.push(v);
 }
 void push(TelemetryChannels& ch, const StatusSample& v, bool wait) {
-  if (wait) wait_push(ch.statuses, v);
-  else ch.push(v);
+  if (wait)
+    wait_push(ch.statuses, v);
+  else
+    ch.push(v);
 }
 void push(TelemetryChannels& ch, const EventSample& v, bool wait) {
-  if (wait) wait_push(ch.events, v);
-  else ch.push(v);
+  if (wait)
+    wait_push(ch.events, v);
+  else
+    ch.push(v);
 }
 
 }  // namespace
@@ -147,28 +161,31 @@ int main(int argc, char** argv) try {
       e.cycle = k;
       e.kind = static_cast<std::uint8_t>(EventKind::kInfo);
       e.code = static_cast<std::int32_t>(k);
-      std::snprintf(e.text.data(), e.text.size(), "event at cycle %llu", static_cast<unsigned long long>(k));
+      std::snprintf(e.text.data(), e.text.size(), "event at cycle %llu",
+                    static_cast<unsigned long long>(k));
       push(*channels, e, wait);
       ++events;
     }
   }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   thread.stop();
 
   const std::uint64_t drops =
       channels->sample_drops() + channels->status_drops() + channels->event_drops();
   const bool ok = drops == 0 && publisher.failures() == 0 && thread.publish_errors() == 0 &&
-                  thread.samples_published() == samples && thread.statuses_published() == statuses &&
-                  thread.events_published() == events;
+                  thread.samples_published() == samples &&
+                  thread.statuses_published() == statuses && thread.events_published() == events;
   std::printf(
       "{\"url\":\"%s\",\"samples\":%llu,\"statuses\":%llu,\"events\":%llu,\"published\":%llu,"
       "\"drops\":%llu,\"lcm_failures\":%llu,\"publish_errors\":%llu,\"late_cycles\":%llu,"
       "\"elapsed_s\":%.3f,\"ok\":%s}\n",
-      o.url.c_str(), static_cast<unsigned long long>(samples), static_cast<unsigned long long>(statuses),
-      static_cast<unsigned long long>(events), static_cast<unsigned long long>(thread.published()),
-      static_cast<unsigned long long>(drops), static_cast<unsigned long long>(publisher.failures()),
-      static_cast<unsigned long long>(thread.publish_errors()), static_cast<unsigned long long>(late), elapsed,
-      ok ? "true" : "false");
+      o.url.c_str(), static_cast<unsigned long long>(samples),
+      static_cast<unsigned long long>(statuses), static_cast<unsigned long long>(events),
+      static_cast<unsigned long long>(thread.published()), static_cast<unsigned long long>(drops),
+      static_cast<unsigned long long>(publisher.failures()),
+      static_cast<unsigned long long>(thread.publish_errors()),
+      static_cast<unsigned long long>(late), elapsed, ok ? "true" : "false");
   return ok ? 0 : 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "seactl_telemetry_udpm_publisher: %s\n", e.what());

@@ -15,7 +15,8 @@ inline CycleSample make_sample(std::uint64_t k) {
   s.cycle = k;
   s.mode = static_cast<std::uint8_t>(1 + k % 3);
   s.supervisor_state = static_cast<std::uint8_t>(k % 4);
-  s.fault_flags = static_cast<std::uint32_t>(0x80000001u ^ static_cast<std::uint32_t>(k));  // bit 31 too
+  s.fault_flags =
+      static_cast<std::uint32_t>(0x80000001u ^ static_cast<std::uint32_t>(k));  // bit 31 too
   s.force_reference = 10.0 + 0.25 * x;
   s.spring_force = -3.5 + 1e-3 * x;
   s.ankle_angle = 0.125 * x;

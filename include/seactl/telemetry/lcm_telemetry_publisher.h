@@ -27,7 +27,8 @@ namespace seactl::telemetry {
 class LcmTelemetryPublisher final : public TelemetryPublisher {
  public:
   /// Throws std::runtime_error naming the URL if LCM cannot be initialised with it.
-  explicit LcmTelemetryPublisher(const std::string& url, std::string channel_prefix = "SEACTL_");
+  explicit LcmTelemetryPublisher(const std::string& url,
+                                 const std::string& channel_prefix = "SEACTL_");
   ~LcmTelemetryPublisher() override;
   LcmTelemetryPublisher(const LcmTelemetryPublisher&) = delete;
   LcmTelemetryPublisher& operator=(const LcmTelemetryPublisher&) = delete;

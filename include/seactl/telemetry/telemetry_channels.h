@@ -28,11 +28,17 @@ struct TelemetryChannels {
   bool push(const EventSample& e) noexcept { return count(events.push(e), event_drops_); }
 
   /// Cycle samples refused because the sample ring was full.
-  std::uint64_t sample_drops() const noexcept { return sample_drops_.load(std::memory_order_relaxed); }
+  std::uint64_t sample_drops() const noexcept {
+    return sample_drops_.load(std::memory_order_relaxed);
+  }
   /// Status samples refused because the status ring was full.
-  std::uint64_t status_drops() const noexcept { return status_drops_.load(std::memory_order_relaxed); }
+  std::uint64_t status_drops() const noexcept {
+    return status_drops_.load(std::memory_order_relaxed);
+  }
   /// Events refused because the event ring was full.
-  std::uint64_t event_drops() const noexcept { return event_drops_.load(std::memory_order_relaxed); }
+  std::uint64_t event_drops() const noexcept {
+    return event_drops_.load(std::memory_order_relaxed);
+  }
 
  private:
   static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "drop counters must be lock-free");

@@ -38,7 +38,9 @@ class TelemetryThread {
   std::uint64_t samples_published() const { return samples_.load(std::memory_order_relaxed); }
   std::uint64_t statuses_published() const { return statuses_.load(std::memory_order_relaxed); }
   std::uint64_t events_published() const { return events_.load(std::memory_order_relaxed); }
-  std::uint64_t published() const { return samples_published() + statuses_published() + events_published(); }
+  std::uint64_t published() const {
+    return samples_published() + statuses_published() + events_published();
+  }
   /// Elements whose publish() threw.
   std::uint64_t publish_errors() const { return errors_.load(std::memory_order_relaxed); }
   /// The message of the first publisher exception (empty if none); read after stop().
