@@ -73,3 +73,5 @@ add_test(NAME cli.run_default_rrdmjls_impedance
   COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml --json)
 set_tests_properties(cli.run_default_rrdmjls_impedance PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\":\"rrdmjls\".*\"completed\":true")
 add_subdirectory(telemetry)
+add_test(NAME cli.signal_safe_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml)

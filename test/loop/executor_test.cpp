@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "seactl/loop/fixed_rate_executor.h"
@@ -98,6 +100,51 @@ TEST(FixedRateExecutor, MonotonicClockKeepsTheGrid) {
       static_cast<long long>(ex.wake_latency().percentile(0.5)),
       static_cast<long long>(ex.wake_latency().percentile(0.99)),
       static_cast<long long>(ex.wake_latency().max()));
+}
+
+}  // namespace
+}  // namespace seactl::loop
+
+#include "seactl/hal/sim/srpar_sim_backend.h"
+#include "seactl/loop/rig_limits.h"
+#include "seactl/loop/srpar_rig_loop.h"
+
+namespace seactl::loop {
+namespace {
+
+std::vector<telemetry::CycleSample> simulated_run(std::uint64_t seed) {
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  rc.sim.seed = seed;
+  hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
+  SrparController controller(*rc.srpar, rc.controller);
+  Supervisor supervisor(srpar_supervisor_limits(rc));
+  SrparRigLoop rig(hw, controller, supervisor, nullptr, {});
+  hw.configure_all();
+  hw.activate_all();
+  hw.drive().enable();
+  SimulatedClock clock;
+  FixedRateExecutor ex(clock, {1'000'000, OverrunPolicy::kCatchUp, 5});
+  std::vector<telemetry::CycleSample> out;
+  out.reserve(3000);
+  ex.run(3000, [&](const CycleTiming& t) {
+    const CycleVerdict v = rig.cycle(t);
+    out.push_back(rig.last_sample());
+    return v;
+  });
+  return out;
+}
+
+TEST(SimulatedClock, TheWholeLoopIsBitIdenticalForTheSameSeed) {
+  const auto a = simulated_run(3), b = simulated_run(3), c = simulated_run(4);
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&a[i].spring_force, &b[i].spring_force, sizeof(double)), 0) << i;
+    ASSERT_EQ(std::memcmp(&a[i].command, &b[i].command, sizeof(double)), 0) << i;
+    differs = differs || a[i].spring_force != c[i].spring_force;
+  }
+  EXPECT_TRUE(differs);  // and the seed matters (the potentiometer noise)
 }
 
 }  // namespace
