@@ -64,14 +64,15 @@ bool run_srpar(const config::RunConfig& rc, RunSummary& s) {
   const bool realtime = rc.loop.clock == "realtime";
   loop::MonotonicClock monotonic;
   loop::SimulatedClock simulated;
-  loop::LoopClock& clock = realtime ? static_cast<loop::LoopClock&>(monotonic) : simulated;
+  loop::LoopClock* const clock = realtime ? static_cast<loop::LoopClock*>(&monotonic)
+                                          : static_cast<loop::LoopClock*>(&simulated);
   loop::ExecutorConfig ec;
   ec.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.loop.rate_hz));
   ec.policy = rc.loop.overrun_policy == "skip"    ? loop::OverrunPolicy::kSkip
               : rc.loop.overrun_policy == "fault" ? loop::OverrunPolicy::kFault
                                                   : loop::OverrunPolicy::kCatchUp;
   ec.fault_after = rc.loop.overrun_fault_after;
-  loop::FixedRateExecutor executor(clock, ec);
+  loop::FixedRateExecutor executor(*clock, ec);
   rig.set_executor(&executor);
 
   const auto cycles = static_cast<std::uint64_t>(std::llround(rc.loop.duration * rc.loop.rate_hz));
