@@ -18,9 +18,9 @@ seactl_test(seactl_control_tests
           control/force_controller_test.cpp control/discrete_filter_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
-seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp
+seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
   LIBS seactl_core seactl_hal_sim seactl_telemetry)
-# GCC 12 at -O2 sees gtest's `new TestClass` inlined against our malloc-based replacement
+# GCC 12 at -O2 sees gtest's `new TestClass` inlined against the malloc-based replacement
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp

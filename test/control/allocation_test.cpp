@@ -1,12 +1,9 @@
 // The real-time path allocates nothing: a counting global operator new, armed around the calls.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "../../apps/seactl/telemetry_runtime.h"
 #include "../sim/rig_fixtures.h"
+#include "../support/counting_allocator.h"
 #include "seactl/control/srpar_controller.h"
 #include "seactl/hal/sim/srpar_sim_backend.h"
 #include "seactl/loop/rig_limits.h"
@@ -15,34 +12,10 @@
 #include "seactl/telemetry/telemetry_channels.h"
 #include "seactl/telemetry/telemetry_thread.h"
 
-namespace {
-thread_local bool g_armed = false;  // per thread: only the real-time thread is watched
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_armed) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace seactl {
 namespace {
 
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_armed = true;
-  }
-  ~CountAllocations() { g_armed = false; }
-  long count() const { return g_allocations.load(); }
-};
+using test::CountAllocations;
 
 TEST(RealTimePath, TheCounterCounts) {
   CountAllocations c;

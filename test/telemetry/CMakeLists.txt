@@ -10,7 +10,10 @@
 # Run them all: ctest -R '[Tt]elemetry'
 
 seactl_test(seactl_telemetry_ring_tests SOURCES spsc_ring_test.cpp LIBS seactl_telemetry)
-seactl_test(seactl_telemetry_alloc_tests SOURCES telemetry_allocation_test.cpp LIBS seactl_telemetry)
+seactl_test(seactl_telemetry_alloc_tests
+  SOURCES telemetry_allocation_test.cpp ../support/counting_allocator.cpp LIBS seactl_telemetry)
+# See test/CMakeLists.txt: GCC 12's false mismatched-new-delete on the replacement allocator.
+target_compile_options(seactl_telemetry_alloc_tests PRIVATE -Wno-mismatched-new-delete)
 seactl_test(seactl_telemetry_lcm_tests SOURCES lcm_telemetry_test.cpp LIBS seactl_telemetry)
 
 # The publisher program of the UDP and Python tests (any LCM URL).
