@@ -1,9 +1,12 @@
+#include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 
 #include "seactl/loop/fixed_rate_executor.h"
@@ -32,6 +35,18 @@ RealtimeReport enter_realtime(const RealtimeRequest& req) {
   prefault_stack(req.prefault_stack_bytes);
   // The default 50 us timer slack of SCHED_OTHER threads would delay every wake-up.
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  // Hold /dev/cpu_dma_latency at 0 us for the life of the process (as cyclictest does): deep
+  // C-states take tens to hundreds of microseconds to leave, every cycle.
+  if (req.no_deep_idle) {
+    static int pm_qos_fd = -1;
+    if (pm_qos_fd < 0) pm_qos_fd = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+    const std::int32_t zero = 0;
+    if (pm_qos_fd >= 0 && write(pm_qos_fd, &zero, sizeof zero) == sizeof zero) {
+      r.no_deep_idle = true;
+    } else {
+      r.problems += std::string("/dev/cpu_dma_latency: ") + std::strerror(errno) + "\n";
+    }
+  }
   if (req.priority > 0) {
     sched_param sp{};
     sp.sched_priority = req.priority;

@@ -32,7 +32,7 @@ TEST(FixedRateExecutor, DeadlinesAreStartPlusKPeriods) {
   });
   EXPECT_EQ(r.cycles, 1000u);
   EXPECT_EQ(r.overruns, 0u);
-  EXPECT_EQ(r.start_ns, 1'000'000);  // the next whole period after 123 us
+  EXPECT_EQ(r.start_ns, 1'123'456);  // one period after now, not aligned to the tick
   for (std::size_t k = 0; k < deadlines.size(); ++k) {
     ASSERT_EQ(deadlines[k], r.start_ns + static_cast<std::int64_t>(k) * 1'000'000);
   }

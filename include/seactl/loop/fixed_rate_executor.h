@@ -49,12 +49,14 @@ class FixedRateExecutor {
   };
 
   /// Runs body(timing) each period until it returns kStop, `max_cycles` have run (0: no limit),
-  /// or the overrun policy faults. The start is the next whole period after now.
+  /// or the overrun policy faults. The start is one period after now, deliberately not aligned
+  /// to a multiple of the period: whole milliseconds coincide with the kernel's tick, and
+  /// waking on the tick adds its interrupt work to every cycle's latency.
   template <typename Body>
   Result run(std::uint64_t max_cycles, Body&& body) {
     Result r;
     const std::int64_t t = config_.period_ns;
-    r.start_ns = (clock_.now() / t + 1) * t;
+    r.start_ns = clock_.now() + t;
     std::uint64_t k = 0;
     int consecutive = 0;
     std::int64_t last_compute = 0;
@@ -106,7 +108,8 @@ struct RealtimeReport {
   bool memory_locked = false;
   bool fifo = false;
   bool affinity = false;
-  std::string problems;  ///< one line per thing that failed, with the reason
+  bool no_deep_idle = false;  ///< /dev/cpu_dma_latency held at 0
+  std::string problems;       ///< one line per thing that failed, with the reason
 };
 
 struct RealtimeRequest {
@@ -114,9 +117,11 @@ struct RealtimeRequest {
   int priority = 80;  ///< SCHED_FIFO priority, 0 = keep SCHED_OTHER
   int cpu = -1;       ///< pin the calling thread to this CPU, -1 = no pinning
   std::size_t prefault_stack_bytes = 256 * 1024;
+  bool no_deep_idle = true;  ///< hold /dev/cpu_dma_latency at 0 while the process runs
 };
 
-/// mlockall, a prefaulted stack, SCHED_FIFO and CPU affinity for the calling thread. Never
+/// mlockall, a prefaulted stack, no deep CPU idle states, SCHED_FIFO and CPU affinity for the
+/// calling thread. Never
 /// throws; what failed (e.g. missing CAP_SYS_NICE) is in the report, for the caller to say once
 /// and carry on, or refuse if real time is required.
 RealtimeReport enter_realtime(const RealtimeRequest& request);
