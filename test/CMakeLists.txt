@@ -75,3 +75,6 @@ set_tests_properties(cli.run_default_rrdmjls_impedance PROPERTIES PASS_REGULAR_E
 add_subdirectory(telemetry)
 add_test(NAME cli.signal_safe_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml)
+add_test(NAME cli.experiment_random_switching COMMAND seactl experiment random-switching
+  --controller rrdmjls --period 0.5 --seed 3 --json)
+set_tests_properties(cli.experiment_random_switching PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")

@@ -24,7 +24,8 @@ void rise_json(JsonWriter& j, const std::array<double, 3>& r) {
 
 int experiment(const Args& args) {
   if (args.words.size() != 2) {
-    return bad("'experiment' needs one of: force-steps, markov-switch, impedance");
+    return bad(
+        "'experiment' needs one of: force-steps, markov-switch, random-switching, impedance");
   }
   const std::string& which = args.words[1];
   const std::string* ctl = args.option("controller");
@@ -88,6 +89,33 @@ int experiment(const Args& args) {
       std::printf("  max |F_d - F_s| 2 s before / after the jump   %6.2f / %6.2f N\n",
                   r.max_error_before_jump, r.max_error_after_jump);
       std::printf("  detector's passive decision after the jump    %6.3f s\n", r.detection_delay);
+    }
+  } else if (which == "random-switching") {
+    double period = 1.0;
+    if (const std::string* v = args.option("period")) period = std::stod(*v);
+    std::uint64_t seed = 1;
+    if (const std::string* v = args.option("seed")) seed = std::stoull(*v);
+    if (!(period >= 1e-3)) return bad("--period must be at least one sample (0.001 s)");
+    const double ratio = period / rc.sample_time();
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      return bad("--period must be a whole number of samples");
+    }
+    const RandomSwitchReport r = experiment_random_switching(rc, *ctl, period, seed);
+    completed = r.trace.completed;
+    if (args.json) {
+      j.key("period_s").value(period).key("seed").value(static_cast<long long>(seed));
+      j.key("e_qc_percent").value(r.e_qc).key("max_abs_error_n").value(r.max_abs_error);
+      j.key("jumps").value(static_cast<long long>(r.jumps));
+      j.key("detector_jumps").value(static_cast<long long>(r.detector_jumps));
+    } else {
+      std::printf(
+          "random switching (Eq. 36 every %.3f s, seed %llu), 50 N 0.2 Hz force sine, %s:\n",
+          period, static_cast<unsigned long long>(seed), ctl->c_str());
+      std::printf(
+          "  e_qc %.2f %%, max |F_d - F_s| %.2f N, %llu jumps of the user, %llu of the "
+          "detector\n",
+          r.e_qc, r.max_abs_error, static_cast<unsigned long long>(r.jumps),
+          static_cast<unsigned long long>(r.detector_jumps));
     }
   } else if (which == "impedance") {
     double bv = 0.0;

@@ -178,6 +178,36 @@ MarkovSwitchReport experiment_markov_switch(config::RunConfig rc, const std::str
   return r;
 }
 
+RandomSwitchReport experiment_random_switching(config::RunConfig rc, const std::string& controller,
+                                               double period, std::uint64_t seed) {
+  rc.loop.duration = 30.0;
+  rc.controller.reference = "force";
+  rc.controller.force_reference = SignalProfile{};
+  rc.controller.force_reference.type = SignalProfile::Type::kSine;
+  rc.controller.force_reference.amplitude = 50.0;
+  rc.controller.force_reference.frequency = 0.2;
+  rc.controller.mode_source = "detector";
+  rc.controller.initial_mode = OperationMode::kResistive;
+  rc.sim.mode_switching.type = config::ModeSwitching::Type::kMarkov;
+  rc.sim.mode_switching.initial_mode = OperationMode::kResistive;
+  rc.sim.mode_switching.markov_period = period;
+  rc.sim.seed = seed;
+  RandomSwitchReport r;
+  r.controller = controller;
+  r.trace = run_srpar_closed_loop(rc);
+  const std::size_t n = r.trace.t.size();
+  r.e_qc = normalized_mean_error(r.trace, 0, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    r.max_abs_error =
+        std::max(r.max_abs_error, std::abs(r.trace.force_reference[i] - r.trace.force[i]));
+    if (i > 0) {
+      r.jumps += r.trace.plant_mode[i] != r.trace.plant_mode[i - 1] ? 1 : 0;
+      r.detector_jumps += r.trace.controller_mode[i] != r.trace.controller_mode[i - 1] ? 1 : 0;
+    }
+  }
+  return r;
+}
+
 ImpedanceReport experiment_impedance(config::RunConfig rc, const std::string& controller,
                                      double bv) {
   // Sec. 4.2: resistive for 10 s, then passive for 10 s, following a sinusoidal trajectory.

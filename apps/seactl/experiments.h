@@ -54,6 +54,20 @@ struct MarkovSwitchReport {
 };
 MarkovSwitchReport experiment_markov_switch(config::RunConfig base, const std::string& controller);
 
+/// The same force reference for 30 s while the simulated user jumps at random by the Markov
+/// chain of Eq. 36, one transition every `period` seconds from resistive (seeded: reproducible).
+struct RandomSwitchReport {
+  std::string controller;
+  double e_qc = 0.0;           ///< [%] over the whole run
+  double max_abs_error = 0.0;  ///< [N]
+  std::uint64_t jumps = 0;     ///< mode changes of the simulated user
+  std::uint64_t detector_jumps = 0;
+  SrparTrace trace;
+};
+RandomSwitchReport experiment_random_switching(config::RunConfig base,
+                                               const std::string& controller, double period,
+                                               std::uint64_t seed);
+
 /// Impedance control (Sec. 4.2): resistive 10 s then passive 10 s, a 0.2 rad 0.25 Hz ankle
 /// trajectory;
 /// K_r and B_r by Eqs. 56-58 for each phase.

@@ -28,6 +28,7 @@ usage:
       tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads
   seactl experiment force-steps --controller rrdmjls|hinf --mode fixed|resistive|passive [--json]
   seactl experiment markov-switch --controller rrdmjls|hinf [--json]
+  seactl experiment random-switching --controller rrdmjls|hinf [--period 1.0] [--seed 1] [--json]
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]
       the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
       Eq. 55, rise times, K_r and B_r of Eqs. 56-58); --config overrides the base run file

@@ -86,6 +86,21 @@ TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
   EXPECT_LT(r.e_qc_passive, 1.5 * r.e_qc_resistive);
 }
 
+TEST(MarkovSwitch, RrDmjlsHoldsUnderRandomJumpsOfEq36) {
+  // The user jumps at random (Eq. 36, one transition every 0.2 s, seeded): tracking stays
+  // within 1.5x the e_qc and 2x (+2 N of noise) the worst error of the scripted single jump.
+  const MarkovSwitchReport scripted = experiment_markov_switch(base("run_default.yaml"), "rrdmjls");
+  const RandomSwitchReport r =
+      experiment_random_switching(base("run_default.yaml"), "rrdmjls", 0.2, 1);
+  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  std::printf(
+      "[ measured ] RR-DMJLS random switching: %llu jumps, e_qc %.2f %%, max error %.2f N\n",
+      static_cast<unsigned long long>(r.jumps), r.e_qc, r.max_abs_error);
+  ASSERT_GE(r.jumps, 5u);  // the chain did jump
+  EXPECT_LT(r.e_qc, 1.5 * scripted.e_qc_resistive);
+  EXPECT_LT(r.max_abs_error, 2.0 * scripted.max_error_before_jump + 2.0);
+}
+
 TEST(Impedance, PureStiffnessIsRendered) {
   const ImpedanceReport r = experiment_impedance(base("run_default.yaml"), "rrdmjls", 0.0);
   ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
