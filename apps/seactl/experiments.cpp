@@ -39,6 +39,19 @@ double rms(const std::vector<double>& v, std::size_t b, std::size_t e) {
   return std::sqrt(s / static_cast<double>(e - b));
 }
 
+/// The switching experiments' common set-up: 30 s of a 50 N 0.2 Hz force sine, the detector
+/// choosing the gain row from the resistive mode.
+void detector_run_with_force_sine(config::RunConfig& rc) {
+  rc.loop.duration = 30.0;
+  rc.controller.reference = "force";
+  rc.controller.force_reference = SignalProfile{};
+  rc.controller.force_reference.type = SignalProfile::Type::kSine;
+  rc.controller.force_reference.amplitude = 50.0;
+  rc.controller.force_reference.frequency = 0.2;
+  rc.controller.mode_source = "detector";
+  rc.controller.initial_mode = OperationMode::kResistive;
+}
+
 }  // namespace
 
 SrparTrace run_srpar_closed_loop(const config::RunConfig& rc) {
@@ -145,14 +158,7 @@ ForceStepReport experiment_force_steps(config::RunConfig rc, const std::string& 
 
 MarkovSwitchReport experiment_markov_switch(config::RunConfig rc, const std::string& controller) {
   // Fig. 7: a sinusoidal force reference; the user resistive for 15 s, then passive.
-  rc.loop.duration = 30.0;
-  rc.controller.reference = "force";
-  rc.controller.force_reference = SignalProfile{};
-  rc.controller.force_reference.type = SignalProfile::Type::kSine;
-  rc.controller.force_reference.amplitude = 50.0;
-  rc.controller.force_reference.frequency = 0.2;
-  rc.controller.mode_source = "detector";
-  rc.controller.initial_mode = OperationMode::kResistive;
+  detector_run_with_force_sine(rc);
   schedule(rc, {0.0, 15.0}, {OperationMode::kResistive, OperationMode::kPassive});
   MarkovSwitchReport r;
   r.controller = controller;
@@ -180,14 +186,7 @@ MarkovSwitchReport experiment_markov_switch(config::RunConfig rc, const std::str
 
 RandomSwitchReport experiment_random_switching(config::RunConfig rc, const std::string& controller,
                                                double period, std::uint64_t seed) {
-  rc.loop.duration = 30.0;
-  rc.controller.reference = "force";
-  rc.controller.force_reference = SignalProfile{};
-  rc.controller.force_reference.type = SignalProfile::Type::kSine;
-  rc.controller.force_reference.amplitude = 50.0;
-  rc.controller.force_reference.frequency = 0.2;
-  rc.controller.mode_source = "detector";
-  rc.controller.initial_mode = OperationMode::kResistive;
+  detector_run_with_force_sine(rc);
   rc.sim.mode_switching.type = config::ModeSwitching::Type::kMarkov;
   rc.sim.mode_switching.initial_mode = OperationMode::kResistive;
   rc.sim.mode_switching.markov_period = period;
