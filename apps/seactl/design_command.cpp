@@ -22,13 +22,7 @@ int design_rrdmjls(const Args& args) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
   const RrDmjlsSolution sol = solve_rrdmjls(design.problem);
-  std::vector<Eigen::MatrixXd> f, b;
-  for (const auto& m : design.problem.modes) {
-    f.push_back(m.f);
-    b.push_back(m.b);
-  }
-  const MjlsStabilityReport st =
-      closed_loop_mean_square_stability(f, b, sol.k, design.problem.transition);
+  const MjlsStabilityReport st = closed_loop_mean_square_stability(design.problem, sol.k);
   const bool stable = st.reduced_radius < 1.0;
 
   if (args.json) {

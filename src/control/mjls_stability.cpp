@@ -102,4 +102,14 @@ MjlsStabilityReport closed_loop_mean_square_stability(const std::vector<Eigen::M
   return rep;
 }
 
+MjlsStabilityReport closed_loop_mean_square_stability(const RrDmjlsProblem& problem,
+                                                      const std::vector<Eigen::MatrixXd>& k) {
+  std::vector<Eigen::MatrixXd> f, b;
+  for (const RrDmjlsMode& m : problem.modes) {
+    f.push_back(m.f);
+    b.push_back(m.b);
+  }
+  return closed_loop_mean_square_stability(f, b, k, problem.transition);
+}
+
 }  // namespace seactl

@@ -47,7 +47,22 @@ std::int64_t LatencyHistogram::percentile(double q) const {
 }
 
 telemetry::LatencyStats LatencyHistogram::stats() const {
-  return {percentile(0.5), percentile(0.99), percentile(0.999), max_};
+  // One pass over the bins for the three ranks (the 10 Hz status runs on the loop's thread).
+  telemetry::LatencyStats st{0, 0, 0, max_};
+  if (count_ == 0) return st;
+  const double qs[3] = {0.5, 0.99, 0.999};
+  std::int64_t* out[3] = {&st.p50, &st.p99, &st.p999};
+  int next = 0;
+  std::uint64_t seen = 0;
+  for (int b = 0; b < kBins && next < 3; ++b) {
+    seen += bins_[static_cast<std::size_t>(b)];
+    while (next < 3 &&
+           seen >= static_cast<std::uint64_t>(std::ceil(qs[next] * static_cast<double>(count_)))) {
+      const std::int64_t edge = upper_edge(b);
+      *out[next++] = edge < 0 ? max_ : std::min(edge, max_);
+    }
+  }
+  return st;
 }
 
 }  // namespace seactl::loop

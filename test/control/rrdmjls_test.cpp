@@ -154,12 +154,7 @@ TEST(RrDmjls, MoreUncertaintyRowsThanInputsStillStabilises) {
   pr.lambda = 10.0 * pr.mu * (pr.modes[0].h.transpose() * pr.modes[0].h).norm();
   const RrDmjlsSolution sol = solve_rrdmjls(pr);
   ASSERT_TRUE(sol.converged);
-  std::vector<Eigen::MatrixXd> f, b;
-  for (const auto& m : pr.modes) {
-    f.push_back(m.f);
-    b.push_back(m.b);
-  }
-  const MjlsStabilityReport nominal = closed_loop_mean_square_stability(f, b, sol.k, pr.transition);
+  const MjlsStabilityReport nominal = closed_loop_mean_square_stability(pr, sol.k);
   EXPECT_LT(nominal.reduced_radius, 1.0);
   // Every vertex Delta = +-1 of the uncertainty, in every mode at once: still mean-square stable.
   for (double delta : {-1.0, 1.0}) {
@@ -187,13 +182,7 @@ TEST(RrDmjls, RejectsIllPosedProblems) {
 TEST(MeanSquareStability, SrparClosedLoopOnTheReducedState) {
   const config::RrDmjlsDesign d = paper_design();
   const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
-  std::vector<Eigen::MatrixXd> f, b;
-  for (const auto& m : d.problem.modes) {
-    f.push_back(m.f);
-    b.push_back(m.b);
-  }
-  const MjlsStabilityReport rep =
-      closed_loop_mean_square_stability(f, b, sol.k, d.problem.transition);
+  const MjlsStabilityReport rep = closed_loop_mean_square_stability(d.problem, sol.k);
   std::printf(
       "[ measured ] MSS spectral radius: full %.12f, reduced %.6f (removed %d); per mode "
       "%.6f %.6f %.6f\n",
@@ -205,6 +194,11 @@ TEST(MeanSquareStability, SrparClosedLoopOnTheReducedState) {
   // ...and the loop is mean-square stable on the rest.
   EXPECT_LT(rep.reduced_radius, 1.0);
   // The invariant is the one the physics names: phi_l - phi_m/(rho N_p J) + F_s/(K_s J).
+  std::vector<Eigen::MatrixXd> f, b;
+  for (const auto& m : d.problem.modes) {
+    f.push_back(m.f);
+    b.push_back(m.b);
+  }
   const Eigen::MatrixXd v = common_uncontrollable_invariants(f, b);
   const double a = 2.0 * 3.14159265358979323846 / 0.0025 * 2.0, jac = 0.03, ks = 320000.0;
   Eigen::VectorXd expect(5);

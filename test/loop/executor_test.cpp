@@ -16,6 +16,11 @@ TEST(LatencyHistogram, PercentilesNeverUnderReport) {
   EXPECT_EQ(h.percentile(0.5), 501'000);  // upper edge of the 500 us bin holding rank 500
   EXPECT_EQ(h.percentile(0.99), 991'000);
   EXPECT_EQ(h.max(), 1'000'000);
+  const telemetry::LatencyStats st = h.stats();  // the one-pass version agrees
+  EXPECT_EQ(st.p50, h.percentile(0.5));
+  EXPECT_EQ(st.p99, h.percentile(0.99));
+  EXPECT_EQ(st.p999, h.percentile(0.999));
+  EXPECT_EQ(st.max, h.max());
   h.add(80'000'000);  // overflow bin: reported as the exact max
   EXPECT_EQ(h.percentile(1.0), 80'000'000);
 }

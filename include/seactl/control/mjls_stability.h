@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "seactl/control/rrdmjls_design.h"
+
 namespace seactl {
 
 /// Directions v with v^T (F_i - I) = 0 and v^T B_i = 0 in every mode i: combinations of the state
@@ -37,5 +39,9 @@ MjlsStabilityReport closed_loop_mean_square_stability(const std::vector<Eigen::M
                                                       const std::vector<Eigen::MatrixXd>& b,
                                                       const std::vector<Eigen::MatrixXd>& k,
                                                       const Eigen::MatrixXd& transition);
+
+/// The same for the nominal F_i, B_i of a design problem.
+MjlsStabilityReport closed_loop_mean_square_stability(const RrDmjlsProblem& problem,
+                                                      const std::vector<Eigen::MatrixXd>& k);
 
 }  // namespace seactl
