@@ -17,3 +17,8 @@ add_library(seactl_hal_sim
 )
 target_include_directories(seactl_hal_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim/include)
 target_link_libraries(seactl_hal_sim PUBLIC seactl_hal seactl_core PRIVATE seactl_warnings)
+
+# Every backend by name: the one place that knows them all, above the core and the HAL seam.
+add_library(seactl_backends backends/src/backends.cpp)
+target_include_directories(seactl_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/include)
+target_link_libraries(seactl_backends PUBLIC seactl_run seactl_hal_sim PRIVATE seactl_warnings)

@@ -1,3 +1,5 @@
+# The controller core: configuration, models, control laws and their design, estimation, the
+# rig loop and its supervisor. It includes no HAL backend: the loop sees HAL interfaces only.
 add_library(seactl_core
   config/config_node.cpp
   config/srpar_platform.cpp
@@ -6,21 +8,24 @@ add_library(seactl_core
   config/urdf_model.cpp
   config/run_config.cpp
   config/rrdmjls_design_config.cpp
+  config/rrdmjls_gain_table_file.cpp
+  config/discrete_filter_file.cpp
   control/rrdmjls_design.cpp
   control/mjls_stability.cpp
-  control/rrdmjls_gain_table.cpp
   control/rrdmjls_force_controller.cpp
   control/mode_detector.cpp
   control/impedance_law.cpp
   control/discrete_filter.cpp
-  estimation/srpar_estimator.cpp
   control/srpar_controller.cpp
+  control/rotary_joint_controller.cpp
+  estimation/srpar_estimator.cpp
+  estimation/rotary_joint_estimator.cpp
   loop/latency_histogram.cpp
   loop/loop_clock.cpp
   loop/realtime.cpp
   loop/supervisor.cpp
-  loop/srpar_rig_loop.cpp
-  loop/rig_limits.cpp
+  loop/rig_loop.cpp
+  loop/run_metrics.cpp
   model/signal_profile.cpp
   model/linear_discretization.cpp
   model/transfer_function.cpp
@@ -34,3 +39,18 @@ target_link_libraries(seactl_core
   PUBLIC Eigen3::Eigen yaml-cpp seactl_hal
   PRIVATE seactl_warnings urdfdom::urdfdom_model)
 add_subdirectory(telemetry)
+
+# The run session: start-up, real time, clock, signals, the rig loop, safe stop, summary. On a
+# backend it is given; the core and the telemetry below it.
+add_library(seactl_run
+  run/run_session.cpp
+  run/supervisor_limits.cpp
+)
+target_link_libraries(seactl_run PUBLIC seactl_core seactl_telemetry PRIVATE seactl_warnings)
+
+# The paper's experiments: run configurations plus metrics, run through seactl_backends.
+add_library(seactl_experiments
+  experiments/srpar_trace.cpp
+  experiments/srpar_experiments.cpp
+)
+target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

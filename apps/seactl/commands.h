@@ -1,6 +1,12 @@
 #pragma once
 
+#include <cstdint>
+#include <exception>
+#include <initializer_list>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace seactl::apps {
@@ -27,6 +33,24 @@ struct Args {
   }
 };
 
+/// Prints "seactl: MESSAGE" and returns 2 (bad input).
+int bad_input(const std::string& message);
+
+/// Every --key of `args` must be one of `allowed` (given once). Prints the error and returns
+/// false otherwise.
+bool expect_options(const Args& args, std::initializer_list<std::string_view> allowed);
+
+/// --name as a finite number in [lo, hi] (the whole text, no trailing characters), or
+/// `fallback` when absent. A bad value prints "seactl: --name: expected ..., got 'TEXT'" and
+/// returns nullopt: the caller exits 2.
+std::optional<double> number_option(const Args& args, const std::string& name, double fallback,
+                                    double lo, double hi, const char* unit);
+/// --name as an integer in [lo, hi], the same way.
+std::optional<std::uint64_t> integer_option(const Args& args, const std::string& name,
+                                            std::uint64_t fallback, std::uint64_t lo,
+                                            std::uint64_t hi);
+
+int run_or_check(const Args& args);
 int design_rrdmjls(const Args& args);
 int design_hinf(const Args& args);
 int experiment(const Args& args);

@@ -6,11 +6,12 @@
 #include "output_file.h"
 #include "seactl/config/rrdmjls_design_config.h"
 #include "seactl/control/mjls_stability.h"
-#include "seactl/control/rrdmjls_gain_table.h"
+#include "seactl/config/rrdmjls_gain_table_file.h"
 
 namespace seactl::apps {
 
 int design_rrdmjls(const Args& args) {
+  if (!expect_options(args, {})) return kExitBadInput;
   if (args.config.empty()) {
     std::fprintf(stderr, "seactl: 'design rrdmjls' needs --config DESIGN.yaml\n");
     return kExitBadInput;
@@ -73,7 +74,7 @@ int design_rrdmjls(const Args& args) {
                  st.reduced_radius);
     return kExitBadInput;
   }
-  return write_output_file(args.out, rrdmjls_gain_table_yaml(design, sol, st), args.json);
+  return write_output_file(args.out, config::rrdmjls_gain_table_yaml(design, sol, st), args.json);
 }
 
 }  // namespace seactl::apps

@@ -1,18 +1,16 @@
-// seactl experiment ...: the paper's closed-loop experiments on the simulated plant.
+// seactl experiment ...: the paper's closed-loop experiments on the simulated plant, through
+// the same run session as `seactl run`. Parsing and printing only.
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "commands.h"
-#include "experiments.h"
 #include "json_writer.h"
+#include "seactl/experiments/srpar_experiments.h"
+#include "summary_print.h"
 
 namespace seactl::apps {
 namespace {
-
-int bad(const std::string& msg) {
-  std::fprintf(stderr, "seactl: %s\n", msg.c_str());
-  return kExitBadInput;
-}
 
 void rise_json(JsonWriter& j, const std::array<double, 3>& r) {
   j.key("rise_times_s").array();
@@ -20,40 +18,63 @@ void rise_json(JsonWriter& j, const std::array<double, 3>& r) {
   j.end_array();
 }
 
+void print_run_line(const run::RunSummary& s) {
+  std::printf("  run: %llu cycles, supervisor '%s', %s%s%s\n",
+              static_cast<unsigned long long>(s.cycles), s.supervisor.c_str(),
+              std::string(to_string(s.outcome)).c_str(), s.stop_reason.empty() ? "" : ": ",
+              s.stop_reason.c_str());
+}
+
 }  // namespace
 
 int experiment(const Args& args) {
   if (args.words.size() != 2) {
-    return bad(
+    return bad_input(
         "'experiment' needs one of: force-steps, markov-switch, random-switching, impedance");
   }
   const std::string& which = args.words[1];
   const std::string* ctl = args.option("controller");
   if (!ctl || (*ctl != "rrdmjls" && *ctl != "hinf")) {
-    return bad("'experiment " + which + "' needs --controller rrdmjls or --controller hinf");
+    return bad_input("'experiment " + which + "' needs --controller rrdmjls or --controller hinf");
   }
+  const ControllerType type = *ctl == "rrdmjls" ? ControllerType::kRrDmjls : ControllerType::kHinf;
   const std::string file = !args.config.empty() ? args.config
-                                                : std::string(SEACTL_CONFIG_DIR) +
-                                                      (*ctl == "rrdmjls" ? "/srpar/run_default.yaml"
-                                                                         : "/srpar/run_hinf.yaml");
-  config::RunConfig rc;
-  try {
-    rc = config::load_run_config(file);
-  } catch (const config::ConfigError& e) {
-    return report_config_error(e, e.file(), e.key_path(), args.json);
-  }
-  if (!rc.srpar || rc.controller.type != *ctl) {
-    return bad(file + ": expected an SRPAR run file whose controller.type is " + *ctl);
-  }
+                           : std::string(SEACTL_CONFIG_DIR) +
+                                 (type == ControllerType::kRrDmjls ? "/srpar/run_default.yaml"
+                                                                   : "/srpar/run_hinf.yaml");
   JsonWriter j;
   j.begin().key("experiment").value(which).key("controller").value(*ctl);
-  bool completed = false;
+  const auto load = [&](config::RunConfig& rc) -> int {
+    try {
+      rc = config::load_run_config(file);
+    } catch (const config::ConfigError& e) {
+      return report_config_error(e, e.file(), e.key_path(), args.json);
+    }
+    if (rc.rig != config::RigKind::kSrpar || rc.controller_type() != type) {
+      return bad_input(file + ": expected an SRPAR run file whose controller.type is " + *ctl);
+    }
+    return kExitOk;
+  };
+  config::RunConfig rc;
+  const auto finish = [&](const experiments::SrparRun& r) {
+    if (args.json) {
+      j.key("run").object();
+      write_summary_json(j, r.run);
+      j.end_object();
+      j.key("completed").value(r.completed()).end();
+      std::printf("%s\n", j.str().c_str());
+    } else {
+      print_run_line(r.run);
+    }
+    return r.completed() ? kExitOk : kExitFault;
+  };
   if (which == "force-steps") {
+    if (!expect_options(args, {"controller", "mode"})) return kExitBadInput;
     const std::string* m = args.option("mode");
     const auto mode = m ? mode_from_name(*m) : std::nullopt;
-    if (!mode) return bad("'experiment force-steps' needs --mode fixed, resistive or passive");
-    const ForceStepReport r = experiment_force_steps(rc, *ctl, *mode);
-    completed = r.trace.completed;
+    if (!mode) return bad_input("'experiment force-steps' needs --mode fixed, resistive or passive");
+    if (const int e = load(rc)) return e;
+    const experiments::ForceStepReport r = experiments::experiment_force_steps(rc, *mode);
     if (args.json) {
       j.key("mode").value(mode_name(*mode)).key("e_qc_percent").value(r.e_qc);
       rise_json(j, r.rise_times);
@@ -69,10 +90,15 @@ int experiment(const Args& args) {
       std::printf("  max |F_s|            %8.1f N\n", r.max_abs_force);
       std::printf("  command at M_u       %8llu samples\n",
                   static_cast<unsigned long long>(r.trace.command_limited));
+      std::printf("  current limited      %8llu samples (ground truth)\n",
+                  static_cast<unsigned long long>(r.trace.current_limited));
     }
-  } else if (which == "markov-switch") {
-    const MarkovSwitchReport r = experiment_markov_switch(rc, *ctl);
-    completed = r.trace.completed;
+    return finish(r);
+  }
+  if (which == "markov-switch") {
+    if (!expect_options(args, {"controller"})) return kExitBadInput;
+    if (const int e = load(rc)) return e;
+    const experiments::MarkovSwitchReport r = experiments::experiment_markov_switch(rc);
     if (args.json) {
       j.key("e_qc_resistive_percent").value(r.e_qc_resistive);
       j.key("e_qc_passive_percent").value(r.e_qc_passive);
@@ -90,39 +116,47 @@ int experiment(const Args& args) {
                   r.max_error_before_jump, r.max_error_after_jump);
       std::printf("  detector's passive decision after the jump    %6.3f s\n", r.detection_delay);
     }
-  } else if (which == "random-switching") {
-    double period = 1.0;
-    if (const std::string* v = args.option("period")) period = std::stod(*v);
-    std::uint64_t seed = 1;
-    if (const std::string* v = args.option("seed")) seed = std::stoull(*v);
-    if (!(period >= 1e-3)) return bad("--period must be at least one sample (0.001 s)");
-    const double ratio = period / rc.sample_time();
+    return finish(r);
+  }
+  if (which == "random-switching") {
+    if (!expect_options(args, {"controller", "period", "seed"})) return kExitBadInput;
+    const std::optional<double> period = number_option(args, "period", 1.0, 1e-3, 30.0, "s");
+    if (!period) return kExitBadInput;
+    const std::optional<std::uint64_t> seed =
+        integer_option(args, "seed", 1, 0, (std::uint64_t{1} << 62));
+    if (!seed) return kExitBadInput;
+    if (const int e = load(rc)) return e;
+    const double ratio = *period / rc.sample_time();
     if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
-      return bad("--period must be a whole number of samples");
+      return bad_input("--period: expected a whole number of samples (" +
+                       std::to_string(rc.sample_time()) + " s), got '" +
+                       *args.option("period") + "'");
     }
-    const RandomSwitchReport r = experiment_random_switching(rc, *ctl, period, seed);
-    completed = r.trace.completed;
+    const experiments::RandomSwitchReport r =
+        experiments::experiment_random_switching(rc, *period, *seed);
     if (args.json) {
-      j.key("period_s").value(period).key("seed").value(static_cast<long long>(seed));
+      j.key("period_s").value(*period).key("seed").value(static_cast<long long>(*seed));
       j.key("e_qc_percent").value(r.e_qc).key("max_abs_error_n").value(r.max_abs_error);
       j.key("jumps").value(static_cast<long long>(r.jumps));
       j.key("detector_jumps").value(static_cast<long long>(r.detector_jumps));
     } else {
       std::printf(
           "random switching (Eq. 36 every %.3f s, seed %llu), 50 N 0.2 Hz force sine, %s:\n",
-          period, static_cast<unsigned long long>(seed), ctl->c_str());
+          *period, static_cast<unsigned long long>(*seed), ctl->c_str());
       std::printf(
           "  e_qc %.2f %%, max |F_d - F_s| %.2f N, %llu jumps of the user, %llu of the "
           "detector\n",
           r.e_qc, r.max_abs_error, static_cast<unsigned long long>(r.jumps),
           static_cast<unsigned long long>(r.detector_jumps));
     }
-  } else if (which == "impedance") {
-    double bv = 0.0;
-    if (const std::string* b = args.option("bv")) bv = std::stod(*b);
-    if (!(bv >= 0.0)) return bad("--bv must be >= 0");
-    const ImpedanceReport r = experiment_impedance(rc, *ctl, bv);
-    completed = r.trace.completed;
+    return finish(r);
+  }
+  if (which == "impedance") {
+    if (!expect_options(args, {"controller", "bv"})) return kExitBadInput;
+    const std::optional<double> bv = number_option(args, "bv", 0.0, 0.0, 1000.0, "N m s/rad");
+    if (!bv) return kExitBadInput;
+    if (const int e = load(rc)) return e;
+    const experiments::ImpedanceReport r = experiments::experiment_impedance(rc, *bv);
     if (args.json) {
       j.key("kv").value(r.kv).key("bv").value(r.bv);
       for (int p = 0; p < 2; ++p) {
@@ -142,14 +176,9 @@ int experiment(const Args& args) {
                     r.rms_angle_error[p]);
       }
     }
-  } else {
-    return bad("unknown experiment '" + which + "'");
+    return finish(r);
   }
-  if (args.json) {
-    j.key("completed").value(completed).end();
-    std::printf("%s\n", j.str().c_str());
-  }
-  return completed ? kExitOk : kExitFault;
+  return bad_input("unknown experiment '" + which + "'");
 }
 
 }  // namespace seactl::apps

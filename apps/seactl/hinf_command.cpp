@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 
 #include "commands.h"
 #include "json_writer.h"
 #include "output_file.h"
 #include "seactl/config/config_error.h"
+#include "seactl/config/discrete_filter_file.h"
 #include "seactl/control/discrete_filter.h"
 #include "seactl/model/state_space.h"
 
@@ -24,11 +26,14 @@ int design_hinf(const Args& args) {
     std::fprintf(stderr, "seactl: 'design hinf --c2d' needs --config CONTINUOUS.yaml\n");
     return kExitBadInput;
   }
-  double ts = 1e-3;
-  if (const std::string* s = args.option("sample-time")) ts = std::stod(*s);
-  ContinuousControllerFile c;
+  if (!expect_options(args, {"sample-time"})) return kExitBadInput;
+  const std::optional<double> sample_time =
+      number_option(args, "sample-time", 1e-3, 1e-6, 1.0, "s");
+  if (!sample_time) return kExitBadInput;
+  const double ts = *sample_time;
+  config::ContinuousControllerFile c;
   try {
-    c = load_continuous_controller(args.config);
+    c = config::load_continuous_controller(args.config);
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
@@ -59,7 +64,7 @@ int design_hinf(const Args& args) {
         "partial-fraction ZOH of K_c(s): worst relative error %.2e\n",
         c.name.c_str(), static_cast<long>(disc.a.rows()), ts, max_pole, dc_check, worst);
   }
-  return write_output_file(args.out, discrete_filter_yaml(c, disc, ts), args.json);
+  return write_output_file(args.out, config::discrete_filter_yaml(c, disc, ts), args.json);
 }
 
 }  // namespace seactl::apps

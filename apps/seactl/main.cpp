@@ -7,8 +7,7 @@
 
 #include "commands.h"
 #include "json_writer.h"
-#include "seactl/config/run_config.h"
-#include "sim_run.h"
+#include "seactl/config/config_error.h"
 
 namespace seactl::apps {
 namespace {
@@ -17,7 +16,8 @@ constexpr const char* kUsage = R"(seactl: real-time controller for series-elasti
 
 usage:
   seactl run --config RUN.yaml [--json]
-      run the rig of RUN.yaml on its backend (sim: as fast as the CPU allows), print a summary
+      run the rig of RUN.yaml on its backend and clock, print a summary; SIGINT, SIGTERM,
+      SIGHUP, SIGQUIT, SIGUSR1/2 and SIGALRM end the run in a safe stop
   seactl check-config --config RUN.yaml [--json]
       load and validate RUN.yaml and every file it names, then exit
   seactl design rrdmjls --config DESIGN.yaml [--out GAINS.yaml] [--json] [--force]
@@ -46,41 +46,6 @@ exit codes: 0 ok, 2 bad input (usage, configuration, or a design that fails its 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "seactl: %s\n\n%s", msg.c_str(), kUsage);
   return kExitBadInput;
-}
-
-int run_or_check(const Args& args) {
-  if (args.config.empty()) return usage_error("'" + args.words[0] + "' needs --config FILE");
-  config::RunConfig rc;
-  try {
-    rc = config::load_run_config(args.config);
-  } catch (const config::ConfigError& e) {
-    return report_config_error(e, e.file(), e.key_path(), args.json);
-  }
-  if (args.words[0] == "check-config") {
-    if (args.json) {
-      JsonWriter j;
-      j.begin().key("ok").value(true).key("config").value(args.config).end();
-      std::printf("%s\n", j.str().c_str());
-    } else {
-      std::printf("%s: ok (%s rig, %s backend, %.0f Hz)\n", args.config.c_str(),
-                  rc.srpar ? "srpar" : "fourbythree_joint", rc.backend.c_str(), rc.loop.rate_hz);
-    }
-    return kExitOk;
-  }
-  RunSummary summary;
-  bool ok = false;
-  try {
-    ok = run_simulation(rc, summary);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "seactl: run failed: %s\n", e.what());
-    return kExitFault;
-  }
-  if (args.json) {
-    std::printf("%s\n", summary_json(summary).c_str());
-  } else {
-    std::fputs(summary_text(summary).c_str(), stdout);
-  }
-  return ok ? kExitOk : kExitFault;
 }
 
 }  // namespace

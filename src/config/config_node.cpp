@@ -208,11 +208,16 @@ std::string Node::as_string() const {
 }
 
 std::string Node::as_enum(std::initializer_list<std::string_view> choices) const {
+  return std::string(*(choices.begin() + static_cast<std::ptrdiff_t>(as_choice_index(
+                                              std::span(choices.begin(), choices.size())))));
+}
+
+std::size_t Node::as_choice_index(std::span<const std::string_view> names) const {
   std::string list;
-  for (auto c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
+  for (auto c : names) list += (list.empty() ? "" : ", ") + std::string(c);
   if (yaml_.IsScalar()) {
-    for (auto c : choices) {
-      if (c == yaml_.Scalar()) return yaml_.Scalar();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == yaml_.Scalar()) return i;
     }
   }
   fail_expected("one of: " + list);

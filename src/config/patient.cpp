@@ -28,10 +28,11 @@ void validate_transition_matrix(const Node& node, const Eigen::MatrixXd& p) {
   }
 }
 
-Patient parse_patient(const Node& root, double sample_time) {
+PatientFile parse_patient(const Node& root, double sample_time) {
   root.expect_keys(
       {"name", "modes", "lower_limits", "transition_matrix", "impedance", "mode_detector"});
-  Patient p;
+  PatientFile file;
+  Patient& p = file.patient;
   p.name = root.string("name");
 
   const Node modes = root.at("modes");
@@ -64,34 +65,34 @@ Patient parse_patient(const Node& root, double sample_time) {
 
   const Node imp = root.at("impedance");
   imp.expect_keys({"stiffness", "damping"});
-  p.impedance.stiffness = imp.number("stiffness", Range::non_negative("N m/rad"));
-  p.impedance.damping = imp.number("damping", Range::non_negative("N m s/rad"));
+  file.impedance.stiffness = imp.number("stiffness", Range::non_negative("N m/rad"));
+  file.impedance.damping = imp.number("damping", Range::non_negative("N m s/rad"));
 
   const Node md = root.at("mode_detector");
   md.expect_keys({"cutoff_frequency", "fixed_max_velocity", "resistive_max_velocity",
                   "angle_threshold", "dwell_time"});
   const double nyquist = 0.5 / sample_time;
-  p.mode_detector.cutoff_frequency =
+  file.mode_detector.cutoff_frequency =
       md.number("cutoff_frequency", Range{0.0, nyquist, false, false, "Hz, below Nyquist"});
   // Eq. 38's rho = 2 pi f_c T_s must lie in (0, 1) for the filter to be a stable low-pass.
-  if (2.0 * std::numbers::pi * p.mode_detector.cutoff_frequency * sample_time >= 1.0) {
+  if (2.0 * std::numbers::pi * file.mode_detector.cutoff_frequency * sample_time >= 1.0) {
     md.at("cutoff_frequency")
         .fail_expected("f_c with 2 pi f_c T_s < 1 (Eq. 38), i.e. f_c < " +
                        std::to_string(1.0 / (2.0 * std::numbers::pi * sample_time)) + " Hz");
   }
-  p.mode_detector.fixed_max_velocity = md.number("fixed_max_velocity", Range::positive("rad/s"));
-  p.mode_detector.resistive_max_velocity =
+  file.mode_detector.fixed_max_velocity = md.number("fixed_max_velocity", Range::positive("rad/s"));
+  file.mode_detector.resistive_max_velocity =
       md.number("resistive_max_velocity", Range::positive("rad/s"));
-  if (p.mode_detector.resistive_max_velocity < p.mode_detector.fixed_max_velocity) {
+  if (file.mode_detector.resistive_max_velocity < file.mode_detector.fixed_max_velocity) {
     md.at("resistive_max_velocity")
         .fail_expected("a threshold >= fixed_max_velocity (Eq. 37 orders them)");
   }
-  p.mode_detector.angle_threshold = md.number("angle_threshold", Range::positive("rad"));
-  p.mode_detector.dwell_time = md.number("dwell_time", Range::non_negative("s"));
-  return p;
+  file.mode_detector.angle_threshold = md.number("angle_threshold", Range::positive("rad"));
+  file.mode_detector.dwell_time = md.number("dwell_time", Range::non_negative("s"));
+  return file;
 }
 
-Patient load_patient(const std::filesystem::path& file, double sample_time) {
+PatientFile load_patient(const std::filesystem::path& file, double sample_time) {
   return parse_patient(Node::load_file(file), sample_time);
 }
 

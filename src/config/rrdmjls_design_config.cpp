@@ -1,5 +1,8 @@
 #include "seactl/config/rrdmjls_design_config.h"
 
+#include "seactl/config/patient.h"
+#include "seactl/config/srpar_platform.h"
+
 #include <cstdio>
 
 namespace seactl::config {
@@ -49,25 +52,25 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   const Node root = Node::load_file(file);
   RrDmjlsDesign d;
   d.file = file;
-  d.plant = root.choice("plant", {"srpar", "explicit"});
+  d.plant = root.choice<RrDmjlsDesign::Plant>(
+      "plant", {{"srpar", RrDmjlsDesign::Plant::kSrpar}, {"explicit", RrDmjlsDesign::Plant::kExplicit}});
   RrDmjlsProblem& pr = d.problem;
-  if (d.plant == "srpar") {
+  if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
     root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",
                       "tolerance", "max_iterations", "weights", "uncertainty"});
     d.platform_file = root.path("platform");
     d.patient_file = root.path("patient");
     const SrparPlatform own_platform = platform ? *platform : load_srpar_platform(d.platform_file);
     const Patient own_patient =
-        patient ? *patient : load_patient(d.patient_file, own_platform.sample_time);
+        patient ? *patient : load_patient(d.patient_file, own_platform.sample_time).patient;
     const Node dm = root.at("design_model");
     dm.expect_keys({"reading", "discretization"});
-    d.reading = dm.choice("reading", {"velocity_source", "paper_eq27"}) == "velocity_source"
-                    ? SrparDesignReading::kVelocitySource
-                    : SrparDesignReading::kPaperEq27;
-    d.discretization = dm.choice("discretization", {"exact_zoh_joint", "omega_series_printed"}) ==
-                               "exact_zoh_joint"
-                           ? SrparDiscretization::kExactZohJoint
-                           : SrparDiscretization::kOmegaSeriesPrinted;
+    d.reading = dm.choice<SrparDesignReading>(
+        "reading", {{"velocity_source", SrparDesignReading::kVelocitySource},
+                    {"paper_eq27", SrparDesignReading::kPaperEq27}});
+    d.discretization = dm.choice<SrparDiscretization>(
+        "discretization", {{"exact_zoh_joint", SrparDiscretization::kExactZohJoint},
+                           {"omega_series_printed", SrparDiscretization::kOmegaSeriesPrinted}});
     InputsHash hash;
     hash.add(std::string("srpar"));
     for (double v :

@@ -5,28 +5,39 @@
 #include <fstream>
 #include <sstream>
 
+#include "seactl/config/discrete_filter_file.h"
+#include "seactl/config/patient.h"
+#include "seactl/config/rotary_joint.h"
 #include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/config/rrdmjls_gain_table_file.h"
+#include "seactl/config/srpar_platform.h"
+#include "seactl/config/urdf_model.h"
 
 namespace seactl::config {
 
 SignalProfile parse_signal_profile(const Node& node, const std::string& unit) {
   SignalProfile s;
-  const std::string type = node.choice("type", {"zero", "constant", "sine", "chirp", "steps"});
-  if (type == "zero") {
+  using T = SignalProfile::Type;
+  const T type = node.choice<T>("type", {{"zero", T::kZero},
+                                         {"constant", T::kConstant},
+                                         {"sine", T::kSine},
+                                         {"chirp", T::kChirp},
+                                         {"steps", T::kSteps}});
+  if (type == T::kZero) {
     node.expect_keys({"type"});
     s.type = SignalProfile::Type::kZero;
-  } else if (type == "constant") {
+  } else if (type == T::kConstant) {
     node.expect_keys({"type", "value"});
     s.type = SignalProfile::Type::kConstant;
     s.offset = node.number("value", Range::any(unit));
-  } else if (type == "sine") {
+  } else if (type == T::kSine) {
     node.expect_keys({"type", "amplitude", "frequency", "offset", "phase"});
     s.type = SignalProfile::Type::kSine;
     s.amplitude = node.number("amplitude", Range::non_negative(unit));
     s.frequency = node.number("frequency", Range::positive("Hz"));
     s.offset = node.number_or("offset", 0.0, Range::any(unit));
     s.phase = node.number_or("phase", 0.0, Range::any("rad"));
-  } else if (type == "chirp") {
+  } else if (type == T::kChirp) {
     node.expect_keys({"type", "amplitude", "f_start", "f_end", "sweep_time", "offset"});
     s.type = SignalProfile::Type::kChirp;
     s.amplitude = node.number("amplitude", Range::non_negative(unit));
@@ -64,8 +75,9 @@ OperationMode parse_mode(const Node& n) {
 
 ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
   ModeSwitching ms;
-  const std::string type = n.choice("type", {"schedule", "markov"});
-  if (type == "schedule") {
+  ms.type = n.choice<ModeSwitching::Type>(
+      "type", {{"schedule", ModeSwitching::Type::kSchedule}, {"markov", ModeSwitching::Type::kMarkov}});
+  if (ms.type == ModeSwitching::Type::kSchedule) {
     n.expect_keys({"type", "times", "modes"});
     ms.type = ModeSwitching::Type::kSchedule;
     ms.times = n.numbers("times", 0, Range::non_negative("s"));
@@ -126,62 +138,85 @@ SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   return s;
 }
 
-ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, double ts) {
+ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const PatientFile* patient,
+                                double ts) {
   ControllerSpec c;
-  const bool srpar = rc.srpar.has_value();
-  c.type = srpar ? ctl.choice("type", {"open_loop", "rrdmjls", "hinf"})
-                 : ctl.choice("type", {"open_loop"});
-  if (c.type == "open_loop") {
-    ctl.expect_keys({"type", "command", "estimator"});
-    c.command = parse_signal_profile(ctl.at("command"), srpar ? "rad/s" : "N m");
-  } else {
-    ctl.expect_keys({"type", "estimator", "output_limit", "rrdmjls", "hinf", "mode", "reference"});
-    c.output_limit = ctl.number("output_limit", Range::positive("rad/s"));
-    if (c.output_limit > rc.srpar->platform.drive.max_speed) {
-      ctl.at("output_limit")
-          .fail_expected("at most the drive's max_speed (" +
-                         std::to_string(rc.srpar->platform.drive.max_speed) + " rad/s)");
-    }
-    if (c.type == "rrdmjls") {
-      const Node r = ctl.at("rrdmjls");
-      r.expect_keys({"design", "gains"});
-      c.rrdmjls_design = r.path("design");
-      c.rrdmjls_gains = r.path("gains");
-      // The table must have been made from this run's platform and patient.
-      const RrDmjlsDesign d =
-          load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient);
-      c.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash));
-    } else {
-      const Node h = ctl.at("hinf");
-      h.expect_keys({"filter"});
-      c.hinf_filter = h.path("filter");
-      c.filter = load_discrete_filter(c.hinf_filter, ts);
-    }
-    const Node mode = ctl.at("mode");
-    mode.expect_keys({"source", "initial"});
-    c.mode_source = mode.choice("source", {"detector", "constant"});
-    c.initial_mode = parse_mode(mode.at("initial"));
-    const Node ref = ctl.at("reference");
-    c.reference = ref.choice("type", {"force", "impedance"});
-    if (c.reference == "force") {
-      ref.expect_keys({"type", "force"});
-      c.force_reference = parse_signal_profile(ref.at("force"), "N");
-    } else {
-      ref.expect_keys({"type", "trajectory"});
-      c.trajectory = parse_signal_profile(ref.at("trajectory"), "rad");
-      const UrdfJoint& ankle = rc.srpar->ankle;
-      if (c.trajectory.max_abs() > std::min(-ankle.lower, ankle.upper)) {
-        ref.at("trajectory")
-            .fail_expected("a trajectory within the ankle's URDF limits [" +
-                           std::to_string(ankle.lower) + ", " + std::to_string(ankle.upper) +
-                           "] rad");
-      }
-    }
-  }
+  const bool srpar = rc.rig == RigKind::kSrpar;
+  const ControllerType type =
+      srpar ? ctl.choice<ControllerType>("type", {{"open_loop", ControllerType::kOpenLoop},
+                                                  {"rrdmjls", ControllerType::kRrDmjls},
+                                                  {"hinf", ControllerType::kHinf}})
+            : ctl.choice<ControllerType>("type", {{"open_loop", ControllerType::kOpenLoop}});
   const Node est = ctl.at("estimator");
   est.expect_keys({"velocity_cutoff"});
-  c.velocity_cutoff =
+  const double velocity_cutoff =
       est.number("velocity_cutoff", Range{0.0, 0.5 / ts, false, false, "Hz, below Nyquist"});
+  if (!srpar) {
+    ctl.expect_keys({"type", "command", "estimator"});
+    c.rotary.type = type;
+    c.rotary.velocity_cutoff = velocity_cutoff;
+    c.rotary.open_loop_command = parse_signal_profile(ctl.at("command"), "N m");
+    return c;
+  }
+  SrparControllerParams& p = c.srpar;
+  p.type = type;
+  p.velocity_cutoff = velocity_cutoff;
+  // The patient file's therapy settings are the detector's and the impedance law's parameters.
+  p.detector.thresholds = patient->mode_detector;
+  p.detector.transition = rc.srpar->patient.transition_matrix;
+  p.detector.sample_time = ts;
+  p.impedance.gains = patient->impedance;
+  p.impedance.jacobian = rc.srpar->platform.jacobian;
+  p.impedance.effort_limit = rc.srpar->ankle.effort;
+  if (type == ControllerType::kOpenLoop) {
+    ctl.expect_keys({"type", "command", "estimator"});
+    p.open_loop_command = parse_signal_profile(ctl.at("command"), "rad/s");
+    return c;
+  }
+  ctl.expect_keys({"type", "estimator", "output_limit", "rrdmjls", "hinf", "mode", "reference"});
+  p.output_limit = ctl.number("output_limit", Range::positive("rad/s"));
+  if (p.output_limit > rc.srpar->platform.drive.max_speed) {
+    ctl.at("output_limit")
+        .fail_expected("at most the drive's max_speed (" +
+                       std::to_string(rc.srpar->platform.drive.max_speed) + " rad/s)");
+  }
+  if (type == ControllerType::kRrDmjls) {
+    const Node r = ctl.at("rrdmjls");
+    r.expect_keys({"design", "gains"});
+    c.rrdmjls_design = r.path("design");
+    c.rrdmjls_gains = r.path("gains");
+    // The table must have been made from this run's platform and patient.
+    const RrDmjlsDesign d =
+        load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient);
+    p.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash));
+  } else {
+    const Node h = ctl.at("hinf");
+    h.expect_keys({"filter"});
+    c.hinf_filter = h.path("filter");
+    p.hinf_filter = load_discrete_filter(c.hinf_filter, ts).model;
+  }
+  const Node mode = ctl.at("mode");
+  mode.expect_keys({"source", "initial"});
+  p.mode_source = mode.choice<ModeSource>(
+      "source", {{"detector", ModeSource::kDetector}, {"constant", ModeSource::kConstant}});
+  p.initial_mode = parse_mode(mode.at("initial"));
+  const Node ref = ctl.at("reference");
+  p.reference = ref.choice<ReferenceType>(
+      "type", {{"force", ReferenceType::kForce}, {"impedance", ReferenceType::kImpedance}});
+  if (p.reference == ReferenceType::kForce) {
+    ref.expect_keys({"type", "force"});
+    p.force_reference = parse_signal_profile(ref.at("force"), "N");
+  } else {
+    ref.expect_keys({"type", "trajectory"});
+    p.impedance.trajectory = parse_signal_profile(ref.at("trajectory"), "rad");
+    const UrdfJoint& ankle = rc.srpar->ankle;
+    if (p.impedance.trajectory.max_abs() > std::min(-ankle.lower, ankle.upper)) {
+      ref.at("trajectory")
+          .fail_expected("a trajectory within the ankle's URDF limits [" +
+                         std::to_string(ankle.lower) + ", " + std::to_string(ankle.upper) +
+                         "] rad");
+    }
+  }
   return c;
 }
 
@@ -191,8 +226,9 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   const Node root = Node::load_file(file);
   RunConfig rc;
   rc.file = file;
-  const std::string rig = root.choice("rig", {"srpar", "fourbythree_joint"});
-  const bool srpar = rig == "srpar";
+  rc.rig = root.choice<RigKind>(
+      "rig", {{"srpar", RigKind::kSrpar}, {"fourbythree_joint", RigKind::kRotaryJoint}});
+  const bool srpar = rc.rig == RigKind::kSrpar;
   if (srpar) {
     root.expect_keys({"rig", "platform", "patient", "loop", "supervisor", "telemetry", "backend",
                       "sim", "controller"});
@@ -205,7 +241,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   loop.expect_keys({"rate", "duration", "clock", "realtime", "overrun"});
   rc.loop.rate_hz = loop.number("rate", Range::closed(1.0, 20000.0, "Hz"));
   rc.loop.duration = loop.number("duration", Range::positive("s"));
-  rc.loop.clock = loop.choice("clock", {"realtime", "simulated"});
+  rc.loop.clock = loop.choice<ClockKind>(
+      "clock", {{"realtime", ClockKind::kRealtime}, {"simulated", ClockKind::kSimulated}});
   const Node rt = loop.at("realtime");
   rt.expect_keys({"priority", "cpu", "lock_memory", "required"});
   rc.loop.priority = static_cast<int>(rt.integer("priority", 0, 99));
@@ -214,7 +251,10 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   rc.loop.realtime_required = rt.boolean("required");
   const Node ov = loop.at("overrun");
   ov.expect_keys({"policy", "fault_after"});
-  rc.loop.overrun_policy = ov.choice("policy", {"catch_up", "skip", "fault"});
+  rc.loop.overrun_policy =
+      ov.choice<loop::OverrunPolicy>("policy", {{"catch_up", loop::OverrunPolicy::kCatchUp},
+                                                {"skip", loop::OverrunPolicy::kSkip},
+                                                {"fault", loop::OverrunPolicy::kFault}});
   rc.loop.overrun_fault_after = static_cast<int>(ov.integer("fault_after", 1, 1000000));
 
   const Node sup = root.at("supervisor");
@@ -242,12 +282,14 @@ RunConfig load_run_config(const std::filesystem::path& file) {
 
   double platform_ts = 0.0;
   std::string platform_file;
+  std::optional<PatientFile> patient_file;
   if (srpar) {
     SrparRig r;
     platform_file = root.path("platform").string();
     r.platform = load_srpar_platform(root.path("platform"));
     platform_ts = r.platform.sample_time;
-    r.patient = load_patient(root.path("patient"), platform_ts);
+    patient_file = load_patient(root.path("patient"), platform_ts);
+    r.patient = patient_file->patient;
     r.ankle = load_urdf_joint(r.platform.urdf_file, r.platform.ankle_joint);
     if (r.ankle.child_link != r.platform.foot_link) {
       throw ConfigError(r.platform.urdf_file.string(), "joint[@name='" + r.ankle.name + "']/child",
@@ -287,10 +329,11 @@ RunConfig load_run_config(const std::filesystem::path& file) {
                                   " s in " + platform_file);
   }
 
-  rc.backend = root.choice("backend", {"sim"});
+  rc.backend = root.choice<BackendKind>("backend", {{"sim", BackendKind::kSim}});
   rc.sim = parse_sim(root.at("sim"), srpar, platform_ts);
 
-  rc.controller = parse_controller(root.at("controller"), rc, platform_ts);
+  rc.controller = parse_controller(root.at("controller"), rc,
+                                   patient_file ? &*patient_file : nullptr, platform_ts);
 
   InputsHash hash;
   const auto add_file = [&hash](const std::filesystem::path& f) {
@@ -313,6 +356,10 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);
   rc.config_hash = hash_string(hash.value());
   return rc;
+}
+
+std::uint64_t RunConfig::cycles() const {
+  return static_cast<std::uint64_t>(std::llround(loop.duration * loop.rate_hz));
 }
 
 }  // namespace seactl::config

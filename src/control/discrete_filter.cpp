@@ -2,18 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
-#include "seactl/config/config_node.h"
-#include "seactl/config/number_text.h"
-#include "seactl/config/rrdmjls_design_config.h"
-
 namespace seactl {
-
-using config::exact_text;
 
 DiscreteFilter::DiscreteFilter(const StateSpace& m, double output_limit)
     : d_(m.d), limit_(output_limit) {
@@ -52,99 +44,6 @@ double DiscreteFilter::step(double e) {
     x_ = next_;
   }
   return limited_ ? std::copysign(limit_, u) : u;
-}
-
-ContinuousControllerFile load_continuous_controller(const std::filesystem::path& file) {
-  const config::Node root = config::Node::load_file(file);
-  root.expect_keys({"name", "plant", "continuous", "output_limit"});
-  ContinuousControllerFile c;
-  c.name = root.string("name");
-  c.plant = root.string("plant");
-  const config::Node ct = root.at("continuous");
-  ct.expect_keys({"num", "den"});
-  c.tf.num = ct.numbers("num", 0, config::Range::any(""));
-  c.tf.den = ct.numbers("den", 0, config::Range::any(""));
-  if (c.tf.den.front() == 0.0) ct.at("den")[0].fail_expected("a non-zero leading coefficient");
-  if (c.tf.num.size() > c.tf.den.size()) {
-    ct.at("num").fail_expected("a proper controller (numerator degree <= denominator degree)");
-  }
-  if (c.tf.den.size() - 1 > static_cast<std::size_t>(DiscreteFilter::kMaxOrder)) {
-    ct.at("den").fail_expected("order <= " + std::to_string(DiscreteFilter::kMaxOrder));
-  }
-  c.output_limit = root.number("output_limit", config::Range::positive("rad/s"));
-  return c;
-}
-
-std::string continuous_controller_hash(const ContinuousControllerFile& c) {
-  config::InputsHash h;
-  h.add(c.name);
-  h.add(c.plant);
-  for (double v : c.tf.num) h.add(v);
-  h.add(std::string("/"));
-  for (double v : c.tf.den) h.add(v);
-  h.add(c.output_limit);
-  return config::hash_string(h.value());
-}
-
-std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateSpace& d,
-                                 double ts) {
-  std::ostringstream os;
-  os << "# Discrete H-infinity force filter, written by `seactl design hinf --c2d` from the\n"
-     << "# continuous controller '" << c.name << "' (design plant: " << c.plant << ") by exact\n"
-     << "# zero-order hold in double precision on a balanced realization. Force error [N] in,\n"
-     << "# motor velocity command [rad/s] out.\n";
-  os << "kind: discrete_filter\nname: " << c.name << "\n";
-  os << "source_hash: \"" << continuous_controller_hash(c) << "\"\n";
-  os << "sample_time: " << exact_text(ts) << "\n";
-  os << "output_limit: " << exact_text(c.output_limit) << "\n";
-  os << "a:\n";
-  for (Eigen::Index i = 0; i < d.a.rows(); ++i) {
-    os << "  - [";
-    for (Eigen::Index j = 0; j < d.a.cols(); ++j) os << (j ? ", " : "") << exact_text(d.a(i, j));
-    os << "]\n";
-  }
-  os << "b: [";
-  for (Eigen::Index i = 0; i < d.b.size(); ++i) os << (i ? ", " : "") << exact_text(d.b(i));
-  os << "]\nc: [";
-  for (Eigen::Index i = 0; i < d.c.size(); ++i) os << (i ? ", " : "") << exact_text(d.c(i));
-  os << "]\nd: " << exact_text(d.d) << "\n";
-  return os.str();
-}
-
-DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, double ts) {
-  const config::Node root = config::Node::load_file(file);
-  root.expect_keys(
-      {"kind", "name", "source_hash", "sample_time", "output_limit", "a", "b", "c", "d"});
-  root.choice("kind", {"discrete_filter"});
-  DiscreteFilterFile f;
-  f.name = root.string("name");
-  f.source_hash = root.string("source_hash");
-  f.sample_time = root.number("sample_time", config::Range::positive("s"));
-  if (std::abs(f.sample_time - ts) > 1e-12) {
-    root.at("sample_time")
-        .fail_expected(exact_text(ts) +
-                       " s, the loop's sample time (re-run seactl design hinf --c2d)");
-  }
-  f.output_limit = root.number("output_limit", config::Range::positive("rad/s"));
-  const std::vector<double> b = root.numbers("b", 0, config::Range::any(""));
-  const auto n = static_cast<Eigen::Index>(b.size());
-  if (n > DiscreteFilter::kMaxOrder) {
-    root.at("b").fail_expected("order <= " + std::to_string(DiscreteFilter::kMaxOrder));
-  }
-  f.model.a = root.matrix("a", n, n, config::Range::any(""));
-  f.model.b = Eigen::Map<const Eigen::VectorXd>(b.data(), n);
-  const std::vector<double> c =
-      root.numbers("c", static_cast<std::size_t>(n), config::Range::any(""));
-  f.model.c = Eigen::Map<const Eigen::RowVectorXd>(c.data(), n);
-  f.model.d = root.number("d", config::Range::any(""));
-  // A filter that is not stable on its own (beyond a pure integrator at z = 1) is a bad file.
-  const Eigen::VectorXcd eig = f.model.a.eigenvalues();
-  for (Eigen::Index i = 0; i < eig.size(); ++i) {
-    if (std::abs(eig(i)) > 1.0 + 1e-9) {
-      root.at("a").fail_expected("a filter with every pole in |z| <= 1");
-    }
-  }
-  return f;
 }
 
 }  // namespace seactl

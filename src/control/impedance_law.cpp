@@ -4,12 +4,11 @@
 
 namespace seactl {
 
-ImpedanceLaw::ImpedanceLaw(const config::ImpedanceGains& gains, const SignalProfile& trajectory,
-                           double jacobian, double effort_limit)
-    : gains_(gains),
-      trajectory_(trajectory),
-      inv_jac_(1.0 / jacobian),
-      max_force_(effort_limit / jacobian) {}
+ImpedanceLaw::ImpedanceLaw(const ImpedanceLawParams& p)
+    : gains_(p.gains),
+      trajectory_(p.trajectory),
+      inv_jac_(1.0 / p.jacobian),
+      max_force_(p.effort_limit / p.jacobian) {}
 
 ImpedanceLaw::Output ImpedanceLaw::step(double t, double phi, double w) const {
   Output o;

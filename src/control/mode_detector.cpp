@@ -5,12 +5,12 @@
 
 namespace seactl {
 
-ModeDetector::ModeDetector(const config::ModeDetectorSpec& spec, const Eigen::Matrix3d& transition,
-                           double sample_time, OperationMode initial)
-    : spec_(spec),
-      transition_(transition),
-      rho_(2.0 * std::numbers::pi * spec.cutoff_frequency * sample_time),
-      dwell_samples_(static_cast<int>(std::lround(spec.dwell_time / sample_time))),
+ModeDetector::ModeDetector(const ModeDetectorParams& p, OperationMode initial)
+    : spec_(p.thresholds),
+      transition_(p.transition),
+      rho_(2.0 * std::numbers::pi * p.thresholds.cutoff_frequency * p.sample_time),
+      dwell_samples_(
+          static_cast<int>(std::lround(p.thresholds.dwell_time / p.sample_time))),
       mode_(initial),
       candidate_(initial) {}
 

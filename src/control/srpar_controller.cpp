@@ -2,42 +2,43 @@
 
 namespace seactl {
 
-SrparController::SrparController(const config::SrparRig& rig, const config::ControllerSpec& spec)
-    : spec_(spec),
-      open_loop_(spec.type == "open_loop"),
-      use_detector_(spec.mode_source == "detector"),
-      ts_(rig.platform.sample_time),
-      estimator_(rig.platform, spec.velocity_cutoff),
-      detector_(rig.patient.mode_detector, rig.patient.transition_matrix, rig.platform.sample_time,
-                spec.initial_mode) {
-  if (spec.type != "open_loop" && spec.reference == "impedance") {
-    impedance_.emplace(rig.patient.impedance, spec.trajectory, rig.platform.jacobian,
-                       rig.ankle.effort);
+SrparController::SrparController(const SrparPlatform& platform, const SrparControllerParams& p)
+    : params_(p),
+      estimator_(platform, p.velocity_cutoff),
+      detector_(p.detector, p.initial_mode) {
+  if (p.type != ControllerType::kOpenLoop && p.reference == ReferenceType::kImpedance) {
+    impedance_.emplace(p.impedance);
   }
-  if (spec.type == "rrdmjls") rrdmjls_.emplace(spec.gain_table, ts_, spec.output_limit);
-  if (spec.type == "hinf") hinf_.emplace(spec.filter.model, spec.output_limit);
-  out_.mode = spec.initial_mode;
+  if (p.type == ControllerType::kRrDmjls) {
+    rrdmjls_.emplace(p.gain_table, platform.sample_time, p.output_limit);
+  }
+  if (p.type == ControllerType::kHinf) hinf_.emplace(p.hinf_filter, p.output_limit);
+  out_.mode = p.initial_mode;
 }
 
 void SrparController::reset() {
   estimator_.reset();
-  detector_.reset(spec_.initial_mode);
+  detector_.reset(params_.initial_mode);
   if (rrdmjls_) rrdmjls_->reset();
   if (hinf_) hinf_->reset();
-  out_ = SrparControlOutput{};
-  out_.mode = spec_.initial_mode;
+  out_ = RigControlOutput{};
+  out_.mode = params_.initial_mode;
 }
 
-const SrparControlOutput& SrparController::step(const SrparSensorReadings& in) {
+const RigControlOutput& SrparController::step(const RigReadings& in) {
   const SrparEstimate& e = estimator_.update(in.motor_angle, in.spring_deflection);
-  out_.estimate = e;
-  if (open_loop_) {
-    out_.command = spec_.command.value_at(in.time);
+  out_.spring_force = e.spring_force;
+  out_.angle = e.ankle_angle;
+  out_.velocity = e.ankle_velocity;
+  if (params_.type == ControllerType::kOpenLoop) {
+    out_.command = params_.open_loop_command.value_at(in.time);
     return out_;
   }
   // Markov mode: the detector's decision, or held.
   const OperationMode previous = out_.mode;
-  out_.mode = use_detector_ ? detector_.step(e.ankle_velocity, e.ankle_angle) : spec_.initial_mode;
+  out_.mode = params_.mode_source == ModeSource::kDetector
+                  ? detector_.step(e.ankle_velocity, e.ankle_angle)
+                  : params_.initial_mode;
   out_.mode_changed = out_.mode != previous;
   // Outer law.
   if (impedance_) {
@@ -47,7 +48,7 @@ const SrparControlOutput& SrparController::step(const SrparSensorReadings& in) {
     out_.desired_velocity = o.desired_velocity;
     out_.reference_limited = o.limited;
   } else {
-    out_.force_reference = spec_.force_reference.value_at(in.time);
+    out_.force_reference = params_.force_reference.value_at(in.time);
   }
   // Force law.
   if (rrdmjls_) {

@@ -6,7 +6,7 @@
 
 namespace seactl {
 
-SrparEstimator::SrparEstimator(const config::SrparPlatform& p, double velocity_cutoff)
+SrparEstimator::SrparEstimator(const SrparPlatform& p, double velocity_cutoff)
     : ks_(p.spring_stiffness),
       inv_a_(1.0 / p.motor_to_nut()),
       inv_jac_(1.0 / p.jacobian),

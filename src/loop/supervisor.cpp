@@ -10,6 +10,7 @@ std::string_view fault_name(std::uint32_t f) {
   if (f & kFaultSpringForce) return "spring force above its limit";
   if (f & kFaultStaleEncoder) return "motor encoder stale";
   if (f & kFaultStalePotentiometer) return "potentiometer stale";
+  if (f & kFaultStaleLinkEncoder) return "link encoder stale";
   if (f & kFaultStaleDrive) return "drive status stale";
   if (f & kFaultNonFiniteCommand) return "non-finite command";
   if (f & kFaultCommandLimit) return "command above its limit";
@@ -57,6 +58,7 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
       active_ |= kFaultHal;
     }
   }
+  if (o.has_link_encoder && bad(o.link_encoder_status)) active_ |= kFaultHal;
   if (o.drive_status == HalStatus::kDeviceFault || o.drive.state == hal::DriveState::kFault) {
     active_ |= kFaultDrive;
   } else if (bad(o.drive_status)) {
@@ -65,6 +67,9 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
   watch(cycle, o.encoder_sample, enc_sample_, enc_advance_, kFaultStaleEncoder);
   if (o.has_potentiometer) {
     watch(cycle, o.potentiometer_sample, pot_sample_, pot_advance_, kFaultStalePotentiometer);
+  }
+  if (o.has_link_encoder) {
+    watch(cycle, o.link_encoder_sample, link_sample_, link_advance_, kFaultStaleLinkEncoder);
   }
   watch(cycle, o.drive.sample, drv_sample_, drv_advance_, kFaultStaleDrive);
   watching_ = true;

@@ -16,8 +16,8 @@ namespace {
 
 struct Srpar {
   config::RunConfig rc = test::srpar_default();
-  const config::SrparPlatform& p() const { return rc.srpar->platform; }
-  const config::AnkleImpedance& mode(OperationMode m) const { return rc.srpar->patient.mode(m); }
+  const SrparPlatform& p() const { return rc.srpar->platform; }
+  const AnkleImpedance& mode(OperationMode m) const { return rc.srpar->patient.mode(m); }
 };
 
 TEST(SrparDesignModel, PaperReadingReproducesEq27) {

@@ -19,7 +19,7 @@ constexpr double kPi = std::numbers::pi;
 
 struct Joint {
   config::RunConfig rc = test::rotary_default();
-  const config::RotaryJoint& joint() const { return rc.rotary->joint; }
+  const RotaryJoint& joint() const { return rc.rotary->joint; }
   double jl() const { return rc.rotary->link_inertia; }
   RotaryJointLinearModel linear() const {
     return {joint().motor_inertia, jl(), joint().motor_viscous, joint().spring_stiffness,
@@ -170,7 +170,7 @@ TEST(RotaryJoint, BacklashTransmitsNothingInsideTheGap) {
 
 TEST(RotaryJoint, UndampedJointConservesEnergy) {
   Joint j;
-  config::RotaryJoint jj = j.joint();
+  RotaryJoint jj = j.joint();
   jj.motor_viscous = 0.0;
   jj.spring_damping = 0.0;
   RotaryJointPlant plant(jj, j.jl(), 10, false, false);

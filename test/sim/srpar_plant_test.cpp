@@ -21,8 +21,8 @@ constexpr double kPi = std::numbers::pi;
 
 struct Rig {
   config::RunConfig rc = test::srpar_default();
-  const config::SrparPlatform& platform() const { return rc.srpar->platform; }
-  const config::Patient& patient() const { return rc.srpar->patient; }
+  const SrparPlatform& platform() const { return rc.srpar->platform; }
+  const Patient& patient() const { return rc.srpar->patient; }
 };
 
 /// The slowest decay rate of a transfer function's poles, ignoring poles at the origin [1/s].
@@ -147,8 +147,8 @@ TEST(SrparPlant, StallsAtTheCurrentLimitAndRecoversWithoutWindup) {
 
 TEST(SrparPlant, UndampedPlantConservesEnergyWithTheDriveOff) {
   Rig rig;
-  config::SrparPlatform p = rig.platform();
-  config::Patient pt = rig.patient();
+  SrparPlatform p = rig.platform();
+  Patient pt = rig.patient();
   p.motor_damping = 0.0;
   p.platform_damping = 0.0;
   for (auto& m : pt.modes) m.damping = 0.0;

@@ -5,7 +5,7 @@
 
 namespace seactl::hal::sim {
 
-RotaryJointPlant::RotaryJointPlant(const config::RotaryJoint& j, double link_inertia, int substeps,
+RotaryJointPlant::RotaryJointPlant(const RotaryJoint& j, double link_inertia, int substeps,
                                    bool coulomb_friction, bool backlash)
     : ts_(j.sample_time),
       jm_(j.motor_inertia),

@@ -23,11 +23,18 @@ void RotarySimBackend::measure() {
   drive_.set_measurements(m.velocity, m.torque, 0.0, stamp);
   previous_ = now;
   have_previous_ = true;
+  truth_.sample = sample_;
+  truth_.spring_force = plant_.spring_torque();
+  truth_.angle = plant_.link_angle();
+  truth_.velocity = plant_.link_velocity();
+  truth_.motor_velocity = plant_.motor_velocity();
+  truth_.disturbance_torque = tau_ext_;
 }
 
 HalStatus RotarySimBackend::sync() {
   torque_ = drive_.power_state() == DriveState::kEnabled ? drive_.applied_command() : 0.0;
-  plant_.step(torque_, options_.disturbance_torque.value_at(time()));
+  tau_ext_ = options_.disturbance_torque.value_at(time());
+  plant_.step(torque_, tau_ext_);
   ++sample_;
   measure();
   return HalStatus::kOk;

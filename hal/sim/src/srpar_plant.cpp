@@ -1,5 +1,6 @@
 #include "seactl/hal/sim/srpar_plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -8,7 +9,7 @@
 
 namespace seactl::hal::sim {
 
-SrparPlant::SrparPlant(const config::SrparPlatform& platform, const config::Patient& patient,
+SrparPlant::SrparPlant(const SrparPlatform& platform, const Patient& patient,
                        int substeps)
     : platform_(platform), ts_(platform.sample_time), substeps_(substeps) {
   if (substeps < 1) throw std::invalid_argument("SrparPlant: substeps must be >= 1");
@@ -61,6 +62,7 @@ SrparPlant::SrparPlant(const config::SrparPlatform& platform, const config::Pati
 void SrparPlant::reset() {
   x_.setZero();
   current_ = 0.0;
+  max_abs_current_ = 0.0;
   limited_ = false;
 }
 
@@ -68,6 +70,7 @@ void SrparPlant::step(double velocity_command, double patient_torque, PowerStage
   const ModeData& d = modes_[mode_index(mode_)];
   Eigen::Matrix<double, kInputs, 1> u;
   limited_ = false;
+  max_abs_current_ = 0.0;
   for (int k = 0; k < substeps_; ++k) {
     if (stage == PowerStage::kOff) {
       x_(4) = 0.0;
@@ -87,6 +90,7 @@ void SrparPlant::step(double velocity_command, double patient_torque, PowerStage
       u << velocity_command, patient_torque, current_;
       x_ = d.saturated.ad * x_ + d.saturated.bd * u;
     }
+    max_abs_current_ = std::max(max_abs_current_, std::abs(current_));
   }
 }
 

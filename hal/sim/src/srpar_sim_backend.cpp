@@ -68,6 +68,16 @@ void SrparSimBackend::measure() {
   drive_.set_measurements(m.velocity, m.torque, m.current, stamp);
   previous_ = now;
   have_previous_ = true;
+  truth_.sample = sample_;
+  truth_.spring_force = plant_.spring_force();
+  truth_.angle = plant_.ankle_angle();
+  truth_.velocity = plant_.ankle_velocity();
+  truth_.motor_velocity = plant_.motor_velocity();
+  truth_.current = plant_.current();
+  truth_.max_abs_current = plant_.max_abs_current();
+  truth_.current_limited = plant_.current_limited();
+  truth_.patient_mode = static_cast<std::uint8_t>(plant_.mode());
+  truth_.disturbance_torque = tau_h_;
 }
 
 HalStatus SrparSimBackend::sync() {

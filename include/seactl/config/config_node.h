@@ -7,6 +7,8 @@
 #include <initializer_list>
 #include <limits>
 #include <optional>
+#include <span>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -76,6 +78,16 @@ class Node {
   bool as_bool() const;
   std::string as_string() const;
   std::string as_enum(std::initializer_list<std::string_view> choices) const;
+  /// The scalar as one of the named values of an enum: {{"skip", Policy::kSkip}, ...}. This is
+  /// where a YAML word becomes a typed value; nothing compares the word after loading.
+  template <typename E>
+  E as_enum(std::initializer_list<std::pair<std::string_view, E>> choices) const {
+    std::vector<std::string_view> names;
+    for (const auto& c : choices) names.push_back(c.first);
+    return (choices.begin() + static_cast<std::ptrdiff_t>(as_choice_index(names)))->second;
+  }
+  /// Index of the scalar in `names`; anything else is a ConfigError listing them.
+  std::size_t as_choice_index(std::span<const std::string_view> names) const;
 
   // Convenience: the child's scalar.
   double number(std::string_view key, const Range& range) const { return at(key).as_number(range); }
@@ -86,6 +98,10 @@ class Node {
   bool boolean(std::string_view key) const { return at(key).as_bool(); }
   std::string string(std::string_view key) const { return at(key).as_string(); }
   std::string choice(std::string_view key, std::initializer_list<std::string_view> c) const {
+    return at(key).as_enum(c);
+  }
+  template <typename E>
+  E choice(std::string_view key, std::initializer_list<std::pair<std::string_view, E>> c) const {
     return at(key).as_enum(c);
   }
   /// A sequence of numbers; `expected_size` 0 means any non-empty length.

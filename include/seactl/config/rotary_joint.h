@@ -1,37 +1,11 @@
 #pragma once
 
 #include <filesystem>
-#include <string>
 
 #include "seactl/config/config_node.h"
-#include "seactl/config/srpar_platform.h"
+#include "seactl/model/rotary_joint.h"
 
 namespace seactl::config {
-
-/// The FourByThree SEA joint 1, Eq. 1 and Table 10 of Ghidini et al. (seeds/002).
-struct RotaryJoint {
-  std::string name;
-  double sample_time = 0.0;       ///< [s]
-  double motor_inertia = 0.0;     ///< J_m [kg m^2] (motor + harmonic drive, link side)
-  double motor_viscous = 0.0;     ///< f_m [N m s/rad]
-  double motor_coulomb = 0.0;     ///< C_m [N m], a model mismatch (Sec. 4)
-  double spring_stiffness = 0.0;  ///< k [N m/rad]
-  double spring_damping = 0.0;    ///< h [N m s/rad]
-  double backlash = 0.0;          ///< total backlash width [rad], a model mismatch (Sec. 4)
-  double max_torque = 0.0;        ///< |tau| the drive can deliver [N m]
-  EncoderSpec motor_encoder;      ///< after the harmonic drive
-  EncoderSpec link_encoder;       ///< after the spring
-  std::filesystem::path urdf_file;
-  std::string joint;  ///< the URDF joint whose child is the link
-  std::string link;   ///< the URDF link whose axis inertia is J_l without payload
-};
-
-/// A payload fixed to the flange (Table 11 disk payloads).
-struct Payload {
-  std::string name;
-  double mass = 0.0;          ///< [kg]
-  double axis_inertia = 0.0;  ///< inertia it adds about the joint axis [kg m^2]
-};
 
 RotaryJoint load_rotary_joint(const std::filesystem::path& file);
 RotaryJoint parse_rotary_joint(const Node& root);

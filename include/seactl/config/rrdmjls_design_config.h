@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "seactl/config/config_node.h"
-#include "seactl/config/patient.h"
-#include "seactl/config/srpar_platform.h"
+#include "seactl/model/patient.h"
+#include "seactl/model/srpar_platform.h"
 #include "seactl/control/rrdmjls_design.h"
 #include "seactl/model/srpar_design_model.h"
 
@@ -17,7 +17,9 @@ namespace seactl::config {
 /// of Eq. 24 built from a platform and a patient) or any MJLS written out (plant: explicit).
 struct RrDmjlsDesign {
   std::filesystem::path file;
-  std::string plant;  ///< "srpar" or "explicit"
+  /// The SRPAR model of Eq. 24 built from a platform and a patient, or any MJLS written out.
+  enum class Plant : std::uint8_t { kSrpar, kExplicit };
+  Plant plant = Plant::kSrpar;
   std::vector<std::string> mode_names;
   RrDmjlsProblem problem;
   // plant: srpar only

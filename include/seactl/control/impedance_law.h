@@ -1,9 +1,22 @@
 #pragma once
 
-#include "seactl/config/patient.h"
 #include "seactl/model/signal_profile.h"
 
 namespace seactl {
+
+/// Desired impedance of Eq. 22 (a patient's therapy setting).
+struct ImpedanceGains {
+  double stiffness = 0.0;  ///< K_v [N m/rad]
+  double damping = 0.0;    ///< B_v [N m s/rad]
+};
+
+/// Everything the impedance law needs.
+struct ImpedanceLawParams {
+  ImpedanceGains gains;
+  SignalProfile trajectory;   ///< desired ankle angle phi_l^d(t) [rad]
+  double jacobian = 0.0;      ///< J [m/rad] of the platform (Eq. 6 linearised)
+  double effort_limit = 0.0;  ///< |J F_d| allowed [N m] (URDF ankle effort)
+};
 
 /// The outer impedance law, Eq. 22:
 ///   F_d = J^-1 (K_v (phi_l^d - phi_l) + B_v (w_l^d - w_l)),
@@ -12,8 +25,7 @@ namespace seactl {
 /// is reported, not hidden.
 class ImpedanceLaw {
  public:
-  ImpedanceLaw(const config::ImpedanceGains& gains, const SignalProfile& trajectory,
-               double jacobian, double effort_limit);
+  explicit ImpedanceLaw(const ImpedanceLawParams& params);
 
   struct Output {
     double force = 0.0;          ///< F_d [N]
@@ -23,10 +35,10 @@ class ImpedanceLaw {
   };
   Output step(double t, double ankle_angle, double ankle_velocity) const;
 
-  const config::ImpedanceGains& gains() const { return gains_; }
+  const ImpedanceGains& gains() const { return gains_; }
 
  private:
-  config::ImpedanceGains gains_;
+  ImpedanceGains gains_;
   SignalProfile trajectory_;
   double inv_jac_, max_force_;
 };

@@ -2,10 +2,25 @@
 
 #include <Eigen/Core>
 
-#include "seactl/config/patient.h"
 #include "seactl/model/operation_mode.h"
 
 namespace seactl {
+
+/// The detector's thresholds, Eqs. 37-38 with Table 1 numbering (a patient's setting).
+struct ModeDetectorThresholds {
+  double cutoff_frequency = 0.0;        ///< f_c of the |w_l| low-pass, Eq. 38 [Hz]
+  double fixed_max_velocity = 0.0;      ///< w_l^f <= this and |phi_l| < angle_threshold: fixed
+  double resistive_max_velocity = 0.0;  ///< w_l^f <= this and |phi_l| >= angle_threshold: resistive
+  double angle_threshold = 0.0;         ///< [rad]
+  double dwell_time = 0.0;  ///< a new mode must persist this long before it is taken [s]
+};
+
+/// Everything the detector needs.
+struct ModeDetectorParams {
+  ModeDetectorThresholds thresholds;
+  Eigen::Matrix3d transition = Eigen::Matrix3d::Identity();  ///< P of Eq. 36 (jumps allowed)
+  double sample_time = 0.0;                                  ///< T_s [s]
+};
 
 /// The jump-parameter detector of Eqs. 37-38, with Table 1's numbering.
 ///
@@ -21,8 +36,7 @@ namespace seactl {
 /// which the fixed mode, once left, is never re-entered.
 class ModeDetector {
  public:
-  ModeDetector(const config::ModeDetectorSpec& spec, const Eigen::Matrix3d& transition,
-               double sample_time, OperationMode initial);
+  ModeDetector(const ModeDetectorParams& params, OperationMode initial);
 
   void reset(OperationMode initial);
   /// One sample with the ankle velocity w_l and angle phi_l; returns the detected mode.
@@ -33,7 +47,7 @@ class ModeDetector {
   bool changed() const { return changed_; }  ///< the last step() switched mode
 
  private:
-  config::ModeDetectorSpec spec_;
+  ModeDetectorThresholds spec_;
   Eigen::Matrix3d transition_;
   double rho_;
   int dwell_samples_;

@@ -2,57 +2,72 @@
 
 #include <optional>
 
-#include "seactl/config/run_config.h"
 #include "seactl/control/discrete_filter.h"
 #include "seactl/control/impedance_law.h"
 #include "seactl/control/mode_detector.h"
+#include "seactl/control/rig_controller.h"
 #include "seactl/control/rrdmjls_force_controller.h"
+#include "seactl/control/rrdmjls_gain_table.h"
 #include "seactl/estimation/srpar_estimator.h"
+#include "seactl/model/signal_profile.h"
+#include "seactl/model/srpar_platform.h"
+#include "seactl/model/state_space.h"
 
 namespace seactl {
 
-/// What the SRPAR's HAL gives the controller each cycle, in SI units.
-struct SrparSensorReadings {
-  double time = 0.0;               ///< [s] since start
-  double motor_angle = 0.0;        ///< encoder [rad]
-  double spring_deflection = 0.0;  ///< potentiometer through its calibration [m]
+/// Where the Markov mode theta (the gain row) comes from.
+enum class ModeSource : std::uint8_t {
+  kDetector,  ///< the mode detector of Eqs. 37-38
+  kConstant,  ///< held at the initial mode
 };
 
-/// Everything one cycle decided, for the HAL and for telemetry.
-struct SrparControlOutput {
-  double command = 0.0;          ///< motor velocity to the drive [rad/s]
-  double force_reference = 0.0;  ///< F_d [N]
-  double desired_angle = 0.0;    ///< phi_l^d [rad] (impedance)
-  double desired_velocity = 0.0;
-  SrparEstimate estimate;
-  OperationMode mode = OperationMode::kFixed;
-  bool mode_changed = false;
-  bool command_limited = false;    ///< the force law hit M_u
-  bool reference_limited = false;  ///< the impedance law hit the URDF effort limit
+/// What the force law tracks.
+enum class ReferenceType : std::uint8_t {
+  kForce,      ///< a force profile F_d(t)
+  kImpedance,  ///< the impedance law of Eq. 22 around a trajectory phi_l^d(t)
+};
+
+/// Everything the SRPAR controller needs, in SI units; the configuration layer fills it.
+struct SrparControllerParams {
+  ControllerType type = ControllerType::kOpenLoop;
+  SignalProfile open_loop_command;  ///< kOpenLoop: motor velocity [rad/s]
+  double velocity_cutoff = 0.0;     ///< rate filters of the estimator [Hz]
+  double output_limit = 0.0;        ///< M_u of the force laws [rad/s]
+  RrDmjlsGainTable gain_table;      ///< kRrDmjls
+  StateSpace hinf_filter;           ///< kHinf: discrete, force error [N] -> w_m [rad/s]
+  ModeSource mode_source = ModeSource::kConstant;
+  OperationMode initial_mode = OperationMode::kFixed;
+  ModeDetectorParams detector;
+  ReferenceType reference = ReferenceType::kForce;
+  SignalProfile force_reference;  ///< kForce: F_d(t) [N]
+  ImpedanceLawParams impedance;   ///< kImpedance
 };
 
 /// The SRPAR controller of one cycle, Fig. 3/4 of the paper: estimate -> mode detector (Eqs.
 /// 37-38) -> outer law (force reference, or impedance Eq. 22) -> force law (RR-DMJLS Eq. 46 or
 /// the H-infinity filter) -> command. A plain object: no I/O, no clock, and step() allocates
 /// nothing; everything is sized in the constructor.
-class SrparController {
+class SrparController final : public RigController {
  public:
-  SrparController(const config::SrparRig& rig, const config::ControllerSpec& spec);
+  SrparController(const SrparPlatform& platform, const SrparControllerParams& params);
 
-  void reset();
-  const SrparControlOutput& step(const SrparSensorReadings& in);
-  const SrparControlOutput& output() const { return out_; }
+  void reset() override;
+  const RigControlOutput& step(const RigReadings& in) override;
+  const RigControlOutput& output() const override { return out_; }
+  ControllerType type() const override { return params_.type; }
+
+  /// The estimator's view of this cycle (all of Eq. 20's measured state).
+  const SrparEstimate& estimate() const { return estimator_.last(); }
+  const ModeDetector& detector() const { return detector_; }
 
  private:
-  config::ControllerSpec spec_;
-  bool open_loop_, use_detector_;
-  double ts_;
+  SrparControllerParams params_;
   SrparEstimator estimator_;
   ModeDetector detector_;
   std::optional<ImpedanceLaw> impedance_;
   std::optional<RrDmjlsForceController> rrdmjls_;
   std::optional<DiscreteFilter> hinf_;
-  SrparControlOutput out_;
+  RigControlOutput out_;
 };
 
 }  // namespace seactl

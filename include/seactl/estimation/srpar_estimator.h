@@ -1,6 +1,6 @@
 #pragma once
 
-#include "seactl/config/srpar_platform.h"
+#include "seactl/model/srpar_platform.h"
 
 namespace seactl {
 
@@ -22,7 +22,7 @@ struct SrparEstimate {
 /// f_v (one pole, exact discretization: y += (1 - e^{-2 pi f_v T_s}) (diff - y)).
 class SrparEstimator {
  public:
-  SrparEstimator(const config::SrparPlatform& p, double velocity_cutoff);
+  SrparEstimator(const SrparPlatform& p, double velocity_cutoff);
 
   void reset();
   /// Positions and force only, no filter state (for one-off conversions).

@@ -12,13 +12,18 @@ namespace seactl::loop {
 enum class OverrunPolicy {
   kCatchUp,  ///< run the late cycles back to back until on schedule again
   kSkip,     ///< drop the missed deadlines and wait for the next one in the future
-  kFault,    ///< like kCatchUp, but `fault_after` consecutive overruns end the run as a fault
+  kFault,    ///< like kCatchUp, but `fault_after` consecutive overruns are a fault: the body is
+             ///< told (CycleTiming::overrun_fault) so its owner can stop safely, and the run
+             ///< ends at the body's kStop (or at once if the body ignores it, see run())
 };
 
 struct ExecutorConfig {
   std::int64_t period_ns = 1'000'000;
   OverrunPolicy policy = OverrunPolicy::kCatchUp;
   int fault_after = 5;  ///< kFault: consecutive overruns that make a fault
+  /// kFault: cycles the body may run after the fault before the executor ends the run (the
+  /// owner's safe stop; 0: end at once).
+  std::uint64_t fault_grace = 0;
 };
 
 struct CycleTiming {
@@ -27,6 +32,7 @@ struct CycleTiming {
   std::int64_t wake_ns = 0;
   std::int64_t wake_latency_ns = 0;  ///< wake - deadline
   std::int64_t last_compute_ns = 0;  ///< the previous cycle's compute time
+  bool overrun_fault = false;        ///< kFault: the overrun fault has latched
 };
 
 enum class CycleVerdict { kContinue, kStop };
@@ -60,12 +66,15 @@ class FixedRateExecutor {
     std::uint64_t k = 0;
     int consecutive = 0;
     std::int64_t last_compute = 0;
+    std::uint64_t cycles_since_fault = 0;
     while (max_cycles == 0 || r.cycles < max_cycles) {
+      // After an overrun fault the body gets fault_grace cycles to stop; then the run ends.
+      if (r.overrun_fault && cycles_since_fault++ >= config_.fault_grace) break;
       const std::int64_t deadline = r.start_ns + static_cast<std::int64_t>(k) * t;
       clock_.sleep_until(deadline);
       const std::int64_t wake = clock_.now();
       wake_.add(wake - deadline);
-      const CycleTiming timing{k, deadline, wake, wake - deadline, last_compute};
+      const CycleTiming timing{k, deadline, wake, wake - deadline, last_compute, r.overrun_fault};
       const CycleVerdict v = body(timing);
       const std::int64_t done = clock_.now();
       last_compute = done - wake;
@@ -76,6 +85,7 @@ class FixedRateExecutor {
       const std::int64_t next = r.start_ns + static_cast<std::int64_t>(k) * t;
       if (done > next) {
         ++r.overruns;
+        overruns_ = r.overruns;
         ++consecutive;
         if (config_.policy == OverrunPolicy::kSkip) {
           const auto behind = static_cast<std::uint64_t>((done - next) / t) + 1;
@@ -83,7 +93,6 @@ class FixedRateExecutor {
           k += behind;
         } else if (config_.policy == OverrunPolicy::kFault && consecutive >= config_.fault_after) {
           r.overrun_fault = true;
-          break;
         }
       } else {
         consecutive = 0;
@@ -93,6 +102,8 @@ class FixedRateExecutor {
     return r;
   }
 
+  /// Overruns so far (updated during run()).
+  std::uint64_t overruns() const { return overruns_; }
   const LatencyHistogram& wake_latency() const { return wake_; }
   const LatencyHistogram& compute_time() const { return compute_; }
 

@@ -24,7 +24,8 @@ enum FaultFlag : std::uint32_t {
   kFaultSensorRange = 1u << 10,      ///< a sensor at its rail (e.g. potentiometer end stop)
   kFaultNonFiniteMeasurement = 1u << 11,
   kFaultOverrun = 1u << 12,   ///< too many consecutive deadline overruns
-  kStopRequested = 1u << 13,  ///< SIGINT/SIGTERM or an operator stop: not a fault
+  kStopRequested = 1u << 13,  ///< a signal, an operator stop or the end of the run: not a fault
+  kFaultStaleLinkEncoder = 1u << 14,  ///< the link encoder stopped producing new samples
 };
 
 /// Text of the lowest set flag.
@@ -48,6 +49,9 @@ struct SupervisorObservation {
   hal::HalStatus potentiometer_status = hal::HalStatus::kOk;  ///< kOk when the rig has none
   std::uint64_t potentiometer_sample = 0;
   bool has_potentiometer = false;
+  hal::HalStatus link_encoder_status = hal::HalStatus::kOk;  ///< kOk when the rig has none
+  std::uint64_t link_encoder_sample = 0;
+  bool has_link_encoder = false;
   hal::HalStatus drive_status = hal::HalStatus::kOk;
   hal::DriveStatus drive;
   double angle = 0.0;         ///< ankle / link angle [rad]
@@ -101,7 +105,7 @@ class Supervisor {
   std::uint64_t stop_cycles_ = 0;
   bool quick_stop_sent_ = false;
   std::uint64_t enc_sample_ = 0, enc_advance_ = 0, pot_sample_ = 0, pot_advance_ = 0,
-                drv_sample_ = 0, drv_advance_ = 0;
+                link_sample_ = 0, link_advance_ = 0, drv_sample_ = 0, drv_advance_ = 0;
   bool watching_ = false;
   bool stop_requested_ = false;
 };

@@ -6,6 +6,7 @@
 
 #include "seactl/hal/drive.h"
 #include "seactl/hal/encoder_reader.h"
+#include "seactl/hal/ground_truth.h"
 #include "seactl/hal/potentiometer_reader.h"
 
 namespace seactl::hal {
@@ -28,6 +29,11 @@ class HardwareBackend {
   /// End of a control cycle, after every write(): a CANopen master sends SYNC here; the simulated
   /// plant advances one sample with the commands written. Real-time safe.
   virtual HalStatus sync() = 0;
+
+  /// The plant's true state as of the last sensor sample: a simulator has it, a rig does not
+  /// (nullptr). Metrics use it only to report figures marked as ground truth; the controller
+  /// never sees it. Real-time safe.
+  virtual const GroundTruth* ground_truth() const { return nullptr; }
 
   /// Lifecycle of all components at once; the first failure is returned (not real-time).
   HalStatus configure_all();

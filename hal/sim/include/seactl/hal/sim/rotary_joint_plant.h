@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "seactl/config/rotary_joint.h"
+#include "seactl/model/rotary_joint.h"
 
 namespace seactl::hal::sim {
 
@@ -22,7 +22,7 @@ class RotaryJointPlant {
  public:
   using State = Eigen::Vector4d;  ///< [theta, theta', q, q']
 
-  RotaryJointPlant(const config::RotaryJoint& joint, double link_inertia, int substeps,
+  RotaryJointPlant(const RotaryJoint& joint, double link_inertia, int substeps,
                    bool coulomb_friction, bool backlash);
 
   void reset();

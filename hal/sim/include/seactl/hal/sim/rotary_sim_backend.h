@@ -3,7 +3,7 @@
 #include <array>
 #include <cstdint>
 
-#include "seactl/config/run_config.h"
+#include "seactl/config/rig_config.h"
 #include "seactl/hal/hardware_backend.h"
 #include "seactl/hal/sim/rotary_joint_plant.h"
 #include "seactl/hal/sim/sim_drive.h"
@@ -24,6 +24,7 @@ class RotarySimBackend final : public HardwareBackend {
   EncoderReader* link_encoder() override { return &link_encoder_; }
   std::span<HardwareComponent* const> components() override { return components_; }
   HalStatus sync() override;
+  const GroundTruth* ground_truth() const override { return &truth_; }
 
   SimDrive& sim_drive() { return drive_; }
   const RotaryJointPlant& plant() const { return plant_; }
@@ -42,11 +43,13 @@ class RotarySimBackend final : public HardwareBackend {
   std::array<HardwareComponent*, 3> components_;
   std::uint64_t sample_ = 0;
   double torque_ = 0.0;
+  double tau_ext_ = 0.0;
   struct Measured {
     double theta, q, velocity, torque;
   };
   Measured previous_{};
   bool have_previous_ = false;
+  GroundTruth truth_;
 };
 
 }  // namespace seactl::hal::sim

@@ -3,8 +3,8 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "seactl/config/patient.h"
-#include "seactl/config/srpar_platform.h"
+#include "seactl/model/patient.h"
+#include "seactl/model/srpar_platform.h"
 #include "seactl/model/operation_mode.h"
 
 namespace seactl::hal::sim {
@@ -40,7 +40,7 @@ class SrparPlant {
     kOff,           ///< no current (disabled or faulted); the PI integrator is cleared
   };
 
-  SrparPlant(const config::SrparPlatform& platform, const config::Patient& patient, int substeps);
+  SrparPlant(const SrparPlatform& platform, const Patient& patient, int substeps);
 
   void reset();
   void set_state(const State& x) { x_ = x; }
@@ -62,12 +62,14 @@ class SrparPlant {
   double ankle_angle() const;                  ///< phi_l [rad]
   double ankle_velocity() const;               ///< w_l [rad/s]
   double current() const { return current_; }  ///< current of the last sub-step [A]
+  /// max |i| over the sub-steps of the last step() [A]
+  double max_abs_current() const { return max_abs_current_; }
   bool current_limited() const { return limited_; }
   /// Mechanical energy: kinetic of both masses + spring + ankle stiffness [J].
   double mechanical_energy() const;
 
   double sample_time() const { return ts_; }
-  const config::SrparPlatform& platform() const { return platform_; }
+  const SrparPlatform& platform() const { return platform_; }
 
  private:
   struct Discrete {
@@ -80,7 +82,7 @@ class SrparPlant {
     double m_l, k_l;
   };
 
-  config::SrparPlatform platform_;
+  SrparPlatform platform_;
   double ts_;
   int substeps_;
   double a_;  // rho N_p
@@ -89,6 +91,7 @@ class SrparPlant {
   OperationMode mode_ = OperationMode::kPassive;
   State x_ = State::Zero();
   double current_ = 0.0;
+  double max_abs_current_ = 0.0;
   bool limited_ = false;
 };
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <random>
 
-#include "seactl/config/run_config.h"
+#include "seactl/config/rig_config.h"
 #include "seactl/hal/hardware_backend.h"
 #include "seactl/hal/sim/sim_drive.h"
 #include "seactl/hal/sim/sim_sensors.h"
@@ -24,6 +24,7 @@ class SrparSimBackend final : public HardwareBackend {
   PotentiometerReader* spring_potentiometer() override { return &pot_; }
   std::span<HardwareComponent* const> components() override { return components_; }
   HalStatus sync() override;
+  const GroundTruth* ground_truth() const override { return &truth_; }
 
   // Simulation side: truth and fault injection, for tests and run reports.
   SimDrive& sim_drive() { return drive_; }
@@ -62,6 +63,7 @@ class SrparSimBackend final : public HardwareBackend {
   };
   Measured previous_{};
   bool have_previous_ = false;
+  GroundTruth truth_;
 };
 
 }  // namespace seactl::hal::sim

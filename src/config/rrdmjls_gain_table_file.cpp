@@ -1,4 +1,4 @@
-#include "seactl/control/rrdmjls_gain_table.h"
+#include "seactl/config/rrdmjls_gain_table_file.h"
 
 #include <cstdio>
 #include <sstream>
@@ -6,10 +6,9 @@
 #include "seactl/config/config_node.h"
 #include "seactl/config/number_text.h"
 
-namespace seactl {
+namespace seactl::config {
 
-using config::exact_text;
-std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol,
+std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSolution& sol,
                                     const MjlsStabilityReport& st) {
   std::ostringstream os;
   os << "# RR-DMJLS gain table, written by `seactl design rrdmjls` from "
@@ -17,7 +16,7 @@ std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& d, const RrDmjl
      << "# Do not edit: the runtime recomputes the hash of its own design inputs and refuses a\n"
      << "# table that does not match. Rows: u = K x, x = [x_1, F_s, phi_m, phi_l, x_int].\n";
   os << "kind: rrdmjls_gain_table\n";
-  os << "inputs_hash: \"" << config::hash_string(d.inputs_hash) << "\"\n";
+  os << "inputs_hash: \"" << hash_string(d.inputs_hash) << "\"\n";
   os << "reading: "
      << (d.reading == SrparDesignReading::kVelocitySource ? "velocity_source" : "paper_eq27")
      << "   # x_1 = " << (d.reading == SrparDesignReading::kVelocitySource ? "-K_s J w_l" : "dF_s")
@@ -44,7 +43,7 @@ std::string rrdmjls_gain_table_yaml(const config::RrDmjlsDesign& d, const RrDmjl
 
 RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
                                          const std::string& expected_hash) {
-  const config::Node root = config::Node::load_file(file);
+  const Node root = Node::load_file(file);
   root.expect_keys(
       {"kind", "inputs_hash", "reading", "gains", "convergence", "mean_square_stability"});
   root.choice("kind", {"rrdmjls_gain_table"});
@@ -56,21 +55,21 @@ RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
               ") than this configuration's (" + expected_hash +
               "): run `seactl design rrdmjls` again for this platform and patient");
   }
-  t.reading = root.choice("reading", {"velocity_source", "paper_eq27"}) == "velocity_source"
-                  ? SrparDesignReading::kVelocitySource
-                  : SrparDesignReading::kPaperEq27;
-  const config::Node g = root.at("gains");
+  t.reading = root.choice<SrparDesignReading>(
+      "reading", {{"velocity_source", SrparDesignReading::kVelocitySource},
+                  {"paper_eq27", SrparDesignReading::kPaperEq27}});
+  const Node g = root.at("gains");
   g.expect_keys({"fixed", "resistive", "passive"});
   for (OperationMode m : kAllOperationModes) {
-    const auto row = g.numbers(mode_name(m), RrDmjlsGainTable::kStates, config::Range::any(""));
+    const auto row = g.numbers(mode_name(m), RrDmjlsGainTable::kStates, Range::any(""));
     for (int j = 0; j < RrDmjlsGainTable::kStates; ++j) {
       t.gains[mode_index(m)][static_cast<std::size_t>(j)] = row[static_cast<std::size_t>(j)];
     }
   }
-  const config::Node conv = root.at("convergence");
+  const Node conv = root.at("convergence");
   if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");
-  const config::Node mss = root.at("mean_square_stability");
-  t.reduced_radius = mss.number("reduced_radius", config::Range::non_negative(""));
+  const Node mss = root.at("mean_square_stability");
+  t.reduced_radius = mss.number("reduced_radius", Range::non_negative(""));
   if (!(t.reduced_radius < 1.0)) {
     mss.at("reduced_radius")
         .fail_expected("a mean-square stable design (reduced radius < 1); it was forced");
@@ -78,4 +77,4 @@ RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
   return t;
 }
 
-}  // namespace seactl
+}  // namespace seactl::config

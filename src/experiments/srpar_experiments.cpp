@@ -1,13 +1,12 @@
-#include "experiments.h"
+#include "seactl/experiments/srpar_experiments.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "seactl/control/srpar_controller.h"
-#include "seactl/hal/sim/srpar_sim_backend.h"
+#include "seactl/hal/backends.h"
 
-namespace seactl::apps {
+namespace seactl::experiments {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -43,67 +42,34 @@ double rms(const std::vector<double>& v, std::size_t b, std::size_t e) {
 /// choosing the gain row from the resistive mode.
 void detector_run_with_force_sine(config::RunConfig& rc) {
   rc.loop.duration = 30.0;
-  rc.controller.reference = "force";
-  rc.controller.force_reference = SignalProfile{};
-  rc.controller.force_reference.type = SignalProfile::Type::kSine;
-  rc.controller.force_reference.amplitude = 50.0;
-  rc.controller.force_reference.frequency = 0.2;
-  rc.controller.mode_source = "detector";
-  rc.controller.initial_mode = OperationMode::kResistive;
+  SrparControllerParams& p = rc.controller.srpar;
+  p.reference = ReferenceType::kForce;
+  p.force_reference = SignalProfile{};
+  p.force_reference.type = SignalProfile::Type::kSine;
+  p.force_reference.amplitude = 50.0;
+  p.force_reference.frequency = 0.2;
+  p.mode_source = ModeSource::kDetector;
+  p.initial_mode = OperationMode::kResistive;
 }
 
 }  // namespace
 
-SrparTrace run_srpar_closed_loop(const config::RunConfig& rc) {
-  SrparTrace tr;
-  hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
-  SrparController ctl(*rc.srpar, rc.controller);
-  if (hw.configure_all() != hal::HalStatus::kOk || hw.activate_all() != hal::HalStatus::kOk ||
-      hw.drive().enable() != hal::HalStatus::kOk) {
-    tr.stop_reason = "the HAL did not start";
-    return tr;
+void prepare_experiment(config::RunConfig& rc, const std::string& name) {
+  rc.loop.clock = config::ClockKind::kSimulated;
+  std::string& url = rc.telemetry.url;
+  if (rc.telemetry.enabled && url.starts_with("file://")) {
+    url = "file://build/experiment_" + name + ".lcmlog?mode=w";
   }
-  const auto n = static_cast<std::size_t>(std::llround(rc.loop.duration * rc.loop.rate_hz));
-  for (auto* v : {&tr.t, &tr.force_reference, &tr.force, &tr.true_force, &tr.ankle_angle,
-                  &tr.ankle_velocity, &tr.desired_angle, &tr.desired_velocity, &tr.command}) {
-    v->reserve(n);
-  }
-  const double ts = rc.sample_time();
-  for (std::size_t k = 0; k < n; ++k) {
-    hal::EncoderSample enc;
-    hal::PotentiometerSample pot;
-    if (hw.motor_encoder().read(enc) != hal::HalStatus::kOk ||
-        hw.spring_potentiometer()->read(pot) != hal::HalStatus::kOk) {
-      tr.stop_reason = "a sensor read failed (potentiometer at its rail?) at t = " +
-                       std::to_string(static_cast<double>(k) * ts) + " s";
-      break;
-    }
-    const double t = static_cast<double>(k) * ts;
-    const SrparControlOutput& o = ctl.step({t, enc.angle, pot.deflection});
-    if (!std::isfinite(o.command) || hw.drive().write({o.command}) != hal::HalStatus::kOk) {
-      tr.stop_reason = "the command was rejected";
-      break;
-    }
-    tr.t.push_back(t);
-    tr.force_reference.push_back(o.force_reference);
-    tr.force.push_back(o.estimate.spring_force);
-    tr.true_force.push_back(hw.plant().spring_force());
-    tr.ankle_angle.push_back(o.estimate.ankle_angle);
-    tr.ankle_velocity.push_back(o.estimate.ankle_velocity);
-    tr.desired_angle.push_back(o.desired_angle);
-    tr.desired_velocity.push_back(o.desired_velocity);
-    tr.command.push_back(o.command);
-    tr.plant_mode.push_back(static_cast<int>(hw.mode()));
-    tr.controller_mode.push_back(static_cast<int>(o.mode));
-    tr.command_limited += o.command_limited ? 1 : 0;
-    tr.reference_limited += o.reference_limited ? 1 : 0;
-    hw.sync();
-    tr.current_limited += hw.plant().current_limited() ? 1 : 0;
-  }
-  tr.completed = tr.stop_reason.empty();
-  hw.drive().disable();
-  hw.deactivate_all();
-  return tr;
+}
+
+SrparRun record_srpar_run(const config::RunConfig& rc, const run::RunHooks& hooks) {
+  SrparRun r;
+  SrparTraceRecorder recorder(static_cast<std::size_t>(rc.cycles()) + 1, rc.sample_time());
+  run::RunHooks h = hooks;
+  h.observers.insert(h.observers.begin(), &recorder);
+  r.run = hal::run_rig(rc, h);
+  r.trace = std::move(recorder.trace());
+  return r;
 }
 
 double normalized_mean_error(const SrparTrace& tr, std::size_t b, std::size_t e) {
@@ -131,23 +97,30 @@ double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until) {
   return kNaN;
 }
 
-ForceStepReport experiment_force_steps(config::RunConfig rc, const std::string& controller,
-                                       OperationMode mode) {
+config::RunConfig force_steps_config(config::RunConfig rc, OperationMode mode) {
+  prepare_experiment(rc, "force_steps");
   // 100, 0, -100 N over 8 s (Sec. 4.1), in thirds. The first sample holds 0 so the step at
   // t = 1 ms has a defined start.
   const double third = 8.0 / 3.0;
   rc.loop.duration = 8.0;
-  rc.controller.reference = "force";
-  rc.controller.force_reference =
-      steps({0.0, 0.001, third, 2.0 * third}, {0.0, 100.0, 0.0, -100.0});
-  rc.controller.mode_source = "constant";
-  rc.controller.initial_mode = mode;
+  SrparControllerParams& p = rc.controller.srpar;
+  p.reference = ReferenceType::kForce;
+  p.force_reference = steps({0.0, 0.001, third, 2.0 * third}, {0.0, 100.0, 0.0, -100.0});
+  p.mode_source = ModeSource::kConstant;
+  p.initial_mode = mode;
   schedule(rc, {0.0}, {mode});
+  return rc;
+}
+
+ForceStepReport experiment_force_steps(const config::RunConfig& base, OperationMode mode,
+                                       const run::RunHooks& hooks) {
+  const config::RunConfig rc = force_steps_config(base, mode);
   ForceStepReport r;
-  r.controller = controller;
+  static_cast<SrparRun&>(r) = record_srpar_run(rc, hooks);
   r.mode = mode;
-  r.trace = run_srpar_closed_loop(rc);
-  const std::size_t n = r.trace.t.size();
+  const std::size_t n = r.trace.size();
+  if (n < 2) return r;
+  const double third = 8.0 / 3.0;
   r.e_qc = normalized_mean_error(r.trace, 0, n);
   const std::size_t s1 = 1, s2 = sample_at(rc, third), s3 = sample_at(rc, 2.0 * third);
   r.rise_times = {rise_time(r.trace, s1, s2), rise_time(r.trace, s2, s3),
@@ -156,25 +129,33 @@ ForceStepReport experiment_force_steps(config::RunConfig rc, const std::string& 
   return r;
 }
 
-MarkovSwitchReport experiment_markov_switch(config::RunConfig rc, const std::string& controller) {
+config::RunConfig markov_switch_config(config::RunConfig rc) {
+  prepare_experiment(rc, "markov_switch");
   // Fig. 7: a sinusoidal force reference; the user resistive for 15 s, then passive.
   detector_run_with_force_sine(rc);
   schedule(rc, {0.0, 15.0}, {OperationMode::kResistive, OperationMode::kPassive});
+  return rc;
+}
+
+MarkovSwitchReport experiment_markov_switch(const config::RunConfig& base,
+                                            const run::RunHooks& hooks) {
+  const config::RunConfig rc = markov_switch_config(base);
   MarkovSwitchReport r;
-  r.controller = controller;
-  r.trace = run_srpar_closed_loop(rc);
-  const std::size_t jump = sample_at(rc, 15.0), n = r.trace.t.size();
+  static_cast<SrparRun&>(r) = record_srpar_run(rc, hooks);
+  const std::size_t jump = sample_at(rc, 15.0), n = r.trace.size();
+  r.detection_delay = kNaN;
+  if (n < sample_at(rc, 20.0) + 1) return r;  // stopped early: no figures
   r.e_qc_resistive = normalized_mean_error(r.trace, sample_at(rc, 5.0), jump);
   r.e_qc_passive = normalized_mean_error(r.trace, sample_at(rc, 20.0), n);
+  const auto error = [&](std::size_t i) {
+    return std::abs(r.trace.force_reference[i] - r.trace.force[i]);
+  };
   for (std::size_t i = jump - sample_at(rc, 2.0); i < jump; ++i) {
-    r.max_error_before_jump =
-        std::max(r.max_error_before_jump, std::abs(r.trace.force_reference[i] - r.trace.force[i]));
+    r.max_error_before_jump = std::max(r.max_error_before_jump, error(i));
   }
   for (std::size_t i = jump; i < std::min(n, jump + sample_at(rc, 2.0)); ++i) {
-    r.max_error_after_jump =
-        std::max(r.max_error_after_jump, std::abs(r.trace.force_reference[i] - r.trace.force[i]));
+    r.max_error_after_jump = std::max(r.max_error_after_jump, error(i));
   }
-  r.detection_delay = kNaN;
   for (std::size_t i = jump; i < n; ++i) {
     if (r.trace.controller_mode[i] == static_cast<int>(OperationMode::kPassive)) {
       r.detection_delay = r.trace.t[i] - 15.0;
@@ -184,17 +165,24 @@ MarkovSwitchReport experiment_markov_switch(config::RunConfig rc, const std::str
   return r;
 }
 
-RandomSwitchReport experiment_random_switching(config::RunConfig rc, const std::string& controller,
-                                               double period, std::uint64_t seed) {
+config::RunConfig random_switching_config(config::RunConfig rc, double period,
+                                          std::uint64_t seed) {
+  prepare_experiment(rc, "random_switching");
   detector_run_with_force_sine(rc);
   rc.sim.mode_switching.type = config::ModeSwitching::Type::kMarkov;
   rc.sim.mode_switching.initial_mode = OperationMode::kResistive;
   rc.sim.mode_switching.markov_period = period;
   rc.sim.seed = seed;
+  return rc;
+}
+
+RandomSwitchReport experiment_random_switching(const config::RunConfig& base, double period,
+                                               std::uint64_t seed, const run::RunHooks& hooks) {
+  const config::RunConfig rc = random_switching_config(base, period, seed);
   RandomSwitchReport r;
-  r.controller = controller;
-  r.trace = run_srpar_closed_loop(rc);
-  const std::size_t n = r.trace.t.size();
+  static_cast<SrparRun&>(r) = record_srpar_run(rc, hooks);
+  const std::size_t n = r.trace.size();
+  if (n < 2) return r;
   r.e_qc = normalized_mean_error(r.trace, 0, n);
   for (std::size_t i = 0; i < n; ++i) {
     r.max_abs_error =
@@ -207,27 +195,33 @@ RandomSwitchReport experiment_random_switching(config::RunConfig rc, const std::
   return r;
 }
 
-ImpedanceReport experiment_impedance(config::RunConfig rc, const std::string& controller,
-                                     double bv) {
+config::RunConfig impedance_config(config::RunConfig rc, double bv) {
+  prepare_experiment(rc, "impedance");
   // Sec. 4.2: resistive for 10 s, then passive for 10 s, following a sinusoidal trajectory.
   rc.loop.duration = 20.0;
-  rc.controller.reference = "impedance";
-  rc.controller.trajectory = SignalProfile{};
-  rc.controller.trajectory.type = SignalProfile::Type::kSine;
-  rc.controller.trajectory.amplitude = 0.2;
-  rc.controller.trajectory.frequency = 0.25;
-  rc.controller.mode_source = "detector";
-  rc.controller.initial_mode = OperationMode::kResistive;
-  rc.srpar->patient.impedance.damping = bv;
+  SrparControllerParams& p = rc.controller.srpar;
+  p.reference = ReferenceType::kImpedance;
+  p.impedance.trajectory = SignalProfile{};
+  p.impedance.trajectory.type = SignalProfile::Type::kSine;
+  p.impedance.trajectory.amplitude = 0.2;
+  p.impedance.trajectory.frequency = 0.25;
+  p.impedance.gains.damping = bv;
+  p.mode_source = ModeSource::kDetector;
+  p.initial_mode = OperationMode::kResistive;
   schedule(rc, {0.0, 10.0}, {OperationMode::kResistive, OperationMode::kPassive});
+  return rc;
+}
+
+ImpedanceReport experiment_impedance(const config::RunConfig& base, double bv,
+                                     const run::RunHooks& hooks) {
+  const config::RunConfig rc = impedance_config(base, bv);
   ImpedanceReport r;
-  r.controller = controller;
-  r.kv = rc.srpar->patient.impedance.stiffness;
+  static_cast<SrparRun&>(r) = record_srpar_run(rc, hooks);
+  r.kv = rc.controller.srpar.impedance.gains.stiffness;
   r.bv = bv;
-  r.trace = run_srpar_closed_loop(rc);
   const double jac = rc.srpar->platform.jacobian;
   const SrparTrace& tr = r.trace;
-  const std::size_t n = tr.t.size();
+  const std::size_t n = tr.size();
   std::vector<double> phi_e(n), w_e(n), tau_kv(n), tau_bv(n);
   for (std::size_t i = 0; i < n; ++i) {
     phi_e[i] = tr.desired_angle[i] - tr.ankle_angle[i];
@@ -258,4 +252,4 @@ ImpedanceReport experiment_impedance(config::RunConfig rc, const std::string& co
   return r;
 }
 
-}  // namespace seactl::apps
+}  // namespace seactl::experiments

@@ -10,7 +10,7 @@
 #include "seactl/telemetry/telemetry_sink.h"
 #include "seactl/telemetry/telemetry_thread.h"
 
-namespace seactl::apps {
+namespace seactl::run {
 
 /// The rings the real-time thread pushes into, as the loop's TelemetrySink.
 class ChannelsSink final : public telemetry::TelemetrySink {
@@ -65,4 +65,4 @@ class TelemetryRuntime {
   std::unique_ptr<telemetry::TelemetryThread> thread_;
 };
 
-}  // namespace seactl::apps
+}  // namespace seactl::run

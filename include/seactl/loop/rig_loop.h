@@ -1,52 +1,65 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
-#include "seactl/control/srpar_controller.h"
+#include "seactl/control/rig_controller.h"
 #include "seactl/hal/hardware_backend.h"
 #include "seactl/loop/fixed_rate_executor.h"
+#include "seactl/loop/loop_observer.h"
 #include "seactl/loop/supervisor.h"
 #include "seactl/telemetry/telemetry_sink.h"
 
 namespace seactl::loop {
 
-/// One SRPAR control cycle on the HAL, in the order of DESIGN.md: HAL read -> supervisor
-/// checks -> controller (estimate, detect, outer law, force law) -> supervisor action -> HAL
-/// write -> HAL sync -> telemetry push. The loop sees only the HAL interfaces, never a backend;
+/// The one control cycle of every rig, every run, every experiment and every closed-loop test:
+///   read (HAL) -> supervise (limits, staleness, faults) -> control (the rig's controller) ->
+///   act (the supervisor turns the proposal into the command) -> write (HAL) -> sync (SYNC on
+///   CANopen, one plant step in simulation) -> publish (telemetry ring, observers).
+/// It sees only the HAL interfaces and a RigController: it knows no backend and no rig.
 /// cycle() allocates nothing, locks nothing and does no I/O beyond the HAL's own.
-class SrparRigLoop {
+class RigLoop {
  public:
-  SrparRigLoop(hal::HardwareBackend& hw, SrparController& controller, Supervisor& supervisor,
-               telemetry::TelemetrySink* sink, const std::array<char, 32>& config_hash);
+  static constexpr std::size_t kMaxObservers = 8;
+
+  RigLoop(hal::HardwareBackend& hw, RigController& controller, Supervisor& supervisor,
+          telemetry::TelemetrySink* sink, const std::array<char, 32>& config_hash,
+          double sample_time);
 
   /// `executor` provides the timing histograms for the 10 Hz status (may be null).
   void set_executor(const FixedRateExecutor* executor) { executor_ = executor; }
+  /// Observers see each cycle after it (at most kMaxObservers; returns false beyond that).
+  bool add_observer(LoopObserver& observer);
   /// Asks for a safe stop at the next cycle (e.g. from a signal handler's flag).
   void request_stop() { supervisor_.request_stop(); }
+  void set_overruns(std::uint64_t n) { overruns_ = n; }
 
   /// Returns kStop once the supervisor has completed a safe stop.
   CycleVerdict cycle(const CycleTiming& timing);
 
   const telemetry::CycleSample& last_sample() const { return sample_; }
-  std::uint64_t overruns_seen() const { return overruns_; }
-  void set_overruns(std::uint64_t n) { overruns_ = n; }
+  const Supervisor& supervisor() const { return supervisor_; }
 
  private:
   void event(const CycleTiming& t, telemetry::EventKind kind, std::int32_t code, const char* text);
   void status(const CycleTiming& t);
 
   hal::HardwareBackend& hw_;
-  SrparController& controller_;
+  RigController& controller_;
   Supervisor& supervisor_;
   telemetry::TelemetrySink* sink_;
   const FixedRateExecutor* executor_ = nullptr;
   std::array<char, 32> config_hash_;
+  double ts_;
+  std::array<LoopObserver*, kMaxObservers> observers_{};
+  std::size_t num_observers_ = 0;
   telemetry::CycleSample sample_;
   OperationMode last_mode_;
   std::uint32_t reported_faults_ = 0;
   std::uint64_t overruns_ = 0;
-  double start_time_ns_ = -1.0;
+  hal::DriveStatus drive_;
+  hal::GroundTruth truth_;
 };
 
 }  // namespace seactl::loop

@@ -1,22 +1,28 @@
-#include "seactl/loop/srpar_rig_loop.h"
+#include "seactl/loop/rig_loop.h"
 
 #include <cstdio>
-#include <cstring>
 
 namespace seactl::loop {
 
-SrparRigLoop::SrparRigLoop(hal::HardwareBackend& hw, SrparController& controller,
-                           Supervisor& supervisor, telemetry::TelemetrySink* sink,
-                           const std::array<char, 32>& config_hash)
+RigLoop::RigLoop(hal::HardwareBackend& hw, RigController& controller, Supervisor& supervisor,
+                 telemetry::TelemetrySink* sink, const std::array<char, 32>& config_hash,
+                 double sample_time)
     : hw_(hw),
       controller_(controller),
       supervisor_(supervisor),
       sink_(sink),
       config_hash_(config_hash),
+      ts_(sample_time),
       last_mode_(controller.output().mode) {}
 
-void SrparRigLoop::event(const CycleTiming& t, telemetry::EventKind kind, std::int32_t code,
-                         const char* text) {
+bool RigLoop::add_observer(LoopObserver& o) {
+  if (num_observers_ == kMaxObservers) return false;
+  observers_[num_observers_++] = &o;
+  return true;
+}
+
+void RigLoop::event(const CycleTiming& t, telemetry::EventKind kind, std::int32_t code,
+                    const char* text) {
   if (!sink_) return;
   telemetry::EventSample e;
   e.time_ns = t.deadline_ns;
@@ -27,7 +33,7 @@ void SrparRigLoop::event(const CycleTiming& t, telemetry::EventKind kind, std::i
   sink_->push(e);
 }
 
-void SrparRigLoop::status(const CycleTiming& t) {
+void RigLoop::status(const CycleTiming& t) {
   if (!sink_) return;
   telemetry::StatusSample s;
   s.time_ns = t.deadline_ns;
@@ -45,40 +51,49 @@ void SrparRigLoop::status(const CycleTiming& t) {
   sink_->push(s);
 }
 
-CycleVerdict SrparRigLoop::cycle(const CycleTiming& t) {
-  if (start_time_ns_ < 0.0) start_time_ns_ = static_cast<double>(t.deadline_ns);
-  // HAL read.
-  hal::EncoderSample enc;
+CycleVerdict RigLoop::cycle(const CycleTiming& t) {
+  // Read: every sensor the rig has, then the drive.
+  hal::EncoderSample enc, link;
   hal::PotentiometerSample pot;
-  hal::DriveStatus drive;
   SupervisorObservation o;
   o.encoder_status = hw_.motor_encoder().read(enc);
   o.encoder_sample = enc.sample;
-  hal::PotentiometerReader* p = hw_.spring_potentiometer();
-  o.has_potentiometer = p != nullptr;
-  if (p) {
+  if (hal::PotentiometerReader* p = hw_.spring_potentiometer()) {
+    o.has_potentiometer = true;
     o.potentiometer_status = p->read(pot);
     o.potentiometer_sample = pot.sample;
   }
-  o.drive_status = hw_.drive().read(drive);
-  o.drive = drive;
+  if (hal::EncoderReader* l = hw_.link_encoder()) {
+    o.has_link_encoder = true;
+    o.link_encoder_status = l->read(link);
+    o.link_encoder_sample = link.sample;
+  }
+  o.drive_status = hw_.drive().read(drive_);
+  o.drive = drive_;
+  const hal::GroundTruth* truth = hw_.ground_truth();
+  if (truth) truth_ = *truth;  // the truth at the instant the sensors were sampled
 
-  // Controller (its estimate feeds the supervisor's limits), only while running.
-  const double time_s = (static_cast<double>(t.deadline_ns) - start_time_ns_) * 1e-9;
+  // Control (its estimate feeds the supervisor's limits), only while running. Time is the
+  // cycle index times T_s: exact on any clock, and what the references are defined over.
   double proposed = 0.0;
   if (supervisor_.running()) {
-    const SrparControlOutput& c = controller_.step({time_s, enc.angle, pot.deflection});
+    const RigReadings in{static_cast<double>(t.cycle) * ts_, enc.angle, drive_.velocity,
+                         pot.deflection, link.angle};
+    const RigControlOutput& c = controller_.step(in);
     proposed = c.command;
-    o.angle = c.estimate.ankle_angle;
-    o.spring_force = c.estimate.spring_force;
+    o.angle = c.angle;
+    o.spring_force = c.spring_force;
   } else {
     o.angle = sample_.ankle_angle;
     o.spring_force = sample_.spring_force;
   }
+  // Supervise, then act: the drive never gets anything but the supervisor's command.
   supervisor_.observe(t.cycle, o);
-  const SupervisorAction a = supervisor_.act(proposed, drive.velocity);
+  const SupervisorAction a = supervisor_.act(proposed, drive_.velocity);
+  // The controller's command is what reaches the drive this cycle (not a stop's zero).
+  const bool controlled = supervisor_.running();
 
-  // HAL write: never anything but the supervisor's command.
+  // Write, then sync.
   if (hw_.drive().write({a.command}) != hal::HalStatus::kOk && supervisor_.running()) {
     supervisor_.report(kFaultHal);
   }
@@ -86,20 +101,20 @@ CycleVerdict SrparRigLoop::cycle(const CycleTiming& t) {
   if (a.disable) hw_.drive().disable();
   hw_.sync();
 
-  // Telemetry.
-  const SrparControlOutput& c = controller_.output();
+  // Publish.
+  const RigControlOutput& c = controller_.output();
   sample_.time_ns = t.deadline_ns;
   sample_.cycle = t.cycle;
   sample_.mode = static_cast<std::uint8_t>(c.mode);
   sample_.supervisor_state = static_cast<std::uint8_t>(supervisor_.state());
   sample_.fault_flags = supervisor_.faults();
   sample_.force_reference = c.force_reference;
-  sample_.spring_force = c.estimate.spring_force;
-  sample_.ankle_angle = c.estimate.ankle_angle;
-  sample_.ankle_velocity = c.estimate.ankle_velocity;
+  sample_.spring_force = c.spring_force;
+  sample_.ankle_angle = c.angle;
+  sample_.ankle_velocity = c.velocity;
   sample_.desired_angle = c.desired_angle;
   sample_.motor_angle = enc.angle;
-  sample_.motor_velocity = drive.velocity;
+  sample_.motor_velocity = drive_.velocity;
   sample_.command = a.command;
   sample_.wake_latency_ns = static_cast<std::int32_t>(t.wake_latency_ns);
   sample_.compute_ns = static_cast<std::int32_t>(t.last_compute_ns);
@@ -119,6 +134,8 @@ CycleVerdict SrparRigLoop::cycle(const CycleTiming& t) {
     reported_faults_ |= new_faults;
   }
   if (t.cycle % 100 == 0) status(t);
+  const CycleRecord record{t, sample_, c, drive_, truth ? &truth_ : nullptr, controlled};
+  for (std::size_t i = 0; i < num_observers_; ++i) observers_[i]->on_cycle(record);
   return supervisor_.stopped() ? CycleVerdict::kStop : CycleVerdict::kContinue;
 }
 

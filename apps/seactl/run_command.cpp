@@ -1,0 +1,72 @@
+// seactl run / check-config: load a run file, run its rig through the run session, print.
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "json_writer.h"
+#include "seactl/config/run_config.h"
+#include "seactl/hal/backends.h"
+#include "summary_print.h"
+
+namespace seactl::apps {
+
+int run_or_check(const Args& args) {
+  if (!expect_options(args, {})) return kExitBadInput;
+  if (args.config.empty()) return bad_input("'" + args.words[0] + "' needs --config FILE");
+  config::RunConfig rc;
+  try {
+    rc = config::load_run_config(args.config);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  }
+  if (args.words[0] == "check-config") {
+    if (args.json) {
+      JsonWriter j;
+      j.begin().key("ok").value(true).key("config").value(args.config).end();
+      std::printf("%s\n", j.str().c_str());
+    } else {
+      std::printf("%s: ok (%s rig, %s backend, %.0f Hz)\n", args.config.c_str(),
+                  std::string(to_string(rc.rig)).c_str(),
+                  std::string(to_string(rc.backend)).c_str(), rc.loop.rate_hz);
+    }
+    return kExitOk;
+  }
+  run::RunHooks hooks;
+  const bool tty = isatty(STDERR_FILENO) == 1;
+  if (tty) {
+    hooks.on_live_status = [](const run::LiveStatus& l) {
+      std::fprintf(stderr, "\r  t %7.2f s  F_d %7.1f  F_s %7.1f  angle %+.3f rad  mode %-9s  %s ",
+                   l.time, l.force_reference, l.spring_force, l.angle,
+                   std::string(mode_name(l.mode)).c_str(), l.running ? "running" : "stopping");
+    };
+  }
+  run::RunSummary summary;
+  try {
+    summary = hal::run_rig(rc, hooks);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "seactl: the run could not start: %s\n", e.what());
+    return kExitFault;
+  }
+  if (tty && rc.loop.clock == config::ClockKind::kRealtime) std::fprintf(stderr, "\n");
+  if (!summary.realtime_problems.empty()) {
+    std::fprintf(stderr, "seactl: real-time set-up incomplete%s:\n%s",
+                 summary.outcome == run::RunOutcome::kRealtimeRefused
+                     ? " (required by loop.realtime.required: not running)"
+                     : ", running anyway",
+                 summary.realtime_problems.c_str());
+  }
+  if (args.json) {
+    JsonWriter j;
+    j.begin();
+    write_summary_json(j, summary);
+    j.end();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::fputs(summary_text(summary).c_str(), stdout);
+  }
+  return summary.ok() ? kExitOk : kExitFault;
+}
+
+}  // namespace seactl::apps

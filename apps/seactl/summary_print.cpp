@@ -1,0 +1,166 @@
+#include "summary_print.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "seactl/loop/supervisor.h"
+
+namespace seactl::apps {
+namespace {
+
+std::string num(double v, const char* unit, int prec = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g %s", prec, v, unit);
+  return b;
+}
+
+std::string latency(const telemetry::LatencyStats& l) {
+  char b[128];
+  std::snprintf(b, sizeof b, "p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f us", l.p50 / 1e3,
+                l.p99 / 1e3, l.p999 / 1e3, l.max / 1e3);
+  return b;
+}
+
+std::string modes(const std::array<double, kNumOperationModes>& f) {
+  char b[96];
+  std::snprintf(b, sizeof b, "fixed %.1f %%, resistive %.1f %%, passive %.1f %%", 100 * f[0],
+                100 * f[1], 100 * f[2]);
+  return b;
+}
+
+std::string result_text(const run::RunSummary& s) {
+  switch (s.outcome) {
+    case run::RunOutcome::kCompleted:
+      return "completed";
+    case run::RunOutcome::kInterrupted:
+      return "interrupted (" + s.stop_reason + ")";
+    default:
+      return "stopped: " + s.stop_reason;
+  }
+}
+
+}  // namespace
+
+std::string summary_text(const run::RunSummary& s) {
+  std::ostringstream os;
+  const bool srpar = s.rig == config::RigKind::kSrpar;
+  const bool closed = s.controller != ControllerType::kOpenLoop;
+  const loop::RunFigures& f = s.figures;
+  const auto row = [&](const char* label, const std::string& value) {
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-36s %s\n", label, value.c_str());
+    os << line;
+  };
+  os << "seactl run: " << to_string(s.rig) << " on the " << to_string(s.backend) << " backend, "
+     << to_string(s.controller) << " controller\n";
+  row("cycles", std::to_string(s.cycles));
+  row("simulated time", num(s.simulated_time, "s"));
+  row("wall time", num(s.wall_time, "s"));
+  if (s.wall_time > 0.0) row("faster than real time", num(s.simulated_time / s.wall_time, "x"));
+  row("clock", std::string(to_string(s.clock)));
+  row("overruns (skipped)", std::to_string(s.overruns) + " (" + std::to_string(s.skipped) + ")");
+  row("wake-up latency", latency(s.wake_latency));
+  row("compute time", latency(s.compute));
+  row("supervisor", s.supervisor);
+  row("telemetry published (dropped)",
+      std::to_string(s.telemetry_published) + " (" + std::to_string(s.telemetry_drops) + ")");
+  os << "  measured\n";
+  row("command limited by the drive", std::to_string(f.drive_limited_cycles) + " cycles");
+  if (srpar) {
+    row("max |command| (motor velocity)", num(f.max_abs_command, "rad/s"));
+    row("max |motor velocity|", num(f.max_abs_motor_velocity, "rad/s"));
+    row("max |spring force|", num(f.max_abs_spring_force, "N"));
+    if (closed) {
+      row("force tracking RMS error", num(f.force_tracking_rms_error, "N"));
+      row("force law at M_u", std::to_string(f.law_limited_cycles) + " cycles");
+      row("controller mode changes", std::to_string(f.controller_mode_changes));
+      row("controller modes", modes(f.controller_mode_fraction));
+    }
+  } else {
+    row("link inertia J_l", num(s.link_inertia, "kg m^2"));
+    row("max |command| (motor torque)", num(f.max_abs_command, "N m"));
+    row("max |spring torque|", num(f.max_abs_spring_force, "N m"));
+    row("max |motor velocity|", num(f.max_abs_motor_velocity, "rad/s"));
+  }
+  if (f.has_ground_truth) {
+    os << "  ground truth (simulator)\n";
+    if (srpar) {
+      row("max |motor current|", num(f.max_abs_current, "A"));
+      row("current limited", std::to_string(f.current_limited_cycles) + " cycles");
+      row("max |spring force|", num(f.true_max_abs_spring_force, "N"));
+      row("force estimate RMS error", num(f.force_estimate_rms_error, "N"));
+      if (closed) row("detector agrees with the patient", num(100.0 * f.detector_agreement, "%"));
+      row("ankle angle range", num(f.angle_min, "") + "to " + num(f.angle_max, "rad"));
+      row("patient modes", modes(f.patient_mode_fraction));
+      row("patient mode changes", std::to_string(f.patient_mode_changes));
+    } else {
+      row("max |spring torque|", num(f.true_max_abs_spring_force, "N m"));
+      row("link angle range", num(f.angle_min, "") + "to " + num(f.angle_max, "rad"));
+      row("link encoder max error", num(f.angle_estimate_max_error, "rad"));
+    }
+  }
+  row("result", result_text(s));
+  return os.str();
+}
+
+void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
+  const loop::RunFigures& f = s.figures;
+  const auto count = [](std::uint64_t v) { return static_cast<long long>(v); };
+  j.key("rig").value(to_string(s.rig)).key("backend").value(to_string(s.backend));
+  j.key("controller").value(to_string(s.controller));
+  j.key("cycles").value(count(s.cycles));
+  j.key("simulated_time_s").value(s.simulated_time).key("wall_time_s").value(s.wall_time);
+  j.key("clock").value(to_string(s.clock));
+  j.key("overruns").value(count(s.overruns)).key("skipped").value(count(s.skipped));
+  for (const auto& [name, st] :
+       {std::pair{"wake_latency_ns", s.wake_latency}, std::pair{"compute_ns", s.compute}}) {
+    j.key(name).object();
+    j.key("p50").value(static_cast<long long>(st.p50));
+    j.key("p99").value(static_cast<long long>(st.p99));
+    j.key("p999").value(static_cast<long long>(st.p999));
+    j.key("max").value(static_cast<long long>(st.max));
+    j.end_object();
+  }
+  j.key("supervisor").value(s.supervisor);
+  j.key("fault_flags").value(static_cast<long long>(s.fault_flags));
+  j.key("telemetry_published").value(count(s.telemetry_published));
+  j.key("telemetry_drops").value(count(s.telemetry_drops));
+  j.key("measured").object();
+  j.key("max_abs_command").value(f.max_abs_command);
+  j.key("command_limited_cycles").value(count(f.drive_limited_cycles));
+  j.key("max_abs_motor_velocity_rad_s").value(f.max_abs_motor_velocity);
+  j.key("max_abs_spring_force").value(f.max_abs_spring_force);
+  if (s.controller != ControllerType::kOpenLoop) {
+    j.key("force_tracking_rms_error_n").value(f.force_tracking_rms_error);
+    j.key("force_law_limited_cycles").value(count(f.law_limited_cycles));
+    j.key("controller_mode_changes").value(count(f.controller_mode_changes));
+  }
+  if (s.rig == config::RigKind::kRotaryJoint) j.key("link_inertia_kg_m2").value(s.link_inertia);
+  j.end_object();
+  if (f.has_ground_truth) {
+    j.key("ground_truth").object();
+    j.key("max_abs_current_a").value(f.max_abs_current);
+    j.key("current_limited_cycles").value(count(f.current_limited_cycles));
+    j.key("max_abs_spring_force").value(f.true_max_abs_spring_force);
+    j.key("force_estimate_rms_error").value(f.force_estimate_rms_error);
+    j.key("angle_estimate_max_error_rad").value(f.angle_estimate_max_error);
+    j.key("angle_min_rad").value(f.angle_min).key("angle_max_rad").value(f.angle_max);
+    if (s.rig == config::RigKind::kSrpar) {
+      if (s.controller != ControllerType::kOpenLoop) {
+        j.key("detector_agreement").value(f.detector_agreement);
+      }
+      j.key("patient_mode_fraction").object();
+      j.key("fixed").value(f.patient_mode_fraction[0]);
+      j.key("resistive").value(f.patient_mode_fraction[1]);
+      j.key("passive").value(f.patient_mode_fraction[2]).end_object();
+      j.key("patient_mode_changes").value(count(f.patient_mode_changes));
+    }
+    j.end_object();
+  }
+  j.key("outcome").value(to_string(s.outcome));
+  j.key("interrupted").value(s.outcome == run::RunOutcome::kInterrupted);
+  j.key("completed").value(s.ok());
+  j.key("stop_reason").value(s.stop_reason);
+}
+
+}  // namespace seactl::apps

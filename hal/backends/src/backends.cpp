@@ -1,0 +1,24 @@
+#include "seactl/hal/backends.h"
+
+#include "seactl/hal/sim/rotary_sim_backend.h"
+#include "seactl/hal/sim/srpar_sim_backend.h"
+
+namespace seactl::hal {
+
+std::unique_ptr<HardwareBackend> make_backend(const config::RunConfig& rc) {
+  switch (rc.backend) {
+    case config::BackendKind::kSim:
+      if (rc.rig == config::RigKind::kSrpar) {
+        return std::make_unique<sim::SrparSimBackend>(*rc.srpar, rc.sim);
+      }
+      return std::make_unique<sim::RotarySimBackend>(*rc.rotary, rc.sim);
+  }
+  throw std::logic_error("make_backend: a backend kind without a backend");
+}
+
+run::RunSummary run_rig(const config::RunConfig& rc, const run::RunHooks& hooks) {
+  const std::unique_ptr<HardwareBackend> hw = make_backend(rc);
+  return run::run_session(rc, *hw, hooks);
+}
+
+}  // namespace seactl::hal

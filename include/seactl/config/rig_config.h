@@ -1,0 +1,58 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "seactl/model/operation_mode.h"
+#include "seactl/model/patient.h"
+#include "seactl/model/rotary_joint.h"
+#include "seactl/model/signal_profile.h"
+#include "seactl/model/srpar_platform.h"
+#include "seactl/model/urdf_joint.h"
+
+namespace seactl::config {
+
+/// Which rig a run file is for.
+enum class RigKind : std::uint8_t { kSrpar, kRotaryJoint };
+
+/// The SRPAR rig: platform, its URDF ankle joint, and the patient strapped to it.
+struct SrparRig {
+  SrparPlatform platform;
+  UrdfJoint ankle;
+  Patient patient;
+};
+
+/// The FourByThree joint with its payload; link_inertia = URDF link axis inertia + payload.
+struct RotaryRig {
+  RotaryJoint joint;
+  UrdfJoint urdf_joint;
+  Payload payload;
+  double link_inertia = 0.0;  ///< J_l [kg m^2]
+};
+
+/// How the simulated patient switches between operation modes.
+struct ModeSwitching {
+  enum class Type { kSchedule, kMarkov };
+  Type type = Type::kSchedule;
+  /// kSchedule: mode i from times[i] on; times strictly increasing, times[0] == 0.
+  std::vector<double> times;
+  std::vector<OperationMode> modes;
+  /// kMarkov: the patient's transition matrix is applied once every `markov_period` seconds.
+  OperationMode initial_mode = OperationMode::kPassive;
+  double markov_period = 0.0;
+};
+
+/// Options of the simulated-plant backend.
+struct SimOptions {
+  std::uint64_t seed = 0;
+  int substeps = 0;                  ///< integration sub-steps per sample
+  ModeSwitching mode_switching;      ///< SRPAR only
+  SignalProfile disturbance_torque;  ///< tau_h (SRPAR) or external link torque (rotary) [N m]
+  bool quantize = true;              ///< encoder counts and ADC quantization
+  double potentiometer_noise = 0.0;  ///< ADC input noise, standard deviation [V]
+  int measurement_delay = 0;         ///< 0 or 1 sample of sensor delay
+  bool coulomb_friction = true;      ///< rotary joint: C_m on/off
+  bool backlash = true;              ///< rotary joint: backlash on/off
+};
+
+}  // namespace seactl::config

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/control/mjls_stability.h"
+#include "seactl/control/rrdmjls_design.h"
+#include "seactl/control/rrdmjls_gain_table.h"
+
+namespace seactl::config {
+
+/// Text of the gain-table YAML that `seactl design rrdmjls` writes.
+std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& design,
+                                    const RrDmjlsSolution& solution,
+                                    const MjlsStabilityReport& stability);
+
+/// Loads a gain table and checks it against `expected_hash` (the hash of the run's own design
+/// inputs): a table made from other inputs is a ConfigError that says to redesign.
+RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
+                                         const std::string& expected_hash);
+
+}  // namespace seactl::config

@@ -1,0 +1,67 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "seactl/model/operation_mode.h"
+
+namespace seactl {
+
+/// Which control law a run uses (the run file's `controller.type`, typed at load).
+enum class ControllerType : std::uint8_t {
+  kOpenLoop,  ///< a command profile straight to the drive
+  kRrDmjls,   ///< SRPAR: RR-DMJLS force control (Eq. 46)
+  kHinf,      ///< SRPAR: the discretized H-infinity filter
+};
+
+constexpr std::string_view to_string(ControllerType t) {
+  switch (t) {
+    case ControllerType::kOpenLoop:
+      return "open_loop";
+    case ControllerType::kRrDmjls:
+      return "rrdmjls";
+    case ControllerType::kHinf:
+      return "hinf";
+  }
+  return "unknown";
+}
+
+/// What the HAL gave the controller this cycle, in SI units. A rig fills what it has: the SRPAR
+/// a spring potentiometer, the rotary joint a link encoder.
+struct RigReadings {
+  double time = 0.0;               ///< [s] since the first cycle: cycle index times T_s
+  double motor_angle = 0.0;        ///< motor encoder [rad]
+  double motor_velocity = 0.0;     ///< as the drive measures it [rad/s]
+  double spring_deflection = 0.0;  ///< SRPAR: potentiometer through its calibration [m]
+  double link_angle = 0.0;         ///< rotary joint: link encoder [rad]
+};
+
+/// What one cycle decided, for the drive, the supervisor and telemetry. The rig-neutral names
+/// read as the SRPAR's quantities; the rotary joint's are given beside them.
+struct RigControlOutput {
+  double command = 0.0;            ///< to the drive: motor velocity [rad/s] or torque [N m]
+  double force_reference = 0.0;    ///< SRPAR F_d [N]; rotary: spring-torque reference [N m]
+  double spring_force = 0.0;       ///< measured F_s [N]; rotary: spring torque [N m]
+  double angle = 0.0;              ///< ankle phi_l / link q [rad], what the limits apply to
+  double velocity = 0.0;           ///< w_l / dq, filtered [rad/s]
+  double desired_angle = 0.0;      ///< phi_l^d / q^d [rad]
+  double desired_velocity = 0.0;   ///< [rad/s]
+  OperationMode mode = OperationMode::kFixed;  ///< SRPAR: the gain row in use
+  bool mode_changed = false;
+  bool command_limited = false;    ///< the law hit its own output limit
+  bool reference_limited = false;  ///< the outer law hit the URDF effort limit
+};
+
+/// A rig's controller as the one rig loop sees it: a plain object with reset() and a step()
+/// that takes the cycle's readings and returns a command. No I/O, no clock, and step()
+/// allocates nothing (everything is sized in the constructor).
+class RigController {
+ public:
+  virtual ~RigController() = default;
+  virtual void reset() = 0;
+  virtual const RigControlOutput& step(const RigReadings& in) = 0;
+  virtual const RigControlOutput& output() const = 0;
+  virtual ControllerType type() const = 0;
+};
+
+}  // namespace seactl

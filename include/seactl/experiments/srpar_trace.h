@@ -1,0 +1,41 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "seactl/loop/loop_observer.h"
+
+namespace seactl::experiments {
+
+/// A closed-loop SRPAR run, sample by sample: every cycle whose command was the controller's.
+struct SrparTrace {
+  std::vector<double> t, force_reference, force, true_force, ankle_angle, ankle_velocity,
+      desired_angle, desired_velocity, command;
+  std::vector<int> plant_mode, controller_mode;
+  std::uint64_t command_limited = 0;    ///< the force law at M_u
+  std::uint64_t reference_limited = 0;  ///< the impedance law at the URDF effort
+  std::uint64_t current_limited = 0;    ///< ground truth: the drive at its current limit
+  std::uint64_t dropped = 0;            ///< samples beyond the capacity (none if sized right)
+
+  std::size_t size() const { return t.size(); }
+};
+
+/// Records an SrparTrace from the loop's cycles. The vectors are reserved for `capacity`
+/// samples at construction and never grow, so on_cycle() allocates nothing; samples beyond it
+/// are counted in `dropped`. The true force and the patient's mode come from the backend's
+/// ground truth (NaN and 0 without one).
+class SrparTraceRecorder final : public loop::LoopObserver {
+ public:
+  SrparTraceRecorder(std::size_t capacity, double sample_time);
+  void on_cycle(const loop::CycleRecord& r) noexcept override;
+  const SrparTrace& trace() const { return trace_; }
+  SrparTrace& trace() { return trace_; }
+
+ private:
+  std::size_t capacity_;
+  double ts_;
+  SrparTrace trace_;
+};
+
+}  // namespace seactl::experiments

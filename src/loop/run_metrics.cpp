@@ -1,0 +1,79 @@
+#include "seactl/loop/run_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace seactl::loop {
+
+void RunMetrics::on_cycle(const CycleRecord& r) noexcept {
+  ++f_.cycles;
+  f_.max_abs_command = std::max(f_.max_abs_command, std::abs(r.sample.command));
+  f_.drive_limited_cycles += r.drive.command_limited ? 1 : 0;
+  f_.max_abs_motor_velocity = std::max(f_.max_abs_motor_velocity, std::abs(r.drive.velocity));
+  f_.max_abs_drive_current = std::max(f_.max_abs_drive_current, std::abs(r.drive.current));
+  if (r.controlled) {
+    ++f_.controlled_cycles;
+    const RigControlOutput& c = r.control;
+    f_.max_abs_spring_force = std::max(f_.max_abs_spring_force, std::abs(c.spring_force));
+    if (closed_loop_) {
+      const double e = c.force_reference - c.spring_force;
+      sq_track_ += e * e;
+      f_.law_limited_cycles += c.command_limited ? 1 : 0;
+      f_.reference_limited_cycles += c.reference_limited ? 1 : 0;
+      const auto m = static_cast<std::uint8_t>(c.mode);
+      if (last_controller_mode_ != 0 && m != last_controller_mode_) ++f_.controller_mode_changes;
+      last_controller_mode_ = m;
+      ++controller_modes_[mode_index(c.mode)];
+    }
+  }
+  if (r.truth == nullptr) return;
+  const hal::GroundTruth& t = *r.truth;
+  if (!f_.has_ground_truth) {
+    f_.has_ground_truth = true;
+    f_.angle_min = f_.angle_max = t.angle;
+  }
+  f_.true_max_abs_spring_force = std::max(f_.true_max_abs_spring_force, std::abs(t.spring_force));
+  f_.angle_min = std::min(f_.angle_min, t.angle);
+  f_.angle_max = std::max(f_.angle_max, t.angle);
+  f_.true_max_abs_motor_velocity =
+      std::max(f_.true_max_abs_motor_velocity, std::abs(t.motor_velocity));
+  f_.max_abs_current = std::max(f_.max_abs_current, t.max_abs_current);
+  f_.current_limited_cycles += t.current_limited ? 1 : 0;
+  if (t.patient_mode != 0) {
+    ++patient_modes_[t.patient_mode - 1];
+    if (last_patient_mode_ != 0 && t.patient_mode != last_patient_mode_) {
+      ++f_.patient_mode_changes;
+    }
+    last_patient_mode_ = t.patient_mode;
+  }
+  if (r.controlled) {
+    ++truth_cycles_;
+    const double e = r.control.spring_force - t.spring_force;
+    sq_estimate_ += e * e;
+    f_.angle_estimate_max_error =
+        std::max(f_.angle_estimate_max_error, std::abs(r.control.angle - t.angle));
+    if (closed_loop_ && t.patient_mode != 0) {
+      agree_ += static_cast<std::uint8_t>(r.control.mode) == t.patient_mode ? 1 : 0;
+    }
+  }
+}
+
+RunFigures RunMetrics::figures() const {
+  RunFigures f = f_;
+  const auto share = [](std::uint64_t n, std::uint64_t d) {
+    return d > 0 ? static_cast<double>(n) / static_cast<double>(d) : 0.0;
+  };
+  f.force_tracking_rms_error =
+      f.controlled_cycles > 0 ? std::sqrt(sq_track_ / static_cast<double>(f.controlled_cycles))
+                              : 0.0;
+  f.force_estimate_rms_error =
+      truth_cycles_ > 0 ? std::sqrt(sq_estimate_ / static_cast<double>(truth_cycles_)) : 0.0;
+  f.detector_agreement = share(agree_, truth_cycles_);
+  for (std::size_t i = 0; i < kNumOperationModes; ++i) {
+    f.controller_mode_fraction[i] = share(controller_modes_[i], f.controlled_cycles);
+    f.patient_mode_fraction[i] = share(patient_modes_[i], f.cycles);
+  }
+  return f;
+}
+
+}  // namespace seactl::loop

@@ -1,0 +1,246 @@
+#include "seactl/run/run_session.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <thread>
+
+#include "seactl/loop/fixed_rate_executor.h"
+#include "seactl/loop/loop_clock.h"
+#include "seactl/loop/rig_loop.h"
+#include "seactl/loop/supervisor.h"
+#include "seactl/run/supervisor_limits.h"
+#include "seactl/run/telemetry_runtime.h"
+
+namespace seactl::run {
+namespace {
+
+using WallClock = std::chrono::steady_clock;
+
+/// The signal that asked for the stop (0: none). Written by the handler, read by the loop.
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int signal) { g_stop_signal.store(signal); }
+
+/// Every signal whose default action would kill the process without the safe stop asks for the
+/// stop instead; SIGPIPE (a closed pipe on stdout, a telemetry peer gone) is ignored. The
+/// previous dispositions come back when the run ends.
+class StopSignals {
+ public:
+  static constexpr std::array<int, 7> kStop = {SIGINT,  SIGTERM, SIGHUP, SIGQUIT,
+                                               SIGUSR1, SIGUSR2, SIGALRM};
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    for (std::size_t i = 0; i < kStop.size(); ++i) sigaction(kStop[i], &sa, &old_[i]);
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGPIPE, &ignore, &old_pipe_);
+  }
+  ~StopSignals() {
+    for (std::size_t i = 0; i < kStop.size(); ++i) sigaction(kStop[i], &old_[i], nullptr);
+    sigaction(SIGPIPE, &old_pipe_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  std::array<struct sigaction, kStop.size()> old_{};
+  struct sigaction old_pipe_ {};
+};
+
+std::string signal_text(int s) {
+  const char* abbrev = sigabbrev_np(s);
+  return std::string("SIG") + (abbrev ? abbrev : std::to_string(s).c_str());
+}
+
+/// configure -> activate -> enable, every component by name; returns the error, or "".
+std::string start(hal::HardwareBackend& hw) {
+  const auto each = [&](const char* what, hal::HalStatus (hal::HardwareComponent::*step)()) {
+    for (hal::HardwareComponent* c : hw.components()) {
+      const hal::HalStatus st = (c->*step)();
+      if (st != hal::HalStatus::kOk) {
+        return "the HAL did not start: " + c->name() + ": " + what + " failed (" +
+               std::string(hal::to_string(st)) + ")";
+      }
+    }
+    return std::string();
+  };
+  std::string e = each("configure", &hal::HardwareComponent::configure);
+  if (e.empty()) e = each("activate", &hal::HardwareComponent::activate);
+  if (e.empty()) {
+    const hal::HalStatus st = hw.drive().enable();
+    if (st != hal::HalStatus::kOk) {
+      e = "the HAL did not start: " + hw.drive().name() + ": enable failed (" +
+          std::string(hal::to_string(st)) + ")";
+    }
+  }
+  return e;
+}
+
+/// What the loop thread shares with the status thread: relaxed stores each cycle.
+struct SharedStatus {
+  std::atomic<std::uint64_t> cycle{0};
+  std::atomic<double> force_reference{0.0}, force{0.0}, angle{0.0};
+  std::atomic<int> mode{1};
+  std::atomic<bool> running{true};
+  std::atomic<bool> done{false};
+};
+
+}  // namespace
+
+std::unique_ptr<RigController> make_rig_controller(const config::RunConfig& rc) {
+  if (rc.rig == config::RigKind::kSrpar) {
+    return std::make_unique<SrparController>(rc.srpar->platform, rc.controller.srpar);
+  }
+  return std::make_unique<RotaryJointController>(rc.rotary->joint, rc.controller.rotary);
+}
+
+RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backend,
+                       const RunHooks& hooks) {
+  RunSummary s;
+  s.rig = rc.rig;
+  s.backend = rc.backend;
+  s.controller = rc.controller_type();
+  s.clock = rc.loop.clock;
+  if (rc.rotary) s.link_inertia = rc.rotary->link_inertia;
+  hal::HardwareBackend& hw = hooks.decorate_backend ? hooks.decorate_backend(backend) : backend;
+
+  // Everything that allocates or may fail happens here, before anything moves.
+  const std::unique_ptr<RigController> controller = make_rig_controller(rc);
+  loop::Supervisor supervisor(supervisor_limits(rc));
+  std::array<char, 32> hash{};
+  std::snprintf(hash.data(), hash.size(), "%s", rc.config_hash.c_str());
+  TelemetryRuntime telemetry(rc);
+  loop::RigLoop rig(hw, *controller, supervisor, telemetry.sink(), hash, rc.sample_time());
+  loop::RunMetrics metrics(rc.controller_type() != ControllerType::kOpenLoop);
+  rig.add_observer(metrics);
+  for (loop::LoopObserver* o : hooks.observers) {
+    if (!rig.add_observer(*o)) throw std::invalid_argument("run_session: too many observers");
+  }
+  const bool realtime = rc.loop.clock == config::ClockKind::kRealtime;
+  loop::MonotonicClock monotonic;
+  loop::SimulatedClock simulated;
+  loop::LoopClock* const clock = realtime ? static_cast<loop::LoopClock*>(&monotonic)
+                                          : static_cast<loop::LoopClock*>(&simulated);
+  loop::ExecutorConfig ec;
+  ec.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.loop.rate_hz));
+  ec.policy = rc.loop.overrun_policy;
+  ec.fault_after = rc.loop.overrun_fault_after;
+  // The supervisor's stop may take its timeout, plus a cycle to disable.
+  const auto stop_cycles = static_cast<std::uint64_t>(
+      std::llround(rc.supervisor.stop_timeout * rc.loop.rate_hz)) + 2;
+  ec.fault_grace = stop_cycles;
+  loop::FixedRateExecutor executor(*clock, ec);
+  rig.set_executor(&executor);
+  const std::uint64_t cycles = rc.cycles();
+
+  s.stop_reason = start(hw);
+  if (!s.stop_reason.empty()) {
+    s.outcome = RunOutcome::kStartFailed;
+    hw.drive().disable();
+    hw.deactivate_all();
+    return s;
+  }
+
+  SharedStatus shared;
+  loop::FixedRateExecutor::Result result;
+  bool realtime_refused = false;
+  const StopSignals signals;
+  const auto body = [&](const loop::CycleTiming& t) {
+    if (t.cycle >= cycles || g_stop_signal.load(std::memory_order_relaxed) != 0) {
+      rig.request_stop();
+    }
+    if (t.overrun_fault) supervisor.report(loop::kFaultOverrun);
+    rig.set_overruns(executor.overruns());
+    const loop::CycleVerdict v = rig.cycle(t);
+    const telemetry::CycleSample& cs = rig.last_sample();
+    shared.cycle.store(t.cycle, std::memory_order_relaxed);
+    shared.force_reference.store(cs.force_reference, std::memory_order_relaxed);
+    shared.force.store(cs.spring_force, std::memory_order_relaxed);
+    shared.angle.store(cs.ankle_angle, std::memory_order_relaxed);
+    shared.mode.store(cs.mode, std::memory_order_relaxed);
+    shared.running.store(supervisor.running(), std::memory_order_relaxed);
+    return v;
+  };
+  const auto run_loop = [&] {
+    if (realtime) {
+      loop::RealtimeRequest req;
+      req.priority = rc.loop.priority;
+      req.cpu = rc.loop.cpu;
+      req.lock_memory = rc.loop.lock_memory;
+      const loop::RealtimeReport rep = loop::enter_realtime(req);
+      s.realtime_problems = rep.problems;
+      if (rc.loop.realtime_required && !rep.problems.empty()) {
+        realtime_refused = true;
+        shared.done = true;
+        return;
+      }
+    }
+    // Bounded: the duration, then the stop sequence with its own timeout.
+    result = executor.run(cycles + stop_cycles + 1, body);
+    shared.done = true;
+  };
+  telemetry.start();
+  const auto t0 = WallClock::now();
+  if (realtime) {
+    std::thread loop_thread(run_loop);
+    while (!shared.done.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      if (hooks.on_live_status) {
+        LiveStatus l;
+        l.time = static_cast<double>(shared.cycle.load()) * rc.sample_time();
+        l.force_reference = shared.force_reference.load();
+        l.spring_force = shared.force.load();
+        l.angle = shared.angle.load();
+        l.mode = static_cast<OperationMode>(shared.mode.load());
+        l.running = shared.running.load();
+        hooks.on_live_status(l);
+      }
+    }
+    loop_thread.join();
+  } else {
+    run_loop();
+  }
+  s.wall_time = std::chrono::duration<double>(WallClock::now() - t0).count();
+  telemetry.stop();
+  // Whatever happened in the loop, the drive ends disabled.
+  hw.drive().disable();
+  hw.deactivate_all();
+
+  s.cycles = result.cycles;
+  s.simulated_time = static_cast<double>(s.cycles) * rc.sample_time();
+  s.overruns = result.overruns;
+  s.skipped = result.skipped;
+  s.wake_latency = executor.wake_latency().stats();
+  s.compute = executor.compute_time().stats();
+  s.telemetry_published = telemetry.published();
+  s.telemetry_drops = telemetry.drops();
+  s.figures = metrics.figures();
+  s.fault_flags = supervisor.faults();
+  s.fault_cycle = supervisor.fault_cycle();
+  const std::uint32_t first = supervisor.first_faults();
+  s.supervisor = std::string(loop::fault_name(first));
+  s.signal = g_stop_signal.load();
+  if (realtime_refused) {
+    s.outcome = RunOutcome::kRealtimeRefused;
+    s.stop_reason = "real time required (loop.realtime.required) but not available";
+  } else if (first != loop::kStopRequested) {
+    s.outcome = RunOutcome::kFault;
+    s.stop_reason = "safe stop at cycle " + std::to_string(s.fault_cycle) + ": " + s.supervisor;
+    if (!supervisor.stopped()) s.stop_reason += " (stop timed out; drive disabled)";
+  } else if (s.signal != 0 && supervisor.fault_cycle() < cycles) {
+    s.outcome = RunOutcome::kInterrupted;
+    s.stop_reason = signal_text(s.signal) + " received: safe stop completed";
+  } else {
+    s.outcome = RunOutcome::kCompleted;
+  }
+  return s;
+}
+
+}  // namespace seactl::run
