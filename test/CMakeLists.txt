@@ -19,7 +19,7 @@ seactl_test(seactl_control_tests
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
-  LIBS seactl_core seactl_hal_sim seactl_telemetry)
+  LIBS seactl_experiments)
 # GCC 12 at -O2 sees gtest's `new TestClass` inlined against the malloc-based replacement
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
@@ -27,7 +27,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
-  LIBS seactl_core seactl_hal_sim)
+  LIBS seactl_backends)
 seactl_test(seactl_hal_tests
   SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp
   LIBS seactl_hal_sim)
@@ -55,7 +55,7 @@ if(SEACTL_BUILD_BENCHMARKS)
   target_link_libraries(seactl_sim_benchmark PRIVATE seactl_hal_sim benchmark::benchmark seactl_warnings)
   target_compile_definitions(seactl_sim_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   add_executable(seactl_controller_benchmark bench/controller_benchmark.cpp)
-  target_link_libraries(seactl_controller_benchmark PRIVATE seactl_core seactl_telemetry
+  target_link_libraries(seactl_controller_benchmark PRIVATE seactl_run
     benchmark::benchmark seactl_warnings)
   target_compile_definitions(seactl_controller_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()

@@ -15,6 +15,12 @@ RigLoop::RigLoop(hal::HardwareBackend& hw, RigController& controller, Supervisor
       ts_(sample_time),
       last_mode_(controller.output().mode) {}
 
+bool RigLoop::reset() {
+  if (!supervisor_.reset()) return false;
+  controller_.reset();  // a fresh start: no integral wound up while stopped
+  return true;
+}
+
 bool RigLoop::add_observer(LoopObserver& o) {
   if (num_observers_ == kMaxObservers) return false;
   observers_[num_observers_++] = &o;
@@ -73,10 +79,16 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   const hal::GroundTruth* truth = hw_.ground_truth();
   if (truth) truth_ = *truth;  // the truth at the instant the sensors were sampled
 
-  // Control (its estimate feeds the supervisor's limits), only while running. Time is the
-  // cycle index times T_s: exact on any clock, and what the references are defined over.
+  // Control, whenever every read succeeded: the estimate feeds the supervisor's limits even
+  // while it stops (so that a reset() sees the rig as it is now); only a running supervisor lets
+  // the command through. A failed read never reaches the controller. Time is the cycle index
+  // times T_s: exact on any clock, and what the references are defined over.
+  const bool reads_ok = o.encoder_status == hal::HalStatus::kOk &&
+                        o.potentiometer_status == hal::HalStatus::kOk &&
+                        o.link_encoder_status == hal::HalStatus::kOk &&
+                        o.drive_status == hal::HalStatus::kOk;
   double proposed = 0.0;
-  if (supervisor_.running()) {
+  if (reads_ok) {
     const RigReadings in{static_cast<double>(t.cycle) * ts_, enc.angle, drive_.velocity,
                          pot.deflection, link.angle};
     const RigControlOutput& c = controller_.step(in);

@@ -183,7 +183,9 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
       }
     }
     // Bounded: the duration, then the stop sequence with its own timeout.
+    if (hooks.on_loop_enter) hooks.on_loop_enter();
     result = executor.run(cycles + stop_cycles + 1, body);
+    if (hooks.on_loop_exit) hooks.on_loop_exit();
     shared.done = true;
   };
   telemetry.start();

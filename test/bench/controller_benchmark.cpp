@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "seactl/config/run_config.h"
 #include "seactl/control/srpar_controller.h"
 
 namespace {
@@ -11,8 +12,8 @@ namespace {
 using namespace seactl;
 
 void run(benchmark::State& state, config::RunConfig rc) {
-  SrparController c(*rc.srpar, rc.controller);
-  SrparSensorReadings in{0.0, 0.0, 0.0};
+  SrparController c(rc.srpar->platform, rc.controller.srpar);
+  RigReadings in;
   std::uint64_t k = 0;
   for (auto _ : state) {
     in.time = static_cast<double>(k) * 1e-3;
@@ -36,8 +37,8 @@ BENCHMARK(BM_RrDmjlsImpedanceStep)->Repetitions(5)->ReportAggregatesOnly(true);
 #include <memory>
 
 #include "seactl/hal/hardware_backend.h"
-#include "seactl/loop/rig_limits.h"
-#include "seactl/loop/srpar_rig_loop.h"
+#include "seactl/loop/rig_loop.h"
+#include "seactl/run/supervisor_limits.h"
 #include "seactl/telemetry/telemetry_channels.h"
 #include "seactl/telemetry/telemetry_sink.h"
 
@@ -137,8 +138,8 @@ void BM_RigLoopCycleInstantHal(benchmark::State& state) {
   config::RunConfig rc =
       config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
   InstantBackend hw;
-  SrparController controller(*rc.srpar, rc.controller);
-  loop::SupervisorLimits limits = loop::srpar_supervisor_limits(rc);
+  SrparController controller(rc.srpar->platform, rc.controller.srpar);
+  loop::SupervisorLimits limits = run::supervisor_limits(rc);
   limits.spring_force = 1e9;  // the synthetic sensors are not physical
   limits.angle_lower = -1e9;
   limits.angle_upper = 1e9;
@@ -146,7 +147,7 @@ void BM_RigLoopCycleInstantHal(benchmark::State& state) {
   loop::Supervisor supervisor(limits);
   auto channels = std::make_unique<telemetry::TelemetryChannels>();
   RingSink sink(*channels);
-  loop::SrparRigLoop rig(hw, controller, supervisor, &sink, {});
+  loop::RigLoop rig(hw, controller, supervisor, &sink, {}, rc.sample_time());
   std::uint64_t k = 0;
   for (auto _ : state) {
     const auto t = static_cast<std::int64_t>(k) * 1'000'000;

@@ -1,21 +1,23 @@
 // The real-time path allocates nothing: a counting global operator new, armed around the calls.
 #include <gtest/gtest.h>
 
-#include "../../apps/seactl/telemetry_runtime.h"
-#include "../sim/rig_fixtures.h"
+#include <cmath>
+#include <optional>
+
 #include "../support/counting_allocator.h"
+#include "seactl/control/rotary_joint_controller.h"
 #include "seactl/control/srpar_controller.h"
-#include "seactl/hal/sim/srpar_sim_backend.h"
-#include "seactl/loop/rig_limits.h"
-#include "seactl/loop/srpar_rig_loop.h"
-#include "seactl/telemetry/memory_telemetry_publisher.h"
-#include "seactl/telemetry/telemetry_channels.h"
-#include "seactl/telemetry/telemetry_thread.h"
+#include "seactl/experiments/srpar_trace.h"
+#include "seactl/hal/backends.h"
 
 namespace seactl {
 namespace {
 
 using test::CountAllocations;
+
+config::RunConfig load(const char* file) {
+  return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + file);
+}
 
 TEST(RealTimePath, TheCounterCounts) {
   CountAllocations c;
@@ -24,9 +26,9 @@ TEST(RealTimePath, TheCounterCounts) {
   EXPECT_EQ(c.count(), 1);
 }
 
-void expect_no_allocation(config::RunConfig rc) {
-  SrparController controller(*rc.srpar, rc.controller);
-  SrparSensorReadings in{0.0, 0.0, 0.0};
+void expect_no_allocation(const config::RunConfig& rc) {
+  SrparController controller(rc.srpar->platform, rc.controller.srpar);
+  RigReadings in;
   long allocations = 0;
   {
     CountAllocations c;
@@ -38,51 +40,56 @@ void expect_no_allocation(config::RunConfig rc) {
     }
     allocations = c.count();
   }
-  EXPECT_EQ(allocations, 0) << rc.controller.type << "/" << rc.controller.reference;
+  EXPECT_EQ(allocations, 0) << to_string(rc.controller_type());
 }
 
 TEST(RealTimePath, SrparControllerStepAllocatesNothing) {
-  config::RunConfig rc =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  config::RunConfig rc = load("/srpar/run_default.yaml");
   expect_no_allocation(rc);  // RR-DMJLS, impedance, detector
-  rc.controller.reference = "force";
-  rc.controller.force_reference.type = SignalProfile::Type::kSine;
-  rc.controller.force_reference.amplitude = 50.0;
-  rc.controller.force_reference.frequency = 1.0;
-  rc.controller.mode_source = "constant";
+  rc.controller.srpar.reference = ReferenceType::kForce;
+  rc.controller.srpar.force_reference.type = SignalProfile::Type::kSine;
+  rc.controller.srpar.force_reference.amplitude = 50.0;
+  rc.controller.srpar.force_reference.frequency = 1.0;
+  rc.controller.srpar.mode_source = ModeSource::kConstant;
   expect_no_allocation(rc);
+  expect_no_allocation(load("/srpar/run_hinf.yaml"));  // the H-infinity filter
 }
 
-TEST(RealTimePath, RigLoopCycleWithTelemetryAllocatesNothing) {
-  // The whole cycle (HAL read, supervisor, controller, HAL write, sync, telemetry push) with the
-  // telemetry thread publishing concurrently: only the loop's thread is watched.
-  config::RunConfig rc =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
-  hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
-  SrparController controller(*rc.srpar, rc.controller);
-  loop::Supervisor supervisor(loop::srpar_supervisor_limits(rc));
-  auto channels = std::make_unique<telemetry::TelemetryChannels>();
-  apps::ChannelsSink sink(*channels);
-  telemetry::MemoryTelemetryPublisher publisher;
-  telemetry::TelemetryThread thread(*channels, publisher);
-  loop::SrparRigLoop rig(hw, controller, supervisor, &sink, {});
-  ASSERT_EQ(hw.configure_all(), hal::HalStatus::kOk);
-  ASSERT_EQ(hw.activate_all(), hal::HalStatus::kOk);
-  ASSERT_EQ(hw.drive().enable(), hal::HalStatus::kOk);
-  thread.start();
-  long allocations = 0;
-  {
-    CountAllocations c;
-    for (std::uint64_t k = 0; k < 5000; ++k) {
-      const auto t = static_cast<std::int64_t>(k) * 1'000'000;
-      rig.cycle({k, t, t, 0, 0});
-    }
-    allocations = c.count();
+/// A whole run through the run session, the loop thread's allocations counted from its first
+/// cycle to its last: HAL read, supervisor, controller, write, sync, telemetry push into the
+/// rings while the LCM thread publishes, the session's metrics, a trace recorder, and the safe
+/// stop at the end.
+long loop_thread_allocations(config::RunConfig rc, bool record) {
+  rc.loop.clock = config::ClockKind::kSimulated;
+  rc.loop.duration = 3.0;
+  rc.telemetry.enabled = true;
+  rc.telemetry.url = "memq://";
+  std::optional<CountAllocations> counter;
+  long allocations = -1;
+  experiments::SrparTraceRecorder recorder(rc.cycles() + 1, rc.sample_time());
+  run::RunHooks hooks;
+  if (record) hooks.observers.push_back(&recorder);
+  hooks.on_loop_enter = [&] { counter.emplace(); };
+  hooks.on_loop_exit = [&] {
+    allocations = counter->count();
+    counter.reset();
+  };
+  const run::RunSummary s = hal::run_rig(rc, hooks);
+  EXPECT_EQ(s.outcome, run::RunOutcome::kCompleted) << s.stop_reason;
+  EXPECT_GT(s.telemetry_published, 0u);
+  if (record) {
+    EXPECT_EQ(recorder.trace().size(), rc.cycles());
   }
-  thread.stop();
-  EXPECT_EQ(allocations, 0);
-  EXPECT_TRUE(supervisor.running());
-  EXPECT_GT(thread.samples_published(), 0u);
+  return allocations;
+}
+
+TEST(RealTimePath, SrparRunSessionLoopAllocatesNothing) {
+  EXPECT_EQ(loop_thread_allocations(load("/srpar/run_default.yaml"), true), 0);
+  EXPECT_EQ(loop_thread_allocations(load("/srpar/run_hinf.yaml"), true), 0);
+}
+
+TEST(RealTimePath, RotaryRunSessionLoopAllocatesNothing) {
+  EXPECT_EQ(loop_thread_allocations(load("/fourbythree/run_default.yaml"), false), 0);
 }
 
 }  // namespace

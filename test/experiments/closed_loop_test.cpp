@@ -1,4 +1,4 @@
-// The closed loops on the simulated plant. Asserted: what the physics guarantees (integral
+// The closed loops on the simulated plant, through the run session and the supervised rig loop. Asserted: what the physics guarantees (integral
 // action removes the steady-state error, the loops stay bounded, a run is reproducible); the
 // paper's figures are printed for the record, not asserted.
 #include <gtest/gtest.h>
@@ -7,9 +7,10 @@
 #include <cstdio>
 #include <numeric>
 
-#include "experiments.h"
+#include "../support/fault_injection.h"
+#include "seactl/experiments/srpar_experiments.h"
 
-namespace seactl::apps {
+namespace seactl::experiments {
 namespace {
 
 config::RunConfig base(const std::string& file) {
@@ -24,8 +25,8 @@ double mean(const std::vector<double>& v, std::size_t b, std::size_t e) {
 class ForceSteps : public ::testing::TestWithParam<OperationMode> {};
 
 TEST_P(ForceSteps, RrDmjlsSettlesOnEveryLevel) {
-  const ForceStepReport r = experiment_force_steps(base("run_default.yaml"), "rrdmjls", GetParam());
-  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  const ForceStepReport r = experiment_force_steps(base("run_default.yaml"), GetParam());
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf("[ measured ] RR-DMJLS %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
               std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
               r.rise_times[2]);
@@ -50,8 +51,8 @@ INSTANTIATE_TEST_SUITE_P(AllModes, ForceSteps,
                          [](const auto& p) { return std::string(mode_name(p.param)); });
 
 TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
-  const ForceStepReport r = experiment_force_steps(base("run_hinf.yaml"), "hinf", GetParam());
-  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  const ForceStepReport r = experiment_force_steps(base("run_hinf.yaml"), GetParam());
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf("[ measured ] H-inf (synthesized) %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
               std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
               r.rise_times[2]);
@@ -74,8 +75,8 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
 }
 
 TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
-  const MarkovSwitchReport r = experiment_markov_switch(base("run_default.yaml"), "rrdmjls");
-  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  const MarkovSwitchReport r = experiment_markov_switch(base("run_default.yaml"));
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS resistive->passive: e_qc %.2f / %.2f %%, max error %.2f / "
       "%.2f N before / after, detector delay %.3f s\n",
@@ -89,10 +90,10 @@ TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
 TEST(MarkovSwitch, RrDmjlsHoldsUnderRandomJumpsOfEq36) {
   // The user jumps at random (Eq. 36, one transition every 0.2 s, seeded): tracking stays
   // within 1.5x the e_qc and 2x (+2 N of noise) the worst error of the scripted single jump.
-  const MarkovSwitchReport scripted = experiment_markov_switch(base("run_default.yaml"), "rrdmjls");
+  const MarkovSwitchReport scripted = experiment_markov_switch(base("run_default.yaml"));
   const RandomSwitchReport r =
-      experiment_random_switching(base("run_default.yaml"), "rrdmjls", 0.2, 1);
-  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+      experiment_random_switching(base("run_default.yaml"), 0.2, 1);
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS random switching: %llu jumps, e_qc %.2f %%, max error %.2f N\n",
       static_cast<unsigned long long>(r.jumps), r.e_qc, r.max_abs_error);
@@ -102,8 +103,8 @@ TEST(MarkovSwitch, RrDmjlsHoldsUnderRandomJumpsOfEq36) {
 }
 
 TEST(Impedance, PureStiffnessIsRendered) {
-  const ImpedanceReport r = experiment_impedance(base("run_default.yaml"), "rrdmjls", 0.0);
-  ASSERT_TRUE(r.trace.completed) << r.trace.stop_reason;
+  const ImpedanceReport r = experiment_impedance(base("run_default.yaml"), 0.0);
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS K_v 15, B_v 0: K_r %.2f (%.2f %%) resistive, %.2f (%.2f %%) "
       "passive\n",
@@ -115,14 +116,57 @@ TEST(Impedance, PureStiffnessIsRendered) {
 
 TEST(ClosedLoop, RunsAreBitIdenticalForTheSameSeed) {
   config::RunConfig rc = base("run_default.yaml");
+  prepare_experiment(rc, "bit_identical");
   rc.loop.duration = 2.0;
-  const SrparTrace a = run_srpar_closed_loop(rc), b = run_srpar_closed_loop(rc);
+  const SrparTrace a = record_srpar_run(rc).trace, b = record_srpar_run(rc).trace;
+  ASSERT_EQ(a.force.size(), 2000u);
   ASSERT_EQ(a.force.size(), b.force.size());
   EXPECT_EQ(a.force, b.force);
   EXPECT_EQ(a.command, b.command);
   rc.sim.seed = 2;
-  EXPECT_NE(run_srpar_closed_loop(rc).force, a.force);
+  EXPECT_NE(record_srpar_run(rc).trace.force, a.force);
+}
+
+TEST(ClosedLoop, ExperimentsRunTheSupervisedLoop) {
+  // An experiment's run is a run session like `seactl run`'s: the supervisor ends it with the
+  // stop requested at the end of its duration, on the simulated clock, with its timing figures.
+  const ForceStepReport r = experiment_force_steps(base("run_default.yaml"), OperationMode::kPassive);
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
+  EXPECT_EQ(r.run.supervisor, "stop requested");
+  EXPECT_EQ(r.run.clock, config::ClockKind::kSimulated);
+  EXPECT_EQ(r.trace.size(), 8000u);   // every controlled cycle of the 8 s
+  EXPECT_GT(r.run.cycles, 8000u);     // plus the safe stop's
+  EXPECT_TRUE(r.run.figures.has_ground_truth);
+  EXPECT_EQ(r.run.figures.controlled_cycles, 8000u);
+}
+
+TEST(ClosedLoop, AFaultDuringAnExperimentEndsInTheSafeStop) {
+  // The potentiometer freezes 2 s into the force steps: the supervisor latches within 3 cycles,
+  // the drive gets zeros from then on and ends disabled, and the experiment reports the fault.
+  const config::RunConfig base_rc = base("run_default.yaml");
+  std::unique_ptr<test::FaultInjectingBackend> faulty;
+  run::RunHooks hooks;
+  hooks.decorate_backend = [&](hal::HardwareBackend& inner) -> hal::HardwareBackend& {
+    faulty = std::make_unique<test::FaultInjectingBackend>(inner);
+    faulty->pot_fault = test::FaultInjectingBackend::Fault::kFreeze;
+    faulty->active_from = 2000;
+    return *faulty;
+  };
+  const ForceStepReport r = experiment_force_steps(base_rc, OperationMode::kResistive, hooks);
+  EXPECT_FALSE(r.completed());
+  EXPECT_EQ(r.run.outcome, run::RunOutcome::kFault);
+  EXPECT_EQ(r.run.supervisor, "potentiometer stale");
+  EXPECT_NE(r.run.stop_reason.find("potentiometer stale"), std::string::npos) << r.run.stop_reason;
+  EXPECT_GE(r.run.fault_cycle, 2000u);
+  EXPECT_LE(r.run.fault_cycle, 2000u + 3u);
+  ASSERT_GT(faulty->written.size(), r.run.fault_cycle);
+  for (std::size_t i = r.run.fault_cycle; i < faulty->written.size(); ++i) {
+    ASSERT_EQ(faulty->written[i], 0.0) << i;
+  }
+  EXPECT_EQ(faulty->quick_stops, 1);  // the stop ramp, once
+  EXPECT_GE(faulty->disables, 1);     // then disabled (the backend is gone after the run)
+  EXPECT_LE(r.trace.size(), r.run.fault_cycle);  // nothing recorded after the stop began
 }
 
 }  // namespace
-}  // namespace seactl::apps
+}  // namespace seactl::experiments

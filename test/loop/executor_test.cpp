@@ -87,6 +87,32 @@ TEST(FixedRateExecutor, FaultPolicyEndsTheRun) {
   EXPECT_EQ(r.cycles, 3u);
 }
 
+TEST(FixedRateExecutor, FaultPolicyGivesTheBodyItsGraceToStop) {
+  // With a grace of 10 cycles the body is told of the fault and may stop on its own (a safe
+  // stop); it is not cut off mid-way.
+  SimulatedClock clock;
+  ExecutorConfig ec{1'000'000, OverrunPolicy::kFault, 3};
+  ec.fault_grace = 10;
+  FixedRateExecutor ex(clock, ec);
+  std::uint64_t told_at = 0;
+  const auto r = ex.run(100, [&](const CycleTiming& t) {
+    clock.advance(1'200'000);
+    if (t.overrun_fault && told_at == 0) told_at = t.cycle;
+    return t.overrun_fault && t.cycle >= told_at + 4 ? CycleVerdict::kStop
+                                                     : CycleVerdict::kContinue;
+  });
+  EXPECT_TRUE(r.overrun_fault);
+  EXPECT_EQ(told_at, 3u);       // the fourth cycle is the first told
+  EXPECT_EQ(r.cycles, 8u);      // the body's own stop, 4 cycles later, within the grace
+  // A body that ignores the fault is stopped after the grace.
+  FixedRateExecutor ex2(clock, ec);
+  const auto r2 = ex2.run(100, [&](const CycleTiming&) {
+    clock.advance(1'200'000);
+    return CycleVerdict::kContinue;
+  });
+  EXPECT_EQ(r2.cycles, 13u);  // 3 to the fault, then the grace of 10
+}
+
 TEST(FixedRateExecutor, MonotonicClockKeepsTheGrid) {
   // Real time: only the schedule is asserted, never the latency (this machine is noisy).
   MonotonicClock clock;
@@ -110,39 +136,40 @@ TEST(FixedRateExecutor, MonotonicClockKeepsTheGrid) {
 }  // namespace
 }  // namespace seactl::loop
 
-#include "seactl/hal/sim/srpar_sim_backend.h"
-#include "seactl/loop/rig_limits.h"
-#include "seactl/loop/srpar_rig_loop.h"
+#include "seactl/hal/backends.h"
+#include "seactl/loop/loop_observer.h"
 
 namespace seactl::loop {
 namespace {
+
+/// Keeps every cycle's telemetry sample (reserved up front).
+struct SampleRecorder final : LoopObserver {
+  std::vector<telemetry::CycleSample> samples;
+  void on_cycle(const CycleRecord& r) noexcept override {
+    if (samples.size() < samples.capacity()) samples.push_back(r.sample);
+  }
+};
 
 std::vector<telemetry::CycleSample> simulated_run(std::uint64_t seed) {
   config::RunConfig rc =
       config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
   rc.sim.seed = seed;
-  hal::sim::SrparSimBackend hw(*rc.srpar, rc.sim);
-  SrparController controller(*rc.srpar, rc.controller);
-  Supervisor supervisor(srpar_supervisor_limits(rc));
-  SrparRigLoop rig(hw, controller, supervisor, nullptr, {});
-  hw.configure_all();
-  hw.activate_all();
-  hw.drive().enable();
-  SimulatedClock clock;
-  FixedRateExecutor ex(clock, {1'000'000, OverrunPolicy::kCatchUp, 5});
-  std::vector<telemetry::CycleSample> out;
-  out.reserve(3000);
-  ex.run(3000, [&](const CycleTiming& t) {
-    const CycleVerdict v = rig.cycle(t);
-    out.push_back(rig.last_sample());
-    return v;
-  });
-  return out;
+  rc.loop.clock = config::ClockKind::kSimulated;
+  rc.loop.duration = 3.0;
+  rc.telemetry.enabled = false;
+  SampleRecorder rec;
+  rec.samples.reserve(4000);
+  run::RunHooks hooks;
+  hooks.observers.push_back(&rec);
+  const run::RunSummary s = hal::run_rig(rc, hooks);
+  EXPECT_EQ(s.outcome, run::RunOutcome::kCompleted) << s.stop_reason;
+  return rec.samples;
 }
 
 TEST(SimulatedClock, TheWholeLoopIsBitIdenticalForTheSameSeed) {
   const auto a = simulated_run(3), b = simulated_run(3), c = simulated_run(4);
   ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(a.size(), 3000u);
   bool differs = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(std::memcmp(&a[i].spring_force, &b[i].spring_force, sizeof(double)), 0) << i;

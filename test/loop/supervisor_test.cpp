@@ -1,56 +1,70 @@
-// Every fault class on the simulated SRPAR: detected within 3 cycles, no command outside the
-// limits, no NaN ever written to the HAL, and the drive brought to a stop and disabled.
+// Every fault class on both simulated rigs (the SRPAR and the rotary joint, the same rig loop):
+// detected within 3 cycles, no command outside the limits, no NaN ever written to the HAL, and
+// the drive brought to a stop and disabled.
 #include "seactl/loop/supervisor.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "../support/fault_injection.h"
+#include "seactl/hal/backends.h"
+#include "seactl/hal/sim/rotary_sim_backend.h"
 #include "seactl/hal/sim/srpar_sim_backend.h"
-#include "seactl/loop/rig_limits.h"
-#include "seactl/loop/srpar_rig_loop.h"
+#include "seactl/loop/rig_loop.h"
+#include "seactl/run/run_session.h"
+#include "seactl/run/supervisor_limits.h"
 
 namespace seactl::loop {
 namespace {
 
 using Fault = test::FaultInjectingBackend::Fault;
 
-config::RunConfig default_run() {
-  config::RunConfig rc =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
-  rc.loop.clock = "simulated";
+config::RunConfig load_run(const std::string& file) {
+  config::RunConfig rc = config::load_run_config(std::string(SEACTL_CONFIG_DIR) + file);
+  rc.loop.clock = config::ClockKind::kSimulated;
   return rc;
+}
+
+/// The rig under test: its default run file.
+std::string g_rig_file = "/srpar/run_default.yaml";
+config::RunConfig default_run() { return load_run(g_rig_file); }
+
+hal::sim::SimDrive& sim_drive_of(hal::HardwareBackend& b) {
+  if (auto* s = dynamic_cast<hal::sim::SrparSimBackend*>(&b)) return s->sim_drive();
+  return dynamic_cast<hal::sim::RotarySimBackend&>(b).sim_drive();
 }
 
 struct Rig {
   config::RunConfig rc;
-  hal::sim::SrparSimBackend sim;
+  std::unique_ptr<hal::HardwareBackend> sim_backend;
+  hal::sim::SimDrive& sim_drive;
   test::FaultInjectingBackend hw;
-  SrparController controller;
+  std::unique_ptr<RigController> controller;
   SupervisorLimits limits;
   Supervisor supervisor;
-  SrparRigLoop loop;
-  SimulatedClock clock;
+  RigLoop loop;
   std::uint64_t cycle = 0;
 
   explicit Rig(config::RunConfig c, std::function<void(SupervisorLimits&)> tweak = {})
       : rc(std::move(c)),
-        sim(*rc.srpar, rc.sim),
-        hw(sim),
-        controller(*rc.srpar, rc.controller),
+        sim_backend(hal::make_backend(rc)),
+        sim_drive(sim_drive_of(*sim_backend)),
+        hw(*sim_backend),
+        controller(run::make_rig_controller(rc)),
         limits(make_limits(rc, tweak)),
         supervisor(limits),
-        loop(hw, controller, supervisor, nullptr, {}) {
+        loop(hw, *controller, supervisor, nullptr, {}, rc.sample_time()) {
     EXPECT_EQ(hw.configure_all(), hal::HalStatus::kOk);
     EXPECT_EQ(hw.activate_all(), hal::HalStatus::kOk);
     EXPECT_EQ(hw.drive().enable(), hal::HalStatus::kOk);
   }
   static SupervisorLimits make_limits(const config::RunConfig& c,
                                       const std::function<void(SupervisorLimits&)>& tweak) {
-    SupervisorLimits l = srpar_supervisor_limits(c);
+    SupervisorLimits l = run::supervisor_limits(c);
     if (tweak) tweak(l);
     return l;
   }
@@ -74,7 +88,7 @@ struct Rig {
     }
     EXPECT_TRUE(supervisor.stopped());
     hal::DriveStatus s;
-    sim.sim_drive().read(s);
+    sim_drive.read(s);
     EXPECT_TRUE(s.state == hal::DriveState::kDisabled || s.state == hal::DriveState::kFault)
         << hal::to_string(s.state);
     for (double c : hw.written) {
@@ -101,43 +115,60 @@ void expect_detected_within_3_cycles(const std::function<void(Rig&)>& inject, st
   rig.expect_safe_stop();
 }
 
-TEST(Supervisor, RunsCleanWithoutFaults) {
+/// Each test runs on both rigs; a rig's own sensors decide which tests apply.
+class SupervisedRig : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override { g_rig_file = GetParam(); }
+  bool srpar() const { return g_rig_file.starts_with("/srpar"); }
+};
+
+TEST_P(SupervisedRig, RunsCleanWithoutFaults) {
   Rig rig(default_run());
   EXPECT_EQ(rig.run_until_fault(3000), -1) << fault_name(rig.supervisor.faults());
 }
 
-TEST(Supervisor, StaleEncoderWithin3Cycles) {
+TEST_P(SupervisedRig, StaleEncoderWithin3Cycles) {
   expect_detected_within_3_cycles([](Rig& rig) { rig.hw.encoder_fault = Fault::kFreeze; },
                                   kFaultStaleEncoder);
 }
 
-TEST(Supervisor, StalePotentiometerWithin3Cycles) {
+TEST_P(SupervisedRig, StalePotentiometerWithin3Cycles) {
+  if (!srpar()) GTEST_SKIP() << "the rotary joint has no potentiometer";
   expect_detected_within_3_cycles([](Rig& rig) { rig.hw.pot_fault = Fault::kFreeze; },
                                   kFaultStalePotentiometer);
 }
 
-TEST(Supervisor, StaleDriveStatusWithin3Cycles) {
+TEST_P(SupervisedRig, StaleDriveStatusWithin3Cycles) {
   expect_detected_within_3_cycles([](Rig& rig) { rig.hw.drive_fault = Fault::kFreeze; },
                                   kFaultStaleDrive);
 }
 
-TEST(Supervisor, HalReadErrorAtOnce) {
+TEST_P(SupervisedRig, HalReadErrorAtOnce) {
   expect_detected_within_3_cycles([](Rig& rig) { rig.hw.encoder_fault = Fault::kReadError; },
                                   kFaultHal);
 }
 
-TEST(Supervisor, NaNMeasurementNeverBecomesACommand) {
-  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.pot_fault = Fault::kNaN; },
-                                  (kFaultNonFiniteMeasurement | kFaultNonFiniteCommand));
+TEST_P(SupervisedRig, StaleLinkEncoderWithin3Cycles) {
+  if (srpar()) GTEST_SKIP() << "the SRPAR has no link encoder";
+  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.link_fault = Fault::kFreeze; },
+                                  kFaultStaleLinkEncoder);
 }
 
-TEST(Supervisor, DriveFaultWithin3Cycles) {
-  expect_detected_within_3_cycles([](Rig& rig) { rig.sim.sim_drive().inject_fault(0x8611); },
+TEST_P(SupervisedRig, NaNMeasurementNeverBecomesACommand) {
+  const bool pot = srpar();
+  expect_detected_within_3_cycles(
+      [pot](Rig& rig) { (pot ? rig.hw.pot_fault : rig.hw.link_fault) = Fault::kNaN; },
+      (kFaultNonFiniteMeasurement | kFaultNonFiniteCommand));
+}
+
+TEST_P(SupervisedRig, DriveFaultWithin3Cycles) {
+  expect_detected_within_3_cycles([](Rig& rig) { rig.sim_drive.inject_fault(0x8611); },
                                   kFaultDrive);
 }
 
-TEST(Supervisor, AngleLimitWithin3Cycles) {
-  // Tighten the URDF's +-0.35 rad to +-0.01 rad: the impedance-driven ankle crosses it.
+TEST_P(SupervisedRig, AngleLimitWithin3Cycles) {
+  // Tighten the URDF's limits to +-0.01 rad: the impedance-driven ankle (SRPAR) and the
+  // open-loop link (rotary) cross it.
   Rig rig(default_run(), [](SupervisorLimits& l) {
     l.angle_lower = -0.01;
     l.angle_upper = 0.01;
@@ -145,7 +176,7 @@ TEST(Supervisor, AngleLimitWithin3Cycles) {
   long first_outside = -1;
   for (long k = 0; k < 5000 && rig.supervisor.running(); ++k) {
     rig.step();
-    if (first_outside < 0 && std::abs(rig.controller.output().estimate.ankle_angle) > 0.01) {
+    if (first_outside < 0 && std::abs(rig.controller->output().angle) > 0.01) {
       first_outside = static_cast<long>(rig.cycle);
     }
   }
@@ -156,23 +187,26 @@ TEST(Supervisor, AngleLimitWithin3Cycles) {
   rig.expect_safe_stop();
 }
 
-TEST(Supervisor, SpringForceLimit) {
-  Rig rig(default_run(), [](SupervisorLimits& l) { l.spring_force = 20.0; });
+TEST_P(SupervisedRig, SpringForceLimit) {
+  // Below what each run reaches: ~90 N on the SRPAR, ~8 N m on the rotary joint.
+  const double limit = srpar() ? 20.0 : 1.0;
+  Rig rig(default_run(), [limit](SupervisorLimits& l) { l.spring_force = limit; });
   const long detected = rig.run_until_fault(5000);
   ASSERT_GE(detected, 0);
   EXPECT_TRUE(rig.supervisor.first_faults() & kFaultSpringForce);
   rig.expect_safe_stop();
 }
 
-TEST(Supervisor, MotorSpeedLimit) {
-  Rig rig(default_run(), [](SupervisorLimits& l) { l.motor_speed = 5.0; });
+TEST_P(SupervisedRig, MotorSpeedLimit) {
+  const double limit = srpar() ? 5.0 : 0.2;  // the runs reach ~90 rad/s and ~1 rad/s
+  Rig rig(default_run(), [limit](SupervisorLimits& l) { l.motor_speed = limit; });
   const long detected = rig.run_until_fault(5000);
   ASSERT_GE(detected, 0);
   EXPECT_TRUE(rig.supervisor.first_faults() & kFaultMotorSpeed);
   rig.expect_safe_stop();
 }
 
-TEST(Supervisor, CommandAboveTheLimitIsNotWritten) {
+TEST_P(SupervisedRig, CommandAboveTheLimitIsNotWritten) {
   // A command limit below what the controller asks for: the command is refused, not clamped.
   Rig rig(default_run(), [](SupervisorLimits& l) { l.command = 0.5; });
   const long detected = rig.run_until_fault(5000);
@@ -181,7 +215,7 @@ TEST(Supervisor, CommandAboveTheLimitIsNotWritten) {
   rig.expect_safe_stop();
 }
 
-TEST(Supervisor, StopRequestIsASafeStopNotAFault) {
+TEST_P(SupervisedRig, StopRequestIsASafeStopNotAFault) {
   Rig rig(default_run());
   rig.run_until_fault(1000);
   rig.loop.request_stop();
@@ -190,20 +224,29 @@ TEST(Supervisor, StopRequestIsASafeStopNotAFault) {
   rig.expect_safe_stop();
 }
 
-TEST(Supervisor, LatchedUntilResetAndResetOnlyWhenClear) {
+TEST_P(SupervisedRig, LatchedUntilResetAndResetOnlyWhenClear) {
   Rig rig(default_run());
   rig.run_until_fault(500);
   rig.hw.encoder_fault = Fault::kReadError;
   rig.run_until_fault(100);
   rig.expect_safe_stop();
-  EXPECT_FALSE(rig.supervisor.reset());  // the encoder still fails
+  EXPECT_FALSE(rig.loop.reset());  // the encoder still fails
   rig.hw.encoder_fault = Fault::kNone;
   rig.step();
-  EXPECT_TRUE(rig.supervisor.reset());
+  EXPECT_EQ(rig.supervisor.active_faults(), 0u) << fault_name(rig.supervisor.active_faults());
+  EXPECT_TRUE(rig.loop.reset());
   EXPECT_TRUE(rig.supervisor.running());
 }
 
-TEST(Supervisor, CommandGuardUnit) {
+INSTANTIATE_TEST_SUITE_P(BothRigs, SupervisedRig,
+                         ::testing::Values("/srpar/run_default.yaml",
+                                           "/fourbythree/run_default.yaml"),
+                         [](const auto& p) {
+                           return std::string(p.param).starts_with("/srpar") ? "srpar"
+                                                                             : "rotary_joint";
+                         });
+
+TEST(SupervisorUnit, CommandGuard) {
   SupervisorLimits l;
   l.command = 10.0;
   l.angle_lower = -1;

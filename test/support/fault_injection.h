@@ -17,26 +17,42 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
   enum class Fault { kNone, kFreeze, kReadError, kNaN };
 
   explicit FaultInjectingBackend(hal::HardwareBackend& inner)
-      : inner_(inner),
-        drive_(*this),
-        encoder_(*this),
-        pot_(*this),
-        components_{&drive_, &encoder_, &pot_} {}
+      : inner_(inner), drive_(*this), encoder_(*this), pot_(*this), link_(*this) {
+    components_[n_++] = &drive_;
+    components_[n_++] = &encoder_;
+    if (inner_.spring_potentiometer()) components_[n_++] = &pot_;
+    if (inner_.link_encoder()) components_[n_++] = &link_;
+  }
 
   Fault encoder_fault = Fault::kNone;
   Fault pot_fault = Fault::kNone;
+  Fault link_fault = Fault::kNone;
   Fault drive_fault = Fault::kNone;
+  /// The faults break things only from this many sync() calls on (a fault in mid-run).
+  std::uint64_t active_from = 0;
   std::vector<double> written;  ///< every command written to the real drive
+  int quick_stops = 0;          ///< quick_stop() calls that reached the real drive
+  int disables = 0;             ///< disable() calls that reached the real drive
 
   hal::Drive& drive() override { return drive_; }
   hal::EncoderReader& motor_encoder() override { return encoder_; }
   hal::PotentiometerReader* spring_potentiometer() override {
     return inner_.spring_potentiometer() ? &pot_ : nullptr;
   }
-  std::span<hal::HardwareComponent* const> components() override { return components_; }
-  hal::HalStatus sync() override { return inner_.sync(); }
+  hal::EncoderReader* link_encoder() override { return inner_.link_encoder() ? &link_ : nullptr; }
+  std::span<hal::HardwareComponent* const> components() override {
+    return std::span(components_.data(), n_);
+  }
+  hal::HalStatus sync() override {
+    ++syncs_;
+    return inner_.sync();
+  }
+  const hal::GroundTruth* ground_truth() const override { return inner_.ground_truth(); }
 
  private:
+  bool on(Fault f) const { return f != Fault::kNone && syncs_ >= active_from; }
+  bool is(Fault f, Fault what) const { return f == what && on(f); }
+
   struct Drive final : hal::Drive {
     explicit Drive(FaultInjectingBackend& o) : hal::Drive("faulty_drive"), b(o) {}
     FaultInjectingBackend& b;
@@ -45,8 +61,8 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
     hal::DriveMode mode() const override { return b.inner_.drive().mode(); }
     double command_limit() const override { return b.inner_.drive().command_limit(); }
     hal::HalStatus read(hal::DriveStatus& s) override {
-      if (b.drive_fault == Fault::kReadError) return hal::HalStatus::kCommunicationError;
-      if (b.drive_fault == Fault::kFreeze && have) {
+      if (b.is(b.drive_fault, Fault::kReadError)) return hal::HalStatus::kCommunicationError;
+      if (b.is(b.drive_fault, Fault::kFreeze) && have) {
         s = frozen;
         return hal::HalStatus::kOk;
       }
@@ -60,8 +76,14 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
       return b.inner_.drive().write(c);
     }
     hal::HalStatus enable() override { return b.inner_.drive().enable(); }
-    hal::HalStatus disable() override { return b.inner_.drive().disable(); }
-    hal::HalStatus quick_stop() override { return b.inner_.drive().quick_stop(); }
+    hal::HalStatus disable() override {
+      ++b.disables;
+      return b.inner_.drive().disable();
+    }
+    hal::HalStatus quick_stop() override {
+      ++b.quick_stops;
+      return b.inner_.drive().quick_stop();
+    }
     hal::HalStatus reset_fault() override { return b.inner_.drive().reset_fault(); }
 
    protected:
@@ -76,8 +98,8 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
     hal::EncoderSample frozen;
     bool have = false;
     hal::HalStatus read(hal::EncoderSample& s) override {
-      if (b.encoder_fault == Fault::kReadError) return hal::HalStatus::kCommunicationError;
-      if (b.encoder_fault == Fault::kFreeze && have) {
+      if (b.is(b.encoder_fault, Fault::kReadError)) return hal::HalStatus::kCommunicationError;
+      if (b.is(b.encoder_fault, Fault::kFreeze) && have) {
         s = frozen;
         return hal::HalStatus::kOk;
       }
@@ -94,19 +116,22 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
   };
   struct Pot final : hal::PotentiometerReader {
     explicit Pot(FaultInjectingBackend& o)
-        : hal::PotentiometerReader("faulty_pot", o.inner_.spring_potentiometer()->calibration()),
+        : hal::PotentiometerReader("faulty_pot",
+                                   o.inner_.spring_potentiometer()
+                                       ? o.inner_.spring_potentiometer()->calibration()
+                                       : hal::LogTaperCalibration(1.0, 1.0, 2.0)),
           b(o) {}
     FaultInjectingBackend& b;
     hal::PotentiometerSample frozen;
     bool have = false;
     hal::HalStatus read(hal::PotentiometerSample& s) override {
-      if (b.pot_fault == Fault::kReadError) return hal::HalStatus::kCommunicationError;
-      if (b.pot_fault == Fault::kFreeze && have) {
+      if (b.is(b.pot_fault, Fault::kReadError)) return hal::HalStatus::kCommunicationError;
+      if (b.is(b.pot_fault, Fault::kFreeze) && have) {
         s = frozen;
         return hal::HalStatus::kOk;
       }
       const hal::HalStatus st = b.inner_.spring_potentiometer()->read(s);
-      if (b.pot_fault == Fault::kNaN) s.deflection = std::numeric_limits<double>::quiet_NaN();
+      if (b.is(b.pot_fault, Fault::kNaN)) s.deflection = std::numeric_limits<double>::quiet_NaN();
       frozen = s;
       have = true;
       return st;
@@ -120,11 +145,42 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
     }
   };
 
+  struct Link final : hal::EncoderReader {
+    explicit Link(FaultInjectingBackend& o)
+        : hal::EncoderReader("faulty_link_encoder", o.inner_.link_encoder()
+                                                        ? o.inner_.link_encoder()->counts_per_rev()
+                                                        : 1),
+          b(o) {}
+    FaultInjectingBackend& b;
+    hal::EncoderSample frozen;
+    bool have = false;
+    hal::HalStatus read(hal::EncoderSample& s) override {
+      if (b.is(b.link_fault, Fault::kReadError)) return hal::HalStatus::kCommunicationError;
+      if (b.is(b.link_fault, Fault::kFreeze) && have) {
+        s = frozen;
+        return hal::HalStatus::kOk;
+      }
+      const hal::HalStatus st = b.inner_.link_encoder()->read(s);
+      if (b.is(b.link_fault, Fault::kNaN)) s.angle = std::numeric_limits<double>::quiet_NaN();
+      frozen = s;
+      have = true;
+      return st;
+    }
+
+   protected:
+    hal::HalStatus on_configure() override { return b.inner_.link_encoder()->configure(); }
+    hal::HalStatus on_activate() override { return b.inner_.link_encoder()->activate(); }
+    hal::HalStatus on_deactivate() override { return b.inner_.link_encoder()->deactivate(); }
+  };
+
   hal::HardwareBackend& inner_;
   Drive drive_;
   Encoder encoder_;
   Pot pot_;
-  std::array<hal::HardwareComponent*, 3> components_;
+  Link link_;
+  std::array<hal::HardwareComponent*, 4> components_{};
+  std::size_t n_ = 0;
+  std::uint64_t syncs_ = 0;
 };
 
 }  // namespace seactl::test

@@ -34,6 +34,9 @@ class RigLoop {
   /// Asks for a safe stop at the next cycle (e.g. from a signal handler's flag).
   void request_stop() { supervisor_.request_stop(); }
   void set_overruns(std::uint64_t n) { overruns_ = n; }
+  /// After a latched stop whose cause is gone: the supervisor runs again and the controller
+  /// starts afresh. Returns false (and changes nothing) while a cause remains.
+  bool reset();
 
   /// Returns kStop once the supervisor has completed a safe stop.
   CycleVerdict cycle(const CycleTiming& timing);

@@ -88,6 +88,8 @@ class Supervisor {
   bool stopped() const { return state_ == telemetry::SupervisorState::kStopped; }
   std::uint32_t faults() const { return faults_; }
   std::uint32_t first_faults() const { return first_faults_; }
+  /// What the last observe() found wrong now (what a reset() waits for to clear).
+  std::uint32_t active_faults() const { return active_; }
   std::uint64_t fault_cycle() const { return fault_cycle_; }
   /// From kStopped back to running, only if the cause is gone (limits back in range, sensors
   /// fresh, drive not faulted). Returns false otherwise.

@@ -88,6 +88,9 @@ struct RunHooks {
   /// Tests: wraps the backend the loop sees (fault injection); returns the wrapper, which the
   /// caller owns and keeps alive for the run.
   std::function<hal::HardwareBackend&(hal::HardwareBackend&)> decorate_backend;
+  /// Tests: called in the loop's thread right before its first cycle and right after its last
+  /// (e.g. to count the loop thread's heap allocations).
+  std::function<void()> on_loop_enter, on_loop_exit;
 };
 
 /// The controller of a run's rig and law.
