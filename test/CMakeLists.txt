@@ -73,8 +73,20 @@ add_test(NAME cli.run_default_rrdmjls_impedance
   COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml --json)
 set_tests_properties(cli.run_default_rrdmjls_impedance PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\":\"rrdmjls\".*\"completed\":true")
 add_subdirectory(telemetry)
-add_test(NAME cli.signal_safe_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
-  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml)
+add_test(NAME cli.signal_safe_stop_srpar COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config srpar/run_default.yaml
+  INT TERM HUP QUIT USR1 USR2 ALRM)
+add_test(NAME cli.signal_safe_stop_rotary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config fourbythree/run_default.yaml INT TERM HUP)
+add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_options.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
+add_test(NAME layers.includes_point_one_way COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh
+  ${PROJECT_SOURCE_DIR})
+# An experiment's JSON carries the run session's block: supervisor, timing, figures.
+add_test(NAME cli.experiment_json_has_the_run_block COMMAND seactl experiment impedance
+  --controller rrdmjls --bv 5 --json)
+set_tests_properties(cli.experiment_json_has_the_run_block PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"run\":{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":{.*\"supervisor\":\"stop requested\".*\"ground_truth\":{.*\"outcome\":\"completed\"")
 add_test(NAME cli.experiment_random_switching COMMAND seactl experiment random-switching
   --controller rrdmjls --period 0.5 --seed 3 --json)
 set_tests_properties(cli.experiment_random_switching PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")

@@ -5,8 +5,8 @@
 #include "json_writer.h"
 #include "output_file.h"
 #include "seactl/config/rrdmjls_design_config.h"
-#include "seactl/control/mjls_stability.h"
 #include "seactl/config/rrdmjls_gain_table_file.h"
+#include "seactl/control/mjls_stability.h"
 
 namespace seactl::apps {
 

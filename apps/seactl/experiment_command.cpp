@@ -38,10 +38,11 @@ int experiment(const Args& args) {
     return bad_input("'experiment " + which + "' needs --controller rrdmjls or --controller hinf");
   }
   const ControllerType type = *ctl == "rrdmjls" ? ControllerType::kRrDmjls : ControllerType::kHinf;
-  const std::string file = !args.config.empty() ? args.config
-                           : std::string(SEACTL_CONFIG_DIR) +
-                                 (type == ControllerType::kRrDmjls ? "/srpar/run_default.yaml"
-                                                                   : "/srpar/run_hinf.yaml");
+  const std::string file = !args.config.empty()
+                               ? args.config
+                               : std::string(SEACTL_CONFIG_DIR) + (type == ControllerType::kRrDmjls
+                                                                       ? "/srpar/run_default.yaml"
+                                                                       : "/srpar/run_hinf.yaml");
   JsonWriter j;
   j.begin().key("experiment").value(which).key("controller").value(*ctl);
   const auto load = [&](config::RunConfig& rc) -> int {
@@ -72,7 +73,8 @@ int experiment(const Args& args) {
     if (!expect_options(args, {"controller", "mode"})) return kExitBadInput;
     const std::string* m = args.option("mode");
     const auto mode = m ? mode_from_name(*m) : std::nullopt;
-    if (!mode) return bad_input("'experiment force-steps' needs --mode fixed, resistive or passive");
+    if (!mode)
+      return bad_input("'experiment force-steps' needs --mode fixed, resistive or passive");
     if (const int e = load(rc)) return e;
     const experiments::ForceStepReport r = experiments::experiment_force_steps(rc, *mode);
     if (args.json) {
@@ -129,8 +131,8 @@ int experiment(const Args& args) {
     const double ratio = *period / rc.sample_time();
     if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
       return bad_input("--period: expected a whole number of samples (" +
-                       std::to_string(rc.sample_time()) + " s), got '" +
-                       *args.option("period") + "'");
+                       std::to_string(rc.sample_time()) + " s), got '" + *args.option("period") +
+                       "'");
     }
     const experiments::RandomSwitchReport r =
         experiments::experiment_random_switching(rc, *period, *seed);

@@ -209,7 +209,7 @@ std::string Node::as_string() const {
 
 std::string Node::as_enum(std::initializer_list<std::string_view> choices) const {
   return std::string(*(choices.begin() + static_cast<std::ptrdiff_t>(as_choice_index(
-                                              std::span(choices.begin(), choices.size())))));
+                                             std::span(choices.begin(), choices.size())))));
 }
 
 std::size_t Node::as_choice_index(std::span<const std::string_view> names) const {

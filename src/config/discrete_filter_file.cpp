@@ -8,8 +8,8 @@
 
 #include "seactl/config/config_node.h"
 #include "seactl/config/number_text.h"
-#include "seactl/control/discrete_filter.h"
 #include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/control/discrete_filter.h"
 
 namespace seactl::config {
 
@@ -92,8 +92,7 @@ DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, doubl
   }
   f.model.a = root.matrix("a", n, n, Range::any(""));
   f.model.b = Eigen::Map<const Eigen::VectorXd>(b.data(), n);
-  const std::vector<double> c =
-      root.numbers("c", static_cast<std::size_t>(n), Range::any(""));
+  const std::vector<double> c = root.numbers("c", static_cast<std::size_t>(n), Range::any(""));
   f.model.c = Eigen::Map<const Eigen::RowVectorXd>(c.data(), n);
   f.model.d = root.number("d", Range::any(""));
   // A filter that is not stable on its own (beyond a pure integrator at z = 1) is a bad file.

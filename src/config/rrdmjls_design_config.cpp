@@ -1,9 +1,9 @@
 #include "seactl/config/rrdmjls_design_config.h"
 
+#include <cstdio>
+
 #include "seactl/config/patient.h"
 #include "seactl/config/srpar_platform.h"
-
-#include <cstdio>
 
 namespace seactl::config {
 namespace {
@@ -53,7 +53,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   RrDmjlsDesign d;
   d.file = file;
   d.plant = root.choice<RrDmjlsDesign::Plant>(
-      "plant", {{"srpar", RrDmjlsDesign::Plant::kSrpar}, {"explicit", RrDmjlsDesign::Plant::kExplicit}});
+      "plant",
+      {{"srpar", RrDmjlsDesign::Plant::kSrpar}, {"explicit", RrDmjlsDesign::Plant::kExplicit}});
   RrDmjlsProblem& pr = d.problem;
   if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
     root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",

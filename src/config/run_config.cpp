@@ -75,8 +75,8 @@ OperationMode parse_mode(const Node& n) {
 
 ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
   ModeSwitching ms;
-  ms.type = n.choice<ModeSwitching::Type>(
-      "type", {{"schedule", ModeSwitching::Type::kSchedule}, {"markov", ModeSwitching::Type::kMarkov}});
+  ms.type = n.choice<ModeSwitching::Type>("type", {{"schedule", ModeSwitching::Type::kSchedule},
+                                                   {"markov", ModeSwitching::Type::kMarkov}});
   if (ms.type == ModeSwitching::Type::kSchedule) {
     n.expect_keys({"type", "times", "modes"});
     ms.type = ModeSwitching::Type::kSchedule;

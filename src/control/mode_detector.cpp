@@ -9,8 +9,7 @@ ModeDetector::ModeDetector(const ModeDetectorParams& p, OperationMode initial)
     : spec_(p.thresholds),
       transition_(p.transition),
       rho_(2.0 * std::numbers::pi * p.thresholds.cutoff_frequency * p.sample_time),
-      dwell_samples_(
-          static_cast<int>(std::lround(p.thresholds.dwell_time / p.sample_time))),
+      dwell_samples_(static_cast<int>(std::lround(p.thresholds.dwell_time / p.sample_time))),
       mode_(initial),
       candidate_(initial) {}
 

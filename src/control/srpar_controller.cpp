@@ -3,9 +3,7 @@
 namespace seactl {
 
 SrparController::SrparController(const SrparPlatform& platform, const SrparControllerParams& p)
-    : params_(p),
-      estimator_(platform, p.velocity_cutoff),
-      detector_(p.detector, p.initial_mode) {
+    : params_(p), estimator_(platform, p.velocity_cutoff), detector_(p.detector, p.initial_mode) {
   if (p.type != ControllerType::kOpenLoop && p.reference == ReferenceType::kImpedance) {
     impedance_.emplace(p.impedance);
   }

@@ -165,8 +165,7 @@ MarkovSwitchReport experiment_markov_switch(const config::RunConfig& base,
   return r;
 }
 
-config::RunConfig random_switching_config(config::RunConfig rc, double period,
-                                          std::uint64_t seed) {
+config::RunConfig random_switching_config(config::RunConfig rc, double period, std::uint64_t seed) {
   prepare_experiment(rc, "random_switching");
   detector_run_with_force_sine(rc);
   rc.sim.mode_switching.type = config::ModeSwitching::Type::kMarkov;

@@ -83,10 +83,9 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   // while it stops (so that a reset() sees the rig as it is now); only a running supervisor lets
   // the command through. A failed read never reaches the controller. Time is the cycle index
   // times T_s: exact on any clock, and what the references are defined over.
-  const bool reads_ok = o.encoder_status == hal::HalStatus::kOk &&
-                        o.potentiometer_status == hal::HalStatus::kOk &&
-                        o.link_encoder_status == hal::HalStatus::kOk &&
-                        o.drive_status == hal::HalStatus::kOk;
+  const bool reads_ok =
+      o.encoder_status == hal::HalStatus::kOk && o.potentiometer_status == hal::HalStatus::kOk &&
+      o.link_encoder_status == hal::HalStatus::kOk && o.drive_status == hal::HalStatus::kOk;
   double proposed = 0.0;
   if (reads_ok) {
     const RigReadings in{static_cast<double>(t.cycle) * ts_, enc.angle, drive_.velocity,

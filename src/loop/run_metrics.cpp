@@ -63,9 +63,9 @@ RunFigures RunMetrics::figures() const {
   const auto share = [](std::uint64_t n, std::uint64_t d) {
     return d > 0 ? static_cast<double>(n) / static_cast<double>(d) : 0.0;
   };
-  f.force_tracking_rms_error =
-      f.controlled_cycles > 0 ? std::sqrt(sq_track_ / static_cast<double>(f.controlled_cycles))
-                              : 0.0;
+  f.force_tracking_rms_error = f.controlled_cycles > 0
+                                   ? std::sqrt(sq_track_ / static_cast<double>(f.controlled_cycles))
+                                   : 0.0;
   f.force_estimate_rms_error =
       truth_cycles_ > 0 ? std::sqrt(sq_estimate_ / static_cast<double>(truth_cycles_)) : 0.0;
   f.detector_agreement = share(agree_, truth_cycles_);

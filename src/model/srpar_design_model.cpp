@@ -2,8 +2,7 @@
 
 namespace seactl {
 
-SrparContinuousModel srpar_design_model(const SrparPlatform& p,
-                                        const AnkleImpedance& ankle,
+SrparContinuousModel srpar_design_model(const SrparPlatform& p, const AnkleImpedance& ankle,
                                         SrparDesignReading reading) {
   const double a = p.motor_to_nut();  // rho N_p
   const double jac = p.jacobian;

@@ -2,8 +2,7 @@
 
 namespace seactl {
 
-SrparLumpedModel srpar_lumped_model(const SrparPlatform& p,
-                                    const AnkleImpedance& ankle) {
+SrparLumpedModel srpar_lumped_model(const SrparPlatform& p, const AnkleImpedance& ankle) {
   SrparLumpedModel m{};
   const double j2 = p.jacobian * p.jacobian;
   m.m_meq = p.m_meq();

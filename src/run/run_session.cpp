@@ -133,8 +133,8 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   ec.policy = rc.loop.overrun_policy;
   ec.fault_after = rc.loop.overrun_fault_after;
   // The supervisor's stop may take its timeout, plus a cycle to disable.
-  const auto stop_cycles = static_cast<std::uint64_t>(
-      std::llround(rc.supervisor.stop_timeout * rc.loop.rate_hz)) + 2;
+  const auto stop_cycles =
+      static_cast<std::uint64_t>(std::llround(rc.supervisor.stop_timeout * rc.loop.rate_hz)) + 2;
   ec.fault_grace = stop_cycles;
   loop::FixedRateExecutor executor(*clock, ec);
   rig.set_executor(&executor);

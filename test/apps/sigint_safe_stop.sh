@@ -1,27 +1,41 @@
 #!/usr/bin/env bash
-# SIGINT and SIGTERM during a real-time `seactl run` end in a safe stop and a clean exit (0),
-# reported as an interruption, not a fault.
+# Every signal that would end a real-time `seactl run` ends it in a safe stop and a clean exit
+# (0), reported as an interruption, not a fault: SIGINT, SIGTERM, SIGHUP (a closed SSH
+# session), SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM. SIGPIPE is ignored and the run goes on.
+# usage: sigint_safe_stop.sh SEACTL CONFIG_DIR RUN_FILE (relative to CONFIG_DIR) SIGNAL...
+# The run file is run on the real-time clock (a copy of the config folder, clock: realtime).
 set -u
-seactl=$1
-config=$2
-for sig in INT TERM; do
-  out=$(mktemp)
-  "$seactl" run --config "$config" --json > "$out" 2>/dev/null &
+seactl=$(realpath "$1")
+config_dir=$2
+run_file=$3
+shift 3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp -r "$config_dir" "$work/config"
+sed -i 's/^  clock: simulated/  clock: realtime/' "$work/config/$run_file"
+grep -q '^  clock: realtime' "$work/config/$run_file" || { echo "no loop.clock in $run_file"; exit 1; }
+duration=$(sed -n 's/^  duration: *\([0-9.]*\).*/\1/p' "$work/config/$run_file")
+full=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 1000 }')
+for sig in "$@"; do
+  out="$work/out.json"
+  (cd "$work" && exec "$seactl" run --config "config/$run_file" --json) > "$out" 2>/dev/null &
   pid=$!
   sleep 1.5
+  kill -PIPE "$pid"  # ignored: the run goes on
+  sleep 0.2
   kill -"$sig" "$pid"
   wait "$pid"
   rc=$?
   if [[ $rc -ne 0 ]]; then
     echo "SIG$sig: exit code $rc, expected 0"; cat "$out"; exit 1
   fi
-  if ! grep -q '"interrupted":true' "$out" || ! grep -q '"supervisor":"stop requested"' "$out"; then
+  if ! grep -q '"interrupted":true' "$out" || ! grep -q '"supervisor":"stop requested"' "$out" ||
+     ! grep -q "\"stop_reason\":\"SIG$sig received: safe stop completed\"" "$out"; then
     echo "SIG$sig: not reported as an interrupted safe stop:"; cat "$out"; exit 1
   fi
-  cycles=$(sed -n 's/.*"cycles":\([0-9]*\).*/\1/p' "$out")
-  if [[ -z "$cycles" || $cycles -ge 10000 ]]; then
-    echo "SIG$sig: the run was not cut short ($cycles cycles)"; exit 1
+  cycles=$(sed -n 's/^{"rig[^}]*"cycles":\([0-9]*\).*/\1/p' "$out")
+  if [[ -z "$cycles" || $cycles -ge $full ]]; then
+    echo "SIG$sig: the run was not cut short ($cycles of $full cycles)"; cat "$out"; exit 1
   fi
   echo "SIG$sig: safe stop after $cycles cycles"
-  rm -f "$out"
 done

@@ -89,8 +89,10 @@ namespace {
 TEST(ShippedFiles, DiscreteFiltersAreTheZohOfTheirContinuousControllers) {
   for (const char* name : {"hinf_paper", "hinf_synthesized"}) {
     const std::string dir = std::string(SEACTL_CONFIG_DIR) + "/srpar/";
-    const config::ContinuousControllerFile c = config::load_continuous_controller(dir + name + ".yaml");
-    const config::DiscreteFilterFile f = config::load_discrete_filter(dir + name + "_1khz.yaml", 1e-3);
+    const config::ContinuousControllerFile c =
+        config::load_continuous_controller(dir + name + ".yaml");
+    const config::DiscreteFilterFile f =
+        config::load_discrete_filter(dir + name + "_1khz.yaml", 1e-3);
     EXPECT_EQ(f.source_hash, config::continuous_controller_hash(c)) << name;
     for (double hz : {0.01, 1.0, 10.0, 100.0}) {
       const double w = 2.0 * std::numbers::pi * hz;

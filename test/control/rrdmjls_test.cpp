@@ -7,9 +7,9 @@
 #include <string>
 
 #include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/control/mjls_stability.h"
 #include "seactl/control/rrdmjls_design.h"
-#include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/control/rrdmjls_gain_table.h"
 
 namespace seactl {
@@ -218,7 +218,7 @@ TEST(ShippedFiles, GainTableIsWhatTheDesignGives) {
   const config::RrDmjlsDesign d = paper_design();
   const RrDmjlsGainTable t =
       config::load_rrdmjls_gain_table(std::string(SEACTL_CONFIG_DIR) + "/srpar/gains_rrdmjls.yaml",
-                              config::hash_string(d.inputs_hash));
+                                      config::hash_string(d.inputs_hash));
   const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
   for (std::size_t i = 0; i < 3; ++i) {
     for (int j = 0; j < 5; ++j) {
@@ -231,9 +231,10 @@ TEST(ShippedFiles, GainTableIsWhatTheDesignGives) {
 
 TEST(ShippedFiles, AStaleGainTableIsRefused) {
   const config::RrDmjlsDesign d = paper_design();
-  EXPECT_THROW(config::load_rrdmjls_gain_table(std::string(SEACTL_CONFIG_DIR) + "/srpar/gains_rrdmjls.yaml",
-                                       "fnv1a64:0000000000000000"),
-               config::ConfigError);
+  EXPECT_THROW(
+      config::load_rrdmjls_gain_table(std::string(SEACTL_CONFIG_DIR) + "/srpar/gains_rrdmjls.yaml",
+                                      "fnv1a64:0000000000000000"),
+      config::ConfigError);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
-// The closed loops on the simulated plant, through the run session and the supervised rig loop. Asserted: what the physics guarantees (integral
-// action removes the steady-state error, the loops stay bounded, a run is reproducible); the
-// paper's figures are printed for the record, not asserted.
+// The closed loops on the simulated plant, through the run session and the supervised rig loop.
+// Asserted: what the physics guarantees (integral action removes the steady-state error, the loops
+// stay bounded, a run is reproducible); the paper's figures are printed for the record, not
+// asserted.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -91,8 +92,7 @@ TEST(MarkovSwitch, RrDmjlsHoldsUnderRandomJumpsOfEq36) {
   // The user jumps at random (Eq. 36, one transition every 0.2 s, seeded): tracking stays
   // within 1.5x the e_qc and 2x (+2 N of noise) the worst error of the scripted single jump.
   const MarkovSwitchReport scripted = experiment_markov_switch(base("run_default.yaml"));
-  const RandomSwitchReport r =
-      experiment_random_switching(base("run_default.yaml"), 0.2, 1);
+  const RandomSwitchReport r = experiment_random_switching(base("run_default.yaml"), 0.2, 1);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS random switching: %llu jumps, e_qc %.2f %%, max error %.2f N\n",
@@ -130,12 +130,13 @@ TEST(ClosedLoop, RunsAreBitIdenticalForTheSameSeed) {
 TEST(ClosedLoop, ExperimentsRunTheSupervisedLoop) {
   // An experiment's run is a run session like `seactl run`'s: the supervisor ends it with the
   // stop requested at the end of its duration, on the simulated clock, with its timing figures.
-  const ForceStepReport r = experiment_force_steps(base("run_default.yaml"), OperationMode::kPassive);
+  const ForceStepReport r =
+      experiment_force_steps(base("run_default.yaml"), OperationMode::kPassive);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   EXPECT_EQ(r.run.supervisor, "stop requested");
   EXPECT_EQ(r.run.clock, config::ClockKind::kSimulated);
-  EXPECT_EQ(r.trace.size(), 8000u);   // every controlled cycle of the 8 s
-  EXPECT_GT(r.run.cycles, 8000u);     // plus the safe stop's
+  EXPECT_EQ(r.trace.size(), 8000u);  // every controlled cycle of the 8 s
+  EXPECT_GT(r.run.cycles, 8000u);    // plus the safe stop's
   EXPECT_TRUE(r.run.figures.has_ground_truth);
   EXPECT_EQ(r.run.figures.controlled_cycles, 8000u);
 }

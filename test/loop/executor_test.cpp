@@ -102,8 +102,8 @@ TEST(FixedRateExecutor, FaultPolicyGivesTheBodyItsGraceToStop) {
                                                      : CycleVerdict::kContinue;
   });
   EXPECT_TRUE(r.overrun_fault);
-  EXPECT_EQ(told_at, 3u);       // the fourth cycle is the first told
-  EXPECT_EQ(r.cycles, 8u);      // the body's own stop, 4 cycles later, within the grace
+  EXPECT_EQ(told_at, 3u);   // the fourth cycle is the first told
+  EXPECT_EQ(r.cycles, 8u);  // the body's own stop, 4 cycles later, within the grace
   // A body that ignores the fault is stopped after the grace.
   FixedRateExecutor ex2(clock, ec);
   const auto r2 = ex2.run(100, [&](const CycleTiming&) {

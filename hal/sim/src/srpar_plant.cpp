@@ -9,8 +9,7 @@
 
 namespace seactl::hal::sim {
 
-SrparPlant::SrparPlant(const SrparPlatform& platform, const Patient& patient,
-                       int substeps)
+SrparPlant::SrparPlant(const SrparPlatform& platform, const Patient& patient, int substeps)
     : platform_(platform), ts_(platform.sample_time), substeps_(substeps) {
   if (substeps < 1) throw std::invalid_argument("SrparPlant: substeps must be >= 1");
   a_ = platform.motor_to_nut();

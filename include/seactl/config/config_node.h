@@ -8,9 +8,9 @@
 #include <limits>
 #include <optional>
 #include <span>
-#include <utility>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "seactl/config/config_error.h"

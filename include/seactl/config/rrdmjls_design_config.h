@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "seactl/config/config_node.h"
-#include "seactl/model/patient.h"
-#include "seactl/model/srpar_platform.h"
 #include "seactl/control/rrdmjls_design.h"
+#include "seactl/model/patient.h"
 #include "seactl/model/srpar_design_model.h"
+#include "seactl/model/srpar_platform.h"
 
 namespace seactl::config {
 

@@ -11,8 +11,7 @@
 namespace seactl::config {
 
 /// Text of the gain-table YAML that `seactl design rrdmjls` writes.
-std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& design,
-                                    const RrDmjlsSolution& solution,
+std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& design, const RrDmjlsSolution& solution,
                                     const MjlsStabilityReport& stability);
 
 /// Loads a gain table and checks it against `expected_hash` (the hash of the run's own design

@@ -39,13 +39,13 @@ struct RigReadings {
 /// What one cycle decided, for the drive, the supervisor and telemetry. The rig-neutral names
 /// read as the SRPAR's quantities; the rotary joint's are given beside them.
 struct RigControlOutput {
-  double command = 0.0;            ///< to the drive: motor velocity [rad/s] or torque [N m]
-  double force_reference = 0.0;    ///< SRPAR F_d [N]; rotary: spring-torque reference [N m]
-  double spring_force = 0.0;       ///< measured F_s [N]; rotary: spring torque [N m]
-  double angle = 0.0;              ///< ankle phi_l / link q [rad], what the limits apply to
-  double velocity = 0.0;           ///< w_l / dq, filtered [rad/s]
-  double desired_angle = 0.0;      ///< phi_l^d / q^d [rad]
-  double desired_velocity = 0.0;   ///< [rad/s]
+  double command = 0.0;           ///< to the drive: motor velocity [rad/s] or torque [N m]
+  double force_reference = 0.0;   ///< SRPAR F_d [N]; rotary: spring-torque reference [N m]
+  double spring_force = 0.0;      ///< measured F_s [N]; rotary: spring torque [N m]
+  double angle = 0.0;             ///< ankle phi_l / link q [rad], what the limits apply to
+  double velocity = 0.0;          ///< w_l / dq, filtered [rad/s]
+  double desired_angle = 0.0;     ///< phi_l^d / q^d [rad]
+  double desired_velocity = 0.0;  ///< [rad/s]
   OperationMode mode = OperationMode::kFixed;  ///< SRPAR: the gain row in use
   bool mode_changed = false;
   bool command_limited = false;    ///< the law hit its own output limit

@@ -69,8 +69,7 @@ struct RandomSwitchReport : SrparRun {
 config::RunConfig random_switching_config(config::RunConfig base, double period,
                                           std::uint64_t seed);
 RandomSwitchReport experiment_random_switching(const config::RunConfig& base, double period,
-                                               std::uint64_t seed,
-                                               const run::RunHooks& hooks = {});
+                                               std::uint64_t seed, const run::RunHooks& hooks = {});
 
 /// Impedance control (Sec. 4.2): resistive 10 s then passive 10 s, a 0.2 rad 0.25 Hz ankle
 /// trajectory; K_r and B_r by Eqs. 56-58 for each phase.

@@ -15,12 +15,12 @@ struct RunFigures {
   std::uint64_t cycles = 0;             ///< every cycle the loop ran, stop sequence included
   std::uint64_t controlled_cycles = 0;  ///< cycles the controller ran (supervisor running)
   // measured
-  double max_abs_command = 0.0;  ///< written to the drive [rad/s] or [N m]
-  std::uint64_t drive_limited_cycles = 0;  ///< the drive reported the command beyond its limit
-  double max_abs_motor_velocity = 0.0;     ///< as the drive measured it [rad/s]
-  double max_abs_drive_current = 0.0;      ///< as the drive reported it [A]
-  double max_abs_spring_force = 0.0;       ///< measured F_s [N] / tau_s [N m]
-  double force_tracking_rms_error = 0.0;   ///< F_d - F_s (measured), closed loop [N]
+  double max_abs_command = 0.0;                ///< written to the drive [rad/s] or [N m]
+  std::uint64_t drive_limited_cycles = 0;      ///< the drive reported the command beyond its limit
+  double max_abs_motor_velocity = 0.0;         ///< as the drive measured it [rad/s]
+  double max_abs_drive_current = 0.0;          ///< as the drive reported it [A]
+  double max_abs_spring_force = 0.0;           ///< measured F_s [N] / tau_s [N m]
+  double force_tracking_rms_error = 0.0;       ///< F_d - F_s (measured), closed loop [N]
   std::uint64_t law_limited_cycles = 0;        ///< the force law at its output limit M_u
   std::uint64_t reference_limited_cycles = 0;  ///< the impedance law at the URDF effort
   std::uint64_t controller_mode_changes = 0;   ///< the gain row changed
@@ -28,12 +28,12 @@ struct RunFigures {
   // ground truth (simulator only)
   bool has_ground_truth = false;
   double true_max_abs_spring_force = 0.0;
-  double force_estimate_rms_error = 0.0;  ///< measured F_s vs true [N]
-  double angle_estimate_max_error = 0.0;  ///< measured ankle / link angle vs true [rad]
-  double detector_agreement = 0.0;        ///< share of controlled cycles mode == patient's
+  double force_estimate_rms_error = 0.0;    ///< measured F_s vs true [N]
+  double angle_estimate_max_error = 0.0;    ///< measured ankle / link angle vs true [rad]
+  double detector_agreement = 0.0;          ///< share of controlled cycles mode == patient's
   double angle_min = 0.0, angle_max = 0.0;  ///< true ankle / link angle [rad]
   double true_max_abs_motor_velocity = 0.0;
-  double max_abs_current = 0.0;  ///< true, max over every integration sub-step [A]
+  double max_abs_current = 0.0;              ///< true, max over every integration sub-step [A]
   std::uint64_t current_limited_cycles = 0;  ///< the drive at its current limit in the sample
   std::array<double, kNumOperationModes> patient_mode_fraction{};
   std::uint64_t patient_mode_changes = 0;  ///< the simulated patient changed mode

@@ -2,9 +2,9 @@
 
 #include <Eigen/Core>
 
+#include "seactl/model/linear_discretization.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_platform.h"
-#include "seactl/model/linear_discretization.h"
 
 namespace seactl {
 
@@ -46,8 +46,7 @@ struct SrparContinuousModel {
   Eigen::Vector4d ga;
 };
 
-SrparContinuousModel srpar_design_model(const SrparPlatform& platform,
-                                        const AnkleImpedance& ankle,
+SrparContinuousModel srpar_design_model(const SrparPlatform& platform, const AnkleImpedance& ankle,
                                         SrparDesignReading reading);
 
 /// How Eq. 24's augmented model is discretized.

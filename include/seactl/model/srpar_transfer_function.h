@@ -18,8 +18,7 @@ struct SrparLumpedModel {
   double jac;         ///< J [m/rad]
 };
 
-SrparLumpedModel srpar_lumped_model(const SrparPlatform& platform,
-                                    const AnkleImpedance& ankle);
+SrparLumpedModel srpar_lumped_model(const SrparPlatform& platform, const AnkleImpedance& ankle);
 
 /// F_s / w_m^d of the SRPAR with the EPOS velocity PI in the loop, derived from Eqs. 1, 3, 7, 9
 /// and 10 (not transcribed from Eq. 13, which is dimensionally inconsistent as printed).

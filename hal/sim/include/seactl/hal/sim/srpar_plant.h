@@ -3,9 +3,9 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "seactl/model/operation_mode.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_platform.h"
-#include "seactl/model/operation_mode.h"
 
 namespace seactl::hal::sim {
 

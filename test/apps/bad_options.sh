@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Every numeric command-line option, given a bad value, ends in exit code 2 with a message that
+# names the option and what was expected: never a crash, never a run.
+set -u
+seactl=$1
+config_dir=$2
+fail=0
+check() {  # expected-message-fragment, then the command line
+  local want=$1; shift
+  local err rc
+  err=$("$seactl" "$@" 2>&1 >/dev/null)
+  rc=$?
+  if [[ $rc -ne 2 ]]; then
+    echo "FAIL (exit $rc, expected 2): seactl $*"; echo "  $err"; fail=1; return
+  fi
+  if [[ "$err" != *"$want"* ]]; then
+    echo "FAIL (message): seactl $*"; echo "  got: $err"; echo "  expected to contain: $want"
+    fail=1; return
+  fi
+  echo "ok: seactl $* -> $err"
+}
+hinf=$config_dir/srpar/hinf_paper.yaml
+for v in abc nan inf -1 1e999 "" 0.5x 2000; do
+  check "--bv: expected a number in [0, 1000] N m s/rad, got '$v'" \
+    experiment impedance --controller rrdmjls --bv "$v"
+done
+for v in abc 0 1e-4 nan inf 1e999 31 1x; do
+  check "--period: expected a number in [0.001, 30] s, got '$v'" \
+    experiment random-switching --controller rrdmjls --period "$v"
+done
+check "--period: expected a whole number of samples" \
+  experiment random-switching --controller rrdmjls --period 0.0015
+for v in abc -1 1.5 99999999999999999999 "" 1e3; do
+  check "--seed: expected an integer in [0, 4611686018427387904], got '$v'" \
+    experiment random-switching --controller rrdmjls --seed "$v"
+done
+for v in 0 -1 nan abc inf 1e999 2; do
+  check "--sample-time: expected a number in [1e-06, 1] s, got '$v'" \
+    design hinf --c2d --config "$hinf" --sample-time "$v"
+done
+check "--bv given twice" experiment impedance --controller rrdmjls --bv 1 --bv 2
+check "'experiment' has no option --speed" experiment impedance --controller rrdmjls --speed 1
+check "'run' has no option --bv" run --config "$config_dir/srpar/run_open_loop.yaml" --bv 5
+check "option '--seed' needs a value" experiment random-switching --controller rrdmjls --seed
+exit $fail
