@@ -1,6 +1,7 @@
-# FourByThree SEA joint 1: Eq. 1 and Table 10 of Ghidini et al. (seeds/002), SI units.
+# FourByThree SEA joint 1: Eq. 1 and Table 10 of Ghidini et al., "Robust Tuning Rules for
+# Series Elastic Actuator PID Cascade Controllers", SI units.
 # Reduced values (Eq. 6, sqrt(k/J_m) = 28.858 rad/s): h^ = 0.3097 (Table 10 prints 0.301, see
-# DESIGN.md), f_m^ = 0.2734, J_l^ = 0.736 without payload.
+# the README), f_m^ = 0.2734, J_l^ = 0.736 without payload.
 name: fourbythree_joint1
 sample_time: 0.001      # [s]
 

@@ -1,5 +1,5 @@
 # RR-DMJLS design inputs for the SRPAR: Sec. 3.1.4 and Eqs. 33-36 of Jutinico et al. 2017, as
-# corrected in DESIGN.md. `seactl design rrdmjls --config config/srpar/design_rrdmjls.yaml
+# corrected as the README says (errata). `seactl design rrdmjls --config config/srpar/design_rrdmjls.yaml
 # --out config/srpar/gains_rrdmjls.yaml` turns it into the gain table the runtime loads.
 plant: srpar
 platform: platform.yaml

@@ -1,5 +1,6 @@
 # SRPAR: SEA-based Robotic Platform for Ankle Rehabilitation.
-# Table 1 of Jutinico et al. 2017 (seeds/001), in SI units. Derived (Eq. 2):
+# Table 1 of Jutinico et al. 2017, "Impedance Control for Robotic Rehabilitation: A Robust
+# Markovian Approach", in SI units. Derived (Eq. 2):
 #   rho = 2 pi / l = 2513.27 rad/m, M_meq = rho^2 (J_p + N_p^2 J_m) = 696.1 kg,
 #   B_meq = rho^2 N_p^2 C_m = 72,520 N s/m.
 name: srpar
@@ -32,7 +33,7 @@ drive:
   velocity_kp: 30.42          # K_p [A/(rad/s)], Table 1
   # K_i [A/rad]. Table 1 prints "1.23 A s/rad", the same unit as K_p, which cannot be right for
   # an integral gain. Read as 1.23 A/(rad ms) = 1230 A/rad: then K_i/K_p = 40.4 rad/s, which is
-  # the -40.45 pole of the paper's own Eq. 53 (DESIGN.md errata), i.e. the value the authors used.
+  # the -40.45 pole of the paper's own Eq. 53 (README, errata), i.e. the value the authors used.
   velocity_ki: 1230.0
   # [A]: EPOS2 70/10 peak current. With Table 1's C_m the paper's 2,000 rpm identification
   # chirp (Sec. 2.3) alone needs C_m w / K_t = 0.00287 * 209.4 / 0.0302 = 19.9 A.

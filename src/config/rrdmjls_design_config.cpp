@@ -107,7 +107,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
       RrDmjlsMode m;
       m.f = dmod.f;
       m.b = dmod.b;
-      // H of Eq. 33 has four entries for five states: the integral state's is 0 (DESIGN.md).
+      // H of Eq. 33 has four entries for five states: the integral state's is 0 (README, 'Models,
+      // and what was decided where the papers are garbled').
       const std::vector<double> h = u.numbers("h", 5, Range::any(""));
       m.h = Eigen::Map<const Eigen::VectorXd>(h.data(), 5);
       m.e_f = matrix_free(u, "e_f");

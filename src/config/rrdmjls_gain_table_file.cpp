@@ -65,6 +65,11 @@ RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
     for (int j = 0; j < RrDmjlsGainTable::kStates; ++j) {
       t.gains[mode_index(m)][static_cast<std::size_t>(j)] = row[static_cast<std::size_t>(j)];
     }
+    // Without integral action (K_int = 0, the last entry) the force law cannot run (Eq. 46).
+    if (row[RrDmjlsGainTable::kStates - 1] == 0.0) {
+      g.at(mode_name(m))[RrDmjlsGainTable::kStates - 1].fail_expected(
+          "a non-zero K_int (the integral gain of Eq. 46)");
+    }
   }
   const Node conv = root.at("convergence");
   if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");

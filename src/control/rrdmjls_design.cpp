@@ -69,7 +69,7 @@ RrDmjlsStep rrdmjls_step(const RrDmjlsMode& md, const Eigen::MatrixXd& psi, doub
   const Eigen::Index m = md.b.cols();
   const Eigen::Index l = md.e_f.rows();
   const Eigen::Index nl = n + l;
-  // Auxiliary matrices of Eq. 44. B-hat is [B; E_B] (printed [B; B], DESIGN.md errata).
+  // Auxiliary matrices of Eq. 44. B-hat is [B; E_B] (printed [B; B]; see the README on the errata).
   Eigen::MatrixXd w = Eigen::MatrixXd::Zero(nl, nl);
   w.topLeftCorner(n, n) = Eigen::MatrixXd::Identity(n, n) / mu - md.h * md.h.transpose() / lambda;
   w.bottomRightCorner(l, l) = Eigen::MatrixXd::Identity(l, l) / lambda;

@@ -5,9 +5,8 @@
 
 namespace seactl {
 
-RrDmjlsForceController::RrDmjlsForceController(const RrDmjlsGainTable& table, double sample_time,
-                                               double output_limit)
-    : table_(table), ts_(sample_time), limit_(output_limit) {
+RrDmjlsForceController::RrDmjlsForceController(const RrDmjlsForceControllerParams& p)
+    : table_(p.gain_table), ts_(p.sample_time), limit_(p.output_limit) {
   for (const auto& row : table_.gains) {
     if (!(row[4] != 0.0)) throw std::invalid_argument("RR-DMJLS: K_int must be non-zero");
   }

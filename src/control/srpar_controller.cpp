@@ -8,7 +8,8 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
     impedance_.emplace(p.impedance);
   }
   if (p.type == ControllerType::kRrDmjls) {
-    rrdmjls_.emplace(p.gain_table, platform.sample_time, p.output_limit);
+    rrdmjls_.emplace(
+        RrDmjlsForceControllerParams{p.gain_table, platform.sample_time, p.output_limit});
   }
   if (p.type == ControllerType::kHinf) hinf_.emplace(p.hinf_filter, p.output_limit);
   out_.mode = p.initial_mode;

@@ -103,6 +103,14 @@ const Mistake kMistakes[] = {
      "    type: sine\n    amplitude: 60.0\n    frequency: 0.5\n    phase: 1.5707963",
      "    type: chirp\n    amplitude: 60.0\n    f_start: 0.1\n    f_end: 5.0", kSrparRun, kSrparRun,
      "controller.command.sweep_time", "missing"},
+    // Files the loop could not run are refused at load, naming the file and the entry, so that
+    // check-config and run agree.
+    {"gain row without integral action", "srpar/gains_rrdmjls.yaml", "79.393173198482941", "0.0",
+     "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "gains.passive[4]", "non-zero K_int"},
+    {"filter with a negative low-frequency gain", "srpar/hinf_synthesized_1khz.yaml",
+     "c: [-0.00017571458839887191]\nd: 0.62138681242899996",
+     "c: [0.00017571458839887191]\nd: -0.62138681242899996", "srpar/run_hinf.yaml",
+     "srpar/hinf_synthesized_1khz.yaml", "", "low-frequency gain must be positive"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),

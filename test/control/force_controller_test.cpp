@@ -16,7 +16,7 @@ RrDmjlsGainTable table2() {
 }
 
 TEST(RrDmjlsForceController, Eq46AndTheIntegralOfEq24) {
-  RrDmjlsForceController c(table2(), 1e-3, 523.6);
+  RrDmjlsForceController c({table2(), 1e-3, 523.6});
   const SrparForceMeasurement y{10.0, 0.0, 200.0, 1.0, 0.05};
   // First sample: x_int = 0, so u = K_a x_a.
   const double u0 = c.step(50.0, y, OperationMode::kResistive);
@@ -28,7 +28,7 @@ TEST(RrDmjlsForceController, Eq46AndTheIntegralOfEq24) {
 }
 
 TEST(RrDmjlsForceController, ModeSwitchIsBumpless) {
-  RrDmjlsForceController c(table2(), 1e-3, 523.6);
+  RrDmjlsForceController c({table2(), 1e-3, 523.6});
   const SrparForceMeasurement y{30.0, 0.0, -500.0, 2.0, 0.08};
   for (int k = 0; k < 500; ++k) c.step(60.0, y, OperationMode::kResistive);
   // What the resistive row outputs next, had it stayed:
@@ -40,7 +40,7 @@ TEST(RrDmjlsForceController, ModeSwitchIsBumpless) {
 }
 
 TEST(RrDmjlsForceController, OutputLimitHoldsTheIntegral) {
-  RrDmjlsForceController c(table2(), 1e-3, 5.0);
+  RrDmjlsForceController c({table2(), 1e-3, 5.0});
   const SrparForceMeasurement y{0.0, 0.0, 0.0, 0.0, 0.0};
   double u = 0.0;
   for (int k = 0; k < 5000; ++k) u = c.step(100.0, y, OperationMode::kFixed);

@@ -63,7 +63,7 @@ TEST(SrparDesignModel, PaperReadingReproducesEq27) {
 
 TEST(SrparDesignModel, VelocitySourceModelHasThePhysicalTransferFunction) {
   // F_s / w_m of the state-space model must be K_s/(rho N_p s) (J_l s^2 + C_l s + K_h) /
-  // (J_l s^2 + C_l s + K_h + K_s J^2), the velocity-source physics (DESIGN.md).
+  // (J_l s^2 + C_l s + K_h + K_s J^2), the velocity-source physics (README, design model).
   Srpar s;
   for (OperationMode mode : kAllOperationModes) {
     const SrparContinuousModel m =

@@ -14,6 +14,13 @@ struct SrparForceMeasurement {
   double ankle_angle = 0.0;        ///< phi_l [rad]
 };
 
+/// Everything the RR-DMJLS force law needs.
+struct RrDmjlsForceControllerParams {
+  RrDmjlsGainTable gain_table;  ///< one row per mode (Table 2 or `seactl design rrdmjls`)
+  double sample_time = 0.0;     ///< T_s of the integral state [s]
+  double output_limit = 0.0;    ///< M_u: |command| [rad/s]
+};
+
 /// RR-DMJLS force control, Eq. 46: u = K_a,theta x_a + K_int,theta x_int with the gain row of the
 /// current Markov mode theta and the integral state of Eq. 24, x_int(k+1) = x_int(k) +
 /// T_s (r_k - F_s,k). The output (a motor velocity command) is limited to +-M_u with conditional
@@ -22,7 +29,7 @@ struct SrparForceMeasurement {
 /// transfer). Plain object: step() allocates nothing.
 class RrDmjlsForceController {
  public:
-  RrDmjlsForceController(const RrDmjlsGainTable& table, double sample_time, double output_limit);
+  explicit RrDmjlsForceController(const RrDmjlsForceControllerParams& params);
 
   void reset();
   /// One sample: reference force r [N], measurement, mode. Returns the command [rad/s].

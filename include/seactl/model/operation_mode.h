@@ -9,7 +9,7 @@ namespace seactl {
 
 /// SRPAR operation modes, numbered as in Table 1 of Jutinico et al. 2017 (1 fixed, 2 resistive,
 /// 3 passive). Eq. 37 of the paper names them in a contradictory order; Table 1, Table 3 and the
-/// conclusions agree with this numbering (see DESIGN.md, errata).
+/// conclusions agree with this numbering (see the README's errata).
 enum class OperationMode : std::uint8_t { kFixed = 1, kResistive = 2, kPassive = 3 };
 
 inline constexpr std::size_t kNumOperationModes = 3;

@@ -7,7 +7,7 @@
 
 namespace seactl {
 
-/// The FourByThree SEA joint 1, Eq. 1 and Table 10 of Ghidini et al. (seeds/002).
+/// The FourByThree SEA joint 1, Eq. 1 and Table 10 of Ghidini et al.
 struct RotaryJoint {
   std::string name;
   double sample_time = 0.0;       ///< [s]

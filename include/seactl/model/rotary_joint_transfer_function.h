@@ -18,7 +18,7 @@ struct RotaryJointLinearModel {
 ///   + f_m k).
 TransferFunction rotary_motor_velocity_per_torque(const RotaryJointLinearModel& m);
 
-/// Eq. 3 with its garbled numerator read as "h s + k" (DESIGN.md errata): link position per torque,
+/// Eq. 3 with its garbled numerator read as "h s + k" (README, errata): link position per torque,
 ///   (h s + k) / (s (J_l J_m s^3 + ...)).
 TransferFunction rotary_link_position_per_torque(const RotaryJointLinearModel& m);
 

@@ -29,7 +29,7 @@ struct PotentiometerSpec {
   long long adc_bits = 0;       ///< ADC resolution over [0, V_s]
 };
 
-/// The SRPAR platform: Table 1 of Jutinico et al. 2017 (seeds/001), SI units throughout.
+/// The SRPAR platform: Table 1 of Jutinico et al. 2017, SI units throughout.
 struct SrparPlatform {
   std::string name;
   double sample_time = 0.0;  ///< T_s [s]
