@@ -11,6 +11,8 @@ target_link_libraries(seactl_hal PRIVATE seactl_warnings)
 add_library(seactl_hal_sim
   sim/src/sim_drive.cpp
   sim/src/srpar_plant.cpp
+  sim/src/epos_drive_model.cpp
+  sim/src/srpar_rig_plant.cpp
   sim/src/srpar_sim_backend.cpp
   sim/src/rotary_joint_plant.cpp
   sim/src/rotary_sim_backend.cpp

@@ -33,6 +33,7 @@ seactl_test(seactl_hal_tests
   LIBS seactl_hal_sim)
 seactl_test(seactl_sim_tests
   SOURCES sim/srpar_plant_test.cpp sim/srpar_backend_test.cpp sim/rotary_joint_test.cpp
+          sim/srpar_rig_drive_test.cpp
   LIBS seactl_hal_sim)
 
 # The program itself: exit codes and messages a user sees.

@@ -66,7 +66,11 @@ std::string summary_text(const run::RunSummary& s) {
       std::to_string(s.telemetry_published) + " (" + std::to_string(s.telemetry_drops) + ")");
   os << "  measured\n";
   row("command limited by the drive", std::to_string(f.drive_limited_cycles) + " cycles");
+  row("command change RMS (sample to sample)", num(f.command_change_rms, srpar ? "rad/s" : "N m"));
+  row("command power above 50 Hz", num(100.0 * f.command_power_above_50hz, "%", 3));
   if (srpar) {
+    row("motor current RMS / peak (drive)",
+        num(f.rms_drive_current, "A / ") + num(f.max_abs_drive_current, "A"));
     row("max |command| (motor velocity)", num(f.max_abs_command, "rad/s"));
     row("max |motor velocity|", num(f.max_abs_motor_velocity, "rad/s"));
     row("max |spring force|", num(f.max_abs_spring_force, "N"));
@@ -86,7 +90,9 @@ std::string summary_text(const run::RunSummary& s) {
     os << "  ground truth (simulator)\n";
     if (srpar) {
       row("max |motor current|", num(f.max_abs_current, "A"));
-      row("current limited", std::to_string(f.current_limited_cycles) + " cycles");
+      row("current limited", std::to_string(f.current_limited_cycles) + " cycles, " +
+                                 num(100.0 * f.current_limited_time, "% of the time", 3));
+      row("I2t peak (1 = fold-back)", num(f.max_i2t_load, ""));
       row("max |spring force|", num(f.true_max_abs_spring_force, "N"));
       row("force estimate RMS error", num(f.force_estimate_rms_error, "N"));
       if (closed) row("detector agrees with the patient", num(100.0 * f.detector_agreement, "%"));
@@ -130,6 +136,10 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
   j.key("command_limited_cycles").value(count(f.drive_limited_cycles));
   j.key("max_abs_motor_velocity_rad_s").value(f.max_abs_motor_velocity);
   j.key("max_abs_spring_force").value(f.max_abs_spring_force);
+  j.key("rms_drive_current_a").value(f.rms_drive_current);
+  j.key("max_abs_drive_current_a").value(f.max_abs_drive_current);
+  j.key("command_change_rms").value(f.command_change_rms);
+  j.key("command_power_above_50hz").value(f.command_power_above_50hz);
   if (s.controller != ControllerType::kOpenLoop) {
     j.key("force_tracking_rms_error_n").value(f.force_tracking_rms_error);
     j.key("force_law_limited_cycles").value(count(f.law_limited_cycles));
@@ -141,6 +151,8 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
     j.key("ground_truth").object();
     j.key("max_abs_current_a").value(f.max_abs_current);
     j.key("current_limited_cycles").value(count(f.current_limited_cycles));
+    j.key("current_limited_time").value(f.current_limited_time);
+    j.key("max_i2t_load").value(f.max_i2t_load);
     j.key("max_abs_spring_force").value(f.true_max_abs_spring_force);
     j.key("force_estimate_rms_error").value(f.force_estimate_rms_error);
     j.key("angle_estimate_max_error_rad").value(f.angle_estimate_max_error);

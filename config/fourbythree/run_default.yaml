@@ -29,6 +29,7 @@ telemetry:
 backend: sim
 sim:
   seed: 1
+  command_delay: 0    # samples from write to the drive applying it (1 on CANopen)
   substeps: 10
   external_torque:
     type: zero

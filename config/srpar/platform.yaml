@@ -20,6 +20,13 @@ motor:
   inertia: 0.0000138          # J_m [kg m^2]
   damping: 0.00287            # C_m [N m s/rad]
   torque_constant: 0.0302     # K_t [N m/A]
+  # Table 1's J_m (138 g cm^2) and K_t (30.2 mN m/A) are those of the 24 V winding, maxon order
+  # number 148866; its data sheet gives the rest (check them against the rig's motor plate).
+  winding:
+    resistance: 0.299          # R [ohm], terminal resistance
+    inductance: 0.0000823      # L [H], terminal inductance 0.0823 mH
+    rated_current: 5.77        # [A], max continuous current ("nominal current")
+    thermal_time_constant: 41.6  # [s], of the winding
 
 spring:
   stiffness: 320000.0         # K_s [N/m], the pair of steel springs
@@ -40,6 +47,28 @@ drive:
   current_limit: 25.0
   max_speed: 523.6            # [rad/s] = 5,000 rpm, M_u of Eq. 52
   quick_stop_deceleration: 5236.0  # [rad/s^2]: 5,000 rpm to standstill in 0.1 s
+  # The drive's loops as an EPOS2 70/10 runs them (its data sheet: PI current controller sampled
+  # at 10 kHz, PI speed controller at 1 kHz, 24 V here, the motor's nominal voltage). Table 1's
+  # K_p = 30.42 A/(rad/s), read in SI, would put the velocity crossover at
+  # K_p K_t / J_eq = 30.42 * 0.0302 / 2.755e-5 = 33,000 rad/s (5.3 kHz), beyond a 1 kHz sampled
+  # loop and beyond the current loop: it cannot be SI for a real drive (it matches the
+  # ~33,000 1/s velocity-loop pole of the paper's idealized Eq. 3 model, which we keep as
+  # sim.drive_model: paper). The rig-like gains are designed here, J_eq = M_meq / (rho N_p)^2
+  # = 2.755e-5 kg m^2 at the motor:
+  #   current loop: crossover w_i = 2 pi 800 Hz (45 deg of 10 kHz sampling lag left),
+  #     K_p,i = L w_i = 0.41 V/A, K_i,i = R w_i = 1503 V/(A s) (the zero cancels the L/R pole);
+  #   velocity loop: crossover w_v = 2 pi 60 Hz, K_p,v = w_v J_eq / K_t = 0.344 A/(rad/s),
+  #     K_i,v = K_p,v w_v / 4 = 32.4 A/rad; the velocity from 2000 counts/rev differenced at
+  #     1 kHz (3.14 rad/s per count) through a 250 Hz low-pass.
+  rig_loops:
+    supply_voltage: 24.0
+    current_loop_rate: 10000.0
+    velocity_loop_rate: 1000.0
+    current_kp: 0.41
+    current_ki: 1503.0
+    velocity_kp: 0.344
+    velocity_ki: 32.4
+    velocity_filter: 250.0
 
 sensors:
   motor_encoder:

@@ -33,6 +33,8 @@ backend: sim
 
 sim:
   seed: 1
+  drive_model: paper # paper: Table 1's velocity PI (Eq. 3); rig: a real EPOS (current and velocity loops)
+  command_delay: 0    # samples from write to the drive applying it (1 on CANopen)
   substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
   mode_switching:
     type: schedule

@@ -29,6 +29,8 @@ telemetry:
 backend: sim
 sim:
   seed: 7
+  drive_model: paper # paper: Table 1's velocity PI (Eq. 3); rig: a real EPOS (current and velocity loops)
+  command_delay: 0    # samples from write to the drive applying it (1 on CANopen)
   substeps: 10
   mode_switching:
     type: markov

@@ -111,11 +111,15 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
 SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   SimOptions s;
   if (srpar) {
-    n.expect_keys({"seed", "substeps", "mode_switching", "patient_torque", "sensors"});
+    n.expect_keys({"seed", "substeps", "drive_model", "command_delay", "mode_switching",
+                   "patient_torque", "sensors"});
+    s.drive_model = n.choice<SimDriveModel>(
+        "drive_model", {{"paper", SimDriveModel::kPaper}, {"rig", SimDriveModel::kRig}});
   } else {
-    n.expect_keys(
-        {"seed", "substeps", "external_torque", "sensors", "coulomb_friction", "backlash"});
+    n.expect_keys({"seed", "substeps", "command_delay", "external_torque", "sensors",
+                   "coulomb_friction", "backlash"});
   }
+  s.command_delay = static_cast<int>(n.integer("command_delay", 0, 2));
   s.seed = static_cast<std::uint64_t>(n.integer("seed", 0, (1LL << 62)));
   s.substeps = static_cast<int>(n.integer("substeps", 1, 1000));
   if (srpar) {

@@ -23,11 +23,17 @@ SrparPlatform parse_srpar_platform(const Node& root) {
   p.pulley_damping = tr.number("pulley_damping", Range::non_negative("N m s/rad"));
 
   const Node motor = root.at("motor");
-  motor.expect_keys({"model", "inertia", "damping", "torque_constant"});
+  motor.expect_keys({"model", "inertia", "damping", "torque_constant", "winding"});
   motor.string("model");
   p.motor_inertia = motor.number("inertia", Range::positive("kg m^2"));
   p.motor_damping = motor.number("damping", Range::non_negative("N m s/rad"));
   p.torque_constant = motor.number("torque_constant", Range::positive("N m/A"));
+  const Node w = motor.at("winding");
+  w.expect_keys({"resistance", "inductance", "rated_current", "thermal_time_constant"});
+  p.winding.resistance = w.number("resistance", Range::positive("ohm"));
+  p.winding.inductance = w.number("inductance", Range::positive("H"));
+  p.winding.rated_current = w.number("rated_current", Range::positive("A"));
+  p.winding.thermal_time_constant = w.number("thermal_time_constant", Range::positive("s"));
 
   const Node spring = root.at("spring");
   spring.expect_keys({"stiffness"});
@@ -40,7 +46,7 @@ SrparPlatform parse_srpar_platform(const Node& root) {
 
   const Node drive = root.at("drive");
   drive.expect_keys({"model", "velocity_kp", "velocity_ki", "current_limit", "max_speed",
-                     "quick_stop_deceleration"});
+                     "quick_stop_deceleration", "rig_loops"});
   drive.string("model");
   p.drive.kp = drive.number("velocity_kp", Range::positive("A/(rad/s)"));
   p.drive.ki = drive.number("velocity_ki", Range::non_negative("A/rad"));
@@ -48,6 +54,36 @@ SrparPlatform parse_srpar_platform(const Node& root) {
   p.drive.max_speed = drive.number("max_speed", Range::positive("rad/s"));
   p.drive.quick_stop_deceleration =
       drive.number("quick_stop_deceleration", Range::positive("rad/s^2"));
+
+  if (p.drive.current_limit < p.winding.rated_current) {
+    drive.at("current_limit")
+        .fail_expected("a peak current >= motor.winding.rated_current (" +
+                       std::to_string(p.winding.rated_current) + " A)");
+  }
+  const Node rl = drive.at("rig_loops");
+  rl.expect_keys({"supply_voltage", "current_loop_rate", "velocity_loop_rate", "current_kp",
+                  "current_ki", "velocity_kp", "velocity_ki", "velocity_filter"});
+  RigDriveLoops& r = p.rig_drive;
+  r.supply_voltage = rl.number("supply_voltage", Range::positive("V"));
+  r.velocity_loop_rate = rl.number("velocity_loop_rate", Range::closed(1.0, 1e5, "Hz"));
+  r.current_loop_rate = rl.number("current_loop_rate", Range::closed(1.0, 1e6, "Hz"));
+  const auto whole = [](double ratio) {
+    return ratio >= 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-9 * ratio;
+  };
+  if (!whole(r.velocity_loop_rate * p.sample_time)) {
+    rl.at("velocity_loop_rate")
+        .fail_expected("a whole multiple of the control loop's rate (1 / sample_time)");
+  }
+  if (!whole(r.current_loop_rate / r.velocity_loop_rate)) {
+    rl.at("current_loop_rate").fail_expected("a whole multiple of velocity_loop_rate");
+  }
+  r.current_kp = rl.number("current_kp", Range::positive("V/A"));
+  r.current_ki = rl.number("current_ki", Range::non_negative("V/(A s)"));
+  r.velocity_kp = rl.number("velocity_kp", Range::positive("A/(rad/s)"));
+  r.velocity_ki = rl.number("velocity_ki", Range::non_negative("A/rad"));
+  r.velocity_filter =
+      rl.number("velocity_filter", Range{0.0, 0.5 * r.velocity_loop_rate, false, false,
+                                         "Hz, below the velocity loop's Nyquist frequency"});
 
   const Node sensors = root.at("sensors");
   sensors.expect_keys({"motor_encoder", "spring_potentiometer"});

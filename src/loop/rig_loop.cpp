@@ -127,6 +127,9 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   sample_.motor_angle = enc.angle;
   sample_.motor_velocity = drive_.velocity;
   sample_.command = a.command;
+  sample_.motor_current = drive_.current;
+  sample_.potentiometer_voltage = pot.voltage;
+  sample_.encoder_counts = enc.counts;
   sample_.wake_latency_ns = static_cast<std::int32_t>(t.wake_latency_ns);
   sample_.compute_ns = static_cast<std::int32_t>(t.last_compute_ns);
   if (sink_) sink_->push(sample_);

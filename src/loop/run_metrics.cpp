@@ -2,8 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace seactl::loop {
+
+RunMetrics::RunMetrics(bool closed_loop, double sample_time) : closed_loop_(closed_loop) {
+  // 2nd-order Butterworth high-pass at 50 Hz by the bilinear transform, pre-warped.
+  const double k = std::tan(std::numbers::pi * 50.0 * sample_time);
+  const double norm = 1.0 / (1.0 + std::numbers::sqrt2 * k + k * k);
+  b0_ = norm;
+  b1_ = -2.0 * norm;
+  b2_ = norm;
+  a1_ = 2.0 * (k * k - 1.0) * norm;
+  a2_ = (1.0 - std::numbers::sqrt2 * k + k * k) * norm;
+}
 
 void RunMetrics::on_cycle(const CycleRecord& r) noexcept {
   ++f_.cycles;
@@ -13,6 +25,22 @@ void RunMetrics::on_cycle(const CycleRecord& r) noexcept {
   f_.max_abs_drive_current = std::max(f_.max_abs_drive_current, std::abs(r.drive.current));
   if (r.controlled) {
     ++f_.controlled_cycles;
+    sum_current_sq_ += r.drive.current * r.drive.current;
+    // The command's spectrum over the controlled cycles.
+    const double u = r.sample.command;
+    const double y = b0_ * u + b1_ * x1_ + b2_ * x2_ - a1_ * y1_ - a2_ * y2_;
+    if (command_samples_ > 0) sum_change_sq_ += (u - x1_) * (u - x1_);
+    // Skip the filter's start transient (its first 20 ms) in the power figure.
+    if (command_samples_ >= 20) {
+      sum_hp_sq_ += y * y;
+      sum_cmd_ += u;
+      sum_cmd_sq_ += u * u;
+    }
+    x2_ = x1_;
+    x1_ = u;
+    y2_ = y1_;
+    y1_ = y;
+    ++command_samples_;
     const RigControlOutput& c = r.control;
     f_.max_abs_spring_force = std::max(f_.max_abs_spring_force, std::abs(c.spring_force));
     if (closed_loop_) {
@@ -39,6 +67,8 @@ void RunMetrics::on_cycle(const CycleRecord& r) noexcept {
       std::max(f_.true_max_abs_motor_velocity, std::abs(t.motor_velocity));
   f_.max_abs_current = std::max(f_.max_abs_current, t.max_abs_current);
   f_.current_limited_cycles += t.current_limited ? 1 : 0;
+  limited_time_ += t.current_limited_fraction;
+  f_.max_i2t_load = std::max(f_.max_i2t_load, t.i2t_load);
   if (t.patient_mode != 0) {
     ++patient_modes_[t.patient_mode - 1];
     if (last_patient_mode_ != 0 && t.patient_mode != last_patient_mode_) {
@@ -69,6 +99,18 @@ RunFigures RunMetrics::figures() const {
   f.force_estimate_rms_error =
       truth_cycles_ > 0 ? std::sqrt(sq_estimate_ / static_cast<double>(truth_cycles_)) : 0.0;
   f.detector_agreement = share(agree_, truth_cycles_);
+  f.current_limited_time = f.cycles > 0 ? limited_time_ / static_cast<double>(f.cycles) : 0.0;
+  if (f.controlled_cycles > 0) {
+    f.rms_drive_current = std::sqrt(sum_current_sq_ / static_cast<double>(f.controlled_cycles));
+  }
+  if (command_samples_ > 1) {
+    f.command_change_rms = std::sqrt(sum_change_sq_ / static_cast<double>(command_samples_ - 1));
+  }
+  if (command_samples_ > 20) {
+    const double n = static_cast<double>(command_samples_ - 20);
+    const double variance = sum_cmd_sq_ / n - (sum_cmd_ / n) * (sum_cmd_ / n);
+    f.command_power_above_50hz = variance > 0.0 ? std::min(1.0, sum_hp_sq_ / n / variance) : 0.0;
+  }
   for (std::size_t i = 0; i < kNumOperationModes; ++i) {
     f.controller_mode_fraction[i] = share(controller_modes_[i], f.controlled_cycles);
     f.patient_mode_fraction[i] = share(patient_modes_[i], f.cycles);

@@ -118,7 +118,7 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   std::snprintf(hash.data(), hash.size(), "%s", rc.config_hash.c_str());
   TelemetryRuntime telemetry(rc);
   loop::RigLoop rig(hw, *controller, supervisor, telemetry.sink(), hash, rc.sample_time());
-  loop::RunMetrics metrics(rc.controller_type() != ControllerType::kOpenLoop);
+  loop::RunMetrics metrics(rc.controller_type() != ControllerType::kOpenLoop, rc.sample_time());
   rig.add_observer(metrics);
   for (loop::LoopObserver* o : hooks.observers) {
     if (!rig.add_observer(*o)) throw std::invalid_argument("run_session: too many observers");

@@ -58,6 +58,9 @@ seactl_lcm::cycle_sample_t LcmTelemetryPublisher::to_lcm(const CycleSample& s) {
   out.motor_angle = s.motor_angle;
   out.motor_velocity = s.motor_velocity;
   out.command = s.command;
+  out.motor_current = s.motor_current;
+  out.potentiometer_voltage = s.potentiometer_voltage;
+  out.encoder_counts = s.encoder_counts;
   out.wake_latency_ns = s.wake_latency_ns;
   out.compute_ns = s.compute_ns;
   return out;

@@ -43,6 +43,9 @@ void expect_equal(const seactl_lcm::cycle_sample_t& m, const CycleSample& s) {
   EXPECT_EQ(m.motor_angle, s.motor_angle);
   EXPECT_EQ(m.motor_velocity, s.motor_velocity);
   EXPECT_EQ(m.command, s.command);
+  EXPECT_EQ(m.motor_current, s.motor_current);
+  EXPECT_EQ(m.potentiometer_voltage, s.potentiometer_voltage);
+  EXPECT_EQ(m.encoder_counts, s.encoder_counts);
   EXPECT_EQ(m.wake_latency_ns, s.wake_latency_ns);
   EXPECT_EQ(m.compute_ns, s.compute_ns);
 }

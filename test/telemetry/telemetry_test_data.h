@@ -25,6 +25,9 @@ inline CycleSample make_sample(std::uint64_t k) {
   s.motor_angle = 1e6 + x;
   s.motor_velocity = -1e-9 * x;
   s.command = 3.0 * x - 7.0;
+  s.motor_current = -2.5 + 0.01 * x;
+  s.potentiometer_voltage = 2.5 + 1e-4 * x;
+  s.encoder_counts = -static_cast<std::int64_t>(k) * 1000003;  // sign and width survive
   s.wake_latency_ns = static_cast<std::int32_t>(1000 + k);
   s.compute_ns = -static_cast<std::int32_t>(k);  // sign survives
   return s;

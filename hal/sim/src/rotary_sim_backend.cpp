@@ -1,5 +1,7 @@
 #include "seactl/hal/sim/rotary_sim_backend.h"
 
+#include <algorithm>
+
 namespace seactl::hal::sim {
 
 RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig, const config::SimOptions& options)
@@ -32,7 +34,15 @@ void RotarySimBackend::measure() {
 }
 
 HalStatus RotarySimBackend::sync() {
-  torque_ = drive_.power_state() == DriveState::kEnabled ? drive_.applied_command() : 0.0;
+  if (drive_.power_state() == DriveState::kEnabled) {
+    // The command written `command_delay` samples ago (CANopen: applied at the next SYNC).
+    std::copy_backward(commands_.begin(), commands_.end() - 1, commands_.end());
+    commands_[0] = drive_.applied_command();
+    torque_ = commands_[static_cast<std::size_t>(options_.command_delay)];
+  } else {
+    commands_.fill(0.0);
+    torque_ = 0.0;
+  }
   tau_ext_ = options_.disturbance_torque.value_at(time());
   plant_.step(torque_, tau_ext_);
   ++sample_;

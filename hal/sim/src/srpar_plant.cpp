@@ -62,13 +62,13 @@ void SrparPlant::reset() {
   x_.setZero();
   current_ = 0.0;
   max_abs_current_ = 0.0;
-  limited_ = false;
+  limited_fraction_ = 0.0;
 }
 
 void SrparPlant::step(double velocity_command, double patient_torque, PowerStage stage) {
   const ModeData& d = modes_[mode_index(mode_)];
   Eigen::Matrix<double, kInputs, 1> u;
-  limited_ = false;
+  int limited = 0;
   max_abs_current_ = 0.0;
   for (int k = 0; k < substeps_; ++k) {
     if (stage == PowerStage::kOff) {
@@ -85,12 +85,13 @@ void SrparPlant::step(double velocity_command, double patient_torque, PowerStage
       x_ = d.linear.ad * x_ + d.linear.bd * u;
     } else {
       current_ = std::copysign(i_max_, i_pi);
-      limited_ = true;
+      ++limited;
       u << velocity_command, patient_torque, current_;
       x_ = d.saturated.ad * x_ + d.saturated.bd * u;
     }
     max_abs_current_ = std::max(max_abs_current_, std::abs(current_));
   }
+  limited_fraction_ = static_cast<double>(limited) / substeps_;
 }
 
 double SrparPlant::spring_deflection() const { return x_(0) - x_(2); }

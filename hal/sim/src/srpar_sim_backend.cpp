@@ -1,14 +1,33 @@
 #include "seactl/hal/sim/srpar_sim_backend.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "seactl/hal/sim/srpar_plant.h"
+#include "seactl/hal/sim/srpar_rig_plant.h"
+
 namespace seactl::hal::sim {
+namespace {
+
+std::unique_ptr<SrparPhysics> make_physics(const config::SrparRig& rig,
+                                           const config::SimOptions& o) {
+  if (o.drive_model == config::SimDriveModel::kRig) {
+    // The drive's ticks are integrated exactly: sub-steps per sample become sub-steps per tick.
+    const int ticks = static_cast<int>(
+        std::lround(rig.platform.sample_time * rig.platform.rig_drive.current_loop_rate));
+    return std::make_unique<SrparRigPlant>(rig.platform, rig.patient,
+                                           std::max(1, o.substeps / ticks));
+  }
+  return std::make_unique<SrparPlant>(rig.platform, rig.patient, o.substeps);
+}
+
+}  // namespace
 
 SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimOptions& options)
     : options_(options),
       switching_(options.mode_switching),
       transition_(rig.patient.transition_matrix),
-      plant_(rig.platform, rig.patient, options.substeps),
+      plant_(make_physics(rig, options)),
       drive_("epos_velocity_drive", DriveMode::kVelocity, rig.platform.drive.max_speed),
       encoder_("motor_encoder", rig.platform.motor_encoder.counts_per_rev),
       pot_("spring_potentiometer",
@@ -19,11 +38,11 @@ SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimO
       components_{&drive_, &encoder_, &pot_},
       rng_(options.seed) {
   if (switching_.type == config::ModeSwitching::Type::kSchedule) {
-    plant_.set_mode(switching_.modes.front());
+    plant_->set_mode(switching_.modes.front());
   } else {
-    plant_.set_mode(switching_.initial_mode);
+    plant_->set_mode(switching_.initial_mode);
     markov_period_samples_ =
-        static_cast<std::uint64_t>(std::llround(switching_.markov_period / plant_.sample_time()));
+        static_cast<std::uint64_t>(std::llround(switching_.markov_period / plant_->sample_time()));
   }
   measure();
 }
@@ -35,12 +54,12 @@ void SrparSimBackend::update_mode() {
            switching_.times[schedule_index_ + 1] <= t + 1e-12) {
       ++schedule_index_;
     }
-    plant_.set_mode(switching_.modes[schedule_index_]);
+    plant_->set_mode(switching_.modes[schedule_index_]);
     return;
   }
   if (sample_ % markov_period_samples_ != 0) return;
   // One Markov transition: draw the next mode from row theta of P (Eq. 35-36).
-  const std::size_t row = mode_index(plant_.mode());
+  const std::size_t row = mode_index(plant_->mode());
   const double r = uniform_(rng_);
   double cumulative = 0.0;
   std::size_t next = row;
@@ -51,15 +70,15 @@ void SrparSimBackend::update_mode() {
       break;
     }
   }
-  plant_.set_mode(mode_from_index(next));
+  plant_->set_mode(mode_from_index(next));
 }
 
 void SrparSimBackend::measure() {
-  const Measured now{plant_.motor_angle(),
-                     pot_.calibration().deflection_to_voltage(plant_.spring_deflection()) +
+  const Measured now{plant_->motor_angle(),
+                     pot_.calibration().deflection_to_voltage(plant_->spring_deflection()) +
                          options_.potentiometer_noise * noise_(rng_),
-                     plant_.motor_velocity(), plant_.current() * plant_.platform().torque_constant,
-                     plant_.current()};
+                     plant_->drive_measured_velocity(),
+                     plant_->current() * plant_->platform().torque_constant, plant_->current()};
   const Measured& m = (options_.measurement_delay == 1 && have_previous_) ? previous_ : now;
   const std::uint64_t stamp =
       (options_.measurement_delay == 1 && have_previous_) ? sample_ - 1 : sample_;
@@ -69,39 +88,46 @@ void SrparSimBackend::measure() {
   previous_ = now;
   have_previous_ = true;
   truth_.sample = sample_;
-  truth_.spring_force = plant_.spring_force();
-  truth_.angle = plant_.ankle_angle();
-  truth_.velocity = plant_.ankle_velocity();
-  truth_.motor_velocity = plant_.motor_velocity();
-  truth_.current = plant_.current();
-  truth_.max_abs_current = plant_.max_abs_current();
-  truth_.current_limited = plant_.current_limited();
-  truth_.patient_mode = static_cast<std::uint8_t>(plant_.mode());
+  truth_.spring_force = plant_->spring_force();
+  truth_.angle = plant_->ankle_angle();
+  truth_.velocity = plant_->ankle_velocity();
+  truth_.motor_velocity = plant_->motor_velocity();
+  truth_.current = plant_->current();
+  truth_.max_abs_current = plant_->max_abs_current();
+  truth_.current_limited = plant_->current_limited();
+  truth_.current_limited_fraction = plant_->current_limited_fraction();
+  truth_.i2t_load = plant_->i2t_load();
+  truth_.patient_mode = static_cast<std::uint8_t>(plant_->mode());
   truth_.disturbance_torque = tau_h_;
 }
 
 HalStatus SrparSimBackend::sync() {
   const DriveState state = drive_.power_state();
   double command = 0.0;
-  SrparPlant::PowerStage stage = SrparPlant::PowerStage::kOff;
+  PowerStage stage = PowerStage::kOff;
   if (state == DriveState::kEnabled) {
-    command = drive_.applied_command();
-    stage = SrparPlant::PowerStage::kVelocityLoop;
+    // The command written `command_delay` samples ago (CANopen: applied at the next SYNC).
+    std::copy_backward(commands_.begin(), commands_.end() - 1, commands_.end());
+    commands_[0] = drive_.applied_command();
+    command = commands_[static_cast<std::size_t>(options_.command_delay)];
+    stage = PowerStage::kVelocityLoop;
   } else if (state == DriveState::kQuickStopActive) {
+    commands_.fill(0.0);  // a command in flight is dropped: the drive's own ramp takes over
     // Quick stop: the setpoint ramps from the speed at entry to zero, then holds zero.
     if (last_state_ != DriveState::kQuickStopActive) {
-      quick_stop_velocity_ = plant_.motor_velocity();
+      quick_stop_velocity_ = plant_->motor_velocity();
     }
-    const double dv = plant_.platform().drive.quick_stop_deceleration * plant_.sample_time();
+    const double dv = plant_->platform().drive.quick_stop_deceleration * plant_->sample_time();
     quick_stop_velocity_ = std::abs(quick_stop_velocity_) <= dv
                                ? 0.0
                                : quick_stop_velocity_ - std::copysign(dv, quick_stop_velocity_);
     command = quick_stop_velocity_;
-    stage = SrparPlant::PowerStage::kVelocityLoop;
+    stage = PowerStage::kVelocityLoop;
   }
+  if (state == DriveState::kDisabled || state == DriveState::kFault) commands_.fill(0.0);
   last_state_ = state;
   tau_h_ = options_.disturbance_torque.value_at(time());
-  plant_.step(command, tau_h_, stage);
+  plant_->step(command, tau_h_, stage);
   ++sample_;
   update_mode();
   measure();

@@ -42,8 +42,18 @@ struct ModeSwitching {
   double markov_period = 0.0;
 };
 
+/// Which drive the simulated SRPAR has.
+enum class SimDriveModel : std::uint8_t {
+  kPaper,  ///< Table 1's velocity PI in SI, continuous, no current loop (Eq. 3): the paper's
+  kRig,    ///< a real EPOS: winding, current and velocity loops at their rates, I2t, supply
+};
+
 /// Options of the simulated-plant backend.
 struct SimOptions {
+  SimDriveModel drive_model = SimDriveModel::kPaper;  ///< SRPAR only
+  /// Samples between a command's write and the drive applying it: 1 on CANopen (the drive
+  /// samples at SYNC k and applies the RPDO at SYNC k+1); 0 is the paper's idealization.
+  int command_delay = 0;
   std::uint64_t seed = 0;
   int substeps = 0;                  ///< integration sub-steps per sample
   ModeSwitching mode_switching;      ///< SRPAR only

@@ -15,6 +15,27 @@ struct EposVelocityLoop {
   double quick_stop_deceleration = 0.0;  ///< ramp of the quick-stop [rad/s^2]
 };
 
+/// The motor's winding, from its data sheet: what the rig-like simulation of the drive needs.
+struct MotorWinding {
+  double resistance = 0.0;             ///< R, terminal resistance [ohm]
+  double inductance = 0.0;             ///< L, terminal inductance [H]
+  double rated_current = 0.0;          ///< max continuous current [A] (the I2t fold-back level)
+  double thermal_time_constant = 0.0;  ///< of the winding [s]
+};
+
+/// The drive's own current and velocity loops as a real EPOS runs them (not Table 1's
+/// idealization): sampled at their own rates, on the encoder's counts, with the supply limit.
+struct RigDriveLoops {
+  double supply_voltage = 0.0;      ///< [V]
+  double current_loop_rate = 0.0;   ///< [Hz], a whole multiple of the velocity loop's
+  double velocity_loop_rate = 0.0;  ///< [Hz], a whole multiple of the control loop's
+  double current_kp = 0.0;          ///< [V/A]
+  double current_ki = 0.0;          ///< [V/(A s)]
+  double velocity_kp = 0.0;         ///< [A/(rad/s)]
+  double velocity_ki = 0.0;         ///< [A/rad]
+  double velocity_filter = 0.0;     ///< cut-off of the measured velocity's low-pass [Hz]
+};
+
 /// Incremental motor encoder.
 struct EncoderSpec {
   long long counts_per_rev = 0;  ///< quadrature counts per motor revolution
@@ -52,7 +73,9 @@ struct SrparPlatform {
   double platform_inertia = 0.0;  ///< J_plat [kg m^2]
   double platform_damping = 0.0;  ///< C_plat [N m s/rad]
 
-  EposVelocityLoop drive;
+  MotorWinding winding;
+  EposVelocityLoop drive;   ///< Table 1's velocity PI (the paper's idealized drive)
+  RigDriveLoops rig_drive;  ///< the drive's loops as the rig runs them
   EncoderSpec motor_encoder;
   PotentiometerSpec spring_potentiometer;
 

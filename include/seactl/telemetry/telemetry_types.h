@@ -19,17 +19,20 @@ struct CycleSample {
   std::uint64_t cycle = 0;
   std::uint8_t mode = 0;  ///< the controller's Markov mode (1 fixed, 2 resistive, 3 passive)
   std::uint8_t supervisor_state = 0;
-  std::uint32_t fault_flags = 0;     ///< bit set of FaultFlag
-  double force_reference = 0.0;      ///< F_d [N] (SRPAR) or desired torque [N m]
-  double spring_force = 0.0;         ///< measured F_s [N] (SRPAR) or spring torque [N m]
-  double ankle_angle = 0.0;          ///< phi_l [rad] (SRPAR) or link angle q [rad]
-  double ankle_velocity = 0.0;       ///< [rad/s]
-  double desired_angle = 0.0;        ///< [rad]
-  double motor_angle = 0.0;          ///< [rad]
-  double motor_velocity = 0.0;       ///< [rad/s], as the drive reports it
-  double command = 0.0;              ///< what was written to the drive [rad/s] or [N m]
-  std::int32_t wake_latency_ns = 0;  ///< this cycle's wake-up latency
-  std::int32_t compute_ns = 0;       ///< this cycle's compute time
+  std::uint32_t fault_flags = 0;       ///< bit set of FaultFlag
+  double force_reference = 0.0;        ///< F_d [N] (SRPAR) or desired torque [N m]
+  double spring_force = 0.0;           ///< measured F_s [N] (SRPAR) or spring torque [N m]
+  double ankle_angle = 0.0;            ///< phi_l [rad] (SRPAR) or link angle q [rad]
+  double ankle_velocity = 0.0;         ///< [rad/s]
+  double desired_angle = 0.0;          ///< [rad]
+  double motor_angle = 0.0;            ///< [rad]
+  double motor_velocity = 0.0;         ///< [rad/s], as the drive reports it
+  double command = 0.0;                ///< what was written to the drive [rad/s] or [N m]
+  double motor_current = 0.0;          ///< [A], as the drive reports it
+  double potentiometer_voltage = 0.0;  ///< raw [V] at the ADC (SRPAR; 0 without one)
+  std::int64_t encoder_counts = 0;     ///< raw motor encoder counts since activation
+  std::int32_t wake_latency_ns = 0;    ///< this cycle's wake-up latency
+  std::int32_t compute_ns = 0;         ///< this cycle's compute time
 };
 
 /// Latency percentiles of one quantity [ns].

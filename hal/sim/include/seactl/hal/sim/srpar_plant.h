@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "seactl/hal/sim/srpar_physics.h"
 #include "seactl/model/operation_mode.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_platform.h"
@@ -28,17 +29,13 @@ namespace seactl::hal::sim {
 /// any h; only the instant of entering or leaving saturation is resolved to h.
 ///
 /// Pinocchio-style: the constructor precomputes everything, step() allocates nothing.
-class SrparPlant {
+class SrparPlant final : public SrparPhysics {
  public:
   static constexpr int kStates = 5;
   static constexpr int kInputs = 3;
   using State = Eigen::Matrix<double, kStates, 1>;
 
-  /// How the drive's power stage behaves this sample.
-  enum class PowerStage : std::uint8_t {
-    kVelocityLoop,  ///< the EPOS PI regulates the motor velocity to the command
-    kOff,           ///< no current (disabled or faulted); the PI integrator is cleared
-  };
+  using PowerStage = sim::PowerStage;
 
   SrparPlant(const SrparPlatform& platform, const Patient& patient, int substeps);
 
@@ -48,28 +45,28 @@ class SrparPlant {
 
   /// The mode's ankle parameters take effect from the next step; positions and velocities carry
   /// over (the patient changes, the platform does not jump).
-  void set_mode(OperationMode mode) { mode_ = mode; }
-  OperationMode mode() const { return mode_; }
+  void set_mode(OperationMode mode) override { mode_ = mode; }
+  OperationMode mode() const override { return mode_; }
 
   /// Advances one sample T_s with the velocity command and the patient torque held.
-  void step(double velocity_command, double patient_torque, PowerStage stage);
+  void step(double velocity_command, double patient_torque, PowerStage stage) override;
 
   // Ground truth.
-  double spring_force() const;                 ///< F_s [N]
-  double spring_deflection() const;            ///< X_w - X_l [m]
-  double motor_angle() const;                  ///< phi_m [rad]
-  double motor_velocity() const;               ///< w_m [rad/s]
-  double ankle_angle() const;                  ///< phi_l [rad]
-  double ankle_velocity() const;               ///< w_l [rad/s]
-  double current() const { return current_; }  ///< current of the last sub-step [A]
+  double spring_force() const override;
+  double spring_deflection() const override;
+  double motor_angle() const override;
+  double motor_velocity() const override;
+  double ankle_angle() const override;
+  double ankle_velocity() const override;
+  double current() const override { return current_; }  ///< of the last sub-step [A]
   /// max |i| over the sub-steps of the last step() [A]
-  double max_abs_current() const { return max_abs_current_; }
-  bool current_limited() const { return limited_; }
+  double max_abs_current() const override { return max_abs_current_; }
+  double current_limited_fraction() const override { return limited_fraction_; }
   /// Mechanical energy: kinetic of both masses + spring + ankle stiffness [J].
   double mechanical_energy() const;
 
-  double sample_time() const { return ts_; }
-  const SrparPlatform& platform() const { return platform_; }
+  double sample_time() const override { return ts_; }
+  const SrparPlatform& platform() const override { return platform_; }
 
  private:
   struct Discrete {
@@ -92,7 +89,7 @@ class SrparPlant {
   State x_ = State::Zero();
   double current_ = 0.0;
   double max_abs_current_ = 0.0;
-  bool limited_ = false;
+  double limited_fraction_ = 0.0;
 };
 
 }  // namespace seactl::hal::sim

@@ -2,19 +2,21 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <random>
 
 #include "seactl/config/rig_config.h"
 #include "seactl/hal/hardware_backend.h"
 #include "seactl/hal/sim/sim_drive.h"
 #include "seactl/hal/sim/sim_sensors.h"
-#include "seactl/hal/sim/srpar_plant.h"
+#include "seactl/hal/sim/srpar_physics.h"
 
 namespace seactl::hal::sim {
 
 /// The SRPAR as the loop sees it, simulated: an EPOS-like velocity drive, the motor encoder and
-/// the spring potentiometer, over SrparPlant; the patient switches operation modes by a schedule
-/// or by the Markov chain of Eq. 36 and applies tau_h. Deterministic for a given seed.
+/// the spring potentiometer, over the SRPAR physics with the drive model the options name (the
+/// paper's SrparPlant or the rig-like SrparRigPlant); the patient switches operation modes by a
+/// schedule or by the Markov chain of Eq. 36 and applies tau_h. Deterministic for a given seed.
 class SrparSimBackend final : public HardwareBackend {
  public:
   SrparSimBackend(const config::SrparRig& rig, const config::SimOptions& options);
@@ -28,11 +30,11 @@ class SrparSimBackend final : public HardwareBackend {
 
   // Simulation side: truth and fault injection, for tests and run reports.
   SimDrive& sim_drive() { return drive_; }
-  const SrparPlant& plant() const { return plant_; }
-  SrparPlant& plant() { return plant_; }
+  const SrparPhysics& plant() const { return *plant_; }
+  SrparPhysics& plant() { return *plant_; }
   std::uint64_t sample() const { return sample_; }
-  double time() const { return static_cast<double>(sample_) * plant_.sample_time(); }
-  OperationMode mode() const { return plant_.mode(); }
+  double time() const { return static_cast<double>(sample_) * plant_->sample_time(); }
+  OperationMode mode() const { return plant_->mode(); }
   double patient_torque() const { return tau_h_; }
 
  private:
@@ -42,7 +44,7 @@ class SrparSimBackend final : public HardwareBackend {
   config::SimOptions options_;
   config::ModeSwitching switching_;
   Eigen::Matrix3d transition_;
-  SrparPlant plant_;
+  std::unique_ptr<SrparPhysics> plant_;
   SimDrive drive_;
   SimEncoder encoder_;
   SimPotentiometer pot_;
@@ -56,6 +58,7 @@ class SrparSimBackend final : public HardwareBackend {
   double tau_h_ = 0.0;
   double quick_stop_velocity_ = 0.0;
   DriveState last_state_ = DriveState::kDisabled;
+  std::array<double, 3> commands_{};  ///< the last command_delay + 1 commands written
 
   // One-sample measurement delay: what the sensors saw at the previous sample.
   struct Measured {
