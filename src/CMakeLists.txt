@@ -2,11 +2,13 @@
 # rig loop and its supervisor. It includes no HAL backend: the loop sees HAL interfaces only.
 add_library(seactl_core
   config/config_node.cpp
+  config/input_file.cpp
   config/srpar_platform.cpp
   config/patient.cpp
   config/rotary_joint.cpp
   config/urdf_model.cpp
   config/run_config.cpp
+  config/telemetry_url.cpp
   config/rrdmjls_design_config.cpp
   config/rrdmjls_gain_table_file.cpp
   config/discrete_filter_file.cpp

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "seactl/config/input_file.h"
+
 namespace seactl::config {
 namespace {
 
@@ -46,12 +48,7 @@ std::string Range::describe() const {
 }
 
 Node Node::load_file(const std::filesystem::path& path) {
-  const std::string label = path.lexically_normal().string();
-  std::ifstream in(path);
-  if (!in) throw ConfigError(label, "", "cannot open the file (does it exist?)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse(buffer.str(), label);
+  return parse(read_input_file(path, "file"), path.lexically_normal().string());
 }
 
 Node Node::parse(const std::string& text, const std::string& file_label) {
@@ -143,6 +140,12 @@ std::size_t Node::size() const {
 void Node::expect_keys(std::initializer_list<std::string_view> allowed) const {
   expect_map();
   for (const auto& kv : yaml_) {
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(file_, path_,
+                        "expected every key of this mapping to be a plain word, got a " +
+                            std::string(kv.first.IsSequence() ? "list" : "mapping") + " as a key" +
+                            Node(kv.first, file_, "").location());
+    }
     const std::string key = kv.first.as<std::string>();
     bool ok = false;
     for (auto a : allowed) ok = ok || (a == key);

@@ -6,11 +6,13 @@
 #include <sstream>
 
 #include "seactl/config/discrete_filter_file.h"
+#include "seactl/config/input_file.h"
 #include "seactl/config/patient.h"
 #include "seactl/config/rotary_joint.h"
 #include "seactl/config/rrdmjls_design_config.h"
 #include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/config/srpar_platform.h"
+#include "seactl/config/telemetry_url.h"
 #include "seactl/config/urdf_model.h"
 
 namespace seactl::config {
@@ -244,7 +246,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   const Node loop = root.at("loop");
   loop.expect_keys({"rate", "duration", "clock", "realtime", "overrun"});
   rc.loop.rate_hz = loop.number("rate", Range::closed(1.0, 20000.0, "Hz"));
-  rc.loop.duration = loop.number("duration", Range::positive("s"));
+  // At most 30 days: a run longer than that is a mistake, and its cycle count stays exact.
+  rc.loop.duration = loop.number("duration", Range{0.0, 30.0 * 86400.0, false, true, "s"});
   rc.loop.clock = loop.choice<ClockKind>(
       "clock", {{"realtime", ClockKind::kRealtime}, {"simulated", ClockKind::kSimulated}});
   const Node rt = loop.at("realtime");
@@ -271,11 +274,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   tel.expect_keys({"enabled", "url", "channel_prefix", "accept_commands"});
   rc.telemetry.enabled = tel.boolean("enabled");
   rc.telemetry.url = tel.string("url");
-  const std::string& url = rc.telemetry.url;
-  if (!(url.starts_with("udpm://") || url.starts_with("file://") || url.starts_with("memq://"))) {
-    tel.at("url").fail_expected("an LCM URL (udpm://..., file://..., memq://)");
-  }
   rc.telemetry.channel_prefix = tel.string("channel_prefix");
+  validate_channel_prefix(tel.at("channel_prefix"));
   rc.telemetry.accept_commands = tel.boolean("accept_commands");
   if (rc.telemetry.accept_commands) {
     tel.at("accept_commands")
@@ -340,11 +340,10 @@ RunConfig load_run_config(const std::filesystem::path& file) {
                                    patient_file ? &*patient_file : nullptr, platform_ts);
 
   InputsHash hash;
-  const auto add_file = [&hash](const std::filesystem::path& f) {
-    std::ifstream in(f);
-    std::stringstream text;
-    text << in.rdbuf();
-    hash.add(text.str());
+  std::vector<std::filesystem::path> inputs;
+  const auto add_file = [&hash, &inputs](const std::filesystem::path& f) {
+    hash.add(read_input_file(f, "file"));
+    inputs.push_back(f);
   };
   add_file(file);
   if (rc.srpar) {
@@ -358,6 +357,9 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   }
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);
+  if (!rc.controller.rrdmjls_design.empty()) inputs.push_back(rc.controller.rrdmjls_design);
+  // The URL last: it may not point at any of the files read above.
+  validate_telemetry_url(tel.at("url"), inputs);
   rc.config_hash = hash_string(hash.value());
   return rc;
 }

@@ -3,20 +3,59 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
-#include <fstream>
-#include <sstream>
+#include <algorithm>
 
 #include "seactl/config/config_error.h"
+#include "seactl/config/input_file.h"
 
 namespace seactl::config {
+namespace {
+
+constexpr int kMaxUrdfDepth = 64;
+
+/// The deepest element nesting of an XML text, by a scan of its tags (comments, declarations
+/// and CDATA skipped; self-closing tags do not nest). Stops counting once past the limit.
+int xml_nesting_depth(const std::string& s) {
+  int depth = 0, deepest = 0;
+  for (std::size_t i = s.find('<'); i != std::string::npos && deepest <= kMaxUrdfDepth;
+       i = s.find('<', i + 1)) {
+    if (s.compare(i, 4, "<!--") == 0) {
+      i = s.find("-->", i);
+      if (i == std::string::npos) break;
+      continue;
+    }
+    if (s.compare(i, 9, "<![CDATA[") == 0) {
+      i = s.find("]]>", i);
+      if (i == std::string::npos) break;
+      continue;
+    }
+    if (i + 1 < s.size() && (s[i + 1] == '?' || s[i + 1] == '!')) continue;
+    const std::size_t close = s.find('>', i);
+    if (close == std::string::npos) break;
+    if (i + 1 < s.size() && s[i + 1] == '/') {
+      --depth;
+    } else if (s[close - 1] != '/') {
+      deepest = std::max(deepest, ++depth);
+    }
+    i = close;
+  }
+  return deepest;
+}
+
+}  // namespace
 
 UrdfJoint load_urdf_joint(const std::filesystem::path& file, const std::string& joint_name) {
   const std::string label = file.lexically_normal().string();
-  std::ifstream in(file);
-  if (!in) throw ConfigError(label, "", "cannot open the URDF file (does it exist?)");
-  std::stringstream text;
-  text << in.rdbuf();
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  const std::string text = read_input_file(file, "URDF file");
+  // The XML parser recurses per element: a deeply nested file would overflow its stack. A
+  // robot's URDF nests a handful of levels; refuse anything beyond kMaxUrdfDepth before parsing.
+  const int depth = xml_nesting_depth(text);
+  if (depth > kMaxUrdfDepth) {
+    throw ConfigError(label, "",
+                      "expected XML nested at most " + std::to_string(kMaxUrdfDepth) +
+                          " elements deep, got " + std::to_string(depth));
+  }
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   if (!model) throw ConfigError(label, "", "not a valid URDF (urdfdom could not parse it)");
 
   const urdf::JointConstSharedPtr joint = model->getJoint(joint_name);

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+namespace seactl::config {
+
+/// The largest input file seactl reads (a run file, a platform, a patient, a gain table, a
+/// filter, a URDF): far above any real one, small enough that a wrong path (a device, a log)
+/// cannot exhaust memory.
+inline constexpr std::uintmax_t kMaxInputFileBytes = 1 << 20;
+
+/// The text of an input file. It must exist and be a regular file (a FIFO would block, a
+/// device such as /dev/zero would never end, a directory is not a file) of at most
+/// kMaxInputFileBytes; anything else is a ConfigError naming the file and what was expected.
+/// `what` names the kind of file in the message ("run file", "URDF").
+std::string read_input_file(const std::filesystem::path& path, const std::string& what);
+
+}  // namespace seactl::config

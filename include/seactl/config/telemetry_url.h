@@ -1,0 +1,27 @@
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "seactl/config/config_node.h"
+
+namespace seactl::config {
+
+/// The longest channel prefix: LCM refuses channel names above 63 characters, and the longest
+/// channel is the prefix + "STATUS".
+inline constexpr std::size_t kMaxChannelPrefix = 63 - 6;
+
+/// Checks a telemetry URL before anything moves, so that what `run` would refuse, `check-config`
+/// refuses first:
+///   udpm://A.B.C.D:PORT[?ttl=N]  an IPv4 multicast group (224.0.0.0/4), a port in 1-65535,
+///                                a TTL in 0-255;
+///   file://PATH?mode=w           a log to write (relative paths from the working directory),
+///                                not an input file of the run, not a device or a directory;
+///   memq://                      in-process (tests).
+/// `inputs`: every file the run reads. Raises a ConfigError at `url`.
+void validate_telemetry_url(const Node& url, const std::vector<std::filesystem::path>& inputs);
+
+/// The channel prefix: letters, digits and '_', at most kMaxChannelPrefix characters.
+void validate_channel_prefix(const Node& prefix);
+
+}  // namespace seactl::config

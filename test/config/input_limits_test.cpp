@@ -1,0 +1,139 @@
+// What a file can do to seactl: only regular files of bounded size are read, a URDF's nesting is
+// bounded before it is parsed, keys are plain words, and the telemetry URL cannot point at an
+// input of the run or outside the multicast range. Each is a named ConfigError at load, so
+// check-config refuses what run would.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <string>
+
+#include "../support/config_sandbox.h"
+#include "seactl/config/input_file.h"
+#include "seactl/config/run_config.h"
+
+namespace seactl::config {
+namespace {
+
+/// Loads `run` and expects a ConfigError whose message names `file` and contains `says`.
+void expect_refused(const std::filesystem::path& run, const std::string& file,
+                    const std::string& says, const std::string& key = "") {
+  try {
+    load_run_config(run);
+    FAIL() << "loaded without an error; expected: " << says;
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file), std::string::npos) << what;
+    EXPECT_NE(what.find(says), std::string::npos) << what;
+    if (!key.empty()) {
+      EXPECT_EQ(e.key_path(), key) << what;
+    }
+  }
+}
+
+TEST(InputFiles, AFifoADeviceAndADirectoryAreRefusedNotRead) {
+  // A FIFO would block the loader forever; /dev/zero would never end; a directory is no file.
+  for (const std::string& target :
+       {std::string("gains_fifo.yaml"), std::string("/dev/zero"), std::string("patients")}) {
+    test::ConfigSandbox b2;
+    if (target == "gains_fifo.yaml") {
+      ASSERT_EQ(mkfifo(b2.path("srpar/gains_fifo.yaml").c_str(), 0600), 0);
+    }
+    b2.replace("srpar/run_default.yaml", "gains: gains_rrdmjls.yaml", "gains: " + target);
+    expect_refused(b2.path("srpar/run_default.yaml"), target == "/dev/zero" ? "/dev/zero" : target,
+                   "to be a regular file");
+  }
+}
+
+TEST(InputFiles, AnOversizedFileIsRefused) {
+  test::ConfigSandbox box;
+  std::string big = box.read("srpar/patients/table1_subject.yaml");
+  big += "\n#" + std::string(kMaxInputFileBytes, 'x') + "\n";
+  box.write("srpar/patients/table1_subject.yaml", big);
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "table1_subject.yaml", "of at most");
+}
+
+TEST(InputFiles, AKeyThatIsAListOrAMapIsANamedError) {
+  for (const char* key : {"? [a, b]\n  : 1\n", "? {a: 1}\n  : 1\n"}) {
+    test::ConfigSandbox box;
+    box.replace("srpar/run_open_loop.yaml", "telemetry:\n", std::string("telemetry:\n  ") + key);
+    expect_refused(box.path("srpar/run_open_loop.yaml"), "run_open_loop.yaml", "to be a plain word",
+                   "telemetry");
+  }
+}
+
+TEST(InputFiles, ADeeplyNestedUrdfIsRefusedBeforeTheParserRecurses) {
+  // 50,000 levels overflowed the XML parser's stack; the depth is checked on the text first.
+  test::ConfigSandbox box;
+  std::string urdf = box.read("urdf/srpar.urdf");
+  std::string deep;
+  for (int i = 0; i < 50000; ++i) deep += "<x>";
+  for (int i = 0; i < 50000; ++i) deep += "</x>";
+  urdf.replace(urdf.find("<link name=\"base_link\"/>"), 0, deep);
+  box.write("urdf/srpar.urdf", urdf);
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf",
+                 "nested at most 64 elements deep");
+}
+
+TEST(InputFiles, AShallowUrdfStillLoads) {
+  // The depth scan does not refuse what the shipped files do (comments, declarations, closing
+  // and self-closing tags).
+  test::ConfigSandbox box;
+  EXPECT_NO_THROW(load_run_config(box.path("srpar/run_open_loop.yaml")));
+  EXPECT_NO_THROW(load_run_config(box.path("fourbythree/run_default.yaml")));
+}
+
+struct BadUrl {
+  const char* url;
+  const char* says;
+};
+
+class TelemetryUrl : public ::testing::TestWithParam<BadUrl> {};
+
+TEST_P(TelemetryUrl, IsRefusedAtLoad) {
+  test::ConfigSandbox box;
+  box.replace("srpar/run_default.yaml", "\"file://build/seactl_run.lcmlog?mode=w\"",
+              std::string("\"") + GetParam().url + "\"");
+  expect_refused(box.path("srpar/run_default.yaml"), "run_default.yaml", GetParam().says,
+                 "telemetry.url");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Bad, TelemetryUrl,
+    ::testing::Values(BadUrl{"file:///dev/full?mode=w", "not a directory, device or FIFO"},
+                      BadUrl{"file://build/x.lcmlog?mode=r", "mode=w"},
+                      BadUrl{"file://build/x.lcmlog", "mode=w"},
+                      BadUrl{"udpm://999.1.2.3:7667", "multicast group"},
+                      BadUrl{"udpm://127.0.0.1:7667", "multicast group"},
+                      BadUrl{"udpm://239.255.76.67:0", "multicast group"},
+                      BadUrl{"udpm://239.255.76.67:7667?ttl=999", "multicast group"},
+                      BadUrl{"udpm://239.255.76.67", "multicast group"},
+                      BadUrl{"tcp://x", "an LCM URL"}),
+    [](const auto& p) { return "case" + std::to_string(p.index); });
+
+TEST(TelemetryUrlGains, TheRunsOwnGainTableCannotBeItsLog) {
+  // file://config/srpar/gains_rrdmjls.yaml?mode=w would overwrite the table the run reads.
+  test::ConfigSandbox box;
+  const std::string gains = box.path("srpar/gains_rrdmjls.yaml").string();
+  box.replace("srpar/run_default.yaml", "\"file://build/seactl_run.lcmlog?mode=w\"",
+              "\"file://" + gains + "?mode=w\"");
+  expect_refused(box.path("srpar/run_default.yaml"), "run_default.yaml",
+                 "not one of the run's input files", "telemetry.url");
+}
+
+TEST(TelemetryUrlGains, AChannelPrefixLcmWouldRefuseIsRefusedAtLoad) {
+  test::ConfigSandbox box;
+  box.replace("srpar/run_default.yaml", "channel_prefix: SEACTL_",
+              "channel_prefix: " + std::string(60, 'A'));
+  expect_refused(box.path("srpar/run_default.yaml"), "run_default.yaml", "at most 57 characters",
+                 "telemetry.channel_prefix");
+}
+
+TEST(TelemetryUrlGains, ADurationBeyondThirtyDaysIsRefused) {
+  test::ConfigSandbox box;
+  box.replace("srpar/run_default.yaml", "duration: 10.0", "duration: 1e308");
+  expect_refused(box.path("srpar/run_default.yaml"), "run_default.yaml", "2592000",
+                 "loop.duration");
+}
+
+}  // namespace
+}  // namespace seactl::config
