@@ -47,8 +47,13 @@ ip -n "$ns" route add 224.0.0.0/4 dev lo
 in_ns() { ip netns exec "$ns" "$@"; }
 
 log="$work/udpm.lcmlog"
+# The receiver's socket buffer: the kernel's default (rmem_default, ~208 KB, about a second of
+# samples) overflows when the logger is starved of CPU for a moment on a loaded machine. LCM's
+# recv_buf_size asks for 4 MiB (capped by net.core.rmem_max, which is global, not per namespace:
+# the rig-PC guide raises it).
+logger_url="$url&recv_buf_size=4194304"
 # Not via in_ns: $! must be lcm-logger itself (ip netns exec execs it) to receive the SIGINT.
-ip netns exec "$ns" lcm-logger -q -f "--lcm-url=$url" "$log" >"$work/logger.out" 2>&1 &
+ip netns exec "$ns" lcm-logger -q -f "--lcm-url=$logger_url" "$log" >"$work/logger.out" 2>&1 &
 logger_pid=$!
 # Let the logger join the group before the first sample (it creates the log file at start).
 for _ in $(seq 50); do
