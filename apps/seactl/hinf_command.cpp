@@ -2,6 +2,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <optional>
 
@@ -64,7 +65,14 @@ int design_hinf(const Args& args) {
         "partial-fraction ZOH of K_c(s): worst relative error %.2e\n",
         c.name.c_str(), static_cast<long>(disc.a.rows()), ts, max_pole, dc_check, worst);
   }
-  return write_output_file(args.out, config::discrete_filter_yaml(c, disc, ts), args.json);
+  // The filter names its source relative to itself, so the pair can move together.
+  std::error_code ec;
+  const std::filesystem::path base = args.out.empty()
+                                         ? std::filesystem::current_path(ec)
+                                         : std::filesystem::absolute(args.out, ec).parent_path();
+  const std::string source =
+      std::filesystem::proximate(std::filesystem::absolute(args.config, ec), base, ec).string();
+  return write_output_file(args.out, config::discrete_filter_yaml(c, source, disc, ts), args.json);
 }
 
 }  // namespace seactl::apps

@@ -13,7 +13,8 @@ inline int write_output_file(const std::string& path, const std::string& text, b
   if (path.empty()) return kExitOk;
   std::ofstream out(path);
   out << text;
-  if (!out) {
+  out.close();  // a full disk or /dev/full fails here, at the flush
+  if (out.fail()) {
     std::fprintf(stderr, "seactl: cannot write %s\n", path.c_str());
     return kExitBadInput;
   }

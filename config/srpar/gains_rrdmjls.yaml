@@ -1,7 +1,9 @@
 # RR-DMJLS gain table, written by `seactl design rrdmjls` from design_rrdmjls.yaml.
-# Do not edit: the runtime recomputes the hash of its own design inputs and refuses a
-# table that does not match. Rows: u = K x, x = [x_1, F_s, phi_m, phi_l, x_int].
+# Do not edit: the runtime recomputes the hash of its own design inputs and the digest
+# of this file's content, and refuses a table that matches neither.
+# Rows: u = K x, x = [x_1, F_s, phi_m, phi_l, x_int].
 kind: rrdmjls_gain_table
+content_hash: "fnv1a64:3be499b3294c31df"
 inputs_hash: "fnv1a64:1d562ed4b26e27d4"
 reading: velocity_source   # x_1 = -K_s J w_l
 gains:

@@ -1,9 +1,12 @@
 # Discrete H-infinity force filter, written by `seactl design hinf --c2d` from the
 # continuous controller 'hinf_paper' (design plant: eq48_printed) by exact
 # zero-order hold in double precision on a balanced realization. Force error [N] in,
-# motor velocity command [rad/s] out.
+# motor velocity command [rad/s] out. Do not edit: the runtime checks the digest of
+# this content and that the source file still has the hash recorded here.
 kind: discrete_filter
 name: hinf_paper
+content_hash: "fnv1a64:cb64377b9078d902"
+source: hinf_paper.yaml
 source_hash: "fnv1a64:0c350aee71ba4699"
 sample_time: 0.001
 output_limit: 523.60000000000002

@@ -45,15 +45,42 @@ std::string continuous_controller_hash(const ContinuousControllerFile& c) {
   return hash_string(h.value());
 }
 
-std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateSpace& d,
-                                 double ts) {
+namespace {
+
+/// The digest of what the runtime takes from a filter file: every number and word, in order.
+std::string filter_content_hash(const std::string& name, const std::string& source,
+                                const std::string& source_hash, double ts, double limit,
+                                const StateSpace& d) {
+  InputsHash h;
+  h.add(std::string("discrete_filter"));
+  h.add(name);
+  h.add(source);
+  h.add(source_hash);
+  h.add(ts);
+  h.add(limit);
+  h.add(Eigen::MatrixXd(d.a));
+  h.add(Eigen::MatrixXd(d.b));
+  h.add(Eigen::MatrixXd(d.c));
+  h.add(d.d);
+  return hash_string(h.value());
+}
+
+}  // namespace
+
+std::string discrete_filter_yaml(const ContinuousControllerFile& c, const std::string& source,
+                                 const StateSpace& d, double ts) {
   std::ostringstream os;
   os << "# Discrete H-infinity force filter, written by `seactl design hinf --c2d` from the\n"
      << "# continuous controller '" << c.name << "' (design plant: " << c.plant << ") by exact\n"
      << "# zero-order hold in double precision on a balanced realization. Force error [N] in,\n"
-     << "# motor velocity command [rad/s] out.\n";
+     << "# motor velocity command [rad/s] out. Do not edit: the runtime checks the digest of\n"
+     << "# this content and that the source file still has the hash recorded here.\n";
+  const std::string source_hash = continuous_controller_hash(c);
   os << "kind: discrete_filter\nname: " << c.name << "\n";
-  os << "source_hash: \"" << continuous_controller_hash(c) << "\"\n";
+  os << "content_hash: \""
+     << filter_content_hash(c.name, source, source_hash, ts, c.output_limit, d) << "\"\n";
+  os << "source: " << source << "\n";
+  os << "source_hash: \"" << source_hash << "\"\n";
   os << "sample_time: " << exact_text(ts) << "\n";
   os << "output_limit: " << exact_text(c.output_limit) << "\n";
   os << "a:\n";
@@ -72,8 +99,8 @@ std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateS
 
 DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, double ts) {
   const Node root = Node::load_file(file);
-  root.expect_keys(
-      {"kind", "name", "source_hash", "sample_time", "output_limit", "a", "b", "c", "d"});
+  root.expect_keys({"kind", "name", "content_hash", "source", "source_hash", "sample_time",
+                    "output_limit", "a", "b", "c", "d"});
   root.choice("kind", {"discrete_filter"});
   DiscreteFilterFile f;
   f.name = root.string("name");
@@ -108,6 +135,24 @@ DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, doubl
     const DiscreteFilter check(f.model, f.output_limit);
   } catch (const std::invalid_argument& e) {
     root.fail(std::string(e.what()) + " (re-run seactl design hinf --c2d)");
+  }
+  // Last: the file is what the design wrote, and its source has not changed since.
+  const std::string source = root.string("source");
+  const std::string digest =
+      filter_content_hash(f.name, source, f.source_hash, f.sample_time, f.output_limit, f.model);
+  if (root.string("content_hash") != digest) {
+    root.at("content_hash")
+        .fail(
+            "the filter was edited after `seactl design hinf --c2d` wrote it (its content "
+            "digest is " +
+            digest + "): discretize again rather than editing it");
+  }
+  const ContinuousControllerFile src = load_continuous_controller(root.path("source"));
+  if (continuous_controller_hash(src) != f.source_hash) {
+    root.at("source_hash")
+        .fail("the source controller " + root.path("source").lexically_normal().string() +
+              " is not the one this filter was made from (its hash is " +
+              continuous_controller_hash(src) + "): run `seactl design hinf --c2d` again");
   }
   return f;
 }

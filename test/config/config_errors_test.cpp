@@ -111,6 +111,24 @@ const Mistake kMistakes[] = {
      "c: [-0.00017571458839887191]\nd: 0.62138681242899996",
      "c: [0.00017571458839887191]\nd: -0.62138681242899996", "srpar/run_hinf.yaml",
      "srpar/hinf_synthesized_1khz.yaml", "", "low-frequency gain must be positive"},
+    // Integrity: a gain table or a filter is what its design command wrote, or it is refused.
+    {"negated integral gain", "srpar/gains_rrdmjls.yaml", "75.008431703204039",
+     "-75.008431703204039", "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "content_hash",
+     "edited after `seactl design rrdmjls` wrote it"},
+    {"absurd gain", "srpar/gains_rrdmjls.yaml", "-11.146711635750421", "1e308",
+     "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "content_hash", "edited after"},
+    {"a gain row under an unknown mode", "srpar/gains_rrdmjls.yaml", "  resistive: [",
+     "  passive_x: [", "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "gains.passive_x",
+     "unknown key"},
+    {"the paper's reading claimed", "srpar/gains_rrdmjls.yaml", "reading: velocity_source",
+     "reading: paper_eq27", "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "content_hash",
+     "edited after"},
+    {"filter coefficient edited", "srpar/hinf_synthesized_1khz.yaml", "d: 0.62138681242899996",
+     "d: 0.7", "srpar/run_hinf.yaml", "srpar/hinf_synthesized_1khz.yaml", "content_hash",
+     "edited after `seactl design hinf --c2d` wrote it"},
+    {"filter source hash edited", "srpar/hinf_synthesized_1khz.yaml",
+     "source_hash: \"fnv1a64:92cbf08b487c1a69\"", "source_hash: x", "srpar/run_hinf.yaml",
+     "srpar/hinf_synthesized_1khz.yaml", "content_hash", "edited after"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),
@@ -121,6 +139,43 @@ INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes)
                            }
                            return n;
                          });
+
+TEST(Integrity, SwappedGainRowsAreRefused) {
+  // The rows of the resistive and the passive mode exchanged, keys kept.
+  test::ConfigSandbox box;
+  const std::string t = box.read("srpar/gains_rrdmjls.yaml");
+  const auto line = [&](const std::string& key) {
+    const std::size_t b = t.find("  " + key + ": [");
+    return t.substr(b, t.find('\n', b) - b);
+  };
+  const std::string r = line("resistive"), p = line("passive");
+  std::string swapped = t;
+  swapped.replace(swapped.find(r), r.size(), "  resistive: " + p.substr(p.find('[')));
+  swapped.replace(swapped.find(p), p.size(), "  passive: " + r.substr(r.find('[')));
+  ASSERT_NE(swapped, t);
+  box.write("srpar/gains_rrdmjls.yaml", swapped);
+  try {
+    load_run_config(box.path("srpar/run_default.yaml"));
+    FAIL() << "a table with swapped rows loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "content_hash") << e.what();
+  }
+}
+
+TEST(Integrity, AFilterWhoseSourceChangedIsRefused) {
+  // The continuous controller redesigned (its output limit here) without discretizing again.
+  test::ConfigSandbox box;
+  box.replace("srpar/hinf_synthesized.yaml", "output_limit: 523.6", "output_limit: 400.0");
+  try {
+    load_run_config(box.path("srpar/run_hinf.yaml"));
+    FAIL() << "a filter whose source changed loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "source_hash") << e.what();
+    EXPECT_NE(std::string(e.what()).find("is not the one this filter was made from"),
+              std::string::npos)
+        << e.what();
+  }
+}
 
 TEST(ConfigDefaults, ShippedRunFilesLoad) {
   for (const char* f : {"srpar/run_default.yaml", "srpar/run_open_loop.yaml",

@@ -27,7 +27,9 @@ struct ContinuousControllerFile {
 
 ContinuousControllerFile load_continuous_controller(const std::filesystem::path& file);
 std::string continuous_controller_hash(const ContinuousControllerFile& c);
-std::string discrete_filter_yaml(const ContinuousControllerFile& c, const StateSpace& d, double ts);
+/// `source`: the continuous file's path as the filter file names it (relative to the filter).
+std::string discrete_filter_yaml(const ContinuousControllerFile& c, const std::string& source,
+                                 const StateSpace& d, double ts);
 /// Loads a discrete filter file; sample_time must equal `ts` (ConfigError otherwise).
 DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, double ts);
 
