@@ -37,21 +37,6 @@ seactl_test(seactl_sim_tests
           sim/srpar_rig_drive_test.cpp
   LIBS seactl_hal_sim)
 
-# The program itself: exit codes and messages a user sees.
-add_test(NAME cli.run_default_srpar
-  COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml --json)
-set_tests_properties(cli.run_default_srpar PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
-add_test(NAME cli.run_default_fourbythree
-  COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/fourbythree/run_default.yaml --json)
-set_tests_properties(cli.run_default_fourbythree PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
-add_test(NAME cli.bad_config_exits_2
-  COMMAND ${CMAKE_COMMAND} -DSEACTL=$<TARGET_FILE:seactl> -DCONFIG_DIR=${PROJECT_SOURCE_DIR}/config
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_config -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_config.cmake)
-add_test(NAME cli.no_config_exits_2 COMMAND seactl run)
-set_tests_properties(cli.no_config_exits_2 PROPERTIES PASS_REGULAR_EXPRESSION "needs --config FILE")
-add_test(NAME cli.help COMMAND seactl --help)
-set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "check-config")
-
 if(SEACTL_BUILD_BENCHMARKS)
   add_executable(seactl_sim_benchmark bench/sim_benchmark.cpp)
   target_link_libraries(seactl_sim_benchmark PRIVATE seactl_hal_sim benchmark::benchmark seactl_warnings)
@@ -62,18 +47,48 @@ if(SEACTL_BUILD_BENCHMARKS)
   target_compile_definitions(seactl_controller_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
 
-add_test(NAME cli.design_rrdmjls COMMAND seactl design rrdmjls
-  --config ${PROJECT_SOURCE_DIR}/config/srpar/design_rrdmjls.yaml --json)
-set_tests_properties(cli.design_rrdmjls PROPERTIES PASS_REGULAR_EXPRESSION "\"ok\":true,\"converged\":true")
-add_test(NAME cli.design_hinf_c2d COMMAND seactl design hinf --c2d
-  --config ${PROJECT_SOURCE_DIR}/config/srpar/hinf_paper.yaml --json)
-set_tests_properties(cli.design_hinf_c2d PROPERTIES PASS_REGULAR_EXPRESSION "\"ok\":true")
-add_test(NAME cli.experiment_force_steps COMMAND seactl experiment force-steps
-  --controller rrdmjls --mode passive --json)
-set_tests_properties(cli.experiment_force_steps PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
-add_test(NAME cli.run_default_rrdmjls_impedance
-  COMMAND seactl run --config ${PROJECT_SOURCE_DIR}/config/srpar/run_default.yaml --json)
-set_tests_properties(cli.run_default_rrdmjls_impedance PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\":\"rrdmjls\".*\"completed\":true")
+# The program itself: exit codes, messages and a figure of each, as a user sees them
+# (expect.sh checks the exit code, a pattern and, for --json, that the output is valid JSON).
+set(SEACTL_EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/apps/expect.sh)
+set(CFG ${PROJECT_SOURCE_DIR}/config)
+function(seactl_cli_test name exit_code pattern kind)
+  add_test(NAME ${name} COMMAND ${SEACTL_EXPECT} ${exit_code} ${pattern} ${kind}
+    $<TARGET_FILE:seactl> ${ARGN})
+endfunction()
+# 10 s at 1 kHz plus the stop; the rotary joint's 5 s likewise.
+seactl_cli_test(cli.run_default_srpar 0 "\"controller\":\"rrdmjls\",\"cycles\":100[0-9][0-9],.*\"completed\":true" json
+  run --config ${CFG}/srpar/run_default.yaml --json)
+seactl_cli_test(cli.run_default_fourbythree 0 "\"cycles\":50[0-9][0-9],.*\"completed\":true" json
+  run --config ${CFG}/fourbythree/run_default.yaml --json)
+seactl_cli_test(cli.no_config_exits_2 2 "needs --config FILE" text run)
+seactl_cli_test(cli.help 0 "check-config" text --help)
+seactl_cli_test(cli.check_config_ok 0 "ok \\(srpar rig, sim backend, 1000 Hz\\)" text
+  check-config --config ${CFG}/srpar/run_default.yaml)
+seactl_cli_test(cli.check_config_error_json 2 "\"ok\":false,\"error\":\"config\"" json
+  check-config --config ${CFG}/srpar/patients/table1_subject.yaml --json)
+seactl_cli_test(cli.design_rrdmjls 0 "\"ok\":true,\"converged\":true" json
+  design rrdmjls --config ${CFG}/srpar/design_rrdmjls.yaml --json)
+seactl_cli_test(cli.design_hinf_c2d 0 "\"ok\":true" json
+  design hinf --c2d --config ${CFG}/srpar/hinf_paper.yaml --json)
+seactl_cli_test(cli.design_to_a_full_disk_exits_2 2 "cannot write /dev/full" text
+  design rrdmjls --config ${CFG}/srpar/design_rrdmjls.yaml --out /dev/full)
+# RR-DMJLS passive force steps: e_qc 8.2 % (README); under 10 % and completed.
+seactl_cli_test(cli.experiment_force_steps 0 "\"e_qc_percent\":[0-9]\\.[0-9]+,.*\"completed\":true" json
+  experiment force-steps --controller rrdmjls --mode passive --json)
+# The user jumps at random: jumps are counted, and the run completes.
+seactl_cli_test(cli.experiment_random_switching 0 "\"jumps\":[1-9][0-9]*,.*\"completed\":true" json
+  experiment random-switching --controller rrdmjls --period 0.5 --seed 3 --json)
+# An experiment's JSON carries the run session's block: supervisor, timing, figures.
+seactl_cli_test(cli.experiment_json_has_the_run_block 0
+  "\"run\":\\{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":\\{.*\"supervisor\":\"stop requested\".*\"ground_truth\":\\{.*\"outcome\":\"completed\"" json
+  experiment impedance --controller rrdmjls --bv 5 --json)
+# A fault during a run: exit 3 with the reason.
+add_test(NAME cli.fault_exits_3 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/fault_exit_3.sh
+  $<TARGET_FILE:seactl> ${CFG})
+add_test(NAME cli.bad_config_exits_2
+  COMMAND ${CMAKE_COMMAND} -DSEACTL=$<TARGET_FILE:seactl> -DCONFIG_DIR=${PROJECT_SOURCE_DIR}/config
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad_config -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_config.cmake)
+
 add_subdirectory(telemetry)
 add_test(NAME cli.signal_safe_stop_srpar COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config srpar/run_default.yaml
@@ -84,11 +99,3 @@ add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 add_test(NAME layers.includes_point_one_way COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh
   ${PROJECT_SOURCE_DIR})
-# An experiment's JSON carries the run session's block: supervisor, timing, figures.
-add_test(NAME cli.experiment_json_has_the_run_block COMMAND seactl experiment impedance
-  --controller rrdmjls --bv 5 --json)
-set_tests_properties(cli.experiment_json_has_the_run_block PROPERTIES PASS_REGULAR_EXPRESSION
-  "\"run\":{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":{.*\"supervisor\":\"stop requested\".*\"ground_truth\":{.*\"outcome\":\"completed\"")
-add_test(NAME cli.experiment_random_switching COMMAND seactl experiment random-switching
-  --controller rrdmjls --period 0.5 --seed 3 --json)
-set_tests_properties(cli.experiment_random_switching PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")

@@ -162,6 +162,11 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     c.rotary.type = type;
     c.rotary.velocity_cutoff = velocity_cutoff;
     c.rotary.open_loop_command = parse_signal_profile(ctl.at("command"), "N m");
+    // What the supervisor would refuse mid-run is refused here.
+    if (c.rotary.open_loop_command.max_abs() > rc.rotary->joint.max_torque) {
+      ctl.at("command").fail_expected("a torque profile within the drive's max_torque (" +
+                                      std::to_string(rc.rotary->joint.max_torque) + " N m)");
+    }
     return c;
   }
   SrparControllerParams& p = c.srpar;
@@ -177,6 +182,11 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
   if (type == ControllerType::kOpenLoop) {
     ctl.expect_keys({"type", "command", "estimator"});
     p.open_loop_command = parse_signal_profile(ctl.at("command"), "rad/s");
+    if (p.open_loop_command.max_abs() > rc.srpar->platform.drive.max_speed) {
+      ctl.at("command").fail_expected("a velocity profile within the drive's max_speed (" +
+                                      std::to_string(rc.srpar->platform.drive.max_speed) +
+                                      " rad/s)");
+    }
     return c;
   }
   ctl.expect_keys({"type", "estimator", "output_limit", "rrdmjls", "hinf", "mode", "reference"});
@@ -212,6 +222,13 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
   if (p.reference == ReferenceType::kForce) {
     ref.expect_keys({"type", "force"});
     p.force_reference = parse_signal_profile(ref.at("force"), "N");
+    // The supervisor stops the rig above the URDF effort over the Jacobian: refuse a reference
+    // that asks for more.
+    const double limit = rc.srpar->ankle.effort / rc.srpar->platform.jacobian;
+    if (p.force_reference.max_abs() > limit) {
+      ref.at("force").fail_expected("a force reference within the spring-force limit of " +
+                                    std::to_string(limit) + " N (URDF ankle effort / J)");
+    }
   } else {
     ref.expect_keys({"type", "trajectory"});
     p.impedance.trajectory = parse_signal_profile(ref.at("trajectory"), "rad");

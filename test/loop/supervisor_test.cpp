@@ -161,6 +161,50 @@ TEST_P(SupervisedRig, NaNMeasurementNeverBecomesACommand) {
       (kFaultNonFiniteMeasurement | kFaultNonFiniteCommand));
 }
 
+TEST_P(SupervisedRig, InfiniteMeasurementNeverBecomesACommand) {
+  const bool pot = srpar();
+  expect_detected_within_3_cycles(
+      [pot](Rig& rig) { (pot ? rig.hw.pot_fault : rig.hw.link_fault) = Fault::kInf; },
+      (kFaultNonFiniteMeasurement | kFaultNonFiniteCommand));
+}
+
+TEST_P(SupervisedRig, SensorAtItsRailWithin3Cycles) {
+  if (!srpar()) GTEST_SKIP() << "the rotary joint's encoders have no rail";
+  expect_detected_within_3_cycles([](Rig& rig) { rig.hw.pot_fault = Fault::kRail; },
+                                  kFaultSensorRange);
+}
+
+TEST_P(SupervisedRig, OverrunsUnderTheFaultPolicyEndInTheSafeStop) {
+  // From cycle 200 on the HAL blocks 1.5 ms per cycle on a 1 ms real-time grid: every cycle
+  // overruns, the third consecutive one is the fault, and the supervisor stops the drive.
+  config::RunConfig rc = default_run();
+  rc.loop.clock = config::ClockKind::kRealtime;
+  rc.loop.priority = 0;
+  rc.loop.lock_memory = false;
+  rc.loop.duration = 2.0;
+  rc.loop.overrun_policy = OverrunPolicy::kFault;
+  rc.loop.overrun_fault_after = 3;
+  rc.telemetry.enabled = false;
+  std::unique_ptr<test::FaultInjectingBackend> faulty;
+  run::RunHooks hooks;
+  hooks.decorate_backend = [&](hal::HardwareBackend& inner) -> hal::HardwareBackend& {
+    faulty = std::make_unique<test::FaultInjectingBackend>(inner);
+    faulty->active_from = 200;
+    faulty->stall_ns = 1'500'000;
+    return *faulty;
+  };
+  const run::RunSummary s = hal::run_rig(rc, hooks);
+  EXPECT_EQ(s.outcome, run::RunOutcome::kFault) << s.stop_reason;
+  EXPECT_EQ(s.supervisor, "deadline overruns") << s.stop_reason;
+  EXPECT_GE(s.fault_cycle, 200u);
+  EXPECT_LT(s.fault_cycle, 200u + 10u);  // 3 overruns, and whatever the machine's own stalls add
+  EXPECT_EQ(faulty->quick_stops, 1);
+  EXPECT_GE(faulty->disables, 1);
+  for (std::size_t i = s.fault_cycle + 1; i < faulty->written.size(); ++i) {
+    ASSERT_EQ(faulty->written[i], 0.0) << i;
+  }
+}
+
 TEST_P(SupervisedRig, DriveFaultWithin3Cycles) {
   expect_detected_within_3_cycles([](Rig& rig) { rig.sim_drive.inject_fault(0x8611); },
                                   kFaultDrive);

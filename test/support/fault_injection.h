@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -14,7 +15,7 @@ namespace seactl::test {
 /// the drive.
 class FaultInjectingBackend final : public hal::HardwareBackend {
  public:
-  enum class Fault { kNone, kFreeze, kReadError, kNaN };
+  enum class Fault { kNone, kFreeze, kReadError, kNaN, kInf, kRail };
 
   explicit FaultInjectingBackend(hal::HardwareBackend& inner)
       : inner_(inner), drive_(*this), encoder_(*this), pot_(*this), link_(*this) {
@@ -45,8 +46,15 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
   }
   hal::HalStatus sync() override {
     ++syncs_;
+    if (stall_ns > 0 && syncs_ >= active_from) {  // a HAL that blocks: the loop overruns
+      const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(stall_ns);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+    }
     return inner_.sync();
   }
+  /// sync() busy-waits this long once the faults are active (0: never).
+  long stall_ns = 0;
   const hal::GroundTruth* ground_truth() const override { return inner_.ground_truth(); }
 
  private:
@@ -130,8 +138,10 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
         s = frozen;
         return hal::HalStatus::kOk;
       }
+      if (b.is(b.pot_fault, Fault::kRail)) return hal::HalStatus::kOutOfRange;
       const hal::HalStatus st = b.inner_.spring_potentiometer()->read(s);
       if (b.is(b.pot_fault, Fault::kNaN)) s.deflection = std::numeric_limits<double>::quiet_NaN();
+      if (b.is(b.pot_fault, Fault::kInf)) s.deflection = std::numeric_limits<double>::infinity();
       frozen = s;
       have = true;
       return st;
@@ -162,6 +172,7 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
       }
       const hal::HalStatus st = b.inner_.link_encoder()->read(s);
       if (b.is(b.link_fault, Fault::kNaN)) s.angle = std::numeric_limits<double>::quiet_NaN();
+      if (b.is(b.link_fault, Fault::kInf)) s.angle = -std::numeric_limits<double>::infinity();
       frozen = s;
       have = true;
       return st;
