@@ -126,8 +126,9 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   const bool realtime = rc.loop.clock == config::ClockKind::kRealtime;
   loop::MonotonicClock monotonic;
   loop::SimulatedClock simulated;
-  loop::LoopClock* const clock = realtime ? static_cast<loop::LoopClock*>(&monotonic)
-                                          : static_cast<loop::LoopClock*>(&simulated);
+  loop::LoopClock* const clock = hooks.clock ? hooks.clock
+                                 : realtime  ? static_cast<loop::LoopClock*>(&monotonic)
+                                             : static_cast<loop::LoopClock*>(&simulated);
   loop::ExecutorConfig ec;
   ec.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.loop.rate_hz));
   ec.policy = rc.loop.overrun_policy;

@@ -175,29 +175,29 @@ TEST_P(SupervisedRig, SensorAtItsRailWithin3Cycles) {
 }
 
 TEST_P(SupervisedRig, OverrunsUnderTheFaultPolicyEndInTheSafeStop) {
-  // From cycle 200 on the HAL blocks 1.5 ms per cycle on a 1 ms real-time grid: every cycle
-  // overruns, the third consecutive one is the fault, and the supervisor stops the drive.
+  // From cycle 200 on the HAL blocks 1.5 ms per cycle on a 1 ms grid (a simulated clock the
+  // stall advances, so the machine's own load cannot add overruns): every cycle overruns, the
+  // third consecutive one is the fault, and the supervisor stops the drive.
   config::RunConfig rc = default_run();
-  rc.loop.clock = config::ClockKind::kRealtime;
-  rc.loop.priority = 0;
-  rc.loop.lock_memory = false;
   rc.loop.duration = 2.0;
   rc.loop.overrun_policy = OverrunPolicy::kFault;
   rc.loop.overrun_fault_after = 3;
   rc.telemetry.enabled = false;
   std::unique_ptr<test::FaultInjectingBackend> faulty;
+  SimulatedClock clock;
   run::RunHooks hooks;
+  hooks.clock = &clock;
   hooks.decorate_backend = [&](hal::HardwareBackend& inner) -> hal::HardwareBackend& {
     faulty = std::make_unique<test::FaultInjectingBackend>(inner);
     faulty->active_from = 200;
-    faulty->stall_ns = 1'500'000;
+    faulty->stall = [&clock] { clock.advance(1'500'000); };
     return *faulty;
   };
   const run::RunSummary s = hal::run_rig(rc, hooks);
   EXPECT_EQ(s.outcome, run::RunOutcome::kFault) << s.stop_reason;
   EXPECT_EQ(s.supervisor, "deadline overruns") << s.stop_reason;
   EXPECT_GE(s.fault_cycle, 200u);
-  EXPECT_LT(s.fault_cycle, 200u + 10u);  // 3 overruns, and whatever the machine's own stalls add
+  EXPECT_LE(s.fault_cycle, 200u + 3u);  // the cycle after the third overrun
   EXPECT_EQ(faulty->quick_stops, 1);
   EXPECT_GE(faulty->disables, 1);
   for (std::size_t i = s.fault_cycle + 1; i < faulty->written.size(); ++i) {

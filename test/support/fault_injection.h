@@ -1,8 +1,8 @@
 #pragma once
 
 #include <array>
-#include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -46,15 +46,11 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
   }
   hal::HalStatus sync() override {
     ++syncs_;
-    if (stall_ns > 0 && syncs_ >= active_from) {  // a HAL that blocks: the loop overruns
-      const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(stall_ns);
-      while (std::chrono::steady_clock::now() < until) {
-      }
-    }
+    if (stall && syncs_ >= active_from) stall();  // a HAL that blocks: the loop overruns
     return inner_.sync();
   }
-  /// sync() busy-waits this long once the faults are active (0: never).
-  long stall_ns = 0;
+  /// Called in sync() once the faults are active (e.g. advancing a simulated clock).
+  std::function<void()> stall;
   const hal::GroundTruth* ground_truth() const override { return inner_.ground_truth(); }
 
  private:

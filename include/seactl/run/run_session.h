@@ -9,6 +9,7 @@
 #include "seactl/config/run_config.h"
 #include "seactl/control/rig_controller.h"
 #include "seactl/hal/hardware_backend.h"
+#include "seactl/loop/loop_clock.h"
 #include "seactl/loop/loop_observer.h"
 #include "seactl/loop/run_metrics.h"
 #include "seactl/telemetry/telemetry_types.h"
@@ -88,6 +89,9 @@ struct RunHooks {
   /// Tests: wraps the backend the loop sees (fault injection); returns the wrapper, which the
   /// caller owns and keeps alive for the run.
   std::function<hal::HardwareBackend&(hal::HardwareBackend&)> decorate_backend;
+  /// Tests: the loop's clock instead of the one the run file names (e.g. a simulated clock the
+  /// test advances to model a slow cycle). The caller owns it.
+  loop::LoopClock* clock = nullptr;
   /// Tests: called in the loop's thread right before its first cycle and right after its last
   /// (e.g. to count the loop thread's heap allocations).
   std::function<void()> on_loop_enter, on_loop_exit;
