@@ -54,7 +54,14 @@ Node Node::load_file(const std::filesystem::path& path) {
 Node Node::parse(const std::string& text, const std::string& file_label) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    // One document per file: a second one (after '---') would be silently ignored.
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      throw ConfigError(file_label, "",
+                        "expected one YAML document, got " + std::to_string(docs.size()) +
+                            " (a '---' separator in the file?)");
+    }
+    root = docs.empty() ? YAML::Node() : docs.front();
   } catch (const YAML::Exception& e) {
     throw ConfigError(file_label, "",
                       "not valid YAML (line " + std::to_string(e.mark.line + 1) + ", column " +
@@ -139,6 +146,7 @@ std::size_t Node::size() const {
 
 void Node::expect_keys(std::initializer_list<std::string_view> allowed) const {
   expect_map();
+  std::vector<std::string> seen;
   for (const auto& kv : yaml_) {
     if (!kv.first.IsScalar()) {
       throw ConfigError(file_, path_,
@@ -147,6 +155,14 @@ void Node::expect_keys(std::initializer_list<std::string_view> allowed) const {
                             Node(kv.first, file_, "").location());
     }
     const std::string key = kv.first.as<std::string>();
+    for (const std::string& k : seen) {
+      if (k == key) {
+        throw ConfigError(file_, child_path(key),
+                          "given twice in one mapping (which one was meant?)" +
+                              Node(kv.first, file_, "").location());
+      }
+    }
+    seen.push_back(key);
     bool ok = false;
     for (auto a : allowed) ok = ok || (a == key);
     if (!ok) {

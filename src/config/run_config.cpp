@@ -340,6 +340,12 @@ RunConfig load_run_config(const std::filesystem::path& file) {
                             ", got '" + r.urdf_joint.child_link + "'");
     }
     r.link_inertia = r.urdf_joint.child_axis_inertia + r.payload.axis_inertia;
+    if (r.joint.max_torque > r.urdf_joint.effort) {
+      throw ConfigError(platform_file, "drive.max_torque",
+                        "expected at most the URDF effort limit of joint '" + r.joint.joint +
+                            "' (" + std::to_string(r.urdf_joint.effort) + " N m), got " +
+                            std::to_string(r.joint.max_torque));
+    }
     rc.rotary = std::move(r);
   }
 

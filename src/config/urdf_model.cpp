@@ -2,6 +2,7 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 
@@ -71,11 +72,16 @@ UrdfJoint load_urdf_joint(const std::filesystem::path& file, const std::string& 
   out.upper = joint->limits->upper;
   out.effort = joint->limits->effort;
   out.velocity = joint->limits->velocity;
-  if (!(out.lower < out.upper)) {
-    throw ConfigError(label, where + "/limit", "expected lower < upper");
+  // Two-sided: a limit of 1e300 would switch the supervisor's checks off.
+  const double turn = 2.0 * 3.14159265358979323846;
+  if (!(out.lower < out.upper) || !(out.lower >= -turn) || !(out.upper <= turn)) {
+    throw ConfigError(label, where + "/limit",
+                      "expected -2 pi <= lower < upper <= 2 pi [rad], got lower " +
+                          std::to_string(out.lower) + ", upper " + std::to_string(out.upper));
   }
-  if (!(out.effort > 0.0) || !(out.velocity > 0.0)) {
-    throw ConfigError(label, where + "/limit", "expected positive effort and velocity limits");
+  if (!(out.effort > 0.0 && out.effort <= 1e4) || !(out.velocity > 0.0 && out.velocity <= 1e3)) {
+    throw ConfigError(label, where + "/limit",
+                      "expected an effort in (0, 1e4] N m and a velocity in (0, 1e3] rad/s");
   }
   out.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
   if (!(out.axis.norm() > 0.0))
@@ -92,6 +98,22 @@ UrdfJoint load_urdf_joint(const std::filesystem::path& file, const std::string& 
   const urdf::Inertial& in_l = *link->inertial;
   Eigen::Matrix3d ic;
   ic << in_l.ixx, in_l.ixy, in_l.ixz, in_l.ixy, in_l.iyy, in_l.iyz, in_l.ixz, in_l.iyz, in_l.izz;
+  if (!(in_l.mass > 0.0 && in_l.mass <= 1e4)) {
+    throw ConfigError(label, link_where + "/inertial/mass", "expected a mass in (0, 1e4] kg");
+  }
+  // A physical inertia tensor is symmetric positive definite (and its principal moments obey
+  // the triangle inequality: no one exceeds the sum of the other two).
+  if (!ic.allFinite()) {
+    throw ConfigError(label, link_where + "/inertial/inertia", "expected finite entries");
+  }
+  const Eigen::Vector3d principal =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ic).eigenvalues();
+  if (!(principal.minCoeff() > 0.0) ||
+      principal.maxCoeff() > principal.sum() - principal.maxCoeff() + 1e-12 * principal.sum()) {
+    throw ConfigError(label, link_where + "/inertial/inertia",
+                      "expected a positive definite tensor whose principal moments obey the "
+                      "triangle inequality");
+  }
   double qx, qy, qz, qw;
   in_l.origin.rotation.getQuaternion(qx, qy, qz, qw);
   const Eigen::Matrix3d r = Eigen::Quaterniond(qw, qx, qy, qz).toRotationMatrix();

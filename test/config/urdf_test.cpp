@@ -34,7 +34,7 @@ TEST(Urdf, ParallelAxisTheoremAboutTheJointAxis) {
   const auto p = write_urdf(
       "<link name=\"base\"/><link name=\"l\"><inertial><origin xyz=\"0.3 0 0\" "
       "rpy=\"1.5707963267948966 0 0\"/>"
-      "<mass value=\"2\"/><inertia ixx=\"0.02\" ixy=\"0\" ixz=\"0\" iyy=\"0.05\" iyz=\"0\" "
+      "<mass value=\"2\"/><inertia ixx=\"0.06\" ixy=\"0\" ixz=\"0\" iyy=\"0.05\" iyz=\"0\" "
       "izz=\"0.1\"/>"
       "</inertial></link><joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child "
       "link=\"l\"/>"
@@ -42,6 +42,47 @@ TEST(Urdf, ParallelAxisTheoremAboutTheJointAxis) {
   const UrdfJoint j = load_urdf_joint(p, "j");
   EXPECT_NEAR(j.child_axis_inertia, 0.05 + 2.0 * 0.09, 1e-12);
   std::filesystem::remove(p);
+}
+
+/// A one-link URDF with the given <inertial> and <limit> contents, which must be refused with
+/// `key` and `says`.
+void expect_bad_link(const std::string& inertial, const std::string& limit, const std::string& key,
+                     const std::string& says) {
+  const auto p = write_urdf("<link name=\"base\"/><link name=\"l\"><inertial>" + inertial +
+                            "</inertial></link><joint name=\"j\" type=\"revolute\"><parent "
+                            "link=\"base\"/><child link=\"l\"/><axis xyz=\"0 0 1\"/>" +
+                            limit + "</joint>");
+  try {
+    load_urdf_joint(p, "j");
+    ADD_FAILURE() << "loaded: " << inertial << " " << limit;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(p);
+}
+
+TEST(Urdf, UnphysicalInertiaAndLimitsAreRefused) {
+  const std::string ok_limit = "<limit lower=\"-1\" upper=\"1\" effort=\"5\" velocity=\"2\"/>";
+  const std::string unit = "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>";
+  expect_bad_link("<mass value=\"-1\"/>" + unit, ok_limit, "link[@name='l']/inertial/mass",
+                  "a mass in (0, 1e4]");
+  // Not positive definite (an eigenvalue of -1), and positive but beyond the triangle inequality.
+  expect_bad_link(
+      "<mass value=\"1\"/><inertia ixx=\"1\" ixy=\"2\" ixz=\"0\" iyy=\"1\" "
+      "iyz=\"0\" izz=\"1\"/>",
+      ok_limit, "link[@name='l']/inertial/inertia", "positive definite");
+  expect_bad_link(
+      "<mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" "
+      "iyz=\"0\" izz=\"1\"/>",
+      ok_limit, "link[@name='l']/inertial/inertia", "triangle inequality");
+  // Limits so wide that the supervisor's checks would never fire.
+  expect_bad_link("<mass value=\"1\"/>" + unit,
+                  "<limit lower=\"-1e300\" upper=\"1e300\" effort=\"5\" velocity=\"2\"/>",
+                  "joint[@name='j']/limit", "-2 pi <= lower < upper <= 2 pi");
+  expect_bad_link("<mass value=\"1\"/>" + unit,
+                  "<limit lower=\"-1\" upper=\"1\" effort=\"1e300\" velocity=\"2\"/>",
+                  "joint[@name='j']/limit", "effort in (0, 1e4]");
 }
 
 TEST(Urdf, ContinuousJointIsRefused) {
