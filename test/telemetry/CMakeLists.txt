@@ -46,3 +46,8 @@ add_test(NAME telemetry.udpm_no_loss
           $<TARGET_FILE:seactl_telemetry_udpm_publisher> ${seactl_decode_log} ${seactl_lcm_python_dir} 10000)
 set_tests_properties(telemetry.udpm_no_loss PROPERTIES
   TIMEOUT 60 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "udpm_no_loss: PASS")
+
+# The plotting and CSV tools on an experiment's own log (needs the project .venv: matplotlib).
+add_test(NAME telemetry.plot_and_csv COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_and_csv.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(telemetry.plot_and_csv PROPERTIES TIMEOUT 120)

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The telemetry tools on an experiment's own log: `seactl experiment impedance` writes
+# build/experiment_impedance.lcmlog (in its working directory); export_csv.py turns it into one
+# CSV row per cycle, which must be every cycle the run reports (the simulated clock's telemetry
+# is lossless) in order; plot_log.py draws it to a PNG, which must be a PNG of plausible size.
+# Both find the generated LCM types of the build by themselves (no PYTHONPATH).
+# usage: plot_and_csv.sh SEACTL REPO
+set -u
+seactl=$(realpath "$1")
+repo=$(realpath "$2")
+python=$repo/.venv/bin/python
+[[ -x $python ]] || { echo "FAIL: $python missing: run tools/setup.sh"; exit 1; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+json=$("$seactl" experiment impedance --controller rrdmjls --bv 5 --json) || { echo "FAIL: experiment"; exit 1; }
+cycles=$(python3 -c 'import json,sys; print(json.loads(sys.argv[1])["run"]["cycles"])' "$json")
+log=build/experiment_impedance.lcmlog
+[[ -s $log ]] || { echo "FAIL: no log $log"; exit 1; }
+env -u PYTHONPATH "$python" "$repo/tools/telemetry/export_csv.py" "$log" --out s.csv || exit 1
+rows=$(($(wc -l < s.csv) - 1))
+[[ $rows -eq $cycles ]] || { echo "FAIL: $rows CSV rows, the run had $cycles cycles"; exit 1; }
+python3 - s.csv <<'PY' || exit 1
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+cycles = [int(r["cycle"]) for r in rows]
+assert cycles == list(range(len(rows))), "cycles not 0..N-1 in order"
+assert all(r["motor_current"] != "" for r in rows)
+print("csv ok:", len(rows), "rows, cycles in order")
+PY
+env -u PYTHONPATH "$python" "$repo/tools/telemetry/plot_log.py" "$log" --out p.png || exit 1
+head -c 8 p.png | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "FAIL: not a PNG"; exit 1; }
+size=$(stat -c %s p.png)
+[[ $size -gt 20000 ]] || { echo "FAIL: PNG of $size bytes"; exit 1; }
+echo "ok: $rows samples exported, PNG of $size bytes"
