@@ -17,6 +17,9 @@ add_library(seactl_core
   control/impedance_law.cpp
   control/discrete_filter.cpp
   control/srpar_controller.cpp
+  control/sea_tuning_rules.cpp
+  control/sea_cascade_law.cpp
+  control/sea_loop_analysis.cpp
   control/rotary_joint_controller.cpp
   estimation/srpar_estimator.cpp
   estimation/rotary_joint_estimator.cpp
@@ -33,6 +36,7 @@ add_library(seactl_core
   model/srpar_design_model.cpp
   model/state_space.cpp
   model/rotary_joint_transfer_function.cpp
+  model/trapezoid_trajectory.cpp
 )
 target_include_directories(seactl_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(seactl_core

@@ -16,6 +16,7 @@ seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp
           control/mode_detector_test.cpp control/impedance_law_test.cpp
           control/force_controller_test.cpp control/discrete_filter_test.cpp
+          control/sea_tuning_rules_test.cpp control/sea_cascade_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp

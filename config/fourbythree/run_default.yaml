@@ -1,11 +1,13 @@
-# The FourByThree joint 1 with the 0.5 kg disk, simulated with Coulomb friction and backlash,
-# driven open loop by a motor-torque sinusoid (until the PD-PI cascade lands).
+# The FourByThree joint 1 under the PD-PI cascade of Ghidini et al. (Fig. 2), simulated with
+# Coulomb friction and backlash: the trapezoid of Sec. 4 (0 -> 1.5708 -> 0 rad) with the 0.5 kg
+# disk, the 2 kg disk mounted during the dwell at 1.5708 rad (the gains follow it online).
+# The open-loop run is run_open_loop.yaml.
 rig: fourbythree_joint
 joint: joint1.yaml
 payload: payloads/disk_0.5kg.yaml
 loop:
   rate: 1000.0
-  duration: 5.0
+  duration: 7.0
   clock: simulated       # realtime: absolute CLOCK_MONOTONIC deadlines; simulated: as fast as the CPU allows
   realtime:
     priority: 80        # SCHED_FIFO; without the privilege seactl says so once and runs anyway
@@ -15,14 +17,14 @@ loop:
   overrun:
     policy: catch_up    # catch_up | skip | fault
     fault_after: 5      # consecutive overruns that fault (policy: fault)
-supervisor:             # limits come from the URDF (angle, effort) and the platform (speed)
+supervisor:             # limits come from the URDF (angle, velocity, effort) and the joint (torque)
   stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
   stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
   standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
 
-telemetry:
-  enabled: false
-  url: "udpm://239.255.76.67:7667?ttl=0"
+telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
+  enabled: true
+  url: "file://build/seactl_run_fourbythree.lcmlog?mode=w"   # decode: tools/telemetry/decode_log.py
   channel_prefix: SEACTL_
   accept_commands: false  # a rehabilitation robot must not move because of a network message
 
@@ -38,10 +40,19 @@ sim:
     quantize: true
     measurement_delay: 0
 controller:
-  type: open_loop
+  type: cascade
   estimator:
-    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
-  command:              # motor torque [N m]
-    type: sine
-    amplitude: 8.0
-    frequency: 0.5
+    velocity_cutoff: 150.0   # [Hz] motor- and link-velocity filter (README, rotary joint)
+  cascade:
+    velocity_crossover: 3    # w_dv-hat of Tables 1-8: 3 w_n = 86.57 rad/s (Sec. 4)
+    gains: scheduled         # scheduled: rules re-evaluated at each payload change | frozen
+    bumpless_time_constant: 0.05   # [s] decay of the outer loop's transfer offset
+    trajectory:              # Sec. 4's trapezoids; the paper does not print their timing
+      type: trapezoid
+      waypoints: [0.0, 1.5708, 0.0]   # [rad], within the URDF limits
+      max_velocity: 1.0      # [rad/s], at most the URDF velocity limit
+      max_acceleration: 2.0  # [rad/s^2]
+      start: 0.5             # [s] at rest before the first move
+      dwell: 1.0             # [s] at rest at each waypoint
+    payload_schedule:        # announced payload changes (J_l = URDF link + payload)
+      - {time: 3.0, payload: payloads/disk_2kg.yaml}

@@ -12,6 +12,7 @@
 #include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/config/srpar_platform.h"
 #include "seactl/config/urdf_model.h"
+#include "seactl/control/sea_tuning_rules.h"
 
 namespace seactl::config {
 
@@ -138,6 +139,99 @@ SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   return s;
 }
 
+/// The tuning rules' box, checked where J_l enters: a payload outside it is refused at load.
+void check_tuning_box(const RotaryJoint& j, double link_inertia, int velocity_crossover,
+                      const Node& at, const std::string& what) {
+  const RotaryJointLinearModel m{j.motor_inertia, link_inertia, j.motor_viscous, j.spring_stiffness,
+                                 j.spring_damping};
+  const TuningStatus s = validate_tuning_input(m, velocity_crossover);
+  if (s == TuningStatus::kOk) return;
+  const ReducedJoint r = reduce_joint(m);
+  at.fail(what + " gives J_l = " + std::to_string(link_inertia) + " kg m^2, J_l-hat = " +
+          std::to_string(r.link_inertia) + ", f_m-hat = " + std::to_string(r.motor_friction) +
+          ", h-hat = " + std::to_string(r.spring_damping) + ": " + std::string(to_string(s)) +
+          " (Eqs. 6, 17-18; the rules are not extrapolated)");
+}
+
+TrapezoidTrajectoryParams parse_trapezoid(const Node& n, const UrdfJoint& urdf) {
+  enum class TrajectoryType : std::uint8_t { kTrapezoid };
+  n.choice<TrajectoryType>("type", {{"trapezoid", TrajectoryType::kTrapezoid}});
+  n.expect_keys({"type", "waypoints", "max_velocity", "max_acceleration", "start", "dwell"});
+  TrapezoidTrajectoryParams t;
+  const std::vector<double> w = n.numbers("waypoints", 0, Range::any("rad"));
+  if (w.size() > TrapezoidTrajectoryParams::kMaxWaypoints) {
+    n.at("waypoints").fail_expected("at most 16 waypoints");
+  }
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i] < urdf.lower || w[i] > urdf.upper) {
+      n.at("waypoints")[i].fail_expected(
+          "a position within the URDF limits [" + std::to_string(urdf.lower) + ", " +
+          std::to_string(urdf.upper) + "] rad of joint '" + urdf.name + "'");
+    }
+    t.waypoints[i] = w[i];
+  }
+  t.num_waypoints = w.size();
+  t.max_velocity = n.number("max_velocity", Range::positive("rad/s"));
+  if (t.max_velocity > urdf.velocity) {
+    n.at("max_velocity")
+        .fail_expected("at most the URDF velocity limit " + std::to_string(urdf.velocity) +
+                       " rad/s of joint '" + urdf.name + "'");
+  }
+  t.max_acceleration = n.number("max_acceleration", Range::positive("rad/s^2"));
+  t.start = n.number("start", Range::non_negative("s"));
+  t.dwell = n.number("dwell", Range::non_negative("s"));
+  return t;
+}
+
+/// controller.cascade of a rotary run file: the rules' w_dv, the gains' schedule, the trapezoid
+/// and the payload changes, every J_l checked against the tuning rules' box.
+void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double ts) {
+  n.expect_keys(
+      {"velocity_crossover", "gains", "bumpless_time_constant", "trajectory", "payload_schedule"});
+  const RotaryRig& rig = *rc.rotary;
+  RotaryCascadeParams& p = c.rotary.cascade;
+  p.velocity_crossover =
+      static_cast<int>(n.integer("velocity_crossover", TuningRuleBox::kVelocityCrossoverMin,
+                                 TuningRuleBox::kVelocityCrossoverMax));
+  p.gains = n.choice<GainSchedule>(
+      "gains", {{"scheduled", GainSchedule::kScheduled}, {"frozen", GainSchedule::kFrozen}});
+  const bool scheduled = p.gains == GainSchedule::kScheduled;
+  p.link_inertia = rig.link_inertia;
+  // Frozen gains are the no-payload ones: J_l of the URDF link alone.
+  p.gain_link_inertia = scheduled ? rig.link_inertia : rig.urdf_joint.child_axis_inertia;
+  check_tuning_box(rig.joint, p.gain_link_inertia, p.velocity_crossover, n.at("gains"),
+                   scheduled ? "the run's payload" : "the link without payload");
+  p.law.sample_time = ts;
+  p.law.max_torque = rig.joint.max_torque;
+  p.law.bumpless_time_constant =
+      n.number("bumpless_time_constant", Range{0.0, 10.0, false, true, "s"});
+  p.trajectory = parse_trapezoid(n.at("trajectory"), rig.urdf_joint);
+  if (const std::optional<Node> sched = n.find("payload_schedule")) {
+    sched->expect_sequence();
+    if (sched->size() > RotaryCascadeParams::kMaxPayloadChanges) {
+      sched->fail_expected("at most 8 payload changes");
+    }
+    double last = 0.0;
+    for (std::size_t i = 0; i < sched->size(); ++i) {
+      const Node e = (*sched)[i];
+      e.expect_keys({"time", "payload"});
+      const double t = e.number(
+          "time", Range{0.0, rc.loop.duration, false, false, "s, within the run's duration"});
+      if (i > 0 && !(t > last)) e.at("time").fail_expected("times strictly increasing");
+      last = t;
+      const std::filesystem::path file = e.path("payload");
+      const Payload payload = load_payload(file);
+      const double jl = rig.urdf_joint.child_axis_inertia + payload.axis_inertia;
+      check_tuning_box(rig.joint, jl, p.velocity_crossover, e.at("payload"),
+                       "payload '" + payload.name + "' (" + file.string() + ")");
+      p.payload_schedule[i] = {t, jl};
+      c.payload_changes.push_back({t, jl});
+      c.payload_files.push_back(file);
+    }
+    p.num_payload_changes = sched->size();
+  }
+}
+
 ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const PatientFile* patient,
                                 double ts) {
   ControllerSpec c;
@@ -146,16 +240,22 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
       srpar ? ctl.choice<ControllerType>("type", {{"open_loop", ControllerType::kOpenLoop},
                                                   {"rrdmjls", ControllerType::kRrDmjls},
                                                   {"hinf", ControllerType::kHinf}})
-            : ctl.choice<ControllerType>("type", {{"open_loop", ControllerType::kOpenLoop}});
+            : ctl.choice<ControllerType>("type", {{"open_loop", ControllerType::kOpenLoop},
+                                                  {"cascade", ControllerType::kCascade}});
   const Node est = ctl.at("estimator");
   est.expect_keys({"velocity_cutoff"});
   const double velocity_cutoff =
       est.number("velocity_cutoff", Range{0.0, 0.5 / ts, false, false, "Hz, below Nyquist"});
   if (!srpar) {
-    ctl.expect_keys({"type", "command", "estimator"});
     c.rotary.type = type;
     c.rotary.velocity_cutoff = velocity_cutoff;
-    c.rotary.open_loop_command = parse_signal_profile(ctl.at("command"), "N m");
+    if (type == ControllerType::kOpenLoop) {
+      ctl.expect_keys({"type", "command", "estimator"});
+      c.rotary.open_loop_command = parse_signal_profile(ctl.at("command"), "N m");
+    } else {
+      ctl.expect_keys({"type", "estimator", "cascade"});
+      parse_cascade(ctl.at("cascade"), rc, c, ts);
+    }
     return c;
   }
   SrparControllerParams& p = c.srpar;
@@ -334,6 +434,10 @@ RunConfig load_run_config(const std::filesystem::path& file) {
 
   rc.controller = parse_controller(root.at("controller"), rc,
                                    patient_file ? &*patient_file : nullptr, platform_ts);
+  if (rc.rotary) {
+    rc.rotary->payload_changes = rc.controller.payload_changes;
+    rc.rotary->payload_change_files = rc.controller.payload_files;
+  }
 
   InputsHash hash;
   const auto add_file = [&hash](const std::filesystem::path& f) {
@@ -351,6 +455,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     add_file(root.path("joint"));
     add_file(root.path("payload"));
     add_file(rc.rotary->joint.urdf_file);
+    for (const auto& f : rc.rotary->payload_change_files) add_file(f);
   }
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);

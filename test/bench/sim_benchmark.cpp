@@ -42,7 +42,7 @@ BENCHMARK(BM_SrparSimulatedMillisecond)->Arg(10)->Arg(50);
 
 void BM_RotarySimulatedMillisecond(benchmark::State& state) {
   const config::RunConfig rc =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml");
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_open_loop.yaml");
   hal::sim::RotarySimBackend hw(*rc.rotary, rc.sim);
   hw.configure_all();
   hw.activate_all();

@@ -26,6 +26,12 @@ void RotaryJointPlant::reset() {
   stuck_ = false;
 }
 
+void RotaryJointPlant::set_link_inertia(double link_inertia) {
+  if (!(link_inertia > 0.0)) throw std::invalid_argument("RotaryJointPlant: link inertia > 0");
+  x_(3) *= jl_ / link_inertia;
+  jl_ = link_inertia;
+}
+
 double RotaryJointPlant::transmitted(const State& x) const {
   const double delta = x(2) - x(0);
   if (delta > half_gap_) return k_ * (delta - half_gap_) + h_ * (x(3) - x(1));

@@ -9,7 +9,8 @@ RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig, const config::S
       drive_("joint_torque_drive", DriveMode::kTorque, rig.joint.max_torque),
       motor_encoder_("motor_encoder", rig.joint.motor_encoder.counts_per_rev),
       link_encoder_("link_encoder", rig.joint.link_encoder.counts_per_rev),
-      components_{&drive_, &motor_encoder_, &link_encoder_} {
+      components_{&drive_, &motor_encoder_, &link_encoder_},
+      payload_changes_(rig.payload_changes) {
   measure();
 }
 
@@ -34,6 +35,12 @@ void RotarySimBackend::measure() {
 HalStatus RotarySimBackend::sync() {
   torque_ = drive_.power_state() == DriveState::kEnabled ? drive_.applied_command() : 0.0;
   tau_ext_ = options_.disturbance_torque.value_at(time());
+  // A payload change the run announced is mounted at its time (the controller reschedules in
+  // the same cycle, on the same time: the sample index times T_s).
+  while (next_change_ < payload_changes_.size() && time() >= payload_changes_[next_change_].time) {
+    plant_.set_link_inertia(payload_changes_[next_change_].link_inertia);
+    ++next_change_;
+  }
   plant_.step(torque_, tau_ext_);
   ++sample_;
   measure();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 #include "seactl/model/operation_mode.h"
@@ -27,7 +28,11 @@ struct RotaryRig {
   RotaryJoint joint;
   UrdfJoint urdf_joint;
   Payload payload;
-  double link_inertia = 0.0;  ///< J_l [kg m^2]
+  double link_inertia = 0.0;  ///< J_l [kg m^2] at t = 0
+  /// Payload changes the run announces (controller.cascade.payload_schedule): the simulated
+  /// plant takes them too, as a payload mounted at that instant.
+  std::vector<PayloadChange> payload_changes;
+  std::vector<std::filesystem::path> payload_change_files;
 };
 
 /// How the simulated patient switches between operation modes.

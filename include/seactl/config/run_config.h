@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "seactl/config/config_node.h"
 #include "seactl/config/rig_config.h"
@@ -85,6 +86,9 @@ struct ControllerSpec {
   std::filesystem::path rrdmjls_design;  ///< kRrDmjls
   std::filesystem::path rrdmjls_gains;
   std::filesystem::path hinf_filter;  ///< kHinf
+  /// kCascade: controller.cascade.payload_schedule, and the payload files it names.
+  std::vector<PayloadChange> payload_changes;
+  std::vector<std::filesystem::path> payload_files;
 };
 
 /// A run file composes a platform, a patient or payload, a backend and a controller.

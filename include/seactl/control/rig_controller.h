@@ -12,6 +12,7 @@ enum class ControllerType : std::uint8_t {
   kOpenLoop,  ///< a command profile straight to the drive
   kRrDmjls,   ///< SRPAR: RR-DMJLS force control (Eq. 46)
   kHinf,      ///< SRPAR: the discretized H-infinity filter
+  kCascade,   ///< rotary joint: the PD-PI cascade with tuning-rule gains (Ghidini et al.)
 };
 
 constexpr std::string_view to_string(ControllerType t) {
@@ -22,6 +23,8 @@ constexpr std::string_view to_string(ControllerType t) {
       return "rrdmjls";
     case ControllerType::kHinf:
       return "hinf";
+    case ControllerType::kCascade:
+      return "cascade";
   }
   return "unknown";
 }

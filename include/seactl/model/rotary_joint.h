@@ -25,6 +25,12 @@ struct RotaryJoint {
   std::string link;   ///< the URDF link whose axis inertia is J_l without payload
 };
 
+/// A payload change a run announces: from `time` on, the link inertia is `link_inertia`.
+struct PayloadChange {
+  double time = 0.0;          ///< [s]
+  double link_inertia = 0.0;  ///< J_l = URDF link inertia + the new payload's [kg m^2]
+};
+
 /// A payload fixed to the flange (Table 11 disk payloads).
 struct Payload {
   std::string name;

@@ -33,6 +33,9 @@ class RotaryJointPlant {
   const State& state() const { return x_; }
 
   void step(double motor_torque, double external_torque);
+  /// A payload mounted (or removed) at this instant: the link inertia becomes `link_inertia`
+  /// and the link's angular momentum J_l q' is conserved (a rigid, instantaneous attachment).
+  void set_link_inertia(double link_inertia);
 
   double motor_angle() const { return x_(0); }
   double motor_velocity() const { return x_(1); }

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "seactl/config/rig_config.h"
 #include "seactl/hal/hardware_backend.h"
@@ -41,6 +42,8 @@ class RotarySimBackend final : public HardwareBackend {
   SimEncoder motor_encoder_;
   SimEncoder link_encoder_;
   std::array<HardwareComponent*, 3> components_;
+  std::vector<PayloadChange> payload_changes_;  ///< the run's announced payload changes
+  std::size_t next_change_ = 0;
   std::uint64_t sample_ = 0;
   double torque_ = 0.0;
   double tau_ext_ = 0.0;

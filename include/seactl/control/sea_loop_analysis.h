@@ -1,0 +1,45 @@
+#pragma once
+
+#include <complex>
+#include <functional>
+#include <vector>
+
+#include "seactl/control/sea_tuning_rules.h"
+#include "seactl/model/rotary_joint_transfer_function.h"
+
+namespace seactl {
+
+/// How the loop is closed: the continuous loop of the paper, or the rig's, sampled at T_s with
+/// a zero-order hold, the velocity from backward differences of the motor encoder through the
+/// estimator's first-order filter, the cascade's discretization (forward-Euler integrator,
+/// backward-Euler derivative filter) and `delay_samples` samples of delay on the command.
+struct LoopSampling {
+  bool sampled = false;
+  double sample_time = 0.0;      ///< T_s [s]
+  int delay_samples = 0;         ///< e.g. 1: the command applied at the next cycle
+  double velocity_cutoff = 0.0;  ///< [Hz] of the velocity filter (0: none)
+};
+
+/// Inner loop (Eq. 11's L_v): the PI of Eq. 9 on Eq. 2's motor velocity per torque, at w [rad/s].
+std::complex<double> velocity_loop(const RotaryJointLinearModel& m, const CascadeGains& g, double w,
+                                   const LoopSampling& s = {});
+/// Outer loop (Eq. 15's L_p): the PD of Eq. 13 on the closed inner loop times link position per
+/// motor velocity, (h s + k) / (s (J_l s^2 + h s + k)), at w [rad/s].
+std::complex<double> position_loop(const RotaryJointLinearModel& m, const CascadeGains& g, double w,
+                                   const LoopSampling& s = {});
+
+/// What a frequency sweep of a loop transfer function L(jw) says about it.
+struct LoopMargins {
+  std::vector<double> crossovers;  ///< every w where |L| crosses 1 [rad/s], increasing
+  double phase_margin_deg = 0.0;   ///< the smallest over the crossovers (Sec. 3.1)
+  double max_sensitivity = 0.0;    ///< Ms = max |1 / (1 + L)|
+  double ms_frequency = 0.0;       ///< where Ms is reached [rad/s]
+  double highest_crossover() const { return crossovers.empty() ? 0.0 : crossovers.back(); }
+};
+
+/// Sweeps L over `points` log-spaced frequencies in [w_lo, w_hi]; crossings are interpolated in
+/// log |L| against log w. Not for the real-time thread (it allocates).
+LoopMargins sweep_loop(const std::function<std::complex<double>(double)>& loop, double w_lo,
+                       double w_hi, int points);
+
+}  // namespace seactl
