@@ -199,8 +199,22 @@ void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double
   p.link_inertia = rig.link_inertia;
   // Frozen gains are the no-payload ones: J_l of the URDF link alone.
   p.gain_link_inertia = scheduled ? rig.link_inertia : rig.urdf_joint.child_axis_inertia;
-  check_tuning_box(rig.joint, p.gain_link_inertia, p.velocity_crossover, n.at("gains"),
-                   scheduled ? "the run's payload" : "the link without payload");
+  if (scheduled) {
+    const RotaryJointLinearModel m{rig.joint.motor_inertia, p.gain_link_inertia,
+                                   rig.joint.motor_viscous, rig.joint.spring_stiffness,
+                                   rig.joint.spring_damping};
+    const TuningStatus s = validate_tuning_input(m, p.velocity_crossover);
+    if (s != TuningStatus::kOk) {
+      throw ConfigError(
+          rc.file.string(), "payload",
+          "payload '" + rig.payload.name + "' gives J_l = " + std::to_string(p.gain_link_inertia) +
+              " kg m^2, J_l-hat = " + std::to_string(reduce_joint(m).link_inertia) + ": " +
+              std::string(to_string(s)) + " (Eqs. 6, 17-18; the rules are not extrapolated)");
+    }
+  } else {
+    check_tuning_box(rig.joint, p.gain_link_inertia, p.velocity_crossover, n.at("gains"),
+                     "the link without payload");
+  }
   p.law.sample_time = ts;
   p.law.max_torque = rig.joint.max_torque;
   p.law.bumpless_time_constant =

@@ -94,6 +94,32 @@ const Mistake kMistakes[] = {
     {"negative payload inertia", "fourbythree/payloads/disk_0.5kg.yaml", "axis_inertia: 0.09",
      "axis_inertia: -0.09", kRotaryRun, "fourbythree/payloads/disk_0.5kg.yaml", "axis_inertia",
      "non-negative"},
+    // The rotary joint's cascade (controller.cascade): the tuning rules' box, the URDF.
+    {"payload beyond the tuning rules' box", "fourbythree/payloads/disk_2kg.yaml",
+     "axis_inertia: 0.274", "axis_inertia: 1.5", kRotaryRun, kRotaryRun,
+     "controller.cascade.payload_schedule[0].payload", "outside the tuning rules' box [0.5, 2]"},
+    {"run payload beyond the box", "fourbythree/payloads/disk_0.5kg.yaml", "axis_inertia: 0.09",
+     "axis_inertia: 1.5", kRotaryRun, kRotaryRun, "payload", "J_l-hat = 2.434"},
+    {"waypoint beyond the URDF", kRotaryRun, "waypoints: [0.0, 1.5708, 0.0]",
+     "waypoints: [0.0, 2.5, 0.0]", kRotaryRun, kRotaryRun,
+     "controller.cascade.trajectory.waypoints[1]", "within the URDF limits [-2.000000, 2.000000]"},
+    {"trapezoid faster than the URDF", kRotaryRun, "max_velocity: 1.0 ", "max_velocity: 4.0 ",
+     kRotaryRun, kRotaryRun, "controller.cascade.trajectory.max_velocity",
+     "URDF velocity limit 3.000000"},
+    {"no table for w_dv", kRotaryRun, "velocity_crossover: 3 ", "velocity_crossover: 11 ",
+     kRotaryRun, kRotaryRun, "controller.cascade.velocity_crossover", "an integer in [3, 10]"},
+    {"unknown gain schedule", kRotaryRun, "gains: scheduled ", "gains: adaptive ", kRotaryRun,
+     kRotaryRun, "controller.cascade.gains", "scheduled, frozen"},
+    {"payload change after the run", kRotaryRun, "time: 3.0,", "time: 9.0,", kRotaryRun, kRotaryRun,
+     "controller.cascade.payload_schedule[0].time", "within the run's duration"},
+    {"payload changes out of order", kRotaryRun,
+     "      - {time: 3.0, payload: payloads/disk_2kg.yaml}",
+     "      - {time: 3.0, payload: payloads/disk_2kg.yaml}\n"
+     "      - {time: 2.0, payload: payloads/disk_1kg.yaml}",
+     kRotaryRun, kRotaryRun, "controller.cascade.payload_schedule[1].time",
+     "times strictly increasing"},
+    {"SRPAR law on the rotary joint", kRotaryRun, "type: cascade", "type: rrdmjls", kRotaryRun,
+     kRotaryRun, "controller.type", "open_loop, cascade"},
     {"not YAML", kPlatform, "name: srpar", "name: [srpar", kSrparRun, kPlatform, "",
      "not valid YAML"},
     {"Markov period off the sample grid", "srpar/run_markov.yaml", "period: 0.5 ",
@@ -123,8 +149,9 @@ INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes)
                          });
 
 TEST(ConfigDefaults, ShippedRunFilesLoad) {
-  for (const char* f : {"srpar/run_default.yaml", "srpar/run_open_loop.yaml",
-                        "srpar/run_markov.yaml", "fourbythree/run_default.yaml"}) {
+  for (const char* f :
+       {"srpar/run_default.yaml", "srpar/run_open_loop.yaml", "srpar/run_markov.yaml",
+        "fourbythree/run_default.yaml", "fourbythree/run_open_loop.yaml"}) {
     EXPECT_NO_THROW(load_run_config(std::string(SEACTL_CONFIG_DIR) + "/" + f)) << f;
   }
 }

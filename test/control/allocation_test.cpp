@@ -59,9 +59,9 @@ TEST(RealTimePath, SrparControllerStepAllocatesNothing) {
 /// cycle to its last: HAL read, supervisor, controller, write, sync, telemetry push into the
 /// rings while the LCM thread publishes, the session's metrics, a trace recorder, and the safe
 /// stop at the end.
-long loop_thread_allocations(config::RunConfig rc, bool record) {
+long loop_thread_allocations(config::RunConfig rc, bool record, double duration = 3.0) {
   rc.loop.clock = config::ClockKind::kSimulated;
-  rc.loop.duration = 3.0;
+  rc.loop.duration = duration;
   rc.telemetry.enabled = true;
   rc.telemetry.url = "memq://";
   std::optional<CountAllocations> counter;
@@ -89,7 +89,33 @@ TEST(RealTimePath, SrparRunSessionLoopAllocatesNothing) {
 }
 
 TEST(RealTimePath, RotaryRunSessionLoopAllocatesNothing) {
-  EXPECT_EQ(loop_thread_allocations(load("/fourbythree/run_default.yaml"), false), 0);
+  // The default rotary run is the PD-PI cascade with a payload change at 3 s (0.5 -> 2 kg): the
+  // tuning rules are re-evaluated in the loop thread, inside the counted window.
+  const config::RunConfig rc = load("/fourbythree/run_default.yaml");
+  ASSERT_EQ(rc.controller_type(), ControllerType::kCascade);
+  ASSERT_EQ(rc.controller.rotary.cascade.num_payload_changes, 1u);
+  ASSERT_LT(rc.controller.rotary.cascade.payload_schedule[0].time, 5.0);  // in the 5 s counted
+  EXPECT_EQ(loop_thread_allocations(rc, false, 5.0), 0);
+  EXPECT_EQ(loop_thread_allocations(load("/fourbythree/run_open_loop.yaml"), false), 0);
+}
+
+TEST(RealTimePath, CascadeStepAndSchedulingUpdateAllocateNothing) {
+  const config::RunConfig rc = load("/fourbythree/run_default.yaml");
+  RotaryJointController controller(rc.rotary->joint, rc.controller.rotary);
+  RigReadings in;
+  long allocations = 0;
+  {
+    CountAllocations c;
+    for (int k = 0; k < 5000; ++k) {
+      in.time = k * 1e-3;
+      in.motor_angle = 0.5 * std::sin(k * 1e-3);
+      in.link_angle = in.motor_angle + 1e-3 * std::cos(3e-3 * k);
+      controller.step(in);
+    }
+    allocations = c.count();
+  }
+  EXPECT_EQ(controller.gain_updates(), 1u);  // the update at 3 s ran inside the counted window
+  EXPECT_EQ(allocations, 0);
 }
 
 }  // namespace

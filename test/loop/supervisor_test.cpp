@@ -168,7 +168,7 @@ TEST_P(SupervisedRig, DriveFaultWithin3Cycles) {
 
 TEST_P(SupervisedRig, AngleLimitWithin3Cycles) {
   // Tighten the URDF's limits to +-0.01 rad: the impedance-driven ankle (SRPAR) and the
-  // open-loop link (rotary) cross it.
+  // cascade's link on its trapezoid (rotary, from 0.5 s) cross it.
   Rig rig(default_run(), [](SupervisorLimits& l) {
     l.angle_lower = -0.01;
     l.angle_upper = 0.01;
@@ -188,7 +188,8 @@ TEST_P(SupervisedRig, AngleLimitWithin3Cycles) {
 }
 
 TEST_P(SupervisedRig, SpringForceLimit) {
-  // Below what each run reaches: ~90 N on the SRPAR, ~8 N m on the rotary joint.
+  // Below what each run reaches: ~90 N on the SRPAR, ~11 N m measured on the rotary joint's
+  // cascade (the estimate k (theta - q) counts the backlash gap, ~6 N m true).
   const double limit = srpar() ? 20.0 : 1.0;
   Rig rig(default_run(), [limit](SupervisorLimits& l) { l.spring_force = limit; });
   const long detected = rig.run_until_fault(5000);
@@ -198,7 +199,7 @@ TEST_P(SupervisedRig, SpringForceLimit) {
 }
 
 TEST_P(SupervisedRig, MotorSpeedLimit) {
-  const double limit = srpar() ? 5.0 : 0.2;  // the runs reach ~90 rad/s and ~1 rad/s
+  const double limit = srpar() ? 5.0 : 0.2;  // the runs reach ~90 rad/s and ~1 rad/s (trapezoid)
   Rig rig(default_run(), [limit](SupervisorLimits& l) { l.motor_speed = limit; });
   const long detected = rig.run_until_fault(5000);
   ASSERT_GE(detected, 0);
