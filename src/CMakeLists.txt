@@ -56,5 +56,6 @@ target_link_libraries(seactl_run PUBLIC seactl_core seactl_telemetry PRIVATE sea
 add_library(seactl_experiments
   experiments/srpar_trace.cpp
   experiments/srpar_experiments.cpp
+  experiments/trapezoid_experiment.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

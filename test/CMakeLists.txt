@@ -24,7 +24,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 # GCC 12 at -O2 sees gtest's `new TestClass` inlined against the malloc-based replacement
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
-seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp
+seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp

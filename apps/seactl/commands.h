@@ -23,6 +23,7 @@ struct Args {
   bool json = false;
   bool force = false;
   bool c2d = false;
+  bool frozen = false;  ///< experiment trapezoid: gains frozen at the no-payload value
   std::vector<std::pair<std::string, std::string>> options;  ///< --controller rrdmjls, ...
 
   const std::string* option(const std::string& key) const {
@@ -54,6 +55,7 @@ int run_or_check(const Args& args);
 int design_rrdmjls(const Args& args);
 int design_hinf(const Args& args);
 int experiment(const Args& args);
+int experiment_trapezoid(const Args& args);
 
 /// Prints "seactl: configuration error: ..." (and a JSON error object with --json); returns 2.
 int report_config_error(const std::exception& e, const std::string& file, const std::string& key,

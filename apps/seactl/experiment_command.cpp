@@ -30,9 +30,12 @@ void print_run_line(const run::RunSummary& s) {
 int experiment(const Args& args) {
   if (args.words.size() != 2) {
     return bad_input(
-        "'experiment' needs one of: force-steps, markov-switch, random-switching, impedance");
+        "'experiment' needs one of: force-steps, markov-switch, random-switching, impedance, "
+        "trapezoid");
   }
   const std::string& which = args.words[1];
+  if (which == "trapezoid") return experiment_trapezoid(args);
+  if (args.frozen) return bad_input("--frozen is an option of 'experiment trapezoid' only");
   const std::string* ctl = args.option("controller");
   if (!ctl || (*ctl != "rrdmjls" && *ctl != "hinf")) {
     return bad_input("'experiment " + which + "' needs --controller rrdmjls or --controller hinf");

@@ -32,6 +32,9 @@ usage:
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]
       the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
       Eq. 55, rise times, K_r and B_r of Eqs. 56-58); --config overrides the base run file
+  seactl experiment trapezoid [--payload PAYLOAD.yaml] [--frozen] [--config RUN.yaml] [--json]
+      rotary joint, Sec. 4 of Ghidini et al.: the 0 -> 1.5708 -> 0 rad trapezoid with each disk
+      of Table 11 (or the one given), gains scheduled or frozen at the no-payload value
   seactl help
 
 options:
@@ -82,6 +85,8 @@ int main_impl(int argc, char** argv) {
       args.force = true;
     } else if (a == "--c2d") {
       args.c2d = true;
+    } else if (a == "--frozen") {
+      args.frozen = true;
     } else if (a == "--config") {
       if (!value(args.config)) return usage_error("--config needs a file");
     } else if (a == "--out") {

@@ -42,7 +42,7 @@ sim:
 controller:
   type: cascade
   estimator:
-    velocity_cutoff: 150.0   # [Hz] motor- and link-velocity filter (README, rotary joint)
+    velocity_cutoff: 40.0    # [Hz] motor- and link-velocity filter (README, rotary joint)
   cascade:
     velocity_crossover: 3    # w_dv-hat of Tables 1-8: 3 w_n = 86.57 rad/s (Sec. 4)
     gains: scheduled         # scheduled: rules re-evaluated at each payload change | frozen

@@ -75,6 +75,7 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
   out_.command_limited = u.saturated;
   out_.desired_angle = r.position;
   out_.desired_velocity = r.velocity;
+  out_.velocity_error = u.velocity_error;
   out_.force_reference = jl_ * r.acceleration;
   return out_;
 }

@@ -93,7 +93,7 @@ RotaryJoint joint1() {
 RotaryJointControllerParams cascade_params(GainSchedule gains) {
   RotaryJointControllerParams p;
   p.type = ControllerType::kCascade;
-  p.velocity_cutoff = 150.0;
+  p.velocity_cutoff = 40.0;
   RotaryCascadeParams& c = p.cascade;
   c.velocity_crossover = 3;
   c.gains = gains;

@@ -49,6 +49,7 @@ struct RigControlOutput {
   double velocity = 0.0;          ///< w_l / dq, filtered [rad/s]
   double desired_angle = 0.0;     ///< phi_l^d / q^d [rad]
   double desired_velocity = 0.0;  ///< [rad/s]
+  double velocity_error = 0.0;    ///< rotary cascade: inner loop's d theta_sp - d theta [rad/s]
   OperationMode mode = OperationMode::kFixed;  ///< SRPAR: the gain row in use
   bool mode_changed = false;
   bool command_limited = false;    ///< the law hit its own output limit
