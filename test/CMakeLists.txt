@@ -91,3 +91,10 @@ set_tests_properties(cli.experiment_json_has_the_run_block PROPERTIES PASS_REGUL
 add_test(NAME cli.experiment_random_switching COMMAND seactl experiment random-switching
   --controller rrdmjls --period 0.5 --seed 3 --json)
 set_tests_properties(cli.experiment_random_switching PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
+# The rotary joint's cascade: the tuning report and the trapezoid experiment.
+add_test(NAME cli.design_tune COMMAND seactl design tune --json)
+set_tests_properties(cli.design_tune PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"gains\":{\"kp_v_nm_s_rad\":70\\.0.*\"sampled\":{.*\"ok\":true")
+add_test(NAME cli.experiment_trapezoid COMMAND seactl experiment trapezoid --frozen --json)
+set_tests_properties(cli.experiment_trapezoid PROPERTIES PASS_REGULAR_EXPRESSION
+  "\"experiment\":\"trapezoid\",\"frozen\":true.*\"run\":{\"rig\":\"fourbythree_joint\".*\"completed\":true}],\"completed\":true}")

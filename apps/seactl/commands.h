@@ -54,6 +54,7 @@ std::optional<std::uint64_t> integer_option(const Args& args, const std::string&
 int run_or_check(const Args& args);
 int design_rrdmjls(const Args& args);
 int design_hinf(const Args& args);
+int design_tune(const Args& args);
 int experiment(const Args& args);
 int experiment_trapezoid(const Args& args);
 

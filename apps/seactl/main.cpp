@@ -26,6 +26,10 @@ usage:
   seactl design hinf --c2d --config CONTINUOUS.yaml [--out FILTER.yaml] [--sample-time 0.001]
       exact ZOH discretization (double precision) of a continuous H-infinity controller, as
       tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads
+  seactl design tune [--config RUN.yaml] [--payload PAYLOAD.yaml] [--box 5] [--json]
+      the rotary joint's cascade gains by the tuning rules (Eqs. 17-18), crossovers, phase
+      margin and Ms of both loops, continuous and at 1 kHz with one sample of delay, and Ms
+      over the rules' box
   seactl experiment force-steps --controller rrdmjls|hinf --mode fixed|resistive|passive [--json]
   seactl experiment markov-switch --controller rrdmjls|hinf [--json]
   seactl experiment random-switching --controller rrdmjls|hinf [--period 1.0] [--seed 1] [--json]
@@ -106,9 +110,10 @@ int main_impl(int argc, char** argv) {
     return run_or_check(args);
   }
   if (cmd == "design") {
-    if (args.words.size() != 2) return usage_error("'design' needs one of: rrdmjls, hinf");
+    if (args.words.size() != 2) return usage_error("'design' needs one of: rrdmjls, hinf, tune");
     if (args.words[1] == "rrdmjls") return design_rrdmjls(args);
     if (args.words[1] == "hinf") return design_hinf(args);
+    if (args.words[1] == "tune") return design_tune(args);
     return usage_error("unknown design '" + args.words[1] + "'");
   }
   if (cmd == "experiment") return experiment(args);

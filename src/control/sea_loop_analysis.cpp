@@ -98,4 +98,55 @@ LoopMargins sweep_loop(const std::function<C(double)>& loop, double w_lo, double
   return r;
 }
 
+CascadeRobustness analyse_cascade(const RotaryJointLinearModel& m, int velocity_crossover,
+                                  const LoopSampling& sampling) {
+  CascadeRobustness r;
+  r.status = tune_cascade(m, velocity_crossover, r.gains);
+  if (r.status != TuningStatus::kOk) return r;
+  const double wn = r.gains.joint.natural_frequency;
+  const CascadeGains& g = r.gains;
+  const LoopSampling continuous{};
+  r.inner = sweep_loop([&](double w) { return velocity_loop(m, g, w, continuous); }, 1e-3 * wn,
+                       1e3 * wn, 12000);
+  r.outer = sweep_loop([&](double w) { return position_loop(m, g, w, continuous); }, 1e-3 * wn,
+                       1e3 * wn, 12000);
+  if (sampling.sampled) {
+    // Up to just below the Nyquist frequency pi / T_s.
+    const double nyquist = std::numbers::pi / sampling.sample_time;
+    r.inner_sampled = sweep_loop([&](double w) { return velocity_loop(m, g, w, sampling); },
+                                 1e-3 * wn, 0.999 * nyquist, 12000);
+    r.outer_sampled = sweep_loop([&](double w) { return position_loop(m, g, w, sampling); },
+                                 1e-3 * wn, 0.999 * nyquist, 12000);
+  }
+  return r;
+}
+
+std::vector<BoxPoint> sweep_tuning_box(int velocity_crossover, int n) {
+  std::vector<BoxPoint> out;
+  const auto at = [n](double lo, double hi, int i) {
+    return n > 1 ? lo + (hi - lo) * i / (n - 1) : lo;
+  };
+  using B = TuningRuleBox;
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      for (int c = 0; c < n; ++c) {
+        BoxPoint p;
+        p.link_inertia = at(B::kLinkInertiaMin, B::kLinkInertiaMax, a);
+        p.motor_friction = at(B::kMotorFrictionMin, B::kMotorFrictionMax, b);
+        p.spring_damping = at(B::kSpringDampingMin, B::kSpringDampingMax, c);
+        const RotaryJointLinearModel m{1.0, p.link_inertia, p.motor_friction, 1.0,
+                                       p.spring_damping};
+        const CascadeRobustness r = analyse_cascade(m, velocity_crossover, LoopSampling{});
+        if (r.status != TuningStatus::kOk) continue;
+        p.inner_ms = r.inner.max_sensitivity;
+        p.outer_ms = r.outer.max_sensitivity;
+        p.inner_crossover = r.inner.highest_crossover();
+        p.outer_crossover = r.outer.highest_crossover();
+        out.push_back(p);
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace seactl

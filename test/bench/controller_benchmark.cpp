@@ -171,4 +171,44 @@ void BM_TelemetryPushPop(benchmark::State& state) {
 BENCHMARK(BM_TelemetryPushPop)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
+// ---- The rotary joint's cascade (issue 10: scheduling update <= 1 us, cascade step <= 100 ns).
+
+#include "seactl/control/rotary_joint_controller.h"
+#include "seactl/control/sea_tuning_rules.h"
+
+namespace {
+
+/// One scheduling update: the tuning rules of Eqs. 17-18 evaluated for a new J_l, validated and
+/// scaled to SI (what the loop does at a payload change).
+void BM_SchedulingUpdate(benchmark::State& state) {
+  RotaryJointLinearModel m{0.883024, 0.74, 6.966257, 735.343764, 7.8928};
+  CascadeGains g;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    m.jl = 0.65 + 1e-3 * static_cast<double>(k++ % 800);  // Table 11's range
+    benchmark::DoNotOptimize(tune_cascade(m, 3, g));
+    benchmark::DoNotOptimize(g.kp_v);
+  }
+}
+BENCHMARK(BM_SchedulingUpdate)->Repetitions(5)->ReportAggregatesOnly(true);
+
+/// One step of the rotary controller with the cascade: estimate, planner, PD, PI.
+void BM_CascadeStep(benchmark::State& state) {
+  const config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml");
+  RotaryJointController c(rc.rotary->joint, rc.controller.rotary);
+  RigReadings in;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    in.time = static_cast<double>(k % 2000) * 1e-3;  // before the payload change at 3 s
+    in.motor_angle = 0.5 * std::sin(in.time);
+    in.link_angle = in.motor_angle + 1e-3;
+    benchmark::DoNotOptimize(c.step(in).command);
+    ++k;
+  }
+}
+BENCHMARK(BM_CascadeStep)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+
 BENCHMARK_MAIN();

@@ -42,4 +42,24 @@ struct LoopMargins {
 LoopMargins sweep_loop(const std::function<std::complex<double>(double)>& loop, double w_lo,
                        double w_hi, int points);
 
+/// The robustness of the cascade the rules give for one joint: both loops, continuous (the
+/// paper's design) and as the rig closes them (`sampling`).
+struct CascadeRobustness {
+  TuningStatus status = TuningStatus::kOk;
+  CascadeGains gains;
+  LoopMargins inner, outer;                  ///< continuous
+  LoopMargins inner_sampled, outer_sampled;  ///< sampled, delayed, filtered
+};
+CascadeRobustness analyse_cascade(const RotaryJointLinearModel& m, int velocity_crossover,
+                                  const LoopSampling& sampling);
+
+/// One point of the tuning rules' box, in reduced units (J_m = k = 1), continuous loops.
+struct BoxPoint {
+  double link_inertia = 0.0, motor_friction = 0.0, spring_damping = 0.0;  ///< hatted
+  double inner_ms = 0.0, outer_ms = 0.0;
+  double inner_crossover = 0.0, outer_crossover = 0.0;  ///< highest, [w-hat]
+};
+/// The box on an n x n x n grid (J_l-hat in [0.5, 2], f_m-hat and h-hat in [0, 0.5]).
+std::vector<BoxPoint> sweep_tuning_box(int velocity_crossover, int n);
+
 }  // namespace seactl

@@ -1,0 +1,169 @@
+// seactl design tune: the gains the tuning rules give a rotary joint and payload, and the
+// robustness of both loops (crossovers, phase margin, Ms), continuous and as the rig samples
+// them; and where over the rules' box Ms < 1.4 holds. Parsing and printing only.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "json_writer.h"
+#include "seactl/config/rotary_joint.h"
+#include "seactl/config/run_config.h"
+#include "seactl/control/sea_loop_analysis.h"
+
+namespace seactl::apps {
+namespace {
+
+void margins_json(JsonWriter& j, const char* key, const LoopMargins& m) {
+  j.key(key).object();
+  j.key("crossovers_rad_s").array();
+  for (double w : m.crossovers) j.value(w);
+  j.end_array();
+  j.key("phase_margin_deg").value(m.phase_margin_deg);
+  j.key("ms").value(m.max_sensitivity).key("ms_frequency_rad_s").value(m.ms_frequency);
+  j.key("ms_below_1_4").value(m.max_sensitivity < 1.4);
+  j.end_object();
+}
+
+void margins_text(const char* label, const LoopMargins& m) {
+  std::string wc;
+  for (double w : m.crossovers) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%s%.2f", wc.empty() ? "" : ", ", w);
+    wc += b;
+  }
+  std::printf("  %-26s crossover(s) %s rad/s, PM %.1f deg, Ms %.3f at %.1f rad/s%s\n", label,
+              wc.c_str(), m.phase_margin_deg, m.max_sensitivity, m.ms_frequency,
+              m.max_sensitivity < 1.4 ? "" : "  (Ms >= 1.4)");
+}
+
+}  // namespace
+
+int design_tune(const Args& args) {
+  if (!expect_options(args, {"payload", "box"})) return kExitBadInput;
+  const std::optional<std::uint64_t> box = integer_option(args, "box", 5, 2, 21);
+  if (!box) return kExitBadInput;
+  const std::string file = !args.config.empty()
+                               ? args.config
+                               : std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml";
+  config::RunConfig rc;
+  double jl = 0.0;
+  std::string payload_name;
+  try {
+    rc = config::load_run_config(file);
+    if (!rc.rotary || rc.controller_type() != ControllerType::kCascade) {
+      return bad_input(file +
+                       ": expected a rotary-joint run file whose controller.type is cascade");
+    }
+    jl = rc.rotary->link_inertia;
+    payload_name = rc.rotary->payload.name;
+    if (const std::string* p = args.option("payload")) {
+      const Payload pl = config::load_payload(*p);
+      jl = rc.rotary->urdf_joint.child_axis_inertia + pl.axis_inertia;
+      payload_name = pl.name;
+    }
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  }
+  const RotaryJoint& jt = rc.rotary->joint;
+  const RotaryJointLinearModel m{jt.motor_inertia, jl, jt.motor_viscous, jt.spring_stiffness,
+                                 jt.spring_damping};
+  const int wdv = rc.controller.rotary.cascade.velocity_crossover;
+  LoopSampling sampling;
+  sampling.sampled = true;
+  sampling.sample_time = rc.sample_time();
+  sampling.delay_samples = 1;
+  sampling.velocity_cutoff = rc.controller.rotary.velocity_cutoff;
+  const CascadeRobustness r = analyse_cascade(m, wdv, sampling);
+  if (r.status != TuningStatus::kOk) {
+    return bad_input("payload '" + payload_name + "': J_l = " + std::to_string(jl) +
+                     " kg m^2: " + std::string(to_string(r.status)));
+  }
+  const std::vector<BoxPoint> pts = sweep_tuning_box(wdv, static_cast<int>(*box));
+  double inner_max = 0.0, outer_max = 0.0;
+  std::size_t outer_ok = 0;
+  const BoxPoint* worst = nullptr;
+  for (const BoxPoint& p : pts) {
+    inner_max = std::max(inner_max, p.inner_ms);
+    if (p.outer_ms < 1.4) ++outer_ok;
+    if (!worst || p.outer_ms > worst->outer_ms) worst = &p;
+    outer_max = std::max(outer_max, p.outer_ms);
+  }
+  const CascadeGains& g = r.gains;
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("design").value(std::string("tune")).key("payload").value(payload_name);
+    j.key("link_inertia_kg_m2")
+        .value(jl)
+        .key("velocity_crossover_hat")
+        .value(static_cast<long long>(wdv));
+    j.key("reduced").object();
+    j.key("link_inertia")
+        .value(g.joint.link_inertia)
+        .key("motor_friction")
+        .value(g.joint.motor_friction);
+    j.key("spring_damping")
+        .value(g.joint.spring_damping)
+        .key("natural_frequency_rad_s")
+        .value(g.joint.natural_frequency);
+    j.key("kp_v").value(g.reduced.kp_v).key("ki_v").value(g.reduced.ki_v);
+    j.key("kp_p").value(g.reduced.kp_p).key("kd_p").value(g.reduced.kd_p);
+    j.key("tf_p").value(g.reduced.tf_p).end_object();
+    j.key("gains").object();
+    j.key("kp_v_nm_s_rad").value(g.kp_v).key("ki_v_nm_rad").value(g.ki_v);
+    j.key("kp_p_1_s").value(g.kp_p).key("kd_p").value(g.kd_p).key("tf_p_s").value(g.tf_p);
+    j.end_object();
+    j.key("continuous").object();
+    margins_json(j, "inner", r.inner);
+    margins_json(j, "outer", r.outer);
+    j.end_object();
+    j.key("sampled").object();
+    j.key("sample_time_s").value(sampling.sample_time).key("delay_samples").value(1LL);
+    j.key("velocity_cutoff_hz").value(sampling.velocity_cutoff);
+    margins_json(j, "inner", r.inner_sampled);
+    margins_json(j, "outer", r.outer_sampled);
+    j.end_object();
+    j.key("box").object();
+    j.key("points").value(static_cast<long long>(pts.size()));
+    j.key("inner_ms_max").value(inner_max).key("outer_ms_max").value(outer_max);
+    j.key("outer_points_ms_below_1_4").value(static_cast<long long>(outer_ok));
+    if (worst) {
+      j.key("outer_worst").object();
+      j.key("link_inertia")
+          .value(worst->link_inertia)
+          .key("motor_friction")
+          .value(worst->motor_friction);
+      j.key("spring_damping").value(worst->spring_damping).key("ms").value(worst->outer_ms);
+      j.end_object();
+    }
+    j.end_object();
+    j.key("ok").value(true).end();
+    std::printf("%s\n", j.str().c_str());
+    return kExitOk;
+  }
+  std::printf(
+      "tuning rules for %s, payload '%s' (J_l %.3f kg m^2, J_l-hat %.4f, f_m-hat %.4f, "
+      "h-hat %.4f), w_dv-hat %d = %.2f rad/s:\n",
+      jt.name.c_str(), payload_name.c_str(), jl, g.joint.link_inertia, g.joint.motor_friction,
+      g.joint.spring_damping, wdv, wdv * g.joint.natural_frequency);
+  std::printf(
+      "  PI: K_p,v %.3f N m s/rad, K_i,v %.2f N m/rad   PD: K_p,p %.4f 1/s, K_d,p %.5f, "
+      "T_f,p %.5f s\n",
+      g.kp_v, g.ki_v, g.kp_p, g.kd_p, g.tf_p);
+  margins_text("inner, continuous", r.inner);
+  margins_text("outer, continuous", r.outer);
+  margins_text("inner, 1 kHz + 1 sample", r.inner_sampled);
+  margins_text("outer, 1 kHz + 1 sample", r.outer_sampled);
+  std::printf(
+      "  box (%zu points, continuous): inner Ms max %.3f; outer Ms max %.3f, < 1.4 at "
+      "%zu of %zu points",
+      pts.size(), inner_max, outer_max, outer_ok, pts.size());
+  if (worst) {
+    std::printf(" (worst at J_l-hat %.2f, f_m-hat %.2f, h-hat %.2f)", worst->link_inertia,
+                worst->motor_friction, worst->spring_damping);
+  }
+  std::printf("\n");
+  return kExitOk;
+}
+
+}  // namespace seactl::apps
