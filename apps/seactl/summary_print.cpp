@@ -81,6 +81,10 @@ std::string summary_text(const run::RunSummary& s) {
     row("max |command| (motor torque)", num(f.max_abs_command, "N m"));
     row("max |spring torque|", num(f.max_abs_spring_force, "N m"));
     row("max |motor velocity|", num(f.max_abs_motor_velocity, "rad/s"));
+    if (closed) {
+      row("PI at the torque limit", std::to_string(f.law_limited_cycles) + " cycles");
+      row("spring torque vs J_l q_d'' RMS", num(f.force_tracking_rms_error, "N m"));
+    }
   }
   if (f.has_ground_truth) {
     os << "  ground truth (simulator)\n";

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "seactl/control/sea_loop_analysis.h"
 
@@ -178,6 +179,46 @@ TEST(TuningRules, OuterLoopOnTheTestedJointKeepsMsBelow14) {
     EXPECT_LT(outer.max_sensitivity, 1.4) << jl;
     EXPECT_GT(outer.phase_margin_deg, 30.0) << jl;
   }
+}
+
+TEST(LoopAnalysis, SampledLoopTendsToTheContinuousOne) {
+  // The sampled-data loop (ZOH, backward-difference velocity, forward-Euler integrator) at
+  // T_s = 10 us, no delay, no filter, against the continuous one from 1 to 300 rad/s: the
+  // sampling's own phase lag there is w T_s / 2 < 1.5e-3 rad, so 0.5 % on L.
+  CascadeGains g;
+  ASSERT_EQ(tune_cascade(joint1(), 3, g), TuningStatus::kOk);
+  LoopSampling fast;
+  fast.sampled = true;
+  fast.sample_time = 1e-5;
+  for (double w : {1.0, 10.0, 86.57, 300.0}) {
+    const auto c = velocity_loop(joint1(), g, w), d = velocity_loop(joint1(), g, w, fast);
+    EXPECT_LT(std::abs(d - c) / std::abs(c), 5e-3) << w;
+    const auto pc = position_loop(joint1(), g, w), pd = position_loop(joint1(), g, w, fast);
+    EXPECT_LT(std::abs(pd - pc) / std::abs(pc), 5e-3) << w;
+  }
+  // At the rig's 1 kHz with one sample of delay and the 40 Hz velocity filter the inner loop
+  // loses phase margin and Ms rises above the continuous loop's (measured 1.30 vs 1.00).
+  LoopSampling rig{true, 1e-3, 1, 40.0};
+  const CascadeRobustness r = analyse_cascade(joint1(0.74), 3, rig);
+  EXPECT_GT(r.inner_sampled.max_sensitivity, r.inner.max_sensitivity + 0.1);
+  EXPECT_LT(r.inner_sampled.phase_margin_deg, r.inner.phase_margin_deg);
+  EXPECT_LT(r.inner_sampled.max_sensitivity, 1.4);
+  EXPECT_LT(r.outer_sampled.max_sensitivity, 1.4);
+}
+
+TEST(LoopAnalysis, OuterLoopMsAbove14InPartOfTheBox) {
+  // Report, not assume: the inner loop keeps Ms < 1.4 over the whole box, the outer loop on
+  // link position does not (measured on the 5^3 grid: 106 of 125 points below 1.4, max 1.66 at
+  // J_l-hat 2, f_m-hat 0.5, h-hat 0.25).
+  const std::vector<BoxPoint> pts = sweep_tuning_box(3, 5);
+  ASSERT_EQ(pts.size(), 125u);
+  std::size_t above = 0;
+  for (const BoxPoint& p : pts) {
+    EXPECT_LT(p.inner_ms, 1.4);
+    above += p.outer_ms >= 1.4 ? 1 : 0;
+  }
+  EXPECT_GT(above, 0u);
+  EXPECT_LT(above, pts.size() / 2);
 }
 
 TEST(TuningRules, InputsOutsideTheBoxAreRefusedNotExtrapolated) {
