@@ -156,6 +156,22 @@ TEST(RotaryJointCascade, FrozenGainsStayAtTheNoPayloadValue) {
   EXPECT_DOUBLE_EQ(ctl.gain_link_inertia(), 0.65);
 }
 
+TEST(RotaryJointCascade, AnUpdateOutsideTheBoxKeepsTheGainsInUse) {
+  // The loader refuses such a schedule; a controller given one anyway never extrapolates.
+  RotaryJointControllerParams p = cascade_params(GainSchedule::kScheduled);
+  p.cascade.payload_schedule[0] = {0.3, 2.5 * kJm};
+  RotaryJointController ctl(joint1(), p);
+  RigReadings in;
+  for (int k = 0; k < 400; ++k) {
+    in.time = k * 1e-3;
+    ctl.step(in);
+  }
+  EXPECT_EQ(ctl.refused_updates(), 1u);
+  EXPECT_EQ(ctl.gain_updates(), 0u);
+  EXPECT_EQ(ctl.last_tuning_status(), TuningStatus::kLinkInertiaOutOfBox);
+  EXPECT_DOUBLE_EQ(ctl.cascade()->gains().kp_p, gains_for(0.74).kp_p);
+}
+
 TEST(RotaryJointCascade, RefusesGainsOutsideTheBox) {
   RotaryJointControllerParams p = cascade_params(GainSchedule::kScheduled);
   p.cascade.gain_link_inertia = 2.5 * kJm;

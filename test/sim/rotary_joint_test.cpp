@@ -6,6 +6,7 @@
 #include <complex>
 #include <cstdio>
 #include <numbers>
+#include <stdexcept>
 
 #include "rig_fixtures.h"
 #include "seactl/hal/sim/rotary_joint_plant.h"
@@ -181,6 +182,34 @@ TEST(RotaryJoint, UndampedJointConservesEnergy) {
   for (int k = 0; k < 10000; ++k) plant.step(0.0, 0.0);
   // RK4 at h = 0.1 ms on a 45 rad/s oscillator: energy drift of order (w h)^5 per step.
   EXPECT_NEAR(plant.mechanical_energy(), e0, 1e-9 * e0);
+}
+
+TEST(RotaryJoint, PayloadMountedKeepsTheLinksAngularMomentum) {
+  Joint j;
+  RotaryJointPlant plant(j.joint(), 0.74, 10, false, false);
+  RotaryJointPlant::State x;
+  x << 0.3, 1.0, 0.3, 1.0;
+  plant.set_state(x);
+  plant.set_link_inertia(0.924);  // the 2 kg disk of Table 11
+  EXPECT_DOUBLE_EQ(plant.link_inertia(), 0.924);
+  EXPECT_NEAR(0.924 * plant.link_velocity(), 0.74 * 1.0, 1e-15);
+  EXPECT_DOUBLE_EQ(plant.motor_velocity(), 1.0);  // the motor side is not touched
+  EXPECT_THROW(plant.set_link_inertia(0.0), std::invalid_argument);
+}
+
+TEST(RotarySim, AnnouncedPayloadChangeIsMountedOnTime) {
+  // The default run announces the 2 kg disk at 3 s: the simulated plant takes it in that cycle.
+  config::RunConfig rc = test::rotary_default();
+  ASSERT_EQ(rc.rotary->payload_changes.size(), 1u);
+  RotarySimBackend hw(*rc.rotary, rc.sim);
+  const auto at = static_cast<std::uint64_t>(
+      std::llround(rc.rotary->payload_changes[0].time / rc.sample_time()));
+  while (hw.sample() < at) {
+    EXPECT_DOUBLE_EQ(hw.plant().link_inertia(), 0.740);
+    hw.sync();
+  }
+  hw.sync();
+  EXPECT_DOUBLE_EQ(hw.plant().link_inertia(), 0.650 + 0.274);
 }
 
 TEST(RotarySim, TorqueDriveLimitAndEncoders) {
