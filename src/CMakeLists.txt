@@ -19,6 +19,9 @@ add_library(seactl_core
   control/impedance_law.cpp
   control/discrete_filter.cpp
   control/srpar_controller.cpp
+  control/sea_tuning_rules.cpp
+  control/sea_cascade_law.cpp
+  control/sea_loop_analysis.cpp
   control/rotary_joint_controller.cpp
   estimation/srpar_estimator.cpp
   estimation/rotary_joint_estimator.cpp
@@ -35,6 +38,7 @@ add_library(seactl_core
   model/srpar_design_model.cpp
   model/state_space.cpp
   model/rotary_joint_transfer_function.cpp
+  model/trapezoid_trajectory.cpp
 )
 target_include_directories(seactl_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(seactl_core
@@ -54,5 +58,6 @@ target_link_libraries(seactl_run PUBLIC seactl_core seactl_telemetry PRIVATE sea
 add_library(seactl_experiments
   experiments/srpar_trace.cpp
   experiments/srpar_experiments.cpp
+  experiments/trapezoid_experiment.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

@@ -18,6 +18,7 @@ seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp
           control/mode_detector_test.cpp control/impedance_law_test.cpp
           control/force_controller_test.cpp control/discrete_filter_test.cpp
+          control/sea_tuning_rules_test.cpp control/sea_cascade_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
@@ -25,7 +26,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 # GCC 12 at -O2 sees gtest's `new TestClass` inlined against the malloc-based replacement
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
-seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp
+seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
@@ -56,10 +57,10 @@ function(seactl_cli_test name exit_code pattern kind)
   add_test(NAME ${name} COMMAND ${SEACTL_EXPECT} ${exit_code} ${pattern} ${kind}
     $<TARGET_FILE:seactl> ${ARGN})
 endfunction()
-# 10 s at 1 kHz plus the stop; the rotary joint's 5 s likewise.
+# 10 s at 1 kHz plus the stop; the rotary joint's 7 s trapezoid under the cascade likewise.
 seactl_cli_test(cli.run_default_srpar 0 "\"controller\":\"rrdmjls\",\"cycles\":100[0-9][0-9],.*\"completed\":true" json
   run --config ${CFG}/srpar/run_default.yaml --json)
-seactl_cli_test(cli.run_default_fourbythree 0 "\"cycles\":50[0-9][0-9],.*\"completed\":true" json
+seactl_cli_test(cli.run_default_fourbythree 0 "\"controller\":\"cascade\",\"cycles\":70[0-9][0-9],.*\"completed\":true" json
   run --config ${CFG}/fourbythree/run_default.yaml --json)
 seactl_cli_test(cli.no_config_exits_2 2 "needs --config FILE" text run)
 seactl_cli_test(cli.help 0 "check-config" text --help)
@@ -100,3 +101,9 @@ add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 add_test(NAME layers.includes_point_one_way COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh
   ${PROJECT_SOURCE_DIR})
+# The rotary joint's cascade: the tuning report and the trapezoid experiment.
+seactl_cli_test(cli.design_tune 0 "\"gains\":\\{\"kp_v_nm_s_rad\":70\\.0.*\"sampled\":\\{.*\"ok\":true" json
+  design tune --json)
+seactl_cli_test(cli.experiment_trapezoid 0
+  "\"experiment\":\"trapezoid\",\"frozen\":true.*\"run\":\\{\"rig\":\"fourbythree_joint\".*\"completed\":true\\}\\],\"completed\":true\\}" json
+  experiment trapezoid --frozen --json)

@@ -12,6 +12,7 @@ enum class ControllerType : std::uint8_t {
   kOpenLoop,  ///< a command profile straight to the drive
   kRrDmjls,   ///< SRPAR: RR-DMJLS force control (Eq. 46)
   kHinf,      ///< SRPAR: the discretized H-infinity filter
+  kCascade,   ///< rotary joint: the PD-PI cascade with tuning-rule gains (Ghidini et al.)
 };
 
 constexpr std::string_view to_string(ControllerType t) {
@@ -22,6 +23,8 @@ constexpr std::string_view to_string(ControllerType t) {
       return "rrdmjls";
     case ControllerType::kHinf:
       return "hinf";
+    case ControllerType::kCascade:
+      return "cascade";
   }
   return "unknown";
 }
@@ -46,6 +49,7 @@ struct RigControlOutput {
   double velocity = 0.0;          ///< w_l / dq, filtered [rad/s]
   double desired_angle = 0.0;     ///< phi_l^d / q^d [rad]
   double desired_velocity = 0.0;  ///< [rad/s]
+  double velocity_error = 0.0;    ///< rotary cascade: inner loop's d theta_sp - d theta [rad/s]
   OperationMode mode = OperationMode::kFixed;  ///< SRPAR: the gain row in use
   bool mode_changed = false;
   bool command_limited = false;    ///< the law hit its own output limit
