@@ -22,3 +22,19 @@ target_link_libraries(seactl_hal_sim PUBLIC seactl_hal seactl_core PRIVATE seact
 add_library(seactl_backends backends/src/backends.cpp)
 target_include_directories(seactl_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/include)
 target_link_libraries(seactl_backends PUBLIC seactl_run seactl_hal_sim PRIVATE seactl_warnings)
+
+# The CAN frame bus: SocketCAN and the unix-socket hub that keeps its semantics.
+add_library(seactl_hal_can can/src/can_bus.cpp can/src/can_hub.cpp)
+target_include_directories(seactl_hal_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/can/include)
+target_link_libraries(seactl_hal_can PRIVATE seactl_warnings)
+
+# The CANopen subset (CiA 301 master and server side, CiA 402 state machine).
+add_library(seactl_hal_canopen
+  canopen/src/frames.cpp
+  canopen/src/sdo.cpp
+  canopen/src/sdo_client.cpp
+  canopen/src/pdo.cpp
+  canopen/src/cia402.cpp
+)
+target_include_directories(seactl_hal_canopen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/canopen/include)
+target_link_libraries(seactl_hal_canopen PUBLIC seactl_hal_can PRIVATE seactl_warnings)

@@ -90,3 +90,6 @@ set_tests_properties(cli.experiment_json_has_the_run_block PROPERTIES PASS_REGUL
 add_test(NAME cli.experiment_random_switching COMMAND seactl experiment random-switching
   --controller rrdmjls --period 0.5 --seed 3 --json)
 set_tests_properties(cli.experiment_random_switching PROPERTIES PASS_REGULAR_EXPRESSION "\"completed\":true")
+
+# CAN transport and CANopen (issue 11).
+seactl_test(seactl_can_tests SOURCES can/can_bus_test.cpp LIBS seactl_hal_can)
