@@ -93,3 +93,9 @@ set_tests_properties(cli.experiment_random_switching PROPERTIES PASS_REGULAR_EXP
 
 # CAN transport and CANopen (issue 11).
 seactl_test(seactl_can_tests SOURCES can/can_bus_test.cpp LIBS seactl_hal_can)
+# The SocketCAN backend against the kernel's CAN stack, inside a VM with vcan0 (no PF_CAN here).
+add_executable(seactl_socketcan_tests can/socketcan_test.cpp)
+target_link_libraries(seactl_socketcan_tests PRIVATE seactl_hal_can GTest::gtest GTest::gtest_main seactl_warnings)
+add_test(NAME can.socketcan_in_vcan_vm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_in_vcan_vm.sh $<TARGET_FILE:seactl_socketcan_tests>)
+set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Runs a test binary inside the vcan VM (the host kernel has no PF_CAN). Never a silent pass:
+# when the VM cannot run, it prints SKIPPED and the reason and exits 77, which ctest reports
+# as "Skipped" (SKIP_RETURN_CODE); any test failure inside fails here.
+set -uo pipefail
+VM=${VCAN_VM:-$(dirname "$0")/../../../shared/tools/vcan-vm}
+if [ ! -x "$VM" ]; then
+  echo "SKIPPED: vcan-vm not found at $VM (set VCAN_VM); the SocketCAN backend was NOT tested"
+  exit 77
+fi
+out=$(mktemp); trap 'rm -f "$out"' EXIT
+"$VM" --timeout 240 -- "$@" 2>&1 | tee "$out"
+rc=${PIPESTATUS[0]}
+if [ "$rc" -eq 125 ] || [ "$rc" -eq 124 ]; then
+  echo "SKIPPED: the vcan VM could not run (exit $rc: $(grep -m1 'vcan-vm:' "$out"));" \
+       "the SocketCAN backend was NOT tested"
+  exit 77
+fi
+exit "$rc"
