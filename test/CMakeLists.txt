@@ -99,3 +99,5 @@ target_link_libraries(seactl_socketcan_tests PRIVATE seactl_hal_can GTest::gtest
 add_test(NAME can.socketcan_in_vcan_vm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_in_vcan_vm.sh $<TARGET_FILE:seactl_socketcan_tests>)
 set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
+  LIBS seactl_hal_canopen)
