@@ -8,6 +8,7 @@ add_executable(seactl
   seactl/design_command.cpp
   seactl/hinf_command.cpp
   seactl/experiment_command.cpp
+  seactl/can_command.cpp
 )
 target_link_libraries(seactl PRIVATE seactl_experiments seactl_backends seactl_warnings)
 target_compile_definitions(seactl PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

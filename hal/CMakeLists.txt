@@ -21,7 +21,7 @@ target_link_libraries(seactl_hal_sim PUBLIC seactl_hal seactl_core PRIVATE seact
 # Every backend by name: the one place that knows them all, above the core and the HAL seam.
 add_library(seactl_backends backends/src/backends.cpp)
 target_include_directories(seactl_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/include)
-target_link_libraries(seactl_backends PUBLIC seactl_run seactl_hal_sim PRIVATE seactl_warnings)
+target_link_libraries(seactl_backends PUBLIC seactl_run seactl_hal_sim seactl_hal_epos PRIVATE seactl_warnings)
 
 # The CAN frame bus: SocketCAN and the unix-socket hub that keeps its semantics.
 add_library(seactl_hal_can can/src/can_bus.cpp can/src/can_hub.cpp)
@@ -38,3 +38,8 @@ add_library(seactl_hal_canopen
 )
 target_include_directories(seactl_hal_canopen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/canopen/include)
 target_link_libraries(seactl_hal_canopen PUBLIC seactl_hal_can PRIVATE seactl_warnings)
+
+# The EPOS backend (CiA 402 over the CANopen master) and the virtual EPOS4 (over the sim plant).
+add_library(seactl_hal_epos epos/src/epos_objects.cpp epos/src/epos_backend.cpp epos/src/virtual_epos.cpp)
+target_include_directories(seactl_hal_epos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/epos/include)
+target_link_libraries(seactl_hal_epos PUBLIC seactl_hal_canopen seactl_hal_sim PRIVATE seactl_warnings)

@@ -54,6 +54,8 @@ int run_or_check(const Args& args);
 int design_rrdmjls(const Args& args);
 int design_hinf(const Args& args);
 int experiment(const Args& args);
+int canhub(const Args& args);
+int virtual_epos(const Args& args);
 
 /// Prints "seactl: configuration error: ..." (and a JSON error object with --json); returns 2.
 int report_config_error(const std::exception& e, const std::string& file, const std::string& key,

@@ -32,6 +32,14 @@ usage:
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]
       the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
       Eq. 55, rise times, K_r and B_r of Eqs. 56-58); --config overrides the base run file
+  seactl canhub PATH
+      a CAN bus on an AF_UNIX SOCK_SEQPACKET socket at PATH: relays every struct can_frame to
+      every other client, as a bus does (the unix: transport of backend: epos), until SIGINT/TERM
+  seactl virtual-epos --bus unix:PATH|socketcan:IFACE [--node-id 1] [--config RUN.yaml]
+                      [--fault LIST] [--duration S] [--json]
+      a simulated EPOS4 speaking CANopen (SDO, PDO, SYNC, NMT, heartbeat, EMCY, CiA 402) over
+      the SRPAR plant of RUN.yaml; faults: drop-tpdo@SYNC[:N], late-tpdo@SYNC:US,
+      emcy@SYNC:CODE, heartbeat-loss@SYNC, bus-off@SYNC, power-cycle@SYNC, sdo-abort:INDEX
   seactl help
 
 options:
@@ -107,6 +115,8 @@ int main_impl(int argc, char** argv) {
     return usage_error("unknown design '" + args.words[1] + "'");
   }
   if (cmd == "experiment") return experiment(args);
+  if (cmd == "canhub") return canhub(args);
+  if (cmd == "virtual-epos") return virtual_epos(args);
   return usage_error("unknown command '" + cmd + "'");
 }
 

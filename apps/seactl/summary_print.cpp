@@ -64,6 +64,7 @@ std::string summary_text(const run::RunSummary& s) {
   row("supervisor", s.supervisor);
   row("telemetry published (dropped)",
       std::to_string(s.telemetry_published) + " (" + std::to_string(s.telemetry_drops) + ")");
+  if (!s.backend_report.empty()) os << "  backend\n" << s.backend_report;
   os << "  measured\n";
   row("command limited by the drive", std::to_string(f.drive_limited_cycles) + " cycles");
   if (srpar) {
@@ -161,6 +162,7 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
   j.key("interrupted").value(s.outcome == run::RunOutcome::kInterrupted);
   j.key("completed").value(s.ok());
   j.key("stop_reason").value(s.stop_reason);
+  j.key("backend_report").value(s.backend_report);
 }
 
 }  // namespace seactl::apps

@@ -108,6 +108,55 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
   return ms;
 }
 
+EposOptions parse_epos(const Node& n) {
+  n.expect_keys({"bus", "node_id", "master_node_id", "device", "velocity_notation", "sdo_timeout_ms",
+                 "sdo_retries", "boot_timeout_ms", "boot_attempts", "heartbeat_producer_ms",
+                 "drive_heartbeat_consumer_ms", "drive_heartbeat_ms", "heartbeat_timeout_ms",
+                 "sync_window_us", "lockstep_window_ms"});
+  EposOptions e;
+  e.bus = n.string("bus");
+  const bool unix_bus = e.bus.starts_with("unix:") && e.bus.size() > 5 && e.bus.size() < 5 + 108;
+  const bool can_bus = e.bus.starts_with("socketcan:") && e.bus.size() > 10 && e.bus.size() < 26;
+  if (!unix_bus && !can_bus) {
+    n.at("bus").fail_expected("'unix:PATH' (a seactl canhub) or 'socketcan:IFACE' (e.g. socketcan:can0)");
+  }
+  e.node_id = static_cast<int>(n.integer("node_id", 1, 127));
+  const auto optional_int = [&n](std::string_view key, int fallback, long long lo, long long hi) {
+    return n.has(key) ? static_cast<int>(n.integer(key, lo, hi)) : fallback;
+  };
+  e.master_node_id = optional_int("master_node_id", 127, 1, 127);
+  if (e.master_node_id == e.node_id) {
+    n.at("master_node_id").fail_expected("a node-ID other than the drive's node_id");
+  }
+  if (n.has("device")) {
+    e.device = n.choice<EposDevice>("device", {{"epos4", EposDevice::kEpos4}, {"epos2", EposDevice::kEpos2}});
+  }
+  e.velocity_notation = optional_int("velocity_notation", e.device == EposDevice::kEpos4 ? -3 : 0, -3, 0);
+  if (e.device == EposDevice::kEpos2 && e.velocity_notation != 0) {
+    n.at("velocity_notation").fail_expected("0 for an EPOS2 (its velocity unit is rpm)");
+  }
+  e.sdo_timeout_ms = optional_int("sdo_timeout_ms", 50, 1, 10000);
+  e.sdo_retries = optional_int("sdo_retries", 2, 0, 10);
+  e.boot_timeout_ms = optional_int("boot_timeout_ms", 2000, 10, 60000);
+  e.boot_attempts = optional_int("boot_attempts", 3, 1, 20);
+  e.heartbeat_producer_ms = optional_int("heartbeat_producer_ms", 10, 1, 65535);
+  e.drive_heartbeat_consumer_ms = optional_int("drive_heartbeat_consumer_ms", 50, 1, 65535);
+  if (e.drive_heartbeat_consumer_ms <= e.heartbeat_producer_ms) {
+    n.at(n.has("drive_heartbeat_consumer_ms") ? "drive_heartbeat_consumer_ms" : "heartbeat_producer_ms")
+        .fail_expected("drive_heartbeat_consumer_ms above heartbeat_producer_ms (CiA 301: the consumer "
+                       "time must exceed the producer time)");
+  }
+  e.drive_heartbeat_ms = optional_int("drive_heartbeat_ms", 10, 1, 65535);
+  e.heartbeat_timeout_ms = optional_int("heartbeat_timeout_ms", 50, 1, 65535);
+  if (e.heartbeat_timeout_ms <= e.drive_heartbeat_ms) {
+    n.at(n.has("heartbeat_timeout_ms") ? "heartbeat_timeout_ms" : "drive_heartbeat_ms")
+        .fail_expected("heartbeat_timeout_ms above drive_heartbeat_ms");
+  }
+  e.sync_window_us = optional_int("sync_window_us", 800, 50, 1000);
+  e.lockstep_window_ms = optional_int("lockstep_window_ms", 200, 1, 10000);
+  return e;
+}
+
 SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   SimOptions s;
   if (srpar) {
@@ -231,7 +280,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   const bool srpar = rc.rig == RigKind::kSrpar;
   if (srpar) {
     root.expect_keys({"rig", "platform", "patient", "loop", "supervisor", "telemetry", "backend",
-                      "sim", "controller"});
+                      "sim", "epos", "controller"});
   } else {
     root.expect_keys({"rig", "joint", "payload", "loop", "supervisor", "telemetry", "backend",
                       "sim", "controller"});
@@ -329,7 +378,18 @@ RunConfig load_run_config(const std::filesystem::path& file) {
                                   " s in " + platform_file);
   }
 
-  rc.backend = root.choice<BackendKind>("backend", {{"sim", BackendKind::kSim}});
+  rc.backend = root.choice<BackendKind>("backend",
+                                        {{"sim", BackendKind::kSim}, {"epos", BackendKind::kEpos}});
+  if (rc.backend == BackendKind::kEpos) {
+    if (!srpar) {
+      root.at("backend").fail(
+          "backend 'epos' drives the SRPAR's velocity-mode EPOS; the rotary joint's torque-mode "
+          "drive is not wired to it yet (use backend: sim)");
+    }
+    rc.epos = parse_epos(root.at("epos"));
+  } else if (root.has("epos")) {
+    root.at("epos").fail("an 'epos' section needs backend: epos");
+  }
   rc.sim = parse_sim(root.at("sim"), srpar, platform_ts);
 
   rc.controller = parse_controller(root.at("controller"), rc,

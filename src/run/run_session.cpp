@@ -65,8 +65,9 @@ std::string start(hal::HardwareBackend& hw) {
     for (hal::HardwareComponent* c : hw.components()) {
       const hal::HalStatus st = (c->*step)();
       if (st != hal::HalStatus::kOk) {
+        const std::string detail = hw.error_detail();
         return "the HAL did not start: " + c->name() + ": " + what + " failed (" +
-               std::string(hal::to_string(st)) + ")";
+               std::string(hal::to_string(st)) + ")" + (detail.empty() ? "" : ": " + detail);
       }
     }
     return std::string();
@@ -76,8 +77,9 @@ std::string start(hal::HardwareBackend& hw) {
   if (e.empty()) {
     const hal::HalStatus st = hw.drive().enable();
     if (st != hal::HalStatus::kOk) {
+      const std::string detail = hw.error_detail();
       e = "the HAL did not start: " + hw.drive().name() + ": enable failed (" +
-          std::string(hal::to_string(st)) + ")";
+          std::string(hal::to_string(st)) + ")" + (detail.empty() ? "" : ": " + detail);
     }
   }
   return e;
@@ -214,6 +216,7 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   // Whatever happened in the loop, the drive ends disabled.
   hw.drive().disable();
   hw.deactivate_all();
+  s.backend_report = hw.report();
 
   s.cycles = result.cycles;
   s.simulated_time = static_cast<double>(s.cycles) * rc.sample_time();

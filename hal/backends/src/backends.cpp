@@ -1,5 +1,6 @@
 #include "seactl/hal/backends.h"
 
+#include "seactl/hal/epos/epos_backend.h"
 #include "seactl/hal/sim/rotary_sim_backend.h"
 #include "seactl/hal/sim/srpar_sim_backend.h"
 
@@ -12,6 +13,11 @@ std::unique_ptr<HardwareBackend> make_backend(const config::RunConfig& rc) {
         return std::make_unique<sim::SrparSimBackend>(*rc.srpar, rc.sim);
       }
       return std::make_unique<sim::RotarySimBackend>(*rc.rotary, rc.sim);
+    case config::BackendKind::kEpos:
+      // The loader admits backend: epos for the SRPAR only. On a simulated clock the master
+      // runs in lock-step with the drive (each SYNC waits for its TPDOs).
+      return std::make_unique<epos::EposBackend>(*rc.srpar, rc.epos,
+                                                 rc.loop.clock == config::ClockKind::kSimulated);
   }
   throw std::logic_error("make_backend: a backend kind without a backend");
 }

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "seactl/config/config_node.h"
+#include "seactl/config/epos_options.h"
 #include "seactl/config/rig_config.h"
 #include "seactl/control/rig_controller.h"
 #include "seactl/control/rotary_joint_controller.h"
@@ -27,13 +28,14 @@ enum class ClockKind : std::uint8_t {
 
 /// Which HAL backend a run drives.
 enum class BackendKind : std::uint8_t {
-  kSim,  ///< the simulated plant of the rig
+  kSim,   ///< the simulated plant of the rig
+  kEpos,  ///< a maxon EPOS over CANopen (the `epos:` section); `sim:` is then the virtual drive's plant
 };
 
 constexpr std::string_view to_string(ClockKind c) {
   return c == ClockKind::kRealtime ? "realtime" : "simulated";
 }
-constexpr std::string_view to_string(BackendKind) { return "sim"; }
+constexpr std::string_view to_string(BackendKind b) { return b == BackendKind::kSim ? "sim" : "epos"; }
 constexpr std::string_view to_string(RigKind r) {
   return r == RigKind::kSrpar ? "srpar" : "fourbythree_joint";
 }
@@ -100,6 +102,7 @@ struct RunConfig {
   TelemetrySpec telemetry;
   BackendKind backend = BackendKind::kSim;
   SimOptions sim;
+  EposOptions epos;  ///< backend kEpos
   ControllerSpec controller;
 
   double sample_time() const { return 1.0 / loop.rate_hz; }

@@ -72,6 +72,7 @@ struct RunSummary {
   std::uint64_t telemetry_published = 0, telemetry_drops = 0;
   double link_inertia = 0.0;  ///< rotary joint: J_l of the run [kg m^2]
   loop::RunFigures figures;
+  std::string backend_report;  ///< HardwareBackend::report() after the run (EPOS: bus, PDOs)
 
   bool ok() const {
     return outcome == RunOutcome::kCompleted || outcome == RunOutcome::kInterrupted;

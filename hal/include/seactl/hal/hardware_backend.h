@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <string>
 
 #include "seactl/hal/drive.h"
 #include "seactl/hal/encoder_reader.h"
@@ -34,6 +35,13 @@ class HardwareBackend {
   /// (nullptr). Metrics use it only to report figures marked as ground truth; the controller
   /// never sees it. Real-time safe.
   virtual const GroundTruth* ground_truth() const { return nullptr; }
+
+  /// Why the last lifecycle call failed, in the device's terms ("node 1: SDO abort 0x06020000
+  /// (...) writing 0x60C2:01"); empty when the HalStatus says it all. Not real-time.
+  virtual std::string error_detail() const { return {}; }
+  /// What the backend has to say after a run (bus load, frames, missed cycles), one item a
+  /// line; empty for none. Not real-time.
+  virtual std::string report() const { return {}; }
 
   /// Lifecycle of all components at once; the first failure is returned (not real-time).
   HalStatus configure_all();

@@ -101,6 +101,10 @@ class ObjectDictionary {
   std::int32_t get_signed(std::uint16_t index, std::uint8_t sub) const;
   void set(std::uint16_t index, std::uint8_t sub, std::uint32_t value);
 
+  /// Fault injection: every access to every subindex of `index` aborts with `code`; returns the
+  /// number of entries affected.
+  std::size_t force_abort(std::uint16_t index, std::uint32_t code);
+
   /// An SDO write as the server performs it: the abort code, or 0.
   std::uint32_t write(std::uint16_t index, std::uint8_t sub, std::span<const std::uint8_t> v);
   /// An SDO read: the abort code, or 0 with the value in `out`.

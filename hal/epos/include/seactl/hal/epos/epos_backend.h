@@ -1,0 +1,172 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "seactl/config/epos_options.h"
+#include "seactl/config/rig_config.h"
+#include "seactl/hal/can/can_bus.h"
+#include "seactl/hal/canopen/cia402.h"
+#include "seactl/hal/canopen/pdo.h"
+#include "seactl/hal/canopen/sdo_client.h"
+#include "seactl/hal/hardware_backend.h"
+
+namespace seactl::hal::epos {
+
+/// What the master counted, for the run report.
+struct EposLinkStats {
+  std::uint64_t syncs = 0;
+  std::uint64_t fresh_cycles = 0;     ///< cycles whose TPDOs all came within the SYNC window
+  std::uint64_t late_tpdos = 0;       ///< TPDOs that came outside the window (not used)
+  std::uint64_t missing_cycles = 0;   ///< cycles with a TPDO missing at read time
+  std::uint64_t emcy = 0;
+  std::uint16_t last_emcy_code = 0;
+  std::uint64_t tx_dropped = 0;
+  std::uint64_t boot_ups_in_loop = 0;
+  canopen::BusLoad bus_load;
+  std::string identity;  ///< "device type 0x00020192, vendor 0x000000FB, product ..., name ..."
+};
+
+class EposBackend;
+
+/// The EPOS as a velocity Drive: the CiA 402 state machine driven through the RPDO's
+/// controlword, the command in the RPDO, the state and measurements from the TPDOs.
+class EposDrive final : public Drive {
+ public:
+  EposDrive(EposBackend& b, double command_limit) : Drive("epos_velocity_drive"), b_(b), limit_(command_limit) {}
+  DriveMode mode() const override { return DriveMode::kVelocity; }
+  double command_limit() const override { return limit_; }
+  HalStatus read(DriveStatus& status) override;
+  HalStatus write(const DriveCommand& command) override;
+  /// Before the loop's first sync(), a configure-time call: the enable sequence by SDO, waited
+  /// for (bounded by the SDO timeout). After it, only a request the next RPDOs carry out.
+  HalStatus enable() override;
+  HalStatus disable() override;
+  HalStatus quick_stop() override;
+  HalStatus reset_fault() override;
+
+ protected:
+  HalStatus on_configure() override;
+  HalStatus on_activate() override;
+  HalStatus on_deactivate() override;
+  HalStatus on_error() override;
+
+ private:
+  EposBackend& b_;
+  double limit_;
+};
+
+/// The motor encoder: a view on 0x6064 of TPDO1, accumulated to 64 bits.
+class EposEncoder final : public EncoderReader {
+ public:
+  EposEncoder(EposBackend& b, std::int64_t counts_per_rev) : EncoderReader("motor_encoder", counts_per_rev), b_(b) {}
+  HalStatus read(EncoderSample& s) override;
+
+ private:
+  EposBackend& b_;
+};
+
+/// The spring potentiometer: a view on the EPOS analog input of TPDO1 [mV].
+class EposPotentiometer final : public PotentiometerReader {
+ public:
+  EposPotentiometer(EposBackend& b, const LogTaperCalibration& cal) : PotentiometerReader("spring_potentiometer", cal), b_(b) {}
+  HalStatus read(PotentiometerSample& s) override;
+
+ private:
+  EposBackend& b_;
+};
+
+/// The SRPAR on a maxon EPOS over CANopen: one drive, its encoder and the potentiometer on its
+/// analog input, on one bus. configure() boots and configures the node by NMT and SDO (PDO
+/// mapping, mode, units, heartbeats); activate() starts it; the loop's read()/write()/sync()
+/// exchange PDOs only, never block (but in lock-step on a simulated clock) and allocate nothing.
+class EposBackend final : public HardwareBackend {
+ public:
+  /// `lockstep`: the loop runs on a simulated clock; sync() then waits (within the lock-step
+  /// window) for the drive's TPDOs, so that the run is as deterministic as the drive.
+  EposBackend(const config::SrparRig& rig, const config::EposOptions& options, bool lockstep);
+  ~EposBackend() override;
+
+  Drive& drive() override { return drive_; }
+  EncoderReader& motor_encoder() override { return encoder_; }
+  PotentiometerReader* spring_potentiometer() override { return &pot_; }
+  std::span<HardwareComponent* const> components() override { return components_; }
+  HalStatus sync() override;
+  std::string error_detail() const override { return last_error_; }
+  std::string report() const override;
+
+  const EposLinkStats& stats() const { return stats_; }
+  /// The reason of the last failure of configure/activate, named ("node 1: SDO abort ...").
+  const std::string& last_error() const { return last_error_; }
+  const std::vector<canopen::PdoConfig>& pdos() const { return pdos_; }
+
+ private:
+  friend class EposDrive;
+  friend class EposEncoder;
+  friend class EposPotentiometer;
+
+  // Configure-time (blocking).
+  void open_and_boot();
+  void configure_node();
+  void start_node();
+  void enable_by_sdo();
+  void stop_node() noexcept;
+  void collect(const can::Received& r);  // frames met during SDO transfers
+  bool prime();                           // one SYNC and its TPDOs before the loop
+
+  // Real-time.
+  void pump();
+  void handle(const can::Received& r);
+  bool fresh() const;
+  HalStatus link_status() const;
+  canopen::cia402::State drive_state() const { return canopen::cia402::decode_statusword(statusword_); }
+
+  config::EposOptions o_;
+  bool lockstep_;
+  double torque_constant_;
+  double velocity_scale_;  // rad/s per unit
+  std::vector<canopen::PdoConfig> pdos_;
+  EposDrive drive_;
+  EposEncoder encoder_;
+  EposPotentiometer pot_;
+  std::array<HardwareComponent*, 3> components_;
+
+  std::unique_ptr<can::CanBus> bus_;
+  std::unique_ptr<canopen::SdoClient> sdo_;
+  EposLinkStats stats_;
+  std::string last_error_;
+
+  // Loop state (plain values, no allocation).
+  bool configured_ = false;
+  bool looping_ = false;  // the first sync() has run
+  std::uint64_t cycle_ = 0;  // SYNCs sent
+  std::int64_t sync_time_ns_ = 0;  // CLOCK_REALTIME of the last SYNC (the kernel stamps' clock)
+  std::int64_t window_ns_ = 0;
+  std::uint64_t pumped_cycle_ = ~std::uint64_t{0};
+  std::uint64_t tpdo1_cycle_ = 0, tpdo2_cycle_ = 0;  // cycle of the last fresh TPDO
+  std::uint64_t tpdo1_sample_ = 0, tpdo2_sample_ = 0;  // sample index the readers report
+  std::uint64_t heartbeat_cycle_ = 0;
+  std::uint64_t heartbeat_timeout_cycles_ = 0;
+  std::uint64_t heartbeat_every_ = 0;
+  bool boot_seen_ = false;
+  bool have_tpdo_ = false;
+  std::uint16_t statusword_ = 0;
+  std::int32_t position_ = 0;
+  std::int64_t counts_ = 0;
+  bool have_position_ = false;
+  std::int16_t analog_mv_ = 0;
+  std::int32_t velocity_raw_ = 0;
+  std::int32_t current_ma_ = 0;
+  std::uint16_t emcy_code_ = 0;
+  std::uint16_t controlword_ = 0;
+  std::int32_t target_raw_ = 0;
+  bool limited_ = false;
+  bool want_enabled_ = false;
+  bool want_quick_stop_ = false;
+  bool fault_reset_ = false;
+};
+
+}  // namespace seactl::hal::epos

@@ -1,0 +1,150 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "seactl/config/rig_config.h"
+#include "seactl/hal/can/can_bus.h"
+#include "seactl/hal/canopen/cia402.h"
+#include "seactl/hal/canopen/frames.h"
+#include "seactl/hal/canopen/sdo.h"
+#include "seactl/hal/sim/srpar_sim_backend.h"
+
+namespace seactl::hal::epos {
+
+/// A fault the virtual drive injects, from its `at_sync`-th SYNC on.
+struct VirtualEposFault {
+  enum class Kind : std::uint8_t {
+    kDropTpdo,       ///< no TPDOs for `value` SYNCs (0: for good)
+    kLateTpdo,       ///< TPDOs sent `value` microseconds after their SYNC
+    kEmcy,           ///< the drive faults with EMCY code `value` (e.g. 0x8611 following error)
+    kHeartbeatLoss,  ///< the drive stops its heartbeat
+    kBusOff,         ///< an error frame: the bus went off (CAN_ERR_BUSOFF)
+    kSdoAbort,       ///< every SDO access to object `value` aborts (0x08000020), from the start
+    kPowerCycle,     ///< the drive reboots: boot-up message, pre-operational, switch on disabled
+  };
+  Kind kind = Kind::kDropTpdo;
+  std::uint64_t at_sync = 0;
+  std::uint32_t value = 0;
+};
+std::string_view to_string(VirtualEposFault::Kind k);
+
+/// Parses "drop-tpdo@2000[:N]", "late-tpdo@2000:3000", "emcy@2000:0x8611",
+/// "heartbeat-loss@2000", "bus-off@2000", "sdo-abort:0x60C2", "power-cycle@2000".
+/// Throws std::invalid_argument naming what was expected.
+VirtualEposFault parse_virtual_epos_fault(std::string_view text);
+
+struct VirtualEposOptions {
+  std::uint8_t node_id = 1;
+  std::vector<VirtualEposFault> faults;
+  std::FILE* log = nullptr;  ///< events, one a line (nullptr: none)
+};
+
+/// Percentiles of a set of durations [us].
+struct LatencyFigures {
+  std::size_t count = 0;
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+
+struct VirtualEposReport {
+  std::uint64_t syncs = 0;
+  std::uint64_t rpdos = 0;
+  std::uint64_t missed_rpdos = 0;  ///< SYNCs (after the first) with no RPDO since the one before
+  std::uint64_t sdo_requests = 0;
+  std::uint64_t tpdos_sent = 0;
+  std::uint64_t emcy_sent = 0;
+  /// SYNC_k -> the first RPDO after it (the command computed from SYNC_k's TPDOs), and the
+  /// RPDO -> the SYNC that applies it (must stay > 0), by the receive timestamps.
+  LatencyFigures sync_to_rpdo, rpdo_to_sync;
+  LatencyFigures sync_interval;
+  bool heartbeat_lost = false;
+  double heartbeat_silence_ms = 0.0;  ///< at the moment the consumer fired
+  std::vector<std::string> events;
+};
+
+/// A simulated EPOS4 on a CAN bus: object dictionary, SDO server (abort 0x06020000 for an
+/// object it lacks), NMT with boot-up, heartbeat producer and consumer (0x1016, 0x6007), EMCY,
+/// PDOs mapped by SDO and exchanged on SYNC, the CiA 402 state machine, running the simulated
+/// SRPAR (the sim backend: plant, patient, sensors) behind it, one sample per SYNC.
+///
+/// Its clock is the SYNC (1 sample each); without SYNCs for 3 samples it runs on the wall clock,
+/// so that a quick stop on heartbeat loss completes when the master is gone.
+class VirtualEpos {
+ public:
+  VirtualEpos(const config::SrparRig& rig, const config::SimOptions& sim, can::CanBus& bus,
+              VirtualEposOptions options);
+  ~VirtualEpos();
+
+  /// Serves the bus until `stop`.
+  void run(const std::atomic<bool>& stop);
+  void on_frame(const can::Received& r, std::int64_t now_ns);
+  void on_idle(std::int64_t now_ns);
+
+  canopen::cia402::State state() const { return state_; }
+  canopen::NmtState nmt() const { return nmt_; }
+  canopen::ObjectDictionary& dictionary() { return od_; }
+  const sim::SrparSimBackend& plant() const { return *sim_; }
+  VirtualEposReport report() const;
+
+ private:
+  void build_dictionary(bool communication_only);
+  void boot(bool full_reset);
+  void event(const std::string& text);
+  void on_sync(const can::Received& r, std::int64_t now_ns);
+  void apply_controlword();
+  void set_state(canopen::cia402::State s);
+  void enter_fault(std::uint16_t code);
+  void send(const can::Frame& f);
+  void send_tpdos(std::int64_t now_ns);
+  void refresh_measurements();
+  void step_plant();
+  void heartbeat_timers(std::int64_t now_ns);
+  std::uint32_t check_mapping(std::uint16_t mapping_index, std::span<const std::uint8_t> v,
+                              std::uint8_t sub);
+  bool fault_active(VirtualEposFault::Kind k, std::uint32_t* value = nullptr) const;
+
+  config::SrparRig rig_;
+  config::SimOptions sim_options_;
+  can::CanBus& bus_;
+  VirtualEposOptions o_;
+  std::unique_ptr<sim::SrparSimBackend> sim_;
+  canopen::ObjectDictionary od_;
+  std::unique_ptr<canopen::SdoServer> sdo_;
+  canopen::NmtState nmt_ = canopen::NmtState::kBootUp;
+  canopen::cia402::State state_ = canopen::cia402::State::kSwitchOnDisabled;
+  std::uint16_t last_controlword_ = 0;
+  bool controlword_written_ = false;
+
+  struct Pending {
+    can::Frame frame;
+    std::int64_t due_ns;
+  };
+  std::vector<Pending> delayed_;
+  std::array<can::Frame, 4> rpdo_pending_{};
+  std::array<bool, 4> rpdo_has_{};
+
+  // Time: one sample per SYNC, the wall clock between.
+  double ts_;
+  std::int64_t drive_ns_ = 0;
+  std::int64_t last_tick_wall_ns_ = 0;
+  std::int64_t next_heartbeat_ns_ = 0;
+  std::int64_t master_heartbeat_ns_ = -1;  // drive time of the master's last heartbeat
+  bool consumer_armed_ = false;
+  bool quick_stop_reported_ = false;
+  std::int64_t quick_stop_start_ns_ = 0;
+
+  // Measurement.
+  std::int64_t last_sync_ts_ = 0;
+  std::int64_t last_rpdo_ts_ = 0;
+  bool rpdo_since_sync_ = false;
+  bool awaiting_first_rpdo_ = false;
+  std::vector<double> sync_to_rpdo_us_, rpdo_to_sync_us_, sync_interval_us_;
+  VirtualEposReport report_;
+};
+
+}  // namespace seactl::hal::epos

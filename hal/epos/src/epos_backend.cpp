@@ -1,0 +1,572 @@
+#include "seactl/hal/epos/epos_backend.h"
+
+#include <poll.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <thread>
+
+#include "seactl/hal/canopen/frames.h"
+#include "seactl/hal/epos/epos_objects.h"
+
+namespace seactl::hal::epos {
+
+using canopen::cia402::State;
+namespace cw = canopen::cia402::controlword;
+
+namespace {
+
+std::int64_t realtime_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::string hex(std::uint32_t v, int digits) {
+  char b[16];
+  std::snprintf(b, sizeof(b), "0x%0*X", digits, static_cast<unsigned>(v));
+  return b;
+}
+
+}  // namespace
+
+EposBackend::EposBackend(const config::SrparRig& rig, const config::EposOptions& options,
+                         bool lockstep)
+    : o_(options),
+      lockstep_(lockstep),
+      torque_constant_(rig.platform.torque_constant),
+      velocity_scale_(rad_per_s_per_unit(options.velocity_notation)),
+      pdos_(velocity_axis_pdos(options)),
+      drive_(*this, rig.platform.drive.max_speed),
+      encoder_(*this, rig.platform.motor_encoder.counts_per_rev),
+      pot_(*this, LogTaperCalibration(rig.platform.spring_potentiometer.supply_voltage,
+                                      rig.platform.spring_potentiometer.travel,
+                                      rig.platform.spring_potentiometer.taper_base)),
+      components_{&drive_, &encoder_, &pot_} {
+  const double ts = rig.platform.sample_time;
+  stats_.bus_load = canopen::cycle_bus_load(pdos_, ts, 1e6);
+  const auto cycles = [ts](int ms) {
+    return static_cast<std::uint64_t>(std::max(1.0, std::round(ms * 1e-3 / ts)));
+  };
+  heartbeat_timeout_cycles_ = cycles(o_.heartbeat_timeout_ms);
+  heartbeat_every_ = cycles(o_.heartbeat_producer_ms);
+  window_ns_ = lockstep_ ? std::int64_t{o_.lockstep_window_ms} * 1'000'000
+                         : std::int64_t{o_.sync_window_us} * 1'000;
+}
+
+EposBackend::~EposBackend() = default;
+
+// ------------------------------------------------------------------ configure time
+
+void EposBackend::collect(const can::Received& r) { handle(r); }
+
+void EposBackend::open_and_boot() {
+  const auto node = static_cast<canid_t>(o_.node_id);
+  can::BusOptions bo;
+  for (canid_t id : {canopen::kSdoTxBase + node, canopen::kTpdoBase[0] + node,
+                     canopen::kTpdoBase[1] + node, canopen::kEmcyBase + node,
+                     canopen::kHeartbeatBase + node}) {
+    bo.filters.push_back({id, CAN_SFF_MASK | CAN_EFF_FLAG});
+  }
+  bus_ = can::open_bus(o_.bus, bo);
+  sdo_ = std::make_unique<canopen::SdoClient>(
+      *bus_, static_cast<std::uint8_t>(o_.node_id),
+      canopen::SdoClientOptions{o_.sdo_timeout_ms, o_.sdo_retries},
+      [this](const can::Received& r) { collect(r); });
+  // Boot: reset communication, wait for the boot-up message (CiA 301 heartbeat state 0).
+  bool booted = false;
+  for (int attempt = 0; attempt < o_.boot_attempts && !booted; ++attempt) {
+    boot_seen_ = false;
+    if (bus_->write(canopen::encode_nmt(canopen::NmtCommand::kResetCommunication,
+                                        static_cast<std::uint8_t>(o_.node_id))) !=
+        can::BusStatus::kOk) {
+      throw std::runtime_error(bus_->name() + ": cannot send NMT reset communication");
+    }
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(o_.boot_timeout_ms);
+    while (!boot_seen_ && std::chrono::steady_clock::now() < deadline) {
+      can::Received r;
+      if (bus_->read(r, 10) == can::BusStatus::kOk) handle(r);
+    }
+    booted = boot_seen_;
+  }
+  if (!booted) {
+    throw std::runtime_error(
+        "node " + std::to_string(o_.node_id) + ": no boot-up message within " +
+        std::to_string(o_.boot_timeout_ms) + " ms of NMT reset communication (" +
+        std::to_string(o_.boot_attempts) + " attempts) on " + bus_->name() +
+        ": is the drive powered, at node-ID " + std::to_string(o_.node_id) +
+        " and 1 Mbit/s?");
+  }
+  boot_seen_ = false;
+  const std::uint32_t type = sdo_->upload_u32(od::kDeviceType, 0);
+  if (type != kCia402DeviceType) {
+    throw std::runtime_error("node " + std::to_string(o_.node_id) + ": device type " +
+                             hex(type, 8) + " at 0x1000, expected " + hex(kCia402DeviceType, 8) +
+                             " (a CiA 402 drive)");
+  }
+  const std::uint32_t vendor = sdo_->upload_u32(od::kIdentity, 1);
+  const std::uint32_t product = sdo_->upload_u32(od::kIdentity, 2);
+  std::string name;
+  try {
+    name = sdo_->upload_string(od::kDeviceName, 0);
+  } catch (const canopen::SdoError&) {
+    name = "(no 0x1008)";
+  }
+  stats_.identity = "device type " + hex(type, 8) + ", vendor " + hex(vendor, 8) + ", product " +
+                    hex(product, 8) + ", name '" + name + "'";
+}
+
+void EposBackend::configure_node() {
+  canopen::SdoClient& s = *sdo_;
+  const bool epos4 = o_.device == config::EposDevice::kEpos4;
+  // Heartbeats: the drive's own, and its consumer of ours with quick stop on loss (0x6007 = 3):
+  // the motor stops if the controller dies.
+  s.download_u16(od::kProducerHeartbeat, 0, static_cast<std::uint16_t>(o_.drive_heartbeat_ms));
+  s.download_u32(od::kConsumerHeartbeat, 1,
+                 (static_cast<std::uint32_t>(o_.master_node_id) << 16) |
+                     static_cast<std::uint32_t>(o_.drive_heartbeat_consumer_ms));
+  s.download_u16(od::kAbortConnectionOption, 0, 3);
+  s.download_u16(od::kQuickStopOption, 0, 6);  // stay in quick stop active at standstill
+  if (epos4) {
+    s.download_u32(od::kVelocityUnit, 0, velocity_unit_object(o_.velocity_notation));
+    s.download_u8(od::kInterpolationPeriod, 1, 1);     // 1 x 10^-3 s
+    s.download_u8(od::kInterpolationPeriod, 2, 0xFD);  // -3
+    s.download_u32(od::kCommunicationCyclePeriod, 0, 1000);
+    s.download_u32(od::kSyncWindow, 0, static_cast<std::uint32_t>(o_.sync_window_us));
+  }
+  const std::int8_t mode = epos4 ? kModeCyclicSynchronousVelocity : kModeProfileVelocity;
+  s.download_u8(od::kModesOfOperation, 0, static_cast<std::uint8_t>(mode));
+  const auto node = static_cast<canid_t>(o_.node_id);
+  for (int n = 2; n <= 4; ++n) canopen::disable_pdo(s, false, n, canopen::kRpdoBase[n - 1] + node);
+  for (int n = 3; n <= 4; ++n) canopen::disable_pdo(s, true, n, canopen::kTpdoBase[n - 1] + node);
+  for (const canopen::PdoConfig& p : pdos_) canopen::write_pdo(s, p);
+  const auto display = static_cast<std::int8_t>(s.upload_u32(od::kModesOfOperationDisplay, 0));
+  if (display != mode) {
+    throw std::runtime_error("node " + std::to_string(o_.node_id) + ": 0x6061 shows mode " +
+                             std::to_string(display) + " after 0x6060 = " + std::to_string(mode));
+  }
+  // A drive left in fault: reset it on the rising edge of bit 7, then name what remains.
+  const auto read_state = [&] {
+    statusword_ = static_cast<std::uint16_t>(s.upload_u32(od::kStatusword, 0));
+    return drive_state();
+  };
+  if (read_state() == State::kFault) {
+    s.download_u16(od::kControlword, 0, 0x0000);
+    s.download_u16(od::kControlword, 0, cw::kFaultReset);
+    if (read_state() == State::kFault) {
+      const auto code = static_cast<std::uint16_t>(s.upload_u32(od::kErrorCode, 0));
+      throw std::runtime_error("node " + std::to_string(o_.node_id) + ": fault " + hex(code, 4) +
+                               " (" + std::string(canopen::emcy_name(code)) +
+                               ") does not clear on fault reset");
+    }
+  }
+  const auto step = [&](std::uint16_t word, State want) {
+    s.download_u16(od::kControlword, 0, word);
+    for (int i = 0; i < 20; ++i) {
+      if (read_state() == want) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    throw std::runtime_error("node " + std::to_string(o_.node_id) + ": controlword " +
+                             hex(word, 4) + " did not reach '" +
+                             std::string(canopen::cia402::to_string(want)) + "' (statusword " +
+                             hex(statusword_, 4) + ")");
+  };
+  step(cw::kShutdown, State::kReadyToSwitchOn);
+  step(cw::kSwitchOn, State::kSwitchedOn);
+  controlword_ = cw::kSwitchOn;
+  configured_ = true;
+}
+
+bool EposBackend::prime() {
+  // SYNC #0 before the loop, so that its first read has the drive's data.
+  cycle_ = 0;
+  std::uint8_t d[6] = {};
+  canopen::pack(d, 0, controlword_, 2);
+  const can::Frame rpdo = can::make_frame(canopen::kRpdoBase[0] + static_cast<canid_t>(o_.node_id), d);
+  sync_time_ns_ = realtime_ns();
+  bus_->write(rpdo);
+  bus_->write(canopen::encode_sync());
+  heartbeat_cycle_ = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  while (std::chrono::steady_clock::now() < deadline && !fresh()) {
+    can::Received r;
+    if (bus_->read(r, 10) == can::BusStatus::kOk) handle(r);
+  }
+  return fresh();
+}
+
+void EposBackend::start_node() {
+  if (bus_->write(canopen::encode_nmt(canopen::NmtCommand::kStart,
+                                      static_cast<std::uint8_t>(o_.node_id))) !=
+      can::BusStatus::kOk) {
+    throw std::runtime_error(bus_->name() + ": cannot send NMT start");
+  }
+  // The node answers NMT with its next heartbeat; wait for one that says operational.
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(4 * o_.drive_heartbeat_ms + o_.sdo_timeout_ms);
+  bool operational = false;
+  while (!operational && std::chrono::steady_clock::now() < deadline) {
+    can::Received r;
+    if (bus_->read(r, 5) != can::BusStatus::kOk) continue;
+    const auto hb = canopen::decode_heartbeat(r.frame);
+    if (hb && hb->node == o_.node_id && hb->state == canopen::NmtState::kOperational) {
+      operational = true;
+    }
+    handle(r);
+  }
+  if (!operational) {
+    throw std::runtime_error("node " + std::to_string(o_.node_id) +
+                             ": no heartbeat 'operational' after NMT start (0x1017 = " +
+                             std::to_string(o_.drive_heartbeat_ms) + " ms)");
+  }
+  tpdo1_cycle_ = tpdo2_cycle_ = ~std::uint64_t{0};
+  if (!prime()) {
+    throw std::runtime_error("node " + std::to_string(o_.node_id) +
+                             ": no TPDO1 and TPDO2 answered the first SYNC (PDO mapping?)");
+  }
+}
+
+void EposBackend::enable_by_sdo() {
+  sdo_->download_u16(od::kControlword, 0, cw::kEnableOperation);
+  for (int i = 0; i < 20; ++i) {
+    statusword_ = static_cast<std::uint16_t>(sdo_->upload_u32(od::kStatusword, 0));
+    if (drive_state() == State::kOperationEnabled) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (drive_state() != State::kOperationEnabled) {
+    throw std::runtime_error("node " + std::to_string(o_.node_id) +
+                             ": enable operation not reached (statusword " + hex(statusword_, 4) +
+                             ")");
+  }
+  controlword_ = cw::kEnableOperation;
+}
+
+void EposBackend::stop_node() noexcept {
+  if (!sdo_) return;
+  try {
+    // Disable voltage now (an RPDO would wait for a SYNC), stop watching our heartbeat (we are
+    // about to stop it on purpose), back to pre-operational: no PDOs.
+    sdo_->download_u16(od::kControlword, 0, cw::kDisableVoltage);
+    sdo_->download_u32(od::kConsumerHeartbeat, 1, 0);
+    bus_->write(canopen::encode_nmt(canopen::NmtCommand::kEnterPreOperational,
+                                    static_cast<std::uint8_t>(o_.node_id)));
+  } catch (const std::exception& e) {
+    last_error_ = e.what();
+  }
+  looping_ = false;
+  want_enabled_ = false;
+  want_quick_stop_ = false;
+}
+
+// ------------------------------------------------------------------ real time
+
+void EposBackend::handle(const can::Received& r) {
+  const can::Frame& f = r.frame;
+  if (f.can_id & CAN_ERR_FLAG) return;  // folded into the bus's error state
+  const canopen::CobId c = canopen::classify(f);
+  if (c.node != o_.node_id) return;
+  const bool epos4 = o_.device == config::EposDevice::kEpos4;
+  const std::int64_t t = r.timestamp_ns != 0 ? r.timestamp_ns : realtime_ns();
+  // A TPDO answers the latest SYNC only if it came after it and within the window (CiA 301
+  // 0x1007); anything else is old or late data, not this cycle's.
+  const bool in_window = t >= sync_time_ns_ && t - sync_time_ns_ <= window_ns_;
+  switch (c.function) {
+    case canopen::Function::kTpdo1: {
+      if (f.len != 8) return;  // a PDO length error: not our mapping
+      if (!in_window) {
+        ++stats_.late_tpdos;
+        return;
+      }
+      statusword_ = static_cast<std::uint16_t>(canopen::unpack(f.data, 0, 2));
+      const auto pos = static_cast<std::int32_t>(canopen::unpack(f.data, 2, 4));
+      if (have_position_) {
+        counts_ += static_cast<std::int32_t>(static_cast<std::uint32_t>(pos) -
+                                             static_cast<std::uint32_t>(position_));
+      } else {
+        counts_ = pos;
+        have_position_ = true;
+      }
+      position_ = pos;
+      analog_mv_ = static_cast<std::int16_t>(canopen::unpack(f.data, 6, 2));
+      tpdo1_cycle_ = cycle_;
+      return;
+    }
+    case canopen::Function::kTpdo2: {
+      if (f.len != (epos4 ? 8 : 6)) return;
+      if (!in_window) {
+        ++stats_.late_tpdos;
+        return;
+      }
+      velocity_raw_ = static_cast<std::int32_t>(canopen::unpack(f.data, 0, 4));
+      current_ma_ = epos4 ? static_cast<std::int32_t>(canopen::unpack(f.data, 4, 4))
+                          : static_cast<std::int16_t>(canopen::unpack(f.data, 4, 2));
+      tpdo2_cycle_ = cycle_;
+      return;
+    }
+    case canopen::Function::kEmcy: {
+      const auto e = canopen::decode_emcy(f);
+      if (!e) return;
+      ++stats_.emcy;
+      emcy_code_ = e->error_code;
+      if (e->error_code != 0) stats_.last_emcy_code = e->error_code;
+      return;
+    }
+    case canopen::Function::kHeartbeat: {
+      const auto hb = canopen::decode_heartbeat(f);
+      if (!hb) return;
+      heartbeat_cycle_ = cycle_;
+      if (hb->state == canopen::NmtState::kBootUp) {
+        boot_seen_ = true;  // in the loop: the drive was power-cycled or reset
+        if (looping_) ++stats_.boot_ups_in_loop;
+      }
+      return;
+    }
+    default:
+      return;
+  }
+}
+
+void EposBackend::pump() {
+  if (pumped_cycle_ == cycle_) return;
+  pumped_cycle_ = cycle_;
+  for (;;) {
+    can::Received r;
+    if (bus_->read(r, 0) != can::BusStatus::kOk) return;
+    handle(r);
+  }
+}
+
+bool EposBackend::fresh() const { return tpdo1_cycle_ == cycle_ && tpdo2_cycle_ == cycle_; }
+
+HalStatus EposBackend::link_status() const {
+  const can::BusErrorState& e = bus_->error_state();
+  if (e.bus_off) return HalStatus::kCommunicationError;
+  if (looping_ && boot_seen_) return HalStatus::kCommunicationError;
+  if (looping_ && cycle_ - heartbeat_cycle_ > heartbeat_timeout_cycles_) {
+    return HalStatus::kCommunicationError;
+  }
+  return HalStatus::kOk;
+}
+
+HalStatus EposBackend::sync() {
+  if (!drive_.active()) return HalStatus::kNotActive;
+  looping_ = true;
+  if (fresh()) {
+    ++stats_.fresh_cycles;
+  } else {
+    ++stats_.missing_cycles;
+  }
+  const State state = drive_state();
+  std::uint16_t word;
+  if (fault_reset_) {
+    // Bit 7 must rise: low for a cycle if it was high, then high until the fault is gone.
+    word = (controlword_ & cw::kFaultReset) ? 0x0000 : cw::kFaultReset;
+    if (state != State::kFault && state != State::kFaultReactionActive) {
+      fault_reset_ = false;
+      word = canopen::cia402::controlword_toward(state, want_enabled_);
+    }
+  } else if (want_quick_stop_ &&
+             (state == State::kOperationEnabled || state == State::kQuickStopActive)) {
+    word = cw::kQuickStop;
+  } else {
+    word = canopen::cia402::controlword_toward(state, want_enabled_ && !want_quick_stop_);
+  }
+  controlword_ = word;
+  const bool applying = state == State::kOperationEnabled && word == cw::kEnableOperation;
+  std::uint8_t d[6];
+  canopen::pack(d, 0, word, 2);
+  canopen::pack(d, 2, static_cast<std::uint32_t>(applying ? target_raw_ : 0), 4);
+  const can::Frame rpdo =
+      can::make_frame(canopen::kRpdoBase[0] + static_cast<canid_t>(o_.node_id), d);
+  // RPDO first, then SYNC: the drive applies this command at this SYNC, and samples the TPDOs
+  // at it: one sample from measurement to actuation (README, EPOS backend).
+  HalStatus st = HalStatus::kOk;
+  if (bus_->write(rpdo) != can::BusStatus::kOk) st = HalStatus::kCommunicationError;
+  sync_time_ns_ = realtime_ns();
+  if (bus_->write(canopen::encode_sync()) != can::BusStatus::kOk) st = HalStatus::kCommunicationError;
+  ++cycle_;
+  ++stats_.syncs;
+  if (cycle_ % heartbeat_every_ == 0) {
+    bus_->write(canopen::encode_heartbeat(static_cast<std::uint8_t>(o_.master_node_id),
+                                          canopen::NmtState::kOperational));
+  }
+  stats_.tx_dropped = bus_->error_state().tx_dropped;
+  if (lockstep_) {
+    // Simulated clock: wait for this SYNC's TPDOs (bounded by the window).
+    pumped_cycle_ = cycle_;
+    while (!fresh()) {
+      const std::int64_t left_ms = (sync_time_ns_ + window_ns_ - realtime_ns()) / 1'000'000;
+      if (left_ms < 0) break;
+      can::Received r;
+      const can::BusStatus rs = bus_->read(r, static_cast<int>(left_ms) + 1);
+      if (rs == can::BusStatus::kOk) {
+        handle(r);
+      } else if (rs != can::BusStatus::kTimeout) {
+        break;
+      }
+    }
+  }
+  return st;
+}
+
+std::string EposBackend::report() const {
+  char b[1024];
+  std::snprintf(b, sizeof(b),
+                "    %-34s %s\n    %-34s %s, node %d, master heartbeat %d\n"
+                "    %-34s %d (SYNC, RPDO1 %zu B, TPDO1 %zu B, TPDO2 %zu B)\n"
+                "    %-34s %d bits nominal, %d worst-case stuffed\n"
+                "    %-34s %.1f %% nominal, %.1f %% worst case\n"
+                "    %-34s %llu sent, %llu with every TPDO in the window, %llu missing\n"
+                "    %-34s %llu late TPDOs, %llu EMCY (last 0x%04X), %llu tx dropped\n",
+                "drive", stats_.identity.c_str(), "bus", o_.bus.c_str(), o_.node_id,
+                o_.master_node_id, "frames per cycle", stats_.bus_load.frames, pdos_[0].bytes(),
+                pdos_[1].bytes(), pdos_[2].bytes(), "bits per cycle", stats_.bus_load.bits_nominal,
+                stats_.bus_load.bits_worst_case, "bus load at 1 Mbit/s",
+                100.0 * stats_.bus_load.load_nominal, 100.0 * stats_.bus_load.load_worst_case,
+                "SYNCs", static_cast<unsigned long long>(stats_.syncs),
+                static_cast<unsigned long long>(stats_.fresh_cycles),
+                static_cast<unsigned long long>(stats_.missing_cycles), "faults seen",
+                static_cast<unsigned long long>(stats_.late_tpdos),
+                static_cast<unsigned long long>(stats_.emcy), stats_.last_emcy_code,
+                static_cast<unsigned long long>(stats_.tx_dropped));
+  std::string r = b;
+  if (!last_error_.empty()) r += "    last error                         " + last_error_ + "\n";
+  return r;
+}
+
+// ------------------------------------------------------------------ components
+
+HalStatus EposDrive::on_configure() {
+  try {
+    b_.open_and_boot();
+    b_.configure_node();
+    return HalStatus::kOk;
+  } catch (const std::exception& e) {
+    b_.last_error_ = e.what();
+    return HalStatus::kCommunicationError;
+  }
+}
+
+HalStatus EposDrive::on_activate() {
+  try {
+    b_.start_node();
+    return HalStatus::kOk;
+  } catch (const std::exception& e) {
+    b_.last_error_ = e.what();
+    return HalStatus::kCommunicationError;
+  }
+}
+
+HalStatus EposDrive::on_deactivate() {
+  b_.stop_node();
+  return HalStatus::kOk;
+}
+
+HalStatus EposDrive::on_error() {
+  b_.stop_node();
+  return HalStatus::kOk;
+}
+
+HalStatus EposDrive::read(DriveStatus& s) {
+  if (!active()) return HalStatus::kNotActive;
+  b_.pump();
+  const HalStatus link = b_.link_status();
+  if (link != HalStatus::kOk) return link;
+  switch (b_.drive_state()) {
+    case State::kOperationEnabled:
+      s.state = DriveState::kEnabled;
+      break;
+    case State::kQuickStopActive:
+      s.state = DriveState::kQuickStopActive;
+      break;
+    case State::kFault:
+    case State::kFaultReactionActive:
+      s.state = DriveState::kFault;
+      break;
+    default:
+      s.state = DriveState::kDisabled;
+  }
+  s.fault_code = b_.emcy_code_;
+  s.command_limited = b_.limited_;
+  s.velocity = b_.velocity_raw_ * b_.velocity_scale_;
+  s.current = b_.current_ma_ * 1e-3;
+  s.torque = b_.torque_constant_ * s.current;
+  s.sample = b_.tpdo2_cycle_;
+  return s.state == DriveState::kFault ? HalStatus::kDeviceFault : HalStatus::kOk;
+}
+
+HalStatus EposDrive::write(const DriveCommand& c) {
+  if (!active()) return HalStatus::kNotActive;
+  if (!std::isfinite(c.value)) return HalStatus::kInvalidCommand;  // keep the last valid one
+  b_.limited_ = std::abs(c.value) > limit_;
+  const double v = b_.limited_ ? std::copysign(limit_, c.value) : c.value;
+  b_.target_raw_ = static_cast<std::int32_t>(std::lround(v / b_.velocity_scale_));
+  return HalStatus::kOk;
+}
+
+HalStatus EposDrive::enable() {
+  if (!active()) return HalStatus::kNotActive;
+  if (b_.drive_state() == State::kFault) return HalStatus::kDeviceFault;
+  b_.want_enabled_ = true;
+  b_.want_quick_stop_ = false;
+  if (!b_.looping_) {
+    try {
+      b_.enable_by_sdo();
+    } catch (const std::exception& e) {
+      b_.last_error_ = e.what();
+      return HalStatus::kCommunicationError;
+    }
+  }
+  return HalStatus::kOk;
+}
+
+HalStatus EposDrive::disable() {
+  if (!active()) return HalStatus::kNotActive;
+  b_.want_enabled_ = false;
+  b_.want_quick_stop_ = false;
+  return HalStatus::kOk;
+}
+
+HalStatus EposDrive::quick_stop() {
+  if (!active()) return HalStatus::kNotActive;
+  if (b_.drive_state() == State::kOperationEnabled) b_.want_quick_stop_ = true;
+  return b_.drive_state() == State::kFault ? HalStatus::kDeviceFault : HalStatus::kOk;
+}
+
+HalStatus EposDrive::reset_fault() {
+  if (!active()) return HalStatus::kNotActive;
+  b_.fault_reset_ = true;
+  return HalStatus::kOk;
+}
+
+HalStatus EposEncoder::read(EncoderSample& s) {
+  if (!active()) return HalStatus::kNotActive;
+  b_.pump();
+  const HalStatus link = b_.link_status();
+  if (link != HalStatus::kOk) return link;
+  s.counts = b_.counts_;
+  s.angle = static_cast<double>(b_.counts_) * radians_per_count();
+  s.sample = b_.tpdo1_cycle_;
+  return HalStatus::kOk;
+}
+
+HalStatus EposPotentiometer::read(PotentiometerSample& s) {
+  if (!active()) return HalStatus::kNotActive;
+  b_.pump();
+  const HalStatus link = b_.link_status();
+  if (link != HalStatus::kOk) return link;
+  const double vs = calibration().supply_voltage();
+  s.voltage = b_.analog_mv_ * 1e-3;
+  s.sample = b_.tpdo1_cycle_;
+  if (b_.analog_mv_ <= 0 || s.voltage >= vs) {
+    s.deflection = calibration().voltage_to_deflection(std::fmin(std::fmax(s.voltage, 0.0), vs));
+    return HalStatus::kOutOfRange;
+  }
+  s.deflection = calibration().voltage_to_deflection(s.voltage);
+  return HalStatus::kOk;
+}
+
+}  // namespace seactl::hal::epos
