@@ -101,3 +101,4 @@ add_test(NAME can.socketcan_in_vcan_vm
 set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
   LIBS seactl_hal_canopen)
+seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp LIBS seactl_backends)

@@ -18,7 +18,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_can_stop_signal(int) { g_stop.store(true); }
 
 void install_stop_signals() {
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_can_stop_signal;
   sigemptyset(&sa.sa_mask);
   for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &sa, nullptr);
@@ -42,7 +42,8 @@ void latency_json(JsonWriter& j, const char* key, const hal::epos::LatencyFigure
 }  // namespace
 
 int canhub(const Args& args) {
-  if (args.words.size() != 2) return bad_input("'canhub' needs the socket path: seactl canhub PATH");
+  if (args.words.size() != 2)
+    return bad_input("'canhub' needs the socket path: seactl canhub PATH");
   if (!expect_options(args, {})) return kExitBadInput;
   try {
     hal::can::CanHub hub(args.words[1]);
@@ -51,12 +52,13 @@ int canhub(const Args& args) {
                  args.words[1].c_str());
     hub.run(g_stop);
     const hal::can::HubStats& s = hub.stats();
-    std::fprintf(stderr,
-                 "seactl canhub: %llu frames, %llu deliveries, %llu dropped, %llu malformed, "
-                 "%llu clients\n",
-                 static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.deliveries),
-                 static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.malformed),
-                 static_cast<unsigned long long>(s.clients));
+    std::fprintf(
+        stderr,
+        "seactl canhub: %llu frames, %llu deliveries, %llu dropped, %llu malformed, "
+        "%llu clients\n",
+        static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.deliveries),
+        static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.malformed),
+        static_cast<unsigned long long>(s.clients));
     return kExitOk;
   } catch (const std::exception& e) {
     return bad_input(e.what());
@@ -81,7 +83,8 @@ int virtual_epos(const Args& args) {
     std::size_t start = 0;
     while (start <= faults->size()) {
       const std::size_t comma = faults->find(',', start);
-      const std::string one = faults->substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const std::string one =
+          faults->substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       try {
         o.faults.push_back(hal::epos::parse_virtual_epos_fault(one));
       } catch (const std::invalid_argument& e) {
@@ -92,7 +95,9 @@ int virtual_epos(const Args& args) {
     }
   }
   // The plant behind the drive: the run file's SRPAR platform, patient and sim section.
-  const std::string file = args.config.empty() ? std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml" : args.config;
+  const std::string file = args.config.empty()
+                               ? std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml"
+                               : args.config;
   config::RunConfig rc;
   try {
     rc = config::load_run_config(file);
@@ -104,7 +109,8 @@ int virtual_epos(const Args& args) {
     const std::unique_ptr<hal::can::CanBus> b = hal::can::open_bus(*bus);
     install_stop_signals();
     hal::epos::VirtualEpos drive(*rc.srpar, rc.sim, *b, o);
-    std::fprintf(stderr, "seactl virtual-epos: node %u on %s\n", static_cast<unsigned>(o.node_id), bus->c_str());
+    std::fprintf(stderr, "seactl virtual-epos: node %u on %s\n", static_cast<unsigned>(o.node_id),
+                 bus->c_str());
     std::thread timer;
     if (*duration > 0.0) {
       timer = std::thread([d = *duration] {
@@ -122,25 +128,38 @@ int virtual_epos(const Args& args) {
     if (args.json) {
       JsonWriter j;
       j.begin().key("ok").value(true).key("node_id").value(static_cast<long long>(o.node_id));
-      j.key("syncs").value(static_cast<long long>(r.syncs)).key("rpdos").value(static_cast<long long>(r.rpdos)).key("missed_rpdos").value(static_cast<long long>(r.missed_rpdos));
-      j.key("tpdos_sent").value(static_cast<long long>(r.tpdos_sent)).key("emcy_sent").value(static_cast<long long>(r.emcy_sent));
+      j.key("syncs")
+          .value(static_cast<long long>(r.syncs))
+          .key("rpdos")
+          .value(static_cast<long long>(r.rpdos))
+          .key("missed_rpdos")
+          .value(static_cast<long long>(r.missed_rpdos));
+      j.key("tpdos_sent")
+          .value(static_cast<long long>(r.tpdos_sent))
+          .key("emcy_sent")
+          .value(static_cast<long long>(r.emcy_sent));
       j.key("sdo_requests").value(static_cast<long long>(r.sdo_requests));
       latency_json(j, "sync_to_rpdo", r.sync_to_rpdo);
       latency_json(j, "rpdo_to_sync", r.rpdo_to_sync);
       latency_json(j, "sync_interval", r.sync_interval);
-      j.key("heartbeat_lost").value(r.heartbeat_lost).key("heartbeat_silence_ms").value(r.heartbeat_silence_ms);
+      j.key("heartbeat_lost")
+          .value(r.heartbeat_lost)
+          .key("heartbeat_silence_ms")
+          .value(r.heartbeat_silence_ms);
       j.key("state").value(hal::canopen::cia402::to_string(drive.state()));
       j.end();
       std::printf("%s\n", j.str().c_str());
     } else {
       std::printf("seactl virtual-epos: node %u\n", static_cast<unsigned>(o.node_id));
       std::printf("  %-28s %llu (RPDOs %llu, SYNCs without an RPDO before them %llu)\n", "SYNCs",
-                  static_cast<unsigned long long>(r.syncs), static_cast<unsigned long long>(r.rpdos),
+                  static_cast<unsigned long long>(r.syncs),
+                  static_cast<unsigned long long>(r.rpdos),
                   static_cast<unsigned long long>(r.missed_rpdos));
       std::printf("  %-28s %s\n", "SYNC -> next RPDO", latency_text(r.sync_to_rpdo).c_str());
       std::printf("  %-28s %s\n", "RPDO -> its SYNC", latency_text(r.rpdo_to_sync).c_str());
       std::printf("  %-28s %s\n", "SYNC interval", latency_text(r.sync_interval).c_str());
-      std::printf("  %-28s %s\n", "state", std::string(hal::canopen::cia402::to_string(drive.state())).c_str());
+      std::printf("  %-28s %s\n", "state",
+                  std::string(hal::canopen::cia402::to_string(drive.state())).c_str());
     }
     return kExitOk;
   } catch (const std::exception& e) {

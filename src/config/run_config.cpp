@@ -109,16 +109,17 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
 }
 
 EposOptions parse_epos(const Node& n) {
-  n.expect_keys({"bus", "node_id", "master_node_id", "device", "velocity_notation", "sdo_timeout_ms",
-                 "sdo_retries", "boot_timeout_ms", "boot_attempts", "heartbeat_producer_ms",
-                 "drive_heartbeat_consumer_ms", "drive_heartbeat_ms", "heartbeat_timeout_ms",
-                 "sync_window_us", "lockstep_window_ms"});
+  n.expect_keys({"bus", "node_id", "master_node_id", "device", "velocity_notation",
+                 "sdo_timeout_ms", "sdo_retries", "boot_timeout_ms", "boot_attempts",
+                 "heartbeat_producer_ms", "drive_heartbeat_consumer_ms", "drive_heartbeat_ms",
+                 "heartbeat_timeout_ms", "sync_window_us", "lockstep_window_ms"});
   EposOptions e;
   e.bus = n.string("bus");
   const bool unix_bus = e.bus.starts_with("unix:") && e.bus.size() > 5 && e.bus.size() < 5 + 108;
   const bool can_bus = e.bus.starts_with("socketcan:") && e.bus.size() > 10 && e.bus.size() < 26;
   if (!unix_bus && !can_bus) {
-    n.at("bus").fail_expected("'unix:PATH' (a seactl canhub) or 'socketcan:IFACE' (e.g. socketcan:can0)");
+    n.at("bus").fail_expected(
+        "'unix:PATH' (a seactl canhub) or 'socketcan:IFACE' (e.g. socketcan:can0)");
   }
   e.node_id = static_cast<int>(n.integer("node_id", 1, 127));
   const auto optional_int = [&n](std::string_view key, int fallback, long long lo, long long hi) {
@@ -129,9 +130,11 @@ EposOptions parse_epos(const Node& n) {
     n.at("master_node_id").fail_expected("a node-ID other than the drive's node_id");
   }
   if (n.has("device")) {
-    e.device = n.choice<EposDevice>("device", {{"epos4", EposDevice::kEpos4}, {"epos2", EposDevice::kEpos2}});
+    e.device = n.choice<EposDevice>("device",
+                                    {{"epos4", EposDevice::kEpos4}, {"epos2", EposDevice::kEpos2}});
   }
-  e.velocity_notation = optional_int("velocity_notation", e.device == EposDevice::kEpos4 ? -3 : 0, -3, 0);
+  e.velocity_notation =
+      optional_int("velocity_notation", e.device == EposDevice::kEpos4 ? -3 : 0, -3, 0);
   if (e.device == EposDevice::kEpos2 && e.velocity_notation != 0) {
     n.at("velocity_notation").fail_expected("0 for an EPOS2 (its velocity unit is rpm)");
   }
@@ -142,9 +145,11 @@ EposOptions parse_epos(const Node& n) {
   e.heartbeat_producer_ms = optional_int("heartbeat_producer_ms", 10, 1, 65535);
   e.drive_heartbeat_consumer_ms = optional_int("drive_heartbeat_consumer_ms", 50, 1, 65535);
   if (e.drive_heartbeat_consumer_ms <= e.heartbeat_producer_ms) {
-    n.at(n.has("drive_heartbeat_consumer_ms") ? "drive_heartbeat_consumer_ms" : "heartbeat_producer_ms")
-        .fail_expected("drive_heartbeat_consumer_ms above heartbeat_producer_ms (CiA 301: the consumer "
-                       "time must exceed the producer time)");
+    n.at(n.has("drive_heartbeat_consumer_ms") ? "drive_heartbeat_consumer_ms"
+                                              : "heartbeat_producer_ms")
+        .fail_expected(
+            "drive_heartbeat_consumer_ms above heartbeat_producer_ms (CiA 301: the consumer "
+            "time must exceed the producer time)");
   }
   e.drive_heartbeat_ms = optional_int("drive_heartbeat_ms", 10, 1, 65535);
   e.heartbeat_timeout_ms = optional_int("heartbeat_timeout_ms", 50, 1, 65535);

@@ -141,8 +141,8 @@ TEST(Sdo, ExpeditedAndSegmentedTransfersBothWays) {
   const std::string text = "a segmented download of 40 bytes, toggled";
   SdoClientTransfer seg(1, 0x2000, 0);
   ASSERT_EQ(exchange(server, seg,
-                     seg.start_download(std::span(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                                  text.size()))),
+                     seg.start_download(std::span(
+                         reinterpret_cast<const std::uint8_t*>(text.data()), text.size()))),
             SdoClientTransfer::Result::kDone);
   std::vector<std::uint8_t> stored;
   ASSERT_EQ(od.read(0x2000, 0, stored), 0u);
@@ -167,11 +167,13 @@ TEST(Sdo, AbortsAreDecodedAndNamed) {
   EXPECT_EQ(ro.abort_code(), sdo_abort::kReadOnly);
   const std::uint8_t one[1] = {1};
   SdoClientTransfer shortw(1, 0x6040, 0);
-  EXPECT_EQ(exchange(server, shortw, shortw.start_download(one)), SdoClientTransfer::Result::kAborted);
+  EXPECT_EQ(exchange(server, shortw, shortw.start_download(one)),
+            SdoClientTransfer::Result::kAborted);
   EXPECT_EQ(shortw.abort_code(), sdo_abort::kTooShort);
   od.find(0x6040, 0)->forced_abort = sdo_abort::kDeviceState;
   SdoClientTransfer forced(1, 0x6040, 0);
-  EXPECT_EQ(exchange(server, forced, forced.start_download(v)), SdoClientTransfer::Result::kAborted);
+  EXPECT_EQ(exchange(server, forced, forced.start_download(v)),
+            SdoClientTransfer::Result::kAborted);
   EXPECT_EQ(forced.abort_code(), sdo_abort::kDeviceState);
 }
 
@@ -187,7 +189,8 @@ TEST(Sdo, ClientAbortsAWrongToggleAndIgnoresOtherNodes) {
   bool send = false;
   // Another node's answer is not ours.
   EXPECT_EQ(t.on_frame(encode_sdo(0x582, init), next, send), SdoClientTransfer::Result::kIgnored);
-  EXPECT_EQ(t.on_frame(encode_sdo(0x581, init), next, send), SdoClientTransfer::Result::kInProgress);
+  EXPECT_EQ(t.on_frame(encode_sdo(0x581, init), next, send),
+            SdoClientTransfer::Result::kInProgress);
   EXPECT_EQ(next.data[0], 0x60);  // upload segment request, toggle 0
   SdoMessage seg;
   seg.kind = SdoMessage::Kind::kUploadSegmentResp;
@@ -236,9 +239,11 @@ TEST(Cia402, StatuswordsAndTransitions) {
   }
   // The master's sequence reaches operation enabled in three steps from switch on disabled.
   State s = State::kSwitchOnDisabled;
-  for (int i = 0; i < 3; ++i) s = transition(s, decode_controlword(controlword_toward(s, true), false));
+  for (int i = 0; i < 3; ++i)
+    s = transition(s, decode_controlword(controlword_toward(s, true), false));
   EXPECT_EQ(s, State::kOperationEnabled);
-  EXPECT_EQ(transition(s, decode_controlword(controlword::kQuickStop, false)), State::kQuickStopActive);
+  EXPECT_EQ(transition(s, decode_controlword(controlword::kQuickStop, false)),
+            State::kQuickStopActive);
   // Fault: only the rising edge of bit 7 resets it.
   EXPECT_EQ(transition(State::kFault, decode_controlword(0x0080, false)), State::kFault);
   EXPECT_EQ(transition(State::kFault, decode_controlword(0x0080, true)), State::kSwitchOnDisabled);

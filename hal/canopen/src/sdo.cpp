@@ -243,8 +243,8 @@ void ObjectDictionary::set(std::uint16_t index, std::uint8_t sub, std::uint32_t 
 
 std::size_t ObjectDictionary::force_abort(std::uint16_t index, std::uint32_t code) {
   std::size_t n = 0;
-  for (auto it = entries_.lower_bound(key(index, 0)); it != entries_.end() && (it->first >> 8) == index;
-       ++it) {
+  for (auto it = entries_.lower_bound(key(index, 0));
+       it != entries_.end() && (it->first >> 8) == index; ++it) {
     it->second.forced_abort = code;
     ++n;
   }

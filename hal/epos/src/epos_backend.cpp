@@ -65,9 +65,9 @@ void EposBackend::collect(const can::Received& r) { handle(r); }
 void EposBackend::open_and_boot() {
   const auto node = static_cast<canid_t>(o_.node_id);
   can::BusOptions bo;
-  for (canid_t id : {canopen::kSdoTxBase + node, canopen::kTpdoBase[0] + node,
-                     canopen::kTpdoBase[1] + node, canopen::kEmcyBase + node,
-                     canopen::kHeartbeatBase + node}) {
+  for (canid_t id :
+       {canopen::kSdoTxBase + node, canopen::kTpdoBase[0] + node, canopen::kTpdoBase[1] + node,
+        canopen::kEmcyBase + node, canopen::kHeartbeatBase + node}) {
     bo.filters.push_back({id, CAN_SFF_MASK | CAN_EFF_FLAG});
   }
   bus_ = can::open_bus(o_.bus, bo);
@@ -91,14 +91,22 @@ void EposBackend::open_and_boot() {
       if (bus_->read(r, 10) == can::BusStatus::kOk) handle(r);
     }
     booted = boot_seen_;
+    // A boot-up may have been queued before our reset (the drive's power-on one): the answer to
+    // ours follows it. Take the last one, after a quiet 20 ms.
+    for (auto quiet = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+         booted && std::chrono::steady_clock::now() < quiet;) {
+      boot_seen_ = false;
+      can::Received r;
+      if (bus_->read(r, 5) == can::BusStatus::kOk) handle(r);
+      if (boot_seen_) quiet = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+    }
   }
   if (!booted) {
     throw std::runtime_error(
         "node " + std::to_string(o_.node_id) + ": no boot-up message within " +
         std::to_string(o_.boot_timeout_ms) + " ms of NMT reset communication (" +
         std::to_string(o_.boot_attempts) + " attempts) on " + bus_->name() +
-        ": is the drive powered, at node-ID " + std::to_string(o_.node_id) +
-        " and 1 Mbit/s?");
+        ": is the drive powered, at node-ID " + std::to_string(o_.node_id) + " and 1 Mbit/s?");
   }
   boot_seen_ = false;
   const std::uint32_t type = sdo_->upload_u32(od::kDeviceType, 0);
@@ -185,7 +193,8 @@ bool EposBackend::prime() {
   cycle_ = 0;
   std::uint8_t d[6] = {};
   canopen::pack(d, 0, controlword_, 2);
-  const can::Frame rpdo = can::make_frame(canopen::kRpdoBase[0] + static_cast<canid_t>(o_.node_id), d);
+  const can::Frame rpdo =
+      can::make_frame(canopen::kRpdoBase[0] + static_cast<canid_t>(o_.node_id), d);
   sync_time_ns_ = realtime_ns();
   bus_->write(rpdo);
   bus_->write(canopen::encode_sync());
@@ -386,7 +395,8 @@ HalStatus EposBackend::sync() {
   HalStatus st = HalStatus::kOk;
   if (bus_->write(rpdo) != can::BusStatus::kOk) st = HalStatus::kCommunicationError;
   sync_time_ns_ = realtime_ns();
-  if (bus_->write(canopen::encode_sync()) != can::BusStatus::kOk) st = HalStatus::kCommunicationError;
+  if (bus_->write(canopen::encode_sync()) != can::BusStatus::kOk)
+    st = HalStatus::kCommunicationError;
   ++cycle_;
   ++stats_.syncs;
   if (cycle_ % heartbeat_every_ == 0) {

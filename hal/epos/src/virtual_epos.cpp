@@ -89,9 +89,12 @@ std::string hex4(std::uint32_t v) {
 
 VirtualEposFault parse_virtual_epos_fault(std::string_view text) {
   static constexpr std::pair<std::string_view, Kind> kinds[] = {
-      {"drop-tpdo", Kind::kDropTpdo}, {"late-tpdo", Kind::kLateTpdo},
-      {"emcy", Kind::kEmcy},          {"heartbeat-loss", Kind::kHeartbeatLoss},
-      {"bus-off", Kind::kBusOff},     {"sdo-abort", Kind::kSdoAbort},
+      {"drop-tpdo", Kind::kDropTpdo},
+      {"late-tpdo", Kind::kLateTpdo},
+      {"emcy", Kind::kEmcy},
+      {"heartbeat-loss", Kind::kHeartbeatLoss},
+      {"bus-off", Kind::kBusOff},
+      {"sdo-abort", Kind::kSdoAbort},
       {"power-cycle", Kind::kPowerCycle}};
   const std::size_t end = text.find_first_of("@:");
   const std::string_view name = text.substr(0, end);
@@ -114,7 +117,8 @@ VirtualEposFault parse_virtual_epos_fault(std::string_view text) {
       throw std::invalid_argument("fault '" + std::string(text) + "': expected sdo-abort:INDEX");
     }
     f.value = static_cast<std::uint32_t>(parse_number(rest.substr(1), "an object index", text));
-    if (f.value > 0xFFFF) throw std::invalid_argument("fault '" + std::string(text) + "': index above 0xFFFF");
+    if (f.value > 0xFFFF)
+      throw std::invalid_argument("fault '" + std::string(text) + "': index above 0xFFFF");
     return f;
   }
   if (!rest.starts_with("@")) {
@@ -143,7 +147,11 @@ VirtualEposFault parse_virtual_epos_fault(std::string_view text) {
 
 VirtualEpos::VirtualEpos(const config::SrparRig& rig, const config::SimOptions& sim,
                          can::CanBus& bus, VirtualEposOptions options)
-    : rig_(rig), sim_options_(sim), bus_(bus), o_(std::move(options)), ts_(rig.platform.sample_time) {
+    : rig_(rig),
+      sim_options_(sim),
+      bus_(bus),
+      o_(std::move(options)),
+      ts_(rig.platform.sample_time) {
   // The drive samples its own sensors: no extra measurement delay in the plant (the CANopen
   // exchange makes the one sample of delay).
   sim_options_.measurement_delay = 0;
@@ -160,7 +168,8 @@ VirtualEpos::~VirtualEpos() = default;
 
 void VirtualEpos::event(const std::string& text) {
   char stamp[32];
-  std::snprintf(stamp, sizeof(stamp), "[sync %llu] ", static_cast<unsigned long long>(report_.syncs));
+  std::snprintf(stamp, sizeof(stamp), "[sync %llu] ",
+                static_cast<unsigned long long>(report_.syncs));
   report_.events.push_back(stamp + text);
   if (o_.log) {
     std::fprintf(o_.log, "virtual-epos: %s%s\n", stamp, text.c_str());
@@ -212,19 +221,22 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   // Device profile (CiA 402) and the EPOS4 objects the backend uses.
   od_.add(od::kAbortConnectionOption, 0, 2, Access::kRw, 1);
   od_.add(od::kErrorCode, 0, 2, Access::kRo, 0);
-  od_.add(od::kControlword, 0, 2, Access::kRw, 0, true).check = [this](std::span<const std::uint8_t>) {
-    controlword_written_ = true;
-    return std::uint32_t{0};
-  };
+  od_.add(od::kControlword, 0, 2, Access::kRw, 0, true).check =
+      [this](std::span<const std::uint8_t>) {
+        controlword_written_ = true;
+        return std::uint32_t{0};
+      };
   od_.add(od::kStatusword, 0, 2, Access::kRo, 0, true);
   od_.add(od::kQuickStopOption, 0, 2, Access::kRw, 6);
-  od_.add(od::kModesOfOperation, 0, 1, Access::kRw, 0, true).check = [this](std::span<const std::uint8_t> v) {
-    const auto m = static_cast<std::int8_t>(v[0]);
-    // The plant behind this drive is the SRPAR's velocity-mode drive.
-    if (m != kModeCyclicSynchronousVelocity && m != kModeProfileVelocity) return canopen::sdo_abort::kValueRange;
-    od_.set(od::kModesOfOperationDisplay, 0, static_cast<std::uint8_t>(m));
-    return std::uint32_t{0};
-  };
+  od_.add(od::kModesOfOperation, 0, 1, Access::kRw, 0, true).check =
+      [this](std::span<const std::uint8_t> v) {
+        const auto m = static_cast<std::int8_t>(v[0]);
+        // The plant behind this drive is the SRPAR's velocity-mode drive.
+        if (m != kModeCyclicSynchronousVelocity && m != kModeProfileVelocity)
+          return canopen::sdo_abort::kValueRange;
+        od_.set(od::kModesOfOperationDisplay, 0, static_cast<std::uint8_t>(m));
+        return std::uint32_t{0};
+      };
   od_.add(od::kModesOfOperationDisplay, 0, 1, Access::kRo, 0, true);
   od_.add(od::kPositionActual, 0, 4, Access::kRo, 0, true);
   od_.add(od::kVelocityActual, 0, 4, Access::kRo, 0, true);
@@ -275,7 +287,8 @@ std::uint32_t VirtualEpos::check_mapping(std::uint16_t mapping_index,
   const auto s = static_cast<std::uint8_t>(word >> 8);
   const unsigned bits = word & 0xFF;
   const canopen::ObjectDictionary::Entry* e = od_.find(index, s);
-  if (!e) return od_.has_index(index) ? canopen::sdo_abort::kNoSubindex : canopen::sdo_abort::kNoObject;
+  if (!e)
+    return od_.has_index(index) ? canopen::sdo_abort::kNoSubindex : canopen::sdo_abort::kNoObject;
   if (!e->mappable || bits != e->value.size() * 8) return canopen::sdo_abort::kNotMappable;
   // An RPDO maps only writable objects, a TPDO readable ones.
   if (!tx && e->access == Access::kRo) return canopen::sdo_abort::kNotMappable;
@@ -347,7 +360,8 @@ void VirtualEpos::apply_controlword() {
   const bool rising7 = (word & 0x80) && !(last_controlword_ & 0x80);
   last_controlword_ = word;
   const State before = state_;
-  const State after = canopen::cia402::transition(state_, canopen::cia402::decode_controlword(word, rising7));
+  const State after =
+      canopen::cia402::transition(state_, canopen::cia402::decode_controlword(word, rising7));
   if (after == before) return;
   if (before == State::kFault) {
     od_.set(od::kErrorCode, 0, 0);
@@ -379,17 +393,21 @@ void VirtualEpos::refresh_measurements() {
   sim_->motor_encoder().read(enc);
   sim_->spring_potentiometer()->read(pot);
   sim_->drive().read(ds);
-  const double scale = rad_per_s_per_unit(static_cast<std::int8_t>(od_.get(od::kVelocityUnit, 0) >> 24));
-  od_.set(od::kPositionActual, 0, static_cast<std::uint32_t>(static_cast<std::int32_t>(enc.counts)));
-  od_.set(od::kVelocityActual, 0, static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(ds.velocity / scale))));
+  const double scale =
+      rad_per_s_per_unit(static_cast<std::int8_t>(od_.get(od::kVelocityUnit, 0) >> 24));
+  od_.set(od::kPositionActual, 0,
+          static_cast<std::uint32_t>(static_cast<std::int32_t>(enc.counts)));
+  od_.set(od::kVelocityActual, 0,
+          static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(ds.velocity / scale))));
   const auto ma = static_cast<std::int32_t>(std::lround(ds.current * 1e3));
   od_.set(od::kCurrentActualEpos4, 1, static_cast<std::uint32_t>(ma));
   od_.set(od::kCurrentActualEpos4, 2, static_cast<std::uint32_t>(ma));
   const auto mv = static_cast<std::int16_t>(std::lround(pot.voltage * 1e3));
   od_.set(od::kAnalogInputEpos4, 1, static_cast<std::uint16_t>(mv));
   const double rated = std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-3;
-  od_.set(od::kTorqueActual, 0,
-          static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(ds.torque / rated * 1e3))));
+  od_.set(
+      od::kTorqueActual, 0,
+      static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(ds.torque / rated * 1e3))));
 }
 
 void VirtualEpos::send_tpdos(std::int64_t now_ns) {
@@ -407,8 +425,8 @@ void VirtualEpos::send_tpdos(std::int64_t now_ns) {
     std::size_t off = 0;
     for (std::uint8_t s = 1; s <= od_.get(map, 0); ++s) {
       const std::uint32_t w = od_.get(map, s);
-      const canopen::ObjectDictionary::Entry* e = od_.find(static_cast<std::uint16_t>(w >> 16),
-                                                           static_cast<std::uint8_t>(w >> 8));
+      const canopen::ObjectDictionary::Entry* e =
+          od_.find(static_cast<std::uint16_t>(w >> 16), static_cast<std::uint8_t>(w >> 8));
       const std::size_t bytes = (w & 0xFF) / 8;
       if (!e || off + bytes > 8) break;
       std::copy_n(e->value.begin(), std::min(bytes, e->value.size()), f.data + off);
@@ -433,8 +451,9 @@ void VirtualEpos::step_plant() {
     if (std::abs(ds.velocity) < 1.0) {
       quick_stop_reported_ = true;
       char b[96];
-      std::snprintf(b, sizeof(b), "quick stop complete: motor at %.3f rad/s, %.1f ms after it began",
-                    ds.velocity, static_cast<double>(drive_ns_ - quick_stop_start_ns_) * 1e-6);
+      std::snprintf(b, sizeof(b),
+                    "quick stop complete: motor at %.3f rad/s, %.1f ms after it began", ds.velocity,
+                    static_cast<double>(drive_ns_ - quick_stop_start_ns_) * 1e-6);
       event(b);
     }
   }
@@ -458,6 +477,7 @@ void VirtualEpos::on_sync(const can::Received& r, std::int64_t now_ns) {
   awaiting_first_rpdo_ = true;
   drive_ns_ += static_cast<std::int64_t>(std::llround(ts_ * 1e9));
   last_tick_wall_ns_ = now_ns;
+  free_running_ = false;
 
   for (const VirtualEposFault& f : o_.faults) {
     if (f.at_sync != report_.syncs) continue;
@@ -499,7 +519,8 @@ void VirtualEpos::on_sync(const can::Received& r, std::int64_t now_ns) {
   }
   apply_controlword();
   if (state_ == State::kOperationEnabled) {
-    const double scale = rad_per_s_per_unit(static_cast<std::int8_t>(od_.get(od::kVelocityUnit, 0) >> 24));
+    const double scale =
+        rad_per_s_per_unit(static_cast<std::int8_t>(od_.get(od::kVelocityUnit, 0) >> 24));
     sim_->sim_drive().write({od_.get_signed(od::kTargetVelocity, 0) * scale});
   }
   refresh_measurements();
@@ -600,7 +621,7 @@ void VirtualEpos::on_frame(const can::Received& r, std::int64_t now_ns) {
                    : c.function == canopen::Function::kRpdo2 ? 1
                    : c.function == canopen::Function::kRpdo3 ? 2
                    : c.function == canopen::Function::kRpdo4 ? 3
-                                                              : -1;
+                                                             : -1;
   if (rpdo >= 0 && nmt_ == canopen::NmtState::kOperational) {
     const auto comm = static_cast<std::uint16_t>(0x1400 + rpdo);
     if (od_.get(comm, 1) & 0x80000000u) return;
@@ -627,15 +648,21 @@ void VirtualEpos::on_idle(std::int64_t now_ns) {
       ++it;
     }
   }
-  // No SYNC for three samples: the drive's own clock runs (it keeps its timers and a quick
-  // stop going when the master is gone).
+  // No SYNC for 20 samples: the drive's own clock runs, so that its timers go on (the heartbeat
+  // consumer fires when the master is gone). The plant moves on it only once the master is
+  // declared lost (a quick stop then completes); while the master lives, only SYNCs move it, so
+  // that a stalled master (a simulated clock, start-up) does not shift the plant in time.
   const auto period = static_cast<std::int64_t>(std::llround(ts_ * 1e9));
   if (last_tick_wall_ns_ == 0) last_tick_wall_ns_ = now_ns;
-  if (now_ns - last_tick_wall_ns_ >= 3 * period) {
+  if (now_ns - last_tick_wall_ns_ >= 20 * period) free_running_ = true;
+  if (free_running_) {
     while (now_ns - last_tick_wall_ns_ >= period) {
       last_tick_wall_ns_ += period;
       drive_ns_ += period;
-      if (state_ == State::kOperationEnabled || state_ == State::kQuickStopActive) step_plant();
+      if (report_.heartbeat_lost &&
+          (state_ == State::kOperationEnabled || state_ == State::kQuickStopActive)) {
+        step_plant();
+      }
       heartbeat_timers(now_ns);
     }
   } else {

@@ -29,13 +29,16 @@ enum class ClockKind : std::uint8_t {
 /// Which HAL backend a run drives.
 enum class BackendKind : std::uint8_t {
   kSim,   ///< the simulated plant of the rig
-  kEpos,  ///< a maxon EPOS over CANopen (the `epos:` section); `sim:` is then the virtual drive's plant
+  kEpos,  ///< a maxon EPOS over CANopen (the `epos:` section); `sim:` is then the virtual drive's
+          ///< plant
 };
 
 constexpr std::string_view to_string(ClockKind c) {
   return c == ClockKind::kRealtime ? "realtime" : "simulated";
 }
-constexpr std::string_view to_string(BackendKind b) { return b == BackendKind::kSim ? "sim" : "epos"; }
+constexpr std::string_view to_string(BackendKind b) {
+  return b == BackendKind::kSim ? "sim" : "epos";
+}
 constexpr std::string_view to_string(RigKind r) {
   return r == RigKind::kSrpar ? "srpar" : "fourbythree_joint";
 }

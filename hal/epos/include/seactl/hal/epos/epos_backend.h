@@ -19,9 +19,9 @@ namespace seactl::hal::epos {
 /// What the master counted, for the run report.
 struct EposLinkStats {
   std::uint64_t syncs = 0;
-  std::uint64_t fresh_cycles = 0;     ///< cycles whose TPDOs all came within the SYNC window
-  std::uint64_t late_tpdos = 0;       ///< TPDOs that came outside the window (not used)
-  std::uint64_t missing_cycles = 0;   ///< cycles with a TPDO missing at read time
+  std::uint64_t fresh_cycles = 0;    ///< cycles whose TPDOs all came within the SYNC window
+  std::uint64_t late_tpdos = 0;      ///< TPDOs that came outside the window (not used)
+  std::uint64_t missing_cycles = 0;  ///< cycles with a TPDO missing at read time
   std::uint64_t emcy = 0;
   std::uint16_t last_emcy_code = 0;
   std::uint64_t tx_dropped = 0;
@@ -36,7 +36,8 @@ class EposBackend;
 /// controlword, the command in the RPDO, the state and measurements from the TPDOs.
 class EposDrive final : public Drive {
  public:
-  EposDrive(EposBackend& b, double command_limit) : Drive("epos_velocity_drive"), b_(b), limit_(command_limit) {}
+  EposDrive(EposBackend& b, double command_limit)
+      : Drive("epos_velocity_drive"), b_(b), limit_(command_limit) {}
   DriveMode mode() const override { return DriveMode::kVelocity; }
   double command_limit() const override { return limit_; }
   HalStatus read(DriveStatus& status) override;
@@ -62,7 +63,8 @@ class EposDrive final : public Drive {
 /// The motor encoder: a view on 0x6064 of TPDO1, accumulated to 64 bits.
 class EposEncoder final : public EncoderReader {
  public:
-  EposEncoder(EposBackend& b, std::int64_t counts_per_rev) : EncoderReader("motor_encoder", counts_per_rev), b_(b) {}
+  EposEncoder(EposBackend& b, std::int64_t counts_per_rev)
+      : EncoderReader("motor_encoder", counts_per_rev), b_(b) {}
   HalStatus read(EncoderSample& s) override;
 
  private:
@@ -72,7 +74,8 @@ class EposEncoder final : public EncoderReader {
 /// The spring potentiometer: a view on the EPOS analog input of TPDO1 [mV].
 class EposPotentiometer final : public PotentiometerReader {
  public:
-  EposPotentiometer(EposBackend& b, const LogTaperCalibration& cal) : PotentiometerReader("spring_potentiometer", cal), b_(b) {}
+  EposPotentiometer(EposBackend& b, const LogTaperCalibration& cal)
+      : PotentiometerReader("spring_potentiometer", cal), b_(b) {}
   HalStatus read(PotentiometerSample& s) override;
 
  private:
@@ -115,14 +118,16 @@ class EposBackend final : public HardwareBackend {
   void enable_by_sdo();
   void stop_node() noexcept;
   void collect(const can::Received& r);  // frames met during SDO transfers
-  bool prime();                           // one SYNC and its TPDOs before the loop
+  bool prime();                          // one SYNC and its TPDOs before the loop
 
   // Real-time.
   void pump();
   void handle(const can::Received& r);
   bool fresh() const;
   HalStatus link_status() const;
-  canopen::cia402::State drive_state() const { return canopen::cia402::decode_statusword(statusword_); }
+  canopen::cia402::State drive_state() const {
+    return canopen::cia402::decode_statusword(statusword_);
+  }
 
   config::EposOptions o_;
   bool lockstep_;
@@ -141,12 +146,12 @@ class EposBackend final : public HardwareBackend {
 
   // Loop state (plain values, no allocation).
   bool configured_ = false;
-  bool looping_ = false;  // the first sync() has run
-  std::uint64_t cycle_ = 0;  // SYNCs sent
+  bool looping_ = false;           // the first sync() has run
+  std::uint64_t cycle_ = 0;        // SYNCs sent
   std::int64_t sync_time_ns_ = 0;  // CLOCK_REALTIME of the last SYNC (the kernel stamps' clock)
   std::int64_t window_ns_ = 0;
   std::uint64_t pumped_cycle_ = ~std::uint64_t{0};
-  std::uint64_t tpdo1_cycle_ = 0, tpdo2_cycle_ = 0;  // cycle of the last fresh TPDO
+  std::uint64_t tpdo1_cycle_ = 0, tpdo2_cycle_ = 0;    // cycle of the last fresh TPDO
   std::uint64_t tpdo1_sample_ = 0, tpdo2_sample_ = 0;  // sample index the readers report
   std::uint64_t heartbeat_cycle_ = 0;
   std::uint64_t heartbeat_timeout_cycles_ = 0;

@@ -14,14 +14,14 @@
 namespace seactl::hal::epos {
 
 namespace od {
-constexpr std::uint16_t kDeviceType = 0x1000;   ///< 0x00020192: CiA 402 servo drive
+constexpr std::uint16_t kDeviceType = 0x1000;  ///< 0x00020192: CiA 402 servo drive
 constexpr std::uint16_t kErrorRegister = 0x1001;
 constexpr std::uint16_t kDeviceName = 0x1008;
 constexpr std::uint16_t kCommunicationCyclePeriod = 0x1006;  ///< [us]
 constexpr std::uint16_t kSyncWindow = 0x1007;                ///< [us]
-constexpr std::uint16_t kConsumerHeartbeat = 0x1016;  ///< :01 = (node << 16) | time [ms]
-constexpr std::uint16_t kProducerHeartbeat = 0x1017;  ///< [ms]
-constexpr std::uint16_t kIdentity = 0x1018;           ///< :01 vendor, :02 product, :03 revision, :04 serial
+constexpr std::uint16_t kConsumerHeartbeat = 0x1016;         ///< :01 = (node << 16) | time [ms]
+constexpr std::uint16_t kProducerHeartbeat = 0x1017;         ///< [ms]
+constexpr std::uint16_t kIdentity = 0x1018;  ///< :01 vendor, :02 product, :03 revision, :04 serial
 constexpr std::uint16_t kCurrentActualEpos4 = 0x30D1;  ///< :02 current actual value [mA], int32
 constexpr std::uint16_t kAnalogInputEpos4 = 0x3160;    ///< :01 analog input 1 voltage [mV], int16
 constexpr std::uint16_t kAnalogInputEpos2 = 0x207C;    ///< :01 analog input 1 [mV], int16
@@ -37,7 +37,7 @@ constexpr std::uint16_t kVelocityActual = 0x606C;  ///< [10^n rpm]
 constexpr std::uint16_t kTargetTorque = 0x6071;    ///< [per mille of 0x6076]
 constexpr std::uint16_t kMotorRatedTorque = 0x6076;
 constexpr std::uint16_t kTorqueActual = 0x6077;
-constexpr std::uint16_t kCurrentActualEpos2 = 0x6078;  ///< [mA], int16
+constexpr std::uint16_t kCurrentActualEpos2 = 0x6078;   ///< [mA], int16
 constexpr std::uint16_t kInterpolationPeriod = 0x60C2;  ///< :01 value, :02 index (10^x s)
 constexpr std::uint16_t kTargetVelocity = 0x60FF;
 constexpr std::uint16_t kVelocityUnit = 0x60A9;  ///< SI unit velocity
@@ -54,7 +54,8 @@ constexpr std::int8_t kModeCyclicSynchronousTorque = 10;
 
 /// 0x60A9 for a velocity unit of 10^n rpm (n = 0..-3): prefix byte n, then "rev/min" (0xB4 0x47).
 constexpr std::uint32_t velocity_unit_object(int notation) {
-  return (static_cast<std::uint32_t>(static_cast<std::uint8_t>(static_cast<std::int8_t>(notation))) << 24) |
+  return (static_cast<std::uint32_t>(static_cast<std::uint8_t>(static_cast<std::int8_t>(notation)))
+          << 24) |
          0x00B44700u;
 }
 

@@ -72,8 +72,9 @@ struct VirtualEposReport {
 /// PDOs mapped by SDO and exchanged on SYNC, the CiA 402 state machine, running the simulated
 /// SRPAR (the sim backend: plant, patient, sensors) behind it, one sample per SYNC.
 ///
-/// Its clock is the SYNC (1 sample each); without SYNCs for 3 samples it runs on the wall clock,
-/// so that a quick stop on heartbeat loss completes when the master is gone.
+/// Its clock is the SYNC (1 sample each); without SYNCs for 20 samples its timers run on the
+/// wall clock, and once the master's heartbeat is lost the plant does too, so that the quick
+/// stop of 0x6007 completes when the master is gone.
 class VirtualEpos {
  public:
   VirtualEpos(const config::SrparRig& rig, const config::SimOptions& sim, can::CanBus& bus,
@@ -132,6 +133,7 @@ class VirtualEpos {
   double ts_;
   std::int64_t drive_ns_ = 0;
   std::int64_t last_tick_wall_ns_ = 0;
+  bool free_running_ = false;
   std::int64_t next_heartbeat_ns_ = 0;
   std::int64_t master_heartbeat_ns_ = -1;  // drive time of the master's last heartbeat
   bool consumer_armed_ = false;

@@ -1,0 +1,243 @@
+// The EPOS backend end to end over the unix hub against the virtual EPOS4 (hub and drive in
+// threads of this process here; test/epos/epos_processes.sh runs them as processes): the run
+// matches the simulated backend with one sample of measurement delay, every injected fault ends
+// in the supervisor's safe stop within 3 cycles with its reason, start-up failures are named.
+#include "seactl/hal/epos/epos_backend.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <thread>
+
+#include "seactl/hal/backends.h"
+#include "seactl/hal/can/can_hub.h"
+#include "seactl/hal/epos/virtual_epos.h"
+#include "seactl/loop/supervisor.h"
+#include "seactl/run/run_session.h"
+
+namespace seactl {
+namespace {
+
+using hal::epos::VirtualEposFault;
+
+config::RunConfig base_config(double duration) {
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  rc.loop.clock = config::ClockKind::kSimulated;
+  rc.loop.duration = duration;
+  rc.telemetry.enabled = false;
+  return rc;
+}
+
+/// A hub and a virtual drive on it, each in its own thread, for one test.
+class VirtualRig {
+ public:
+  explicit VirtualRig(const config::RunConfig& rc, std::vector<VirtualEposFault> faults = {},
+                      bool with_drive = true)
+      : path_(std::filesystem::temp_directory_path() /
+              ("seactl_epos_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) +
+               ".sock")),
+        hub_(path_) {
+    hub_thread_ = std::thread([this] { hub_.run(stop_hub_); });
+    if (!with_drive) return;
+    bus_ = hal::can::open_bus(spec());
+    hal::epos::VirtualEposOptions o;
+    o.node_id = 1;
+    o.faults = std::move(faults);
+    drive_ = std::make_unique<hal::epos::VirtualEpos>(*rc.srpar, rc.sim, *bus_, o);
+    drive_thread_ = std::thread([this] { drive_->run(stop_drive_); });
+  }
+  ~VirtualRig() {
+    stop_drive_ = true;
+    if (drive_thread_.joinable()) drive_thread_.join();
+    stop_hub_ = true;
+    hub_thread_.join();
+  }
+  std::string spec() const { return "unix:" + path_.string(); }
+  hal::epos::VirtualEpos& drive() { return *drive_; }
+  /// Stops the drive thread (its report is then stable).
+  void stop_drive() {
+    stop_drive_ = true;
+    if (drive_thread_.joinable()) drive_thread_.join();
+  }
+
+ private:
+  static inline int counter_ = 0;
+  std::filesystem::path path_;
+  hal::can::CanHub hub_;
+  std::atomic<bool> stop_hub_{false}, stop_drive_{false};
+  std::thread hub_thread_, drive_thread_;
+  std::unique_ptr<hal::can::CanBus> bus_;
+  std::unique_ptr<hal::epos::VirtualEpos> drive_;
+};
+
+config::RunConfig epos_config(config::RunConfig rc, const std::string& bus) {
+  rc.backend = config::BackendKind::kEpos;
+  rc.epos = config::EposOptions{};
+  rc.epos.bus = bus;
+  rc.epos.node_id = 1;
+  rc.epos.lockstep_window_ms = 50;
+  return rc;
+}
+
+struct EposRun {
+  run::RunSummary summary;
+  hal::epos::EposLinkStats stats;
+};
+
+EposRun run_epos(const config::RunConfig& rc) {
+  hal::epos::EposBackend backend(*rc.srpar, rc.epos, true);
+  EposRun r;
+  r.summary = run::run_session(rc, backend);
+  r.stats = backend.stats();
+  return r;
+}
+
+TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
+  // 10 s of the default run: RR-DMJLS impedance control, resistive then passive at 5 s.
+  const config::RunConfig sim_rc = [] {
+    config::RunConfig rc = base_config(10.0);
+    // CANopen: the drive samples at SYNC k and applies at SYNC k the command computed from
+    // SYNC k-1's sample: the simulated backend's one-sample measurement delay.
+    rc.sim.measurement_delay = 1;
+    return rc;
+  }();
+  const run::RunSummary sim = hal::run_rig(sim_rc);
+  ASSERT_EQ(sim.outcome, run::RunOutcome::kCompleted) << sim.stop_reason;
+
+  VirtualRig rig(base_config(10.0));
+  const EposRun epos = run_epos(epos_config(base_config(10.0), rig.spec()));
+  ASSERT_EQ(epos.summary.outcome, run::RunOutcome::kCompleted) << epos.summary.stop_reason;
+  EXPECT_EQ(epos.summary.figures.controlled_cycles, sim.figures.controlled_cycles);
+  // Every cycle had its TPDOs (lock-step): nothing was missing or late.
+  EXPECT_EQ(epos.stats.missing_cycles, 0u);
+  EXPECT_EQ(epos.stats.late_tpdos, 0u);
+  EXPECT_EQ(epos.stats.bus_load.frames, 4);
+  EXPECT_LT(epos.stats.bus_load.load_worst_case, 0.5);
+  // What differs: the potentiometer reaches the master in whole mV (the sim's 12-bit ADC step
+  // is 1.22 mV: the extra rounding is at most 0.5 mV), the noise draws are one sample apart (the
+  // drive's plant runs one SYNC ahead, the priming one), the mode switch comes one sample
+  // earlier, the velocity command is rounded to 0.001 rpm. Measured (lock-step, deterministic):
+  // RMS 13.04 vs 13.03 N, max |F_s| 93.5 vs 94.8 N, max |w_m| 111.4 vs 109.6 rad/s. The RMS
+  // error does not tell the delay apart (the sim without delay gives 13.01 N), the peak motor
+  // velocity does: 90.6 rad/s without the delay, 21 % below. Hence 2 % on the RMS (the rounding
+  // and noise effects, with room), 3 % on the peak force (a single-sample extreme of a
+  // different noise draw), 5 % on the peak motor velocity (a quarter of what a missing sample
+  // of delay would move it).
+  const loop::RunFigures& a = epos.summary.figures;
+  const loop::RunFigures& b = sim.figures;
+  EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
+              0.02 * b.force_tracking_rms_error);
+  EXPECT_NEAR(a.max_abs_spring_force, b.max_abs_spring_force, 0.03 * b.max_abs_spring_force);
+  EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.05 * b.max_abs_motor_velocity);
+  EXPECT_FALSE(a.has_ground_truth);  // a rig backend has no ground truth
+  // The drive got every command before the SYNC that applies it.
+  rig.stop_drive();
+  const hal::epos::VirtualEposReport vr = rig.drive().report();
+  EXPECT_EQ(vr.missed_rpdos, 0u);
+  EXPECT_GE(vr.rpdos, epos.summary.cycles);
+}
+
+struct FaultCase {
+  const char* fault;
+  std::uint32_t expected_flag;
+  const char* reason;
+};
+
+class EposFaults : public ::testing::TestWithParam<FaultCase> {};
+
+TEST_P(EposFaults, EndInTheSafeStopWithinThreeCyclesWithTheirReason) {
+  const FaultCase& c = GetParam();
+  const VirtualEposFault f = hal::epos::parse_virtual_epos_fault(c.fault);
+  VirtualRig rig(base_config(3.0), {f});
+  config::RunConfig rc = epos_config(base_config(3.0), rig.spec());
+  rc.epos.lockstep_window_ms = 20;  // a late TPDO (50 ms) is outside it
+  const EposRun r = run_epos(rc);
+  ASSERT_EQ(r.summary.outcome, run::RunOutcome::kFault) << c.fault << ": " << r.summary.stop_reason;
+  EXPECT_TRUE(r.summary.fault_flags & c.expected_flag) << c.fault << ": " << r.summary.supervisor;
+  EXPECT_EQ(r.summary.supervisor, c.reason) << c.fault;
+  // SYNC n is the loop's cycle n - 2's (the first is sent before the loop), and what the drive
+  // does at it the master reads in cycle n - 1: the first cycle that can see the fault.
+  const std::uint64_t first_seen = f.at_sync - 1;
+  std::uint64_t within = 3;
+  if (f.kind == VirtualEposFault::Kind::kHeartbeatLoss) {
+    // The consumer fires heartbeat_timeout_ms after the last heartbeat, which came at most
+    // drive_heartbeat_ms before the loss: within 3 cycles of that expiry.
+    const std::uint64_t earliest =
+        first_seen +
+        static_cast<std::uint64_t>(rc.epos.heartbeat_timeout_ms - rc.epos.drive_heartbeat_ms);
+    EXPECT_GE(r.summary.fault_cycle, earliest);
+    within = static_cast<std::uint64_t>(rc.epos.drive_heartbeat_ms) + 3;
+    EXPECT_LT(r.summary.fault_cycle, earliest + within) << c.fault;
+  } else {
+    EXPECT_GE(r.summary.fault_cycle, first_seen) << c.fault;
+    EXPECT_LT(r.summary.fault_cycle, first_seen + within) << c.fault;
+  }
+  if (f.kind == VirtualEposFault::Kind::kEmcy) {
+    EXPECT_EQ(r.stats.last_emcy_code, f.value);
+  }
+  // The master sent the safe stop: the drive ended disabled.
+  rig.stop_drive();
+  EXPECT_NE(rig.drive().state(), hal::canopen::cia402::State::kOperationEnabled);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Injected, EposFaults,
+    ::testing::Values(
+        FaultCase{"drop-tpdo@1000:20", loop::kFaultStaleEncoder, "motor encoder stale"},
+        FaultCase{"late-tpdo@1000:1000000", loop::kFaultStaleEncoder, "motor encoder stale"},
+        FaultCase{"emcy@1000:0x8611", loop::kFaultDrive, "drive fault"},
+        FaultCase{"emcy@1200:0x2310", loop::kFaultDrive, "drive fault"},
+        FaultCase{"bus-off@1000", loop::kFaultHal, "HAL read/write error"},
+        FaultCase{"power-cycle@1000", loop::kFaultHal, "HAL read/write error"},
+        FaultCase{"heartbeat-loss@1000", loop::kFaultHal, "HAL read/write error"}));
+
+TEST(EposBackend, AnSdoAbortAtConfigureNamesTheObjectAndTheCode) {
+  VirtualRig rig(base_config(1.0), {hal::epos::parse_virtual_epos_fault("sdo-abort:0x60C2")});
+  const EposRun r = run_epos(epos_config(base_config(1.0), rig.spec()));
+  EXPECT_EQ(r.summary.outcome, run::RunOutcome::kStartFailed);
+  EXPECT_NE(
+      r.summary.stop_reason.find("epos_velocity_drive: configure failed (communication error): "
+                                 "node 1: SDO abort 0x08000020 (data cannot be transferred or "
+                                 "stored to the application) writing 0x60C2:01"),
+      std::string::npos)
+      << r.summary.stop_reason;
+}
+
+TEST(EposBackend, ANodeThatNeverBootsIsNamed) {
+  VirtualRig rig(base_config(1.0), {}, /*with_drive=*/false);
+  config::RunConfig rc = epos_config(base_config(1.0), rig.spec());
+  rc.epos.boot_timeout_ms = 100;
+  rc.epos.boot_attempts = 2;
+  const EposRun r = run_epos(rc);
+  EXPECT_EQ(r.summary.outcome, run::RunOutcome::kStartFailed);
+  EXPECT_NE(r.summary.stop_reason.find("node 1: no boot-up message within 100 ms of NMT reset "
+                                       "communication (2 attempts)"),
+            std::string::npos)
+      << r.summary.stop_reason;
+}
+
+TEST(EposBackend, ABusWithoutHubIsNamed) {
+  config::RunConfig rc = epos_config(base_config(1.0), "unix:/nonexistent/seactl.sock");
+  const EposRun r = run_epos(rc);
+  EXPECT_EQ(r.summary.outcome, run::RunOutcome::kStartFailed);
+  EXPECT_NE(r.summary.stop_reason.find("unix:/nonexistent/seactl.sock: cannot connect to the hub"),
+            std::string::npos)
+      << r.summary.stop_reason;
+}
+
+TEST(VirtualEpos, FaultSpecsAreParsedOrNamed) {
+  const VirtualEposFault e = hal::epos::parse_virtual_epos_fault("emcy@2000:0x8611");
+  EXPECT_EQ(e.kind, VirtualEposFault::Kind::kEmcy);
+  EXPECT_EQ(e.at_sync, 2000u);
+  EXPECT_EQ(e.value, 0x8611u);
+  EXPECT_EQ(hal::epos::parse_virtual_epos_fault("drop-tpdo@5:3").value, 3u);
+  EXPECT_THROW(hal::epos::parse_virtual_epos_fault("emcy@2000"), std::invalid_argument);
+  EXPECT_THROW(hal::epos::parse_virtual_epos_fault("explode@1"), std::invalid_argument);
+  EXPECT_THROW(hal::epos::parse_virtual_epos_fault("bus-off@1:3"), std::invalid_argument);
+  EXPECT_THROW(hal::epos::parse_virtual_epos_fault("late-tpdo@x:3"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace seactl
