@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "../support/counting_allocator.h"
+#include "../support/virtual_rig.h"
 #include "seactl/control/rotary_joint_controller.h"
 #include "seactl/control/srpar_controller.h"
 #include "seactl/experiments/srpar_trace.h"
@@ -86,6 +87,37 @@ long loop_thread_allocations(config::RunConfig rc, bool record) {
 TEST(RealTimePath, SrparRunSessionLoopAllocatesNothing) {
   EXPECT_EQ(loop_thread_allocations(load("/srpar/run_default.yaml"), true), 0);
   EXPECT_EQ(loop_thread_allocations(load("/srpar/run_hinf.yaml"), true), 0);
+}
+
+/// The EPOS backend's read/write/sync on the loop thread, against the virtual EPOS over the
+/// unix hub (their threads are not counted): in lock-step on the simulated clock (3 s) and on
+/// the real-time clock (1 s, the non-blocking path), PDO decoding, SYNC, heartbeat production
+/// and the safe stop's controlwords included.
+long epos_loop_allocations(config::ClockKind clock, double duration) {
+  config::RunConfig rc = load("/srpar/run_default.yaml");
+  rc.loop.duration = duration;
+  rc.telemetry.enabled = true;
+  rc.telemetry.url = "memq://";
+  test::VirtualRig rig(rc);
+  rc = test::epos_config(rc, rig.spec());
+  rc.loop.clock = clock;
+  std::optional<CountAllocations> counter;
+  long allocations = -1;
+  run::RunHooks hooks;
+  hooks.on_loop_enter = [&] { counter.emplace(); };
+  hooks.on_loop_exit = [&] {
+    allocations = counter->count();
+    counter.reset();
+  };
+  const run::RunSummary s = hal::run_rig(rc, hooks);
+  EXPECT_NE(s.outcome, run::RunOutcome::kStartFailed) << s.stop_reason;
+  EXPECT_GE(s.cycles, rc.cycles());
+  return allocations;
+}
+
+TEST(RealTimePath, EposBackendLoopAllocatesNothing) {
+  EXPECT_EQ(epos_loop_allocations(config::ClockKind::kSimulated, 3.0), 0);
+  EXPECT_EQ(epos_loop_allocations(config::ClockKind::kRealtime, 1.0), 0);
 }
 
 TEST(RealTimePath, RotaryRunSessionLoopAllocatesNothing) {

@@ -1,0 +1,74 @@
+#pragma once
+
+// A CAN hub and a virtual EPOS4 on it, each in a thread of the test process, and a run config
+// pointing the EPOS backend at them.
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "seactl/config/run_config.h"
+#include "seactl/hal/can/can_bus.h"
+#include "seactl/hal/can/can_hub.h"
+#include "seactl/hal/epos/virtual_epos.h"
+
+namespace seactl::test {
+
+using hal::epos::VirtualEposFault;
+
+/// A hub and a virtual drive on it, each in its own thread, for one test.
+class VirtualRig {
+ public:
+  explicit VirtualRig(const config::RunConfig& rc, std::vector<VirtualEposFault> faults = {},
+                      bool with_drive = true)
+      : path_(std::filesystem::temp_directory_path() /
+              ("seactl_epos_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) +
+               ".sock")),
+        hub_(path_) {
+    hub_thread_ = std::thread([this] { hub_.run(stop_hub_); });
+    if (!with_drive) return;
+    bus_ = hal::can::open_bus(spec());
+    hal::epos::VirtualEposOptions o;
+    o.node_id = 1;
+    o.faults = std::move(faults);
+    drive_ = std::make_unique<hal::epos::VirtualEpos>(*rc.srpar, rc.sim, *bus_, o);
+    drive_thread_ = std::thread([this] { drive_->run(stop_drive_); });
+  }
+  ~VirtualRig() {
+    stop_drive_ = true;
+    if (drive_thread_.joinable()) drive_thread_.join();
+    stop_hub_ = true;
+    hub_thread_.join();
+  }
+  std::string spec() const { return "unix:" + path_.string(); }
+  hal::epos::VirtualEpos& drive() { return *drive_; }
+  /// Stops the drive thread (its report is then stable).
+  void stop_drive() {
+    stop_drive_ = true;
+    if (drive_thread_.joinable()) drive_thread_.join();
+  }
+
+ private:
+  static inline int counter_ = 0;  // several rigs per process
+  std::filesystem::path path_;
+  hal::can::CanHub hub_;
+  std::atomic<bool> stop_hub_{false}, stop_drive_{false};
+  std::thread hub_thread_, drive_thread_;
+  std::unique_ptr<hal::can::CanBus> bus_;
+  std::unique_ptr<hal::epos::VirtualEpos> drive_;
+};
+
+inline config::RunConfig epos_config(config::RunConfig rc, const std::string& bus) {
+  rc.backend = config::BackendKind::kEpos;
+  rc.epos = config::EposOptions{};
+  rc.epos.bus = bus;
+  rc.epos.node_id = 1;
+  rc.epos.lockstep_window_ms = 50;
+  return rc;
+}
+
+}  // namespace seactl::test
