@@ -49,6 +49,7 @@ constexpr const char* kSrparRun = "srpar/run_open_loop.yaml";
 constexpr const char* kPlatform = "srpar/platform.yaml";
 constexpr const char* kPatient = "srpar/patients/table1_subject.yaml";
 constexpr const char* kRotaryRun = "fourbythree/run_default.yaml";
+constexpr const char* kEposRun = "srpar/run_epos_virtual.yaml";
 
 const Mistake kMistakes[] = {
     {"missing key", kPlatform,
@@ -111,6 +112,26 @@ const Mistake kMistakes[] = {
      "c: [-0.00017571458839887191]\nd: 0.62138681242899996",
      "c: [0.00017571458839887191]\nd: -0.62138681242899996", "srpar/run_hinf.yaml",
      "srpar/hinf_synthesized_1khz.yaml", "", "low-frequency gain must be positive"},
+    // backend: epos (issue 11): the epos section is typed at load.
+    {"epos bus without its transport", kEposRun, "bus: unix:/tmp/seactl_can0.sock", "bus: can0",
+     kEposRun, kEposRun, "epos.bus", "expected 'unix:PATH' (a seactl canhub) or 'socketcan:IFACE'"},
+    {"epos node-ID out of range", kEposRun, "node_id: 1 ", "node_id: 128 ", kEposRun, kEposRun,
+     "epos.node_id", "an integer in [1, 127]"},
+    {"epos device unknown", kEposRun, "device: epos4", "device: epos3", kEposRun, kEposRun,
+     "epos.device", "epos4"},
+    {"epos master node-ID is the drive's", kEposRun, "master_node_id: 127", "master_node_id: 1",
+     kEposRun, kEposRun, "epos.master_node_id", "other than the drive's node_id"},
+    {"epos heartbeat consumer not above the producer", kEposRun,
+     "drive_heartbeat_consumer_ms: 50", "drive_heartbeat_consumer_ms: 10", kEposRun, kEposRun,
+     "epos.drive_heartbeat_consumer_ms", "above heartbeat_producer_ms"},
+    {"epos velocity notation on an EPOS2", kEposRun, "device: epos4", "device: epos2", kEposRun,
+     kEposRun, "epos.velocity_notation", "0 for an EPOS2"},
+    {"backend epos without its section", "srpar/run_default.yaml", "backend: sim", "backend: epos",
+     "srpar/run_default.yaml", "srpar/run_default.yaml", "epos", "missing"},
+    {"epos section with backend sim", kEposRun, "backend: epos", "backend: sim", kEposRun, kEposRun,
+     "epos", "needs backend: epos"},
+    {"backend epos on the rotary joint", kRotaryRun, "backend: sim", "backend: epos", kRotaryRun,
+     kRotaryRun, "backend", "rotary joint's torque-mode drive is not wired"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),
@@ -124,7 +145,8 @@ INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes)
 
 TEST(ConfigDefaults, ShippedRunFilesLoad) {
   for (const char* f : {"srpar/run_default.yaml", "srpar/run_open_loop.yaml",
-                        "srpar/run_markov.yaml", "fourbythree/run_default.yaml"}) {
+                        "srpar/run_markov.yaml", "fourbythree/run_default.yaml",
+                        "srpar/run_epos_virtual.yaml", "srpar/run_epos_rig.yaml"}) {
     EXPECT_NO_THROW(load_run_config(std::string(SEACTL_CONFIG_DIR) + "/" + f)) << f;
   }
 }

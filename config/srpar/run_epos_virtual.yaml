@@ -1,0 +1,84 @@
+# The default SRPAR run on the EPOS backend against the virtual EPOS (seactl canhub +
+# seactl virtual-epos, README "EPOS backend"): RR-DMJLS force control under the impedance law (Eq. 22) following a
+# sinusoidal ankle trajectory; the simulated user resistive for 5 s, then passive (Sec. 4.2),
+# the mode detector (Eqs. 37-38) choosing the gain row.
+rig: srpar
+platform: platform.yaml
+patient: patients/table1_subject.yaml
+
+loop:
+  rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
+  duration: 10.0      # [s]
+  clock: realtime       # realtime: absolute CLOCK_MONOTONIC deadlines; simulated: as fast as the CPU allows
+  realtime:
+    priority: 80        # SCHED_FIFO; without the privilege seactl says so once and runs anyway
+    cpu: -1             # pin the loop thread to this CPU (-1: no pinning)
+    lock_memory: true   # mlockall + a prefaulted stack
+    required: false     # true: refuse to run without SCHED_FIFO and mlockall
+  overrun:
+    policy: catch_up    # catch_up | skip | fault
+    fault_after: 5      # consecutive overruns that fault (policy: fault)
+
+supervisor:             # limits come from the URDF (angle, effort) and the platform (speed)
+  stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
+  stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
+  standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
+
+telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
+  enabled: true
+  url: "file://build/seactl_run_epos.lcmlog?mode=w"   # this run's log; decode: tools/telemetry/decode_log.py
+  channel_prefix: SEACTL_
+  accept_commands: false  # a rehabilitation robot must not move because of a network message
+
+# The rig's backend: a maxon EPOS over CANopen (README, "EPOS backend" and the rig-PC guide).
+# Here the bus is a `seactl canhub` socket and the drive `seactl virtual-epos`, which runs the
+# `sim:` section's plant below; on the rig, see run_epos_rig.yaml.
+backend: epos
+epos:
+  bus: unix:/tmp/seactl_can0.sock   # unix:PATH (seactl canhub PATH) or socketcan:IFACE
+  node_id: 1                   # the drive's CANopen node-ID (EPOS DIP switches / Studio)
+  master_node_id: 127          # this controller's heartbeat producer ID
+  device: epos4                # epos4: CSV (mode 9), 0x3160:01; epos2: PVM (mode 3), 0x207C:01
+  velocity_notation: -3        # EPOS4 0x60A9: 0x60FF/0x606C in 10^-3 rpm
+  sdo_timeout_ms: 50
+  sdo_retries: 2
+  boot_timeout_ms: 2000        # wait for the boot-up message after NMT reset communication
+  boot_attempts: 3
+  heartbeat_producer_ms: 10    # ours; the drive consumes it:
+  drive_heartbeat_consumer_ms: 50  # 0x1016:01; on loss 0x6007 = 3: the drive quick-stops
+  drive_heartbeat_ms: 10       # 0x1017
+  heartbeat_timeout_ms: 50     # our consumer of the drive's heartbeat
+  sync_window_us: 800          # TPDOs after this from their SYNC are late (0x1007)
+  lockstep_window_ms: 200      # simulated clock only: the lock-step wait for the TPDOs
+
+sim:
+  seed: 1
+  substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
+  mode_switching:
+    type: schedule
+    times: [0.0, 5.0]
+    modes: [resistive, passive]
+  patient_torque:
+    type: zero
+  sensors:
+    quantize: true
+    potentiometer_noise: 0.0005   # [V] rms at the ADC input
+    measurement_delay: 0          # samples (0 or 1); the virtual drive uses 0 (CANopen adds one)
+
+controller:
+  type: rrdmjls
+  estimator:
+    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
+  output_limit: 523.6       # M_u [rad/s], Eq. 52
+  rrdmjls:
+    design: design_rrdmjls.yaml
+    gains: gains_rrdmjls.yaml
+  mode:
+    source: detector
+    initial: resistive
+  reference:
+    type: impedance
+    trajectory:             # desired ankle angle [rad]
+      type: sine
+      amplitude: 0.2
+      frequency: 0.25
