@@ -105,4 +105,8 @@ seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp LIBS seactl_bac
 add_test(NAME epos.processes_end_to_end_and_sigkill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/epos_processes.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/epos_processes)
-set_tests_properties(epos.processes_end_to_end_and_sigkill PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "PASS")
+set_tests_properties(epos.processes_end_to_end_and_sigkill PROPERTIES TIMEOUT 120)
+add_test(NAME epos.python_canopen_peer_both_ways
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/canopen_peer.sh $<TARGET_FILE:seactl>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/canopen_peer)
+set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180)

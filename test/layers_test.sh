@@ -4,7 +4,9 @@
 #   - no file under control/, estimation/ or model/ includes a configuration header;
 #   - the core (include/, src/) includes no backend: neither hal/sim nor the backend registry,
 #     except src/experiments, which runs experiments on the registry's backends;
-#   - apps/ includes no HAL backend (it calls the registry's run_rig, which is not HAL code).
+#   - apps/ includes no HAL backend (it calls the registry's run_rig, which is not HAL code;
+#     the hub and the virtual drive it runs as commands are not backends);
+#   - the CAN transport and the CANopen layer (hal/can, hal/canopen) include nothing of the core.
 set -u
 root=$1
 cd "$root" || exit 2
@@ -22,11 +24,13 @@ violations() {  # description, grep pattern, paths...
 violations "HAL interfaces include the core" '#include "seactl/(config|control|model|estimation|loop|run|telemetry|experiments)/' hal/include
 violations "control/estimation/model include a configuration header" '#include "seactl/config/' \
   include/seactl/control include/seactl/estimation include/seactl/model src/control src/estimation src/model
-violations "the core includes a backend" '#include "seactl/hal/(sim/|backends\.h)' \
+violations "the CAN transport and CANopen include the core" \
+  '#include "seactl/(config|control|model|estimation|loop|run|telemetry|experiments)/' hal/can hal/canopen
+violations "the core includes a backend" '#include "seactl/hal/(sim/|backends\.h|can/|canopen/|epos/)' \
   include/seactl/config include/seactl/control include/seactl/estimation include/seactl/model \
   include/seactl/loop include/seactl/run include/seactl/telemetry \
   src/config src/control src/estimation src/model src/loop src/run src/telemetry
-violations "apps include a HAL backend" '#include "seactl/hal/sim/' apps
+violations "apps include a HAL backend" '#include "seactl/hal/(sim/|epos/epos_backend)' apps
 # And the loop is one: one cycle function in the tree.
 cycles=$(grep -rnE '^[A-Za-z:]*CycleVerdict [A-Za-z]+::cycle\(' include src hal apps | wc -l)
 if [[ $cycles -ne 1 ]]; then

@@ -23,7 +23,8 @@ ctest --preset sanitize -j "$jobs"
 
 echo "== static check"
 cppcheck --enable=warning,performance,portability --inline-suppr --error-exitcode=1 \
-  --std=c++20 --quiet -I include -I hal/include -I hal/sim/include -I hal/backends/include src hal apps
+  --std=c++20 --quiet -I include -I hal/include -I hal/sim/include -I hal/backends/include \
+  -I hal/can/include -I hal/canopen/include -I hal/epos/include src hal apps
 
 echo "== offline H-infinity synthesis checks (tools/hinf)"
 .venv/bin/python tools/hinf/test_hinf_synthesis.py
