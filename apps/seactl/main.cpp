@@ -39,7 +39,8 @@ usage:
                       [--fault LIST] [--duration S] [--json]
       a simulated EPOS4 speaking CANopen (SDO, PDO, SYNC, NMT, heartbeat, EMCY, CiA 402) over
       the SRPAR plant of RUN.yaml; faults: drop-tpdo@SYNC[:N], late-tpdo@SYNC:US,
-      emcy@SYNC:CODE, heartbeat-loss@SYNC, bus-off@SYNC, power-cycle@SYNC, sdo-abort:INDEX
+      emcy@SYNC:CODE, heartbeat-loss@SYNC, bus-off@SYNC, power-cycle@SYNC, quick-stop@SYNC,
+      sdo-abort:INDEX
   seactl help
 
 options:

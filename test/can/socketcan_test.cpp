@@ -28,7 +28,8 @@ TEST(SocketCan, FramesArriveInOrderWithKernelTimestamps) {
   auto tx = open_bus(kBus);
   auto rx = open_bus(kBus);
   const std::int64_t before = realtime_ns();
-  for (int i = 0; i < 50; ++i) ASSERT_EQ(tx->write(frame(0x181, static_cast<std::uint8_t>(i))), BusStatus::kOk);
+  for (int i = 0; i < 50; ++i)
+    ASSERT_EQ(tx->write(frame(0x181, static_cast<std::uint8_t>(i))), BusStatus::kOk);
   for (int i = 0; i < 50; ++i) {
     Received r;
     ASSERT_EQ(rx->read(r, 1000), BusStatus::kOk);

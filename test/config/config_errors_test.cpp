@@ -121,9 +121,9 @@ const Mistake kMistakes[] = {
      "epos.device", "epos4"},
     {"epos master node-ID is the drive's", kEposRun, "master_node_id: 127", "master_node_id: 1",
      kEposRun, kEposRun, "epos.master_node_id", "other than the drive's node_id"},
-    {"epos heartbeat consumer not above the producer", kEposRun,
-     "drive_heartbeat_consumer_ms: 50", "drive_heartbeat_consumer_ms: 10", kEposRun, kEposRun,
-     "epos.drive_heartbeat_consumer_ms", "above heartbeat_producer_ms"},
+    {"epos heartbeat consumer not above the producer", kEposRun, "drive_heartbeat_consumer_ms: 50",
+     "drive_heartbeat_consumer_ms: 10", kEposRun, kEposRun, "epos.drive_heartbeat_consumer_ms",
+     "above heartbeat_producer_ms"},
     {"epos velocity notation on an EPOS2", kEposRun, "device: epos4", "device: epos2", kEposRun,
      kEposRun, "epos.velocity_notation", "0 for an EPOS2"},
     {"backend epos without its section", "srpar/run_default.yaml", "backend: sim", "backend: epos",
@@ -144,9 +144,9 @@ INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes)
                          });
 
 TEST(ConfigDefaults, ShippedRunFilesLoad) {
-  for (const char* f : {"srpar/run_default.yaml", "srpar/run_open_loop.yaml",
-                        "srpar/run_markov.yaml", "fourbythree/run_default.yaml",
-                        "srpar/run_epos_virtual.yaml", "srpar/run_epos_rig.yaml"}) {
+  for (const char* f :
+       {"srpar/run_default.yaml", "srpar/run_open_loop.yaml", "srpar/run_markov.yaml",
+        "fourbythree/run_default.yaml", "srpar/run_epos_virtual.yaml", "srpar/run_epos_rig.yaml"}) {
     EXPECT_NO_THROW(load_run_config(std::string(SEACTL_CONFIG_DIR) + "/" + f)) << f;
   }
 }

@@ -10,12 +10,12 @@
 #include <atomic>
 #include <thread>
 
+#include "../support/virtual_rig.h"
 #include "seactl/hal/backends.h"
 #include "seactl/hal/can/can_hub.h"
 #include "seactl/hal/epos/virtual_epos.h"
 #include "seactl/loop/supervisor.h"
 #include "seactl/run/run_session.h"
-#include "../support/virtual_rig.h"
 
 namespace seactl {
 namespace {
@@ -141,6 +141,7 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"late-tpdo@1000:1000000", loop::kFaultStaleEncoder, "motor encoder stale"},
         FaultCase{"emcy@1000:0x8611", loop::kFaultDrive, "drive fault"},
         FaultCase{"emcy@1200:0x2310", loop::kFaultDrive, "drive fault"},
+        FaultCase{"quick-stop@1000", loop::kFaultDrive, "drive fault"},
         FaultCase{"bus-off@1000", loop::kFaultHal, "HAL read/write error"},
         FaultCase{"power-cycle@1000", loop::kFaultHal, "HAL read/write error"},
         FaultCase{"heartbeat-loss@1000", loop::kFaultHal, "HAL read/write error"}));

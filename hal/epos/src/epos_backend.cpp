@@ -499,7 +499,15 @@ HalStatus EposDrive::read(DriveStatus& s) {
     default:
       s.state = DriveState::kDisabled;
   }
-  s.fault_code = b_.emcy_code_;
+  // A drive that leaves operation enabled without being asked (its own quick stop on a lost
+  // heartbeat, its quick-stop input, a disable by another master) no longer does what the loop
+  // commands: that is a drive fault, with the last EMCY code if there was one.
+  if (s.state == DriveState::kEnabled && b_.want_enabled_) b_.reached_enabled_ = true;
+  if (b_.reached_enabled_ && b_.want_enabled_ && !b_.want_quick_stop_ &&
+      s.state != DriveState::kEnabled) {
+    s.state = DriveState::kFault;
+  }
+  s.fault_code = b_.emcy_code_ != 0 ? b_.emcy_code_ : b_.stats_.last_emcy_code;
   s.command_limited = b_.limited_;
   s.velocity = b_.velocity_raw_ * b_.velocity_scale_;
   s.current = b_.current_ma_ * 1e-3;
@@ -522,6 +530,7 @@ HalStatus EposDrive::enable() {
   if (b_.drive_state() == State::kFault) return HalStatus::kDeviceFault;
   b_.want_enabled_ = true;
   b_.want_quick_stop_ = false;
+  b_.reached_enabled_ = false;
   if (!b_.looping_) {
     try {
       b_.enable_by_sdo();

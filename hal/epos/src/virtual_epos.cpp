@@ -32,6 +32,8 @@ std::string_view to_string(Kind k) {
       return "sdo-abort";
     case Kind::kPowerCycle:
       return "power-cycle";
+    case Kind::kQuickStop:
+      return "quick-stop";
   }
   return "unknown";
 }
@@ -95,7 +97,8 @@ VirtualEposFault parse_virtual_epos_fault(std::string_view text) {
       {"heartbeat-loss", Kind::kHeartbeatLoss},
       {"bus-off", Kind::kBusOff},
       {"sdo-abort", Kind::kSdoAbort},
-      {"power-cycle", Kind::kPowerCycle}};
+      {"power-cycle", Kind::kPowerCycle},
+      {"quick-stop", Kind::kQuickStop}};
   const std::size_t end = text.find_first_of("@:");
   const std::string_view name = text.substr(0, end);
   VirtualEposFault f;
@@ -109,7 +112,7 @@ VirtualEposFault parse_virtual_epos_fault(std::string_view text) {
   if (!known) {
     throw std::invalid_argument("fault '" + std::string(text) +
                                 "': expected drop-tpdo, late-tpdo, emcy, heartbeat-loss, bus-off, "
-                                "sdo-abort or power-cycle");
+                                "sdo-abort, power-cycle or quick-stop");
   }
   std::string_view rest = end == std::string_view::npos ? "" : text.substr(end);
   if (f.kind == Kind::kSdoAbort) {
@@ -496,6 +499,9 @@ void VirtualEpos::on_sync(const can::Received& r, std::int64_t now_ns) {
       case Kind::kPowerCycle:
         boot(true);
         return;
+      case Kind::kQuickStop:
+        if (state_ == State::kOperationEnabled) set_state(State::kQuickStopActive);
+        break;
       default:
         break;
     }

@@ -172,6 +172,7 @@ class EposBackend final : public HardwareBackend {
   bool want_enabled_ = false;
   bool want_quick_stop_ = false;
   bool fault_reset_ = false;
+  bool reached_enabled_ = false;  // operation enabled seen since the last enable request
 };
 
 }  // namespace seactl::hal::epos

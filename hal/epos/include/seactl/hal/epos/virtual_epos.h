@@ -27,6 +27,7 @@ struct VirtualEposFault {
     kBusOff,         ///< an error frame: the bus went off (CAN_ERR_BUSOFF)
     kSdoAbort,       ///< every SDO access to object `value` aborts (0x08000020), from the start
     kPowerCycle,     ///< the drive reboots: boot-up message, pre-operational, switch on disabled
+    kQuickStop,      ///< the drive quick-stops by itself (its quick-stop input, a lost heartbeat)
   };
   Kind kind = Kind::kDropTpdo;
   std::uint64_t at_sync = 0;
@@ -35,7 +36,8 @@ struct VirtualEposFault {
 std::string_view to_string(VirtualEposFault::Kind k);
 
 /// Parses "drop-tpdo@2000[:N]", "late-tpdo@2000:3000", "emcy@2000:0x8611",
-/// "heartbeat-loss@2000", "bus-off@2000", "sdo-abort:0x60C2", "power-cycle@2000".
+/// "heartbeat-loss@2000", "bus-off@2000", "sdo-abort:0x60C2", "power-cycle@2000",
+/// "quick-stop@2000".
 /// Throws std::invalid_argument naming what was expected.
 VirtualEposFault parse_virtual_epos_fault(std::string_view text);
 
