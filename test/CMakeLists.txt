@@ -95,9 +95,11 @@ set_tests_properties(cli.experiment_random_switching PROPERTIES PASS_REGULAR_EXP
 seactl_test(seactl_can_tests SOURCES can/can_bus_test.cpp LIBS seactl_hal_can)
 # The SocketCAN backend against the kernel's CAN stack, inside a VM with vcan0 (no PF_CAN here).
 add_executable(seactl_socketcan_tests can/socketcan_test.cpp)
-target_link_libraries(seactl_socketcan_tests PRIVATE seactl_hal_can GTest::gtest GTest::gtest_main seactl_warnings)
+target_link_libraries(seactl_socketcan_tests PRIVATE seactl_backends GTest::gtest GTest::gtest_main seactl_warnings)
+target_compile_definitions(seactl_socketcan_tests PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_test(NAME can.socketcan_in_vcan_vm
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_in_vcan_vm.sh $<TARGET_FILE:seactl_socketcan_tests>)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_in_vcan_vm.sh --with ${PROJECT_SOURCE_DIR}/config --
+          $<TARGET_FILE:seactl_socketcan_tests>)
 set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
   LIBS seactl_hal_canopen)

@@ -9,7 +9,11 @@ if [ ! -x "$VM" ]; then
   exit 77
 fi
 out=$(mktemp); trap 'rm -f "$out"' EXIT
-"$VM" --timeout 240 -- "$@" 2>&1 | tee "$out"
+# usage: run_in_vcan_vm.sh [--with PATH]... -- PROGRAM [ARGS...]
+vm_args=()
+while [ $# -gt 0 ] && [ "$1" != "--" ]; do vm_args+=("$1"); shift; done
+[ "${1:-}" = "--" ] && shift
+"$VM" --timeout 240 "${vm_args[@]}" -- "$@" 2>&1 | tee "$out"
 rc=${PIPESTATUS[0]}
 if [ "$rc" -eq 125 ] || [ "$rc" -eq 124 ]; then
   echo "SKIPPED: the vcan VM could not run (exit $rc: $(grep -m1 'vcan-vm:' "$out"));" \

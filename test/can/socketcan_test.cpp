@@ -4,9 +4,14 @@
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
 
+#include <atomic>
 #include <ctime>
+#include <thread>
 
 #include "seactl/hal/can/can_bus.h"
+#include "seactl/hal/epos/epos_backend.h"
+#include "seactl/hal/epos/virtual_epos.h"
+#include "seactl/run/run_session.h"
 
 namespace seactl::hal::can {
 namespace {
@@ -98,6 +103,44 @@ TEST(SocketCan, AMissingInterfaceIsNamed) {
   } catch (const BusError& e) {
     EXPECT_NE(std::string(e.what()).find("socketcan:can7: no such interface"), std::string::npos);
   }
+}
+
+// The whole CANopen exchange on the kernel's CAN stack: the EPOS backend (master) and the
+// virtual EPOS4, each on its own raw socket on vcan0 (vcan echoes every frame to the other
+// sockets, as a bus does), 1 s of the default run in lock-step: boot, SDO configuration, PDO
+// mapping, enable, 1,000 SYNC cycles, safe stop at the end.
+TEST(SocketCan, FullCanopenExchangeWithTheVirtualEpos) {
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  rc.loop.clock = config::ClockKind::kSimulated;
+  rc.loop.duration = 1.0;
+  rc.telemetry.enabled = false;
+  rc.backend = config::BackendKind::kEpos;
+  rc.epos.bus = kBus;
+  rc.epos.node_id = 1;
+  rc.epos.lockstep_window_ms = 50;
+  auto drive_bus = open_bus(kBus);
+  epos::VirtualEposOptions o;
+  o.node_id = 1;
+  epos::VirtualEpos drive(*rc.srpar, rc.sim, *drive_bus, o);
+  std::atomic<bool> stop{false};
+  std::thread t([&] { drive.run(stop); });
+  run::RunSummary s;
+  epos::EposLinkStats stats;
+  {
+    epos::EposBackend backend(*rc.srpar, rc.epos, true);
+    s = run::run_session(rc, backend);
+    stats = backend.stats();
+  }
+  stop = true;
+  t.join();
+  EXPECT_EQ(s.outcome, run::RunOutcome::kCompleted) << s.stop_reason;
+  EXPECT_GE(stats.syncs, rc.cycles());
+  EXPECT_EQ(stats.missing_cycles, 0u);
+  const epos::VirtualEposReport r = drive.report();
+  EXPECT_EQ(r.missed_rpdos, 0u);
+  EXPECT_GE(r.tpdos_sent, 2 * rc.cycles());
+  EXPECT_GT(s.figures.max_abs_spring_force, 10.0);  // it moved the simulated SRPAR
 }
 
 }  // namespace
