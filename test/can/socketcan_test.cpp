@@ -118,7 +118,12 @@ TEST(SocketCan, FullCanopenExchangeWithTheVirtualEpos) {
   rc.backend = config::BackendKind::kEpos;
   rc.epos.bus = kBus;
   rc.epos.node_id = 1;
-  rc.epos.lockstep_window_ms = 50;
+  rc.epos.lockstep_window_ms = 200;
+  // The VM emulates the CPU when it has no KVM (about 5 ms of wall time per cycle here, with
+  // stalls of tens of ms): the drive's heartbeat consumer, which falls back to wall time when
+  // SYNCs pause for 20 ms, gets 500 ms instead of 50 so that a stall is not a dead master.
+  rc.epos.drive_heartbeat_consumer_ms = 500;
+  rc.epos.heartbeat_timeout_ms = 500;
   auto drive_bus = open_bus(kBus);
   epos::VirtualEposOptions o;
   o.node_id = 1;

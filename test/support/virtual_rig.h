@@ -68,6 +68,11 @@ inline config::RunConfig epos_config(config::RunConfig rc, const std::string& bu
   rc.epos.bus = bus;
   rc.epos.node_id = 1;
   rc.epos.lockstep_window_ms = 50;
+  // Lock-step runs as fast as the machine allows; a loaded machine (the sanitizer build, CI
+  // neighbours) can pause it for tens of ms, which the virtual drive's heartbeat consumer would
+  // take for a dead master (it falls back to wall time after 20 ms without SYNC). The drive's
+  // consumer is tested on the real-time clock (test/epos/epos_processes.sh); here it gets 500 ms.
+  rc.epos.drive_heartbeat_consumer_ms = 500;
   return rc;
 }
 
