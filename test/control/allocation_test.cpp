@@ -110,8 +110,14 @@ long epos_loop_allocations(config::ClockKind clock, double duration) {
     counter.reset();
   };
   const run::RunSummary s = hal::run_rig(rc, hooks);
-  EXPECT_NE(s.outcome, run::RunOutcome::kStartFailed) << s.stop_reason;
-  EXPECT_GE(s.cycles, rc.cycles());
+  if (clock == config::ClockKind::kSimulated) {
+    EXPECT_EQ(s.outcome, run::RunOutcome::kCompleted) << s.stop_reason;
+  } else {
+    // On the real-time clock a loaded machine may end the run early in a staleness safe stop
+    // (that path is counted too); it must have run the PDO exchange for a while.
+    EXPECT_NE(s.outcome, run::RunOutcome::kStartFailed) << s.stop_reason;
+    EXPECT_GE(s.cycles, 100u) << s.stop_reason;
+  }
   return allocations;
 }
 

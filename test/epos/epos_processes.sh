@@ -30,7 +30,12 @@ cp "$RUN" "$WORK/config/srpar/run_epos_sim_clock.yaml"
 RUNB=$WORK/config/srpar/run_epos_kill.yaml
 sed -e 's|stale_cycles: 2 |stale_cycles: 200 |' "$RUN" > "$RUNB"
 grep -q "stale_cycles: 200" "$RUNB" || fail "could not relax stale_cycles"
-sed -i 's|clock: realtime |clock: simulated|' "$WORK/config/srpar/run_epos_sim_clock.yaml"
+# Lock-step runs as fast as the machine allows and a loaded machine may pause it for tens of
+# ms, which the drive's heartbeat consumer (wall time after 20 ms without SYNC) would take for a
+# dead master: 500 ms here; B tests the consumer at its shipped 50 ms on the real-time clock.
+sed -i -e 's|clock: realtime |clock: simulated|' \
+    -e 's|drive_heartbeat_consumer_ms: 50 |drive_heartbeat_consumer_ms: 500 |' "$WORK/config/srpar/run_epos_sim_clock.yaml"
+grep -q "drive_heartbeat_consumer_ms: 500" "$WORK/config/srpar/run_epos_sim_clock.yaml" || fail "could not set the consumer time"
 
 # The hub and the drive stand for hardware: give them SCHED_FIFO (below the loop's 80) where
 # the privilege is there, so that a loaded machine does not make their answers late.
