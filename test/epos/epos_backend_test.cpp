@@ -180,6 +180,47 @@ TEST(EposBackend, ABusWithoutHubIsNamed) {
       << r.summary.stop_reason;
 }
 
+// A drive power cycle in the loop is seen (a boot-up message: the read fails, the supervisor
+// stops the rig), and the backend recovers through its lifecycle: error -> recover ->
+// configure (boot-up, the whole SDO configuration again) -> activate -> enable, then the PDO
+// exchange runs again. The run session itself does not restart a stopped rig on its own.
+TEST(EposBackend, RecoversFromADrivePowerCycleThroughItsLifecycle) {
+  const config::RunConfig base = base_config(1.0);
+  VirtualRig rig(base, {hal::epos::parse_virtual_epos_fault("power-cycle@300")});
+  const config::RunConfig rc = epos_config(base, rig.spec());
+  hal::epos::EposBackend hw(*rc.srpar, rc.epos, true);
+  ASSERT_EQ(hw.configure_all(), hal::HalStatus::kOk) << hw.error_detail();
+  ASSERT_EQ(hw.activate_all(), hal::HalStatus::kOk) << hw.error_detail();
+  ASSERT_EQ(hw.drive().enable(), hal::HalStatus::kOk) << hw.error_detail();
+  hal::DriveStatus ds;
+  hal::EncoderSample enc;
+  int lost_at = -1;
+  for (int k = 0; k < 400 && lost_at < 0; ++k) {
+    if (hw.drive().read(ds) == hal::HalStatus::kCommunicationError) lost_at = k;
+    hw.drive().write({1.0});
+    hw.sync();
+  }
+  // SYNC 300 is cycle 298's; the boot-up comes before its TPDOs would, read in cycle 299.
+  EXPECT_EQ(lost_at, 299);
+  for (hal::HardwareComponent* c : hw.components()) {
+    c->mark_error();
+    ASSERT_EQ(c->recover(), hal::HalStatus::kOk) << c->name();
+  }
+  ASSERT_EQ(hw.configure_all(), hal::HalStatus::kOk) << hw.error_detail();
+  ASSERT_EQ(hw.activate_all(), hal::HalStatus::kOk) << hw.error_detail();
+  ASSERT_EQ(hw.drive().enable(), hal::HalStatus::kOk) << hw.error_detail();
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_EQ(hw.drive().read(ds), hal::HalStatus::kOk) << k;
+    ASSERT_EQ(hw.motor_encoder().read(enc), hal::HalStatus::kOk) << k;
+    EXPECT_EQ(ds.state, hal::DriveState::kEnabled) << k;
+    hw.drive().write({1.0});
+    hw.sync();
+  }
+  EXPECT_NEAR(ds.velocity, 1.0, 0.05);  // the re-enabled drive follows the command again
+  hw.drive().disable();
+  hw.deactivate_all();
+}
+
 TEST(VirtualEpos, FaultSpecsAreParsedOrNamed) {
   const VirtualEposFault e = hal::epos::parse_virtual_epos_fault("emcy@2000:0x8611");
   EXPECT_EQ(e.kind, VirtualEposFault::Kind::kEmcy);

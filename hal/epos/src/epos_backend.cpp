@@ -63,6 +63,15 @@ EposBackend::~EposBackend() = default;
 void EposBackend::collect(const can::Received& r) { handle(r); }
 
 void EposBackend::open_and_boot() {
+  // A (re)configuration starts from nothing: after a power cycle the drive has lost its
+  // configuration and its position counter, and our loop state belongs to the last run.
+  sdo_.reset();
+  bus_.reset();
+  configured_ = looping_ = boot_seen_ = have_position_ = false;
+  want_enabled_ = want_quick_stop_ = fault_reset_ = reached_enabled_ = false;
+  cycle_ = 0;
+  pumped_cycle_ = ~std::uint64_t{0};
+  emcy_code_ = 0;
   const auto node = static_cast<canid_t>(o_.node_id);
   can::BusOptions bo;
   for (canid_t id :
