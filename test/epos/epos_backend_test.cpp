@@ -13,6 +13,7 @@
 #include "../support/virtual_rig.h"
 #include "seactl/hal/backends.h"
 #include "seactl/hal/can/can_hub.h"
+#include "seactl/hal/canopen/frames.h"
 #include "seactl/hal/epos/virtual_epos.h"
 #include "seactl/loop/supervisor.h"
 #include "seactl/run/run_session.h"
@@ -128,6 +129,11 @@ TEST_P(EposFaults, EndInTheSafeStopWithinThreeCyclesWithTheirReason) {
   }
   if (f.kind == VirtualEposFault::Kind::kEmcy) {
     EXPECT_EQ(r.stats.last_emcy_code, f.value);
+    // The summary names the EPOS error (the backend's report).
+    EXPECT_NE(r.summary.backend_report.find(
+                  std::string(hal::canopen::emcy_name(static_cast<std::uint16_t>(f.value)))),
+              std::string::npos)
+        << r.summary.backend_report;
   }
   // The master sent the safe stop: the drive ended disabled.
   rig.stop_drive();

@@ -439,7 +439,7 @@ std::string EposBackend::report() const {
                 "    %-34s %d bits nominal, %d worst-case stuffed\n"
                 "    %-34s %.1f %% nominal, %.1f %% worst case\n"
                 "    %-34s %llu sent, %llu with every TPDO in the window, %llu missing\n"
-                "    %-34s %llu late TPDOs, %llu EMCY (last 0x%04X), %llu tx dropped\n",
+                "    %-34s %llu late TPDOs, %llu EMCY (last 0x%04X: %s), %llu tx dropped\n",
                 "drive", stats_.identity.c_str(), "bus", o_.bus.c_str(), o_.node_id,
                 o_.master_node_id, "frames per cycle", stats_.bus_load.frames, pdos_[0].bytes(),
                 pdos_[1].bytes(), pdos_[2].bytes(), "bits per cycle", stats_.bus_load.bits_nominal,
@@ -450,6 +450,9 @@ std::string EposBackend::report() const {
                 static_cast<unsigned long long>(stats_.missing_cycles), "faults seen",
                 static_cast<unsigned long long>(stats_.late_tpdos),
                 static_cast<unsigned long long>(stats_.emcy), stats_.last_emcy_code,
+                std::string(stats_.last_emcy_code ? canopen::emcy_name(stats_.last_emcy_code)
+                                                  : std::string_view("none"))
+                    .c_str(),
                 static_cast<unsigned long long>(stats_.tx_dropped));
   std::string r = b;
   if (!last_error_.empty()) r += "    last error                         " + last_error_ + "\n";
