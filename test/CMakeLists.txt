@@ -22,7 +22,7 @@ seactl_test(seactl_control_tests
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
-  LIBS seactl_experiments)
+  LIBS seactl_experiments seactl_backends)
 # GCC 12 at -O2 sees gtest's `new TestClass` inlined against the malloc-based replacement
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
@@ -107,3 +107,25 @@ seactl_cli_test(cli.design_tune 0 "\"gains\":\\{\"kp_v_nm_s_rad\":70\\.0.*\"samp
 seactl_cli_test(cli.experiment_trapezoid 0
   "\"experiment\":\"trapezoid\",\"frozen\":true.*\"run\":\\{\"rig\":\"fourbythree_joint\".*\"completed\":true\\}\\],\"completed\":true\\}" json
   experiment trapezoid --frozen --json)
+
+# CAN transport and CANopen (issue 11).
+seactl_test(seactl_can_tests SOURCES can/can_bus_test.cpp LIBS seactl_hal_can)
+# The SocketCAN backend against the kernel's CAN stack, inside a VM with vcan0 (no PF_CAN here).
+add_executable(seactl_socketcan_tests can/socketcan_test.cpp)
+target_link_libraries(seactl_socketcan_tests PRIVATE seactl_backends GTest::gtest GTest::gtest_main seactl_warnings)
+target_compile_definitions(seactl_socketcan_tests PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+add_test(NAME can.socketcan_in_vcan_vm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_in_vcan_vm.sh --with ${PROJECT_SOURCE_DIR}/config --
+          $<TARGET_FILE:seactl_socketcan_tests>)
+set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
+  LIBS seactl_hal_canopen)
+seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp LIBS seactl_backends)
+add_test(NAME epos.processes_end_to_end_and_sigkill
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/epos_processes.sh $<TARGET_FILE:seactl>
+          ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/epos_processes)
+set_tests_properties(epos.processes_end_to_end_and_sigkill PROPERTIES TIMEOUT 120)
+add_test(NAME epos.python_canopen_peer_both_ways
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/canopen_peer.sh $<TARGET_FILE:seactl>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/canopen_peer)
+set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180)

@@ -39,6 +39,15 @@ usage:
   seactl experiment trapezoid [--payload PAYLOAD.yaml] [--frozen] [--config RUN.yaml] [--json]
       rotary joint, Sec. 4 of Ghidini et al.: the 0 -> 1.5708 -> 0 rad trapezoid with each disk
       of Table 11 (or the one given), gains scheduled or frozen at the no-payload value
+  seactl canhub PATH
+      a CAN bus on an AF_UNIX SOCK_SEQPACKET socket at PATH: relays every struct can_frame to
+      every other client, as a bus does (the unix: transport of backend: epos), until SIGINT/TERM
+  seactl virtual-epos --bus unix:PATH|socketcan:IFACE [--node-id 1] [--config RUN.yaml]
+                      [--fault LIST] [--duration S] [--json]
+      a simulated EPOS4 speaking CANopen (SDO, PDO, SYNC, NMT, heartbeat, EMCY, CiA 402) over
+      the SRPAR plant of RUN.yaml; faults: drop-tpdo@SYNC[:N], late-tpdo@SYNC:US,
+      emcy@SYNC:CODE, heartbeat-loss@SYNC, bus-off@SYNC, power-cycle@SYNC, quick-stop@SYNC,
+      sdo-abort:INDEX
   seactl help
 
 options:
@@ -117,6 +126,8 @@ int main_impl(int argc, char** argv) {
     return usage_error("unknown design '" + args.words[1] + "'");
   }
   if (cmd == "experiment") return experiment(args);
+  if (cmd == "canhub") return canhub(args);
+  if (cmd == "virtual-epos") return virtual_epos(args);
   return usage_error("unknown command '" + cmd + "'");
 }
 

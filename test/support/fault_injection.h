@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "seactl/hal/hardware_backend.h"
@@ -52,6 +53,8 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
   /// Called in sync() once the faults are active (e.g. advancing a simulated clock).
   std::function<void()> stall;
   const hal::GroundTruth* ground_truth() const override { return inner_.ground_truth(); }
+  std::string error_detail() const override { return inner_.error_detail(); }
+  std::string report() const override { return inner_.report(); }
 
  private:
   bool on(Fault f) const { return f != Fault::kNone && syncs_ >= active_from; }
