@@ -23,6 +23,7 @@ add_library(seactl_core
   control/rotary_joint_controller.cpp
   estimation/srpar_estimator.cpp
   estimation/rotary_joint_estimator.cpp
+  estimation/link_inertia_estimator.cpp
   loop/latency_histogram.cpp
   loop/loop_clock.cpp
   loop/realtime.cpp

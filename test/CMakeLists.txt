@@ -98,3 +98,5 @@ set_tests_properties(cli.design_tune PROPERTIES PASS_REGULAR_EXPRESSION
 add_test(NAME cli.experiment_trapezoid COMMAND seactl experiment trapezoid --frozen --json)
 set_tests_properties(cli.experiment_trapezoid PROPERTIES PASS_REGULAR_EXPRESSION
   "\"experiment\":\"trapezoid\",\"frozen\":true.*\"run\":{\"rig\":\"fourbythree_joint\".*\"completed\":true}],\"completed\":true}")
+seactl_test(seactl_estimation_tests SOURCES estimation/link_inertia_estimator_test.cpp
+  LIBS seactl_hal_sim)

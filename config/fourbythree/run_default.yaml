@@ -54,5 +54,14 @@ controller:
       max_acceleration: 2.0  # [rad/s^2]
       start: 0.5             # [s] at rest before the first move
       dwell: 1.0             # [s] at rest at each waypoint
+    inertia_estimate:        # beyond the paper: RLS on the link's dynamics (README, rotary joint)
+      enabled: false         # true: once confident, the gains follow the estimated J_l
+      filter_cutoff: 5.0     # [Hz] state-variable filter of q and the spring torque
+      memory: 0.5            # [s] forgetting
+      confident_residual: 0.05   # RMS residual / RMS spring torque below this ...
+      check_window: 0.1      # [s] ... over this window ...
+      min_acceleration: 0.5  # [rad/s^2] ... while the link is accelerated this much (RMS)
+      min_change: 0.05       # relative change of J_l-hat that starts a re-schedule
+      rate: 1.0              # [kg m^2/s] fastest change of the gains' J_l
     payload_schedule:        # announced payload changes (J_l = URDF link + payload)
       - {time: 3.0, payload: payloads/disk_2kg.yaml}

@@ -186,8 +186,8 @@ TrapezoidTrajectoryParams parse_trapezoid(const Node& n, const UrdfJoint& urdf) 
 /// controller.cascade of a rotary run file: the rules' w_dv, the gains' schedule, the trapezoid
 /// and the payload changes, every J_l checked against the tuning rules' box.
 void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double ts) {
-  n.expect_keys(
-      {"velocity_crossover", "gains", "bumpless_time_constant", "trajectory", "payload_schedule"});
+  n.expect_keys({"velocity_crossover", "gains", "bumpless_time_constant", "trajectory",
+                 "payload_schedule", "inertia_estimate"});
   const RotaryRig& rig = *rc.rotary;
   RotaryCascadeParams& p = c.rotary.cascade;
   p.velocity_crossover =
@@ -220,6 +220,27 @@ void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double
   p.law.bumpless_time_constant =
       n.number("bumpless_time_constant", Range{0.0, 10.0, false, true, "s"});
   p.trajectory = parse_trapezoid(n.at("trajectory"), rig.urdf_joint);
+  if (const std::optional<Node> ie = n.find("inertia_estimate")) {
+    // Beyond the paper: the link-inertia estimate driving the schedule (README, rotary joint).
+    ie->expect_keys({"enabled", "filter_cutoff", "memory", "confident_residual", "check_window",
+                     "min_acceleration", "min_change", "rate"});
+    InertiaScheduleParams& s = p.inertia_estimate;
+    s.enabled = ie->boolean("enabled");
+    if (s.enabled && !scheduled) {
+      ie->at("enabled").fail_expected("false with 'gains: frozen' (frozen gains follow nothing)");
+    }
+    LinkInertiaEstimatorParams& e = s.estimator;
+    e.filter_cutoff = ie->number("filter_cutoff", Range{0.0, 0.2 / (2.0 * 3.14159265358979 * ts),
+                                                        false, true, "Hz, with 2 pi f T_s <= 0.2"});
+    e.memory = ie->number("memory", Range{10.0 * ts, 100.0, true, true, "s"});
+    e.confident_residual =
+        ie->number("confident_residual", Range{0.0, 1.0, false, false, "share of the torque"});
+    e.check_window = ie->number("check_window", Range{ts, 10.0, true, true, "s"});
+    e.min_acceleration = ie->number("min_acceleration", Range::positive("rad/s^2"));
+    e.initial_inertia = rig.link_inertia;
+    s.min_change = ie->number("min_change", Range{0.0, 1.0, true, false, "relative"});
+    s.rate = ie->number("rate", Range::positive("kg m^2/s"));
+  }
   if (const std::optional<Node> sched = n.find("payload_schedule")) {
     sched->expect_sequence();
     if (sched->size() > RotaryCascadeParams::kMaxPayloadChanges) {

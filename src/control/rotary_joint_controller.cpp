@@ -1,13 +1,35 @@
 #include "seactl/control/rotary_joint_controller.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace seactl {
+namespace {
+
+/// The estimator's settings, completed from the joint (it runs, unused, when not enabled).
+LinkInertiaEstimatorParams estimator_params(const RotaryJoint& j,
+                                            const RotaryJointControllerParams& p) {
+  LinkInertiaEstimatorParams e = p.cascade.inertia_estimate.estimator;
+  e.sample_time = j.sample_time;
+  e.spring_stiffness = j.spring_stiffness;
+  e.spring_damping = j.spring_damping;
+  e.backlash = j.backlash;
+  if (!(e.initial_inertia > 0.0)) {
+    e.initial_inertia = p.cascade.link_inertia > 0.0 ? p.cascade.link_inertia : 1.0;
+  }
+  return e;
+}
+
+}  // namespace
 
 RotaryJointController::RotaryJointController(const RotaryJoint& joint,
                                              const RotaryJointControllerParams& params)
-    : joint_(joint), params_(params), estimator_(joint, params.velocity_cutoff) {
+    : joint_(joint),
+      params_(params),
+      estimator_(joint, params.velocity_cutoff),
+      inertia_(estimator_params(joint, params)) {
   if (params_.type != ControllerType::kCascade) return;
   const RotaryCascadeParams& c = params_.cascade;
   const TuningStatus s =
@@ -39,6 +61,8 @@ void RotaryJointController::reset() {
     law_->set_gains(initial_gains_);
     law_->reset();
     next_change_ = 0;
+    inertia_.reset();
+    following_ = false;
     jl_ = params_.cascade.link_inertia;
     gain_jl_ = params_.cascade.gain_link_inertia;
   }
@@ -69,6 +93,8 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
       ++refused_;  // keep the gains in use: never extrapolate the rules
     }
   }
+  const LinkInertiaEstimate& est = inertia_.update(in.motor_angle, in.link_angle);
+  if (c.inertia_estimate.enabled) follow_estimate(est);
   const TrajectorySample r = trajectory_.sample(in.time);
   const SeaCascadeOutput& u = law_->step({r.position, r.velocity, e.link_angle, e.motor_velocity});
   out_.command = u.torque;
@@ -78,6 +104,30 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
   out_.velocity_error = u.velocity_error;
   out_.force_reference = jl_ * r.acceleration;
   return out_;
+}
+
+void RotaryJointController::follow_estimate(const LinkInertiaEstimate& e) noexcept {
+  const InertiaScheduleParams& p = params_.cascade.inertia_estimate;
+  if (!e.confident) return;  // at rest or unexplained torque: hold the gains in use
+  const double target = e.inertia;
+  if (validate_tuning_input(model(target), params_.cascade.velocity_crossover) !=
+      TuningStatus::kOk) {
+    return;  // an estimate outside the rules' box is never scheduled
+  }
+  if (!following_ && std::abs(target - gain_jl_) <= p.min_change * gain_jl_) return;
+  following_ = true;
+  const double step = p.rate * joint_.sample_time;
+  const double next = gain_jl_ + std::clamp(target - gain_jl_, -step, step);
+  CascadeGains g;
+  last_status_ = tune_cascade(model(next), params_.cascade.velocity_crossover, g);
+  if (last_status_ != TuningStatus::kOk) {
+    ++refused_;
+    return;
+  }
+  law_->set_gains(g);
+  gain_jl_ = next;
+  ++updates_;
+  if (next == target) following_ = false;
 }
 
 }  // namespace seactl

@@ -175,6 +175,7 @@ BENCHMARK(BM_TelemetryPushPop)->Repetitions(5)->ReportAggregatesOnly(true);
 
 #include "seactl/control/rotary_joint_controller.h"
 #include "seactl/control/sea_tuning_rules.h"
+#include "seactl/estimation/link_inertia_estimator.h"
 
 namespace {
 
@@ -208,6 +209,24 @@ void BM_CascadeStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CascadeStep)->Repetitions(5)->ReportAggregatesOnly(true);
+
+/// One step of the link-inertia estimate (dead-zone spring torque, two state-variable filters,
+/// scalar RLS, the confidence check).
+void BM_InertiaEstimatorStep(benchmark::State& state) {
+  LinkInertiaEstimatorParams p;
+  p.sample_time = 1e-3;
+  p.spring_stiffness = 735.343764;
+  p.spring_damping = 7.8928;
+  p.backlash = 0.015;
+  p.initial_inertia = 0.74;
+  LinkInertiaEstimator e(p);
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const double t = static_cast<double>(k++) * 1e-3;
+    benchmark::DoNotOptimize(e.update(0.5 * std::sin(t) + 0.01, 0.5 * std::sin(t)).inertia);
+  }
+}
+BENCHMARK(BM_InertiaEstimatorStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 

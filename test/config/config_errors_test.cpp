@@ -118,6 +118,8 @@ const Mistake kMistakes[] = {
      "      - {time: 2.0, payload: payloads/disk_1kg.yaml}",
      kRotaryRun, kRotaryRun, "controller.cascade.payload_schedule[1].time",
      "times strictly increasing"},
+    {"inertia estimate with a zero memory", kRotaryRun, "memory: 0.5 ", "memory: 0.0 ", kRotaryRun,
+     kRotaryRun, "controller.cascade.inertia_estimate.memory", "[0.01, 100] [s]"},
     {"SRPAR law on the rotary joint", kRotaryRun, "type: cascade", "type: rrdmjls", kRotaryRun,
      kRotaryRun, "controller.type", "open_loop, cascade"},
     {"not YAML", kPlatform, "name: srpar", "name: [srpar", kSrparRun, kPlatform, "",

@@ -99,6 +99,15 @@ TEST(RealTimePath, RotaryRunSessionLoopAllocatesNothing) {
   EXPECT_EQ(loop_thread_allocations(load("/fourbythree/run_open_loop.yaml"), false), 0);
 }
 
+TEST(RealTimePath, RotaryRunWithTheInertiaEstimateDrivingTheGainsAllocatesNothing) {
+  // The payload change unannounced, the link-inertia estimate re-scheduling the gains (a ramp
+  // of updates at 3.8-4.1 s) inside the counted window.
+  config::RunConfig rc = load("/fourbythree/run_default.yaml");
+  rc.controller.rotary.cascade.num_payload_changes = 0;  // the simulator still mounts the disk
+  rc.controller.rotary.cascade.inertia_estimate.enabled = true;
+  EXPECT_EQ(loop_thread_allocations(rc, false, 5.0), 0);
+}
+
 TEST(RealTimePath, CascadeStepAndSchedulingUpdateAllocateNothing) {
   const config::RunConfig rc = load("/fourbythree/run_default.yaml");
   RotaryJointController controller(rc.rotary->joint, rc.controller.rotary);

@@ -8,6 +8,7 @@
 #include "seactl/control/rig_controller.h"
 #include "seactl/control/sea_cascade_law.h"
 #include "seactl/control/sea_tuning_rules.h"
+#include "seactl/estimation/link_inertia_estimator.h"
 #include "seactl/estimation/rotary_joint_estimator.h"
 #include "seactl/model/rotary_joint.h"
 #include "seactl/model/signal_profile.h"
@@ -19,6 +20,16 @@ namespace seactl {
 enum class GainSchedule : std::uint8_t {
   kScheduled,  ///< the rules re-evaluated at every payload change (online scheduling)
   kFrozen,     ///< the no-payload gains all run long (the comparison of Sec. 4's experiments)
+};
+
+/// The link-inertia estimate driving the schedule (beyond the paper; controller.cascade.
+/// inertia_estimate): once confident, J_l of the gains follows it at a bounded rate, inside the
+/// tuning rules' box.
+struct InertiaScheduleParams {
+  bool enabled = false;
+  LinkInertiaEstimatorParams estimator;
+  double min_change = 0.05;  ///< relative J_l-hat change that starts a re-schedule
+  double rate = 1.0;         ///< [kg m^2/s] fastest change of the gains' J_l
 };
 
 /// The PD-PI cascade's settings on the rotary joint (controller.cascade of a run file).
@@ -35,6 +46,7 @@ struct RotaryCascadeParams {
   std::size_t num_payload_changes = 0;
   TrapezoidTrajectoryParams trajectory;
   SeaCascadeParams law;
+  InertiaScheduleParams inertia_estimate;
 };
 
 /// Everything the rotary joint's controller needs; the configuration layer fills it.
@@ -75,14 +87,19 @@ class RotaryJointController final : public RigController {
   std::uint32_t gain_updates() const { return updates_; }
   std::uint32_t refused_updates() const { return refused_; }
   TuningStatus last_tuning_status() const { return last_status_; }
+  /// kCascade: the link-inertia estimate (updated every step, used when enabled).
+  const LinkInertiaEstimate& inertia_estimate() const { return inertia_.estimate(); }
 
  private:
   RotaryJointLinearModel model(double link_inertia) const;
+  void follow_estimate(const LinkInertiaEstimate& e) noexcept;
 
   RotaryJoint joint_;
   RotaryJointControllerParams params_;
   RotaryJointEstimator estimator_;
   std::optional<SeaCascadeLaw> law_;
+  LinkInertiaEstimator inertia_;
+  bool following_ = false;
   TrapezoidTrajectory trajectory_;
   CascadeGains initial_gains_;
   std::size_t next_change_ = 0;
