@@ -94,7 +94,7 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
     }
   }
   const LinkInertiaEstimate& est = inertia_.update(in.motor_angle, in.link_angle);
-  if (c.inertia_estimate.enabled) follow_estimate(est);
+  if (c.inertia_estimate.enabled && c.gains == GainSchedule::kScheduled) follow_estimate(est);
   const TrajectorySample r = trajectory_.sample(in.time);
   const SeaCascadeOutput& u = law_->step({r.position, r.velocity, e.link_angle, e.motor_velocity});
   out_.command = u.torque;

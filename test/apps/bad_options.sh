@@ -34,6 +34,13 @@ for v in abc -1 1.5 99999999999999999999 "" 1e3; do
   check "--seed: expected an integer in [0, 4611686018427387904], got '$v'" \
     experiment random-switching --controller rrdmjls --seed "$v"
 done
+for v in abc 1 22 -3 1.5 ""; do
+  check "--box: expected an integer in [2, 21], got '$v'" design tune --box "$v"
+done
+check "no option --speed" experiment trapezoid --speed 3
+check "--frozen is an option of 'experiment trapezoid' only" \
+  experiment impedance --controller rrdmjls --frozen
+check "cannot open the file" experiment trapezoid --payload "$config_dir/fourbythree/nope.yaml"
 for v in 0 -1 nan abc inf 1e999 2; do
   check "--sample-time: expected a number in [1e-06, 1] s, got '$v'" \
     design hinf --c2d --config "$hinf" --sample-time "$v"
