@@ -18,7 +18,7 @@
 namespace seactl {
 namespace {
 
-enum class Announce { kAnnounced, kEstimated, kNeither };
+enum class Announce { kAnnounced, kEstimated, kNeither, kEstimatedButFrozen };
 
 struct Trace {
   std::vector<double> t, estimate, gain_inertia, truth, position_error;
@@ -34,7 +34,8 @@ Trace run(Announce a, bool backlash = true) {
       config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml");
   RotaryCascadeParams& c = rc.controller.rotary.cascade;
   if (a != Announce::kAnnounced) c.num_payload_changes = 0;  // the simulator still mounts it
-  c.inertia_estimate.enabled = a == Announce::kEstimated;
+  c.inertia_estimate.enabled = a == Announce::kEstimated || a == Announce::kEstimatedButFrozen;
+  if (a == Announce::kEstimatedButFrozen) c.gains = GainSchedule::kFrozen;
   rc.sim.backlash = backlash;
   hal::sim::RotarySimBackend hw(*rc.rotary, rc.sim);
   hw.configure_all();
@@ -133,6 +134,14 @@ TEST(LinkInertiaEstimator, AModelThatDoesNotFitIsNeverConfident) {
   }
   std::printf("confident cycles without backlash in the plant: %zu of %zu\n", confident,
               tr.t.size());
+}
+
+TEST(LinkInertiaEstimator, FrozenGainsDoNotFollowIt) {
+  // The loader refuses inertia_estimate.enabled with frozen gains; a controller given both
+  // anyway keeps its gains (the comparison runs of `experiment trapezoid --frozen` rely on it).
+  const Trace tr = run(Announce::kEstimatedButFrozen);
+  for (double g : tr.gain_inertia) ASSERT_DOUBLE_EQ(g, 0.740);
+  EXPECT_NEAR(tr.estimate.back() / 0.924, 1.0, 0.05);  // it still estimates
 }
 
 TEST(LinkInertiaEstimator, AtRestNothingIsLearntAndNothingIsConfident) {
