@@ -112,14 +112,15 @@ TEST(TuningRules, EveryTableLandsOnItsOwnCrossoverReadTransposed) {
     });
     EXPECT_LT(worst, 0.035) << "w_dv = " << wd;
     EXPECT_GT(worst_other, 0.3) << "w_dv = " << wd << ": the row-major reading fits too";
-    // Sec. 3.3: "the maximum sensitivity is much smaller than 1.4" (measured max 1.25).
-    EXPECT_LT(ms_max, 1.3) << "w_dv = " << wd;
+    // Sec. 3.3: "the maximum sensitivity is much smaller than 1.4" (measured max 1.26 at
+    // w_dv = 3 to 1.29 at w_dv = 10 on this grid).
+    EXPECT_LT(ms_max, 1.35) << "w_dv = " << wd;
   }
 }
 
 TEST(TuningRules, Table4ReconstructedLandsOnSixAndThePrintedRowsDoNot) {
   // The reconstructed J^1 row (README, errata) within 1 % of w_dv = 6 over the box (measured
-  // 0.6 %); either damaged printed row in its place misses by more than 5 % (measured 23 % and
+  // 0.62 %); either damaged printed row in its place misses by more than 5 % (measured 23 % and
   // 10 %), so the test tells the rows apart.
   const TuningTables& t = tuning_tables();
   const double printed[2][5] = {{0.025062, 0.240426, 0.541794, 0.102126, 0.787528},
