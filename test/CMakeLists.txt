@@ -129,3 +129,5 @@ add_test(NAME epos.python_canopen_peer_both_ways
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/canopen_peer.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/canopen_peer)
 set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180)
+seactl_test(seactl_estimation_tests SOURCES estimation/link_inertia_estimator_test.cpp
+  LIBS seactl_hal_sim)
