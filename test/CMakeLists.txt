@@ -112,3 +112,13 @@ add_test(NAME epos.python_canopen_peer_both_ways
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/canopen_peer.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/canopen_peer)
 set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180)
+add_test(NAME cli.help_lists_can_commands COMMAND seactl help)
+set_tests_properties(cli.help_lists_can_commands PROPERTIES PASS_REGULAR_EXPRESSION "seactl canhub PATH.*seactl virtual-epos --bus")
+add_test(NAME cli.virtual_epos_bad_fault_exits_2 COMMAND seactl virtual-epos --bus unix:/tmp/x.sock --fault explode@1)
+set_tests_properties(cli.virtual_epos_bad_fault_exits_2 PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.virtual_epos_bad_fault_is_named COMMAND seactl virtual-epos --bus unix:/tmp/x.sock --fault explode@1)
+set_tests_properties(cli.virtual_epos_bad_fault_is_named PROPERTIES PASS_REGULAR_EXPRESSION "--fault: fault 'explode@1': expected drop-tpdo")
+add_test(NAME cli.virtual_epos_bad_bus_is_named COMMAND seactl virtual-epos --bus can0)
+set_tests_properties(cli.virtual_epos_bad_bus_is_named PROPERTIES PASS_REGULAR_EXPRESSION "--bus: expected 'unix:PATH' or 'socketcan:IFACE', got 'can0'")
+add_test(NAME cli.canhub_needs_a_path COMMAND seactl canhub)
+set_tests_properties(cli.canhub_needs_a_path PROPERTIES PASS_REGULAR_EXPRESSION "'canhub' needs the socket path")
