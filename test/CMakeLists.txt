@@ -131,3 +131,9 @@ add_test(NAME epos.python_canopen_peer_both_ways
 set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180)
 seactl_test(seactl_estimation_tests SOURCES estimation/link_inertia_estimator_test.cpp
   LIBS seactl_hal_sim)
+seactl_cli_test(cli.help_lists_can_commands 0 "seactl canhub PATH" text help)
+seactl_cli_test(cli.virtual_epos_bad_fault_is_named 2 "--fault: fault 'explode@1': expected drop-tpdo" text
+  virtual-epos --bus unix:/tmp/x.sock --fault explode@1)
+seactl_cli_test(cli.virtual_epos_bad_bus_is_named 2 "--bus: expected 'unix:PATH' or 'socketcan:IFACE', got 'can0'" text
+  virtual-epos --bus can0)
+seactl_cli_test(cli.canhub_needs_a_path 2 "'canhub' needs the socket path" text canhub)
