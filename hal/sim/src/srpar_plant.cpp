@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "seactl/hal/sim/srpar_mechanics.h"
 #include "seactl/model/linear_discretization.h"
 #include "seactl/model/srpar_transfer_function.h"
 
@@ -31,15 +32,7 @@ SrparPlant::SrparPlant(const SrparPlatform& platform, const Patient& patient, in
       Eigen::Matrix<double, 5, 5> a = Eigen::Matrix<double, 5, 5>::Zero();
       Eigen::Matrix<double, 5, 3> b = Eigen::Matrix<double, 5, 3>::Zero();
       const double ai = a_ * kt_ / lm.m_meq;  // d V_w per ampere
-      a(0, 1) = 1.0;
-      a(1, 0) = -lm.ks / lm.m_meq;
-      a(1, 1) = -lm.b_meq / lm.m_meq;
-      a(1, 2) = lm.ks / lm.m_meq;
-      a(2, 3) = 1.0;
-      a(3, 0) = lm.ks / lm.m_l;
-      a(3, 2) = -(lm.ks + lm.k_l) / lm.m_l;
-      a(3, 3) = -lm.b_l / lm.m_l;
-      b(3, 1) = -1.0 / (lm.jac * lm.m_l);
+      fill_srpar_mechanics(lm, a, b);
       if (!sat) {
         // i = K_p (w_d - a V_w) + K_i z
         a(1, 1) += -ai * kp_ * a_;

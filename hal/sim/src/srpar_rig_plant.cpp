@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "seactl/hal/sim/srpar_mechanics.h"
 #include "seactl/model/linear_discretization.h"
 #include "seactl/model/srpar_transfer_function.h"
 
@@ -29,15 +30,7 @@ SrparRigPlant::SrparRigPlant(const SrparPlatform& platform, const Patient& patie
     for (bool powered : {true, false}) {
       Eigen::Matrix<double, kStates, kStates> a = Eigen::Matrix<double, kStates, kStates>::Zero();
       Eigen::Matrix<double, kStates, 2> b = Eigen::Matrix<double, kStates, 2>::Zero();
-      a(0, 1) = 1.0;
-      a(1, 0) = -lm.ks / lm.m_meq;
-      a(1, 1) = -lm.b_meq / lm.m_meq;
-      a(1, 2) = lm.ks / lm.m_meq;
-      a(2, 3) = 1.0;
-      a(3, 0) = lm.ks / lm.m_l;
-      a(3, 2) = -(lm.ks + lm.k_l) / lm.m_l;
-      a(3, 3) = -lm.b_l / lm.m_l;
-      b(3, 1) = -1.0 / (lm.jac * lm.m_l);
+      fill_srpar_mechanics(lm, a, b);
       if (powered) {
         a(1, 4) = a_ * kt / lm.m_meq;
         a(4, 1) = -kt * a_ / l;
