@@ -101,6 +101,10 @@ long epos_loop_allocations(config::ClockKind clock, double duration) {
   test::VirtualRig rig(rc);
   rc = test::epos_config(rc, rig.spec());
   rc.loop.clock = clock;
+  // What is counted is the path, not the machine: on the real-time clock a loaded CI machine
+  // stalls the loop now and then, which the shipped staleness limit (2 cycles) rightly turns
+  // into a safe stop. Here the limit is wide so that the run covers its whole second.
+  if (clock == config::ClockKind::kRealtime) rc.supervisor.stale_cycles = 1000;
   std::optional<CountAllocations> counter;
   long allocations = -1;
   run::RunHooks hooks;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <thread>
 
 #include "../support/virtual_rig.h"
@@ -150,7 +151,17 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"quick-stop@1000", loop::kFaultDrive, "drive fault"},
         FaultCase{"bus-off@1000", loop::kFaultHal, "HAL read/write error"},
         FaultCase{"power-cycle@1000", loop::kFaultHal, "HAL read/write error"},
-        FaultCase{"heartbeat-loss@1000", loop::kFaultHal, "HAL read/write error"}));
+        FaultCase{"heartbeat-loss@1000", loop::kFaultHal, "HAL read/write error"}),
+    // A stable name per case: the default prints the struct's bytes, pointers included, which
+    // differ between the discovery run and the test run (ASLR), and a filter that matches
+    // nothing would pass.
+    [](const ::testing::TestParamInfo<FaultCase>& p) {
+      std::string n = p.param.fault;
+      for (char& c : n) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return n;
+    });
 
 TEST(EposBackend, AnSdoAbortAtConfigureNamesTheObjectAndTheCode) {
   VirtualRig rig(base_config(1.0), {hal::epos::parse_virtual_epos_fault("sdo-abort:0x60C2")});
