@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -68,6 +67,38 @@ std::string join(const std::vector<std::string>& l) {
   return s;
 }
 
+/// Where the numbers of a text are: [-+]digits[.digits][e[-+]digits], as (position, length).
+std::vector<std::pair<std::size_t, std::size_t>> number_spans(const std::string& t) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  const auto digit = [&](std::size_t i) { return i < t.size() && t[i] >= '0' && t[i] <= '9'; };
+  std::size_t i = 0;
+  while (i < t.size()) {
+    std::size_t b = i, j = i;
+    if (t[j] == '-' || t[j] == '+') ++j;
+    const std::size_t digits_from = j;
+    while (digit(j)) ++j;
+    if (j < t.size() && t[j] == '.' && digit(j + 1)) {
+      ++j;
+      while (digit(j)) ++j;
+    }
+    if (j == digits_from) {
+      ++i;
+      continue;
+    }
+    if (j < t.size() && (t[j] == 'e' || t[j] == 'E')) {
+      std::size_t k = j + 1;
+      if (k < t.size() && (t[k] == '-' || t[k] == '+')) ++k;
+      if (digit(k)) {
+        while (digit(k)) ++k;
+        j = k;
+      }
+    }
+    out.emplace_back(b, j - b);
+    i = j;
+  }
+  return out;
+}
+
 std::string mutate(const std::string& text, std::mt19937_64& rng) {
   std::vector<std::string> l = lines_of(text);
   const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
@@ -83,13 +114,7 @@ std::string mutate(const std::string& text, std::mt19937_64& rng) {
       std::swap(l[i], l[pick(l.size())]);
       return join(l);
     case 3: {  // a number (or an attribute value) replaced by something else
-      static const std::regex number(R"([-+]?[0-9]*\.?[0-9]+(e[-+]?[0-9]+)?)");
-      std::vector<std::pair<std::size_t, std::size_t>> spans;
-      for (auto it = std::sregex_iterator(text.begin(), text.end(), number);
-           it != std::sregex_iterator(); ++it) {
-        spans.emplace_back(static_cast<std::size_t>(it->position()),
-                           static_cast<std::size_t>(it->length()));
-      }
+      const std::vector<std::pair<std::size_t, std::size_t>> spans = number_spans(text);
       if (spans.empty()) return text;
       const auto [pos, len] = spans[pick(spans.size())];
       std::string out = text;
