@@ -3,8 +3,15 @@
 # when the VM cannot run, it prints SKIPPED and the reason and exits 77, which ctest reports
 # as "Skipped" (SKIP_RETURN_CODE); any test failure inside fails here.
 set -uo pipefail
-VM=${VCAN_VM:-$(dirname "$0")/../../../shared/tools/vcan-vm}
-if [ ! -x "$VM" ]; then
+# The workplace's tool: beside the checkout (../shared), or at its usual place for a clone made
+# elsewhere (CI clones main into a fresh folder).
+VM=${VCAN_VM:-}
+if [ -z "$VM" ]; then
+  for candidate in "$(dirname "$0")/../../../shared/tools/vcan-vm" /work/shared/tools/vcan-vm; do
+    if [ -x "$candidate" ]; then VM=$candidate; break; fi
+  done
+fi
+if [ -z "$VM" ] || [ ! -x "$VM" ]; then
   echo "SKIPPED: vcan-vm not found at $VM (set VCAN_VM); the SocketCAN backend was NOT tested"
   exit 77
 fi
