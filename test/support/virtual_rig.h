@@ -67,7 +67,11 @@ inline config::RunConfig epos_config(config::RunConfig rc, const std::string& bu
   rc.epos = config::EposOptions{};
   rc.epos.bus = bus;
   rc.epos.node_id = 1;
-  rc.epos.lockstep_window_ms = 50;
+  // The lock-step wait for a SYNC's TPDOs. A loaded CI machine (a neighbour test, the sanitizer
+  // build) can hold the virtual drive's thread off the CPU for tens of ms; the tests that assert
+  // exact lock-step (no missing or late TPDO) need the wait to outlast that. An answering drive
+  // ends the wait at once, so a long window costs nothing; the late-TPDO test sets its own.
+  rc.epos.lockstep_window_ms = 1000;
   // Lock-step runs as fast as the machine allows; a loaded machine (the sanitizer build, CI
   // neighbours) can pause it for tens of ms, which the virtual drive's heartbeat consumer would
   // take for a dead master (it falls back to wall time after 20 ms without SYNC). The drive's
