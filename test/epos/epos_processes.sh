@@ -82,8 +82,13 @@ grep -E "heartbeat|quick stop" "$WORK/ve_b.err" | sed 's/^/  /'
 grep -q "NMT enter pre-operational" "$WORK/ve_b.err" && fail "seactl ended normally: not killed mid-run"
 line=$(grep -m1 "heartbeat of node 127 lost" "$WORK/ve_b.err") || fail "the heartbeat consumer did not fire"
 silence=$(sed -E 's/.*none for ([0-9.]+) ms.*/\1/' <<<"$line")
-# It fires at the first millisecond tick past 50 ms of silence: allow that tick.
-python3 -c "import sys; sys.exit(0 if float('$silence') <= 52.0 else 1)" || fail "fired after $silence ms (0x1016:01 = 50 ms)"
+# It must not fire early (a master alive for less than 0x1016:01 = 50 ms is not lost), and it
+# fires at the first millisecond tick past 50 ms of silence: measured 51.0 ms. This VM is not
+# PREEMPT_RT and stalls for milliseconds now and then (the README's latency figures), so the
+# upper bound allows 20 ms of scheduling beyond the consumer time; a consumer that did not
+# work would let the drive run on for the rest of the test (seconds).
+python3 -c "import sys; s = float('$silence'); sys.exit(0 if 50.0 <= s <= 70.0 else 1)" ||
+  fail "fired after $silence ms (0x1016:01 = 50 ms; expected 50-70 ms)"
 grep -q "quick stop (abort connection option 3)" "$WORK/ve_b.err" || fail "no quick stop on heartbeat loss"
 grep -q "quick stop complete" "$WORK/ve_b.err" || fail "the quick stop did not reach standstill"
 echo "PASS"

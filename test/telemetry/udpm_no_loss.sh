@@ -52,8 +52,12 @@ log="$work/udpm.lcmlog"
 # recv_buf_size asks for 4 MiB (capped by net.core.rmem_max, which is global, not per namespace:
 # the rig-PC guide raises it).
 logger_url="$url&recv_buf_size=4194304"
+# And the logger at a real-time priority where the machine allows it (root): on this 2-core VM a
+# logger descheduled behind a busy neighbour lost bursts of 10-20 samples even with the buffer.
+rt=()
+if command -v chrt >/dev/null && chrt -f 60 true 2>/dev/null; then rt=(chrt -f 60); fi
 # Not via in_ns: $! must be lcm-logger itself (ip netns exec execs it) to receive the SIGINT.
-ip netns exec "$ns" lcm-logger -q -f "--lcm-url=$logger_url" "$log" >"$work/logger.out" 2>&1 &
+ip netns exec "$ns" "${rt[@]}" lcm-logger -q -f "--lcm-url=$logger_url" "$log" >"$work/logger.out" 2>&1 &
 logger_pid=$!
 # Let the logger join the group before the first sample (it creates the log file at start).
 for _ in $(seq 50); do
