@@ -95,8 +95,12 @@ add_subdirectory(telemetry)
 add_test(NAME cli.signal_safe_stop_srpar COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config srpar/run_default.yaml
   INT TERM HUP QUIT USR1 USR2 ALRM)
+# The real-time tests run alone: a neighbour (the qemu of the vcan test, a sanitized build)
+# stalls a non-PREEMPT_RT machine past the supervisor's staleness and heartbeat limits.
+set_tests_properties(cli.signal_safe_stop_srpar PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME cli.signal_safe_stop_rotary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config fourbythree/run_default.yaml INT TERM HUP)
+set_tests_properties(cli.signal_safe_stop_rotary PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_options.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 add_test(NAME layers.includes_point_one_way COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh
@@ -117,18 +121,18 @@ target_compile_definitions(seactl_socketcan_tests PRIVATE SEACTL_CONFIG_DIR="${P
 add_test(NAME can.socketcan_in_vcan_vm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_in_vcan_vm.sh --with ${PROJECT_SOURCE_DIR}/config --
           $<TARGET_FILE:seactl_socketcan_tests>)
-set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
   LIBS seactl_hal_canopen)
 seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp LIBS seactl_backends)
 add_test(NAME epos.processes_end_to_end_and_sigkill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/epos_processes.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/epos_processes)
-set_tests_properties(epos.processes_end_to_end_and_sigkill PROPERTIES TIMEOUT 120)
+set_tests_properties(epos.processes_end_to_end_and_sigkill PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 add_test(NAME epos.python_canopen_peer_both_ways
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/canopen_peer.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/canopen_peer)
-set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180)
+set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 seactl_test(seactl_estimation_tests SOURCES estimation/link_inertia_estimator_test.cpp
   LIBS seactl_hal_sim)
 seactl_cli_test(cli.help_lists_can_commands 0 "seactl canhub PATH" text help)
