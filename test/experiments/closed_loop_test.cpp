@@ -26,7 +26,7 @@ double mean(const std::vector<double>& v, std::size_t b, std::size_t e) {
 class ForceSteps : public ::testing::TestWithParam<OperationMode> {};
 
 TEST_P(ForceSteps, RrDmjlsSettlesOnEveryLevel) {
-  const ForceStepReport r = experiment_force_steps(base("run_default.yaml"), GetParam());
+  const ForceStepReport r = experiment_force_steps(base("run_paper.yaml"), GetParam());
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf("[ measured ] RR-DMJLS %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
               std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
@@ -76,7 +76,7 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
 }
 
 TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
-  const MarkovSwitchReport r = experiment_markov_switch(base("run_default.yaml"));
+  const MarkovSwitchReport r = experiment_markov_switch(base("run_paper.yaml"));
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS resistive->passive: e_qc %.2f / %.2f %%, max error %.2f / "
@@ -91,8 +91,8 @@ TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
 TEST(MarkovSwitch, RrDmjlsHoldsUnderRandomJumpsOfEq36) {
   // The user jumps at random (Eq. 36, one transition every 0.2 s, seeded): tracking stays
   // within 1.5x the e_qc and 2x (+2 N of noise) the worst error of the scripted single jump.
-  const MarkovSwitchReport scripted = experiment_markov_switch(base("run_default.yaml"));
-  const RandomSwitchReport r = experiment_random_switching(base("run_default.yaml"), 0.2, 1);
+  const MarkovSwitchReport scripted = experiment_markov_switch(base("run_paper.yaml"));
+  const RandomSwitchReport r = experiment_random_switching(base("run_paper.yaml"), 0.2, 1);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS random switching: %llu jumps, e_qc %.2f %%, max error %.2f N\n",
@@ -103,7 +103,7 @@ TEST(MarkovSwitch, RrDmjlsHoldsUnderRandomJumpsOfEq36) {
 }
 
 TEST(Impedance, PureStiffnessIsRendered) {
-  const ImpedanceReport r = experiment_impedance(base("run_default.yaml"), 0.0);
+  const ImpedanceReport r = experiment_impedance(base("run_paper.yaml"), 0.0);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS K_v 15, B_v 0: K_r %.2f (%.2f %%) resistive, %.2f (%.2f %%) "
@@ -115,7 +115,7 @@ TEST(Impedance, PureStiffnessIsRendered) {
 }
 
 TEST(ClosedLoop, RunsAreBitIdenticalForTheSameSeed) {
-  config::RunConfig rc = base("run_default.yaml");
+  config::RunConfig rc = base("run_paper.yaml");
   prepare_experiment(rc, "bit_identical");
   rc.loop.duration = 2.0;
   const SrparTrace a = record_srpar_run(rc).trace, b = record_srpar_run(rc).trace;
@@ -131,7 +131,7 @@ TEST(ClosedLoop, ExperimentsRunTheSupervisedLoop) {
   // An experiment's run is a run session like `seactl run`'s: the supervisor ends it with the
   // stop requested at the end of its duration, on the simulated clock, with its timing figures.
   const ForceStepReport r =
-      experiment_force_steps(base("run_default.yaml"), OperationMode::kPassive);
+      experiment_force_steps(base("run_paper.yaml"), OperationMode::kPassive);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   EXPECT_EQ(r.run.supervisor, "stop requested");
   EXPECT_EQ(r.run.clock, config::ClockKind::kSimulated);
@@ -144,7 +144,7 @@ TEST(ClosedLoop, ExperimentsRunTheSupervisedLoop) {
 TEST(ClosedLoop, AFaultDuringAnExperimentEndsInTheSafeStop) {
   // The potentiometer freezes 2 s into the force steps: the supervisor latches within 3 cycles,
   // the drive gets zeros from then on and ends disabled, and the experiment reports the fault.
-  const config::RunConfig base_rc = base("run_default.yaml");
+  const config::RunConfig base_rc = base("run_paper.yaml");
   std::unique_ptr<test::FaultInjectingBackend> faulty;
   run::RunHooks hooks;
   hooks.decorate_backend = [&](hal::HardwareBackend& inner) -> hal::HardwareBackend& {
