@@ -13,8 +13,10 @@ add_library(seactl_core
   config/rrdmjls_gain_table_file.cpp
   config/discrete_filter_file.cpp
   control/rrdmjls_design.cpp
+  control/steady_state_kalman.cpp
   control/mjls_stability.cpp
   control/rrdmjls_force_controller.cpp
+  control/rrdmjls_rig_force_controller.cpp
   control/mode_detector.cpp
   control/impedance_law.cpp
   control/discrete_filter.cpp
@@ -37,6 +39,7 @@ add_library(seactl_core
   model/transfer_function.cpp
   model/srpar_transfer_function.cpp
   model/srpar_design_model.cpp
+  model/srpar_rig_design_model.cpp
   model/state_space.cpp
   model/rotary_joint_transfer_function.cpp
   model/trapezoid_trajectory.cpp

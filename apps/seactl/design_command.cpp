@@ -4,11 +4,40 @@
 #include "commands.h"
 #include "json_writer.h"
 #include "output_file.h"
+#include "seactl/config/patient.h"
 #include "seactl/config/rrdmjls_design_config.h"
 #include "seactl/config/rrdmjls_gain_table_file.h"
+#include "seactl/config/srpar_platform.h"
 #include "seactl/control/mjls_stability.h"
+#include "seactl/control/steady_state_kalman.h"
+#include "seactl/model/srpar_rig_design_model.h"
 
 namespace seactl::apps {
+
+namespace {
+
+/// The designed rows (u_s + K, zero on the extra delay state) on the model with one more sample
+/// of delay than designed for: the mean-square spectral radius of that MJLS.
+double rig_delay_margin_radius(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol) {
+  // The design's platform and patient, reloaded for the longer model.
+  const SrparPlatform plat = config::load_srpar_platform(d.platform_file);
+  const Patient patient = config::load_patient(d.patient_file, plat.sample_time).patient;
+  const SrparRigModelSpec longer{d.rig.delay() + 1};
+  std::vector<Eigen::MatrixXd> f, b, k;
+  std::size_t i = 0;
+  for (OperationMode mode : kAllOperationModes) {
+    const SrparRigRegulatorModel m = srpar_rig_regulator_model(plat, patient.mode(mode), longer);
+    f.push_back(m.f);
+    b.push_back(m.b);
+    Eigen::MatrixXd row = Eigen::MatrixXd::Zero(1, m.f.cols());
+    row.leftCols(sol.k[i].cols()) = sol.k[i] + d.rig.u_s[i];
+    k.push_back(row);
+    ++i;
+  }
+  return closed_loop_mean_square_stability(f, b, k, d.problem.transition).reduced_radius;
+}
+
+}  // namespace
 
 int design_rrdmjls(const Args& args) {
   if (!expect_options(args, {})) return kExitBadInput;
@@ -24,7 +53,22 @@ int design_rrdmjls(const Args& args) {
   }
   const RrDmjlsSolution sol = solve_rrdmjls(design.problem);
   const MjlsStabilityReport st = closed_loop_mean_square_stability(design.problem, sol.k);
-  const bool stable = st.reduced_radius < 1.0;
+  const bool rig = design.plant == config::RrDmjlsDesign::Plant::kSrparRig;
+  std::vector<Eigen::MatrixXd> kalman;
+  double delayed_radius = 0.0;
+  bool filters_converged = true;
+  if (rig) {
+    const config::RrDmjlsDesign::Rig& rd = design.rig;
+    for (const SrparRigEstimatorModel& e : rd.estimator) {
+      const Eigen::Matrix4d w =
+          rd.process_noise + e.b * e.b.transpose() * rd.process_noise_velocity;
+      const SteadyStateKalman kf = steady_state_kalman(e.a, e.c, w, rd.measurement_noise);
+      filters_converged = filters_converged && kf.converged;
+      kalman.push_back(kf.l);
+    }
+    delayed_radius = rig_delay_margin_radius(design, sol);
+  }
+  const bool stable = st.reduced_radius < 1.0 && (!rig || delayed_radius < 1.0);
 
   if (args.json) {
     JsonWriter j;
@@ -45,6 +89,7 @@ int design_rrdmjls(const Args& args) {
     j.key("mean_square_spectral_radius_reduced").value(st.reduced_radius);
     j.key("mean_square_spectral_radius_full").value(st.full_radius);
     j.key("removed_states").value(static_cast<long long>(st.removed_states));
+    if (rig) j.key("mean_square_spectral_radius_one_more_delay").value(delayed_radius);
     j.key("inputs_hash").value(config::hash_string(design.inputs_hash));
     j.end();
     std::printf("%s\n", j.str().c_str());
@@ -62,6 +107,10 @@ int design_rrdmjls(const Args& args) {
         "  mean-square spectral radius: %.6f on the reduced state (%d invariant removed; "
         "full state %.6f)\n",
         st.reduced_radius, st.removed_states, st.full_radius);
+    if (rig) {
+      std::printf("  with one more sample of delay (%d): mean-square spectral radius %.6f\n",
+                  design.rig.delay() + 1, delayed_radius);
+    }
   }
   if (!sol.converged) {
     std::fprintf(stderr, "seactl: the recursion did not converge; no gain table written\n");
@@ -74,7 +123,15 @@ int design_rrdmjls(const Args& args) {
                  st.reduced_radius);
     return kExitBadInput;
   }
-  return write_output_file(args.out, config::rrdmjls_gain_table_yaml(design, sol, st), args.json);
+  if (!filters_converged) {
+    std::fprintf(stderr, "seactl: a Kalman filter's Riccati recursion did not converge\n");
+    return kExitBadInput;
+  }
+  return write_output_file(
+      args.out,
+      rig ? config::rrdmjls_rig_gain_table_yaml(design, sol, st, kalman, delayed_radius)
+          : config::rrdmjls_gain_table_yaml(design, sol, st),
+      args.json);
 }
 
 }  // namespace seactl::apps

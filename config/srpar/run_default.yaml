@@ -1,6 +1,10 @@
-# The default SRPAR run: RR-DMJLS force control under the impedance law (Eq. 22) following a
+# The default SRPAR run: RR-DMJLS force control of the rig design (design_rrdmjls_rig.yaml: the
+# command delay, the Kalman filter on the potentiometer and the encoder, the velocity-source
+# feedforward, anti-windup on the drive's current) under the impedance law (Eq. 22) following a
 # sinusoidal ankle trajectory; the simulated user resistive for 5 s, then passive (Sec. 4.2),
-# the mode detector (Eqs. 37-38) choosing the gain row.
+# the mode detector (Eqs. 37-38) choosing the gain row; the drive as the rig has it (an EPOS with
+# its current and velocity loops) and the CANopen path's one sample of delay.
+# The paper's own design is run_paper.yaml.
 rig: srpar
 platform: platform.yaml
 patient: patients/table1_subject.yaml
@@ -8,7 +12,7 @@ patient: patients/table1_subject.yaml
 loop:
   rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
   duration: 10.0      # [s]
-  clock: realtime       # realtime: absolute CLOCK_MONOTONIC deadlines; simulated: as fast as the CPU allows
+  clock: realtime      # realtime: absolute CLOCK_MONOTONIC deadlines; simulated: as fast as the CPU allows
   realtime:
     priority: 80        # SCHED_FIFO; without the privilege seactl says so once and runs anyway
     cpu: -1             # pin the loop thread to this CPU (-1: no pinning)
@@ -33,8 +37,8 @@ backend: sim
 
 sim:
   seed: 1
-  drive_model: paper # paper: Table 1's velocity PI (Eq. 3); rig: a real EPOS (current and velocity loops)
-  command_delay: 0    # samples from write to the drive applying it (1 on CANopen)
+  drive_model: rig   # rig: a real EPOS (current and velocity loops); paper: Table 1's velocity PI (Eq. 3)
+  command_delay: 1    # samples from write to the drive applying it (1 on CANopen; 0 is the paper's idealization)
   substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
   mode_switching:
     type: schedule
@@ -53,8 +57,8 @@ controller:
     velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
   output_limit: 523.6       # M_u [rad/s], Eq. 52
   rrdmjls:
-    design: design_rrdmjls.yaml
-    gains: gains_rrdmjls.yaml
+    design: design_rrdmjls_rig.yaml
+    gains: gains_rrdmjls_rig.yaml
   mode:
     source: detector
     initial: resistive

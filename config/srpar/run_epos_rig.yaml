@@ -51,7 +51,7 @@ epos:
 
 sim:
   seed: 1
-  drive_model: paper # paper: Table 1's velocity PI (Eq. 3); rig: a real EPOS (current and velocity loops)
+  drive_model: rig   # rig: a real EPOS (current and velocity loops); paper: Table 1's velocity PI (Eq. 3)
   command_delay: 0    # the CANopen path itself delays the command by one SYNC
   substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
   mode_switching:
@@ -71,8 +71,8 @@ controller:
     velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
   output_limit: 523.6       # M_u [rad/s], Eq. 52
   rrdmjls:
-    design: design_rrdmjls.yaml
-    gains: gains_rrdmjls.yaml
+    design: design_rrdmjls_rig.yaml
+    gains: gains_rrdmjls_rig.yaml
   mode:
     source: detector
     initial: resistive

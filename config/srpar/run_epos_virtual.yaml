@@ -1,4 +1,4 @@
-# The default SRPAR run on the EPOS backend against the virtual EPOS (seactl canhub +
+# The paper's SRPAR run (run_paper.yaml) on the EPOS backend against the virtual EPOS (seactl canhub +
 # seactl virtual-epos, README "EPOS backend"): RR-DMJLS force control under the impedance law (Eq. 22) following a
 # sinusoidal ankle trajectory; the simulated user resistive for 5 s, then passive (Sec. 4.2),
 # the mode detector (Eqs. 37-38) choosing the gain row.

@@ -45,6 +45,98 @@ RrDmjlsMode explicit_mode(const Node& md) {
   return m;
 }
 
+void hash_physics(InputsHash& hash, const SrparPlatform& p, const Patient& patient) {
+  for (double v :
+       {p.sample_time, p.pulley_ratio, p.screw_lead, p.jacobian, p.nut_mass, p.nut_damping,
+        p.pulley_inertia, p.pulley_damping, p.motor_inertia, p.motor_damping, p.torque_constant,
+        p.spring_stiffness, p.platform_inertia, p.platform_damping}) {
+    hash.add(v);
+  }
+  for (const AnkleImpedance& a : patient.modes) {
+    hash.add(a.inertia);
+    hash.add(a.damping);
+    hash.add(a.stiffness);
+  }
+  hash.add(Eigen::MatrixXd(patient.transition_matrix));
+}
+
+/// plant: srpar_rig. The design model of SrparRigRegulatorModel with its uncertainty rows from
+/// the parameter ranges, and the steady-state Kalman filter's model and noises.
+void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& plat,
+                     const Patient& patient) {
+  InputsHash hash;
+  hash.add(std::string("srpar_rig"));
+  hash_physics(hash, plat, patient);
+  const Node dl = root.at("delay");
+  dl.expect_keys({"transport", "drive"});
+  d.rig.transport_delay = static_cast<int>(dl.integer("transport", 0, 2));
+  d.rig.drive_delay = static_cast<int>(dl.integer("drive", 0, 4));
+  if (d.rig.delay() < 1) dl.fail_expected("a total delay of at least one sample");
+  hash.add(static_cast<double>(d.rig.transport_delay));
+  hash.add(static_cast<double>(d.rig.drive_delay));
+  const Node rg = root.at("parameter_ranges");
+  rg.expect_keys({"spring_stiffness", "load_inertia", "load_damping", "drive_gain"});
+  const Range half{0.0, 0.9, true, true, "relative half-range"};
+  d.rig.ranges.spring_stiffness = rg.number("spring_stiffness", half);
+  d.rig.ranges.load_inertia = rg.number("load_inertia", half);
+  d.rig.ranges.load_damping = rg.number("load_damping", half);
+  d.rig.ranges.drive_gain = rg.number("drive_gain", half);
+  for (double v : {d.rig.ranges.spring_stiffness, d.rig.ranges.load_inertia,
+                   d.rig.ranges.load_damping, d.rig.ranges.drive_gain}) {
+    hash.add(v);
+  }
+  const Node wts = root.at("weights");
+  wts.expect_keys({"load_rate", "force_error", "integral", "command"});
+  const Range weight{0.0, 1e12, true, true, ""};
+  const double q_s = wts.number("load_rate", weight);
+  const double q_f = wts.number("force_error", weight);
+  const double q_i = wts.number("integral", Range{0.0, 1e12, false, true, ""});
+  const double r = wts.number("command", Range{1e-12, 1e12, true, true, ""});
+  for (double v : {q_s, q_f, q_i, r}) hash.add(v);
+  const Node est = root.at("estimator");
+  est.expect_keys({"force_noise", "encoder_noise", "disturbance_step", "velocity_noise"});
+  const double sf = est.number("force_noise", Range{1e-6, 1e3, true, true, "N rms"});
+  const double se = est.number("encoder_noise", Range{1e-9, 1.0, true, true, "rad rms"});
+  const double sd = est.number("disturbance_step", Range{1e-9, 1e3, true, true, "N m rms"});
+  const double sv = est.number("velocity_noise", Range{1e-9, 1e3, true, true, "rad/s rms"});
+  for (double v : {sf, se, sd, sv}) hash.add(v);
+  const double p_n = root.number("terminal_p", Range::positive(""));
+  hash.add(p_n);
+  const SrparRigModelSpec spec{d.rig.delay()};
+  const auto n = static_cast<Eigen::Index>(3 + spec.delay_samples);
+  d.rig.velocity_source_gain = plat.spring_stiffness / plat.motor_to_nut();
+  d.rig.measurement_noise = Eigen::Vector2d(sf * sf, se * se).asDiagonal();
+  for (OperationMode mode : kAllOperationModes) {
+    const AnkleImpedance& ankle = patient.mode(mode);
+    const SrparRigRegulatorModel reg = srpar_rig_regulator_model(plat, ankle, spec);
+    const SrparRigUncertainty unc = srpar_rig_uncertainty(plat, ankle, spec, d.rig.ranges);
+    RrDmjlsMode m;
+    m.f = reg.f_closed;
+    m.b = reg.b;
+    m.h = unc.h;
+    m.e_f = unc.e_f;
+    m.e_b = unc.e_b;
+    Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 1e-9);  // keeps Q > 0 (Eq. 43 inverts it)
+    q(0) += q_s;
+    q(1) += q_f;
+    q(2) += q_i;
+    m.q = q.asDiagonal();
+    m.r = Eigen::MatrixXd::Constant(1, 1, r);
+    m.p_terminal = p_n * Eigen::MatrixXd::Identity(n, n);
+    d.problem.modes.push_back(std::move(m));
+    d.mode_names.emplace_back(mode_name(mode));
+    d.rig.u_s.push_back(reg.u_s);
+    d.rig.estimator.push_back(srpar_rig_estimator_model(plat, ankle));
+  }
+  // W: the disturbance d walks by sd per sample; the drive's velocity error sv enters as the
+  // input does.
+  d.rig.process_noise.setZero();
+  d.rig.process_noise(3, 3) = sd * sd;
+  d.problem.transition = patient.transition_matrix;
+  d.inputs_hash = hash.value();
+  d.rig.process_noise_velocity = sv * sv;
+}
+
 }  // namespace
 
 RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const SrparPlatform* platform,
@@ -52,11 +144,21 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   const Node root = Node::load_file(file);
   RrDmjlsDesign d;
   d.file = file;
-  d.plant = root.choice<RrDmjlsDesign::Plant>(
-      "plant",
-      {{"srpar", RrDmjlsDesign::Plant::kSrpar}, {"explicit", RrDmjlsDesign::Plant::kExplicit}});
+  d.plant =
+      root.choice<RrDmjlsDesign::Plant>("plant", {{"srpar", RrDmjlsDesign::Plant::kSrpar},
+                                                  {"srpar_rig", RrDmjlsDesign::Plant::kSrparRig},
+                                                  {"explicit", RrDmjlsDesign::Plant::kExplicit}});
   RrDmjlsProblem& pr = d.problem;
-  if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
+  if (d.plant == RrDmjlsDesign::Plant::kSrparRig) {
+    root.expect_keys({"plant", "platform", "patient", "delay", "parameter_ranges", "weights",
+                      "estimator", "mu", "lambda", "terminal_p", "tolerance", "max_iterations"});
+    d.platform_file = root.path("platform");
+    d.patient_file = root.path("patient");
+    const SrparPlatform own_platform = platform ? *platform : load_srpar_platform(d.platform_file);
+    const Patient own_patient =
+        patient ? *patient : load_patient(d.patient_file, own_platform.sample_time).patient;
+    load_rig_design(root, d, own_platform, own_patient);
+  } else if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
     root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",
                       "tolerance", "max_iterations", "weights", "uncertainty"});
     d.platform_file = root.path("platform");
@@ -74,20 +176,7 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
                            {"omega_series_printed", SrparDiscretization::kOmegaSeriesPrinted}});
     InputsHash hash;
     hash.add(std::string("srpar"));
-    for (double v :
-         {own_platform.sample_time, own_platform.pulley_ratio, own_platform.screw_lead,
-          own_platform.jacobian, own_platform.nut_mass, own_platform.nut_damping,
-          own_platform.pulley_inertia, own_platform.pulley_damping, own_platform.motor_inertia,
-          own_platform.motor_damping, own_platform.torque_constant, own_platform.spring_stiffness,
-          own_platform.platform_inertia, own_platform.platform_damping}) {
-      hash.add(v);
-    }
-    for (const AnkleImpedance& a : own_patient.modes) {
-      hash.add(a.inertia);
-      hash.add(a.damping);
-      hash.add(a.stiffness);
-    }
-    hash.add(Eigen::MatrixXd(own_patient.transition_matrix));
+    hash_physics(hash, own_platform, own_patient);
     hash.add(dm.string("reading"));
     hash.add(dm.string("discretization"));
     const double p_n = root.number("terminal_p", Range::positive(""));

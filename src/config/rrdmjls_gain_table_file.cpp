@@ -1,5 +1,6 @@
 #include "seactl/config/rrdmjls_gain_table_file.h"
 
+#include <Eigen/Eigenvalues>
 #include <cstdio>
 #include <sstream>
 #include <utility>
@@ -78,20 +79,160 @@ std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSolutio
   return os.str();
 }
 
+std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSolution& sol,
+                                        const MjlsStabilityReport& st,
+                                        const std::vector<Eigen::MatrixXd>& kalman_gains,
+                                        double delayed_radius) {
+  std::ostringstream os;
+  os << "# RR-DMJLS gain table of the rig design, written by `seactl design rrdmjls` from "
+     << d.file.filename().string() << ".\n"
+     << "# Do not edit: the runtime recomputes the hash of its own design inputs and the digest\n"
+     << "# of this file's content, and refuses a table that matches neither.\n"
+     << "# Rows: u - u_r = K x, x = [s_l, F_s - F_d, x_int, z_1 .. z_D] (the velocity-source row\n"
+     << "# -s_l/a included); per mode the Kalman filter x_e = [s_l, F_s, phi_l, d]:\n"
+     << "# x+ = x- + L (y - C x-), x-' = A x+ + B u_{k-D}, y = [F_s, phi_m].\n";
+  std::vector<std::pair<std::string, std::vector<double>>> rows;
+  for (std::size_t i = 0; i < d.mode_names.size(); ++i) {
+    const Eigen::RowVectorXd k = sol.k[i].row(0) + d.rig.u_s[i];
+    const SrparRigEstimatorModel& e = d.rig.estimator[i];
+    std::vector<double> row(k.data(), k.data() + k.size());
+    rows.emplace_back(d.mode_names[i] + ".k", row);
+    rows.emplace_back(d.mode_names[i] + ".a",
+                      std::vector<double>(e.a.data(), e.a.data() + e.a.size()));
+    rows.emplace_back(d.mode_names[i] + ".b",
+                      std::vector<double>(e.b.data(), e.b.data() + e.b.size()));
+    rows.emplace_back(d.mode_names[i] + ".c",
+                      std::vector<double>(e.c.data(), e.c.data() + e.c.size()));
+    const Eigen::MatrixXd& l = kalman_gains[i];
+    rows.emplace_back(d.mode_names[i] + ".l", std::vector<double>(l.data(), l.data() + l.size()));
+  }
+  rows.emplace_back("delay", std::vector<double>{static_cast<double>(d.rig.delay())});
+  rows.emplace_back("velocity_source_gain", std::vector<double>{d.rig.velocity_source_gain});
+  rows.emplace_back("delayed_radius", std::vector<double>{delayed_radius});
+  os << "kind: rrdmjls_gain_table\n";
+  os << "structure: rig\n";
+  os << "content_hash: \""
+     << content_hash(hash_string(d.inputs_hash), "rig", rows, sol.converged, st.reduced_radius)
+     << "\"\n";
+  os << "inputs_hash: \"" << hash_string(d.inputs_hash) << "\"\n";
+  os << "delay: " << d.rig.delay() << "   # samples from command to plant\n";
+  os << "velocity_source_gain: " << exact_text(d.rig.velocity_source_gain)
+     << "   # a = K_s / (rho N_p) [N/rad]\n";
+  os << "modes:\n";
+  for (const auto& [name, row] : rows) {
+    const auto dot = name.find('.');
+    if (dot == std::string::npos) continue;
+    const std::string mode = name.substr(0, dot);
+    const std::string field = name.substr(dot + 1);
+    if (field == "k") os << "  " << mode << ":\n";
+    os << "    " << field << ": [";
+    for (std::size_t j = 0; j < row.size(); ++j) os << (j ? ", " : "") << exact_text(row[j]);
+    os << "]" << (field == "a" ? "   # column-major 4x4" : "")
+       << (field == "c" || field == "l" ? "   # column-major" : "") << "\n";
+  }
+  os << "convergence:\n"
+     << "  converged: " << (sol.converged ? "true" : "false") << "\n"
+     << "  iterations: " << sol.iterations << "\n"
+     << "  final_relative_change: " << exact_text(sol.final_change) << "\n"
+     << "  tolerance: " << exact_text(d.problem.tolerance) << "\n";
+  os << "mean_square_stability:\n"
+     << "  reduced_radius: " << exact_text(st.reduced_radius) << "\n"
+     << "  full_radius: " << exact_text(st.full_radius) << "\n"
+     << "  removed_states: " << st.removed_states << "\n"
+     << "  delayed_radius: " << exact_text(delayed_radius)
+     << "   # with one more sample of delay than designed for\n";
+  return os.str();
+}
+
+namespace {
+
+RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash) {
+  root.expect_keys({"kind", "structure", "content_hash", "inputs_hash", "delay",
+                    "velocity_source_gain", "modes", "convergence", "mean_square_stability"});
+  RrDmjlsGainTable t;
+  t.structure = RrDmjlsGainTable::Structure::kRig;
+  t.inputs_hash = inputs_hash;
+  RrDmjlsRigRows& rig = t.rig;
+  rig.delay = static_cast<int>(root.integer("delay", 1, RrDmjlsRigRows::kMaxDelay));
+  rig.velocity_source_gain =
+      root.number("velocity_source_gain", Range{1e-3, 1e6, true, true, "N/rad"});
+  const auto n = static_cast<std::size_t>(3 + rig.delay);
+  std::vector<std::pair<std::string, std::vector<double>>> rows;
+  const Node modes = root.at("modes");
+  modes.expect_keys({"fixed", "resistive", "passive"});
+  const Range finite = Range::any("");
+  for (OperationMode m : kAllOperationModes) {
+    const Node md = modes.at(mode_name(m));
+    md.expect_keys({"k", "a", "b", "c", "l"});
+    RrDmjlsRigRows::Mode& out = rig.modes[mode_index(m)];
+    const std::string name(mode_name(m));
+    const auto k = md.numbers("k", n, finite);
+    if (k[2] == 0.0) md.at("k")[2].fail_expected("a non-zero integral gain (x_int, Eq. 46)");
+    std::copy(k.begin(), k.end(), out.k.begin());
+    const auto a = md.numbers("a", 16, finite);
+    const auto b = md.numbers("b", 4, finite);
+    const auto c = md.numbers("c", 8, finite);
+    const auto l = md.numbers("l", 8, finite);
+    out.a = Eigen::Map<const Eigen::Matrix4d>(a.data());
+    out.b = Eigen::Map<const Eigen::Vector4d>(b.data());
+    out.c = Eigen::Map<const Eigen::Matrix<double, 2, 4>>(c.data());
+    out.l = Eigen::Map<const Eigen::Matrix<double, 4, 2>>(l.data());
+    // The filter's error dynamics (I - L C) A must be stable, or the estimate diverges.
+    const Eigen::Matrix4d err = (Eigen::Matrix4d::Identity() - out.l * out.c) * out.a;
+    if (!(err.eigenvalues().cwiseAbs().maxCoeff() < 1.0)) {
+      md.at("l").fail_expected("a stable Kalman filter ((I - L C) A inside the unit circle)");
+    }
+    rows.emplace_back(name + ".k", k);
+    rows.emplace_back(name + ".a", a);
+    rows.emplace_back(name + ".b", b);
+    rows.emplace_back(name + ".c", c);
+    rows.emplace_back(name + ".l", l);
+  }
+  const Node conv = root.at("convergence");
+  if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");
+  const Node mss = root.at("mean_square_stability");
+  t.reduced_radius = mss.number("reduced_radius", Range::non_negative(""));
+  if (!(t.reduced_radius < 1.0)) {
+    mss.at("reduced_radius")
+        .fail_expected("a mean-square stable design (reduced radius < 1); it was forced");
+  }
+  rig.delayed_radius = mss.number("delayed_radius", Range::non_negative(""));
+  rows.emplace_back("delay", std::vector<double>{static_cast<double>(rig.delay)});
+  rows.emplace_back("velocity_source_gain", std::vector<double>{rig.velocity_source_gain});
+  rows.emplace_back("delayed_radius", std::vector<double>{rig.delayed_radius});
+  const std::string digest =
+      content_hash(t.inputs_hash, "rig", rows, conv.boolean("converged"), t.reduced_radius);
+  if (root.string("content_hash") != digest) {
+    root.at("content_hash")
+        .fail(
+            "the table was edited after `seactl design rrdmjls` wrote it (its content digest "
+            "is " +
+            digest + "): run the design again rather than editing gains");
+  }
+  return t;
+}
+
+}  // namespace
+
 RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
                                          const std::string& expected_hash) {
   const Node root = Node::load_file(file);
-  root.expect_keys({"kind", "content_hash", "inputs_hash", "reading", "gains", "convergence",
-                    "mean_square_stability"});
   root.choice("kind", {"rrdmjls_gain_table"});
-  RrDmjlsGainTable t;
-  t.inputs_hash = root.string("inputs_hash");
-  if (t.inputs_hash != expected_hash) {
+  const std::string inputs_hash = root.string("inputs_hash");
+  if (inputs_hash != expected_hash) {
     root.at("inputs_hash")
-        .fail("the table was made from other design inputs (" + t.inputs_hash +
+        .fail("the table was made from other design inputs (" + inputs_hash +
               ") than this configuration's (" + expected_hash +
               "): run `seactl design rrdmjls` again for this platform and patient");
   }
+  if (root.has("structure")) {
+    root.choice("structure", {"rig"});
+    return load_rig_table(root, inputs_hash);
+  }
+  root.expect_keys({"kind", "content_hash", "inputs_hash", "reading", "gains", "convergence",
+                    "mean_square_stability"});
+  RrDmjlsGainTable t;
+  t.inputs_hash = inputs_hash;
   t.reading = root.choice<SrparDesignReading>(
       "reading", {{"velocity_source", SrparDesignReading::kVelocitySource},
                   {"paper_eq27", SrparDesignReading::kPaperEq27}});

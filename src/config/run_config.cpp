@@ -394,6 +394,7 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     const RrDmjlsDesign d =
         load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient);
     p.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash));
+    p.current_limit = rc.srpar->platform.drive.current_limit;
   } else {
     const Node h = ctl.at("hinf");
     h.expect_keys({"filter"});

@@ -3,13 +3,23 @@
 namespace seactl {
 
 SrparController::SrparController(const SrparPlatform& platform, const SrparControllerParams& p)
-    : params_(p), estimator_(platform, p.velocity_cutoff), detector_(p.detector, p.initial_mode) {
+    : params_(p),
+      estimator_(platform, p.velocity_cutoff),
+      detector_(p.detector, p.initial_mode),
+      ts_(platform.sample_time) {
   if (p.type != ControllerType::kOpenLoop && p.reference == ReferenceType::kImpedance) {
     impedance_.emplace(p.impedance);
   }
   if (p.type == ControllerType::kRrDmjls) {
-    rrdmjls_.emplace(
-        RrDmjlsForceControllerParams{p.gain_table, platform.sample_time, p.output_limit});
+    if (p.gain_table.structure == RrDmjlsGainTable::Structure::kRig) {
+      // Integrate only below 90 % of the current limit: the drive's current loop overshoots
+      // its set-point by a few per cent at the limit, and a held integral loses nothing.
+      rrdmjls_rig_.emplace(RrDmjlsRigForceControllerParams{p.gain_table.rig, platform.sample_time,
+                                                           p.output_limit, p.current_limit, 0.9});
+    } else {
+      rrdmjls_.emplace(
+          RrDmjlsForceControllerParams{p.gain_table, platform.sample_time, p.output_limit});
+    }
   }
   if (p.type == ControllerType::kHinf) hinf_.emplace(p.hinf_filter, p.output_limit);
   out_.mode = p.initial_mode;
@@ -19,6 +29,8 @@ void SrparController::reset() {
   estimator_.reset();
   detector_.reset(params_.initial_mode);
   if (rrdmjls_) rrdmjls_->reset();
+  if (rrdmjls_rig_) rrdmjls_rig_->reset();
+  previous_reference_ = 0.0;
   if (hinf_) hinf_->reset();
   out_ = RigControlOutput{};
   out_.mode = params_.initial_mode;
@@ -50,7 +62,20 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     out_.force_reference = params_.force_reference.value_at(in.time);
   }
   // Force law.
-  if (rrdmjls_) {
+  if (rrdmjls_rig_) {
+    // dF_d/dt for the velocity-source feedforward: the profile's own derivative, or the
+    // impedance law's output differenced (its first sample has no past: no feedforward).
+    double rate = 0.0;
+    if (impedance_) {
+      rate = in.time > 0.0 ? (out_.force_reference - previous_reference_) / ts_ : 0.0;
+    } else {
+      rate = params_.force_reference.derivative_at(in.time);
+    }
+    previous_reference_ = out_.force_reference;
+    const SrparRigMeasurement y{e.spring_force, e.motor_angle, in.motor_current};
+    out_.command = rrdmjls_rig_->step(out_.force_reference, rate, y, out_.mode);
+    out_.command_limited = rrdmjls_rig_->output_limited();
+  } else if (rrdmjls_) {
     const SrparForceMeasurement y{e.spring_force, e.spring_force_rate, e.load_spring_rate,
                                   e.motor_angle, e.ankle_angle};
     out_.command = rrdmjls_->step(out_.force_reference, y, out_.mode);

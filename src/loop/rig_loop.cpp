@@ -88,8 +88,12 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
       o.link_encoder_status == hal::HalStatus::kOk && o.drive_status == hal::HalStatus::kOk;
   double proposed = 0.0;
   if (reads_ok) {
-    const RigReadings in{static_cast<double>(t.cycle) * ts_, enc.angle, drive_.velocity,
-                         pot.deflection, link.angle};
+    const RigReadings in{static_cast<double>(t.cycle) * ts_,
+                         enc.angle,
+                         drive_.velocity,
+                         pot.deflection,
+                         link.angle,
+                         drive_.current};
     const RigControlOutput& c = controller_.step(in);
     proposed = c.command;
     o.angle = c.angle;

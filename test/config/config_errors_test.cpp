@@ -135,7 +135,7 @@ const Mistake kMistakes[] = {
     // Files the loop could not run are refused at load, naming the file and the entry, so that
     // check-config and run agree.
     {"gain row without integral action", "srpar/gains_rrdmjls.yaml", "79.393173198482941", "0.0",
-     "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "gains.passive[4]", "non-zero K_int"},
+     "srpar/run_paper.yaml", "srpar/gains_rrdmjls.yaml", "gains.passive[4]", "non-zero K_int"},
     {"filter with a negative low-frequency gain", "srpar/hinf_synthesized_1khz.yaml",
      "c: [-0.00017571458839887191]\nd: 0.62138681242899996",
      "c: [0.00017571458839887191]\nd: -0.62138681242899996", "srpar/run_hinf.yaml",
@@ -169,16 +169,28 @@ const Mistake kMistakes[] = {
      "expected one YAML document"},
     // Integrity: a gain table or a filter is what its design command wrote, or it is refused.
     {"negated integral gain", "srpar/gains_rrdmjls.yaml", "75.008431703204039",
-     "-75.008431703204039", "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "content_hash",
+     "-75.008431703204039", "srpar/run_paper.yaml", "srpar/gains_rrdmjls.yaml", "content_hash",
      "edited after `seactl design rrdmjls` wrote it"},
     {"absurd gain", "srpar/gains_rrdmjls.yaml", "-11.146711635750421", "1e308",
-     "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "content_hash", "edited after"},
+     "srpar/run_paper.yaml", "srpar/gains_rrdmjls.yaml", "content_hash", "edited after"},
     {"a gain row under an unknown mode", "srpar/gains_rrdmjls.yaml", "  resistive: [",
-     "  passive_x: [", "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "gains.passive_x",
+     "  passive_x: [", "srpar/run_paper.yaml", "srpar/gains_rrdmjls.yaml", "gains.passive_x",
      "unknown key"},
     {"the paper's reading claimed", "srpar/gains_rrdmjls.yaml", "reading: velocity_source",
-     "reading: paper_eq27", "srpar/run_default.yaml", "srpar/gains_rrdmjls.yaml", "content_hash",
+     "reading: paper_eq27", "srpar/run_paper.yaml", "srpar/gains_rrdmjls.yaml", "content_hash",
      "edited after"},
+    // The rig design's table: its rows, its Kalman gains and its delay are under the digest too.
+    {"rig table: a gain edited", "srpar/gains_rrdmjls_rig.yaml", "-1.1703267311713257",
+     "-11.703267311713257", "srpar/run_default.yaml", "srpar/gains_rrdmjls_rig.yaml",
+     "content_hash", "edited after"},
+    {"rig table: delay claimed shorter", "srpar/gains_rrdmjls_rig.yaml", "delay: 3", "delay: 2",
+     "srpar/run_default.yaml", "srpar/gains_rrdmjls_rig.yaml", "modes.fixed.k", "5 numbers"},
+    {"rig table: a Kalman gain edited", "srpar/gains_rrdmjls_rig.yaml", "0.0057989775071380541",
+     "0.057989775071380541", "srpar/run_default.yaml", "srpar/gains_rrdmjls_rig.yaml",
+     "content_hash", "edited after"},
+    {"rig table: structure unknown", "srpar/gains_rrdmjls_rig.yaml", "structure: rig",
+     "structure: rig2", "srpar/run_default.yaml", "srpar/gains_rrdmjls_rig.yaml", "structure",
+     "rig"},
     {"filter coefficient edited", "srpar/hinf_synthesized_1khz.yaml", "d: 0.62138681242899996",
      "d: 0.7", "srpar/run_hinf.yaml", "srpar/hinf_synthesized_1khz.yaml", "content_hash",
      "edited after `seactl design hinf --c2d` wrote it"},
@@ -231,7 +243,7 @@ TEST(Integrity, SwappedGainRowsAreRefused) {
   ASSERT_NE(swapped, t);
   box.write("srpar/gains_rrdmjls.yaml", swapped);
   try {
-    load_run_config(box.path("srpar/run_default.yaml"));
+    load_run_config(box.path("srpar/run_paper.yaml"));
     FAIL() << "a table with swapped rows loaded";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key_path(), "content_hash") << e.what();

@@ -38,7 +38,7 @@ TEST(InputFiles, AFifoADeviceAndADirectoryAreRefusedNotRead) {
     if (target == "gains_fifo.yaml") {
       ASSERT_EQ(mkfifo(b2.path("srpar/gains_fifo.yaml").c_str(), 0600), 0);
     }
-    b2.replace("srpar/run_default.yaml", "gains: gains_rrdmjls.yaml", "gains: " + target);
+    b2.replace("srpar/run_default.yaml", "gains: gains_rrdmjls_rig.yaml", "gains: " + target);
     expect_refused(b2.path("srpar/run_default.yaml"), target == "/dev/zero" ? "/dev/zero" : target,
                    "to be a regular file");
   }
@@ -111,9 +111,9 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& p) { return "case" + std::to_string(p.index); });
 
 TEST(TelemetryUrlGains, TheRunsOwnGainTableCannotBeItsLog) {
-  // file://config/srpar/gains_rrdmjls.yaml?mode=w would overwrite the table the run reads.
+  // file://config/srpar/gains_rrdmjls_rig.yaml?mode=w would overwrite the table the run reads.
   test::ConfigSandbox box;
-  const std::string gains = box.path("srpar/gains_rrdmjls.yaml").string();
+  const std::string gains = box.path("srpar/gains_rrdmjls_rig.yaml").string();
   box.replace("srpar/run_default.yaml", "\"file://build/seactl_run.lcmlog?mode=w\"",
               "\"file://" + gains + "?mode=w\"");
   expect_refused(box.path("srpar/run_default.yaml"), "run_default.yaml",

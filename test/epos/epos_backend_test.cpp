@@ -28,7 +28,7 @@ using test::VirtualRig;
 
 config::RunConfig base_config(double duration) {
   config::RunConfig rc =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_paper.yaml");
   rc.loop.clock = config::ClockKind::kSimulated;
   rc.loop.duration = duration;
   rc.telemetry.enabled = false;

@@ -21,7 +21,8 @@ fail() { echo "FAIL: $*"; exit 1; }
 sed -i -e "s|bus: unix:/tmp/seactl_can0.sock|bus: unix:$SOCK|" -e 's|url: "file://build/seactl_run_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
 sed -e 's|clock: realtime |clock: simulated|' -e 's|measurement_delay: 0 |measurement_delay: 1 |' \
     -e 's|url: "file://build/seactl_run.lcmlog?mode=w"|url: "memq://"|' \
-    "$WORK/config/srpar/run_default.yaml" > "$SIMRUN"
+    -e 's|file://build/seactl_run_paper.lcmlog?mode=w|memq://|' \
+    "$WORK/config/srpar/run_paper.yaml" > "$SIMRUN"
 cp "$RUN" "$WORK/config/srpar/run_epos_sim_clock.yaml"
 # B runs on the real-time clock on a shared CI machine whose loop wake-ups are sometimes
 # milliseconds late (no PREEMPT_RT): with the default 2 stale cycles such a hiccup ends the run

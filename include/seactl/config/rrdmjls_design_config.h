@@ -10,6 +10,7 @@
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_design_model.h"
 #include "seactl/model/srpar_platform.h"
+#include "seactl/model/srpar_rig_design_model.h"
 
 namespace seactl::config {
 
@@ -18,7 +19,7 @@ namespace seactl::config {
 struct RrDmjlsDesign {
   std::filesystem::path file;
   /// The SRPAR model of Eq. 24 built from a platform and a patient, or any MJLS written out.
-  enum class Plant : std::uint8_t { kSrpar, kExplicit };
+  enum class Plant : std::uint8_t { kSrpar, kSrparRig, kExplicit };
   Plant plant = Plant::kSrpar;
   std::vector<std::string> mode_names;
   RrDmjlsProblem problem;
@@ -27,6 +28,20 @@ struct RrDmjlsDesign {
   std::filesystem::path patient_file;
   SrparDesignReading reading = SrparDesignReading::kVelocitySource;
   SrparDiscretization discretization = SrparDiscretization::kExactZohJoint;
+  /// plant: srpar_rig only: the rig design model (SrparRigRegulatorModel) and its estimator.
+  struct Rig {
+    int transport_delay = 0;  ///< samples (CANopen: the EPOS applies an RPDO at the next SYNC)
+    int drive_delay = 0;      ///< samples: the drive velocity loop's equivalent delay
+    SrparRigParameterRanges ranges;
+    std::vector<Eigen::RowVectorXd> u_s;                      ///< per mode: the velocity-source row
+    std::vector<SrparRigEstimatorModel> estimator;            ///< per mode
+    Eigen::Matrix4d process_noise = Eigen::Matrix4d::Zero();  ///< W of the Kalman filter
+    Eigen::Matrix2d measurement_noise = Eigen::Matrix2d::Zero();  ///< V
+    double process_noise_velocity = 0.0;  ///< variance of the drive's velocity error [rad^2/s^2]
+    double velocity_source_gain = 0.0;    ///< a = K_s / (rho N_p)
+    int delay() const { return transport_delay + drive_delay; }
+  };
+  Rig rig;
   /// Hash of the inputs as written (the physical parameters, the design numbers and choices),
   /// not of derived floating-point results, so that every build agrees on it.
   std::uint64_t inputs_hash = 0;

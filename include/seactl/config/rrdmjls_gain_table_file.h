@@ -14,6 +14,14 @@ namespace seactl::config {
 std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& design, const RrDmjlsSolution& solution,
                                     const MjlsStabilityReport& stability);
 
+/// The same for `plant: srpar_rig`: the whole rows (u_s + K), the Kalman gains per mode, and the
+/// mean-square radius with one more sample of delay.
+std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& design,
+                                        const RrDmjlsSolution& solution,
+                                        const MjlsStabilityReport& stability,
+                                        const std::vector<Eigen::MatrixXd>& kalman_gains,
+                                        double delayed_radius);
+
 /// Loads a gain table and checks it against `expected_hash` (the hash of the run's own design
 /// inputs): a table made from other inputs is a ConfigError that says to redesign.
 RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,

@@ -37,6 +37,7 @@ struct RigReadings {
   double motor_velocity = 0.0;     ///< as the drive measures it [rad/s]
   double spring_deflection = 0.0;  ///< SRPAR: potentiometer through its calibration [m]
   double link_angle = 0.0;         ///< rotary joint: link encoder [rad]
+  double motor_current = 0.0;      ///< as the drive reports it [A]
 };
 
 /// What one cycle decided, for the drive, the supervisor and telemetry. The rig-neutral names

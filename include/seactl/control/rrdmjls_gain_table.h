@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 
@@ -11,8 +12,32 @@ namespace seactl {
 /// The precomputed RR-DMJLS gains of the SRPAR, one row per operation mode (Eq. 46, Table 2):
 /// u = K_a x_a + K_int x_int over x = [x_1, F_s, phi_m, phi_l, x_int], where x_1 is s_l =
 /// -K_s J w_l for the velocity-source reading and dF_s for the paper's.
+/// The gain rows of the rig design (SrparRigRegulatorModel) and the steady-state Kalman filter
+/// of each mode (SrparRigEstimatorModel, steady_state_kalman()), as `seactl design rrdmjls`
+/// wrote them for `plant: srpar_rig`. Fixed-size, so that the runtime allocates nothing.
+struct RrDmjlsRigRows {
+  static constexpr int kMaxDelay = 6;
+  static constexpr int kMaxStates = 3 + kMaxDelay;
+  int delay = 0;  ///< D: the command reaches the plant D samples later
+  struct Mode {
+    std::array<double, kMaxStates> k{};  ///< u - u_r = k x, x = [s_l, e_F, x_int, z_1..z_D]
+    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d b = Eigen::Vector4d::Zero();
+    Eigen::Matrix<double, 2, 4> c = Eigen::Matrix<double, 2, 4>::Zero();
+    Eigen::Matrix<double, 4, 2> l = Eigen::Matrix<double, 4, 2>::Zero();
+  };
+  std::array<Mode, kNumOperationModes> modes{};
+  double velocity_source_gain = 0.0;  ///< a = K_s / (rho N_p) [N/rad], of u_r = dF_d/dt / a
+  double delayed_radius = 0.0;        ///< mean-square radius with one more sample of delay
+  const Mode& mode(OperationMode m) const { return modes[mode_index(m)]; }
+};
+
 struct RrDmjlsGainTable {
   static constexpr int kStates = 5;
+  /// kPaper: the 5-state row of Eq. 46 (`gains`); kRig: RrDmjlsRigRows (`rig`).
+  enum class Structure : std::uint8_t { kPaper, kRig };
+  Structure structure = Structure::kPaper;
+  RrDmjlsRigRows rig;
   std::array<std::array<double, kStates>, kNumOperationModes> gains{};
   SrparDesignReading reading = SrparDesignReading::kVelocitySource;
   std::string inputs_hash;

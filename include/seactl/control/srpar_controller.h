@@ -8,6 +8,7 @@
 #include "seactl/control/rig_controller.h"
 #include "seactl/control/rrdmjls_force_controller.h"
 #include "seactl/control/rrdmjls_gain_table.h"
+#include "seactl/control/rrdmjls_rig_force_controller.h"
 #include "seactl/estimation/srpar_estimator.h"
 #include "seactl/model/signal_profile.h"
 #include "seactl/model/srpar_platform.h"
@@ -33,7 +34,8 @@ struct SrparControllerParams {
   SignalProfile open_loop_command;  ///< kOpenLoop: motor velocity [rad/s]
   double velocity_cutoff = 0.0;     ///< rate filters of the estimator [Hz]
   double output_limit = 0.0;        ///< M_u of the force laws [rad/s]
-  RrDmjlsGainTable gain_table;      ///< kRrDmjls
+  RrDmjlsGainTable gain_table;      ///< kRrDmjls (the paper's rows, or the rig design's)
+  double current_limit = 0.0;       ///< the drive's current limit [A], for anti-windup
   StateSpace hinf_filter;           ///< kHinf: discrete, force error [N] -> w_m [rad/s]
   ModeSource mode_source = ModeSource::kConstant;
   OperationMode initial_mode = OperationMode::kFixed;
@@ -59,6 +61,10 @@ class SrparController final : public RigController {
   /// The estimator's view of this cycle (all of Eq. 20's measured state).
   const SrparEstimate& estimate() const { return estimator_.last(); }
   const ModeDetector& detector() const { return detector_; }
+  /// The rig design's force law, if it runs (its Kalman estimate, integral state).
+  const RrDmjlsRigForceController* rig_force_law() const {
+    return rrdmjls_rig_ ? &*rrdmjls_rig_ : nullptr;
+  }
 
  private:
   SrparControllerParams params_;
@@ -66,6 +72,9 @@ class SrparController final : public RigController {
   ModeDetector detector_;
   std::optional<ImpedanceLaw> impedance_;
   std::optional<RrDmjlsForceController> rrdmjls_;
+  std::optional<RrDmjlsRigForceController> rrdmjls_rig_;
+  double ts_;
+  double previous_reference_ = 0.0;
   std::optional<DiscreteFilter> hinf_;
   RigControlOutput out_;
 };

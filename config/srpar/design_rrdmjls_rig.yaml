@@ -1,0 +1,47 @@
+# RR-DMJLS design for the rig (issue: force control that a real motor can run). The model of
+# SrparRigRegulatorModel: the velocity-source physics of Eq. 20, the command delay of the CANopen
+# path and the drive, the velocity-source feedforward; uncertainty rows from the parameter ranges
+# below (not Eq. 34's printed rows); and a steady-state Kalman filter on the potentiometer and
+# the encoder, designed on the same model (the measurement path).
+#   seactl design rrdmjls --config config/srpar/design_rrdmjls_rig.yaml --out config/srpar/gains_rrdmjls_rig.yaml
+plant: srpar_rig
+platform: platform.yaml
+patient: patients/table1_subject.yaml
+
+delay:
+  transport: 1   # samples: the EPOS applies an RPDO's command at the next SYNC
+  # samples: the equivalent delay of the drive's velocity loop. Identified on the rig-like drive
+  # (sim.drive_model: rig) with a 0.5-150 Hz open-loop chirp of the motor velocity command:
+  # w_m/u has |.| within 0.95-1.03 up to 60 Hz and a phase of -11.6 deg at 10 Hz and -45.5 deg at
+  # 40 Hz, i.e. 3.2 ms of delay, of which 1 ms is the transport: 2 samples.
+  drive: 2
+
+parameter_ranges:        # relative half-ranges the gains must hold for
+  spring_stiffness: 0.1  # K_s: spring tolerance and preload
+  load_inertia: 0.5      # J_l: the patient's foot and shoe differ from Table 1's
+  load_damping: 0.5      # C_l
+  drive_gain: 0.1        # the drive's velocity-loop gain (encoder velocity, filter)
+
+# Q = diag(load_rate, force_error, integral, 0 ...), R = command. The rule: the force error and
+# its integral weighted so that the loop crosses over near 10 Hz (q_int / q_F = (2 pi 5 Hz)^2),
+# the command weight fixed at 1; `seactl design rrdmjls --sweep` shows the trade-off.
+weights:
+  load_rate: 0.0
+  force_error: 1.0
+  integral: 1000.0
+  command: 1.0
+
+estimator:
+  force_noise: 0.49        # [N rms] potentiometer: 0.4 N of ADC noise and a ~1 N quantum
+  encoder_noise: 0.00091   # [rad rms] one count of 2000 per revolution / sqrt(12)
+  # [N m rms per sample] how fast tau_h + K_h phi_l may change: 30 N m/s rms, the order of a
+  # resistive-to-passive switch (K_h drops by 180 N m/rad at |phi_l| ~ 0.1 rad within ~0.5 s);
+  # 0.01 doubles the default run's tracking error at the switch, 0.1 doubles the command noise.
+  disturbance_step: 0.03
+  velocity_noise: 1.0      # [rad/s rms] the drive's velocity error against its set-point
+
+mu: 1.0e6
+lambda: 1.0e14
+terminal_p: 1.0e3
+tolerance: 1.0e-12
+max_iterations: 200000
