@@ -19,6 +19,7 @@ seactl_test(seactl_control_tests
           control/mode_detector_test.cpp control/impedance_law_test.cpp
           control/force_controller_test.cpp control/discrete_filter_test.cpp
           control/sea_tuning_rules_test.cpp control/sea_cascade_test.cpp
+          control/rrdmjls_rig_design_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
@@ -27,6 +28,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
+  experiments/rig_design_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp

@@ -1,0 +1,225 @@
+// The rig design of the SRPAR force law: its models against independent derivations, the
+// Kalman filter against the scalar closed form, and the design's sensitivity to its weights
+// (the paper's rows were pinned by Eq. 45; these must not be).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <complex>
+
+#include "seactl/config/patient.h"
+#include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/config/srpar_platform.h"
+#include "seactl/control/mjls_stability.h"
+#include "seactl/control/rrdmjls_rig_force_controller.h"
+#include "seactl/control/steady_state_kalman.h"
+#include "seactl/model/srpar_rig_design_model.h"
+
+namespace seactl {
+namespace {
+
+const std::string kDir = std::string(SEACTL_CONFIG_DIR) + "/srpar/";
+
+struct Fixture {
+  SrparPlatform platform = config::load_srpar_platform(kDir + "platform.yaml");
+  Patient patient =
+      config::load_patient(kDir + "patients/table1_subject.yaml", platform.sample_time).patient;
+};
+
+TEST(SteadyStateKalman, ScalarRandomWalkMatchesTheClosedForm) {
+  // x' = x + w, y = x + v: the prior variance solves P = P + q - P^2/(P + r), i.e.
+  // P^2 - q P - q r = 0, P = (q + sqrt(q^2 + 4 q r)) / 2, and L = P / (P + r).
+  const double q = 0.3, r = 2.0;
+  const SteadyStateKalman k =
+      steady_state_kalman(Eigen::MatrixXd::Ones(1, 1), Eigen::MatrixXd::Ones(1, 1),
+                          Eigen::MatrixXd::Constant(1, 1, q), Eigen::MatrixXd::Constant(1, 1, r));
+  ASSERT_TRUE(k.converged);
+  const double p = 0.5 * (q + std::sqrt(q * q + 4.0 * q * r));
+  EXPECT_NEAR(k.p(0, 0), p, 1e-10 * p);
+  EXPECT_NEAR(k.l(0, 0), p / (p + r), 1e-10);
+}
+
+TEST(SteadyStateKalman, SrparFilterSolvesItsRiccatiEquationAndIsStable) {
+  Fixture f;
+  for (OperationMode m : kAllOperationModes) {
+    const SrparRigEstimatorModel e = srpar_rig_estimator_model(f.platform, f.patient.mode(m));
+    Eigen::Matrix4d w = Eigen::Matrix4d::Zero();
+    w(3, 3) = 0.03 * 0.03;
+    w += e.b * e.b.transpose();
+    const Eigen::Matrix2d v = Eigen::Vector2d(0.49 * 0.49, 0.00091 * 0.00091).asDiagonal();
+    const SteadyStateKalman k = steady_state_kalman(e.a, e.c, w, v);
+    ASSERT_TRUE(k.converged) << mode_name(m);
+    const Eigen::MatrixXd& p = k.p;
+    const Eigen::MatrixXd s = e.c * p * e.c.transpose() + v;
+    const Eigen::MatrixXd residual =
+        e.a * p * e.a.transpose() + w -
+        e.a * p * e.c.transpose() * s.inverse() * e.c * p * e.a.transpose() - p;
+    EXPECT_LT(residual.norm(), 1e-9 * p.norm()) << mode_name(m);
+    const Eigen::Matrix4d err = (Eigen::Matrix4d::Identity() - k.l * e.c) * e.a;
+    EXPECT_LT(err.eigenvalues().cwiseAbs().maxCoeff(), 1.0) << mode_name(m);
+  }
+}
+
+TEST(SrparRigModel, LoadPolesAreTheContinuousOnesSampled) {
+  // The regulator model's load block [s_l, F_s] with d = 0 has the characteristic polynomial
+  // J_l s^2 + C_l s + K_s J^2 (the load on the spring, its own stiffness lumped into d); ZOH
+  // maps its roots to e^{s T_s}.
+  Fixture f;
+  for (OperationMode m : kAllOperationModes) {
+    const AnkleImpedance& ankle = f.patient.mode(m);
+    const SrparRigRegulatorModel reg = srpar_rig_regulator_model(f.platform, ankle, {0});
+    const double jl = f.platform.platform_inertia + ankle.inertia;
+    const double cl = f.platform.platform_damping + ankle.damping;
+    const double k = f.platform.spring_stiffness * f.platform.jacobian * f.platform.jacobian;
+    const std::complex<double> disc = std::sqrt(std::complex<double>(cl * cl - 4.0 * jl * k));
+    const double ts = f.platform.sample_time;
+    std::array<std::complex<double>, 2> expected = {std::exp((-cl + disc) / (2.0 * jl) * ts),
+                                                    std::exp((-cl - disc) / (2.0 * jl) * ts)};
+    const Eigen::VectorXcd got = reg.f.topLeftCorner(2, 2).eigenvalues();
+    for (const auto& z : expected) {
+      const double best = std::min(std::abs(got(0) - z), std::abs(got(1) - z));
+      EXPECT_LT(best, 1e-12) << mode_name(m);
+    }
+  }
+}
+
+TEST(SrparRigModel, SteadyMotorVelocityDrivesTheLoadThroughItsDamping) {
+  // A constant motor velocity w with the patient's stiffness lumped away: the load moves at
+  // w_l = w / (rho N_p J) and the spring carries its damping force, F_s = C_l w_l / J.
+  Fixture f;
+  const AnkleImpedance& ankle = f.patient.mode(OperationMode::kResistive);
+  const SrparRigRegulatorModel reg = srpar_rig_regulator_model(f.platform, ankle, {2});
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(reg.f.rows());
+  const double w = 3.0;
+  for (int k = 0; k < 20000; ++k) x = reg.f * x + reg.b * w;
+  const double cl = f.platform.platform_damping + ankle.damping;
+  const double expected =
+      cl * w / (f.platform.motor_to_nut() * f.platform.jacobian * f.platform.jacobian);
+  EXPECT_NEAR(x(1), expected, 1e-9 * expected);
+  // s_l = -K_s J w_l = -a w: the load's motion cancels the motor's, dF_s = s_l + a w = 0.
+  const double a = f.platform.spring_stiffness / f.platform.motor_to_nut();
+  EXPECT_NEAR(x(0), -a * w, 1e-9 * a * w);
+}
+
+TEST(SrparRigModel, DelayedCommandReachesTheForceExactlyDSamplesLater) {
+  Fixture f;
+  const AnkleImpedance& ankle = f.patient.mode(OperationMode::kPassive);
+  for (int d : {1, 3}) {
+    const SrparRigRegulatorModel reg = srpar_rig_regulator_model(f.platform, ankle, {d});
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(reg.f.rows());
+    x = reg.f * x + reg.b * 1.0;  // one pulse, then nothing
+    for (int k = 1; k < d; ++k) {
+      x = reg.f * x;
+      EXPECT_EQ(x(1), 0.0) << "D " << d << " k " << k;
+    }
+    x = reg.f * x;
+    EXPECT_GT(x(1), 0.0) << "D " << d;
+  }
+}
+
+TEST(SrparRigModel, UncertaintyOfALinearParameterIsExact) {
+  // B is linear in the drive gain, so H E_B of its block is exactly B(1 + r) - B.
+  Fixture f;
+  const AnkleImpedance& ankle = f.patient.mode(OperationMode::kResistive);
+  SrparRigParameterRanges r;
+  r.drive_gain = 0.2;
+  const SrparRigUncertainty u = srpar_rig_uncertainty(f.platform, ankle, {3}, r);
+  SrparRigParameterScale hi;
+  hi.drive_gain = 1.2;
+  const SrparRigRegulatorModel nominal = srpar_rig_regulator_model(f.platform, ankle, {3});
+  const SrparRigRegulatorModel up = srpar_rig_regulator_model(f.platform, ankle, {3}, hi);
+  const Eigen::MatrixXd db = u.h * u.e_b;
+  const Eigen::MatrixXd df = u.h * u.e_f;
+  EXPECT_LT((db - (up.b - nominal.b)).norm(), 1e-12);
+  EXPECT_LT((df - (up.f_closed - nominal.f_closed)).norm(), 1e-12);
+}
+
+TEST(RrDmjlsRigDesign, ShippedDesignIsMeanSquareStableWithOneMoreSampleOfDelay) {
+  const config::RrDmjlsDesign d = config::load_rrdmjls_design(kDir + "design_rrdmjls_rig.yaml");
+  ASSERT_EQ(d.plant, config::RrDmjlsDesign::Plant::kSrparRig);
+  const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
+  ASSERT_TRUE(sol.converged);
+  const MjlsStabilityReport st = closed_loop_mean_square_stability(d.problem, sol.k);
+  EXPECT_LT(st.reduced_radius, 1.0);
+  // The same rows on the model with D + 1 (two samples of CANopen delay instead of one).
+  Fixture f;
+  std::vector<Eigen::MatrixXd> fs, bs, ks;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const SrparRigRegulatorModel m =
+        srpar_rig_regulator_model(f.platform, f.patient.modes[i], {d.rig.delay() + 1});
+    fs.push_back(m.f);
+    bs.push_back(m.b);
+    Eigen::MatrixXd row = Eigen::MatrixXd::Zero(1, m.f.cols());
+    row.leftCols(sol.k[i].cols()) = sol.k[i] + d.rig.u_s[i];
+    ks.push_back(row);
+  }
+  const double delayed =
+      closed_loop_mean_square_stability(fs, bs, ks, d.problem.transition).reduced_radius;
+  EXPECT_LT(delayed, 1.0);
+  std::printf("[ measured ] MS radius %.6f as designed (D = %d), %.6f with D = %d\n",
+              st.reduced_radius, d.rig.delay(), delayed, d.rig.delay() + 1);
+}
+
+TEST(RrDmjlsRigDesign, TheWeightsShapeTheGains) {
+  // Eq. 45 pinned the paper's rows to -E_F / E_B whatever Q and R were. With rows from the
+  // parameter ranges, a tenfold integral weight must change the integral gain markedly and in
+  // the right direction.
+  config::RrDmjlsDesign d = config::load_rrdmjls_design(kDir + "design_rrdmjls_rig.yaml");
+  const RrDmjlsSolution base = solve_rrdmjls(d.problem);
+  for (RrDmjlsMode& m : d.problem.modes) m.q(2, 2) *= 10.0;
+  const RrDmjlsSolution hot = solve_rrdmjls(d.problem);
+  ASSERT_TRUE(base.converged && hot.converged);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GT(hot.k[i](0, 2), 1.5 * base.k[i](0, 2)) << d.mode_names[i];
+  }
+}
+
+RrDmjlsRigRows test_rows() {
+  RrDmjlsRigRows rows;
+  rows.delay = 1;
+  rows.velocity_source_gain = 63.66;
+  for (auto& m : rows.modes) {
+    m.k = {0.0, -1.0, 10.0, -0.05};
+    m.a.setIdentity();
+    m.c << 0, 1, 0, 0, 0, 0, 1, 0;
+    m.l.setZero();  // the estimate stays at its start: the law sees what the test says
+  }
+  rows.modes[2].k = {0.0, -2.0, 20.0, -0.1};
+  return rows;
+}
+
+TEST(RrDmjlsRigForceController, ModeChangeIsBumpless) {
+  RrDmjlsRigForceController c({test_rows(), 0.001, 500.0, 25.0, 0.9});
+  const SrparRigMeasurement y{10.0, 0.0, 0.0};
+  double u = 0.0;
+  for (int k = 0; k < 200; ++k) u = c.step(20.0, 0.0, y, OperationMode::kResistive);
+  const double after = c.step(20.0, 0.0, y, OperationMode::kPassive);
+  // Without the transfer the passive row's doubled gains would jump the command by ~|u|.
+  EXPECT_NEAR(after, u, 0.05 * std::abs(u) + 0.05);
+  EXPECT_EQ(c.active_mode(), OperationMode::kPassive);
+}
+
+TEST(RrDmjlsRigForceController, IntegralHoldsWhileTheDriveIsAtItsCurrentLimit) {
+  RrDmjlsRigForceController c({test_rows(), 0.001, 500.0, 25.0, 0.9});
+  const SrparRigMeasurement free{10.0, 0.0, 5.0}, limited{10.0, 0.0, 24.0};
+  c.step(20.0, 0.0, free, OperationMode::kResistive);
+  const double x0 = c.integral_state();
+  c.step(20.0, 0.0, limited, OperationMode::kResistive);  // 24 A >= 0.9 * 25 A
+  EXPECT_TRUE(c.integral_held());
+  EXPECT_EQ(c.integral_state(), x0);
+  c.step(20.0, 0.0, free, OperationMode::kResistive);
+  EXPECT_FALSE(c.integral_held());
+  EXPECT_GT(c.integral_state(), x0);  // F_d > F_s integrates up again
+}
+
+TEST(RrDmjlsRigForceController, ReferenceRateFeedsForwardThroughTheVelocitySourceGain) {
+  RrDmjlsRigForceController c({test_rows(), 0.001, 500.0, 25.0, 0.9});
+  const SrparRigMeasurement y{0.0, 0.0, 0.0};
+  const double u0 = c.step(0.0, 0.0, y, OperationMode::kFixed);
+  c.reset();
+  const double u1 = c.step(0.0, 636.6, y, OperationMode::kFixed);
+  EXPECT_NEAR(u1 - u0, 10.0, 1e-9);  // dF_d/dt / a = 636.6 / 63.66
+}
+
+}  // namespace
+}  // namespace seactl
