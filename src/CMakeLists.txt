@@ -17,6 +17,7 @@ add_library(seactl_core
   control/mjls_stability.cpp
   control/rrdmjls_force_controller.cpp
   control/rrdmjls_rig_force_controller.cpp
+  control/rrdmjls_rig_loop_analysis.cpp
   control/mode_detector.cpp
   control/impedance_law.cpp
   control/discrete_filter.cpp

@@ -72,6 +72,16 @@ seactl_cli_test(cli.check_config_error_json 2 "\"ok\":false,\"error\":\"config\"
   check-config --config ${CFG}/srpar/patients/table1_subject.yaml --json)
 seactl_cli_test(cli.design_rrdmjls 0 "\"ok\":true,\"converged\":true" json
   design rrdmjls --config ${CFG}/srpar/design_rrdmjls.yaml --json)
+seactl_cli_test(cli.design_rrdmjls_rig 0 "\"ok\":true,\"converged\":true.*\"predicted\":\\{\"fixed\"" json
+  design rrdmjls --config ${CFG}/srpar/design_rrdmjls_rig.yaml --json)
+seactl_cli_test(cli.design_rrdmjls_rig_sweep 0 "\"sweep\":\\[\\{\"scale\":0.01,\"mode\":\"fixed\",\"converged\":true" json
+  design rrdmjls --config ${CFG}/srpar/design_rrdmjls_rig.yaml --sweep --json)
+seactl_cli_test(cli.design_rrdmjls_sweep_needs_the_rig_design 2 "--sweep needs a design with plant: srpar_rig" text
+  design rrdmjls --config ${CFG}/srpar/design_rrdmjls.yaml --sweep)
+# The shipped rig table is what its design writes today (a design change without a new table
+# would otherwise be caught only by the hash check at load).
+add_test(NAME design.shipped_rig_table_is_current
+  COMMAND bash -c "out=$(mktemp) && $<TARGET_FILE:seactl> design rrdmjls --config ${CFG}/srpar/design_rrdmjls_rig.yaml --out $out >/dev/null && cmp $out ${CFG}/srpar/gains_rrdmjls_rig.yaml; rc=$?; rm -f $out; exit $rc")
 seactl_cli_test(cli.design_hinf_c2d 0 "\"ok\":true" json
   design hinf --c2d --config ${CFG}/srpar/hinf_paper.yaml --json)
 seactl_cli_test(cli.design_to_a_full_disk_exits_2 2 "cannot write /dev/full" text

@@ -24,6 +24,7 @@ struct Args {
   bool force = false;
   bool c2d = false;
   bool frozen = false;  ///< experiment trapezoid: gains frozen at the no-payload value
+  bool sweep = false;   ///< design rrdmjls: the weight trade-off instead of one design
   std::vector<std::pair<std::string, std::string>> options;  ///< --controller rrdmjls, ...
 
   const std::string* option(const std::string& key) const {

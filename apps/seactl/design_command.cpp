@@ -1,4 +1,6 @@
 // seactl design rrdmjls: the offline gain-table design (Eqs. 41-46).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "commands.h"
@@ -9,6 +11,7 @@
 #include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/config/srpar_platform.h"
 #include "seactl/control/mjls_stability.h"
+#include "seactl/control/rrdmjls_rig_loop_analysis.h"
 #include "seactl/control/steady_state_kalman.h"
 #include "seactl/model/srpar_rig_design_model.h"
 
@@ -37,6 +40,149 @@ double rig_delay_margin_radius(const config::RrDmjlsDesign& d, const RrDmjlsSolu
   return closed_loop_mean_square_stability(f, b, k, d.problem.transition).reduced_radius;
 }
 
+std::vector<Eigen::MatrixXd> rig_kalman_gains(const config::RrDmjlsDesign& d, bool& converged) {
+  std::vector<Eigen::MatrixXd> out;
+  converged = true;
+  for (const SrparRigEstimatorModel& e : d.rig.estimator) {
+    const Eigen::Matrix4d w =
+        d.rig.process_noise + e.b * e.b.transpose() * d.rig.process_noise_velocity;
+    const SteadyStateKalman kf = steady_state_kalman(e.a, e.c, w, d.rig.measurement_noise);
+    converged = converged && kf.converged;
+    out.push_back(kf.l);
+  }
+  return out;
+}
+
+/// The rows as the runtime will hold them (the table's content, before it is written).
+RrDmjlsRigRows rig_rows(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol,
+                        const std::vector<Eigen::MatrixXd>& kalman) {
+  RrDmjlsRigRows rows;
+  rows.delay = d.rig.delay();
+  rows.velocity_source_gain = d.rig.velocity_source_gain;
+  for (std::size_t i = 0; i < d.rig.estimator.size(); ++i) {
+    RrDmjlsRigRows::Mode& m = rows.modes[i];
+    const Eigen::RowVectorXd k = sol.k[i].row(0) + d.rig.u_s[i];
+    for (Eigen::Index j = 0; j < k.size(); ++j) m.k[static_cast<std::size_t>(j)] = k(j);
+    m.a = d.rig.estimator[i].a;
+    m.b = d.rig.estimator[i].b;
+    m.c = d.rig.estimator[i].c;
+    m.l = kalman[i];
+  }
+  return rows;
+}
+
+/// The -3 dB bandwidth as text: "> 250" when the gain never falls below -3 dB on the grid.
+std::string band(const RigLoopPrediction& p) {
+  if (p.bandwidth_hz == 0.0) return "> 250";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", p.bandwidth_hz);
+  return buf;
+}
+
+struct ModePrediction {
+  RigLoopPrediction nominal, delayed;
+};
+
+std::vector<ModePrediction> predict_modes(const config::RrDmjlsDesign& d,
+                                          const RrDmjlsRigRows& rows) {
+  const SrparPlatform plat = config::load_srpar_platform(d.platform_file);
+  const Patient patient = config::load_patient(d.patient_file, plat.sample_time).patient;
+  std::vector<ModePrediction> out;
+  for (OperationMode mode : kAllOperationModes) {
+    const AnkleImpedance& ankle = patient.mode(mode);
+    out.push_back(
+        {predict_rig_loop(plat, ankle, rows, mode, d.rig.measurement_noise, rows.delay),
+         predict_rig_loop(plat, ankle, rows, mode, d.rig.measurement_noise, rows.delay + 1)});
+  }
+  return out;
+}
+
+void print_predictions(const config::RrDmjlsDesign& d, const std::vector<ModePrediction>& pr) {
+  std::printf(
+      "  predicted small-signal loop (plant with the patient's stiffness, a pure delay of %d "
+      "samples; measurement noise %.3g N and %.3g rad rms):\n",
+      d.rig.delay(), std::sqrt(d.rig.measurement_noise(0, 0)),
+      std::sqrt(d.rig.measurement_noise(1, 1)));
+  for (std::size_t i = 0; i < pr.size(); ++i) {
+    std::printf(
+        "    %-9s 10 %% tracking error at %5.1f Hz, -3 dB at %s Hz, peak %+5.2f dB, command "
+        "change %.3f rad/s rms, radius "
+        "%.4f (%.4f with one more sample)\n",
+        d.mode_names[i].c_str(), pr[i].nominal.accurate_to_hz, band(pr[i].nominal).c_str(),
+        20.0 * std::log10(pr[i].nominal.peak_gain), pr[i].nominal.command_change_rms,
+        pr[i].nominal.spectral_radius, pr[i].delayed.spectral_radius);
+  }
+}
+
+/// --sweep: the force-error and integral weights scaled together (their ratio, the PI zero, kept)
+/// against the command weight: the trade-off between tracking bandwidth and command noise.
+int design_rrdmjls_sweep(const config::RrDmjlsDesign& base, bool json) {
+  bool kf_ok = true;
+  const std::vector<Eigen::MatrixXd> kalman = rig_kalman_gains(base, kf_ok);
+  JsonWriter j;
+  if (json) {
+    j.begin().key("sweep").array();
+  } else {
+    std::printf(
+        "RR-DMJLS rig design sweep of %s: Q = s diag(q_s, q_F, q_int), R fixed\n"
+        "  %8s %-9s %9s %9s %9s %12s %9s %9s\n",
+        base.file.c_str(), "s", "mode", "10% err Hz", "-3 dB Hz", "peak dB", "du rms rad/s",
+        "radius", "radius+1");
+  }
+  for (double scale : {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0}) {
+    config::RrDmjlsDesign d = base;
+    // The recursion of the stiffest weights converges slowly or not at all: bounded here, and
+    // reported as not converged rather than waited for.
+    d.problem.max_iterations = std::min(d.problem.max_iterations, 5000);
+    for (RrDmjlsMode& m : d.problem.modes) {
+      m.q(1, 1) *= scale;
+      m.q(2, 2) *= scale;
+    }
+    const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
+    const std::vector<ModePrediction> pr = predict_modes(d, rig_rows(d, sol, kalman));
+    for (std::size_t i = 0; i < pr.size(); ++i) {
+      const RigLoopPrediction& n = pr[i].nominal;
+      if (json) {
+        j.object()
+            .key("scale")
+            .value(scale)
+            .key("mode")
+            .value(d.mode_names[i])
+            .key("converged")
+            .value(sol.converged)
+            .key("bandwidth_hz")
+            .value(n.bandwidth_hz)
+            .key("accurate_to_hz")
+            .value(n.accurate_to_hz)
+            .key("peak_gain")
+            .value(n.peak_gain)
+            .key("command_change_rms")
+            .value(n.command_change_rms)
+            .key("spectral_radius")
+            .value(n.spectral_radius)
+            .key("spectral_radius_one_more_delay")
+            .value(pr[i].delayed.spectral_radius)
+            .end_object();
+      } else {
+        if (!(n.spectral_radius < 1.0)) {
+          std::printf("  %8.3g %-9s   unstable (radius %.4f)%s\n", scale, d.mode_names[i].c_str(),
+                      n.spectral_radius, sol.converged ? "" : "  (not converged)");
+          continue;
+        }
+        std::printf("  %8.3g %-9s %9.1f %9s %9.2f %12.3f %9.4f %9.4f%s\n", scale,
+                    d.mode_names[i].c_str(), n.accurate_to_hz, band(n).c_str(),
+                    20.0 * std::log10(n.peak_gain), n.command_change_rms, n.spectral_radius,
+                    pr[i].delayed.spectral_radius, sol.converged ? "" : "  (not converged)");
+      }
+    }
+  }
+  if (json) {
+    j.end_array().end();
+    std::printf("%s\n", j.str().c_str());
+  }
+  return kf_ok ? kExitOk : kExitBadInput;
+}
+
 }  // namespace
 
 int design_rrdmjls(const Args& args) {
@@ -51,22 +197,21 @@ int design_rrdmjls(const Args& args) {
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
+  const bool rig = design.plant == config::RrDmjlsDesign::Plant::kSrparRig;
+  if (args.sweep) {
+    if (!rig) return bad_input("--sweep needs a design with plant: srpar_rig");
+    return design_rrdmjls_sweep(design, args.json);
+  }
   const RrDmjlsSolution sol = solve_rrdmjls(design.problem);
   const MjlsStabilityReport st = closed_loop_mean_square_stability(design.problem, sol.k);
-  const bool rig = design.plant == config::RrDmjlsDesign::Plant::kSrparRig;
   std::vector<Eigen::MatrixXd> kalman;
+  std::vector<ModePrediction> predictions;
   double delayed_radius = 0.0;
   bool filters_converged = true;
   if (rig) {
-    const config::RrDmjlsDesign::Rig& rd = design.rig;
-    for (const SrparRigEstimatorModel& e : rd.estimator) {
-      const Eigen::Matrix4d w =
-          rd.process_noise + e.b * e.b.transpose() * rd.process_noise_velocity;
-      const SteadyStateKalman kf = steady_state_kalman(e.a, e.c, w, rd.measurement_noise);
-      filters_converged = filters_converged && kf.converged;
-      kalman.push_back(kf.l);
-    }
+    kalman = rig_kalman_gains(design, filters_converged);
     delayed_radius = rig_delay_margin_radius(design, sol);
+    predictions = predict_modes(design, rig_rows(design, sol, kalman));
   }
   const bool stable = st.reduced_radius < 1.0 && (!rig || delayed_radius < 1.0);
 
@@ -89,7 +234,29 @@ int design_rrdmjls(const Args& args) {
     j.key("mean_square_spectral_radius_reduced").value(st.reduced_radius);
     j.key("mean_square_spectral_radius_full").value(st.full_radius);
     j.key("removed_states").value(static_cast<long long>(st.removed_states));
-    if (rig) j.key("mean_square_spectral_radius_one_more_delay").value(delayed_radius);
+    if (rig) {
+      j.key("mean_square_spectral_radius_one_more_delay").value(delayed_radius);
+      j.key("predicted").object();
+      for (std::size_t i = 0; i < predictions.size(); ++i) {
+        const RigLoopPrediction& n = predictions[i].nominal;
+        j.key(design.mode_names[i])
+            .object()
+            .key("bandwidth_hz")
+            .value(n.bandwidth_hz)
+            .key("accurate_to_hz")
+            .value(n.accurate_to_hz)
+            .key("peak_gain")
+            .value(n.peak_gain)
+            .key("command_change_rms")
+            .value(n.command_change_rms)
+            .key("spectral_radius")
+            .value(n.spectral_radius)
+            .key("spectral_radius_one_more_delay")
+            .value(predictions[i].delayed.spectral_radius)
+            .end_object();
+      }
+      j.end_object();
+    }
     j.key("inputs_hash").value(config::hash_string(design.inputs_hash));
     j.end();
     std::printf("%s\n", j.str().c_str());
@@ -110,6 +277,7 @@ int design_rrdmjls(const Args& args) {
     if (rig) {
       std::printf("  with one more sample of delay (%d): mean-square spectral radius %.6f\n",
                   design.rig.delay() + 1, delayed_radius);
+      print_predictions(design, predictions);
     }
   }
   if (!sol.converged) {

@@ -20,7 +20,7 @@ usage:
       SIGHUP, SIGQUIT, SIGUSR1/2 and SIGALRM end the run in a safe stop
   seactl check-config --config RUN.yaml [--json]
       load and validate RUN.yaml and every file it names, then exit
-  seactl design rrdmjls --config DESIGN.yaml [--out GAINS.yaml] [--json] [--force]
+  seactl design rrdmjls --config DESIGN.yaml [--out GAINS.yaml] [--json] [--force] [--sweep]
       RR-DMJLS gain tables by the backward recursion of Eq. 43; refuses to write a table whose
       closed loop is not mean-square stable unless --force
   seactl design hinf --c2d --config CONTINUOUS.yaml [--out FILTER.yaml] [--sample-time 0.001]
@@ -100,6 +100,8 @@ int main_impl(int argc, char** argv) {
       args.c2d = true;
     } else if (a == "--frozen") {
       args.frozen = true;
+    } else if (a == "--sweep") {
+      args.sweep = true;
     } else if (a == "--config") {
       if (!value(args.config)) return usage_error("--config needs a file");
     } else if (a == "--out") {

@@ -22,9 +22,17 @@ parameter_ranges:        # relative half-ranges the gains must hold for
   load_damping: 0.5      # C_l
   drive_gain: 0.1        # the drive's velocity-loop gain (encoder velocity, filter)
 
-# Q = diag(load_rate, force_error, integral, 0 ...), R = command. The rule: the force error and
-# its integral weighted so that the loop crosses over near 10 Hz (q_int / q_F = (2 pi 5 Hz)^2),
-# the command weight fixed at 1; `seactl design rrdmjls --sweep` shows the trade-off.
+# Q = diag(load_rate, force_error, integral, 0 ...), R = command. The rule, against the
+# specification (force bandwidth >= 10 Hz, a command that does not buzz): q_int / q_F = 1000 s^-2
+# puts the integral's zero near 5 Hz, below the crossover; then the largest common scale of
+# q_F and q_int whose predicted closed loop (`seactl design rrdmjls --sweep`: the plant with the
+# patient's stiffness, the 3-sample delay, this Kalman filter and the sensor noise) keeps the
+# resonant peak of F_s/F_d below +2.5 dB and the command's sample-to-sample change below
+# 1 rad/s rms in every mode. The sweep gives +2.20 dB / 0.89 rad/s at scale 1 and
+# +2.90 dB / 1.02 rad/s at scale 3: scale 1. The -3 dB bandwidth is beyond 40 Hz either way
+# (the velocity-source feedforward); the feedback sets the accuracy below it (10 % tracking
+# error at 6.2 / 4.7 / 1.5 Hz in fixed / resistive / passive, the passive dip being the ankle's
+# own antiresonance near 5 Hz).
 weights:
   load_rate: 0.0
   force_error: 1.0

@@ -6,13 +6,19 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <numbers>
+#include <random>
 
 #include "seactl/config/patient.h"
 #include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/config/srpar_platform.h"
 #include "seactl/control/mjls_stability.h"
 #include "seactl/control/rrdmjls_rig_force_controller.h"
+#include "seactl/control/rrdmjls_rig_loop_analysis.h"
 #include "seactl/control/steady_state_kalman.h"
+#include "seactl/model/linear_discretization.h"
 #include "seactl/model/srpar_rig_design_model.h"
 
 namespace seactl {
@@ -219,6 +225,104 @@ TEST(RrDmjlsRigForceController, ReferenceRateFeedsForwardThroughTheVelocitySourc
   c.reset();
   const double u1 = c.step(0.0, 636.6, y, OperationMode::kFixed);
   EXPECT_NEAR(u1 - u0, 10.0, 1e-9);  // dF_d/dt / a = 636.6 / 63.66
+}
+
+}  // namespace
+}  // namespace seactl
+
+namespace seactl {
+namespace {
+
+/// The shipped table's rows as the runtime loads them.
+RrDmjlsRigRows shipped_rows() {
+  const config::RrDmjlsDesign d = config::load_rrdmjls_design(kDir + "design_rrdmjls_rig.yaml");
+  return config::load_rrdmjls_gain_table(kDir + "gains_rrdmjls_rig.yaml",
+                                         config::hash_string(d.inputs_hash))
+      .rig;
+}
+
+/// The runtime force law on the linear plant of the analysis, simulated sample by sample.
+struct LinearLoop {
+  Eigen::Matrix3d ad;
+  Eigen::Vector3d bd;
+  double rn, ks, jac;
+  int delay;
+  LinearLoop(const SrparPlatform& p, const AnkleImpedance& ankle, int d)
+      : rn(p.motor_to_nut()), ks(p.spring_stiffness), jac(p.jacobian), delay(d) {
+    const double jl = p.platform_inertia + ankle.inertia;
+    const double cl = p.platform_damping + ankle.damping;
+    Eigen::Matrix3d ac;
+    ac << -cl / jl, -ks * jac * jac / jl, ks * jac * ankle.stiffness / jl, 1, 0, 0,
+        -1.0 / (ks * jac), 0, 0;
+    const DiscreteLinearSystem z =
+        zoh_discretize(ac, Eigen::Vector3d(0, ks / rn, 0), p.sample_time);
+    ad = z.ad;
+    bd = z.bd;
+  }
+};
+
+TEST(RigLoopAnalysis, PredictsWhatTheRuntimeLawDoesOnTheSamePlant) {
+  Fixture f;
+  const RrDmjlsRigRows rows = shipped_rows();
+  const OperationMode mode = OperationMode::kPassive;
+  const LinearLoop plant(f.platform, f.patient.mode(mode), rows.delay);
+  const double sf = 0.5, sp = 0.001;
+  const Eigen::Matrix2d v = Eigen::Vector2d(sf * sf, sp * sp).asDiagonal();
+  const RigLoopPrediction pr =
+      predict_rig_loop(f.platform, f.patient.mode(mode), rows, mode, v, rows.delay, 5.0);
+  ASSERT_LT(pr.spectral_radius, 1.0);
+  // Noise: 200,000 samples of Gaussian measurement noise, F_d = 0.
+  RrDmjlsRigForceController c({rows, f.platform.sample_time, 1e9, 1e9, 0.9});
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> nf(0.0, sf), np(0.0, sp);
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  std::vector<double> hist(static_cast<std::size_t>(plant.delay) + 1, 0.0);
+  double sum = 0.0, prev = 0.0;
+  const int n = 200000, skip = 2000;
+  for (int k = 0; k < n + skip; ++k) {
+    const double phim = plant.rn * (x(1) / plant.ks + plant.jac * x(2));
+    const double u = c.step(0.0, 0.0, {x(1) + nf(rng), phim + np(rng), 0.0}, mode);
+    for (std::size_t j = hist.size() - 1; j > 0; --j) hist[j] = hist[j - 1];
+    hist[0] = u;
+    x = plant.ad * x + plant.bd * hist[static_cast<std::size_t>(plant.delay)];
+    if (k >= skip) sum += (u - prev) * (u - prev);
+    prev = u;
+  }
+  const double sim_rms = std::sqrt(sum / n);
+  std::printf("[ measured ] command change rms: predicted %.4f, simulated %.4f rad/s\n",
+              pr.command_change_rms, sim_rms);
+  // 200,000 samples of a correlated process: a few per cent of sampling error at most.
+  EXPECT_NEAR(sim_rms, pr.command_change_rms, 0.03 * pr.command_change_rms);
+  // Gain: a 5 Hz, 10 N sine, no noise, measured after the transient.
+  c.reset();
+  x.setZero();
+  std::fill(hist.begin(), hist.end(), 0.0);
+  const double fr = 5.0, ts = f.platform.sample_time;
+  std::complex<double> num = 0.0, den = 0.0;
+  double r_prev = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * ts;
+    const double r = 10.0 * std::sin(2.0 * std::numbers::pi * fr * t);
+    const double phim = plant.rn * (x(1) / plant.ks + plant.jac * x(2));
+    const double u = c.step(r, k ? (r - r_prev) / ts : 0.0, {x(1), phim, 0.0}, mode);
+    r_prev = r;
+    if (k >= 2000) {
+      const std::complex<double> e = std::polar(1.0, -2.0 * std::numbers::pi * fr * t);
+      num += x(1) * e;
+      den += r * e;
+    }
+    for (std::size_t j = hist.size() - 1; j > 0; --j) hist[j] = hist[j - 1];
+    hist[0] = u;
+    x = plant.ad * x + plant.bd * hist[static_cast<std::size_t>(plant.delay)];
+  }
+  const std::complex<double> sim_gain = num / den;
+  std::printf(
+      "[ measured ] F_s/F_d at 5 Hz: predicted %.4f at %.2f deg, simulated %.4f at %.2f deg\n",
+      std::abs(pr.probe_gain), std::arg(pr.probe_gain) * 180.0 / std::numbers::pi,
+      std::abs(sim_gain), std::arg(sim_gain) * 180.0 / std::numbers::pi);
+  // 2 s of steady sine after a 2 s transient of a loop with a radius well inside 1: the
+  // demodulated gain is the linear one to well under 1 %.
+  EXPECT_LT(std::abs(sim_gain - pr.probe_gain), 0.01 * std::abs(pr.probe_gain));
 }
 
 }  // namespace
