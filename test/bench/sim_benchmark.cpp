@@ -14,11 +14,13 @@ namespace {
 
 using namespace seactl;
 
-void BM_SrparSimulatedMillisecond(benchmark::State& state) {
+void srpar_millisecond(benchmark::State& state, config::SimDriveModel drive) {
   const config::RunConfig rc =
       config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_open_loop.yaml");
   config::SimOptions o = rc.sim;
   o.substeps = static_cast<int>(state.range(0));
+  o.drive_model = drive;
+  o.command_delay = drive == config::SimDriveModel::kRig ? 1 : 0;
   hal::sim::SrparSimBackend hw(*rc.srpar, o);
   hw.configure_all();
   hw.activate_all();
@@ -38,7 +40,16 @@ void BM_SrparSimulatedMillisecond(benchmark::State& state) {
   state.counters["x_real_time"] = benchmark::Counter(1e-3 * static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate);
 }
+void BM_SrparSimulatedMillisecond(benchmark::State& state) {
+  srpar_millisecond(state, config::SimDriveModel::kPaper);
+}
 BENCHMARK(BM_SrparSimulatedMillisecond)->Arg(10)->Arg(50);
+
+// The default run's drive: the EPOS's current loop at 10 kHz and velocity loop at 1 kHz.
+void BM_SrparRigDriveSimulatedMillisecond(benchmark::State& state) {
+  srpar_millisecond(state, config::SimDriveModel::kRig);
+}
+BENCHMARK(BM_SrparRigDriveSimulatedMillisecond)->Arg(10);
 
 void BM_RotarySimulatedMillisecond(benchmark::State& state) {
   const config::RunConfig rc =
