@@ -60,5 +60,8 @@ add_library(seactl_experiments
   experiments/srpar_trace.cpp
   experiments/srpar_experiments.cpp
   experiments/trapezoid_experiment.cpp
+  experiments/frequency_response.cpp
+  experiments/chirp_experiments.cpp
+  experiments/nyquist_curves.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

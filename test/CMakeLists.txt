@@ -27,6 +27,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
+  experiments/frequency_response_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
@@ -84,6 +85,14 @@ seactl_cli_test(cli.experiment_random_switching 0 "\"jumps\":[1-9][0-9]*,.*\"com
 seactl_cli_test(cli.experiment_json_has_the_run_block 0
   "\"run\":\\{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":\\{.*\"supervisor\":\"stop requested\".*\"ground_truth\":\\{.*\"outcome\":\"completed\"" json
   experiment impedance --controller rrdmjls --bv 5 --json)
+# The closed-loop force chirp (Fig. 9) on the paper preset, one mode, the controller from the
+# file: a bandwidth below the 8 Hz sweep (0.76 Hz passive, README), and the run completes.
+seactl_cli_test(cli.experiment_force_chirp 0
+  "\"controller\":\"rrdmjls\".*\"mode\":\"passive\".*\"bandwidth_hz\":0\\.[0-9]+.*\"completed\":true\\}\\],\"completed\":true" json
+  experiment force_chirp --config ${CFG}/srpar/run_paper.yaml --mode passive --json)
+seactl_cli_test(cli.experiment_impedance_chirp 0
+  "\"stiffness_low_nm_rad\":1[45]\\.[0-9]+.*\"completed\":true" json
+  experiment impedance-chirp --controller hinf --mode resistive --f-end 2 --json)
 # A fault during a run: exit 3 with the reason.
 add_test(NAME cli.fault_exits_3 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/fault_exit_3.sh
   $<TARGET_FILE:seactl> ${CFG})

@@ -9,6 +9,10 @@
 #include <utility>
 #include <vector>
 
+namespace seactl::config {
+struct RunConfig;
+}
+
 namespace seactl::apps {
 
 constexpr int kExitOk = 0;
@@ -24,6 +28,7 @@ struct Args {
   bool force = false;
   bool c2d = false;
   bool frozen = false;  ///< experiment trapezoid: gains frozen at the no-payload value
+  bool log = false;     ///< experiment: write the LCM log even if the run file does not
   std::vector<std::pair<std::string, std::string>> options;  ///< --controller rrdmjls, ...
 
   const std::string* option(const std::string& key) const {
@@ -57,6 +62,10 @@ int design_hinf(const Args& args);
 int design_tune(const Args& args);
 int experiment(const Args& args);
 int experiment_trapezoid(const Args& args);
+/// force-chirp / impedance-chirp on the loaded SRPAR base run (its controller named).
+int experiment_chirp(const Args& args, const std::string& which, config::RunConfig& base,
+                     const std::string& controller);
+int experiment_nyquist(const Args& args);
 int canhub(const Args& args);
 int virtual_epos(const Args& args);
 

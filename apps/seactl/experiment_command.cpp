@@ -1,5 +1,6 @@
 // seactl experiment ...: the paper's closed-loop experiments on the simulated plant, through
 // the same run session as `seactl run`. Parsing and printing only.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -31,35 +32,62 @@ int experiment(const Args& args) {
   if (args.words.size() != 2) {
     return bad_input(
         "'experiment' needs one of: force-steps, markov-switch, random-switching, impedance, "
-        "trapezoid");
+        "force-chirp, impedance-chirp, trapezoid, nyquist");
   }
-  const std::string& which = args.words[1];
+  // force_chirp and force-chirp are the same experiment.
+  std::string which = args.words[1];
+  std::replace(which.begin(), which.end(), '_', '-');
   if (which == "trapezoid") return experiment_trapezoid(args);
+  if (which == "nyquist") return experiment_nyquist(args);
   if (args.frozen) return bad_input("--frozen is an option of 'experiment trapezoid' only");
+  // The controller: --controller (with its default run file), or the one of --config.
   const std::string* ctl = args.option("controller");
-  if (!ctl || (*ctl != "rrdmjls" && *ctl != "hinf")) {
-    return bad_input("'experiment " + which + "' needs --controller rrdmjls or --controller hinf");
+  if (ctl && *ctl != "rrdmjls" && *ctl != "hinf") {
+    return bad_input("--controller: expected rrdmjls or hinf, got '" + *ctl + "'");
   }
-  const ControllerType type = *ctl == "rrdmjls" ? ControllerType::kRrDmjls : ControllerType::kHinf;
+  if (!ctl && args.config.empty()) {
+    return bad_input("'experiment " + which +
+                     "' needs --controller rrdmjls or --controller hinf (or --config RUN.yaml)");
+  }
+  std::optional<ControllerType> type;
+  if (ctl) type = *ctl == "rrdmjls" ? ControllerType::kRrDmjls : ControllerType::kHinf;
   const std::string file = !args.config.empty()
                                ? args.config
-                               : std::string(SEACTL_CONFIG_DIR) + (type == ControllerType::kRrDmjls
+                               : std::string(SEACTL_CONFIG_DIR) + (*type == ControllerType::kRrDmjls
                                                                        ? "/srpar/run_default.yaml"
                                                                        : "/srpar/run_hinf.yaml");
-  JsonWriter j;
-  j.begin().key("experiment").value(which).key("controller").value(*ctl);
+  std::string controller_name = ctl ? *ctl : std::string();
   const auto load = [&](config::RunConfig& rc) -> int {
     try {
       rc = config::load_run_config(file);
     } catch (const config::ConfigError& e) {
       return report_config_error(e, e.file(), e.key_path(), args.json);
     }
-    if (rc.rig != config::RigKind::kSrpar || rc.controller_type() != type) {
-      return bad_input(file + ": expected an SRPAR run file whose controller.type is " + *ctl);
+    const ControllerType t = rc.controller_type();
+    const bool srpar_force_law = t == ControllerType::kRrDmjls || t == ControllerType::kHinf;
+    if (rc.rig != config::RigKind::kSrpar || !srpar_force_law || (type && t != *type)) {
+      return bad_input(file + ": expected an SRPAR run file whose controller.type is " +
+                       (ctl ? *ctl : std::string("rrdmjls or hinf")));
+    }
+    controller_name = t == ControllerType::kRrDmjls ? "rrdmjls" : "hinf";
+    // --log: write the LCM log even if the base run file does not (prepare_experiment names it
+    // build/experiment_<name>.lcmlog).
+    if (args.log) {
+      rc.telemetry.enabled = true;
+      rc.telemetry.url = "file://build/experiment.lcmlog?mode=w";
+      if (rc.telemetry.channel_prefix.empty()) rc.telemetry.channel_prefix = "SEACTL_";
     }
     return kExitOk;
   };
+  if (which == "force-chirp" || which == "impedance-chirp") {
+    config::RunConfig base;
+    if (const int e = load(base)) return e;
+    return experiment_chirp(args, which, base, controller_name);
+  }
+  JsonWriter j;
+  j.begin().key("experiment").value(which);
   config::RunConfig rc;
+  const auto controller_key = [&] { j.key("controller").value(controller_name); };
   const auto finish = [&](const experiments::SrparRun& r) {
     if (args.json) {
       j.key("run").object();
@@ -79,6 +107,7 @@ int experiment(const Args& args) {
     if (!mode)
       return bad_input("'experiment force-steps' needs --mode fixed, resistive or passive");
     if (const int e = load(rc)) return e;
+    controller_key();
     const experiments::ForceStepReport r = experiments::experiment_force_steps(rc, *mode);
     if (args.json) {
       j.key("mode").value(mode_name(*mode)).key("e_qc_percent").value(r.e_qc);
@@ -87,7 +116,7 @@ int experiment(const Args& args) {
       j.key("command_limited_samples").value(static_cast<long long>(r.trace.command_limited));
       j.key("current_limited_samples").value(static_cast<long long>(r.trace.current_limited));
     } else {
-      std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode:\n", ctl->c_str(),
+      std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode:\n", controller_name.c_str(),
                   std::string(mode_name(*mode)).c_str());
       std::printf("  e_qc (Eq. 55)        %8.2f %%\n", r.e_qc);
       std::printf("  rise times 10-90 %%   %8.3f %8.3f %8.3f s\n", r.rise_times[0], r.rise_times[1],
@@ -103,6 +132,7 @@ int experiment(const Args& args) {
   if (which == "markov-switch") {
     if (!expect_options(args, {"controller"})) return kExitBadInput;
     if (const int e = load(rc)) return e;
+    controller_key();
     const experiments::MarkovSwitchReport r = experiments::experiment_markov_switch(rc);
     if (args.json) {
       j.key("e_qc_resistive_percent").value(r.e_qc_resistive);
@@ -114,7 +144,7 @@ int experiment(const Args& args) {
       std::printf(
           "resistive -> passive at 15 s, 50 N 0.2 Hz force reference, %s, detector in "
           "the loop:\n",
-          ctl->c_str());
+          controller_name.c_str());
       std::printf("  e_qc resistive / passive     %6.2f / %6.2f %%\n", r.e_qc_resistive,
                   r.e_qc_passive);
       std::printf("  max |F_d - F_s| 2 s before / after the jump   %6.2f / %6.2f N\n",
@@ -131,6 +161,7 @@ int experiment(const Args& args) {
         integer_option(args, "seed", 1, 0, (std::uint64_t{1} << 62));
     if (!seed) return kExitBadInput;
     if (const int e = load(rc)) return e;
+    controller_key();
     const double ratio = *period / rc.sample_time();
     if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
       return bad_input("--period: expected a whole number of samples (" +
@@ -147,7 +178,7 @@ int experiment(const Args& args) {
     } else {
       std::printf(
           "random switching (Eq. 36 every %.3f s, seed %llu), 50 N 0.2 Hz force sine, %s:\n",
-          *period, static_cast<unsigned long long>(*seed), ctl->c_str());
+          *period, static_cast<unsigned long long>(*seed), controller_name.c_str());
       std::printf(
           "  e_qc %.2f %%, max |F_d - F_s| %.2f N, %llu jumps of the user, %llu of the "
           "detector\n",
@@ -161,6 +192,7 @@ int experiment(const Args& args) {
     const std::optional<double> bv = number_option(args, "bv", 0.0, 0.0, 1000.0, "N m s/rad");
     if (!bv) return kExitBadInput;
     if (const int e = load(rc)) return e;
+    controller_key();
     const experiments::ImpedanceReport r = experiments::experiment_impedance(rc, *bv);
     if (args.json) {
       j.key("kv").value(r.kv).key("bv").value(r.bv);
@@ -174,7 +206,7 @@ int experiment(const Args& args) {
       }
     } else {
       std::printf("impedance K_v = %.1f N m/rad, B_v = %.1f N m s/rad, %s (Eqs. 56-58):\n", r.kv,
-                  r.bv, ctl->c_str());
+                  r.bv, controller_name.c_str());
       for (int p = 0; p < 2; ++p) {
         std::printf("  %-9s K_r %7.2f (e %6.2f %%)  B_r %7.2f (e %6.2f %%)  RMS phi_e %.4f rad\n",
                     p == 0 ? "resistive" : "passive", r.kr[p], r.e_kv[p], r.br[p], r.e_bv[p],

@@ -34,8 +34,18 @@ usage:
   seactl experiment markov-switch --controller rrdmjls|hinf [--json]
   seactl experiment random-switching --controller rrdmjls|hinf [--period 1.0] [--seed 1] [--json]
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]
+  seactl experiment force-chirp [--controller rrdmjls|hinf] [--mode M] [--f-end 8]
+                               [--amplitude 100] [--sweep-time S] [--json]
+  seactl experiment impedance-chirp [--controller rrdmjls|hinf] [--mode M] [--f-end 8]
+                                   [--amplitude 0.2] [--bv 0] [--sweep-time S] [--json]
       the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
-      Eq. 55, rise times, K_r and B_r of Eqs. 56-58); --config overrides the base run file
+      Eq. 55, rise times, K_r and B_r of Eqs. 56-58; the chirps' F_s/F_d or J F_s/phi_e
+      frequency response per mode, peak, -3 dB bandwidth and phase there, Figs. 9 and 12);
+      --config overrides the base run file (and names the controller); --log writes the LCM
+      log (build/experiment_NAME.lcmlog) even if the run file does not
+  seactl experiment nyquist [--velocity-crossover 10] [--box 3] [--points 400] [--json]
+      rotary joint: the Nyquist curves of the inner and outer loops the tuning rules give over
+      their box and for the run file's joint, with Ms (Figs. 6 and 7 of Ghidini et al.)
   seactl experiment trapezoid [--payload PAYLOAD.yaml] [--frozen] [--config RUN.yaml] [--json]
       rotary joint, Sec. 4 of Ghidini et al.: the 0 -> 1.5708 -> 0 rad trapezoid with each disk
       of Table 11 (or the one given), gains scheduled or frozen at the no-payload value
@@ -100,6 +110,8 @@ int main_impl(int argc, char** argv) {
       args.c2d = true;
     } else if (a == "--frozen") {
       args.frozen = true;
+    } else if (a == "--log") {
+      args.log = true;
     } else if (a == "--config") {
       if (!value(args.config)) return usage_error("--config needs a file");
     } else if (a == "--out") {

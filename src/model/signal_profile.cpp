@@ -15,7 +15,9 @@ double SignalProfile::value_at(double t) const {
     case Type::kSine:
       return offset + amplitude * std::sin(2.0 * std::numbers::pi * frequency * t + phase);
     case Type::kChirp: {
-      // Linear chirp: instantaneous frequency f0 + (f1 - f0) t / T, held at f1 after T.
+      // Linear chirp: instantaneous frequency f0 + (f1 - f0) t / T, held at f1 after T (or
+      // ended there).
+      if (end_after_sweep && t > sweep_time) return offset;
       const double tt = t < sweep_time ? t : sweep_time;
       const double k = (f_end - f_start) / sweep_time;
       double ph = 2.0 * std::numbers::pi * (f_start * tt + 0.5 * k * tt * tt);
@@ -37,6 +39,7 @@ double SignalProfile::derivative_at(double t) const {
     case Type::kSine:
       return amplitude * kTwoPi * frequency * std::cos(kTwoPi * frequency * t + phase);
     case Type::kChirp: {
+      if (end_after_sweep && t > sweep_time) return 0.0;
       const double tt = t < sweep_time ? t : sweep_time;
       const double k = (f_end - f_start) / sweep_time;
       double ph = kTwoPi * (f_start * tt + 0.5 * k * tt * tt);

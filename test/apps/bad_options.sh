@@ -49,4 +49,24 @@ check "--bv given twice" experiment impedance --controller rrdmjls --bv 1 --bv 2
 check "'experiment' has no option --speed" experiment impedance --controller rrdmjls --speed 1
 check "'run' has no option --bv" run --config "$config_dir/srpar/run_open_loop.yaml" --bv 5
 check "option '--seed' needs a value" experiment random-switching --controller rrdmjls --seed
+for v in abc 0 0.05 201 nan ""; do
+  check "--f-end: expected a number in [0.1, 200] Hz, got '$v'" \
+    experiment force-chirp --controller rrdmjls --f-end "$v"
+done
+for v in abc 0 -100 1e5; do
+  check "--amplitude: expected a number in [1e-06, 10000] N, got '$v'" \
+    experiment force-chirp --controller rrdmjls --amplitude "$v"
+done
+check "--amplitude: expected a number in [1e-06, 1] rad, got '2'" \
+  experiment impedance-chirp --controller rrdmjls --amplitude 2
+check "--sweep-time: expected a number in [1, 3600] s, got '0.5'" \
+  experiment force-chirp --controller rrdmjls --sweep-time 0.5
+check "--mode: expected fixed, resistive or passive, got 'sleepy'" \
+  experiment force-chirp --controller rrdmjls --mode sleepy
+check "expected an SRPAR run file whose controller.type is rrdmjls or hinf" \
+  experiment force-chirp --config "$config_dir/fourbythree/run_default.yaml"
+for v in 2 11 abc; do
+  check "--velocity-crossover: expected an integer in [3, 10], got '$v'" \
+    experiment nyquist --velocity-crossover "$v"
+done
 exit $fail

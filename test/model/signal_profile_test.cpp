@@ -38,5 +38,22 @@ TEST(SignalProfile, SineStepsAndChirp) {
   EXPECT_GT(std::abs(c.value_at(t0 + 1.0 / 16.0)), 0.99);  // quarter period at 4 Hz later
 }
 
+TEST(SignalProfile, ChirpEndsAfterItsSweepWhenAsked) {
+  SignalProfile c;
+  c.type = SignalProfile::Type::kChirp;
+  c.amplitude = 100.0;
+  c.offset = 1.0;
+  c.f_end = 8.0;
+  c.sweep_time = 4.0;
+  const double held = c.value_at(4.01);  // 8 Hz held: 100 sin(2 pi 8 * 0.01) off the offset
+  EXPECT_NEAR(held, 1.0 + 100.0 * std::sin(2.0 * std::numbers::pi * 8.0 * 0.01), 1e-9);
+  c.end_after_sweep = true;
+  EXPECT_EQ(c.value_at(4.01), 1.0);
+  EXPECT_EQ(c.derivative_at(4.01), 0.0);
+  // Up to the end of the sweep nothing changes.
+  EXPECT_NEAR(c.value_at(3.9), 1.0 + 100.0 * std::sin(std::numbers::pi * 8.0 / 4.0 * 3.9 * 3.9),
+              1e-9);
+}
+
 }  // namespace
 }  // namespace seactl

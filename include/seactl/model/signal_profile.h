@@ -19,6 +19,9 @@ struct SignalProfile {
   double f_start = 0.0;     ///< kChirp [Hz]
   double f_end = 0.0;       ///< kChirp [Hz]
   double sweep_time = 0.0;  ///< kChirp: f goes linearly from f_start to f_end over this [s]
+  /// kChirp: after sweep_time the sweep ends (the value is `offset`) instead of holding f_end.
+  /// A frequency-response record needs the input to stop: see experiments/frequency_response.h.
+  bool end_after_sweep = false;
   std::size_t num_steps = 0;
   std::array<double, kMaxSteps> step_times{};   ///< kSteps: strictly increasing [s]
   std::array<double, kMaxSteps> step_values{};  ///< value from step_times[i] on
