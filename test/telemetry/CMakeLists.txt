@@ -5,6 +5,8 @@
 #   seactl_telemetry_lcm_tests     TelemetryLcm.* (memq:// round trip, file:// log)
 #   telemetry.python_decode        tools/telemetry/decode_log.py on a log written by
 #                                  telemetry.python_decode.write_log (fixture)
+#   telemetry.live_view_file/udpm  tools/telemetry/live_view.py headless, on a growing log and
+#                                  over UDP multicast in a namespace (root)
 #   telemetry.udpm_no_loss         10,000 samples over UDP multicast at 1 kHz inside a private
 #                                  network namespace (needs root; fails, does not skip, without)
 # Run them all: ctest -R '[Tt]elemetry'
@@ -51,3 +53,14 @@ set_tests_properties(telemetry.udpm_no_loss PROPERTIES
 add_test(NAME telemetry.plot_and_csv COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_and_csv.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(telemetry.plot_and_csv PROPERTIES TIMEOUT 120)
+
+# The live view, headless: tailing a log being written, and over UDP multicast in a namespace
+# (root, like telemetry.udpm_no_loss); the last frame must be a real PNG (needs the .venv).
+add_test(NAME telemetry.live_view_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_view.sh file
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(telemetry.live_view_file PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "live_view: PASS")
+add_test(NAME telemetry.live_view_udpm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_view.sh udpm
+  $<TARGET_FILE:seactl_telemetry_udpm_publisher> ${PROJECT_SOURCE_DIR})
+set_tests_properties(telemetry.live_view_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "live_view: PASS")

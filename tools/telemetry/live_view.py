@@ -13,9 +13,11 @@ Two sources:
                             network namespace, run it there (ip netns exec NS live_view.py ...).
   --file LOG                an LCM log being written (file://LOG?mode=w): tailed as it grows.
 The figure redraws at --rate Hz (default 10) from what has arrived. --headless draws with the
-Agg backend into --out instead of a window, one frame per period, and stops after --frames
-frames (or, with --file, at the end of the log once nothing more arrives for --idle s); it
-prints how many frames it drew and their rate, which is how it is tested without a display.
+Agg backend instead of a window, one frame per period, writes the last frame to --out (800 x
+640 pixels) and stops after --frames frames (or, with --file, once nothing more arrived for
+--idle s); it prints how many frames it drew and their rate, which is how it is tested without
+a display. Each line is drawn from at most 2,000 points (a min/max envelope of the window), so
+a redraw costs the same at any loop rate.
 """
 
 from __future__ import annotations
@@ -35,10 +37,16 @@ from decode_log import HEADER, SYNC, load_types  # noqa: E402
 LCM_SHORT = 0x4C433032  # "LC02": one datagram, one message
 LCM_FRAGMENT = 0x4C433033  # "LC03": a fragment of a large message (cycle samples never are)
 MODE_NAMES = {1: "fixed", 2: "resistive", 3: "passive"}
+FIGSIZE, DPI = (10, 8), 80  # 800 x 640 pixels
+
+
+COLUMNS = ("time_ns", "force_reference", "spring_force", "desired_angle", "ankle_angle",
+           "motor_current", "mode", "cycle")
 
 
 class Window:
-    """The samples of the last `seconds`, by their own time stamps (the loop's clock)."""
+    """The samples of the last `seconds`, by their own time stamps (the loop's clock), as
+    tuples of COLUMNS."""
 
     def __init__(self, seconds: float):
         self.seconds = seconds
@@ -46,10 +54,10 @@ class Window:
         self.received = 0
 
     def add(self, s) -> None:
-        self.rows.append(s)
+        self.rows.append(tuple(getattr(s, c) for c in COLUMNS))
         self.received += 1
         newest = s.time_ns
-        while self.rows and newest - self.rows[0].time_ns > self.seconds * 1e9:
+        while self.rows and newest - self.rows[0][0] > self.seconds * 1e9:
             self.rows.popleft()
 
 
@@ -141,11 +149,38 @@ def decode(types, data: bytes):
         return None
 
 
+def envelope(t, cols, buckets: int):
+    """At most 2 * buckets points per line: each bucket's min and max, so a chattering signal
+    still shows its full band while a redraw costs the same whatever the sample rate (a 1 kHz
+    loop gives 10,000 samples in 10 s; a screen is ~1,000 pixels wide). t and cols: numpy."""
+    import numpy as np  # noqa: PLC0415
+
+    n = len(t)
+    if n <= 2 * buckets:
+        return t, cols
+    size = n // buckets
+    m = size * buckets  # the newest n - m (< size) samples are appended as they are
+    tb = t[:m].reshape(buckets, size)
+    te = np.concatenate([np.stack([tb[:, 0], tb[:, -1]], axis=1).ravel(), t[m:]])
+    out = []
+    for c in cols:
+        cb = c[:m].reshape(buckets, size)
+        out.append(np.concatenate([np.stack([cb.min(axis=1), cb.max(axis=1)], axis=1).ravel(),
+                                   c[m:]]))
+    return te, out
+
+
 class View:
-    """Four panels: force and reference; angle and desired angle; mode; motor current."""
+    """Four panels: force and reference; angle and desired angle; mode; motor current.
+
+    The time axis is fixed (the last `window_s` seconds, 0 = newest) and each panel's y-range
+    only grows, or shrinks when the data fill less than a third of it, so most frames redraw
+    just the lines over a saved background (blitting): the axes, ticks and legends are drawn
+    again only when a range changes."""
 
     def __init__(self, plt, window_s: float, title: str):
-        self.fig, ax = plt.subplots(4, 1, sharex=True, figsize=(10, 8), constrained_layout=True)
+        self.fig, ax = plt.subplots(4, 1, sharex=True, figsize=FIGSIZE, dpi=DPI,
+                                    constrained_layout=True)
         self.ax = ax
         (self.f_ref,) = ax[0].plot([], [], label="F_d (reference)", lw=1.2)
         (self.f_s,) = ax[0].plot([], [], label="F_s (measured)", lw=0.8)
@@ -160,33 +195,82 @@ class View:
         ax[2].set_ylabel("mode")
         (self.cur,) = ax[3].plot([], [], color="tab:red", lw=0.8, label="motor current")
         ax[3].set_ylabel("current [A]")
-        ax[3].set_xlabel(f"time [s] (last {window_s:g} s)")
+        ax[3].set_xlabel("time [s] (0 = newest sample)")
+        ax[0].set_xlim(-window_s, 0.0)
         for a in ax:
             a.grid(True, alpha=0.3)
             a.legend(loc="upper left", fontsize=8)
-        self.title = title
+        self.status = ax[0].text(0.99, 0.95, "", transform=ax[0].transAxes, ha="right",
+                                 va="top", fontsize=8)
+        self.fig.suptitle(title, fontsize=10)
+        self.lines = {0: (self.f_ref, self.f_s), 1: (self.a_des, self.a_meas), 2: (self.mode,),
+                      3: (self.cur,)}
+        for lines in self.lines.values():
+            for ln in lines:
+                ln.set_animated(True)
+        self.status.set_animated(True)
         self.window_s = window_s
+        self.backgrounds = None
+        self.full_redraws = 0
+
+    def _ranges_ok(self, data: dict) -> bool:
+        """Grows a panel's y-range to hold its data, or shrinks it when they fill < 1/3;
+        returns False when any range changed (the background must be redrawn)."""
+        ok = True
+        for k in (0, 1, 3):
+            lo, hi = data[k]
+            if lo is None:
+                continue
+            ylo, yhi = self.ax[k].get_ylim()
+            span = max(hi - lo, 1e-9)
+            if lo < ylo or hi > yhi or span < (yhi - ylo) / 3.0:
+                pad = 0.15 * span
+                self.ax[k].set_ylim(lo - pad, hi + pad)
+                ok = False
+        return ok
 
     def update(self, w: Window, status: str) -> None:
-        rows = list(w.rows)
-        if rows:
-            t0 = rows[0].time_ns
-            t = [(r.time_ns - t0) * 1e-9 for r in rows]
-            col = lambda n: [getattr(r, n) for r in rows]  # noqa: E731
-            self.f_ref.set_data(t, col("force_reference"))
-            self.f_s.set_data(t, col("spring_force"))
-            self.a_des.set_data(t, col("desired_angle"))
-            self.a_meas.set_data(t, col("ankle_angle"))
-            self.mode.set_data(t, col("mode"))
-            self.cur.set_data(t, col("motor_current"))
-            for a in (self.ax[0], self.ax[1], self.ax[3]):
-                a.relim()
-                a.autoscale_view(scalex=False)
-            self.ax[0].set_xlim(0.0, max(self.window_s, t[-1]))
-            last = rows[-1]
-            status = (f"cycle {last.cycle}, t {last.time_ns * 1e-9:.1f} s, mode "
-                      f"{MODE_NAMES.get(last.mode, last.mode)}, {status}")
-        self.fig.suptitle(f"{self.title}: {status}", fontsize=10)
+        import numpy as np  # noqa: PLC0415
+
+        ranges = {0: (None, None), 1: (None, None), 3: (None, None)}
+        if w.rows:
+            a = np.array(w.rows, dtype=float)
+            t = (a[:, 0] - a[-1, 0]) * 1e-9
+            te, cols = envelope(t, [a[:, k] for k in range(1, 6)], 1000)
+            for line, c in zip((self.f_ref, self.f_s, self.a_des, self.a_meas, self.cur), cols):
+                line.set_data(te, c)
+            self.mode.set_data(t, a[:, 6])  # a step signal: every sample kept
+            ranges = {0: (min(cols[0].min(), cols[1].min()), max(cols[0].max(), cols[1].max())),
+                      1: (min(cols[2].min(), cols[3].min()), max(cols[2].max(), cols[3].max())),
+                      3: (cols[4].min(), cols[4].max())}
+            last = w.rows[-1]
+            status = (f"cycle {int(last[7])}, t {last[0] * 1e-9:.1f} s, mode "
+                      f"{MODE_NAMES.get(int(last[6]), last[6])}, {status}")
+        self.status.set_text(status)
+        canvas = self.fig.canvas
+        if not self._ranges_ok(ranges) or self.backgrounds is None:
+            canvas.draw()  # axes, ticks, legends (the animated artists are left out)
+            if self.full_redraws == 0:
+                # Lay out once; re-solving the constrained layout at every full redraw would
+                # move the axes under the saved backgrounds.
+                self.fig.set_layout_engine("none")
+            self.backgrounds = [canvas.copy_from_bbox(ax.bbox) for ax in self.ax]
+            self.full_redraws += 1
+        for k, ax in enumerate(self.ax):
+            canvas.restore_region(self.backgrounds[k])
+            for ln in self.lines[k]:
+                ax.draw_artist(ln)
+            if k == 0:
+                ax.draw_artist(self.status)
+            canvas.blit(ax.bbox)
+
+    def save(self, path: str) -> None:
+        """The current frame, every artist drawn (for --headless)."""
+        for lines in self.lines.values():
+            for ln in lines:
+                ln.set_animated(False)
+        self.status.set_animated(False)
+        self.fig.savefig(path, dpi=DPI)
 
 
 def main() -> int:
@@ -219,6 +303,7 @@ def main() -> int:
     view = View(plt, a.window, a.file or a.url or "udpm")
     period = 1.0 / a.rate
     frames, start, last_data = 0, time.monotonic(), time.monotonic()
+    draw_times: list[float] = []
     if not a.headless:
         plt.ion()
         plt.show()
@@ -230,14 +315,13 @@ def main() -> int:
         now = time.monotonic()
         if got:
             last_data = now
+        t_draw = time.monotonic()
         view.update(w, f"{w.received} samples received")
-        if a.headless:
-            view.fig.savefig(a.out, dpi=80)
-        else:
+        if not a.headless:
             if not plt.fignum_exists(view.fig.number):
                 break
-            view.fig.canvas.draw_idle()
             view.fig.canvas.flush_events()
+        draw_times.append(time.monotonic() - t_draw)
         frames += 1
         if a.headless and a.frames and frames >= a.frames:
             break
@@ -247,9 +331,13 @@ def main() -> int:
         time.sleep(max(0.0, next_frame - time.monotonic()))
         if next_frame < time.monotonic() - period:
             next_frame = time.monotonic()  # fell behind: do not try to catch up
+    if a.headless:
+        view.save(a.out)
     elapsed = time.monotonic() - start
+    worst = max(draw_times[1:], default=draw_times[0] if draw_times else 0.0)
     print(f"live_view.py: {frames} frames in {elapsed:.2f} s ({frames / elapsed:.1f} Hz), "
-          f"{w.received} samples, {len(w.rows)} in the last {a.window:g} s")
+          f"{w.received} samples, {len(w.rows)} in the last {a.window:g} s; slowest redraw "
+          f"after the first {worst * 1e3:.0f} ms, {view.full_redraws} full redraws")
     return 0
 
 
