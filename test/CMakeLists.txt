@@ -150,3 +150,9 @@ seactl_cli_test(cli.virtual_epos_bad_fault_is_named 2 "--fault: fault 'explode@1
 seactl_cli_test(cli.virtual_epos_bad_bus_is_named 2 "--bus: expected 'unix:PATH' or 'socketcan:IFACE', got 'can0'" text
   virtual-epos --bus can0)
 seactl_cli_test(cli.canhub_needs_a_path 2 "'canhub' needs the socket path" text canhub)
+
+# The reproduction report (tools/report.sh's generator), twice: every experiment and figure,
+# reproducible byte for byte (needs the project .venv: matplotlib).
+add_test(NAME report.smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_smoke.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.smoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "report_smoke: PASS")

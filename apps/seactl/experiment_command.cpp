@@ -103,21 +103,28 @@ int experiment(const Args& args) {
   if (which == "force-steps") {
     if (!expect_options(args, {"controller", "mode"})) return kExitBadInput;
     const std::string* m = args.option("mode");
-    const auto mode = m ? mode_from_name(*m) : std::nullopt;
-    if (!mode)
-      return bad_input("'experiment force-steps' needs --mode fixed, resistive or passive");
+    const bool switched = m && *m == "resistive-passive";
+    const auto mode =
+        switched ? std::optional(OperationMode::kPassive) : (m ? mode_from_name(*m) : std::nullopt);
+    if (!mode) {
+      return bad_input(
+          "'experiment force-steps' needs --mode fixed, resistive, passive or resistive-passive");
+    }
     if (const int e = load(rc)) return e;
     controller_key();
-    const experiments::ForceStepReport r = experiments::experiment_force_steps(rc, *mode);
+    const experiments::ForceStepReport r = switched
+                                               ? experiments::experiment_force_steps_switch(rc)
+                                               : experiments::experiment_force_steps(rc, *mode);
+    const std::string mode_text = switched ? "resistive-passive" : std::string(mode_name(*mode));
     if (args.json) {
-      j.key("mode").value(mode_name(*mode)).key("e_qc_percent").value(r.e_qc);
+      j.key("mode").value(mode_text).key("e_qc_percent").value(r.e_qc);
       rise_json(j, r.rise_times);
       j.key("max_abs_force_n").value(r.max_abs_force);
       j.key("command_limited_samples").value(static_cast<long long>(r.trace.command_limited));
       j.key("current_limited_samples").value(static_cast<long long>(r.trace.current_limited));
     } else {
-      std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode:\n", controller_name.c_str(),
-                  std::string(mode_name(*mode)).c_str());
+      std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode%s:\n", controller_name.c_str(),
+                  mode_text.c_str(), switched ? " (at 4 s, detector in the loop)" : "");
       std::printf("  e_qc (Eq. 55)        %8.2f %%\n", r.e_qc);
       std::printf("  rise times 10-90 %%   %8.3f %8.3f %8.3f s\n", r.rise_times[0], r.rise_times[1],
                   r.rise_times[2]);

@@ -30,7 +30,8 @@ usage:
       the rotary joint's cascade gains by the tuning rules (Eqs. 17-18), crossovers, phase
       margin and Ms of both loops, continuous and at 1 kHz with one sample of delay, and Ms
       over the rules' box
-  seactl experiment force-steps --controller rrdmjls|hinf --mode fixed|resistive|passive [--json]
+  seactl experiment force-steps --controller rrdmjls|hinf
+                               --mode fixed|resistive|passive|resistive-passive [--json]
   seactl experiment markov-switch --controller rrdmjls|hinf [--json]
   seactl experiment random-switching --controller rrdmjls|hinf [--period 1.0] [--seed 1] [--json]
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]

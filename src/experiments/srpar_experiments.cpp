@@ -112,12 +112,11 @@ config::RunConfig force_steps_config(config::RunConfig rc, OperationMode mode) {
   return rc;
 }
 
-ForceStepReport experiment_force_steps(const config::RunConfig& base, OperationMode mode,
-                                       const run::RunHooks& hooks) {
-  const config::RunConfig rc = force_steps_config(base, mode);
+namespace {
+
+ForceStepReport force_step_figures(const config::RunConfig& rc, const run::RunHooks& hooks) {
   ForceStepReport r;
   static_cast<SrparRun&>(r) = record_srpar_run(rc, hooks);
-  r.mode = mode;
   const std::size_t n = r.trace.size();
   if (n < 2) return r;
   const double third = 8.0 / 3.0;
@@ -126,6 +125,33 @@ ForceStepReport experiment_force_steps(const config::RunConfig& base, OperationM
   r.rise_times = {rise_time(r.trace, s1, s2), rise_time(r.trace, s2, s3),
                   rise_time(r.trace, s3, n)};
   for (double f : r.trace.force) r.max_abs_force = std::max(r.max_abs_force, std::abs(f));
+  return r;
+}
+
+}  // namespace
+
+ForceStepReport experiment_force_steps(const config::RunConfig& base, OperationMode mode,
+                                       const run::RunHooks& hooks) {
+  ForceStepReport r = force_step_figures(force_steps_config(base, mode), hooks);
+  r.mode = mode;
+  return r;
+}
+
+config::RunConfig force_steps_switch_config(config::RunConfig base) {
+  config::RunConfig rc = force_steps_config(std::move(base), OperationMode::kResistive);
+  prepare_experiment(rc, "force_steps_switch");
+  // Fig. 6C: the Markov chain moves between modes 2 and 3; here the user turns passive half
+  // way (in the 0 N third, so the jump is not hidden in a step) and the detector follows.
+  rc.controller.srpar.mode_source = ModeSource::kDetector;
+  schedule(rc, {0.0, 4.0}, {OperationMode::kResistive, OperationMode::kPassive});
+  return rc;
+}
+
+ForceStepReport experiment_force_steps_switch(const config::RunConfig& base,
+                                              const run::RunHooks& hooks) {
+  ForceStepReport r = force_step_figures(force_steps_switch_config(base), hooks);
+  r.mode = OperationMode::kPassive;
+  r.switched = true;
   return r;
 }
 

@@ -29,7 +29,16 @@ assert all(r["motor_current"] != "" for r in rows)
 print("csv ok:", len(rows), "rows, cycles in order")
 PY
 env -u PYTHONPATH "$python" "$repo/tools/telemetry/plot_log.py" "$log" --out p.png || exit 1
-head -c 8 p.png | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "FAIL: not a PNG"; exit 1; }
-size=$(stat -c %s p.png)
-[[ $size -gt 20000 ]] || { echo "FAIL: PNG of $size bytes"; exit 1; }
-echo "ok: $rows samples exported, PNG of $size bytes"
+# The PNG decodes, at the figure's size (10 x 9 in at 110 dpi), with more than a few colours
+# (four panels of lines and text; a blank or one-colour image would mean nothing was drawn).
+"$python" - p.png <<'PY' || exit 1
+import sys
+from PIL import Image
+im = Image.open(sys.argv[1])
+im.load()
+assert im.size == (1100, 990), f"size {im.size}, expected (1100, 990)"
+colours = im.convert("RGB").getcolors(maxcolors=1 << 22)
+assert colours and len(colours) > 16, f"{len(colours or [])} colours"
+print(f"png ok: {im.size[0]} x {im.size[1]}, {len(colours)} colours")
+PY
+echo "ok: $rows samples exported, PNG decoded"

@@ -35,9 +35,11 @@ double normalized_mean_error(const SrparTrace& tr, std::size_t begin, std::size_
 /// it never gets there before sample `until`.
 double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until);
 
-/// The paper's force-step test (Sec. 4.1): 100, 0, -100 N over 8 s in one mode.
+/// The paper's force-step test (Sec. 4.1): 100, 0, -100 N over 8 s in one mode, or (Fig. 6C)
+/// with the user resistive for 4 s, then passive, the detector choosing the gain row.
 struct ForceStepReport : SrparRun {
   OperationMode mode = OperationMode::kFixed;
+  bool switched = false;               ///< resistive -> passive at 4 s (mode: kPassive)
   double e_qc = 0.0;                   ///< [%], Eq. 55
   std::array<double, 3> rise_times{};  ///< [s], at the 0->100, 100->0, 0->-100 steps
   double max_abs_force = 0.0;
@@ -45,6 +47,9 @@ struct ForceStepReport : SrparRun {
 config::RunConfig force_steps_config(config::RunConfig base, OperationMode mode);
 ForceStepReport experiment_force_steps(const config::RunConfig& base, OperationMode mode,
                                        const run::RunHooks& hooks = {});
+config::RunConfig force_steps_switch_config(config::RunConfig base);
+ForceStepReport experiment_force_steps_switch(const config::RunConfig& base,
+                                              const run::RunHooks& hooks = {});
 
 /// Resistive for 15 s, then passive (Fig. 7), under a 50 N 0.2 Hz sinusoidal force reference,
 /// the detector choosing the gain row.

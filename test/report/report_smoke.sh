@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The reproduction report end to end, twice (tools/report/make_report.py on this build): every
+# run completes, every figure is drawn and is a PNG that decodes, at least 800 pixels wide with
+# more than a handful of colours; the README names every figure it embeds; and the second
+# report is byte for byte the first (the simulated plant is seeded, the clock simulated).
+# usage: report_smoke.sh SEACTL REPO
+set -u
+seactl=$(realpath "$1") repo=$(realpath "$2")
+python=$repo/.venv/bin/python
+[[ -x $python ]] || { echo "FAIL: $python missing: run tools/setup.sh"; exit 1; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+for i in 1 2; do
+  env -u PYTHONPATH "$python" "$repo/tools/report/make_report.py" --seactl "$seactl" \
+    --out "$work/out$i" --work "$work/runs$i" --json > "$work/summary$i.json" \
+    || { echo "FAIL: make_report.py exited $? (run $i)"; cat "$work/summary$i.json"; exit 1; }
+done
+"$python" - "$work/summary1.json" "$work/out1" <<'PY' || exit 1
+import json, os, sys
+from PIL import Image
+s = json.load(open(sys.argv[1]))
+out = sys.argv[2]
+assert s["ok"] and not s["failed"], f"runs failed: {s['failed']}"
+readme = open(os.path.join(out, "README.md")).read()
+for name, png in s["figures"].items():
+    assert str(png).endswith(".png"), f"figure {name}: {png}"
+    im = Image.open(os.path.join(out, png))
+    im.load()
+    colours = im.convert("RGB").getcolors(maxcolors=1 << 22)
+    assert im.size[0] >= 800 and im.size[1] >= 400, f"{png}: {im.size}"
+    assert colours and len(colours) > 16, f"{png}: {len(colours or [])} colours"
+    assert f"]({png})" in readme, f"README does not embed {png}"
+print(f"report ok: {len(s['figures'])} figures")
+PY
+diff -r "$work/out1" "$work/out2" > "$work/diff" || { echo "FAIL: two reports differ"; head -20 "$work/diff"; exit 1; }
+echo "report_smoke: PASS (two identical reports)"
