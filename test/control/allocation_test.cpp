@@ -8,6 +8,7 @@
 #include "../support/virtual_rig.h"
 #include "seactl/control/rotary_joint_controller.h"
 #include "seactl/control/srpar_controller.h"
+#include "seactl/experiments/chirp_experiments.h"
 #include "seactl/experiments/srpar_trace.h"
 #include "seactl/hal/backends.h"
 
@@ -87,6 +88,23 @@ long loop_thread_allocations(config::RunConfig rc, bool record, double duration 
 TEST(RealTimePath, SrparRunSessionLoopAllocatesNothing) {
   EXPECT_EQ(loop_thread_allocations(load("/srpar/run_default.yaml"), true), 0);
   EXPECT_EQ(loop_thread_allocations(load("/srpar/run_hinf.yaml"), true), 0);
+}
+
+TEST(RealTimePath, ChirpExperimentsAllocateNothingInTheLoop) {
+  // The force and the impedance chirps (Figs. 9, 12): a 2 s sweep in the 3 s run, so the
+  // chirp, its end and the rest after it are all on the counted path.
+  experiments::ChirpOptions o;
+  o.f_end = 4.0;
+  o.sweep_time = 2.0;
+  o.amplitude = 100.0;
+  const config::RunConfig base = load("/srpar/run_paper.yaml");
+  EXPECT_EQ(loop_thread_allocations(
+                experiments::force_chirp_config(base, OperationMode::kPassive, o), true),
+            0);
+  o.amplitude = 0.2;
+  EXPECT_EQ(loop_thread_allocations(
+                experiments::impedance_chirp_config(base, OperationMode::kResistive, 0.0, o), true),
+            0);
 }
 
 /// The EPOS backend's read/write/sync on the loop thread, against the virtual EPOS over the

@@ -186,13 +186,13 @@ def _bode(ax_mag, ax_ph, run: dict, modes=MODES):
 
 def p1_fig9(results, log_of, outdir):
     fig, ax = plt.subplots(2, 3, figsize=(14, 7), sharex=True, constrained_layout=True)
-    cols = [("chirp_paper_hinf", "(A) H-infinity, synthesized"),
-            ("chirp_paper_rrdmjls", "(B) RR-DMJLS, Table 2"),
+    cols = [("chirp_paper_hinf", "(A) reproduction: H-infinity, synthesized"),
+            ("chirp_paper_rrdmjls", "(B) reproduction: RR-DMJLS, Table 2"),
             ("chirp_product", "the product's design")]
     for k, (rid, title) in enumerate(cols):
         r = results.get(rid, {})
         _bode(ax[0, k], ax[1, k], r)
-        ax[0, k].set_title(f"{title} ({label(r)})", fontsize=10)
+        ax[0, k].set_title(title + (f" ({label(r)})" if "product" in rid else ""), fontsize=10)
         ax[0, k].set_ylim(-30, 6)
     fig.suptitle("Paper 1, Fig. 9: closed-loop force response to a 100 N 0-8 Hz chirp")
     return save(fig, outdir, "p1_fig09_force_chirp.png")
@@ -247,7 +247,8 @@ def p1_fig11(results, log_of, outdir):
 
 def p1_fig12(results, log_of, outdir):
     fig, ax = plt.subplots(2, 3, figsize=(14, 7), sharex=True, constrained_layout=True)
-    cols = [("impchirp_paper_rrdmjls", "(A) RR-DMJLS"), ("impchirp_paper_hinf", "(B) H-infinity"),
+    cols = [("impchirp_paper_rrdmjls", "(A) reproduction: RR-DMJLS"),
+            ("impchirp_paper_hinf", "(B) reproduction: H-infinity"),
             ("impchirp_product", "the product's design")]
     for k, (rid, title) in enumerate(cols):
         r = results.get(rid, {})
@@ -262,7 +263,7 @@ def p1_fig12(results, log_of, outdir):
             ax[1, k].semilogx(f, err, color=c, label=m["mode"])
         kv = (r.get("modes") or [{}])[0].get("kv", 15.0)
         ax[0, k].axhline(kv, color="k", ls=":", lw=1, label=f"K_v = {kv:g}")
-        ax[0, k].set_title(f"{title} ({label(r)})", fontsize=10)
+        ax[0, k].set_title(title + (f" ({label(r)})" if "product" in rid else ""), fontsize=10)
         ax[0, k].set_ylabel("|J F_s / phi_e| [N m/rad]")
         ax[0, k].set_ylim(0, 3 * kv)
         ax[1, k].set_ylabel("|F_s / F_d - 1| [%]")

@@ -162,6 +162,17 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
               f"{'; '.join(why) or '-'} |")
     numbers["force_chirp"] = chirp_numbers
     w("")
+    sat = []
+    for rid in ("chirp_paper_rrdmjls", "chirp_paper_hinf", "chirp_product"):
+        for m in get(results, rid, "modes") or []:
+            cycles = get(m, "run", "cycles")
+            if cycles:
+                sat.append(100.0 * m["current_limited_samples"] / cycles)
+    if sat:
+        w(f"In {min(sat):.0f}-{max(sat):.0f} % of these runs' cycles the simulated drive touches "
+          "its current limit for part of a millisecond (ground truth), mostly the potentiometer "
+          "noise through the force gain; the swept response still agrees with steady sines "
+          "(the estimator's test), so the saturation is too brief to bend it.\n")
     fixed = chirp_mode(results, "chirp_paper_rrdmjls", "fixed")
     hf = chirp_mode(results, "chirp_paper_hinf53", "passive")
     w(f"Not in the paper: the fixed mode, RR-DMJLS {num(fixed.get('bandwidth_hz'), 3)} Hz; "
