@@ -205,8 +205,9 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
                 why.append("K_r " + ("closer to" if ov["e_kv_percent"] < pv["e_kv"] else
                                      "further from") + " K_v than on the rig")
             if bv > 0 and ov.get("br") is not None and ov["br"] < 0.8 * bv:
-                why.append("B_r short of B_v: the force loop's lag at the 0.25 Hz trajectory "
-                           "eats the damping term, which the estimator's velocity feeds")
+                why.append("B_r short of B_v: the force loop's phase lag at the 0.25 Hz "
+                           "trajectory turns part of the stiffness torque into negative damping "
+                           "(about K_v sin(lag) / w), and Eq. 58 books it against B_v")
             if ctl == "hinf" and m == "passive":
                 why.append("the paper's 53 % is its H-infinity failing in the passive mode; "
                            "ours is a better-conditioned re-synthesis")
