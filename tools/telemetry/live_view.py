@@ -16,7 +16,7 @@ The figure redraws at --rate Hz (default 10) from what has arrived. --headless d
 Agg backend instead of a window, one frame per period, writes the last frame to --out (800 x
 640 pixels) and stops after --frames frames (or, with --file, once nothing more arrived for
 --idle s); it prints how many frames it drew and their rate, which is how it is tested without
-a display. Each line is drawn from at most 2,000 points (a min/max envelope of the window), so
+a display. Each line is drawn from at most 1,000 points (a min/max envelope of the window), so
 a redraw costs the same at any loop rate.
 """
 
@@ -38,6 +38,7 @@ LCM_SHORT = 0x4C433032  # "LC02": one datagram, one message
 LCM_FRAGMENT = 0x4C433033  # "LC03": a fragment of a large message (cycle samples never are)
 MODE_NAMES = {1: "fixed", 2: "resistive", 3: "passive"}
 FIGSIZE, DPI = (10, 8), 80  # 800 x 640 pixels
+BUCKETS = 500  # min/max pairs per line: 1,000 points across ~700 pixels of axis
 
 
 COLUMNS = ("time_ns", "force_reference", "spring_force", "desired_angle", "ankle_angle",
@@ -45,20 +46,35 @@ COLUMNS = ("time_ns", "force_reference", "spring_force", "desired_angle", "ankle
 
 
 class Window:
-    """The samples of the last `seconds`, by their own time stamps (the loop's clock), as
-    tuples of COLUMNS."""
+    """The samples of the last `seconds`, by their own time stamps (the loop's clock): one numpy
+    block (rows of COLUMNS) per poll, whole blocks dropped once older than the window, so a
+    frame costs one concatenation, not a conversion of 10,000 messages."""
 
     def __init__(self, seconds: float):
         self.seconds = seconds
-        self.rows: collections.deque = collections.deque()
+        self.blocks: collections.deque = collections.deque()
         self.received = 0
 
-    def add(self, s) -> None:
-        self.rows.append(tuple(getattr(s, c) for c in COLUMNS))
-        self.received += 1
-        newest = s.time_ns
-        while self.rows and newest - self.rows[0][0] > self.seconds * 1e9:
-            self.rows.popleft()
+    def add_all(self, msgs) -> None:
+        import numpy as np  # noqa: PLC0415
+
+        if not msgs:
+            return
+        self.blocks.append(np.array([[getattr(m, c) for c in COLUMNS] for m in msgs],
+                                    dtype=float))
+        self.received += len(msgs)
+        newest = self.blocks[-1][-1, 0]
+        while len(self.blocks) > 1 and newest - self.blocks[0][-1, 0] > self.seconds * 1e9:
+            self.blocks.popleft()
+
+    def rows(self):
+        """The window as one array (None when empty)."""
+        import numpy as np  # noqa: PLC0415
+
+        if not self.blocks:
+            return None
+        a = np.concatenate(self.blocks) if len(self.blocks) > 1 else self.blocks[0]
+        return a[a[:, 0] >= a[-1, 0] - self.seconds * 1e9]
 
 
 class UdpmSource:
@@ -224,7 +240,7 @@ class View:
             ylo, yhi = self.ax[k].get_ylim()
             span = max(hi - lo, 1e-9)
             if lo < ylo or hi > yhi or span < (yhi - ylo) / 3.0:
-                pad = 0.15 * span
+                pad = 0.3 * span  # headroom: fewer full redraws while a signal grows
                 self.ax[k].set_ylim(lo - pad, hi + pad)
                 ok = False
         return ok
@@ -233,17 +249,17 @@ class View:
         import numpy as np  # noqa: PLC0415
 
         ranges = {0: (None, None), 1: (None, None), 3: (None, None)}
-        if w.rows:
-            a = np.array(w.rows, dtype=float)
+        a = w.rows()
+        if a is not None:
             t = (a[:, 0] - a[-1, 0]) * 1e-9
-            te, cols = envelope(t, [a[:, k] for k in range(1, 6)], 1000)
-            for line, c in zip((self.f_ref, self.f_s, self.a_des, self.a_meas, self.cur), cols):
+            te, cols = envelope(t, [a[:, k] for k in range(1, 7)], BUCKETS)
+            for line, c in zip((self.f_ref, self.f_s, self.a_des, self.a_meas, self.cur,
+                                self.mode), cols):
                 line.set_data(te, c)
-            self.mode.set_data(t, a[:, 6])  # a step signal: every sample kept
             ranges = {0: (min(cols[0].min(), cols[1].min()), max(cols[0].max(), cols[1].max())),
                       1: (min(cols[2].min(), cols[3].min()), max(cols[2].max(), cols[3].max())),
                       3: (cols[4].min(), cols[4].max())}
-            last = w.rows[-1]
+            last = a[-1]
             status = (f"cycle {int(last[7])}, t {last[0] * 1e-9:.1f} s, mode "
                       f"{MODE_NAMES.get(int(last[6]), last[6])}, {status}")
         self.status.set_text(status)
@@ -310,8 +326,7 @@ def main() -> int:
     next_frame = time.monotonic()
     while True:
         got = source.poll()
-        for s in got:
-            w.add(s)
+        w.add_all(got)
         now = time.monotonic()
         if got:
             last_data = now
@@ -336,7 +351,8 @@ def main() -> int:
     elapsed = time.monotonic() - start
     worst = max(draw_times[1:], default=draw_times[0] if draw_times else 0.0)
     print(f"live_view.py: {frames} frames in {elapsed:.2f} s ({frames / elapsed:.1f} Hz), "
-          f"{w.received} samples, {len(w.rows)} in the last {a.window:g} s; slowest redraw "
+          f"{w.received} samples, {0 if w.rows() is None else len(w.rows())} in the last "
+          f"{a.window:g} s; slowest redraw "
           f"after the first {worst * 1e3:.0f} ms, {view.full_redraws} full redraws")
     return 0
 
