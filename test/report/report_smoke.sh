@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The reproduction report end to end, twice (tools/report/make_report.py on this build): every
 # run completes, every figure is drawn and is a PNG that decodes, at least 800 pixels wide with
-# more than a handful of colours; the README names every figure it embeds; and the second
-# report is byte for byte the first (the simulated plant is seeded, the clock simulated).
+# more than a handful of colours; the README names every figure it embeds; the second report is
+# byte for byte the first (the simulated plant is seeded, the clock simulated); and the
+# progress line shows on a terminal (the second run, under script(1)) and nowhere else.
 # usage: report_smoke.sh SEACTL REPO
 set -u
 seactl=$(realpath "$1") repo=$(realpath "$2")
@@ -10,11 +11,17 @@ python=$repo/.venv/bin/python
 [[ -x $python ]] || { echo "FAIL: $python missing: run tools/setup.sh"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-for i in 1 2; do
-  env -u PYTHONPATH "$python" "$repo/tools/report/make_report.py" --seactl "$seactl" \
-    --out "$work/out$i" --work "$work/runs$i" --json > "$work/summary$i.json" \
-    || { echo "FAIL: make_report.py exited $? (run $i)"; cat "$work/summary$i.json"; exit 1; }
-done
+# Run 1: --json, stderr not a terminal: the summary on stdout, nothing on stderr.
+env -u PYTHONPATH "$python" "$repo/tools/report/make_report.py" --seactl "$seactl" \
+  --out "$work/out1" --work "$work/runs1" --json > "$work/summary1.json" 2> "$work/stderr1" \
+  || { echo "FAIL: make_report.py exited $? (run 1)"; cat "$work/summary1.json" "$work/stderr1"; exit 1; }
+[[ ! -s $work/stderr1 ]] || { echo "FAIL: output on stderr without a terminal:"; head "$work/stderr1"; exit 1; }
+# Run 2: on a pseudo-terminal (script), without --json: the progress line must show.
+script -qec "env -u PYTHONPATH '$python' '$repo/tools/report/make_report.py' --seactl '$seactl' \
+  --out '$work/out2' --work '$work/runs2'" "$work/typescript" > /dev/null \
+  || { echo "FAIL: make_report.py exited $? (run 2, on a terminal)"; tail -c 2000 "$work/typescript"; exit 1; }
+tr '\r' '\n' < "$work/typescript" | grep -Eq '\[report\] experiment [0-9]+ of [0-9]+ \(.*\), [0-9]+ s elapsed, (~[0-9]+ s left|estimating)' \
+  || { echo "FAIL: no progress line on the terminal"; tail -c 2000 "$work/typescript"; exit 1; }
 "$python" - "$work/summary1.json" "$work/out1" <<'PY' || exit 1
 import json, os, sys
 from PIL import Image

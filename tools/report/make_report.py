@@ -4,8 +4,8 @@ beside the published ones.
 
 usage: make_report.py [--seactl BUILD/apps/seactl] [--out report] [--work build/report] [--json]
 
-Runs every `seactl experiment` of the two papers with --json (and --log, so each run writes its
-LCM log) in its own folder under --work, on two presets of the SRPAR:
+Runs every `seactl experiment` of the two papers with --json (and --log where a figure is drawn
+from the run's LCM log) in its own folder under --work, on two presets of the SRPAR:
   reproduction      config/srpar/run_paper.yaml (RR-DMJLS, Table 2) and run_hinf.yaml
                     (H-infinity, synthesized) / run_hinf_paper.yaml (Eq. 53): the paper's
                     design on the paper's idealized drive;
@@ -111,8 +111,9 @@ def run_all(seactl: str, work: str, progress: Progress) -> dict:
                 for f in os.listdir(os.path.join(cwd, old)):
                     os.remove(os.path.join(cwd, old, f))
         cmd = [seactl, *j["args"], "--json"]
-        if j["args"][1] not in ("nyquist", "trapezoid"):
-            cmd.append("--log")
+        if j["args"][1] in ("force-steps", "markov-switch", "impedance"):
+            cmd.append("--log")  # the figures draw these from their logs (the chirps' curves
+            # come in their JSON; a run file that logs anyway still does)
         p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
         try:
             data = json.loads(p.stdout)
