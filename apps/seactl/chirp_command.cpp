@@ -44,6 +44,9 @@ bool chirp_inputs(const Args& args, double default_amplitude, double max_amplitu
   if (!amplitude) return false;
   const auto sweep = number_option(args, "sweep-time", 4.0 * *f_end, 1.0, 3600.0, "s");
   if (!sweep) return false;
+  const auto points = integer_option(args, "points", 200, 2, 5000);
+  if (!points) return false;
+  o.points = static_cast<std::size_t>(*points);
   o.f_end = *f_end;
   o.amplitude = *amplitude;
   o.sweep_time = *sweep;
@@ -72,12 +75,14 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
   experiments::ChirpOptions o;
   std::optional<double> bv = 0.0;
   if (force) {
-    if (!expect_options(args, {"controller", "mode", "f-end", "amplitude", "sweep-time"})) {
+    if (!expect_options(args,
+                        {"controller", "mode", "f-end", "amplitude", "sweep-time", "points"})) {
       return kExitBadInput;
     }
     if (!chirp_inputs(args, 100.0, 1e4, "N", modes, o)) return kExitBadInput;
   } else {
-    if (!expect_options(args, {"controller", "mode", "f-end", "amplitude", "sweep-time", "bv"})) {
+    if (!expect_options(
+            args, {"controller", "mode", "f-end", "amplitude", "sweep-time", "points", "bv"})) {
       return kExitBadInput;
     }
     if (!chirp_inputs(args, 0.2, 1.0, "rad", modes, o)) return kExitBadInput;

@@ -36,9 +36,10 @@ usage:
   seactl experiment random-switching --controller rrdmjls|hinf [--period 1.0] [--seed 1] [--json]
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]
   seactl experiment force-chirp [--controller rrdmjls|hinf] [--mode M] [--f-end 8]
-                               [--amplitude 100] [--sweep-time S] [--json]
+                               [--amplitude 100] [--sweep-time S] [--points 200] [--json]
   seactl experiment impedance-chirp [--controller rrdmjls|hinf] [--mode M] [--f-end 8]
-                                   [--amplitude 0.2] [--bv 0] [--sweep-time S] [--json]
+                                   [--amplitude 0.2] [--bv 0] [--sweep-time S] [--points 200]
+                                   [--json]
       the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
       Eq. 55, rise times, K_r and B_r of Eqs. 56-58; the chirps' F_s/F_d or J F_s/phi_e
       frequency response per mode, peak, -3 dB bandwidth and phase there, Figs. 9 and 12);

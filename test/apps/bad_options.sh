@@ -61,6 +61,8 @@ check "--amplitude: expected a number in [1e-06, 1] rad, got '2'" \
   experiment impedance-chirp --controller rrdmjls --amplitude 2
 check "--sweep-time: expected a number in [1, 3600] s, got '0.5'" \
   experiment force-chirp --controller rrdmjls --sweep-time 0.5
+check "--points: expected an integer in [2, 5000], got '1'" \
+  experiment force-chirp --controller rrdmjls --points 1
 check "--mode: expected fixed, resistive or passive, got 'sleepy'" \
   experiment force-chirp --controller rrdmjls --mode sleepy
 check "expected an SRPAR run file whose controller.type is rrdmjls or hinf" \
