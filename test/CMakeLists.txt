@@ -29,6 +29,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
   experiments/rig_design_test.cpp
+  experiments/frequency_response_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
@@ -96,6 +97,14 @@ seactl_cli_test(cli.experiment_random_switching 0 "\"jumps\":[1-9][0-9]*,.*\"com
 seactl_cli_test(cli.experiment_json_has_the_run_block 0
   "\"run\":\\{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":\\{.*\"supervisor\":\"stop requested\".*\"ground_truth\":\\{.*\"outcome\":\"completed\"" json
   experiment impedance --controller rrdmjls --bv 5 --json)
+# The closed-loop force chirp (Fig. 9) on the paper preset, one mode, the controller from the
+# file: a bandwidth below the 8 Hz sweep (0.76 Hz passive, README), and the run completes.
+seactl_cli_test(cli.experiment_force_chirp 0
+  "\"controller\":\"rrdmjls\".*\"mode\":\"passive\".*\"bandwidth_hz\":0\\.[0-9]+.*\"completed\":true\\}\\],\"completed\":true" json
+  experiment force_chirp --config ${CFG}/srpar/run_paper.yaml --mode passive --json)
+seactl_cli_test(cli.experiment_impedance_chirp 0
+  "\"stiffness_low_nm_rad\":1[45]\\.[0-9]+.*\"completed\":true" json
+  experiment impedance-chirp --controller hinf --mode resistive --f-end 2 --json)
 # A fault during a run: exit 3 with the reason.
 add_test(NAME cli.fault_exits_3 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/fault_exit_3.sh
   $<TARGET_FILE:seactl> ${CFG})
@@ -153,3 +162,9 @@ seactl_cli_test(cli.virtual_epos_bad_fault_is_named 2 "--fault: fault 'explode@1
 seactl_cli_test(cli.virtual_epos_bad_bus_is_named 2 "--bus: expected 'unix:PATH' or 'socketcan:IFACE', got 'can0'" text
   virtual-epos --bus can0)
 seactl_cli_test(cli.canhub_needs_a_path 2 "'canhub' needs the socket path" text canhub)
+
+# The reproduction report (tools/report.sh's generator), twice: every experiment and figure,
+# reproducible byte for byte (needs the project .venv: matplotlib).
+add_test(NAME report.smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_smoke.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.smoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "report_smoke: PASS")
