@@ -82,6 +82,7 @@ int report_config_error(const std::exception& e, const std::string& file, const 
 int main_impl(int argc, char** argv) {
   Args args;
   const std::vector<std::string_view> rest(argv + 1, argv + argc);
+  std::vector<std::string_view> seen;  // the fixed options and flags: each at most once
   for (std::size_t i = 0; i < rest.size(); ++i) {
     const std::string_view a = rest[i];
     const auto value = [&](std::string& out) {
@@ -89,6 +90,13 @@ int main_impl(int argc, char** argv) {
       out = std::string(rest[++i]);
       return true;
     };
+    if (a == "--json" || a == "--force" || a == "--c2d" || a == "--frozen" || a == "--config" ||
+        a == "--out") {
+      for (std::string_view s : seen) {
+        if (s == a) return usage_error(std::string(a) + " given twice");
+      }
+      seen.push_back(a);
+    }
     if (a == "--help" || a == "-h" || a == "help") {
       std::fputs(kUsage, stdout);
       return kExitOk;

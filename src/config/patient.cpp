@@ -6,13 +6,27 @@
 namespace seactl::config {
 namespace {
 
+// Two-sided ranges of a human ankle as Eq. 4 models it (J_h, C_h, K_h about the ankle axis).
+// J_h: the most a person can present is the whole standing body pivoting about the ankle, an
+// inverted pendulum of ~80 kg at ~1 m, ~80 kg m^2; Table 1's fixed mode (50 kg m^2) models just
+// that. 100 kg m^2 bounds it.
+constexpr double kMaxAnkleInertia = 100.0;
+// C_h and K_h: a living ankle measures 0.1 .. 10 N m s/rad and up to ~1e3 N m/rad at full
+// co-contraction; Table 1's fixed mode (1e5, 4e5) is a modelling device for "Z_l -> infinity":
+// 4e5 N m/rad is ~1,400 times the spring as the ankle sees it (K_s J^2 = 288 N m/rad), so the
+// spring takes all the motion. Beyond 1e6 nothing changes physically; the design model only
+// loses conditioning. 1e6 bounds both.
+constexpr double kMaxAnkleDamping = 1e6;
+constexpr double kMaxAnkleStiffness = 1e6;
+
 AnkleImpedance parse_impedance(const Node& n, bool allow_zero_inertia) {
   n.expect_keys({"inertia", "damping", "stiffness"});
   AnkleImpedance a;
-  a.inertia = n.number(
-      "inertia", allow_zero_inertia ? Range::non_negative("kg m^2") : Range::positive("kg m^2"));
-  a.damping = n.number("damping", Range::non_negative("N m s/rad"));
-  a.stiffness = n.number("stiffness", Range::non_negative("N m/rad"));
+  a.inertia =
+      n.number("inertia", allow_zero_inertia ? Range::closed(0.0, kMaxAnkleInertia, "kg m^2")
+                                             : Range::positive_up_to(kMaxAnkleInertia, "kg m^2"));
+  a.damping = n.number("damping", Range::closed(0.0, kMaxAnkleDamping, "N m s/rad"));
+  a.stiffness = n.number("stiffness", Range::closed(0.0, kMaxAnkleStiffness, "N m/rad"));
   return a;
 }
 
@@ -65,8 +79,11 @@ PatientFile parse_patient(const Node& root, double sample_time) {
 
   const Node imp = root.at("impedance");
   imp.expect_keys({"stiffness", "damping"});
-  file.impedance.stiffness = imp.number("stiffness", Range::non_negative("N m/rad"));
-  file.impedance.damping = imp.number("damping", Range::non_negative("N m s/rad"));
+  // The impedance a therapy renders (Eq. 22): no stiffer than a living ankle at full
+  // co-contraction (~1e3 N m/rad; Table 3: K_v = 15) and no more damped than 100 N m s/rad
+  // (Table 3: B_v = 5), which at the 0.35 rad/s of a slow exercise already resists with 35 N m.
+  file.impedance.stiffness = imp.number("stiffness", Range::closed(0.0, 1e3, "N m/rad"));
+  file.impedance.damping = imp.number("damping", Range::closed(0.0, 100.0, "N m s/rad"));
 
   const Node md = root.at("mode_detector");
   md.expect_keys({"cutoff_frequency", "fixed_max_velocity", "resistive_max_velocity",
@@ -80,15 +97,20 @@ PatientFile parse_patient(const Node& root, double sample_time) {
         .fail_expected("f_c with 2 pi f_c T_s < 1 (Eq. 38), i.e. f_c < " +
                        std::to_string(1.0 / (2.0 * std::numbers::pi * sample_time)) + " Hz");
   }
-  file.mode_detector.fixed_max_velocity = md.number("fixed_max_velocity", Range::positive("rad/s"));
+  // Eq. 37's velocity thresholds: an ankle peaks at ~5 rad/s in gait; 50 rad/s is beyond any.
+  file.mode_detector.fixed_max_velocity =
+      md.number("fixed_max_velocity", Range::positive_up_to(50.0, "rad/s"));
   file.mode_detector.resistive_max_velocity =
-      md.number("resistive_max_velocity", Range::positive("rad/s"));
+      md.number("resistive_max_velocity", Range::positive_up_to(50.0, "rad/s"));
   if (file.mode_detector.resistive_max_velocity < file.mode_detector.fixed_max_velocity) {
     md.at("resistive_max_velocity")
         .fail_expected("a threshold >= fixed_max_velocity (Eq. 37 orders them)");
   }
-  file.mode_detector.angle_threshold = md.number("angle_threshold", Range::positive("rad"));
-  file.mode_detector.dwell_time = md.number("dwell_time", Range::non_negative("s"));
+  // Eq. 37's angle threshold: within the ankle's range of motion, |phi| < pi/2.
+  file.mode_detector.angle_threshold =
+      md.number("angle_threshold", Range::positive_up_to(std::numbers::pi / 2.0, "rad"));
+  // A dwell of more than 10 s would hold a mode through a whole exercise repetition.
+  file.mode_detector.dwell_time = md.number("dwell_time", Range::closed(0.0, 10.0, "s"));
   return file;
 }
 

@@ -31,6 +31,10 @@ struct Range {
   static Range non_negative(std::string unit) {
     return {0.0, std::numeric_limits<double>::infinity(), true, true, std::move(unit)};
   }
+  /// (0, hi]: a physical quantity that must be present and has an upper bound.
+  static Range positive_up_to(double hi, std::string unit) {
+    return {0.0, hi, false, true, std::move(unit)};
+  }
   static Range closed(double lo, double hi, std::string unit) {
     return {lo, hi, true, true, std::move(unit)};
   }
