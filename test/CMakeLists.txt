@@ -103,6 +103,11 @@ add_test(NAME cli.signal_safe_stop_rotary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ap
 set_tests_properties(cli.signal_safe_stop_rotary PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_options.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
+# Randomized command lines against the binary (a fixed and a rotating seed, printed): no crash,
+# no hang, exit 0 or 2, and an exit 2 names what was wrong. ~1 min in release.
+add_test(NAME cli.argument_fuzz COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_fuzz.py
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
+set_tests_properties(cli.argument_fuzz PROPERTIES TIMEOUT 1200)
 add_test(NAME layers.includes_point_one_way COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh
   ${PROJECT_SOURCE_DIR})
 # The rotary joint's cascade: the tuning report and the trapezoid experiment.

@@ -42,8 +42,10 @@ void latency_json(JsonWriter& j, const char* key, const hal::epos::LatencyFigure
 }  // namespace
 
 int canhub(const Args& args) {
-  if (args.words.size() != 2)
-    return bad_input("'canhub' needs the socket path: seactl canhub PATH");
+  if (args.words.size() < 2) return bad_input("'canhub' needs the socket path: seactl canhub PATH");
+  if (args.words.size() > 2) {
+    return bad_input("unexpected argument '" + args.words[2] + "' ('canhub' takes one PATH)");
+  }
   if (!expect_options(args, {})) return kExitBadInput;
   try {
     hal::can::CanHub hub(args.words[1]);

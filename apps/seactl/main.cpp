@@ -109,9 +109,10 @@ int main_impl(int argc, char** argv) {
     } else if (a == "--frozen") {
       args.frozen = true;
     } else if (a == "--config") {
-      if (!value(args.config)) return usage_error("--config needs a file");
+      // An empty path would read as "not given" and fall back to a default file.
+      if (!value(args.config) || args.config.empty()) return usage_error("--config needs a file");
     } else if (a == "--out") {
-      if (!value(args.out)) return usage_error("--out needs a file");
+      if (!value(args.out) || args.out.empty()) return usage_error("--out needs a file");
     } else if (a.starts_with("--")) {
       std::string v;
       if (!value(v)) return usage_error("option '" + std::string(a) + "' needs a value");

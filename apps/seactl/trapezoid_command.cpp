@@ -30,6 +30,9 @@ constexpr PaperRow kTable12[] = {
 
 int experiment_trapezoid(const Args& args) {
   if (!expect_options(args, {"payload"})) return kExitBadInput;
+  if (const std::string* p = args.option("payload"); p && p->empty()) {
+    return bad_input("--payload needs a file");
+  }
   const std::string file = !args.config.empty()
                                ? args.config
                                : std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml";

@@ -41,6 +41,9 @@ void margins_text(const char* label, const LoopMargins& m) {
 
 int design_tune(const Args& args) {
   if (!expect_options(args, {"payload", "box"})) return kExitBadInput;
+  if (const std::string* p = args.option("payload"); p && p->empty()) {
+    return bad_input("--payload needs a file");
+  }
   const std::optional<std::uint64_t> box = integer_option(args, "box", 5, 2, 21);
   if (!box) return kExitBadInput;
   const std::string file = !args.config.empty()

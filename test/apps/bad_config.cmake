@@ -10,7 +10,7 @@ execute_process(COMMAND ${SEACTL} check-config --config ${WORK}/config/srpar/run
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "expected exit code 2, got ${rc}: ${err}")
 endif()
-if(NOT err MATCHES "platform.yaml: key 'spring.stiffness': expected a positive finite number")
+if(NOT err MATCHES "platform.yaml: key 'spring.stiffness': expected a finite number in \\[1000, 10000000\\] \\[N/m\\]")
   message(FATAL_ERROR "message does not name file and key: ${err}")
 endif()
 execute_process(COMMAND ${SEACTL} run --config ${WORK}/config/srpar/run_open_loop.yaml
