@@ -4,12 +4,15 @@
 // asserted.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
 
 #include "../support/fault_injection.h"
 #include "seactl/experiments/srpar_experiments.h"
+#include "seactl/model/srpar_transfer_function.h"
+#include "seactl/model/state_space.h"
 
 namespace seactl::experiments {
 namespace {
@@ -51,27 +54,114 @@ INSTANTIATE_TEST_SUITE_P(AllModes, ForceSteps,
                                            OperationMode::kPassive),
                          [](const auto& p) { return std::string(mode_name(p.param)); });
 
+/// The sampled closed loop of the H-infinity filter K (force error -> w_m^d, same-sample
+/// feedback, no delay: run_hinf.yaml has command_delay 0 and measurement_delay 0) around the
+/// plant P (w_m^d -> F_s, Eq. 13 as derived in srpar_transfer_function.h, exact ZOH):
+///   x = [x_p; x_k],  A = [[A_p - B_p D_k C_p, B_p C_k], [-B_k C_p, A_k]],  B = [B_p D_k; B_k],
+///   e = F_d - F_s = -C_p x_p + F_d.
+struct SampledLoop {
+  Eigen::MatrixXd a;
+  Eigen::VectorXd b;
+  Eigen::RowVectorXd c;  // the force error, less the reference's feedthrough (e = c x + F_d)
+};
+
+SampledLoop hinf_closed_loop(const config::RunConfig& rc, OperationMode mode) {
+  const SrparPlatform& pf = rc.srpar->platform;
+  const StateSpace p = c2d_zoh(realize(srpar_force_per_velocity_command(
+                                   srpar_lumped_model(pf, rc.srpar->patient.mode(mode)))),
+                               pf.sample_time);
+  const StateSpace& k = rc.controller.srpar.hinf_filter;
+  const Eigen::Index np = p.a.rows(), nk = k.a.rows();
+  SampledLoop l;
+  l.a.setZero(np + nk, np + nk);
+  l.a.topLeftCorner(np, np) = p.a - k.d * p.b * p.c;
+  l.a.topRightCorner(np, nk) = p.b * k.c;
+  l.a.bottomLeftCorner(nk, np) = -k.b * p.c;
+  l.a.bottomRightCorner(nk, nk) = k.a;
+  l.b.resize(np + nk);
+  l.b << k.d * p.b, k.b;
+  l.c = Eigen::RowVectorXd::Zero(np + nk);
+  l.c.head(np) = -p.c;
+  return l;
+}
+
 TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
-  const ForceStepReport r = experiment_force_steps(base("run_hinf.yaml"), GetParam());
+  const config::RunConfig rc = base("run_hinf.yaml");
+  const OperationMode mode = GetParam();
+  const SampledLoop loop = hinf_closed_loop(rc, mode);
+  // Stability. The synthesized filter is a PI in z: its one pole is the integrator at z = 1,
+  // with an integral gain so small that the closed loop moves it only to 1 - 3e-8; the loop is
+  // type 1 through the plant's own integrator (a held w_m winds the spring up: a pole at s = 0
+  // whenever K_h > 0). So asserted: (1) every closed-loop eigenvalue strictly inside the unit
+  // circle; (2) all but that one within |z| <= 0.999, i.e. a time constant below
+  // -T_s / ln 0.999 = 1.0 s, so that each 2.67 s level of the test sees its transient decay by
+  // at least e^-2.67; (3) the slow one is the filter's integrator (within 1e-6 of z = 1) and is
+  // all but invisible in the force error: after a 100 N reference step the linear loop's error
+  // stays below 0.05 N from 8 s to 300 s (if the slow mode carried weight, it would still be at
+  // e^-0.01 of it there).
+  const Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(loop.a).eigenvalues();
+  const double ts = rc.srpar->platform.sample_time;
+  Eigen::Index slow = 0;
+  (eig.array() - 1.0).abs().minCoeff(&slow);
+  double others = 0.0;
+  for (Eigen::Index i = 0; i < eig.size(); ++i) {
+    EXPECT_LT(std::abs(eig(i)), 1.0) << "eigenvalue " << eig(i);
+    if (i != slow) others = std::max(others, std::abs(eig(i)));
+  }
+  std::printf(
+      "[ measured ] H-inf closed loop, %s mode: |z| %.6f (time constant %.3f s) and the "
+      "filter's integrator at 1 - %.2g\n",
+      std::string(mode_name(mode)).c_str(), others, -ts / std::log(others),
+      1.0 - std::abs(eig(slow)));
+  EXPECT_LE(others, 0.999);
+  EXPECT_LT(std::abs(eig(slow) - 1.0), 1e-6);
+  {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(loop.a.rows()), next = x;
+    double worst_tail = 0.0;
+    for (int k = 0; k < 300000; ++k) {
+      if (k >= 8000) worst_tail = std::max(worst_tail, std::abs(loop.c.dot(x) + 100.0));
+      next.noalias() = loop.a * x;
+      next += loop.b * 100.0;
+      x.swap(next);
+    }
+    EXPECT_LT(worst_tail, 0.05) << "linear loop error after a 100 N step, 8 s to 300 s";
+  }
+
+  // Bounded error: the run on the simulated plant (potentiometer quantization and noise, the
+  // current limit, the patient's nonlinear-free impedance) against the linear loop above driven
+  // by the same 100/0/-100 N reference. On each level's last 0.5 s the mean measured error is
+  // the linear prediction to within 1.5 N: the 0.3 N RMS sensor noise averages to ~0.02 N over
+  // 500 samples, the 12-bit quantization of the log taper is ~0.5 N per step at the largest
+  // force, and a current-limited sample shifts the integrator by at most what the test counts.
+  const ForceStepReport r = experiment_force_steps(rc, mode);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf("[ measured ] H-inf (synthesized) %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
-              std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
+              std::string(mode_name(mode)).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
               r.rise_times[2]);
-  // The plant integrates (a held velocity winds the spring up in every mode with K_h > 0), so the
-  // loop is type 1: on each level the error decays. Assert that the last 0.5 s of every level is
-  // closer to the reference than its first 0.5 s, and within 2 N in the modes where the filter's
-  // crossover leaves the loop fast (fixed, resistive).
+  const std::size_t n = r.trace.size();
+  ASSERT_EQ(n, 8000u);
+  std::vector<double> predicted(n);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(loop.a.rows()), next = x;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double fd = r.trace.force_reference[i];
+    predicted[i] = loop.c.dot(x) + fd;
+    next.noalias() = loop.a * x;
+    next += loop.b * fd;
+    x.swap(next);
+  }
   const double third = 8.0 / 3.0;
   const double levels[3] = {100.0, 0.0, -100.0};
   for (int i = 0; i < 3; ++i) {
-    const auto b0 = static_cast<std::size_t>(i * third * 1000.0) + 2;
     const auto e = static_cast<std::size_t>((i + 1) * third * 1000.0) - 1;
-    const double early = std::abs(mean(r.trace.force, b0, b0 + 500) - levels[i]);
-    const double late = std::abs(mean(r.trace.force, e - 500, e) - levels[i]);
-    EXPECT_LT(late, early) << "level " << i;
-    if (GetParam() != OperationMode::kPassive) {
-      EXPECT_LT(late, 2.0) << "level " << i;
-    }
+    const double measured = levels[i] - mean(r.trace.force, e - 500, e);
+    const double linear = mean(predicted, e - 500, e);
+    std::printf("[ measured ]   level %d: mean error %.3f N, linear loop %.3f N\n", i, measured,
+                linear);
+    EXPECT_NEAR(measured, linear, 1.5) << "level " << i;
+    // And the loop has converged: what remains is below 2 N (2 % of the step) in the fast
+    // modes; in the passive mode the linear loop's own residue plus the same 1.5 N.
+    EXPECT_LT(std::abs(measured), (mode == OperationMode::kPassive ? std::abs(linear) : 0.5) + 1.5)
+        << "level " << i;
   }
 }
 
@@ -130,8 +220,7 @@ TEST(ClosedLoop, RunsAreBitIdenticalForTheSameSeed) {
 TEST(ClosedLoop, ExperimentsRunTheSupervisedLoop) {
   // An experiment's run is a run session like `seactl run`'s: the supervisor ends it with the
   // stop requested at the end of its duration, on the simulated clock, with its timing figures.
-  const ForceStepReport r =
-      experiment_force_steps(base("run_paper.yaml"), OperationMode::kPassive);
+  const ForceStepReport r = experiment_force_steps(base("run_paper.yaml"), OperationMode::kPassive);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   EXPECT_EQ(r.run.supervisor, "stop requested");
   EXPECT_EQ(r.run.clock, config::ClockKind::kSimulated);
