@@ -165,6 +165,19 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
   }
 }
 
+// Absolute bounds of the force tracking under mode jumps, from the specification the paper
+// sets itself (Sec. 4.1, Fig. 6): RR-DMJLS tracks "appropriately" with a normalized mean error
+// e_qc (Eq. 55) of at most 14.24 % (its worst mode, on the rig, with friction the simulation
+// does not have). For the 50 N sine of these tests that e_qc is a mean |error| of 7.12 N, i.e. a
+// sinusoidal error of amplitude (pi/2) 7.12 = 11.2 N. The max |error| then has an absolute
+// bound: in one mode, that amplitude plus 2 N of sensor (0.3 N RMS noise at 4 sigma, 0.5 N of
+// 12-bit quantization of the log taper at 50 N); across a jump, the error moves from one mode's
+// steady-state trajectory to the other's, so it is bounded by the sum of the two amplitudes
+// (triangle inequality), 22.4 N, plus the same 2 N.
+constexpr double kSpecEqc = 14.24;  // [%], Sec. 4.1
+constexpr double kSpecErrorAmplitude = 0.5 * 3.14159265358979 * kSpecEqc / 100.0 * 50.0;  // [N]
+constexpr double kSensorPeak = 2.0;                                                       // [N]
+
 TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
   const MarkovSwitchReport r = experiment_markov_switch(base("run_paper.yaml"));
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
@@ -173,23 +186,27 @@ TEST(MarkovSwitch, ForceTrackingHoldsThroughTheResistiveToPassiveJump) {
       "%.2f N before / after, detector delay %.3f s\n",
       r.e_qc_resistive, r.e_qc_passive, r.max_error_before_jump, r.max_error_after_jump,
       r.detection_delay);
-  // "Holds": the error after the jump stays within 1.5x (+2 N of noise) of the error before.
+  EXPECT_LT(r.e_qc_resistive, kSpecEqc);
+  EXPECT_LT(r.e_qc_passive, kSpecEqc);
+  EXPECT_LT(r.max_error_before_jump, kSpecErrorAmplitude + kSensorPeak);
+  EXPECT_LT(r.max_error_after_jump, 2.0 * kSpecErrorAmplitude + kSensorPeak);
+  // "Holds": and relative to itself, the error after the jump stays within 1.5x (+2 N of
+  // noise) of the error before.
   EXPECT_LT(r.max_error_after_jump, 1.5 * r.max_error_before_jump + 2.0);
   EXPECT_LT(r.e_qc_passive, 1.5 * r.e_qc_resistive);
 }
 
 TEST(MarkovSwitch, RrDmjlsHoldsUnderRandomJumpsOfEq36) {
-  // The user jumps at random (Eq. 36, one transition every 0.2 s, seeded): tracking stays
-  // within 1.5x the e_qc and 2x (+2 N of noise) the worst error of the scripted single jump.
-  const MarkovSwitchReport scripted = experiment_markov_switch(base("run_paper.yaml"));
+  // The user jumps at random (Eq. 36, one transition every 0.2 s, seeded): the same absolute
+  // bounds as the single jump, over the whole run.
   const RandomSwitchReport r = experiment_random_switching(base("run_paper.yaml"), 0.2, 1);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] RR-DMJLS random switching: %llu jumps, e_qc %.2f %%, max error %.2f N\n",
       static_cast<unsigned long long>(r.jumps), r.e_qc, r.max_abs_error);
   ASSERT_GE(r.jumps, 5u);  // the chain did jump
-  EXPECT_LT(r.e_qc, 1.5 * scripted.e_qc_resistive);
-  EXPECT_LT(r.max_abs_error, 2.0 * scripted.max_error_before_jump + 2.0);
+  EXPECT_LT(r.e_qc, kSpecEqc);
+  EXPECT_LT(r.max_abs_error, 2.0 * kSpecErrorAmplitude + kSensorPeak);
 }
 
 TEST(Impedance, PureStiffnessIsRendered) {
