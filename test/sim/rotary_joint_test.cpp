@@ -2,6 +2,8 @@
 // its two model mismatches, Coulomb friction and backlash.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <Eigen/LU>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -55,21 +57,92 @@ double settle_time(const TransferFunction& tf) {
   return 15.0 / slowest;
 }
 
-TEST(RotaryJoint, FrequencyResponseMatchesEq2Within1Percent) {
+/// Eq. 1 of Ghidini et al. written from Newton's laws for the two bodies, without Eq. 2 (an
+/// independent derivation to check the transfer function against). State [th_m, w_m, th_l, w_l]:
+///   J_m dw_m = tau - f_m w_m - k (th_m - th_l) - h (w_m - w_l)
+///   J_l dw_l =            k (th_m - th_l) + h (w_m - w_l)
+/// Its motor velocity per torque, at s = j w, by a complex solve of (sI - A) x = B.
+std::complex<double> newton_velocity_response(const RotaryJoint& jt, double jl, double w) {
+  const double jm = jt.motor_inertia, fm = jt.motor_viscous, k = jt.spring_stiffness,
+               h = jt.spring_damping;
+  Eigen::Matrix4d a;
+  a << 0, 1, 0, 0,                              //
+      -k / jm, -(fm + h) / jm, k / jm, h / jm,  //
+      0, 0, 0, 1,                               //
+      k / jl, h / jl, -k / jl, -h / jl;
+  const Eigen::Vector4cd b(0.0, 1.0 / jm, 0.0, 0.0);
+  const Eigen::Matrix4cd m =
+      std::complex<double>(0.0, w) * Eigen::Matrix4cd::Identity() - a.cast<std::complex<double>>();
+  return m.partialPivLu().solve(b)(1);
+}
+
+/// Its sampled-data response (ZOH in, sampled out) by the aliasing sum
+/// (1/T) sum_k G(j w_k) H0(j w_k), with the tail beyond |k| = terms added in closed form: for a
+/// relative degree 1, G(j w_k) -> 1 / (J_m j w_k), and the tail of G H0 sums to that of
+/// (1 - e^{-j w T}) / (J_m (j w_k)^2) = -(1 - e^{-j w T}) / (J_m w_k^2).
+std::complex<double> newton_sampled_response(const RotaryJoint& jt, double jl, double w, double ts,
+                                             int terms) {
+  const std::complex<double> h0num = 1.0 - std::exp(std::complex<double>(0.0, -w * ts));
+  std::complex<double> sum = 0.0;
+  for (int k = -terms; k <= terms; ++k) {
+    const double wk = w + 2.0 * kPi * k / ts;
+    sum += newton_velocity_response(jt, jl, wk) * h0num / std::complex<double>(0.0, wk);
+  }
+  double tail = 0.0;  // sum over |k| > terms of 1 / w_k^2, by pairs, to 1e-16
+  for (int k = terms + 1; k < 40 * terms; ++k) {
+    const double wp = w + 2.0 * kPi * k / ts, wm = w - 2.0 * kPi * k / ts;
+    tail += 1.0 / (wp * wp) + 1.0 / (wm * wm);
+  }
+  const double step = 2.0 * kPi / ts;  // and the rest beyond 40 terms as an integral
+  tail += 2.0 / (step * step * (40.0 * terms - 0.5));
+  sum += -h0num * tail / jt.motor_inertia;
+  return sum / ts;
+}
+
+TEST(RotaryJoint, Eq2MatchesNewtonsLaws) {
+  // Eq. 2 against the two bodies written separately: the same function of s, to rounding
+  // (1e-12 relative from 0.01 Hz to the 500 Hz Nyquist frequency).
+  Joint j;
+  const TransferFunction p = rotary_motor_velocity_per_torque(j.linear());
+  double worst = 0.0;
+  for (double f = 0.01; f <= 500.0; f *= 1.2) {
+    const double w = 2.0 * kPi * f;
+    const std::complex<double> ref = newton_velocity_response(j.joint(), j.jl(), w);
+    worst = std::max(worst, std::abs(p.eval({0.0, w}) - ref) / std::abs(ref));
+  }
+  std::printf("[ measured ] rotary joint: Eq. 2 vs Newton's laws, worst %.3g\n", worst);
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(RotaryJoint, FrequencyResponseMatchesEq2ToTheReadmeFigure) {
   Joint j;
   RotaryJointPlant plant(j.joint(), j.jl(), 10, false, false);
   const TransferFunction p = rotary_motor_velocity_per_torque(j.linear());
   const double settle = settle_time(p);
-  double worst = 0.0;
+  const double ts = plant.sample_time();
+  double worst = 0.0, worst_newton = 0.0;
   for (double f : {0.1, 0.5, 1.0, 2.0, 4.0, 5.0, 5.5, 6.0, 7.0, 8.0, 10.0, 20.0, 50.0, 100.0}) {
     const double w = 2.0 * kPi * f;
-    const auto expected = p.sampled_zoh_response(w, plant.sample_time(), 4000);
+    // Eq. 2 sampled exactly (partial fractions: the aliasing sum of a relative degree 1
+    // converges only as 1/terms, 5e-6 at 4000 terms), and Newton's laws sampled by the
+    // aliasing sum with its tail in closed form.
+    const auto expected = p.zoh_response_by_residues(w, ts);
+    const auto newton = newton_sampled_response(j.joint(), j.jl(), w, ts, 4000);
     const auto measured = measure_velocity_response(plant, f, 1.0, settle, 10.0);
     const double err = std::abs(measured - expected) / std::abs(expected);
-    EXPECT_LT(err, 0.01) << f << " Hz";
+    const double err_newton = std::abs(measured - newton) / std::abs(newton);
+    // The README's figure (errata, rotary joint: "its response matches Eq. 2 to 7e-9"; worst
+    // measured 6.9e-9; the 5e-6 printed before was the truncation of the aliasing sum the
+    // reference used, not the simulator). Asserted 1e-8.
+    EXPECT_LT(err, 1e-8) << f << " Hz";
+    EXPECT_LT(err_newton, 1e-8) << f << " Hz vs Newton's laws";
     worst = std::max(worst, err);
+    worst_newton = std::max(worst_newton, err_newton);
   }
-  std::printf("[ measured ] rotary joint: worst complex FRF error vs Eq. 2 %.3g\n", worst);
+  std::printf(
+      "[ measured ] rotary joint: worst complex FRF error vs Eq. 2 %.3g, vs Newton's "
+      "laws %.3g\n",
+      worst, worst_newton);
 }
 
 TEST(RotaryJoint, ResonanceAndAntiresonanceWhereEq2PutsThem) {
