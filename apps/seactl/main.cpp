@@ -113,6 +113,9 @@ int main_impl(int argc, char** argv) {
       if (!value(args.config) || args.config.empty()) return usage_error("--config needs a file");
     } else if (a == "--out") {
       if (!value(args.out) || args.out.empty()) return usage_error("--out needs a file");
+    } else if (a == "--") {
+      // Not an end-of-options marker here: as an option it would silently eat the next word.
+      return usage_error("unknown option '--'");
     } else if (a.starts_with("--")) {
       std::string v;
       if (!value(v)) return usage_error("option '" + std::string(a) + "' needs a value");

@@ -49,4 +49,8 @@ check "--bv given twice" experiment impedance --controller rrdmjls --bv 1 --bv 2
 check "'experiment' has no option --speed" experiment impedance --controller rrdmjls --speed 1
 check "'run' has no option --bv" run --config "$config_dir/srpar/run_open_loop.yaml" --bv 5
 check "option '--seed' needs a value" experiment random-switching --controller rrdmjls --seed
+check "unknown option '--'" canhub -- /tmp/seactl_no_hub.sock
+check "--config given twice" check-config --config "$hinf" --config "$hinf"
+check "--config needs a file" experiment force-steps --controller rrdmjls --mode fixed --config ""
+check "unexpected argument 'junk'" canhub /tmp/seactl_no_hub.sock junk
 exit $fail

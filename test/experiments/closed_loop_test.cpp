@@ -131,8 +131,9 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
   // current limit, the patient's nonlinear-free impedance) against the linear loop above driven
   // by the same 100/0/-100 N reference. On each level's last 0.5 s the mean measured error is
   // the linear prediction to within 1.5 N: the 0.3 N RMS sensor noise averages to ~0.02 N over
-  // 500 samples, the 12-bit quantization of the log taper is ~0.5 N per step at the largest
-  // force, and a current-limited sample shifts the integrator by at most what the test counts.
+  // 500 samples, the 12-bit log-taper potentiometer steps about 1 N (the noise dithers it, so
+  // its mean bias is below half a step), and the current limit, which the linear loop lacks,
+  // is met only during the steps' first milliseconds (measured: the two agree within 0.04 N).
   const ForceStepReport r = experiment_force_steps(rc, mode);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf("[ measured ] H-inf (synthesized) %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
@@ -170,10 +171,10 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
 // e_qc (Eq. 55) of at most 14.24 % (its worst mode, on the rig, with friction the simulation
 // does not have). For the 50 N sine of these tests that e_qc is a mean |error| of 7.12 N, i.e. a
 // sinusoidal error of amplitude (pi/2) 7.12 = 11.2 N. The max |error| then has an absolute
-// bound: in one mode, that amplitude plus 2 N of sensor (0.3 N RMS noise at 4 sigma, 0.5 N of
-// 12-bit quantization of the log taper at 50 N); across a jump, the error moves from one mode's
-// steady-state trajectory to the other's, so it is bounded by the sum of the two amplitudes
-// (triangle inequality), 22.4 N, plus the same 2 N.
+// bound: in one mode, that amplitude plus 2 N of sensor (0.3 N RMS noise at 4 sigma, 1.2 N, and
+// half of the ~1 N step of the 12-bit log-taper potentiometer); across a jump, the error moves
+// from one mode's steady-state trajectory to the other's, so it is bounded by the sum of the two
+// amplitudes (triangle inequality), 22.4 N, plus the same 2 N.
 constexpr double kSpecEqc = 14.24;  // [%], Sec. 4.1
 constexpr double kSpecErrorAmplitude = 0.5 * 3.14159265358979 * kSpecEqc / 100.0 * 50.0;  // [N]
 constexpr double kSensorPeak = 2.0;                                                       // [N]
