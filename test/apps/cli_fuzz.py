@@ -67,7 +67,9 @@ VALID = {
     "--period": ["0.2", "1.0", "2.5"],
     "--seed": ["0", "1", "7", "4611686018427387904"],
     "--bv": ["0", "5", "1000", "0.5"],
-    "--box": ["2", "5", "21"],
+    # Not the parser's maximum 21: a 21^3 sweep of the box takes 23 s (a valid, slow run; the
+    # bad values around it are the parser's business and are fuzzed).
+    "--box": ["2", "3", "5"],
     "--payload": PAYLOADS,
     "--sample-time": ["0.001", "0.0005", "0.002"],
     "--node-id": ["1", "5", "127"],
