@@ -94,6 +94,7 @@ int report_config_error(const std::exception& e, const std::string& file, const 
 int main_impl(int argc, char** argv) {
   Args args;
   const std::vector<std::string_view> rest(argv + 1, argv + argc);
+  std::vector<std::string_view> seen;  // the fixed options and flags: each at most once
   for (std::size_t i = 0; i < rest.size(); ++i) {
     const std::string_view a = rest[i];
     const auto value = [&](std::string& out) {
@@ -101,6 +102,13 @@ int main_impl(int argc, char** argv) {
       out = std::string(rest[++i]);
       return true;
     };
+    if (a == "--json" || a == "--force" || a == "--c2d" || a == "--frozen" || a == "--config" ||
+        a == "--out") {
+      for (std::string_view s : seen) {
+        if (s == a) return usage_error(std::string(a) + " given twice");
+      }
+      seen.push_back(a);
+    }
     if (a == "--help" || a == "-h" || a == "help") {
       std::fputs(kUsage, stdout);
       return kExitOk;
@@ -117,9 +125,13 @@ int main_impl(int argc, char** argv) {
     } else if (a == "--log") {
       args.log = true;
     } else if (a == "--config") {
-      if (!value(args.config)) return usage_error("--config needs a file");
+      // An empty path would read as "not given" and fall back to a default file.
+      if (!value(args.config) || args.config.empty()) return usage_error("--config needs a file");
     } else if (a == "--out") {
-      if (!value(args.out)) return usage_error("--out needs a file");
+      if (!value(args.out) || args.out.empty()) return usage_error("--out needs a file");
+    } else if (a == "--") {
+      // Not an end-of-options marker here: as an option it would silently eat the next word.
+      return usage_error("unknown option '--'");
     } else if (a.starts_with("--")) {
       std::string v;
       if (!value(v)) return usage_error("option '" + std::string(a) + "' needs a value");

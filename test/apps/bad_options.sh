@@ -71,4 +71,8 @@ for v in 2 11 abc; do
   check "--velocity-crossover: expected an integer in [3, 10], got '$v'" \
     experiment nyquist --velocity-crossover "$v"
 done
+check "unknown option '--'" canhub -- /tmp/seactl_no_hub.sock
+check "--config given twice" check-config --config "$hinf" --config "$hinf"
+check "--config needs a file" experiment force-steps --controller rrdmjls --mode fixed --config ""
+check "unexpected argument 'junk'" canhub /tmp/seactl_no_hub.sock junk
 exit $fail
