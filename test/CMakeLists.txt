@@ -27,6 +27,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
+          experiments/hinf_rig_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp

@@ -22,6 +22,7 @@ Usage:
     .venv/bin/python tools/hinf/hinf_synthesis.py                 # human-readable report
     .venv/bin/python tools/hinf/hinf_synthesis.py --json          # machine-readable report
     .venv/bin/python tools/hinf/hinf_synthesis.py --write-config config/srpar
+    .venv/bin/python tools/hinf/hinf_synthesis.py --rig --write-config config/srpar   # the rig design
 """
 
 from __future__ import annotations
@@ -794,7 +795,27 @@ def main(argv=None) -> int:
                     help="relative distance of pole/zero pairs to cancel (default 0.01)")
     ap.add_argument("--reduce-tol", type=float, default=0.01,
                     help="accept a reduction step if ||Delta T||_inf <= this (default 0.01)")
+    ap.add_argument("--rig", action="store_true",
+                    help="the rig design instead (hinf_rig.py: velocity-source plant of every mode, "
+                         "the command delay, the rig's weights; writes hinf_rig.yaml)")
     args = ap.parse_args(argv)
+
+    if args.rig:
+        import hinf_rig   # noqa: PLC0415 - only the rig design needs it (and its YAML files)
+        rep = hinf_rig.run_rig()
+        if args.write_config:
+            os.makedirs(args.write_config, exist_ok=True)
+            path = os.path.join(args.write_config, "hinf_rig.yaml")
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(hinf_rig.rig_config_text(rep, Params().m_u))
+            rep["written"] = [path]
+        if args.json:
+            print(json.dumps(_clean_json(rep), indent=1))
+        else:
+            print(hinf_rig.rig_text_report(rep))
+            if args.write_config:
+                print("\nwrote " + ", ".join(rep["written"]))
+        return 0
 
     par = Params()
     rep = run(par, perturb=args.perturb, fast_factor=args.fast_factor, pz_tol=args.pz_tol,

@@ -1,0 +1,69 @@
+# H-infinity force control on the rig: the filter synthesized on the rig's plant (hinf_rig.yaml,
+# tools/hinf/README.md "The rig design": the velocity-source plant of every mode, the command
+# delay of the CANopen path and the drive, a command roll-off above 50 Hz) under the impedance
+# law (Eq. 22) following a sinusoidal ankle trajectory; the simulated user resistive for 5 s,
+# then passive (Sec. 4.2), the mode detector (Eqs. 37-38) running for the record (a fixed filter
+# has no gain rows); the drive as the rig has it (an EPOS with its current and velocity loops)
+# and the CANopen path's one sample of delay. Everything but the force law is run_default.yaml.
+rig: srpar
+platform: platform.yaml
+patient: patients/table1_subject.yaml
+
+loop:
+  rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
+  duration: 10.0      # [s]
+  clock: realtime      # realtime: absolute CLOCK_MONOTONIC deadlines; simulated: as fast as the CPU allows
+  realtime:
+    priority: 80        # SCHED_FIFO; without the privilege seactl says so once and runs anyway
+    cpu: -1             # pin the loop thread to this CPU (-1: no pinning)
+    lock_memory: true   # mlockall + a prefaulted stack
+    required: false     # true: refuse to run without SCHED_FIFO and mlockall
+  overrun:
+    policy: catch_up    # catch_up | skip | fault
+    fault_after: 5      # consecutive overruns that fault (policy: fault)
+
+supervisor:             # limits come from the URDF (angle, effort) and the platform (speed)
+  stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
+  stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
+  standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
+
+telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
+  enabled: true
+  url: "file://build/seactl_run_hinf_rig.lcmlog?mode=w"   # this run's log; decode: tools/telemetry/decode_log.py
+  channel_prefix: SEACTL_
+  accept_commands: false  # a rehabilitation robot must not move because of a network message
+
+backend: sim
+
+sim:
+  seed: 1
+  drive_model: rig   # rig: a real EPOS (current and velocity loops); paper: Table 1's velocity PI (Eq. 3)
+  command_delay: 1    # samples from write to the drive applying it (1 on CANopen; 0 is the paper's idealization)
+  substeps: 10        # integration sub-steps per sample (saturation resolved to 100 us)
+  mode_switching:
+    type: schedule
+    times: [0.0, 5.0]
+    modes: [resistive, passive]
+  patient_torque:
+    type: zero
+  sensors:
+    quantize: true
+    potentiometer_noise: 0.0005   # [V] rms at the ADC input
+    measurement_delay: 0          # samples (0 or 1)
+
+controller:
+  type: hinf
+  estimator:
+    velocity_cutoff: 40.0   # [Hz] rate filter of the estimator
+  output_limit: 523.6       # M_u [rad/s], Eq. 52
+  hinf:
+    filter: hinf_rig_1khz.yaml   # seactl design hinf --c2d --config config/srpar/hinf_rig.yaml
+  mode:
+    source: detector
+    initial: resistive
+  reference:
+    type: impedance
+    trajectory:             # desired ankle angle [rad]
+      type: sine
+      amplitude: 0.2
+      frequency: 0.25
