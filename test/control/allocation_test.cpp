@@ -53,7 +53,8 @@ TEST(RealTimePath, SrparControllerStepAllocatesNothing) {
   rc.controller.srpar.force_reference.frequency = 1.0;
   rc.controller.srpar.mode_source = ModeSource::kConstant;
   expect_no_allocation(rc);
-  expect_no_allocation(load("/srpar/run_hinf.yaml"));  // the H-infinity filter
+  expect_no_allocation(load("/srpar/run_hinf.yaml"));      // the H-infinity filter
+  expect_no_allocation(load("/srpar/run_hinf_rig.yaml"));  // the rig's, of order 7
 }
 
 /// A whole run through the run session, the loop thread's allocations counted from its first

@@ -4,7 +4,7 @@
     .venv/bin/python tools/hinf/test_hinf_synthesis.py
 
 Runs every test_* function, prints PASS/FAIL per test and exits non-zero on any failure.
-Runtime: two synthesis runs, ~10 s.
+Runtime: the two synthesis runs of Sec. 3.2 (~10 s) and the rig design (~20 s).
 """
 
 from __future__ import annotations
@@ -16,14 +16,19 @@ import sys
 import tempfile
 import traceback
 
+import numpy as np
 import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hinf_synthesis as hs  # noqa: E402
+import hinf_rig as hr  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 PAR = hs.Params()
 REP = hs.run(PAR)   # shared by all tests (one synthesis)
+SPEC = hr.RigSpec()
+RIG = hr.run_rig(SPEC)   # the rig design, shared likewise
+RIG_PLANT = hr.load_rig_plant()
 
 
 def _loop(controller, plant):
@@ -140,6 +145,119 @@ def test_claim_b_and_eq54():
     z = REP["zoh_eq53"]
     assert all(abs(a - b) <= 0.011 for a, b in zip(z["num"], hs.EQ54_NUM))
     assert all(abs(a - b) <= 0.006 for a, b in zip(z["den"], hs.EQ54_DEN))
+
+
+# ------------------------------------------------------------------------------------------------
+# The rig design (README, "The rig design")
+# ------------------------------------------------------------------------------------------------
+
+def _rig_loops(name):
+    return {(l["mode"], l["delay_samples"]): l for l in RIG["loops"][name]}
+
+
+def test_rig_plant_from_the_shipped_configuration():
+    # D = transport 1 + the drive's 2 (design_rrdmjls_rig.yaml), the same as the RR-DMJLS rig
+    # design; K_s / (rho N_p) = 320000 / (2 pi / 0.0025 * 2) = 63.662 N per rad of motor.
+    assert RIG_PLANT.delay == 3
+    assert abs(RIG_PLANT.force_gain - 320000.0 / (2 * 3.141592653589793 / 0.0025 * 2)) < 1e-9
+    # Every mode: an integrator (K_h > 0) and, at high frequency, the locked-load gain K_s/a/s.
+    for m in hr.MODES:
+        g = hr.plant_rig(RIG_PLANT, m)
+        assert sum(1 for p in g.p if p == 0) == 1, m
+        w = 1e5
+        assert abs(abs(g(1j * w)) * w / RIG_PLANT.force_gain - 1) < 1e-2, m
+    # The passive mode's low-frequency gain is K_h / (K_h + K_s J^2) = 20 / 308 of the fixed one's.
+    gp, gf = hr.plant_rig(RIG_PLANT, "passive"), hr.plant_rig(RIG_PLANT, "fixed")
+    ratio = abs(gp(1e-4j)) / abs(gf(1e-4j))
+    assert abs(ratio / (20.0 / (20.0 + 320000.0 * 0.03 ** 2) / (4e5 / (4e5 + 288.0))) - 1) < 1e-3
+
+
+def test_rig_weights_encode_the_specification():
+    we, wu = hr.weight_we_rig(SPEC), hr.weight_wu_rig(SPEC)
+    # w_e: 1/eps at DC, 1/M_s at high frequency
+    assert abs(abs(we(0.0)) * SPEC.eps_s - 1) < 1e-9
+    assert abs(abs(we(1e12j)) * 10 ** (SPEC.m_s_db / 20) - 1) < 1e-6
+    # w_u: |K S| <= u_lo below f_r, <= u_hi at high frequency
+    assert abs(abs(wu(1e-3j)) * SPEC.u_lo - 1) < 1e-6
+    assert abs(abs(wu(1e12j)) * SPEC.u_hi - 1) < 1e-6
+
+
+def test_rig_controller_is_stable_with_margins_in_every_mode_with_3_and_4_samples():
+    # Exact 1 kHz loops (ZOH plant, z^-D, the ZOH controller): D = 3 (1 transport + 2 of the
+    # drive) and D = 4 (a second transport sample, the issue's "2 samples of delay"). Margins:
+    # the classical minimums for a loop that must survive what its model lacks, GM >= 6 dB and
+    # PM >= 30 deg (M_s = 6 dB in w_e guarantees the pair in the design); at least 3 more
+    # samples of delay before the phase margin is gone (the rig's whole delay again).
+    for name in ("hinf_rig", "hinf_rig_full"):
+        for (m, d), l in _rig_loops(name).items():
+            assert l["stable"] and l["max_abs_pole"] < 1.0, (name, m, d, l["max_abs_pole"])
+            if name == "hinf_rig":
+                assert l["gm_db"] >= 6.0, (m, d, l["gm_db"])
+                assert l["pm_deg"] >= 30.0, (m, d, l["pm_deg"])
+                assert l["delay_margin_samples"] >= 3.0, (m, d, l["delay_margin_samples"])
+
+
+def test_rig_controller_meets_the_bandwidth_and_rolls_off():
+    for (m, d), l in _rig_loops("hinf_rig").items():
+        # >= 10 Hz of force bandwidth: |F_s/F_d| stays above -3 dB up to at least 10 Hz (the
+        # first crossing, so the soft modes' sag between 5 and 15 Hz counts)
+        assert l["bandwidth_hz"] >= 10.0, (m, d, l["bandwidth_hz"])
+        # integral action: |S| at the default run's 0.25 Hz reference below 2 %
+        assert l["S_at_0_25_hz"] < 0.02, (m, d, l["S_at_0_25_hz"])
+        # command noise: the potentiometer's 0.49 N rms gives less than 0.5 rad/s rms of command
+        # and less than 0.25 rad/s rms of sample-to-sample change (the issue's design study:
+        # 0.1-0.7 rad/s of change)
+        assert l["command_noise_per_n"] * SPEC.force_noise < 0.5, (m, d)
+        assert l["command_change_noise_per_n"] * SPEC.force_noise < 0.25, (m, d)
+    k = RIG["_zpk"]["reduced"]
+    kd = hs.c2d_zoh(k.ss(), RIG_PLANT.t_s)
+
+    def mag(f):
+        return abs(hs.ss_response(kd, [complex(np.exp(2j * np.pi * f * RIG_PLANT.t_s))])[0])
+    # the roll-off: |K| falls above f_r = 50 Hz, and at Nyquist it is below 0.15 (rad/s)/N
+    assert mag(100.0) < mag(50.0) and mag(200.0) < 0.5 * mag(50.0)
+    assert mag(500.0) < 0.15
+
+
+def test_rig_shipped_filter_is_the_design():
+    # hinf_rig.yaml is what the tool writes (coefficients to 1e-6: mixsyn at rcond ~1e-10 is
+    # not reproducible to the last digits across LAPACKs, and 1e-6 is far below any change of
+    # the loop), and hinf_rig_1khz.yaml, the discrete filter the runtime loads, is the ZOH of
+    # it: same frequency response to 1e-4 (seactl reports 1.3e-5 against the partial-fraction
+    # ZOH) and a stable loop with it in every mode, 3 and 4 samples of delay.
+    num, den = hr.rig_polynomials(RIG)
+    committed = yaml.safe_load(open(os.path.join(REPO, "config", "srpar", "hinf_rig.yaml"),
+                                    encoding="utf-8"))
+    assert committed["name"] == "hinf_rig"
+    for key, ref in (("num", num), ("den", den)):
+        got = committed["continuous"][key]
+        assert len(got) == len(ref) and all(abs(x - y) <= 1e-6 * abs(y) for x, y in zip(got, ref)), key
+    f = yaml.safe_load(open(os.path.join(REPO, "config", "srpar", "hinf_rig_1khz.yaml"),
+                            encoding="utf-8"))
+    assert f["source"] == "hinf_rig.yaml" and f["sample_time"] == RIG_PLANT.t_s
+    kd = (np.array(f["a"], float), np.array(f["b"], float)[:, None],
+          np.array(f["c"], float)[None, :], np.array([[f["d"]]], float))
+    kref = hs.c2d_zoh(RIG["_zpk"]["reduced"].ss(), RIG_PLANT.t_s)
+    zz = np.exp(1j * np.logspace(-2, np.log10(np.pi / RIG_PLANT.t_s), 400) * RIG_PLANT.t_s)
+    rel = np.abs(hs.ss_response(kd, zz) / hs.ss_response(kref, zz) - 1)
+    assert float(np.max(rel)) < 1e-4, float(np.max(rel))
+    for m in hr.MODES:
+        for d in (RIG_PLANT.delay, RIG_PLANT.delay + 1):
+            poles = hs.closed_loop_poles(hr.sampled_plant(RIG_PLANT, m, d), kd)
+            assert float(np.max(np.abs(poles))) < 1.0, (m, d)
+
+
+def test_rig_paper_eq53_is_unstable_on_the_rig_plant():
+    # The paper's Eq. 53 with the rig's delay: unstable in every mode (its ~400 rad/s crossover
+    # loses ~80 deg to 3.5 ms), which the simulation shows as a limit cycle at the current limit
+    # (test/experiments/hinf_rig_test.cpp). The earlier synthesized filter (hinf_synthesized)
+    # is stable but slow on the soft modes: its passive force bandwidth is below 1 Hz.
+    for (m, d), l in _rig_loops("hinf_paper").items():
+        assert not l["stable"] and l["max_abs_pole"] > 1.01, (m, d, l["max_abs_pole"])
+    for (m, d), l in _rig_loops("hinf_synthesized").items():
+        assert l["stable"], (m, d)
+        if m == "passive":
+            assert l["bandwidth_hz"] < 1.0, (d, l["bandwidth_hz"])
 
 
 def main() -> int:
