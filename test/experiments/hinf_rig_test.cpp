@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
+#include <numbers>
 #include <numeric>
 
 #include "seactl/config/discrete_filter_file.h"
@@ -133,6 +135,53 @@ TEST_P(HinfRigForceSteps, MeetTheHardwareFiguresAndSettle) {
 INSTANTIATE_TEST_SUITE_P(AllModes, HinfRigForceSteps,
                          ::testing::Values(OperationMode::kFixed, OperationMode::kResistive,
                                            OperationMode::kPassive),
+                         [](const auto& p) { return std::string(mode_name(p.param)); });
+
+class HinfRigBandwidth : public ::testing::TestWithParam<OperationMode> {};
+
+TEST_P(HinfRigBandwidth, ForceFollowsA20NSineWithin3dBUpTo10Hz) {
+  // Issue 8: a closed-loop force bandwidth (F_s/F_d, -3 dB) of >= 10 Hz in the resistive and
+  // passive modes. Measured as the issue's chirp would, with stepped 20 N sines: the fundamental
+  // of the measured F_s over that of F_d, over the whole periods of [1, 3) s (the first second
+  // for the transient). Every frequency up to 10 Hz must pass: the soft modes' |F_s/F_d| sags
+  // between 5 and 15 Hz (0.746 at the bottom in the model, tools/hinf README), so the test
+  // checks the sag, not only 10 Hz. The bound is the specification itself, 1/sqrt(2); the
+  // potentiometer noise in the fundamental over 2000 samples is ~0.49 N / sqrt(1000) / 20 N ~
+  // 0.1 %, far below the 4 % between the model's sag and the bound.
+  config::RunConfig rc = base("run_hinf_rig.yaml");
+  expect_harsh_plant(rc);
+  prepare_experiment(rc, "hinf_rig_bandwidth");
+  rc.loop.duration = 3.0;
+  SrparControllerParams& p = rc.controller.srpar;
+  p.reference = ReferenceType::kForce;
+  p.mode_source = ModeSource::kConstant;
+  p.initial_mode = GetParam();
+  rc.sim.mode_switching.type = config::ModeSwitching::Type::kSchedule;
+  rc.sim.mode_switching.times = {0.0};
+  rc.sim.mode_switching.modes = {GetParam()};
+  for (double f : {1.0, 2.0, 5.0, 7.0, 10.0}) {
+    p.force_reference = SignalProfile{};
+    p.force_reference.type = SignalProfile::Type::kSine;
+    p.force_reference.amplitude = 20.0;
+    p.force_reference.frequency = f;
+    const SrparRun r = record_srpar_run(rc);
+    ASSERT_TRUE(r.completed()) << r.run.stop_reason;
+    std::complex<double> num, den;
+    for (std::size_t i = 0; i < r.trace.size(); ++i) {
+      if (r.trace.t[i] < 1.0) continue;
+      const std::complex<double> e = std::polar(1.0, -2.0 * std::numbers::pi * f * r.trace.t[i]);
+      num += r.trace.force[i] * e;
+      den += r.trace.force_reference[i] * e;
+    }
+    const double gain = std::abs(num / den);
+    std::printf("[ measured ] H-inf rig %s: |F_s/F_d| at %.0f Hz = %.3f\n",
+                std::string(mode_name(GetParam())).c_str(), f, gain);
+    EXPECT_GE(gain, 1.0 / std::sqrt(2.0)) << f << " Hz";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SoftModes, HinfRigBandwidth,
+                         ::testing::Values(OperationMode::kResistive, OperationMode::kPassive),
                          [](const auto& p) { return std::string(mode_name(p.param)); });
 
 TEST(HinfRig, EveryModeHasMaxOverMinEqcWithinOneAndAHalf) {
