@@ -49,19 +49,25 @@ double mean(const std::vector<double>& v, std::size_t b, std::size_t e) {
          static_cast<double>(e - b);
 }
 
-TEST(HinfRig, DefaultRunStaysWithinTheDrivesRatingsAndTracks) {
+/// The command delay of the CANopen path: 1 sample as shipped, and 2 (a late RPDO), which the
+/// filter's margins cover (tools/hinf README: 3 and 4 samples in all, GM >= 6 dB, PM >= 35 deg).
+class HinfRigRun : public ::testing::TestWithParam<int> {};
+
+TEST_P(HinfRigRun, StaysWithinTheDrivesRatingsAndTracks) {
   config::RunConfig rc = base("run_hinf_rig.yaml");
   expect_harsh_plant(rc);
   ASSERT_EQ(rc.controller_type(), ControllerType::kHinf);
+  rc.sim.command_delay = GetParam();
   prepare_experiment(rc, "hinf_rig");
   const SrparRun r = record_srpar_run(rc);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   const loop::RunFigures& f = r.run.figures;
   ASSERT_TRUE(f.has_ground_truth);
   std::printf(
-      "[ measured ] H-inf rig, run: tracking %.3f N rms, current %.3f A rms / %.2f A peak, %.3f %% "
+      "[ measured ] H-inf rig, run, command delay %d: tracking %.3f N rms, current %.3f A rms / "
+      "%.2f A peak, %.3f %% "
       "at the limit, I2t %.4f, command change %.3f rad/s rms, power above 50 Hz %.3f %%\n",
-      f.force_tracking_rms_error, f.rms_drive_current, f.max_abs_current,
+      GetParam(), f.force_tracking_rms_error, f.rms_drive_current, f.max_abs_current,
       100.0 * f.current_limited_time, f.max_i2t_load, f.command_change_rms,
       100.0 * f.command_power_above_50hz);
   // Issue 8's goal: at most 1 % of the time at the current limit.
@@ -76,9 +82,11 @@ TEST(HinfRig, DefaultRunStaysWithinTheDrivesRatingsAndTracks) {
   // change under this sensor noise; the filter's own share is 0.42 (rad/s)/N x 0.49 N = 0.21
   // rad/s (tools/hinf README). The upper end of the study's range is the bound.
   EXPECT_LT(f.command_change_rms, 0.7);
-  // Above 50 Hz the filter rolls off (|K| falls below 1.1 (rad/s)/N by 100 Hz): the model puts
-  // the noise it passes there at ~1e-4 of the command's power; 1 % leaves two orders of magnitude
-  // for what the model omits (the drive's own dynamics, the mode switch's transient).
+  // Above 50 Hz the filter rolls off (|K| = 1.2 (rad/s)/N at 100 Hz, 0.6 at 150 Hz): the model
+  // puts the sensor noise it passes there at 0.09 (rad/s)^2, ~1e-4 of a command of ~30 rad/s
+  // rms. 1 % leaves two orders of magnitude for what the model omits: the summary's
+  // second-order high-pass also lets through some of the command below 50 Hz, and the mode
+  // switch's transient.
   EXPECT_LT(f.command_power_above_50hz, 0.01);
   // Tracking away from the patient's resistive -> passive switch at 5 s (a step in the load
   // the filter has no model of; its transient is reported, not bounded, see the README): the
@@ -91,6 +99,9 @@ TEST(HinfRig, DefaultRunStaysWithinTheDrivesRatingsAndTracks) {
   EXPECT_LT(before, 1.2);
   EXPECT_LT(after, 1.2);
 }
+
+INSTANTIATE_TEST_SUITE_P(CommandDelay, HinfRigRun, ::testing::Values(1, 2),
+                         [](const auto& p) { return "delay_" + std::to_string(p.param); });
 
 class HinfRigForceSteps : public ::testing::TestWithParam<OperationMode> {};
 
@@ -109,7 +120,7 @@ TEST_P(HinfRigForceSteps, MeetTheHardwareFiguresAndSettle) {
   // Issue 8: e_qc within the paper's hardware figure of the mode (Sec. 4.1).
   const double hardware[3] = {14.24, 11.97, 11.9};
   EXPECT_LE(r.e_qc, hardware[static_cast<int>(GetParam()) - 1]);  // modes are numbered from 1
-  // A 100 N step asks 100 N x |K| ~ 150 rad/s of the drive at once: the current limit binds for
+  // A 100 N step asks 100 N x |K| ~ 160 rad/s of the drive at once: the current limit binds for
   // a few ms per step (3 steps of 8 s); 1 % of the time is the issue's bound for a whole run.
   EXPECT_LE(f.current_limited_time, 0.01);
   EXPECT_LT(f.rms_drive_current, rc.srpar->platform.winding.rated_current);

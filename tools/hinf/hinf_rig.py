@@ -104,7 +104,9 @@ class RigSpec:
     fast_factor: float = 1.0            # residualize controller dynamics above this * pi/T_s
     pz_tol: float = 0.01                # cancel pole/zero pairs closer than this (relative)
     reduce_tol: float = 0.01            # ||Delta T||_inf and peak |S| tolerance of a reduction
-    force_noise: float = 0.49           # [N rms] potentiometer: 0.4 N of ADC noise + a ~1 N quantum
+    # [N rms] potentiometer: 0.4 N of ADC noise + a ~1 N quantum (design_rrdmjls_rig.yaml's
+    # estimator.force_noise); only for the command-noise figures, not a weight
+    force_noise: float = 0.49
 
     @property
     def w_b(self) -> float:
