@@ -1,9 +1,10 @@
 // The H-infinity filter of the rig design (tools/hinf/README.md, "The rig design") on the harsh
 // plant: the rig-like EPOS (current and velocity loops, I2t), the CANopen delay, the
 // potentiometer's noise and quantization. Asserted: bounds from the drive's ratings and the
-// specification of issue 8, each with its reason; the paper's Eq. 53 filter on the same plant is
-// run for the record, and what it does (a limit cycle at the current limit) is asserted so that
-// the README's account of it stays true.
+// specification of issue 8, each with its reason. The paper's presets on the same plant (the
+// Eq. 53 filter, the Table 2 RR-DMJLS) are run for the record, and what they do (a limit cycle
+// at the current limit; the current limit most of the time) is asserted so that the README's
+// account of them stays true.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -230,6 +231,30 @@ TEST(HinfRig, PaperEq53OnTheHarshPlantChattersAtTheCurrentLimit) {
       f.max_i2t_load, f.command_change_rms, 100.0 * f.command_power_above_50hz);
   EXPECT_GT(f.command_change_rms, 10.0);
   EXPECT_GT(f.current_limited_time, 0.05);
+  EXPECT_GT(f.rms_drive_current, rc.srpar->platform.winding.rated_current);
+  EXPECT_GE(f.max_i2t_load, 1.0 - 1e-3);
+}
+
+TEST(PaperPresets, RrDmjlsTable2OnTheHarshPlantSitsAtTheCurrentLimit) {
+  // The comparison's third column (tools/hinf README): the paper's RR-DMJLS (Table 2 gains,
+  // run_paper.yaml) on the same harsh plant. Table 2's K_2 of -11 to -17 (rad/s)/N puts the
+  // potentiometer's ~1 N quantum and 0.4 N of noise straight into the command, and the CANopen
+  // sample of delay destabilizes the passive row (issue 8): the current sits at its limit for
+  // more than a third of the run, the RMS current is above the motor's rating and the I2t
+  // reaches fold-back. Recorded like Eq. 53 above, so that the README's account stays true.
+  config::RunConfig rc = base("run_paper.yaml");
+  rc.sim.drive_model = config::SimDriveModel::kRig;
+  rc.sim.command_delay = 1;
+  expect_harsh_plant(rc);
+  prepare_experiment(rc, "paper_rrdmjls_rig");
+  const SrparRun r = record_srpar_run(rc);
+  const loop::RunFigures& f = r.run.figures;
+  std::printf(
+      "[ measured ] RR-DMJLS Table 2 on the rig: tracking %.3f N rms, current %.3f A rms, %.2f %% "
+      "at the limit, I2t %.3f, command change %.2f rad/s rms, power above 50 Hz %.1f %%\n",
+      f.force_tracking_rms_error, f.rms_drive_current, 100.0 * f.current_limited_time,
+      f.max_i2t_load, f.command_change_rms, 100.0 * f.command_power_above_50hz);
+  EXPECT_GT(f.current_limited_time, 1.0 / 3.0);
   EXPECT_GT(f.rms_drive_current, rc.srpar->platform.winding.rated_current);
   EXPECT_GE(f.max_i2t_load, 1.0 - 1e-3);
 }
