@@ -30,6 +30,7 @@ target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delet
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
   experiments/rig_design_test.cpp
   experiments/frequency_response_test.cpp
+  experiments/hinf_rig_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
