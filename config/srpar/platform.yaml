@@ -47,6 +47,12 @@ drive:
   current_limit: 25.0
   max_speed: 523.6            # [rad/s] = 5,000 rpm, M_u of Eq. 52
   quick_stop_deceleration: 5236.0  # [rad/s^2]: 5,000 rpm to standstill in 0.1 s
+  # [rad/s^2] PVM's profile acceleration and deceleration (0x6083/0x6084, written at configure
+  # on an EPOS2): what the motor can do at the peak current, K_t i_peak / J_eq =
+  # 0.0302 * 25 / 2.755e-5 = 27,400 rad/s^2 (262,000 rpm/s), so that the profile never slows a
+  # set-point the current limit would allow. The EPOS2's factory value, 10,000 rpm/s
+  # (1,047 rad/s^2), would take 48 ms to reach 50 rad/s: a force loop could not run on it.
+  profile_acceleration: 27400.0
   # The drive's loops as an EPOS2 70/10 runs them (its data sheet: PI current controller sampled
   # at 10 kHz, PI speed controller at 1 kHz, 24 V here, the motor's nominal voltage). Table 1's
   # K_p = 30.42 A/(rad/s), read in SI, would put the velocity crossover at

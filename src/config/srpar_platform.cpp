@@ -77,7 +77,7 @@ SrparPlatform parse_srpar_platform(const Node& root) {
 
   const Node drive = root.at("drive");
   drive.expect_keys({"model", "velocity_kp", "velocity_ki", "current_limit", "max_speed",
-                     "quick_stop_deceleration", "rig_loops"});
+                     "quick_stop_deceleration", "profile_acceleration", "rig_loops"});
   drive.string("model");
   // Table 1's velocity PI (read as the paper's idealized drive, see the README): K_p = 30.42,
   // K_i = 1230. Beyond 1e3 A/(rad/s) one encoder count of velocity noise would command
@@ -93,6 +93,10 @@ SrparPlatform parse_srpar_platform(const Node& root) {
   // 1e4 rad/s in 10 ms); the drive's current limit decides the rest.
   p.drive.quick_stop_deceleration =
       drive.number("quick_stop_deceleration", Range::positive_up_to(1e6, "rad/s^2"));
+  // PVM's set-point ramp, as 0x6083/0x6084 hold it (UNSIGNED32 rpm/s: at most 4.3e9 rpm/s =
+  // 4.5e8 rad/s^2); below 1 rad/s^2 a set-point would take minutes to reach.
+  p.drive.profile_acceleration =
+      drive.number("profile_acceleration", Range::closed(1.0, 4.5e8, "rad/s^2"));
 
   if (p.drive.current_limit < p.winding.rated_current) {
     drive.at("current_limit")

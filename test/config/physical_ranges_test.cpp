@@ -72,6 +72,7 @@ const Bound kBounds[] = {
     {P, "drive.current_limit", 0.0, 100.0, true, false},
     {P, "drive.max_speed", 0.0, 1e4, true, false},
     {P, "drive.quick_stop_deceleration", 0.0, 1e6, true, false},
+    {P, "drive.profile_acceleration", 1.0, 4.5e8, false, false},
     {P, "drive.rig_loops.supply_voltage", 1.0, 100.0, false, false},
     {P, "drive.rig_loops.velocity_loop_rate", 1.0, 1e5, false, false},
     {P, "drive.rig_loops.current_loop_rate", 1.0, 1e6, false, false},

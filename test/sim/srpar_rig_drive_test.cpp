@@ -44,6 +44,32 @@ TEST(RigDrive, VelocityLoopSettlesOnTheSetPointWithoutTheCurrentLimit) {
   EXPECT_LT(k90, 30u);
 }
 
+TEST(RigDrive, ProfileVelocityModeRampsTheSetPointAtTheProfileAcceleration) {
+  // PVM (EPOS2): a 40 rad/s step with 0x6083 at 2,000 rad/s^2 reaches the motor as a 20 ms ramp.
+  // The velocity loop follows a ramp with a constant lag (type 1 with integral action: ~the
+  // closed loop's 3 ms), so the motor passes 20 rad/s (half the step) near 10 ms + 3 ms, and 90 %
+  // of the step after the ramp's 18 ms; the platform's own 27,400 rad/s^2 does both within the
+  // velocity loop's ~10 ms.
+  config::SrparRig r = rig();
+  const auto crossing = [&](double accel, double level) {
+    r.platform.drive.profile_acceleration = accel;
+    SrparRigPlant p(r.platform, r.patient, 1);
+    p.set_mode(OperationMode::kPassive);
+    for (int k = 0; k < 200; ++k) {
+      p.step(40.0, 0.0, PowerStage::kVelocityLoop);
+      if (p.motor_velocity() >= level) return k + 1;  // [ms]
+    }
+    return 1000;
+  };
+  const int half_slow = crossing(2000.0, 20.0), ninety_slow = crossing(2000.0, 36.0);
+  const int half_fast = crossing(27400.0, 20.0);
+  EXPECT_GE(half_slow, 10);  // not before the ramp itself gets there
+  EXPECT_LE(half_slow, 16);
+  EXPECT_GE(ninety_slow, 18);
+  EXPECT_LE(half_fast, 8);
+  EXPECT_GT(half_slow - half_fast, 5);
+}
+
 TEST(RigDrive, WindingFollowsOhmAndBackEmfInSteadyState) {
   // At constant speed the current loop holds v = R i + K_t w (di/dt = 0) and the velocity loop
   // makes K_t i balance the drag C_m w (rad/s at the motor; no spring force at a free foot in

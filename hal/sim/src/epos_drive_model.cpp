@@ -22,15 +22,16 @@ EposDriveModel::EposDriveModel(const SrparPlatform& p)
       v_max_(p.rig_drive.supply_voltage),
       i_peak_(p.drive.current_limit),
       i_rated_(p.winding.rated_current),
-      tau_th_(p.winding.thermal_time_constant) {}
+      tau_th_(p.winding.thermal_time_constant),
+      dw_profile_(p.drive.profile_acceleration / p.rig_drive.velocity_loop_rate) {}
 
 void EposDriveModel::reset() {
-  xi_i_ = xi_v_ = i_ref_ = w_filtered_ = i2t_ = 0.0;
+  xi_i_ = xi_v_ = i_ref_ = w_filtered_ = i2t_ = w_profiled_ = 0.0;
   have_counts_ = current_limited_ = voltage_limited_ = folded_back_ = false;
 }
 
 void EposDriveModel::off(double current, std::int64_t counts) {
-  xi_i_ = xi_v_ = i_ref_ = w_filtered_ = 0.0;
+  xi_i_ = xi_v_ = i_ref_ = w_filtered_ = w_profiled_ = 0.0;
   last_counts_ = counts;
   have_counts_ = true;
   current_limited_ = voltage_limited_ = false;
@@ -51,7 +52,9 @@ double EposDriveModel::tick(double w_set, double current, std::int64_t counts, b
     last_counts_ = counts;
     have_counts_ = true;
     w_filtered_ += alpha_v_ * (raw - w_filtered_);
-    const double e = w_set - w_filtered_;
+    // PVM: the set-point moves toward the target by at most the profile acceleration.
+    w_profiled_ += std::clamp(w_set - w_profiled_, -dw_profile_, dw_profile_);
+    const double e = w_profiled_ - w_filtered_;
     const double limit = folded_back_ ? i_rated_ : i_peak_;
     const double unclamped = kp_v_ * e + xi_v_;
     current_limited_ = std::abs(unclamped) > limit;

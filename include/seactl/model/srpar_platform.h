@@ -13,6 +13,9 @@ struct EposVelocityLoop {
   double current_limit = 0.0;            ///< |i_m| limit [A]
   double max_speed = 0.0;                ///< motor speed limit [rad/s] (5,000 rpm)
   double quick_stop_deceleration = 0.0;  ///< ramp of the quick-stop [rad/s^2]
+  /// Profile velocity mode's acceleration and deceleration (0x6083/0x6084) [rad/s^2]: the ramp
+  /// the drive puts on every new velocity set-point (EPOS2, PVM; CSV has none).
+  double profile_acceleration = 0.0;
 };
 
 /// The motor's winding, from its data sheet: what the rig-like simulation of the drive needs.
