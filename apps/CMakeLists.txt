@@ -9,6 +9,7 @@ add_executable(seactl
   seactl/hinf_command.cpp
   seactl/experiment_command.cpp
   seactl/trapezoid_command.cpp
+  seactl/detection_command.cpp
   seactl/tune_command.cpp
   seactl/can_command.cpp
 )

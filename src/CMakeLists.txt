@@ -16,6 +16,7 @@ add_library(seactl_core
   control/mjls_stability.cpp
   control/rrdmjls_force_controller.cpp
   control/mode_detector.cpp
+  control/impedance_mode_detector.cpp
   control/impedance_law.cpp
   control/discrete_filter.cpp
   control/srpar_controller.cpp
@@ -26,6 +27,8 @@ add_library(seactl_core
   estimation/srpar_estimator.cpp
   estimation/rotary_joint_estimator.cpp
   estimation/link_inertia_estimator.cpp
+  estimation/ankle_impedance_estimator.cpp
+  estimation/patient_torque_observer.cpp
   loop/latency_histogram.cpp
   loop/loop_clock.cpp
   loop/realtime.cpp
@@ -59,6 +62,7 @@ target_link_libraries(seactl_run PUBLIC seactl_core seactl_telemetry PRIVATE sea
 add_library(seactl_experiments
   experiments/srpar_trace.cpp
   experiments/srpar_experiments.cpp
+  experiments/detection_experiment.cpp
   experiments/trapezoid_experiment.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

@@ -57,6 +57,7 @@ int design_hinf(const Args& args);
 int design_tune(const Args& args);
 int experiment(const Args& args);
 int experiment_trapezoid(const Args& args);
+int experiment_detection(const Args& args);
 int canhub(const Args& args);
 int virtual_epos(const Args& args);
 

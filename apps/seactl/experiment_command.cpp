@@ -31,10 +31,11 @@ int experiment(const Args& args) {
   if (args.words.size() != 2) {
     return bad_input(
         "'experiment' needs one of: force-steps, markov-switch, random-switching, impedance, "
-        "trapezoid");
+        "trapezoid, detection");
   }
   const std::string& which = args.words[1];
   if (which == "trapezoid") return experiment_trapezoid(args);
+  if (which == "detection") return experiment_detection(args);
   if (args.frozen) return bad_input("--frozen is an option of 'experiment trapezoid' only");
   const std::string* ctl = args.option("controller");
   if (!ctl || (*ctl != "rrdmjls" && *ctl != "hinf")) {

@@ -36,6 +36,11 @@ usage:
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]
       the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
       Eq. 55, rise times, K_r and B_r of Eqs. 56-58); --config overrides the base run file
+  seactl experiment detection [--detector impedance|paper] [--period 0.5] [--seeds 20] [--seed 1]
+                              [--initial fixed] [--duration 30] [--config RUN.yaml] [--json]
+      the mode detector against the simulated patient: the run file as it is, then SEEDS runs
+      of Markov switching (Eq. 36 every PERIOD s): agreement, detection delay, forbidden jumps,
+      the stiffness estimate 1 s after each switch and the tau_h observer's error
   seactl experiment trapezoid [--payload PAYLOAD.yaml] [--frozen] [--config RUN.yaml] [--json]
       rotary joint, Sec. 4 of Ghidini et al.: the 0 -> 1.5708 -> 0 rad trapezoid with each disk
       of Table 11 (or the one given), gains scheduled or frozen at the no-payload value

@@ -28,6 +28,12 @@ std::string modes(const std::array<double, kNumOperationModes>& f) {
   return b;
 }
 
+std::string triple(const std::array<double, kNumOperationModes>& v, const char* unit) {
+  char b[128];
+  std::snprintf(b, sizeof b, "fixed %.4g, resistive %.4g, passive %.4g %s", v[0], v[1], v[2], unit);
+  return b;
+}
+
 std::string result_text(const run::RunSummary& s) {
   switch (s.outcome) {
     case run::RunOutcome::kCompleted:
@@ -78,8 +84,21 @@ std::string summary_text(const run::RunSummary& s) {
     if (closed) {
       row("force tracking RMS error", num(f.force_tracking_rms_error, "N"));
       row("force law at M_u", std::to_string(f.law_limited_cycles) + " cycles");
-      row("controller mode changes", std::to_string(f.controller_mode_changes));
+      row("controller mode changes", std::to_string(f.controller_mode_changes) + " (" +
+                                         std::to_string(f.forbidden_mode_changes) +
+                                         " forbidden by Eq. 36)");
       row("controller modes", modes(f.controller_mode_fraction));
+      row("ankle K_h-hat per mode (confident)", triple(f.mean_ankle_stiffness, "N m/rad"));
+      row("ankle C_h-hat per mode (confident)", triple(f.mean_ankle_damping, "N m s/rad"));
+      row("ankle K_h-hat / C_h-hat at the end",
+          num(f.final_ankle_stiffness, "N m/rad / ") + num(f.final_ankle_damping, "N m s/rad"));
+      row("ankle moving / locked / unexcited",
+          num(100.0 * f.ankle_excitation_fraction[1], "% / ", 3) +
+              num(100.0 * f.ankle_excitation_fraction[2], "% / ", 3) +
+              num(100.0 * f.ankle_excitation_fraction[0], "%", 3));
+      row("impedance estimate confident", num(100.0 * f.impedance_confident_fraction, "%", 3));
+      row("patient torque tau_h-hat RMS / max",
+          num(f.patient_torque_rms, "N m / ") + num(f.max_abs_patient_torque, "N m"));
     }
   } else {
     row("link inertia J_l", num(s.link_inertia, "kg m^2"));
@@ -100,7 +119,20 @@ std::string summary_text(const run::RunSummary& s) {
       row("I2t peak (1 = fold-back)", num(f.max_i2t_load, ""));
       row("max |spring force|", num(f.true_max_abs_spring_force, "N"));
       row("force estimate RMS error", num(f.force_estimate_rms_error, "N"));
-      if (closed) row("detector agrees with the patient", num(100.0 * f.detector_agreement, "%"));
+      if (closed) {
+        row("detector agrees with the patient", num(100.0 * f.detector_agreement, "%"));
+        row("switches detected (missed)",
+            std::to_string(f.detected_switches) + " (" + std::to_string(f.missed_switches) + ")");
+        row("detection delay mean / max",
+            num(1e3 * f.mean_detection_delay, "ms / ") + num(1e3 * f.max_detection_delay, "ms"));
+        row("K_h-hat error 1 s after a switch",
+            num(100.0 * f.stiffness_error_1s_mean, "% mean, ", 3) +
+                num(100.0 * f.stiffness_error_1s_max, "% max (", 3) +
+                std::to_string(f.stiffness_checks) + " checks)");
+        row("tau_h-hat RMS error (not fixed)",
+            num(f.patient_torque_rms_error, "N m, |tau_h| max ") +
+                num(f.max_abs_true_patient_torque, "N m"));
+      }
       row("ankle angle range", num(f.angle_min, "") + "to " + num(f.angle_max, "rad"));
       row("patient modes", modes(f.patient_mode_fraction));
       row("patient mode changes", std::to_string(f.patient_mode_changes));
@@ -149,6 +181,26 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
     j.key("force_tracking_rms_error_n").value(f.force_tracking_rms_error);
     j.key("force_law_limited_cycles").value(count(f.law_limited_cycles));
     j.key("controller_mode_changes").value(count(f.controller_mode_changes));
+    if (s.rig == config::RigKind::kSrpar) {
+      j.key("forbidden_mode_changes").value(count(f.forbidden_mode_changes));
+      const auto per_mode = [&j](const char* name,
+                                 const std::array<double, kNumOperationModes>& v) {
+        j.key(name).object();
+        j.key("fixed").value(v[0]).key("resistive").value(v[1]).key("passive").value(v[2]);
+        j.end_object();
+      };
+      per_mode("mean_ankle_stiffness_n_m_rad", f.mean_ankle_stiffness);
+      per_mode("mean_ankle_damping_n_m_s_rad", f.mean_ankle_damping);
+      j.key("final_ankle_stiffness_n_m_rad").value(f.final_ankle_stiffness);
+      j.key("final_ankle_damping_n_m_s_rad").value(f.final_ankle_damping);
+      j.key("ankle_excitation_fraction").object();
+      j.key("none").value(f.ankle_excitation_fraction[0]);
+      j.key("moving").value(f.ankle_excitation_fraction[1]);
+      j.key("locked").value(f.ankle_excitation_fraction[2]).end_object();
+      j.key("impedance_confident_fraction").value(f.impedance_confident_fraction);
+      j.key("patient_torque_rms_n_m").value(f.patient_torque_rms);
+      j.key("max_abs_patient_torque_n_m").value(f.max_abs_patient_torque);
+    }
   }
   if (s.rig == config::RigKind::kRotaryJoint) j.key("link_inertia_kg_m2").value(s.link_inertia);
   j.end_object();
@@ -165,6 +217,15 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
     if (s.rig == config::RigKind::kSrpar) {
       if (s.controller != ControllerType::kOpenLoop) {
         j.key("detector_agreement").value(f.detector_agreement);
+        j.key("detected_switches").value(count(f.detected_switches));
+        j.key("missed_switches").value(count(f.missed_switches));
+        j.key("mean_detection_delay_s").value(f.mean_detection_delay);
+        j.key("max_detection_delay_s").value(f.max_detection_delay);
+        j.key("stiffness_error_1s_mean").value(f.stiffness_error_1s_mean);
+        j.key("stiffness_error_1s_max").value(f.stiffness_error_1s_max);
+        j.key("stiffness_checks").value(count(f.stiffness_checks));
+        j.key("patient_torque_rms_error_n_m").value(f.patient_torque_rms_error);
+        j.key("max_abs_true_patient_torque_n_m").value(f.max_abs_true_patient_torque);
       }
       j.key("patient_mode_fraction").object();
       j.key("fixed").value(f.patient_mode_fraction[0]);

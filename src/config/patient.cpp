@@ -16,6 +16,53 @@ AnkleImpedance parse_impedance(const Node& n, bool allow_zero_inertia) {
   return a;
 }
 
+// A person's voluntary ankle torque: a healthy adult's maximal plantarflexion is about 150 N m,
+// and voluntary torque modulation does not reach beyond a few hertz.
+constexpr double kMaxVoluntaryTorque = 150.0;   // [N m]
+constexpr double kMaxVoluntaryFrequency = 3.0;  // [Hz]
+
+SignalProfile parse_voluntary_torque(const Node& n) {
+  using T = SignalProfile::Type;
+  SignalProfile s;
+  s.type = n.choice<T>(
+      "type",
+      {{"zero", T::kZero}, {"constant", T::kConstant}, {"sine", T::kSine}, {"steps", T::kSteps}});
+  const Range torque = Range::closed(-kMaxVoluntaryTorque, kMaxVoluntaryTorque, "N m");
+  if (s.type == T::kZero) {
+    n.expect_keys({"type"});
+  } else if (s.type == T::kConstant) {
+    n.expect_keys({"type", "value"});
+    s.offset = n.number("value", torque);
+  } else if (s.type == T::kSine) {
+    n.expect_keys({"type", "amplitude", "frequency", "offset", "phase"});
+    s.amplitude = n.number("amplitude", Range::closed(0.0, kMaxVoluntaryTorque, "N m"));
+    s.frequency = n.number("frequency",
+                           Range{0.0, kMaxVoluntaryFrequency, false, true, "Hz, a voluntary rate"});
+    s.offset = n.number_or("offset", 0.0, torque);
+    s.phase = n.number_or("phase", 0.0,
+                          Range::closed(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi, "rad"));
+  } else {
+    n.expect_keys({"type", "times", "values"});
+    const auto times = n.numbers("times", 0, Range::closed(0.0, 3600.0, "s since the mode began"));
+    const auto values = n.numbers("values", times.size(), torque);
+    if (times.empty() || times.size() > SignalProfile::kMaxSteps) {
+      n.at("times").fail_expected("1 to " + std::to_string(SignalProfile::kMaxSteps) + " steps");
+    }
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      if (i > 0 && !(times[i] > times[i - 1]))
+        n.at("times")[i].fail_expected("times strictly increasing");
+      s.step_times[i] = times[i];
+      s.step_values[i] = values[i];
+    }
+    s.num_steps = times.size();
+  }
+  if (s.max_abs() > kMaxVoluntaryTorque) {
+    n.fail_expected("a voluntary torque within +-" + std::to_string(kMaxVoluntaryTorque) +
+                    " N m (offset + amplitude)");
+  }
+  return s;
+}
+
 }  // namespace
 
 void validate_transition_matrix(const Node& node, const Eigen::MatrixXd& p) {
@@ -29,8 +76,8 @@ void validate_transition_matrix(const Node& node, const Eigen::MatrixXd& p) {
 }
 
 PatientFile parse_patient(const Node& root, double sample_time) {
-  root.expect_keys(
-      {"name", "modes", "lower_limits", "transition_matrix", "impedance", "mode_detector"});
+  root.expect_keys({"name", "modes", "lower_limits", "transition_matrix", "impedance",
+                    "mode_detector", "voluntary_torque"});
   PatientFile file;
   Patient& p = file.patient;
   p.name = root.string("name");
@@ -62,6 +109,20 @@ PatientFile parse_patient(const Node& root, double sample_time) {
       root.matrix("transition_matrix", 3, 3, Range::closed(0.0, 1.0, "probability"));
   validate_transition_matrix(root.at("transition_matrix"), tm);
   p.transition_matrix = tm;
+
+  // The simulated patient's own torque per mode (optional: none without it).
+  if (root.has("voluntary_torque")) {
+    const Node vt = root.at("voluntary_torque");
+    vt.expect_keys({"activation_time_constant", "fixed", "resistive", "passive"});
+    // Muscle activation and deactivation take 10-100 ms (Hill-type activation dynamics).
+    p.activation_time_constant =
+        vt.number_or("activation_time_constant", 0.0, Range::closed(0.0, 1.0, "s"));
+    for (OperationMode m : kAllOperationModes) {
+      if (vt.has(mode_name(m))) {
+        p.voluntary_torque[mode_index(m)] = parse_voluntary_torque(vt.at(mode_name(m)));
+      }
+    }
+  }
 
   const Node imp = root.at("impedance");
   imp.expect_keys({"stiffness", "damping"});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "seactl/config/discrete_filter_file.h"
@@ -109,6 +110,105 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
     }
   }
   return ms;
+}
+
+// The patient's estimates (Sec. 5.2's future work): impedance estimator, torque observer and the
+// impedance detector. controller.mode.estimator is optional; its defaults are the run_default
+// values, derived in the README (mode detection): every key is bounded on both sides.
+void parse_patient_estimation(const Node& mode, const SrparRig& rig, double dwell_time,
+                              SrparControllerParams& p) {
+  const SrparPlatform& pl = rig.platform;
+  const double ts = pl.sample_time;
+  const auto& modes = rig.patient.modes;
+  const double k_fixed = modes[mode_index(OperationMode::kFixed)].stiffness;
+  const double k_res = modes[mode_index(OperationMode::kResistive)].stiffness;
+  AnkleImpedanceEstimatorParams& e = p.impedance_estimator;
+  e.sample_time = ts;
+  e.jacobian = pl.jacobian;
+  e.platform_inertia = pl.platform_inertia;
+  e.platform_damping = pl.platform_damping;
+  // Defaults. filter 10 Hz: 40x the 0.25 Hz therapy motion, a decade below the force loop.
+  // memory 0.07 s: the detection delay goal is 150 ms (0.05 / 0.07 / 0.1 s measured: switching
+  // agreement 97.3 / 96.1 / 95.8 %, K_h-hat 1 s after a switch 7.2 / 5.0 / 5.8 % off). excitation
+  // 2e-4 rad: two steps of the ankle angle the 12-bit potentiometer resolves (1e-4 rad),
+  // angle_noise 2e-5 rad: the filtered angle's spread at rest (measured: 0.3-1e-5 rad). load 0.1 N
+  // m: 3 steps of the torque the potentiometer resolves (0.03 N m). locked: the geometric mean of
+  // the patient's fixed and resistive stiffnesses. min_fit 0.8.
+  e.filter_cutoff = 10.0;
+  e.memory = 0.07;
+  e.excitation_angle = 2e-4;
+  e.angle_noise = 2e-5;
+  e.load_torque = 0.1;
+  e.locked_stiffness = std::sqrt(std::max(k_fixed, 1.0) * std::max(k_res, 1.0));
+  e.min_fit = 0.8;
+  PatientTorqueObserverParams& o = p.torque_observer;
+  o.sample_time = ts;
+  o.jacobian = pl.jacobian;
+  o.platform_inertia = pl.platform_inertia;
+  o.platform_damping = pl.platform_damping;
+  o.bandwidth = 5.0;  // above a patient's voluntary torque (<= 3 Hz), below the filter's 10 Hz
+  ImpedanceModeDetectorParams& d = p.impedance_detector;
+  d.transition = rig.patient.transition_matrix;
+  d.sample_time = ts;
+  // The CUSUM: a right model leaves the quantization of the torque (0.03 N m per step, through
+  // the 10 Hz filter) and its unmodelled dynamics: sigma 0.05 N m; threshold 10, a log-likelihood
+  // ratio of e^10. The CUSUM is itself the persistence test: no dwell time on top by default.
+  (void)dwell_time;
+  d.dwell_time = 0.0;
+  d.residual_noise = 0.05;
+  d.threshold = 10.0;
+  const double f_max = 0.2 / (2.0 * std::numbers::pi * ts);
+  if (mode.has("estimator")) {
+    const Node n = mode.at("estimator");
+    n.expect_keys({"filter_cutoff", "memory", "excitation_angle", "angle_noise", "load_torque",
+                   "locked_stiffness", "min_fit", "observer_bandwidth", "dwell_time",
+                   "residual_noise", "threshold"});
+    const Range filter{0.0, f_max, false, true, "Hz, with 2 pi f T_s <= 0.2"};
+    e.filter_cutoff = n.number_or("filter_cutoff", e.filter_cutoff, filter);
+    e.memory = n.number_or("memory", e.memory, Range::closed(10.0 * ts, 10.0, "s"));
+    e.angle_noise = n.number_or("angle_noise", e.angle_noise, Range::closed(1e-7, 1e-2, "rad"));
+    e.excitation_angle =
+        n.number_or("excitation_angle", e.excitation_angle, Range::closed(1e-6, 0.1, "rad"));
+    if (!(e.excitation_angle > e.angle_noise)) {
+      n.at(n.has("excitation_angle") ? "excitation_angle" : "angle_noise")
+          .fail_expected("excitation_angle above angle_noise (" + std::to_string(e.angle_noise) +
+                         " rad)");
+    }
+    e.load_torque =
+        n.number_or("load_torque", e.load_torque, Range{0.0, 100.0, false, true, "N m"});
+    e.locked_stiffness = n.number_or("locked_stiffness", e.locked_stiffness,
+                                     Range{0.0, 1e9, false, true, "N m/rad"});
+    e.min_fit = n.number_or("min_fit", e.min_fit, Range{0.0, 1.0, false, false, "share"});
+    o.bandwidth = n.number_or("observer_bandwidth", o.bandwidth, filter);
+    d.dwell_time = n.number_or("dwell_time", d.dwell_time, Range::closed(0.0, 1.0, "s"));
+    d.residual_noise =
+        n.number_or("residual_noise", d.residual_noise, Range{0.0, 10.0, false, true, "N m"});
+    d.threshold = n.number_or("threshold", d.threshold, Range{0.0, 1e6, false, true, "-"});
+  }
+  const AnkleImpedance& initial = modes[mode_index(p.initial_mode)];
+  e.initial_stiffness = initial.stiffness;
+  e.initial_damping = initial.damping;
+  e.initial_inertia = initial.inertia;
+  for (OperationMode m : kAllOperationModes) {
+    d.stiffness[mode_index(m)] = modes[mode_index(m)].stiffness;
+    d.damping[mode_index(m)] = modes[mode_index(m)].damping;
+    d.inertia[mode_index(m)] = modes[mode_index(m)].inertia;
+    p.patient_inertia[mode_index(m)] = modes[mode_index(m)].inertia;
+    p.patient_damping[mode_index(m)] = modes[mode_index(m)].damping;
+  }
+  p.estimate_patient = true;
+  if (p.detector_kind == ModeDetectorKind::kImpedance) {
+    if (const char* why = ImpedanceModeDetector::check(d)) {
+      mode.at("detector")
+          .fail_expected(std::string("a patient the impedance detector can tell "
+                                     "apart: ") +
+                         why);
+    }
+  }
+  // What the constructors would refuse, refused here with the file named (cannot happen with
+  // the ranges above; kept so the two checks cannot drift apart).
+  if (const char* why = AnkleImpedanceEstimator::check(e)) mode.fail_expected(why);
+  if (const char* why = PatientTorqueObserver::check(o)) mode.fail_expected(why);
 }
 
 EposOptions parse_epos(const Node& n) {
@@ -401,10 +501,16 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     p.hinf_filter = load_discrete_filter(c.hinf_filter, ts).model;
   }
   const Node mode = ctl.at("mode");
-  mode.expect_keys({"source", "initial"});
+  mode.expect_keys({"source", "initial", "detector", "estimator"});
   p.mode_source = mode.choice<ModeSource>(
       "source", {{"detector", ModeSource::kDetector}, {"constant", ModeSource::kConstant}});
   p.initial_mode = parse_mode(mode.at("initial"));
+  if (mode.has("detector")) {
+    p.detector_kind = mode.choice<ModeDetectorKind>(
+        "detector",
+        {{"paper", ModeDetectorKind::kPaper}, {"impedance", ModeDetectorKind::kImpedance}});
+  }
+  parse_patient_estimation(mode, *rc.srpar, patient->mode_detector.dwell_time, p);
   const Node ref = ctl.at("reference");
   p.reference = ref.choice<ReferenceType>(
       "type", {{"force", ReferenceType::kForce}, {"impedance", ReferenceType::kImpedance}});

@@ -13,11 +13,21 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
   }
   if (p.type == ControllerType::kHinf) hinf_.emplace(p.hinf_filter, p.output_limit);
   out_.mode = p.initial_mode;
+  if (p.estimate_patient || p.detector_kind == ModeDetectorKind::kImpedance) {
+    impedance_estimator_.emplace(p.impedance_estimator);
+    torque_observer_.emplace(p.torque_observer);
+  }
+  if (p.detector_kind == ModeDetectorKind::kImpedance) {
+    impedance_detector_.emplace(p.impedance_detector, p.initial_mode);
+  }
 }
 
 void SrparController::reset() {
   estimator_.reset();
   detector_.reset(params_.initial_mode);
+  if (impedance_estimator_) impedance_estimator_->reset();
+  if (torque_observer_) torque_observer_->reset();
+  if (impedance_detector_) impedance_detector_->reset(params_.initial_mode);
   if (rrdmjls_) rrdmjls_->reset();
   if (hinf_) hinf_->reset();
   out_ = RigControlOutput{};
@@ -35,9 +45,7 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
   }
   // Markov mode: the detector's decision, or held.
   const OperationMode previous = out_.mode;
-  out_.mode = params_.mode_source == ModeSource::kDetector
-                  ? detector_.step(e.ankle_velocity, e.ankle_angle)
-                  : params_.initial_mode;
+  out_.mode = select_mode(e);
   out_.mode_changed = out_.mode != previous;
   // Outer law.
   if (impedance_) {
@@ -60,6 +68,39 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     out_.command_limited = hinf_->output_limited();
   }
   return out_;
+}
+
+OperationMode SrparController::select_mode(const SrparEstimate& e) {
+  if (impedance_estimator_) {
+    const AnkleImpedanceEstimate& a = impedance_estimator_->update(e.spring_force, e.ankle_angle);
+    out_.ankle_stiffness = a.stiffness;
+    out_.ankle_damping = a.damping;
+    out_.ankle_stiffness_bound = a.stiffness_bound;
+    out_.impedance_fit = a.fit;
+    out_.ankle_excitation = static_cast<std::uint8_t>(a.excitation);
+    out_.impedance_confident = a.confident;
+  }
+  OperationMode mode = params_.initial_mode;
+  if (params_.mode_source == ModeSource::kDetector) {
+    mode = impedance_detector_ ? impedance_detector_->step(*impedance_estimator_)
+                               : detector_.step(e.ankle_velocity, e.ankle_angle);
+  }
+  if (torque_observer_) {
+    // A locked ankle's stiffness torque cannot be told from the patient's own: the observer
+    // then reports the whole load on the plate (zero ankle model).
+    const AnkleImpedanceEstimate& a = impedance_estimator_->estimate();
+    const bool locked = mode == OperationMode::kFixed || a.excitation == AnkleExcitation::kLocked;
+    // Otherwise the estimate while it is confident, else the detected mode's patient-file model.
+    const std::size_t i = mode_index(mode);
+    const bool estimated = a.confident && a.excitation == AnkleExcitation::kMoving;
+    const ObserverAnkleModel m =
+        locked      ? ObserverAnkleModel{}
+        : estimated ? ObserverAnkleModel{params_.patient_inertia[i], a.damping, a.stiffness}
+                    : ObserverAnkleModel{params_.patient_inertia[i], params_.patient_damping[i],
+                                         params_.impedance_detector.stiffness[i]};
+    out_.patient_torque = torque_observer_->update(e.spring_force, e.ankle_angle, m);
+  }
+  return mode;
 }
 
 }  // namespace seactl

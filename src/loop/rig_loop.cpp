@@ -132,6 +132,13 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   sample_.encoder_counts = enc.counts;
   sample_.wake_latency_ns = static_cast<std::int32_t>(t.wake_latency_ns);
   sample_.compute_ns = static_cast<std::int32_t>(t.last_compute_ns);
+  sample_.ankle_stiffness = c.ankle_stiffness;
+  sample_.ankle_damping = c.ankle_damping;
+  sample_.ankle_stiffness_bound = c.ankle_stiffness_bound;
+  sample_.impedance_fit = c.impedance_fit;
+  sample_.patient_torque = c.patient_torque;
+  sample_.ankle_excitation = c.ankle_excitation;
+  sample_.impedance_confident = c.impedance_confident ? 1 : 0;
   if (sink_) sink_->push(sample_);
   if (c.mode != last_mode_) {
     char text[96];

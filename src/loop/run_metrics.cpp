@@ -6,7 +6,8 @@
 
 namespace seactl::loop {
 
-RunMetrics::RunMetrics(bool closed_loop, double sample_time) : closed_loop_(closed_loop) {
+RunMetrics::RunMetrics(bool closed_loop, double sample_time)
+    : closed_loop_(closed_loop), sample_time_(sample_time) {
   // 2nd-order Butterworth high-pass at 50 Hz by the bilinear transform, pre-warped.
   const double k = std::tan(std::numbers::pi * 50.0 * sample_time);
   const double norm = 1.0 / (1.0 + std::numbers::sqrt2 * k + k * k);
@@ -49,9 +50,26 @@ void RunMetrics::on_cycle(const CycleRecord& r) noexcept {
       f_.law_limited_cycles += c.command_limited ? 1 : 0;
       f_.reference_limited_cycles += c.reference_limited ? 1 : 0;
       const auto m = static_cast<std::uint8_t>(c.mode);
-      if (last_controller_mode_ != 0 && m != last_controller_mode_) ++f_.controller_mode_changes;
+      if (last_controller_mode_ != 0 && m != last_controller_mode_) {
+        ++f_.controller_mode_changes;
+        if (!allowed_[last_controller_mode_ - 1u][m - 1u]) ++f_.forbidden_mode_changes;
+      }
       last_controller_mode_ = m;
       ++controller_modes_[mode_index(c.mode)];
+      // The patient's estimates.
+      if (c.ankle_excitation < excitation_.size()) ++excitation_[c.ankle_excitation];
+      if (c.impedance_confident) {
+        ++confident_cycles_;
+        if (c.ankle_excitation == 1) {  // moving: a stiffness was identified
+          sum_k_[mode_index(c.mode)] += c.ankle_stiffness;
+          sum_c_[mode_index(c.mode)] += c.ankle_damping;
+          ++confident_[mode_index(c.mode)];
+        }
+      }
+      f_.final_ankle_stiffness = c.ankle_stiffness;
+      f_.final_ankle_damping = c.ankle_damping;
+      sum_tau_sq_ += c.patient_torque * c.patient_torque;
+      f_.max_abs_patient_torque = std::max(f_.max_abs_patient_torque, std::abs(c.patient_torque));
     }
   }
   if (r.truth == nullptr) return;
@@ -84,7 +102,43 @@ void RunMetrics::on_cycle(const CycleRecord& r) noexcept {
         std::max(f_.angle_estimate_max_error, std::abs(r.control.angle - t.angle));
     if (closed_loop_ && t.patient_mode != 0) {
       agree_ += static_cast<std::uint8_t>(r.control.mode) == t.patient_mode ? 1 : 0;
+      detection(r.control, t);
     }
+  }
+}
+
+void RunMetrics::detection(const RigControlOutput& c, const hal::GroundTruth& t) noexcept {
+  const std::uint64_t k = cycle_index_++;
+  if (k > 0 && t.patient_mode != truth_mode_) {
+    if (pending_) ++f_.missed_switches;
+    switch_cycle_ = k;
+    pending_ = true;
+    stiffness_check_pending_ = t.patient_mode != static_cast<std::uint8_t>(OperationMode::kFixed);
+  }
+  truth_mode_ = t.patient_mode;
+  if (pending_ && static_cast<std::uint8_t>(c.mode) == t.patient_mode) {
+    const double delay = static_cast<double>(k - switch_cycle_) * sample_time_;
+    ++f_.detected_switches;
+    sum_delay_ += delay;
+    sum_delay_into_[t.patient_mode - 1u] += delay;
+    ++f_.detected_switches_into[t.patient_mode - 1u];
+    f_.max_detection_delay = std::max(f_.max_detection_delay, delay);
+    pending_ = false;
+  }
+  if (stiffness_check_pending_ &&
+      static_cast<double>(k - switch_cycle_) * sample_time_ >= 1.0 - 1e-9) {
+    const double err = std::abs(c.ankle_stiffness - t.patient_stiffness) / t.patient_stiffness;
+    sum_stiffness_error_ += err;
+    f_.stiffness_error_1s_max = std::max(f_.stiffness_error_1s_max, err);
+    ++f_.stiffness_checks;
+    stiffness_check_pending_ = false;
+  }
+  if (t.patient_mode != static_cast<std::uint8_t>(OperationMode::kFixed)) {
+    const double e = c.patient_torque - t.disturbance_torque;
+    sum_tau_err_sq_ += e * e;
+    ++tau_cycles_;
+    f_.max_abs_true_patient_torque =
+        std::max(f_.max_abs_true_patient_torque, std::abs(t.disturbance_torque));
   }
 }
 
@@ -111,7 +165,23 @@ RunFigures RunMetrics::figures() const {
     const double variance = sum_cmd_sq_ / n - (sum_cmd_ / n) * (sum_cmd_ / n);
     f.command_power_above_50hz = variance > 0.0 ? std::min(1.0, sum_hp_sq_ / n / variance) : 0.0;
   }
+  const auto mean = [](double sum, std::uint64_t n) {
+    return n > 0 ? sum / static_cast<double>(n) : 0.0;
+  };
+  f.impedance_confident_fraction = share(confident_cycles_, f.controlled_cycles);
+  for (std::size_t i = 0; i < excitation_.size(); ++i) {
+    f.ankle_excitation_fraction[i] = share(excitation_[i], f.controlled_cycles);
+  }
+  f.patient_torque_rms = std::sqrt(mean(sum_tau_sq_, f.controlled_cycles));
+  f.mean_detection_delay = mean(sum_delay_, f.detected_switches);
   for (std::size_t i = 0; i < kNumOperationModes; ++i) {
+    f.mean_detection_delay_into[i] = mean(sum_delay_into_[i], f.detected_switches_into[i]);
+  }
+  f.stiffness_error_1s_mean = mean(sum_stiffness_error_, f.stiffness_checks);
+  f.patient_torque_rms_error = std::sqrt(mean(sum_tau_err_sq_, tau_cycles_));
+  for (std::size_t i = 0; i < kNumOperationModes; ++i) {
+    f.mean_ankle_stiffness[i] = mean(sum_k_[i], confident_[i]);
+    f.mean_ankle_damping[i] = mean(sum_c_[i], confident_[i]);
     f.controller_mode_fraction[i] = share(controller_modes_[i], f.controlled_cycles);
     f.patient_mode_fraction[i] = share(patient_modes_[i], f.cycles);
   }

@@ -121,6 +121,18 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   TelemetryRuntime telemetry(rc);
   loop::RigLoop rig(hw, *controller, supervisor, telemetry.sink(), hash, rc.sample_time());
   loop::RunMetrics metrics(rc.controller_type() != ControllerType::kOpenLoop, rc.sample_time());
+  if (rc.srpar) {
+    // A gain-row jump the patient's Markov chain does not have (Eq. 36) is counted as forbidden.
+    std::array<std::array<bool, kNumOperationModes>, kNumOperationModes> allowed{};
+    for (std::size_t i = 0; i < kNumOperationModes; ++i) {
+      for (std::size_t j = 0; j < kNumOperationModes; ++j) {
+        allowed[i][j] =
+            i == j || rc.srpar->patient.transition_matrix(static_cast<Eigen::Index>(i),
+                                                          static_cast<Eigen::Index>(j)) > 0.0;
+      }
+    }
+    metrics.set_allowed_transitions(allowed);
+  }
   rig.add_observer(metrics);
   for (loop::LoopObserver* o : hooks.observers) {
     if (!rig.add_observer(*o)) throw std::invalid_argument("run_session: too many observers");

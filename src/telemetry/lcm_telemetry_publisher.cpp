@@ -63,6 +63,13 @@ seactl_lcm::cycle_sample_t LcmTelemetryPublisher::to_lcm(const CycleSample& s) {
   out.encoder_counts = s.encoder_counts;
   out.wake_latency_ns = s.wake_latency_ns;
   out.compute_ns = s.compute_ns;
+  out.ankle_stiffness = s.ankle_stiffness;
+  out.ankle_damping = s.ankle_damping;
+  out.ankle_stiffness_bound = s.ankle_stiffness_bound;
+  out.impedance_fit = s.impedance_fit;
+  out.patient_torque = s.patient_torque;
+  out.ankle_excitation = static_cast<std::int8_t>(s.ankle_excitation);
+  out.impedance_confident = static_cast<std::int8_t>(s.impedance_confident);
   return out;
 }
 

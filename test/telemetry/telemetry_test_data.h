@@ -30,6 +30,13 @@ inline CycleSample make_sample(std::uint64_t k) {
   s.encoder_counts = -static_cast<std::int64_t>(k) * 1000003;  // sign and width survive
   s.wake_latency_ns = static_cast<std::int32_t>(1000 + k);
   s.compute_ns = -static_cast<std::int32_t>(k);  // sign survives
+  s.ankle_stiffness = 200.0 + x;
+  s.ankle_damping = 5.0 - 1e-3 * x;
+  s.ankle_stiffness_bound = 1e5 * (1.0 + x);
+  s.impedance_fit = 1.0 / (2.0 + x);
+  s.patient_torque = -1.5 + 0.125 * x;
+  s.ankle_excitation = static_cast<std::uint8_t>(k % 3);
+  s.impedance_confident = static_cast<std::uint8_t>(k % 2);
   return s;
 }
 

@@ -20,7 +20,9 @@ from decode_log import load_types, samples  # noqa: E402
 FIELDS = ["time_ns", "cycle", "mode", "supervisor_state", "fault_flags", "force_reference",
           "spring_force", "ankle_angle", "ankle_velocity", "desired_angle", "motor_angle",
           "motor_velocity", "command", "motor_current", "potentiometer_voltage",
-          "encoder_counts", "wake_latency_ns", "compute_ns"]
+          "encoder_counts", "wake_latency_ns", "compute_ns", "ankle_stiffness", "ankle_damping",
+          "ankle_stiffness_bound", "impedance_fit", "patient_torque", "ankle_excitation",
+          "impedance_confident"]
 
 
 def main() -> int:

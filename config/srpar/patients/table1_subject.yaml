@@ -28,6 +28,21 @@ transition_matrix:
   - [0.0,  0.9,  0.1]
   - [0.0,  0.1,  0.9]
 
+# The simulated patient's own torque tau_h per mode [N m], timed from the mode's entry (not in
+# the paper; Sec. 5.2 asks for its estimate). Each: zero | constant (value) | sine (amplitude,
+# frequency <= 3 Hz, offset, phase) | steps (times, values); |tau_h| <= 150 N m.
+voluntary_torque:
+  activation_time_constant: 0.05   # [s] muscles take 10-100 ms to (de)activate: no steps
+  fixed:        # mid-stance, foot loaded: part of the body weight on the plate, ankle locked
+    type: constant
+    value: 5.0
+  resistive:    # holds against the platform and pushes, slowly (one push in 20 s)
+    type: sine
+    amplitude: 1.0
+    frequency: 0.05
+  passive:      # limp: the platform leads
+    type: zero
+
 impedance:      # Eq. 22, Table 3's first test
   stiffness: 15.0       # K_v [N m/rad]
   damping: 0.0          # B_v [N m s/rad]

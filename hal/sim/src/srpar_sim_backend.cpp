@@ -36,7 +36,12 @@ SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimO
                                rig.platform.spring_potentiometer.taper_base),
            static_cast<int>(rig.platform.spring_potentiometer.adc_bits)),
       components_{&drive_, &encoder_, &pot_},
-      rng_(options.seed) {
+      rng_(options.seed),
+      voluntary_torque_(rig.patient.voluntary_torque),
+      ankle_(rig.patient.modes) {
+  if (rig.patient.activation_time_constant > 0.0) {
+    activation_ = 1.0 - std::exp(-rig.platform.sample_time / rig.patient.activation_time_constant);
+  }
   if (switching_.type == config::ModeSwitching::Type::kSchedule) {
     plant_->set_mode(switching_.modes.front());
   } else {
@@ -47,6 +52,11 @@ SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimO
   measure();
 }
 
+void SrparSimBackend::set_patient_mode(OperationMode m) {
+  if (m != plant_->mode()) mode_entry_time_ = time();
+  plant_->set_mode(m);
+}
+
 void SrparSimBackend::update_mode() {
   if (switching_.type == config::ModeSwitching::Type::kSchedule) {
     const double t = time();
@@ -54,7 +64,7 @@ void SrparSimBackend::update_mode() {
            switching_.times[schedule_index_ + 1] <= t + 1e-12) {
       ++schedule_index_;
     }
-    plant_->set_mode(switching_.modes[schedule_index_]);
+    set_patient_mode(switching_.modes[schedule_index_]);
     return;
   }
   if (sample_ % markov_period_samples_ != 0) return;
@@ -70,7 +80,7 @@ void SrparSimBackend::update_mode() {
       break;
     }
   }
-  plant_->set_mode(mode_from_index(next));
+  set_patient_mode(mode_from_index(next));
 }
 
 void SrparSimBackend::measure() {
@@ -99,6 +109,8 @@ void SrparSimBackend::measure() {
   truth_.i2t_load = plant_->i2t_load();
   truth_.patient_mode = static_cast<std::uint8_t>(plant_->mode());
   truth_.disturbance_torque = tau_h_;
+  truth_.patient_stiffness = ankle_[mode_index(plant_->mode())].stiffness;
+  truth_.patient_damping = ankle_[mode_index(plant_->mode())].damping;
 }
 
 HalStatus SrparSimBackend::sync() {
@@ -126,7 +138,11 @@ HalStatus SrparSimBackend::sync() {
   }
   if (state == DriveState::kDisabled || state == DriveState::kFault) commands_.fill(0.0);
   last_state_ = state;
-  tau_h_ = options_.disturbance_torque.value_at(time());
+  const double target =
+      voluntary_torque_[mode_index(plant_->mode())].value_at(time() - mode_entry_time_);
+  voluntary_ = voluntary_started_ ? voluntary_ + activation_ * (target - voluntary_) : target;
+  voluntary_started_ = true;
+  tau_h_ = options_.disturbance_torque.value_at(time()) + voluntary_;
   plant_->step(command, tau_h_, stage);
   ++sample_;
   update_mode();

@@ -54,6 +54,14 @@ struct RigControlOutput {
   bool mode_changed = false;
   bool command_limited = false;    ///< the law hit its own output limit
   bool reference_limited = false;  ///< the outer law hit the URDF effort limit
+  // SRPAR: the patient as the controller estimates it (0 where a controller estimates nothing).
+  double ankle_stiffness = 0.0;        ///< K_h-hat [N m/rad] (held unless the ankle moves)
+  double ankle_damping = 0.0;          ///< C_h-hat [N m s/rad]
+  double ankle_stiffness_bound = 0.0;  ///< sigma_tau / sigma_phi, what the locked rule tests
+  double impedance_fit = 0.0;          ///< share of the torque variance the fit explains
+  double patient_torque = 0.0;         ///< tau_h-hat of the disturbance observer [N m]
+  std::uint8_t ankle_excitation = 0;   ///< AnkleExcitation: 0 none, 1 moving, 2 locked
+  bool impedance_confident = false;
 };
 
 /// A rig's controller as the one rig loop sees it: a plain object with reset() and a step()

@@ -1,13 +1,17 @@
 #pragma once
 
+#include <array>
 #include <optional>
 
 #include "seactl/control/discrete_filter.h"
 #include "seactl/control/impedance_law.h"
+#include "seactl/control/impedance_mode_detector.h"
 #include "seactl/control/mode_detector.h"
 #include "seactl/control/rig_controller.h"
 #include "seactl/control/rrdmjls_force_controller.h"
 #include "seactl/control/rrdmjls_gain_table.h"
+#include "seactl/estimation/ankle_impedance_estimator.h"
+#include "seactl/estimation/patient_torque_observer.h"
 #include "seactl/estimation/srpar_estimator.h"
 #include "seactl/model/signal_profile.h"
 #include "seactl/model/srpar_platform.h"
@@ -38,6 +42,15 @@ struct SrparControllerParams {
   ModeSource mode_source = ModeSource::kConstant;
   OperationMode initial_mode = OperationMode::kFixed;
   ModeDetectorParams detector;
+  ModeDetectorKind detector_kind = ModeDetectorKind::kPaper;  ///< which detector, if kDetector
+  /// Estimate the patient's ankle impedance and torque every cycle (telemetry; required by
+  /// the impedance detector). Closed-loop runs from a run file always do.
+  bool estimate_patient = false;
+  AnkleImpedanceEstimatorParams impedance_estimator;
+  PatientTorqueObserverParams torque_observer;
+  ImpedanceModeDetectorParams impedance_detector;
+  std::array<double, kNumOperationModes> patient_inertia{};  ///< J_h per mode, for the observer
+  std::array<double, kNumOperationModes> patient_damping{};  ///< C_h per mode, for the observer
   ReferenceType reference = ReferenceType::kForce;
   SignalProfile force_reference;  ///< kForce: F_d(t) [N]
   ImpedanceLawParams impedance;   ///< kImpedance
@@ -59,15 +72,25 @@ class SrparController final : public RigController {
   /// The estimator's view of this cycle (all of Eq. 20's measured state).
   const SrparEstimate& estimate() const { return estimator_.last(); }
   const ModeDetector& detector() const { return detector_; }
+  /// The patient's ankle as estimated (nullptr unless params.estimate_patient).
+  const AnkleImpedanceEstimator* impedance_estimator() const {
+    return impedance_estimator_ ? &*impedance_estimator_ : nullptr;
+  }
 
  private:
   SrparControllerParams params_;
   SrparEstimator estimator_;
   ModeDetector detector_;
+  std::optional<AnkleImpedanceEstimator> impedance_estimator_;
+  std::optional<PatientTorqueObserver> torque_observer_;
+  std::optional<ImpedanceModeDetector> impedance_detector_;
   std::optional<ImpedanceLaw> impedance_;
   std::optional<RrDmjlsForceController> rrdmjls_;
   std::optional<DiscreteFilter> hinf_;
   RigControlOutput out_;
+
+  /// The patient's estimates and the Markov mode of this cycle.
+  OperationMode select_mode(const SrparEstimate& e);
 };
 
 }  // namespace seactl

@@ -20,6 +20,8 @@ struct GroundTruth {
   double i2t_load = 0.0;          ///< the drive I2t state, share of its fold-back level (rig drive)
   std::uint8_t patient_mode = 0;  ///< SRPAR: the simulated patient's mode (1..3); 0: none
   double disturbance_torque = 0.0;  ///< tau_h (SRPAR) or external link torque [N m]
+  double patient_stiffness = 0.0;   ///< SRPAR: K_h of the patient's current mode [N m/rad]
+  double patient_damping = 0.0;     ///< SRPAR: C_h of the patient's current mode [N m s/rad]
 };
 
 }  // namespace seactl::hal

@@ -16,7 +16,10 @@ namespace seactl::hal::sim {
 /// The SRPAR as the loop sees it, simulated: an EPOS-like velocity drive, the motor encoder and
 /// the spring potentiometer, over the SRPAR physics with the drive model the options name (the
 /// paper's SrparPlant or the rig-like SrparRigPlant); the patient switches operation modes by a
-/// schedule or by the Markov chain of Eq. 36 and applies tau_h. Deterministic for a given seed.
+/// schedule or by the Markov chain of Eq. 36 (one transition every mode_switching.period) and
+/// applies tau_h: the run file's patient_torque plus the patient file's voluntary torque of the
+/// current mode, timed from the mode's entry (a patient starts pushing when they start to
+/// resist). Deterministic for a given seed.
 class SrparSimBackend final : public HardwareBackend {
  public:
   SrparSimBackend(const config::SrparRig& rig, const config::SimOptions& options);
@@ -39,6 +42,7 @@ class SrparSimBackend final : public HardwareBackend {
 
  private:
   void update_mode();
+  void set_patient_mode(OperationMode m);
   void measure();
 
   config::SimOptions options_;
@@ -56,6 +60,12 @@ class SrparSimBackend final : public HardwareBackend {
   std::uint64_t markov_period_samples_ = 1;
   std::size_t schedule_index_ = 0;
   double tau_h_ = 0.0;
+  std::array<SignalProfile, kNumOperationModes> voluntary_torque_{};  ///< the patient's, per mode
+  std::array<AnkleImpedance, kNumOperationModes> ankle_{};            ///< the patient's, per mode
+  double mode_entry_time_ = 0.0;  ///< when the patient entered its current mode [s]
+  double activation_ = 1.0;       ///< per-sample gain of the muscles' first-order lag
+  double voluntary_ = 0.0;        ///< the voluntary torque through that lag [N m]
+  bool voluntary_started_ = false;
   double quick_stop_velocity_ = 0.0;
   DriveState last_state_ = DriveState::kDisabled;
   std::array<double, 3> commands_{};  ///< the last command_delay + 1 commands written

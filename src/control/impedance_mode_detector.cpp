@@ -1,0 +1,118 @@
+#include "seactl/control/impedance_mode_detector.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace seactl {
+
+const char* ImpedanceModeDetector::check(const ImpedanceModeDetectorParams& p) {
+  if (!(p.sample_time > 0.0) || !std::isfinite(p.sample_time)) return "sample_time > 0";
+  if (!(p.dwell_time >= 0.0) || !std::isfinite(p.dwell_time)) return "dwell_time >= 0";
+  for (OperationMode m : kAllOperationModes) {
+    if (m == OperationMode::kFixed) continue;
+    const double k = p.stiffness[mode_index(m)];
+    if (!(k > 0.0) || !std::isfinite(k)) {
+      return "a positive stiffness in the resistive and passive modes (the log scale needs it)";
+    }
+  }
+  const double kr = p.stiffness[mode_index(OperationMode::kResistive)];
+  const double kp = p.stiffness[mode_index(OperationMode::kPassive)];
+  // Below a factor of 1.5 the two modes are within the estimate's own scatter.
+  if (!(kr >= 1.5 * kp || kp >= 1.5 * kr)) {
+    return "resistive and passive stiffnesses at least a factor 1.5 apart";
+  }
+  if (!(p.transition.array() >= 0.0).all()) return "a transition matrix with entries >= 0";
+  if (!(p.residual_noise > 0.0) || !std::isfinite(p.residual_noise)) return "residual_noise > 0";
+  if (!(p.threshold > 0.0) || !std::isfinite(p.threshold)) return "threshold > 0";
+  return nullptr;
+}
+
+ImpedanceModeDetector::ImpedanceModeDetector(const ImpedanceModeDetectorParams& p,
+                                             OperationMode initial)
+    : p_(p), mode_(initial), candidate_(initial) {
+  if (const char* why = check(p)) {
+    throw std::invalid_argument(std::string("ImpedanceModeDetector: expected ") + why);
+  }
+  dwell_samples_ = static_cast<int>(std::lround(p.dwell_time / p.sample_time));
+}
+
+void ImpedanceModeDetector::reset(OperationMode initial) {
+  cusum_.fill(0.0);
+  mode_ = candidate_ = initial;
+  candidate_count_ = 0;
+  changed_ = false;
+}
+
+bool ImpedanceModeDetector::allowed(OperationMode from, OperationMode to) const {
+  return p_.transition(static_cast<Eigen::Index>(mode_index(from)),
+                       static_cast<Eigen::Index>(mode_index(to))) > 0.0;
+}
+
+OperationMode ImpedanceModeDetector::classify(const AnkleImpedanceEstimator& est) noexcept {
+  const AnkleImpedanceEstimate& e = est.estimate();
+  if (e.excitation == AnkleExcitation::kLocked) return OperationMode::kFixed;
+  if (e.excitation != AnkleExcitation::kMoving) return mode_;
+  const Eigen::Vector3d& dv = est.angle_deviation();
+  const double dy = est.torque_deviation();
+  const auto residual2 = [&](OperationMode m) {
+    const std::size_t i = mode_index(m);
+    const double r = dy - p_.stiffness[i] * dv(0) - p_.damping[i] * dv(1) - p_.inertia[i] * dv(2);
+    return r * r;
+  };
+  const double scale = 1.0 / (2.0 * p_.residual_noise * p_.residual_noise);
+  OperationMode best = mode_;
+  if (mode_ == OperationMode::kFixed) {
+    // The locked ankle has no angle to model: a moving ankle leaves it for the likeliest mode.
+    double best_r2 = std::numeric_limits<double>::infinity();
+    for (OperationMode m : kAllOperationModes) {
+      if (m == OperationMode::kFixed || !allowed(mode_, m)) continue;
+      const double r2 = residual2(m);
+      if (r2 < best_r2) {
+        best_r2 = r2;
+        best = m;
+      }
+    }
+    return best;
+  }
+  const double r2_current = residual2(mode_);
+  double best_sum = p_.threshold;
+  for (OperationMode m : kAllOperationModes) {
+    const std::size_t i = mode_index(m);
+    if (m == OperationMode::kFixed || m == mode_ || !allowed(mode_, m)) {
+      cusum_[i] = 0.0;
+      continue;
+    }
+    cusum_[i] = std::max(0.0, cusum_[i] + (r2_current - residual2(m)) * scale);
+    if (cusum_[i] > best_sum) {
+      best_sum = cusum_[i];
+      best = m;
+    }
+  }
+  return best;
+}
+
+OperationMode ImpedanceModeDetector::step(const AnkleImpedanceEstimator& estimator) noexcept {
+  changed_ = false;
+  OperationMode c = classify(estimator);
+  if (c != mode_ && !allowed(mode_, c)) c = mode_;  // a jump the Markov chain does not have
+  if (c == mode_) {
+    candidate_ = c;
+    candidate_count_ = 0;
+    return mode_;
+  }
+  if (c != candidate_) {
+    candidate_ = c;
+    candidate_count_ = 0;
+  }
+  if (++candidate_count_ > dwell_samples_) {
+    mode_ = c;
+    candidate_count_ = 0;
+    changed_ = true;
+    cusum_.fill(0.0);  // the evidence starts afresh against the new mode
+  }
+  return mode_;
+}
+
+}  // namespace seactl

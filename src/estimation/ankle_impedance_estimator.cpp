@@ -1,0 +1,125 @@
+#include "seactl/estimation/ankle_impedance_estimator.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace seactl {
+
+const char* AnkleImpedanceEstimator::check(const AnkleImpedanceEstimatorParams& p) {
+  if (!(p.sample_time > 0.0) || !std::isfinite(p.sample_time)) return "sample_time > 0";
+  if (!(p.jacobian > 0.0) || !std::isfinite(p.jacobian)) return "jacobian > 0";
+  if (!(p.platform_inertia >= 0.0) || !(p.platform_damping >= 0.0)) {
+    return "platform inertia and damping >= 0";
+  }
+  if (!StateVariableFilter::valid(p.filter_cutoff, p.sample_time)) {
+    return "filter_cutoff > 0 with 2 pi f T_s <= 0.2";
+  }
+  if (!(p.memory >= 10.0 * p.sample_time) || !std::isfinite(p.memory)) {
+    return "memory >= 10 T_s";
+  }
+  if (!(p.angle_noise > 0.0) || !(p.excitation_angle > p.angle_noise) ||
+      !std::isfinite(p.excitation_angle)) {
+    return "0 < angle_noise < excitation_angle";
+  }
+  if (!(p.load_torque > 0.0) || !std::isfinite(p.load_torque)) return "load_torque > 0";
+  if (!(p.locked_stiffness > 0.0) || !std::isfinite(p.locked_stiffness)) {
+    return "locked_stiffness > 0";
+  }
+  if (!(p.min_fit > 0.0 && p.min_fit < 1.0)) return "min_fit in (0, 1)";
+  if (!(p.initial_stiffness >= 0.0) || !(p.initial_damping >= 0.0) || !(p.initial_inertia >= 0.0) ||
+      !std::isfinite(p.initial_stiffness) || !std::isfinite(p.initial_damping) ||
+      !std::isfinite(p.initial_inertia)) {
+    return "initial stiffness, damping and inertia >= 0";
+  }
+  return nullptr;
+}
+
+AnkleImpedanceEstimator::AnkleImpedanceEstimator(const AnkleImpedanceEstimatorParams& p) : p_(p) {
+  if (const char* why = check(p)) {
+    throw std::invalid_argument(std::string("AnkleImpedanceEstimator: expected ") + why);
+  }
+  lambda_ = std::exp(-p.sample_time / p.memory);
+  phi_ = StateVariableFilter(p.filter_cutoff, p.sample_time);
+  tau_ = StateVariableFilter(p.filter_cutoff, p.sample_time);
+  reset();
+}
+
+void AnkleImpedanceEstimator::reset() {
+  started_ = false;
+  m_v_.setZero();
+  m_y_ = 0.0;
+  s_vv_.setZero();
+  s_vy_.setZero();
+  s_yy_ = 0.0;
+  dv_.setZero();
+  dy_ = 0.0;
+  weight_ = 0.0;
+  theta_ << p_.initial_stiffness, p_.initial_damping, p_.initial_inertia;
+  const double n = p_.angle_noise, t = p_.memory;
+  reg_ << n * n, (n / t) * (n / t), (n / (t * t)) * (n / (t * t));
+  e_ = AnkleImpedanceEstimate{};
+  e_.stiffness = p_.initial_stiffness;
+  e_.damping = p_.initial_damping;
+  e_.inertia = p_.initial_inertia;
+}
+
+const AnkleImpedanceEstimate& AnkleImpedanceEstimator::update(double spring_force,
+                                                              double ankle_angle) noexcept {
+  const double torque = p_.jacobian * spring_force;
+  if (!started_) {
+    phi_.reset(ankle_angle);
+    tau_.reset(torque);
+    started_ = true;
+  }
+  phi_.update(ankle_angle);
+  tau_.update(torque);
+  const Eigen::Vector3d v(phi_.y(), phi_.dy(), phi_.ddy());
+  const double y = tau_.y() - p_.platform_inertia * v(2) - p_.platform_damping * v(1);
+
+  // Weighted moments, normalised by the weight so far (the first samples are not biased
+  // towards zero); Welford-style centred (co)variances with exponential weights.
+  weight_ = lambda_ * weight_ + (1.0 - lambda_);
+  const double g = (1.0 - lambda_) / weight_;
+  const Eigen::Vector3d dv = v - m_v_;
+  const double dy = y - m_y_;
+  dv_ = dv;
+  dy_ = dy;
+  m_v_ += g * dv;
+  m_y_ += g * dy;
+  const double h = 1.0 - g;
+  s_vv_ = h * (s_vv_ + g * dv * dv.transpose());
+  s_vy_ = h * (s_vy_ + g * dv * dy);
+  s_yy_ = h * (s_yy_ + g * dy * dy);
+
+  e_.angle_spread = std::sqrt(std::max(s_vv_(0, 0), 0.0));
+  e_.torque_spread = std::sqrt(std::max(s_yy_, 0.0));
+  e_.stiffness_bound = e_.torque_spread / std::max(e_.angle_spread, p_.angle_noise);
+
+  if (e_.angle_spread >= p_.excitation_angle) {
+    e_.excitation = AnkleExcitation::kMoving;
+    // (C_vv + G) theta = C_vy + G theta_prev: a weakly excited direction keeps its value.
+    Eigen::Matrix3d a = s_vv_;
+    a.diagonal() += reg_;
+    const Eigen::Vector3d b = s_vy_ + reg_.cwiseProduct(theta_);
+    theta_ = a.ldlt().solve(b);
+    const double res = s_yy_ - 2.0 * theta_.dot(s_vy_) + theta_.dot(s_vv_ * theta_);
+    e_.fit = s_yy_ > 0.0 ? std::clamp(1.0 - res / s_yy_, 0.0, 1.0) : 0.0;
+    e_.confident = e_.fit >= p_.min_fit && theta_(0) > 0.0;
+  } else if (e_.torque_spread >= p_.load_torque && e_.stiffness_bound >= p_.locked_stiffness) {
+    e_.excitation = AnkleExcitation::kLocked;
+    e_.fit = 0.0;
+    e_.confident = true;
+  } else {
+    e_.excitation = AnkleExcitation::kNone;
+    e_.confident = false;
+  }
+  e_.stiffness = theta_(0);
+  e_.damping = theta_(1);
+  e_.inertia = theta_(2);
+  e_.torque_offset = m_y_ - theta_.dot(m_v_);
+  return e_;
+}
+
+}  // namespace seactl
