@@ -27,6 +27,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
 seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
+  experiments/detection_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
@@ -134,6 +135,7 @@ add_test(NAME epos.python_canopen_peer_both_ways
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/canopen_peer)
 set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 seactl_test(seactl_estimation_tests SOURCES estimation/link_inertia_estimator_test.cpp
+  estimation/ankle_impedance_estimator_test.cpp
   LIBS seactl_hal_sim)
 seactl_cli_test(cli.help_lists_can_commands 0 "seactl canhub PATH" text help)
 seactl_cli_test(cli.virtual_epos_bad_fault_is_named 2 "--fault: fault 'explode@1': expected drop-tpdo" text

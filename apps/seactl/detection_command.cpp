@@ -46,7 +46,8 @@ void print_run(const char* label, const experiments::DetectionRun& d) {
 }  // namespace
 
 int experiment_detection(const Args& args) {
-  if (!expect_options(args, {"detector", "period", "seeds", "seed", "initial", "duration"})) {
+  if (!expect_options(
+          args, {"detector", "period", "seeds", "seed", "initial", "duration", "voluntary"})) {
     return kExitBadInput;
   }
   experiments::DetectionSettings s;
@@ -58,6 +59,12 @@ int experiment_detection(const Args& args) {
     } else {
       return bad_input("--detector: expected paper or impedance, got '" + *d + "'");
     }
+  }
+  if (const std::string* v = args.option("voluntary")) {
+    if (*v != "patient" && *v != "none") {
+      return bad_input("--voluntary: expected patient or none, got '" + *v + "'");
+    }
+    s.voluntary_torque = *v == "patient";
   }
   const std::optional<double> period = number_option(args, "period", 0.5, 1e-3, 30.0, "s");
   const std::optional<double> duration = number_option(args, "duration", 30.0, 1.0, 3600.0, "s");
@@ -101,6 +108,7 @@ int experiment_detection(const Args& args) {
     j.key("detector").value(detector).key("period_s").value(s.period);
     j.key("duration_s").value(s.duration).key("initial").value(mode_name(s.initial));
     j.key("seeds").value(static_cast<long long>(s.seeds));
+    j.key("voluntary_torque").value(s.voluntary_torque ? "patient" : "none");
     j.key("first_seed").value(static_cast<long long>(s.first_seed));
     j.key("base_run");
     figures_json(j, r.base);

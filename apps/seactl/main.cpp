@@ -37,7 +37,8 @@ usage:
       the paper's closed-loop experiments on the simulated plant, with their metrics (e_qc of
       Eq. 55, rise times, K_r and B_r of Eqs. 56-58); --config overrides the base run file
   seactl experiment detection [--detector impedance|paper] [--period 0.5] [--seeds 20] [--seed 1]
-                              [--initial fixed] [--duration 30] [--config RUN.yaml] [--json]
+                              [--initial fixed] [--duration 30] [--voluntary patient|none]
+                              [--config RUN.yaml] [--json]
       the mode detector against the simulated patient: the run file as it is, then SEEDS runs
       of Markov switching (Eq. 36 every PERIOD s): agreement, detection delay, forbidden jumps,
       the stiffness estimate 1 s after each switch and the tau_h observer's error

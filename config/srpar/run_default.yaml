@@ -42,6 +42,7 @@ sim:
     modes: [resistive, passive]
   patient_torque:
     type: zero
+  voluntary_torque: patient   # patient: the patient file's own torque per mode; none (paper)
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input

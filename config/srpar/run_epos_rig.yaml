@@ -75,6 +75,7 @@ controller:
     gains: gains_rrdmjls.yaml
   mode:
     source: detector
+    detector: impedance     # impedance: from the ankle's estimated stiffness; paper: Eqs. 37-38
     initial: resistive
   reference:
     type: impedance

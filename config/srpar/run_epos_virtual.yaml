@@ -62,6 +62,7 @@ sim:
     modes: [resistive, passive]
   patient_torque:
     type: zero
+  voluntary_torque: patient   # patient: the patient file's own torque per mode; none (paper)
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input
@@ -77,6 +78,7 @@ controller:
     gains: gains_rrdmjls.yaml
   mode:
     source: detector
+    detector: impedance     # impedance: from the ankle's estimated stiffness; paper: Eqs. 37-38
     initial: resistive
   reference:
     type: impedance

@@ -56,6 +56,7 @@ controller:
     filter: hinf_synthesized_1khz.yaml   # or hinf_paper_1khz.yaml (Eq. 53)
   mode:                    # a fixed H-infinity filter has no gain rows; the detector only reports
     source: detector
+    detector: impedance     # impedance: from the ankle's estimated stiffness; paper: Eqs. 37-38
     initial: resistive
   reference:
     type: impedance

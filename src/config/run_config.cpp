@@ -269,7 +269,7 @@ SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   SimOptions s;
   if (srpar) {
     n.expect_keys({"seed", "substeps", "drive_model", "command_delay", "mode_switching",
-                   "patient_torque", "sensors"});
+                   "patient_torque", "voluntary_torque", "sensors"});
     s.drive_model = n.choice<SimDriveModel>(
         "drive_model", {{"paper", SimDriveModel::kPaper}, {"rig", SimDriveModel::kRig}});
   } else {
@@ -282,6 +282,10 @@ SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   if (srpar) {
     s.mode_switching = parse_mode_switching(n.at("mode_switching"), sample_time);
     s.disturbance_torque = parse_signal_profile(n.at("patient_torque"), "N m");
+    if (n.has("voluntary_torque")) {
+      s.patient_voluntary_torque =
+          n.choice<bool>("voluntary_torque", {{"patient", true}, {"none", false}});
+    }
   } else {
     s.disturbance_torque = parse_signal_profile(n.at("external_torque"), "N m");
     s.coulomb_friction = n.boolean("coulomb_friction");

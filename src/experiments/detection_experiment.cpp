@@ -27,6 +27,7 @@ config::RunConfig detection_config(config::RunConfig rc, const DetectionSettings
   SrparControllerParams& p = rc.controller.srpar;
   p.mode_source = ModeSource::kDetector;
   p.detector_kind = s.detector;
+  rc.sim.patient_voluntary_torque = s.voluntary_torque;
   if (seed == 0) return rc;  // the base file's own schedule
   rc.loop.duration = s.duration;
   p.initial_mode = s.initial;

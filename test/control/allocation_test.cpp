@@ -89,6 +89,25 @@ TEST(RealTimePath, SrparRunSessionLoopAllocatesNothing) {
   EXPECT_EQ(loop_thread_allocations(load("/srpar/run_hinf.yaml"), true), 0);
 }
 
+TEST(RealTimePath, PatientEstimatesAndBothDetectorsAllocateNothing) {
+  // The impedance estimator, the tau_h observer and the impedance detector (run_default), and
+  // the paper detector with the estimates still computed, over Markov switching every 0.5 s from
+  // fixed with the patient's voluntary torque: every mode change of the patient and of the
+  // detector inside the counted loop.
+  config::RunConfig rc = load("/srpar/run_default.yaml");
+  rc.sim.mode_switching.type = config::ModeSwitching::Type::kMarkov;
+  rc.sim.mode_switching.initial_mode = OperationMode::kFixed;
+  rc.sim.mode_switching.markov_period = 0.5;
+  rc.sim.seed = 3;  // leaves fixed at 1 s and switches 9 more times in 10 s
+  rc.controller.srpar.initial_mode = OperationMode::kFixed;
+  ASSERT_EQ(rc.controller.srpar.detector_kind, ModeDetectorKind::kImpedance);
+  EXPECT_EQ(loop_thread_allocations(rc, true, 10.0), 0);
+  expect_no_allocation(rc);
+  rc.controller.srpar.detector_kind = ModeDetectorKind::kPaper;
+  EXPECT_EQ(loop_thread_allocations(rc, false, 3.0), 0);
+  expect_no_allocation(rc);
+}
+
 /// The EPOS backend's read/write/sync on the loop thread, against the virtual EPOS over the
 /// unix hub (their threads are not counted): in lock-step on the simulated clock (3 s) and on
 /// the real-time clock (1 s, the non-blocking path), PDO decoding, SYNC, heartbeat production

@@ -170,6 +170,41 @@ TEST(SrparSim, ScheduleSwitchesAtItsTimes) {
   }
 }
 
+TEST(SrparSim, ThePatientPushesPerModeThroughItsMuscles) {
+  // Table 1's subject: 5 N m in fixed (the loaded foot), a 1 N m 0.05 Hz push in resistive
+  // timed from the mode's entry, limp in passive; every change through the 50 ms activation lag.
+  const config::RunConfig rc = test::srpar_default();
+  config::SimOptions o = quiet(rc.sim);
+  o.patient_voluntary_torque = true;  // sim.voluntary_torque: patient
+  o.mode_switching.times = {0.0, 1.0, 3.0};
+  o.mode_switching.modes = {OperationMode::kFixed, OperationMode::kResistive,
+                            OperationMode::kPassive};
+  o.disturbance_torque = SignalProfile{};
+  SrparSimBackend hw(*rc.srpar, o);
+  start(hw);
+  const double tau = rc.srpar->patient.activation_time_constant;
+  ASSERT_EQ(tau, 0.05);
+  double at_1s = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    hw.sync();
+    const double t = hw.time(), h = hw.patient_torque();
+    if (k == 999) at_1s = h;
+    if (t > 0.5 && t < 1.0) {
+      EXPECT_NEAR(h, 5.0, 1e-6) << t;  // settled on the load
+    }
+    if (t > 1.5 && t < 3.0) {
+      // The push, lagged: within 0.05 s * d/dt of it (at most 0.016 N m) plus the 5 N m
+      // decaying as exp(-(t - 1) / 0.05) (< 1e-3 N m after 0.5 s).
+      const double push = std::sin(2.0 * std::numbers::pi * 0.05 * (t - 1.0));
+      EXPECT_NEAR(h, push, 0.02) << t;
+    }
+    if (t > 3.5) {
+      EXPECT_NEAR(h, 0.0, 1e-3) << t;  // limp
+    }
+  }
+  EXPECT_NEAR(at_1s, 5.0, 1e-6);  // no step at the change: the lag takes it over
+}
+
 TEST(SrparSim, NanCommandNeverReachesThePlant) {
   const config::RunConfig rc = test::srpar_default();
   SrparSimBackend hw(*rc.srpar, quiet(rc.sim));

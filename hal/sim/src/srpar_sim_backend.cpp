@@ -37,7 +37,9 @@ SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimO
            static_cast<int>(rig.platform.spring_potentiometer.adc_bits)),
       components_{&drive_, &encoder_, &pot_},
       rng_(options.seed),
-      voluntary_torque_(rig.patient.voluntary_torque),
+      voluntary_torque_(options.patient_voluntary_torque
+                            ? rig.patient.voluntary_torque
+                            : std::array<SignalProfile, kNumOperationModes>{}),
       ankle_(rig.patient.modes) {
   if (rig.patient.activation_time_constant > 0.0) {
     activation_ = 1.0 - std::exp(-rig.platform.sample_time / rig.patient.activation_time_constant);

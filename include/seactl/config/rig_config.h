@@ -63,6 +63,9 @@ struct SimOptions {
   int substeps = 0;                  ///< integration sub-steps per sample
   ModeSwitching mode_switching;      ///< SRPAR only
   SignalProfile disturbance_torque;  ///< tau_h (SRPAR) or external link torque (rotary) [N m]
+  /// SRPAR: the patient file's voluntary torque per mode is applied (sim.voluntary_torque:
+  /// patient); `none` leaves tau_h to patient_torque alone, as the paper's experiments have it.
+  bool patient_voluntary_torque = false;
   bool quantize = true;              ///< encoder counts and ADC quantization
   double potentiometer_noise = 0.0;  ///< ADC input noise, standard deviation [V]
   int measurement_delay = 0;         ///< 0 or 1 sample of sensor delay

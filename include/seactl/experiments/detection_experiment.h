@@ -16,7 +16,7 @@ namespace seactl::experiments {
 /// which the patient jumps by the Markov chain of Eq. 36, one transition every `period`
 /// seconds, from `initial` (the controller starts there too). Everything else (platform,
 /// patient, controller, reference, sensors, drive) is the base file's, so the detector sees
-/// whatever force law the file runs.
+/// whatever force law the file runs; the patient pushes as its file says (voluntary_torque).
 struct DetectionSettings {
   ModeDetectorKind detector = ModeDetectorKind::kImpedance;
   double period = 0.5;     ///< [s] between two transitions of the chain
@@ -24,6 +24,9 @@ struct DetectionSettings {
   std::uint64_t seeds = 20;
   std::uint64_t first_seed = 1;
   OperationMode initial = OperationMode::kFixed;
+  /// The patient file's voluntary torque per mode on (the patient behaves like one), whatever
+  /// the base file's sim.voluntary_torque says.
+  bool voluntary_torque = true;
 };
 
 /// One run's detection figures (RunFigures' detection block) and its outcome.

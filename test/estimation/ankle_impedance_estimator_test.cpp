@@ -1,0 +1,209 @@
+// The ankle-impedance estimate, the tau_h observer and the impedance detector on synthetic
+// ankles whose true parameters are known exactly: the regressions are checked against them.
+#include "seactl/estimation/ankle_impedance_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "seactl/control/impedance_mode_detector.h"
+#include "seactl/estimation/patient_torque_observer.h"
+
+namespace seactl {
+namespace {
+
+constexpr double kTs = 1e-3, kJac = 0.03, kJplat = 0.0013, kCplat = 3.5;
+constexpr double kPi = std::numbers::pi;
+
+AnkleImpedanceEstimatorParams params() {
+  AnkleImpedanceEstimatorParams p;
+  p.sample_time = kTs;
+  p.jacobian = kJac;
+  p.platform_inertia = kJplat;
+  p.platform_damping = kCplat;
+  p.filter_cutoff = 10.0;
+  p.memory = 0.07;
+  p.excitation_angle = 2e-4;
+  p.angle_noise = 2e-5;
+  p.load_torque = 0.1;
+  p.locked_stiffness = 8944.0;
+  p.min_fit = 0.8;
+  p.initial_stiffness = 200.0;
+  p.initial_damping = 5.0;
+  p.initial_inertia = 0.08;
+  return p;
+}
+
+/// The spring force that makes an ankle (K, C, J_h) with the patient's own torque b follow
+/// phi(t) = a sin(2 pi f t) on the platform (load side of Eqs. 7-8).
+struct SyntheticAnkle {
+  double k, c, jh, a, f, b;
+  double angle(double t) const { return a * std::sin(2 * kPi * f * t); }
+  double force(double t) const {
+    const double w = 2 * kPi * f;
+    const double phi = angle(t), dphi = a * w * std::cos(w * t), ddphi = -w * w * phi;
+    return ((kJplat + jh) * ddphi + (kCplat + c) * dphi + k * phi + b) / kJac;
+  }
+};
+
+TEST(AnkleImpedanceEstimator, FindsStiffnessAndOffsetOfAMovingAnkle) {
+  // Table 1's resistive ankle at the default run's motion (0.014 rad at 0.25 Hz) pushing with
+  // 1 N m of its own. Noise-free data through the same filter: what is left is the filter's
+  // semi-implicit Euler (the same for both sides) and the start: 1 % on K, 0.02 N m on b.
+  const SyntheticAnkle ankle{200.0, 5.0, 0.08, 0.014, 0.25, 1.0};
+  AnkleImpedanceEstimator est(params());
+  for (int k = 0; k < 6000; ++k) {
+    const double t = k * kTs;
+    est.update(ankle.force(t), ankle.angle(t));
+  }
+  const AnkleImpedanceEstimate& e = est.estimate();
+  EXPECT_EQ(e.excitation, AnkleExcitation::kMoving);
+  EXPECT_TRUE(e.confident);
+  EXPECT_NEAR(e.stiffness, 200.0, 2.0);
+  EXPECT_NEAR(e.torque_offset, 1.0, 0.02);
+  EXPECT_GT(e.fit, 0.99);
+}
+
+TEST(AnkleImpedanceEstimator, FollowsAPassiveAnkleWithinTheGoal) {
+  // Passive after resistive: within 15 % of the new K_h 1 s after the change (the goal).
+  AnkleImpedanceEstimator est(params());
+  const SyntheticAnkle res{200.0, 5.0, 0.08, 0.014, 0.25, 0.0};
+  const SyntheticAnkle pas{20.0, 0.5, 0.02, 0.086, 0.25, 0.0};
+  for (int k = 0; k < 3000; ++k) est.update(res.force(k * kTs), res.angle(k * kTs));
+  for (int k = 3000; k < 4000; ++k) est.update(pas.force(k * kTs), pas.angle(k * kTs));
+  EXPECT_NEAR(est.estimate().stiffness, 20.0, 3.0);
+}
+
+TEST(AnkleImpedanceEstimator, AnAnkleAtRestTeachesNothing) {
+  // The explicit excitation rule: no motion and no load -> none, the estimate held, not
+  // confident.
+  AnkleImpedanceEstimator est(params());
+  for (int k = 0; k < 2000; ++k) est.update(10.0, 0.01);
+  const AnkleImpedanceEstimate& e = est.estimate();
+  EXPECT_EQ(e.excitation, AnkleExcitation::kNone);
+  EXPECT_FALSE(e.confident);
+  EXPECT_EQ(e.stiffness, 200.0);
+  EXPECT_EQ(e.damping, 5.0);
+}
+
+TEST(AnkleImpedanceEstimator, ALoadedAnkleThatDoesNotMoveIsLocked) {
+  // The fixed mode: the foot torque swings by +-3 N m and the angle stays within the sensor
+  // floor (+-5e-6 rad of noise-like dither): locked, a stiffness bound, no number claimed.
+  AnkleImpedanceEstimator est(params());
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * kTs;
+    const double torque = 3.0 * std::sin(2 * kPi * 0.25 * t + 1.0);
+    est.update(torque / kJac, 5e-6 * ((k % 2) ? 1.0 : -1.0));
+  }
+  const AnkleImpedanceEstimate& e = est.estimate();
+  EXPECT_EQ(e.excitation, AnkleExcitation::kLocked);
+  EXPECT_TRUE(e.confident);
+  EXPECT_GT(e.stiffness_bound, 8944.0);
+  EXPECT_EQ(e.stiffness, 200.0);  // held: a locked ankle's stiffness is not estimated
+}
+
+TEST(AnkleImpedanceEstimator, RefusesBadSettingsApartFromUpdate) {
+  AnkleImpedanceEstimatorParams p = params();
+  EXPECT_EQ(AnkleImpedanceEstimator::check(p), nullptr);
+  p.excitation_angle = p.angle_noise;
+  EXPECT_NE(AnkleImpedanceEstimator::check(p), nullptr);
+  EXPECT_THROW(AnkleImpedanceEstimator{p}, std::invalid_argument);
+  p = params();
+  p.filter_cutoff = 100.0;  // 2 pi f T_s = 0.63: beyond the filter's discretization
+  EXPECT_NE(AnkleImpedanceEstimator::check(p), nullptr);
+  p = params();
+  p.memory = std::nan("");
+  EXPECT_NE(AnkleImpedanceEstimator::check(p), nullptr);
+}
+
+TEST(PatientTorqueObserver, RecoversTheVoluntaryTorqueGivenTheAnkle) {
+  // A 0.05 Hz, 1 N m push on Table 1's resistive ankle moving as in the default run. With the
+  // ankle's model exact, what is left is the 5 Hz filter's lag of a 0.05 Hz signal (1.6 % of
+  // its amplitude in phase) and the start: 0.03 N m after 1 s.
+  PatientTorqueObserverParams p{kTs, kJac, kJplat, kCplat, 5.0};
+  PatientTorqueObserver obs(p);
+  const ObserverAnkleModel m{0.08, 5.0, 200.0};
+  double max_err = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * kTs;
+    const double b = std::sin(2 * kPi * 0.05 * t);
+    const SyntheticAnkle ankle{200.0, 5.0, 0.08, 0.014, 0.25, b};
+    const double tau = obs.update(ankle.force(t), ankle.angle(t), m);
+    if (t > 1.0) max_err = std::max(max_err, std::abs(tau - b));
+  }
+  EXPECT_LT(max_err, 0.03);
+}
+
+ImpedanceModeDetectorParams detector_params() {
+  ImpedanceModeDetectorParams d;
+  d.stiffness = {4e5, 200.0, 20.0};
+  d.damping = {1e5, 5.0, 0.5};
+  d.inertia = {50.0, 0.08, 0.02};
+  d.transition << 0.95, 0.05, 0.0, 0.0, 0.9, 0.1, 0.0, 0.1, 0.9;
+  d.dwell_time = 0.0;
+  d.sample_time = kTs;
+  d.residual_noise = 0.05;
+  d.threshold = 10.0;
+  return d;
+}
+
+TEST(ImpedanceModeDetector, TakesAllowedJumpsOnly) {
+  // Resistive, then passive, then a locked ankle: the detector follows the change within 150 ms
+  // (the goal) and stays, but never re-enters fixed (p_21 = p_31 = 0 in Eq. 36).
+  AnkleImpedanceEstimator est(params());
+  ImpedanceModeDetector det(detector_params(), OperationMode::kResistive);
+  const SyntheticAnkle res{200.0, 5.0, 0.08, 0.014, 0.25, 0.0};
+  const SyntheticAnkle pas{20.0, 0.5, 0.02, 0.086, 0.25, 0.0};
+  for (int k = 0; k < 2000; ++k) {
+    est.update(res.force(k * kTs), res.angle(k * kTs));
+    ASSERT_EQ(det.step(est), OperationMode::kResistive) << k;
+  }
+  int detected = -1;
+  for (int k = 2000; k < 5000; ++k) {
+    // The passive ankle from the zero crossing at 2 s on (angle continuous, its rate jumps).
+    est.update(pas.force(k * kTs), pas.angle(k * kTs));
+    if (det.step(est) == OperationMode::kPassive && detected < 0) detected = k;
+    if (detected >= 0) {
+      ASSERT_EQ(det.mode(), OperationMode::kPassive) << k;
+    }
+  }
+  ASSERT_GE(detected, 0);
+  EXPECT_LE((detected - 2000) * kTs, 0.15);
+  // The ankle stops at the passive peak (5 s) and the torque swings by 3 N m about what held
+  // it there: locked. Fixed is not re-entered (a stiffer ankle may read resistive: allowed).
+  const double held = pas.angle(5.0);
+  for (int k = 0; k < 2000; ++k) {
+    est.update((20.0 * held + 3.0 * std::sin(2 * kPi * 0.25 * k * kTs)) / kJac, held);
+    EXPECT_NE(det.step(est), OperationMode::kFixed) << k;
+  }
+  EXPECT_EQ(est.estimate().excitation, AnkleExcitation::kLocked);
+}
+
+TEST(ImpedanceModeDetector, LeavesTheLockedAnkleWhenItMoves) {
+  AnkleImpedanceEstimator est(params());
+  ImpedanceModeDetector det(detector_params(), OperationMode::kFixed);
+  for (int k = 0; k < 1000; ++k) {
+    est.update(3.0 * std::sin(2 * kPi * 0.25 * k * kTs + 1.0) / kJac, 0.0);
+    EXPECT_EQ(det.step(est), OperationMode::kFixed);
+  }
+  const SyntheticAnkle res{200.0, 5.0, 0.08, 0.014, 0.25, 0.0};
+  int k = 1000;
+  for (; k < 3000 && det.step(est) != OperationMode::kResistive; ++k) {
+    est.update(res.force(k * kTs), res.angle(k * kTs));
+  }
+  EXPECT_LT(k, 3000);
+}
+
+TEST(ImpedanceModeDetector, RefusesPatientsItCannotTellApart) {
+  ImpedanceModeDetectorParams d = detector_params();
+  EXPECT_EQ(ImpedanceModeDetector::check(d), nullptr);
+  d.stiffness[2] = 150.0;  // passive within a factor 1.5 of resistive
+  EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
+  d = detector_params();
+  d.residual_noise = 0.0;
+  EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
+}
+
+}  // namespace
+}  // namespace seactl
