@@ -228,6 +228,29 @@ void BM_InertiaEstimatorStep(benchmark::State& state) {
 }
 BENCHMARK(BM_InertiaEstimatorStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
+/// One step of the patient's estimates and the impedance detector (the goal: <= 100 ns
+/// median): the ankle-impedance estimator (two state-variable filters, weighted moments, the
+/// 3x3 solve while moving), the tau_h observer and the CUSUM detector, on a moving ankle.
+void BM_AnkleEstimatorAndDetectorStep(benchmark::State& state) {
+  const config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  const SrparControllerParams& p = rc.controller.srpar;
+  AnkleImpedanceEstimator est(p.impedance_estimator);
+  PatientTorqueObserver obs(p.torque_observer);
+  ImpedanceModeDetector det(p.impedance_detector, OperationMode::kResistive);
+  const ObserverAnkleModel model{0.08, 5.0, 200.0};
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const double t = static_cast<double>(k++) * 1e-3;
+    const double phi = 0.014 * std::sin(1.5708 * t);
+    const double force = 200.0 * phi / 0.03;
+    est.update(force, phi);
+    benchmark::DoNotOptimize(det.step(est));
+    benchmark::DoNotOptimize(obs.update(force, phi, model));
+  }
+}
+BENCHMARK(BM_AnkleEstimatorAndDetectorStep)->Repetitions(5)->ReportAggregatesOnly(true);
+
 }  // namespace
 
 BENCHMARK_MAIN();
