@@ -28,6 +28,9 @@ void figures_json(JsonWriter& j, const experiments::DetectionRun& d) {
   j.key("stiffness_error_1s_max").value(f.stiffness_error_1s_max);
   j.key("patient_torque_rms_error_n_m").value(f.patient_torque_rms_error);
   j.key("force_tracking_rms_error_n").value(f.force_tracking_rms_error);
+  if (d.has_true_mode_run) {
+    j.key("true_mode_force_tracking_rms_error_n").value(d.true_mode_tracking_rms);
+  }
   j.end_object();
 }
 
@@ -130,6 +133,9 @@ int experiment_detection(const Args& args) {
     j.key("stiffness_checks").value(static_cast<long long>(r.stiffness_checks));
     j.key("patient_torque_rms_error_n_m").value(r.patient_torque_rms_error);
     j.key("max_abs_true_patient_torque_n_m").value(r.max_abs_true_patient_torque);
+    j.key("tracking_penalty_mean").value(r.tracking_penalty_mean);
+    j.key("tracking_penalty_max").value(r.tracking_penalty_max);
+    j.key("tracking_pairs").value(static_cast<long long>(r.tracking_pairs));
     j.key("runs").array();
     for (const auto& d : r.switching) figures_json(j, d);
     j.end_array().end_object();
@@ -156,6 +162,11 @@ int experiment_detection(const Args& args) {
         100.0 * r.agreement, 100.0 * r.min_agreement, 1e3 * r.mean_delay, 1e3 * r.max_delay,
         static_cast<unsigned long long>(r.detected), static_cast<unsigned long long>(r.switches),
         static_cast<unsigned long long>(r.missed), static_cast<unsigned long long>(r.forbidden));
+    std::printf(
+        "  force tracking RMS with the detected mode vs the true mode: %+.1f %% mean, %+.1f %% "
+        "worst (%llu runs)\n",
+        100.0 * r.tracking_penalty_mean, 100.0 * r.tracking_penalty_max,
+        static_cast<unsigned long long>(r.tracking_pairs));
     std::printf("  mean delay into resistive %.1f ms (%llu), into passive %.1f ms (%llu)\n",
                 1e3 * r.mean_delay_into[1], static_cast<unsigned long long>(r.detected_into[1]),
                 1e3 * r.mean_delay_into[2], static_cast<unsigned long long>(r.detected_into[2]));

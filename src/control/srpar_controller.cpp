@@ -1,5 +1,7 @@
 #include "seactl/control/srpar_controller.h"
 
+#include <cmath>
+
 namespace seactl {
 
 SrparController::SrparController(const SrparPlatform& platform, const SrparControllerParams& p)
@@ -45,7 +47,7 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
   }
   // Markov mode: the detector's decision, or held.
   const OperationMode previous = out_.mode;
-  out_.mode = select_mode(e);
+  out_.mode = select_mode(e, in.time);
   out_.mode_changed = out_.mode != previous;
   // Outer law.
   if (impedance_) {
@@ -70,7 +72,7 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
   return out_;
 }
 
-OperationMode SrparController::select_mode(const SrparEstimate& e) {
+OperationMode SrparController::select_mode(const SrparEstimate& e, double time) {
   if (impedance_estimator_) {
     const AnkleImpedanceEstimate& a = impedance_estimator_->update(e.spring_force, e.ankle_angle);
     out_.ankle_stiffness = a.stiffness;
@@ -84,6 +86,11 @@ OperationMode SrparController::select_mode(const SrparEstimate& e) {
   if (params_.mode_source == ModeSource::kDetector) {
     mode = impedance_detector_ ? impedance_detector_->step(*impedance_estimator_)
                                : detector_.step(e.ankle_velocity, e.ankle_angle);
+  } else if (params_.mode_source == ModeSource::kSchedule) {
+    const long m = std::lround(params_.mode_schedule.value_at(time));
+    if (m >= 1 && m <= static_cast<long>(kNumOperationModes)) {
+      mode = mode_from_index(static_cast<std::size_t>(m - 1));
+    }
   }
   if (torque_observer_) {
     // A locked ankle's stiffness torque cannot be told from the patient's own: the observer

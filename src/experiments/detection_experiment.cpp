@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "seactl/experiments/srpar_experiments.h"
 #include "seactl/hal/backends.h"
@@ -21,6 +22,39 @@ DetectionRun run_one(const config::RunConfig& rc, std::uint64_t seed, run::RunSu
 
 }  // namespace
 
+config::ModeSwitching draw_markov_path(const Eigen::Matrix3d& p, const DetectionSettings& s,
+                                       std::uint64_t seed) {
+  config::ModeSwitching ms;
+  ms.type = config::ModeSwitching::Type::kSchedule;
+  ms.times.push_back(0.0);
+  ms.modes.push_back(s.initial);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // Transitions strictly inside the run (one at its last instant could not be followed).
+  const auto steps = static_cast<long long>(std::ceil(s.duration / s.period - 1e-9)) - 1;
+  OperationMode mode = s.initial;
+  for (long long k = 1; k <= steps; ++k) {
+    // One transition of Eq. 36 from row theta of P (Eq. 35).
+    const auto row = static_cast<Eigen::Index>(mode_index(mode));
+    const double r = u(rng);
+    double cumulative = 0.0;
+    OperationMode next = mode;
+    for (std::size_t j = 0; j < kNumOperationModes; ++j) {
+      cumulative += p(row, static_cast<Eigen::Index>(j));
+      if (r < cumulative) {
+        next = mode_from_index(j);
+        break;
+      }
+    }
+    if (next != mode) {
+      ms.times.push_back(static_cast<double>(k) * s.period);
+      ms.modes.push_back(next);
+      mode = next;
+    }
+  }
+  return ms;
+}
+
 config::RunConfig detection_config(config::RunConfig rc, const DetectionSettings& s,
                                    std::uint64_t seed) {
   prepare_experiment(rc, "detection");
@@ -34,9 +68,7 @@ config::RunConfig detection_config(config::RunConfig rc, const DetectionSettings
   p.impedance_estimator.initial_stiffness = rc.srpar->patient.mode(s.initial).stiffness;
   p.impedance_estimator.initial_damping = rc.srpar->patient.mode(s.initial).damping;
   p.impedance_estimator.initial_inertia = rc.srpar->patient.mode(s.initial).inertia;
-  rc.sim.mode_switching.type = config::ModeSwitching::Type::kMarkov;
-  rc.sim.mode_switching.initial_mode = s.initial;
-  rc.sim.mode_switching.markov_period = s.period;
+  rc.sim.mode_switching = draw_markov_path(rc.srpar->patient.transition_matrix, s, seed);
   rc.sim.seed = seed;
   return rc;
 }
@@ -50,7 +82,31 @@ DetectionReport experiment_detection(const config::RunConfig& base, const Detect
   double tau_sq = 0.0, tau_weight = 0.0;
   for (std::uint64_t i = 0; i < s.seeds; ++i) {
     const std::uint64_t seed = s.first_seed + i;
-    const DetectionRun d = run_one(detection_config(base, s, seed), seed, &r.last_run);
+    const config::RunConfig rc = detection_config(base, s, seed);
+    DetectionRun d = run_one(rc, seed, &r.last_run);
+    // The same patient, the controller given the true mode.
+    const config::ModeSwitching& path = rc.sim.mode_switching;
+    if (path.times.size() <= SignalProfile::kMaxSteps) {
+      config::RunConfig truth = rc;
+      SrparControllerParams& tp = truth.controller.srpar;
+      tp.mode_source = ModeSource::kSchedule;
+      tp.mode_schedule = SignalProfile{};
+      tp.mode_schedule.type = SignalProfile::Type::kSteps;
+      tp.mode_schedule.num_steps = path.times.size();
+      for (std::size_t j = 0; j < path.times.size(); ++j) {
+        tp.mode_schedule.step_times[j] = path.times[j];
+        tp.mode_schedule.step_values[j] = static_cast<double>(path.modes[j]);
+      }
+      const DetectionRun t = run_one(truth, seed, nullptr);
+      d.has_true_mode_run = t.completed;
+      d.true_mode_tracking_rms = t.figures.force_tracking_rms_error;
+      if (t.completed && d.completed && d.true_mode_tracking_rms > 0.0) {
+        const double pen = d.figures.force_tracking_rms_error / d.true_mode_tracking_rms - 1.0;
+        r.tracking_penalty_mean += pen;
+        r.tracking_penalty_max = std::max(r.tracking_penalty_max, pen);
+        ++r.tracking_pairs;
+      }
+    }
     const loop::RunFigures& f = d.figures;
     r.completed = r.completed && d.completed;
     const double n = static_cast<double>(f.controlled_cycles);
@@ -79,6 +135,7 @@ DetectionReport experiment_detection(const config::RunConfig& base, const Detect
         std::max(r.max_abs_true_patient_torque, f.max_abs_true_patient_torque);
     r.switching.push_back(d);
   }
+  if (r.tracking_pairs > 0) r.tracking_penalty_mean /= static_cast<double>(r.tracking_pairs);
   r.agreement = cycles > 0.0 ? agree_cycles / cycles : 0.0;
   r.mean_delay = r.detected > 0 ? delay_sum / static_cast<double>(r.detected) : 0.0;
   for (std::size_t m = 0; m < kNumOperationModes; ++m) {

@@ -106,6 +106,13 @@ TEST(RealTimePath, PatientEstimatesAndBothDetectorsAllocateNothing) {
   rc.controller.srpar.detector_kind = ModeDetectorKind::kPaper;
   EXPECT_EQ(loop_thread_allocations(rc, false, 3.0), 0);
   expect_no_allocation(rc);
+  // The true-mode reference of the detection experiment: a mode schedule.
+  rc.controller.srpar.mode_source = ModeSource::kSchedule;
+  rc.controller.srpar.mode_schedule.type = SignalProfile::Type::kSteps;
+  rc.controller.srpar.mode_schedule.num_steps = 3;
+  rc.controller.srpar.mode_schedule.step_times = {0.0, 1.0, 2.0};
+  rc.controller.srpar.mode_schedule.step_values = {1.0, 2.0, 3.0};
+  expect_no_allocation(rc);
 }
 
 /// The EPOS backend's read/write/sync on the loop thread, against the virtual EPOS over the

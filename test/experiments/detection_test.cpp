@@ -23,17 +23,23 @@ void expect_goals(const DetectionReport& r, const char* what) {
   EXPECT_LE(r.base.figures.mean_detection_delay, 0.05) << what;
   EXPECT_LE(r.base.figures.stiffness_error_1s_max, 0.05) << what;
   EXPECT_EQ(r.base.figures.forbidden_mode_changes, 0u) << what;
-  // 20 seeds of Eq. 36 every 0.5 s from fixed (93 switches): the goals (>= 95 % of the cycles,
-  // <= 150 ms mean delay, no forbidden jump). Measured: 96.1 % (paper drive) / 96.8 % (rig
-  // drive, one sample of delay), 73 / 51 ms, 0; at most 1 switch in 93 missed (a passive
-  // spell of 0.5 s that ends before the ankle has moved enough).
+  // 20 seeds of Eq. 36 every 0.5 s from fixed (79 switches): the goals (>= 95 % of the cycles,
+  // <= 150 ms mean delay, no forbidden jump). Measured: 96.9 % (paper drive) / 97.4 % (rig
+  // drive, one sample of delay), 76 / 53 ms, 0 forbidden, 0 missed; 1 missed switch is
+  // allowed (a 0.5 s spell that ends before the ankle has moved enough is a miss, not an error).
   EXPECT_GE(r.agreement, 0.95) << what;
   EXPECT_LE(r.mean_delay, 0.15) << what;
   EXPECT_EQ(r.forbidden, 0u) << what;
-  EXPECT_LE(r.missed, 2u) << what;
-  // The stiffness estimate 1 s after a switch, mean over 70 checks: measured 5.0 / 6.7 %; the
+  EXPECT_LE(r.missed, 1u) << what;
+  EXPECT_EQ(r.detected + r.missed, r.switches) << what;
+  // The stiffness estimate 1 s after a switch, mean over 62 checks: measured 5.1 / 6.4 %; the
   // goal is 15 % (its worst single check is not within it: see the README).
   EXPECT_LE(r.stiffness_error_1s_mean, 0.15) << what;
+  // RR-DMJLS on the detected modes against the same runs given the true mode: the goal is
+  // 10 % (of the force tracking RMS, not e_qc: the same F_d - F_s); measured +0.4 / +0.1 % mean,
+  // +1.8 / +1.7 % worst.
+  EXPECT_EQ(r.tracking_pairs, 20u) << what;
+  EXPECT_LE(r.tracking_penalty_max, 0.10) << what;
 }
 
 TEST(Detection, DefaultRunMeetsTheGoals) {
@@ -56,9 +62,9 @@ TEST(Detection, RigDriveWithTheCanOpenDelayMeetsTheGoals) {
 
 TEST(Detection, TheSecondPatientNeedsNoRetuning) {
   // Other impedances than Table 1's (resistive 350 N m/rad, passive 12), under the H-infinity
-  // filter (its table does not depend on the patient): the bounds follow from the file.
-  // Measured: base 99.96 %, switching 94.9 % agreement, 57 ms, 0 forbidden. 94 % leaves half a
-  // point below the measured value; the mean-delay and forbidden goals hold as for Table 1.
+  // filter (its table does not depend on the patient; an RR-DMJLS table is designed per
+  // patient): the bounds follow from the file. Measured: base 99.96 %, switching 95.95 %
+  // agreement, 56 ms, 0 forbidden: the goals, asserted as for Table 1.
   test::ConfigSandbox box;
   box.replace("srpar/run_hinf.yaml", "patients/table1_subject.yaml",
               "patients/second_subject.yaml");
@@ -66,7 +72,7 @@ TEST(Detection, TheSecondPatientNeedsNoRetuning) {
       config::load_run_config(box.path("srpar/run_hinf.yaml")), DetectionSettings{});
   ASSERT_TRUE(r.completed);
   EXPECT_GE(r.base.figures.detector_agreement, 0.99);
-  EXPECT_GE(r.agreement, 0.94);
+  EXPECT_GE(r.agreement, 0.95);
   EXPECT_LE(r.mean_delay, 0.15);
   EXPECT_EQ(r.forbidden, 0u);
 }

@@ -23,6 +23,9 @@ namespace seactl {
 enum class ModeSource : std::uint8_t {
   kDetector,  ///< the mode detector of Eqs. 37-38
   kConstant,  ///< held at the initial mode
+  /// A mode schedule known in advance (mode_schedule): what "given the true mode" means for a
+  /// simulated patient whose switching is scripted; experiments use it as the reference.
+  kSchedule,
 };
 
 /// What the force law tracks.
@@ -42,6 +45,7 @@ struct SrparControllerParams {
   ModeSource mode_source = ModeSource::kConstant;
   OperationMode initial_mode = OperationMode::kFixed;
   ModeDetectorParams detector;
+  SignalProfile mode_schedule;  ///< kSchedule: steps of the mode number (1 fixed .. 3 passive)
   ModeDetectorKind detector_kind = ModeDetectorKind::kPaper;  ///< which detector, if kDetector
   /// Estimate the patient's ankle impedance and torque every cycle (telemetry; required by
   /// the impedance detector). Closed-loop runs from a run file always do.
@@ -90,7 +94,7 @@ class SrparController final : public RigController {
   RigControlOutput out_;
 
   /// The patient's estimates and the Markov mode of this cycle.
-  OperationMode select_mode(const SrparEstimate& e);
+  OperationMode select_mode(const SrparEstimate& e, double time);
 };
 
 }  // namespace seactl
