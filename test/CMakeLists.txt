@@ -81,6 +81,17 @@ seactl_cli_test(cli.experiment_force_steps 0 "\"e_qc_percent\":[0-9]\\.[0-9]+,.*
 # The user jumps at random: jumps are counted, and the run completes.
 seactl_cli_test(cli.experiment_random_switching 0 "\"jumps\":[1-9][0-9]*,.*\"completed\":true" json
   experiment random-switching --controller rrdmjls --period 0.5 --seed 3 --json)
+# The mode detector against the simulated patient: valid JSON with the switching block; bad
+# option values are named (exit 2).
+seactl_cli_test(cli.experiment_detection 0
+  "\"detector\":\"impedance\".*\"switching\":\\{\"agreement\":0\\.9[0-9]+.*\"forbidden_transitions\":0,.*\"completed\":true" json
+  experiment detection --seeds 2 --json)
+seactl_cli_test(cli.experiment_detection_bad_detector 2 "--detector: expected paper or impedance" text
+  experiment detection --detector psychic)
+seactl_cli_test(cli.experiment_detection_bad_period 2 "--period: expected a number in" text
+  experiment detection --period -1)
+seactl_cli_test(cli.experiment_detection_bad_voluntary 2 "--voluntary: expected patient or none" text
+  experiment detection --voluntary maybe)
 # An experiment's JSON carries the run session's block: supervisor, timing, figures.
 seactl_cli_test(cli.experiment_json_has_the_run_block 0
   "\"run\":\\{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":\\{.*\"supervisor\":\"stop requested\".*\"ground_truth\":\\{.*\"outcome\":\"completed\"" json

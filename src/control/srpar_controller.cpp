@@ -97,14 +97,15 @@ OperationMode SrparController::select_mode(const SrparEstimate& e, double time) 
     // then reports the whole load on the plate (zero ankle model).
     const AnkleImpedanceEstimate& a = impedance_estimator_->estimate();
     const bool locked = mode == OperationMode::kFixed || a.excitation == AnkleExcitation::kLocked;
-    // Otherwise the estimate while it is confident, else the detected mode's patient-file model.
+    // Otherwise the detected mode's ankle from the patient file: the observer's nominal model.
+    // The fitted K_h-hat was tried: it moves 5-10 % with the phase of the patient's push (a
+    // changing offset reads partly as stiffness), which leaks into tau_h-hat (default run: RMS
+    // error 0.25 N m with it, 0.11 N m with the mode's model).
     const std::size_t i = mode_index(mode);
-    const bool estimated = a.confident && a.excitation == AnkleExcitation::kMoving;
     const ObserverAnkleModel m =
-        locked      ? ObserverAnkleModel{}
-        : estimated ? ObserverAnkleModel{params_.patient_inertia[i], a.damping, a.stiffness}
-                    : ObserverAnkleModel{params_.patient_inertia[i], params_.patient_damping[i],
-                                         params_.impedance_detector.stiffness[i]};
+        locked ? ObserverAnkleModel{}
+               : ObserverAnkleModel{params_.patient_inertia[i], params_.patient_damping[i],
+                                    params_.impedance_detector.stiffness[i]};
     out_.patient_torque = torque_observer_->update(e.spring_force, e.ankle_angle, m);
   }
   return mode;
