@@ -115,8 +115,7 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
 // The patient's estimates (Sec. 5.2's future work): impedance estimator, torque observer and the
 // impedance detector. controller.mode.estimator is optional; its defaults are the run_default
 // values, derived in the README (mode detection): every key is bounded on both sides.
-void parse_patient_estimation(const Node& mode, const SrparRig& rig, double dwell_time,
-                              SrparControllerParams& p) {
+void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparControllerParams& p) {
   const SrparPlatform& pl = rig.platform;
   const double ts = pl.sample_time;
   const auto& modes = rig.patient.modes;
@@ -131,8 +130,10 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, double dwel
   // memory 0.07 s: the detection delay goal is 150 ms (0.05 / 0.07 / 0.1 s measured: switching
   // agreement 97.3 / 96.1 / 95.8 %, K_h-hat 1 s after a switch 7.2 / 5.0 / 5.8 % off). excitation
   // 2e-4 rad: two steps of the ankle angle the 12-bit potentiometer resolves (1e-4 rad),
-  // angle_noise 2e-5 rad: the filtered angle's spread at rest (measured: 0.3-1e-5 rad). load 0.1 N
-  // m: 3 steps of the torque the potentiometer resolves (0.03 N m). locked: the geometric mean of
+  // angle_noise 2e-5 rad: twice the floor the 10 Hz filter leaves of the angle's potentiometer
+  // quantization (1e-4 rad steps, 2.9e-5 rad RMS) and 0.5 mV noise (4e-5 rad RMS): their RMS
+  // 5e-5 rad times sqrt(17 Hz noise bandwidth / 500 Hz) = 9e-6 rad. load 0.1 N m: 3 steps of the
+  // torque the potentiometer resolves (0.03 N m). locked: the geometric mean of
   // the patient's fixed and resistive stiffnesses. min_fit 0.8.
   e.filter_cutoff = 10.0;
   e.memory = 0.07;
@@ -153,7 +154,6 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, double dwel
   // The CUSUM: a right model leaves the quantization of the torque (0.03 N m per step, through
   // the 10 Hz filter) and its unmodelled dynamics: sigma 0.05 N m; threshold 10, a log-likelihood
   // ratio of e^10. The CUSUM is itself the persistence test: no dwell time on top by default.
-  (void)dwell_time;
   d.dwell_time = 0.0;
   d.residual_noise = 0.05;
   d.threshold = 10.0;
@@ -514,7 +514,7 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
         "detector",
         {{"paper", ModeDetectorKind::kPaper}, {"impedance", ModeDetectorKind::kImpedance}});
   }
-  parse_patient_estimation(mode, *rc.srpar, patient->mode_detector.dwell_time, p);
+  parse_patient_estimation(mode, *rc.srpar, p);
   const Node ref = ctl.at("reference");
   p.reference = ref.choice<ReferenceType>(
       "type", {{"force", ReferenceType::kForce}, {"impedance", ReferenceType::kImpedance}});
