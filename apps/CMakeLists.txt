@@ -11,6 +11,7 @@ add_executable(seactl
   seactl/trapezoid_command.cpp
   seactl/chirp_command.cpp
   seactl/nyquist_command.cpp
+  seactl/detection_command.cpp
   seactl/tune_command.cpp
   seactl/can_command.cpp
 )

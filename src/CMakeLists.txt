@@ -19,6 +19,7 @@ add_library(seactl_core
   control/rrdmjls_rig_force_controller.cpp
   control/rrdmjls_rig_loop_analysis.cpp
   control/mode_detector.cpp
+  control/impedance_mode_detector.cpp
   control/impedance_law.cpp
   control/discrete_filter.cpp
   control/srpar_controller.cpp
@@ -29,6 +30,8 @@ add_library(seactl_core
   estimation/srpar_estimator.cpp
   estimation/rotary_joint_estimator.cpp
   estimation/link_inertia_estimator.cpp
+  estimation/ankle_impedance_estimator.cpp
+  estimation/patient_torque_observer.cpp
   loop/latency_histogram.cpp
   loop/loop_clock.cpp
   loop/realtime.cpp
@@ -63,6 +66,7 @@ target_link_libraries(seactl_run PUBLIC seactl_core seactl_telemetry PRIVATE sea
 add_library(seactl_experiments
   experiments/srpar_trace.cpp
   experiments/srpar_experiments.cpp
+  experiments/detection_experiment.cpp
   experiments/trapezoid_experiment.cpp
   experiments/frequency_response.cpp
   experiments/chirp_experiments.cpp

@@ -32,13 +32,14 @@ int experiment(const Args& args) {
   if (args.words.size() != 2) {
     return bad_input(
         "'experiment' needs one of: force-steps, markov-switch, random-switching, impedance, "
-        "force-chirp, impedance-chirp, trapezoid, nyquist");
+        "force-chirp, impedance-chirp, trapezoid, nyquist, detection");
   }
   // force_chirp and force-chirp are the same experiment.
   std::string which = args.words[1];
   std::replace(which.begin(), which.end(), '_', '-');
   if (which == "trapezoid") return experiment_trapezoid(args);
   if (which == "nyquist") return experiment_nyquist(args);
+  if (which == "detection") return experiment_detection(args);
   if (args.frozen) return bad_input("--frozen is an option of 'experiment trapezoid' only");
   // The controller: --controller (with its default run file), or the one of --config.
   const std::string* ctl = args.option("controller");

@@ -48,6 +48,12 @@ usage:
   seactl experiment nyquist [--velocity-crossover 10] [--box 3] [--points 400] [--json]
       rotary joint: the Nyquist curves of the inner and outer loops the tuning rules give over
       their box and for the run file's joint, with Ms (Figs. 6 and 7 of Ghidini et al.)
+  seactl experiment detection [--detector impedance|paper] [--period 0.5] [--seeds 20] [--seed 1]
+                              [--initial fixed] [--duration 30] [--voluntary patient|none]
+                              [--config RUN.yaml] [--json]
+      the mode detector against the simulated patient: the run file as it is, then SEEDS runs
+      of Markov switching (Eq. 36 every PERIOD s): agreement, detection delay, forbidden jumps,
+      the stiffness estimate 1 s after each switch and the tau_h observer's error
   seactl experiment trapezoid [--payload PAYLOAD.yaml] [--frozen] [--config RUN.yaml] [--json]
       rotary joint, Sec. 4 of Ghidini et al.: the 0 -> 1.5708 -> 0 rad trapezoid with each disk
       of Table 11 (or the one given), gains scheduled or frozen at the no-payload value

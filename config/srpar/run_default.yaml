@@ -2,7 +2,8 @@
 # command delay, the Kalman filter on the potentiometer and the encoder, the velocity-source
 # feedforward, anti-windup on the drive's current) under the impedance law (Eq. 22) following a
 # sinusoidal ankle trajectory; the simulated user resistive for 5 s, then passive (Sec. 4.2),
-# the mode detector (Eqs. 37-38) choosing the gain row; the drive as the rig has it (an EPOS with
+# the impedance mode detector (the ankle's stiffness estimated online) choosing the gain row, the
+# patient pushing with the voluntary torque of its file; the drive as the rig has it (an EPOS with
 # its current and velocity loops) and the CANopen path's one sample of delay.
 # The paper's own design is run_paper.yaml.
 rig: srpar
@@ -46,6 +47,7 @@ sim:
     modes: [resistive, passive]
   patient_torque:
     type: zero
+  voluntary_torque: patient   # patient: the patient file's own torque per mode; none (paper)
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input
@@ -61,6 +63,7 @@ controller:
     gains: gains_rrdmjls_rig.yaml
   mode:
     source: detector
+    detector: impedance     # impedance: from the ankle's estimated stiffness; paper: Eqs. 37-38
     initial: resistive
   reference:
     type: impedance

@@ -62,6 +62,7 @@ sim:
     modes: [resistive, passive]
   patient_torque:
     type: zero
+  voluntary_torque: none      # none: as the paper (run_paper.yaml); patient: the patient file's own torque per mode
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input
@@ -77,6 +78,7 @@ controller:
     gains: gains_rrdmjls.yaml
   mode:
     source: detector
+    detector: paper         # paper: Eqs. 37-38, as run_paper.yaml; impedance: from the ankle's estimated stiffness
     initial: resistive
   reference:
     type: impedance
