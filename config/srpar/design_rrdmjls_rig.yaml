@@ -27,12 +27,13 @@ parameter_ranges:        # relative half-ranges the gains must hold for
 # puts the integral's zero near 5 Hz, below the crossover; then the largest common scale of
 # q_F and q_int whose predicted closed loop (`seactl design rrdmjls --sweep`: the plant with the
 # patient's stiffness, the 3-sample delay, this Kalman filter and the sensor noise) keeps the
-# resonant peak of F_s/F_d below +2.5 dB and the command's sample-to-sample change below
-# 1 rad/s rms in every mode. The sweep gives +2.20 dB / 0.89 rad/s at scale 1 and
-# +2.90 dB / 1.02 rad/s at scale 3: scale 1. The -3 dB bandwidth is beyond 40 Hz either way
-# (the velocity-source feedforward); the feedback sets the accuracy below it (10 % tracking
-# error at 6.2 / 4.7 / 1.5 Hz in fixed / resistive / passive, the passive dip being the ankle's
-# own antiresonance near 5 Hz).
+# peak of F_s/F_d at most +3.5 dB (|T| <= 1.5, the usual robustness bound on the complementary
+# sensitivity) and the command's sample-to-sample change below 1 rad/s rms in every mode. The
+# sweep gives +3.06 dB / 0.47 rad/s at scale 1 and +3.82 dB / 0.58 rad/s at scale 3: scale 1.
+# (With a filter per mode the peaks were 1 dB lower; the common filter below costs that.) The
+# -3 dB bandwidth is beyond 40 Hz at every scale (the velocity-source feedforward); the feedback
+# sets the accuracy below it (10 % tracking error at 4.6 / 4.7 / 1.3 Hz in fixed / resistive /
+# passive, the passive dip being the ankle's own antiresonance near 5 Hz).
 weights:
   load_rate: 0.0
   force_error: 1.0
@@ -40,6 +41,14 @@ weights:
   command: 1.0
 
 estimator:
+  # The filter's load model: the resistive mode's for every gain row (not each row's own). The
+  # detector's decision lags a switch by up to ~150 ms (into resistive, where the ankle barely
+  # moves); a filter that switches with it runs that long on a load model 600x off (fixed:
+  # J_l = 50 kg m^2), and over 20 seeds of Markov switching that made the force tracking
+  # +49 % worse on average (+202 % worst) than the same runs given the true mode. One model for
+  # all: +0.9 % (+2.8 % worst), for 1.19 N instead of 1.07 N in the default run. The encoder
+  # carries the force either way; the mode then only changes the gain row.
+  model: resistive
   force_noise: 0.49        # [N rms] potentiometer: 0.4 N of ADC noise and a ~1 N quantum
   encoder_noise: 0.00091   # [rad rms] one count of 2000 per revolution / sqrt(12)
   # [N m rms per sample] how fast tau_h + K_h phi_l may change: 30 N m/s rms, the order of a

@@ -94,7 +94,11 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   const double r = wts.number("command", Range{1e-12, 1e12, true, true, ""});
   for (double v : {q_s, q_f, q_i, r}) hash.add(v);
   const Node est = root.at("estimator");
-  est.expect_keys({"force_noise", "encoder_noise", "disturbance_step", "velocity_noise"});
+  est.expect_keys({"model", "force_noise", "encoder_noise", "disturbance_step", "velocity_noise"});
+  // The filter's model: one mode's load for every gain row (a detector's late decision then
+  // costs the force law nothing), or each row its own mode's (per_mode).
+  const std::string model = est.choice("model", {"per_mode", "fixed", "resistive", "passive"});
+  hash.add(model);
   const double sf = est.number("force_noise", Range{1e-6, 1e3, true, true, "N rms"});
   const double se = est.number("encoder_noise", Range{1e-9, 1.0, true, true, "rad rms"});
   const double sd = est.number("disturbance_step", Range{1e-9, 1e3, true, true, "N m rms"});
@@ -126,7 +130,9 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
     d.problem.modes.push_back(std::move(m));
     d.mode_names.emplace_back(mode_name(mode));
     d.rig.u_s.push_back(reg.u_s);
-    d.rig.estimator.push_back(srpar_rig_estimator_model(plat, ankle));
+    const AnkleImpedance& filter_ankle =
+        model == "per_mode" ? ankle : patient.mode(*mode_from_name(model));
+    d.rig.estimator.push_back(srpar_rig_estimator_model(plat, filter_ankle));
   }
   // W: the disturbance d walks by sd per sample; the drive's velocity error sv enters as the
   // input does.
