@@ -105,6 +105,10 @@ const Bound kBounds[] = {
     {H, "mode_detector.resistive_max_velocity", 0.0, 50.0, true, false},
     {H, "mode_detector.angle_threshold", 0.0, 1.5707963267948966, true, false},
     {H, "mode_detector.dwell_time", 0.0, 10.0, false, false},
+    {H, "voluntary_torque.activation_time_constant", 0.0, 1.0, false, false},
+    {H, "voluntary_torque.fixed.value", -150.0, 150.0, false, false},
+    {H, "voluntary_torque.resistive.amplitude", 0.0, 150.0, false, false},
+    {H, "voluntary_torque.resistive.frequency", 0.0, 3.0, true, false},
     {J, "sample_time", 1e-5, 0.1, false, false},
     {J, "motor.inertia", 1e-3, 100.0, false, false},
     {J, "motor.viscous_friction", 0.0, 500.0, false, false},
@@ -179,9 +183,11 @@ class PhysicalRange : public ::testing::TestWithParam<Bound> {};
 
 TEST_P(PhysicalRange, BothSidesAreRefusedNamingFileKeyAndRange) {
   const Bound& b = GetParam();
-  // Below: half of a positive lower bound, the bound itself when it is open, or just below 0.
-  const double below = b.lo > 0.0 ? (b.lo_open ? b.lo : (b.integer ? b.lo - 1 : 0.5 * b.lo))
-                                  : (b.lo_open ? 0.0 : -1e-6);
+  // Below: half of a positive lower bound, the bound itself when it is open, just below 0, or
+  // 1 % beyond a negative one.
+  const double below = b.lo > 0.0   ? (b.lo_open ? b.lo : (b.integer ? b.lo - 1 : 0.5 * b.lo))
+                       : b.lo < 0.0 ? (b.lo_open ? b.lo : 1.01 * b.lo)
+                                    : (b.lo_open ? 0.0 : -1e-6);
   expect_refused(b, text_of(below, b.integer));
   // Above: 1 % past the upper bound (one past it for an integer), and an absurd 1e300.
   expect_refused(b, text_of(b.integer ? b.hi + 1 : 1.01 * b.hi, b.integer));

@@ -35,7 +35,10 @@ wait "$SLAVE" || { cat "$WORK/local.out"; fail "the LocalNode's checks"; }
 cat "$WORK/local.out"
 
 echo "2. python-canopen RemoteNode (master) -> seactl virtual-epos (slave)"
-"${RT[@]}" "$SEACTL" virtual-epos --bus "unix:$SOCK" --node-id 1 >"$WORK/ve.out" 2>"$WORK/ve.err" & VE=$!; pids+=($VE)
+# The plant of part 1 (Table 1's idealized drive): this part checks the protocol, and its
+# standstill check needs a velocity actual finer than the rig-like drive's, which differences a
+# 2,000-count encoder at 1 kHz (3.14 rad/s per count) like a real EPOS.
+"${RT[@]}" "$SEACTL" virtual-epos --bus "unix:$SOCK" --node-id 1 --config "$WORK/config/srpar/run_open_loop.yaml" >"$WORK/ve.out" 2>"$WORK/ve.err" & VE=$!; pids+=($VE)
 sleep 0.3
 "$PY" remote_master.py "$SOCK" 1 10 || { cat "$WORK/ve.err"; fail "the RemoteNode's checks"; }
 kill -TERM "$VE"; wait "$VE" || true
