@@ -185,8 +185,10 @@ def mutate(rng, base):
         elif m == 10 and len(words) > 1:  # the subcommand replaced
             i = rng.randrange(1, len(words))
             words[i] = rng.choice(JUNK_WORDS + [b"tune", b"hinf", b"trapezoid", b"impedance"])
-            # The options of the old subcommand may be foreign to the new one: they are named.
+            # The options of the old subcommand may be foreign to the new one: they are named;
+            # and its files may not be what the new one reads: a configuration error names them.
             mentions += [words[i], b"needs", b"unknown", b"unexpected"] + [o[0] for o in opts]
+            mentions += [o[1] for o in opts if o[0].decode() in FILE_OPTIONS]
     argv = list(words)
     items = [("o", o) for o in opts] + [("f", f) for f in flags]
     rng.shuffle(items)
