@@ -9,12 +9,16 @@
 
 #include <atomic>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <thread>
 
 #include "../support/virtual_rig.h"
 #include "seactl/hal/backends.h"
 #include "seactl/hal/can/can_hub.h"
 #include "seactl/hal/canopen/frames.h"
+#include "seactl/hal/epos/epos_objects.h"
 #include "seactl/hal/epos/virtual_epos.h"
 #include "seactl/loop/supervisor.h"
 #include "seactl/run/run_session.h"
@@ -91,6 +95,48 @@ TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
   const hal::epos::VirtualEposReport vr = rig.drive().report();
   EXPECT_EQ(vr.missed_rpdos, 0u);
   EXPECT_GE(vr.rpdos, epos.summary.cycles);
+}
+
+TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
+  // The EPOS2 path: PVM (mode 3), velocity in rpm, current in 0x6078 and the potentiometer in
+  // 0x207C, and PVM's profile ramp written at configure. The same 10 s as above against the sim.
+  const config::RunConfig sim_rc = [] {
+    config::RunConfig rc = base_config(10.0);
+    rc.sim.measurement_delay = 1;
+    return rc;
+  }();
+  const run::RunSummary sim = hal::run_rig(sim_rc);
+  ASSERT_EQ(sim.outcome, run::RunOutcome::kCompleted) << sim.stop_reason;
+  VirtualRig rig(base_config(10.0));
+  config::RunConfig rc = epos_config(base_config(10.0), rig.spec());
+  rc.epos.device = config::EposDevice::kEpos2;
+  rc.epos.velocity_notation = 0;  // rpm
+  const EposRun epos = run_epos(rc);
+  ASSERT_EQ(epos.summary.outcome, run::RunOutcome::kCompleted) << epos.summary.stop_reason;
+  EXPECT_EQ(epos.stats.missing_cycles, 0u);
+  EXPECT_EQ(epos.stats.late_tpdos, 0u);
+  // The master wrote the platform's profile acceleration, in rpm/s (27,400 rad/s^2).
+  const std::uint32_t expected_rpm_s = static_cast<std::uint32_t>(
+      std::lround(rc.srpar->platform.drive.profile_acceleration * 60.0 / (2.0 * std::numbers::pi)));
+  EXPECT_EQ(rig.drive().dictionary().get(hal::epos::od::kProfileAcceleration, 0), expected_rpm_s);
+  EXPECT_EQ(rig.drive().dictionary().get(hal::epos::od::kProfileDeceleration, 0), expected_rpm_s);
+  EXPECT_EQ(static_cast<std::int8_t>(
+                rig.drive().dictionary().get(hal::epos::od::kModesOfOperationDisplay, 0)),
+            3);
+  // As the EPOS4 run, but the velocity command is rounded to whole rpm (0.105 rad/s, against
+  // 0.001 rpm): on a force law whose K_2 is ~11-17 rad/s per N this is 0.01 N of force command
+  // per sample, a fraction of the 0.5 mV potentiometer rounding the EPOS4 run already has; the
+  // same tolerances hold.
+  const loop::RunFigures& a = epos.summary.figures;
+  const loop::RunFigures& b = sim.figures;
+  EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
+              0.02 * b.force_tracking_rms_error);
+  EXPECT_NEAR(a.max_abs_spring_force, b.max_abs_spring_force, 0.03 * b.max_abs_spring_force);
+  EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.05 * b.max_abs_motor_velocity);
+  EXPECT_GT(a.rms_drive_current, 0.0);  // 0x6078 reached the master
+  std::printf("[ measured ] EPOS2 PVM vs sim: tracking %.3f vs %.3f N, max |F_s| %.1f vs %.1f N\n",
+              a.force_tracking_rms_error, b.force_tracking_rms_error, a.max_abs_spring_force,
+              b.max_abs_spring_force);
 }
 
 struct FaultCase {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <numbers>
 #include <thread>
 
 #include "seactl/hal/canopen/frames.h"
@@ -37,6 +38,7 @@ EposBackend::EposBackend(const config::SrparRig& rig, const config::EposOptions&
     : o_(options),
       lockstep_(lockstep),
       torque_constant_(rig.platform.torque_constant),
+      profile_acceleration_(rig.platform.drive.profile_acceleration),
       velocity_scale_(rad_per_s_per_unit(options.velocity_notation)),
       pdos_(velocity_axis_pdos(options)),
       drive_(*this, rig.platform.drive.max_speed),
@@ -155,6 +157,14 @@ void EposBackend::configure_node() {
     s.download_u32(od::kSyncWindow, 0, static_cast<std::uint32_t>(o_.sync_window_us));
   }
   const std::int8_t mode = epos4 ? kModeCyclicSynchronousVelocity : kModeProfileVelocity;
+  if (!epos4) {
+    // PVM ramps every new target at 0x6083/0x6084. The EPOS2's factory 10,000 rpm/s would take
+    // 48 ms to reach 50 rad/s; the platform's value is what the current limit allows.
+    const auto rpm_per_s = static_cast<std::uint32_t>(
+        std::lround(profile_acceleration_ * 60.0 / (2.0 * std::numbers::pi)));
+    s.download_u32(od::kProfileAcceleration, 0, rpm_per_s);
+    s.download_u32(od::kProfileDeceleration, 0, rpm_per_s);
+  }
   s.download_u8(od::kModesOfOperation, 0, static_cast<std::uint8_t>(mode));
   const auto node = static_cast<canid_t>(o_.node_id);
   for (int n = 2; n <= 4; ++n) canopen::disable_pdo(s, false, n, canopen::kRpdoBase[n - 1] + node);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <stdexcept>
 
 #include "seactl/hal/canopen/pdo.h"
@@ -264,6 +265,13 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   od_.add(od::kAnalogInputEpos4, 0, 1, Access::kConst, 2);
   od_.add(od::kAnalogInputEpos4, 1, 2, Access::kRo, 0, true);
   od_.add(od::kAnalogInputEpos4, 2, 2, Access::kRo, 0, true);
+  // The EPOS2's own objects, so that the same drive answers a master configured for either:
+  // current actual [mA] and analog input 1 [mV] (int16), PVM's profile ramp [rpm/s].
+  od_.add(od::kCurrentActualEpos2, 0, 2, Access::kRo, 0, true);
+  od_.add(od::kAnalogInputEpos2, 0, 1, Access::kConst, 1);
+  od_.add(od::kAnalogInputEpos2, 1, 2, Access::kRo, 0, true);
+  od_.add(od::kProfileAcceleration, 0, 4, Access::kRw, 10000);  // the EPOS2's factory value
+  od_.add(od::kProfileDeceleration, 0, 4, Access::kRw, 10000);
   od_.add(od::kSupportedDriveModes, 0, 4, Access::kConst, 0x00000384);  // pp, pv, hm, csp, csv, cst
   for (const VirtualEposFault& f : o_.faults) {
     if (f.kind == Kind::kSdoAbort) {
@@ -407,6 +415,11 @@ void VirtualEpos::refresh_measurements() {
   od_.set(od::kCurrentActualEpos4, 2, static_cast<std::uint32_t>(ma));
   const auto mv = static_cast<std::int16_t>(std::lround(pot.voltage * 1e3));
   od_.set(od::kAnalogInputEpos4, 1, static_cast<std::uint16_t>(mv));
+  od_.set(od::kCurrentActualEpos2, 0,
+          static_cast<std::uint16_t>(static_cast<std::int16_t>(
+              std::clamp<std::int32_t>(ma, std::numeric_limits<std::int16_t>::min(),
+                                       std::numeric_limits<std::int16_t>::max()))));
+  od_.set(od::kAnalogInputEpos2, 1, static_cast<std::uint16_t>(mv));
   const double rated = std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-3;
   od_.set(
       od::kTorqueActual, 0,

@@ -132,7 +132,8 @@ class EposBackend final : public HardwareBackend {
   config::EposOptions o_;
   bool lockstep_;
   double torque_constant_;
-  double velocity_scale_;  // rad/s per unit
+  double profile_acceleration_;  ///< PVM's 0x6083/0x6084 [rad/s^2] (EPOS2)
+  double velocity_scale_;        // rad/s per unit
   std::vector<canopen::PdoConfig> pdos_;
   EposDrive drive_;
   EposEncoder encoder_;

@@ -40,7 +40,9 @@ constexpr std::uint16_t kTorqueActual = 0x6077;
 constexpr std::uint16_t kCurrentActualEpos2 = 0x6078;   ///< [mA], int16
 constexpr std::uint16_t kInterpolationPeriod = 0x60C2;  ///< :01 value, :02 index (10^x s)
 constexpr std::uint16_t kTargetVelocity = 0x60FF;
-constexpr std::uint16_t kVelocityUnit = 0x60A9;  ///< SI unit velocity
+constexpr std::uint16_t kProfileAcceleration = 0x6083;  ///< PVM [rpm/s] (EPOS2)
+constexpr std::uint16_t kProfileDeceleration = 0x6084;  ///< PVM [rpm/s] (EPOS2)
+constexpr std::uint16_t kVelocityUnit = 0x60A9;         ///< SI unit velocity
 constexpr std::uint16_t kSupportedDriveModes = 0x6502;
 }  // namespace od
 
