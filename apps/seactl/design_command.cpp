@@ -97,6 +97,23 @@ std::vector<ModePrediction> predict_modes(const config::RrDmjlsDesign& d,
   return out;
 }
 
+/// The prediction's keys, into the open JSON object.
+void prediction_json(JsonWriter& j, const ModePrediction& p) {
+  const RigLoopPrediction& n = p.nominal;
+  j.key("bandwidth_hz")
+      .value(n.bandwidth_hz)
+      .key("accurate_to_hz")
+      .value(n.accurate_to_hz)
+      .key("peak_gain")
+      .value(n.peak_gain)
+      .key("command_change_rms")
+      .value(n.command_change_rms)
+      .key("spectral_radius")
+      .value(n.spectral_radius)
+      .key("spectral_radius_one_more_delay")
+      .value(p.delayed.spectral_radius);
+}
+
 void print_predictions(const config::RrDmjlsDesign& d, const std::vector<ModePrediction>& pr) {
   std::printf(
       "  predicted small-signal loop (plant with the patient's stiffness, a pure delay of %d "
@@ -149,20 +166,9 @@ int design_rrdmjls_sweep(const config::RrDmjlsDesign& base, bool json) {
             .key("mode")
             .value(d.mode_names[i])
             .key("converged")
-            .value(sol.converged)
-            .key("bandwidth_hz")
-            .value(n.bandwidth_hz)
-            .key("accurate_to_hz")
-            .value(n.accurate_to_hz)
-            .key("peak_gain")
-            .value(n.peak_gain)
-            .key("command_change_rms")
-            .value(n.command_change_rms)
-            .key("spectral_radius")
-            .value(n.spectral_radius)
-            .key("spectral_radius_one_more_delay")
-            .value(pr[i].delayed.spectral_radius)
-            .end_object();
+            .value(sol.converged);
+        prediction_json(j, pr[i]);
+        j.end_object();
       } else {
         if (!(n.spectral_radius < 1.0)) {
           std::printf("  %8.3g %-9s   unstable (radius %.4f)%s\n", scale, d.mode_names[i].c_str(),
@@ -238,22 +244,9 @@ int design_rrdmjls(const Args& args) {
       j.key("mean_square_spectral_radius_one_more_delay").value(delayed_radius);
       j.key("predicted").object();
       for (std::size_t i = 0; i < predictions.size(); ++i) {
-        const RigLoopPrediction& n = predictions[i].nominal;
-        j.key(design.mode_names[i])
-            .object()
-            .key("bandwidth_hz")
-            .value(n.bandwidth_hz)
-            .key("accurate_to_hz")
-            .value(n.accurate_to_hz)
-            .key("peak_gain")
-            .value(n.peak_gain)
-            .key("command_change_rms")
-            .value(n.command_change_rms)
-            .key("spectral_radius")
-            .value(n.spectral_radius)
-            .key("spectral_radius_one_more_delay")
-            .value(predictions[i].delayed.spectral_radius)
-            .end_object();
+        j.key(design.mode_names[i]).object();
+        prediction_json(j, predictions[i]);
+        j.end_object();
       }
       j.end_object();
     }

@@ -34,6 +34,45 @@ const char* reading_word(SrparDesignReading r) {
   return r == SrparDesignReading::kVelocitySource ? "velocity_source" : "paper_eq27";
 }
 
+/// The convergence and mean-square stability blocks both table kinds end with.
+void write_convergence(std::ostream& os, const RrDmjlsDesign& d, const RrDmjlsSolution& sol,
+                       const MjlsStabilityReport& st) {
+  os << "convergence:\n"
+     << "  converged: " << (sol.converged ? "true" : "false") << "\n"
+     << "  iterations: " << sol.iterations << "\n"
+     << "  final_relative_change: " << exact_text(sol.final_change) << "\n"
+     << "  tolerance: " << exact_text(d.problem.tolerance) << "\n";
+  os << "mean_square_stability:\n"
+     << "  reduced_radius: " << exact_text(st.reduced_radius) << "\n"
+     << "  full_radius: " << exact_text(st.full_radius) << "\n"
+     << "  removed_states: " << st.removed_states << "\n";
+}
+
+/// Refuses a table that did not converge or is not mean-square stable (a --force table);
+/// returns the reduced radius.
+double checked_reduced_radius(const Node& root) {
+  const Node conv = root.at("convergence");
+  if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");
+  const Node mss = root.at("mean_square_stability");
+  const double radius = mss.number("reduced_radius", Range::non_negative(""));
+  if (!(radius < 1.0)) {
+    mss.at("reduced_radius")
+        .fail_expected("a mean-square stable design (reduced radius < 1); it was forced");
+  }
+  return radius;
+}
+
+/// Last of every load: the file is what the design wrote, untouched.
+void check_digest(const Node& root, const std::string& digest) {
+  if (root.string("content_hash") != digest) {
+    root.at("content_hash")
+        .fail(
+            "the table was edited after `seactl design rrdmjls` wrote it (its content digest "
+            "is " +
+            digest + "): run the design again rather than editing gains");
+  }
+}
+
 }  // namespace
 
 std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSolution& sol,
@@ -67,15 +106,7 @@ std::string rrdmjls_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSolutio
     }
     os << "]\n";
   }
-  os << "convergence:\n"
-     << "  converged: " << (sol.converged ? "true" : "false") << "\n"
-     << "  iterations: " << sol.iterations << "\n"
-     << "  final_relative_change: " << exact_text(sol.final_change) << "\n"
-     << "  tolerance: " << exact_text(d.problem.tolerance) << "\n";
-  os << "mean_square_stability:\n"
-     << "  reduced_radius: " << exact_text(st.reduced_radius) << "\n"
-     << "  full_radius: " << exact_text(st.full_radius) << "\n"
-     << "  removed_states: " << st.removed_states << "\n";
+  write_convergence(os, d, sol, st);
   return os.str();
 }
 
@@ -130,16 +161,8 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
     os << "]" << (field == "a" ? "   # column-major 4x4" : "")
        << (field == "c" || field == "l" ? "   # column-major" : "") << "\n";
   }
-  os << "convergence:\n"
-     << "  converged: " << (sol.converged ? "true" : "false") << "\n"
-     << "  iterations: " << sol.iterations << "\n"
-     << "  final_relative_change: " << exact_text(sol.final_change) << "\n"
-     << "  tolerance: " << exact_text(d.problem.tolerance) << "\n";
-  os << "mean_square_stability:\n"
-     << "  reduced_radius: " << exact_text(st.reduced_radius) << "\n"
-     << "  full_radius: " << exact_text(st.full_radius) << "\n"
-     << "  removed_states: " << st.removed_states << "\n"
-     << "  delayed_radius: " << exact_text(delayed_radius)
+  write_convergence(os, d, sol, st);
+  os << "  delayed_radius: " << exact_text(delayed_radius)
      << "   # with one more sample of delay than designed for\n";
   return os.str();
 }
@@ -188,27 +211,17 @@ RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash
     rows.emplace_back(name + ".c", c);
     rows.emplace_back(name + ".l", l);
   }
-  const Node conv = root.at("convergence");
-  if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");
+  t.reduced_radius = checked_reduced_radius(root);
   const Node mss = root.at("mean_square_stability");
-  t.reduced_radius = mss.number("reduced_radius", Range::non_negative(""));
-  if (!(t.reduced_radius < 1.0)) {
-    mss.at("reduced_radius")
-        .fail_expected("a mean-square stable design (reduced radius < 1); it was forced");
-  }
   rig.delayed_radius = mss.number("delayed_radius", Range::non_negative(""));
+  if (!(rig.delayed_radius < 1.0)) {
+    mss.at("delayed_radius")
+        .fail_expected("a design mean-square stable with one more sample of delay (< 1)");
+  }
   rows.emplace_back("delay", std::vector<double>{static_cast<double>(rig.delay)});
   rows.emplace_back("velocity_source_gain", std::vector<double>{rig.velocity_source_gain});
   rows.emplace_back("delayed_radius", std::vector<double>{rig.delayed_radius});
-  const std::string digest =
-      content_hash(t.inputs_hash, "rig", rows, conv.boolean("converged"), t.reduced_radius);
-  if (root.string("content_hash") != digest) {
-    root.at("content_hash")
-        .fail(
-            "the table was edited after `seactl design rrdmjls` wrote it (its content digest "
-            "is " +
-            digest + "): run the design again rather than editing gains");
-  }
+  check_digest(root, content_hash(t.inputs_hash, "rig", rows, true, t.reduced_radius));
   return t;
 }
 
@@ -251,24 +264,9 @@ RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
           "a non-zero K_int (the integral gain of Eq. 46)");
     }
   }
-  const Node conv = root.at("convergence");
-  if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");
-  const Node mss = root.at("mean_square_stability");
-  t.reduced_radius = mss.number("reduced_radius", Range::non_negative(""));
-  if (!(t.reduced_radius < 1.0)) {
-    mss.at("reduced_radius")
-        .fail_expected("a mean-square stable design (reduced radius < 1); it was forced");
-  }
-  // Last: the file is what the design wrote, untouched.
-  const std::string digest = content_hash(t.inputs_hash, reading_word(t.reading), rows,
-                                          conv.boolean("converged"), t.reduced_radius);
-  if (root.string("content_hash") != digest) {
-    root.at("content_hash")
-        .fail(
-            "the table was edited after `seactl design rrdmjls` wrote it (its content digest "
-            "is " +
-            digest + "): run the design again rather than editing gains");
-  }
+  t.reduced_radius = checked_reduced_radius(root);
+  check_digest(root,
+               content_hash(t.inputs_hash, reading_word(t.reading), rows, true, t.reduced_radius));
   return t;
 }
 

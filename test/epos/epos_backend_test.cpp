@@ -52,16 +52,26 @@ EposRun run_epos(const config::RunConfig& rc) {
   return r;
 }
 
+/// The simulated backend with the CANopen path's one sample of measurement delay, 10 s.
+run::RunSummary simulated_with_one_sample_of_delay() {
+  config::RunConfig rc = base_config(10.0);
+  // CANopen: the drive samples at SYNC k and applies at SYNC k the command computed from
+  // SYNC k-1's sample: the simulated backend's one-sample measurement delay.
+  rc.sim.measurement_delay = 1;
+  return hal::run_rig(rc);
+}
+
+/// The tolerances of the comparison, derived in the first test below.
+void expect_figures_match(const loop::RunFigures& a, const loop::RunFigures& b) {
+  EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
+              0.02 * b.force_tracking_rms_error);
+  EXPECT_NEAR(a.max_abs_spring_force, b.max_abs_spring_force, 0.03 * b.max_abs_spring_force);
+  EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.05 * b.max_abs_motor_velocity);
+}
+
 TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
   // 10 s of the default run: RR-DMJLS impedance control, resistive then passive at 5 s.
-  const config::RunConfig sim_rc = [] {
-    config::RunConfig rc = base_config(10.0);
-    // CANopen: the drive samples at SYNC k and applies at SYNC k the command computed from
-    // SYNC k-1's sample: the simulated backend's one-sample measurement delay.
-    rc.sim.measurement_delay = 1;
-    return rc;
-  }();
-  const run::RunSummary sim = hal::run_rig(sim_rc);
+  const run::RunSummary sim = simulated_with_one_sample_of_delay();
   ASSERT_EQ(sim.outcome, run::RunOutcome::kCompleted) << sim.stop_reason;
 
   VirtualRig rig(base_config(10.0));
@@ -83,13 +93,8 @@ TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
   // and noise effects, with room), 3 % on the peak force (a single-sample extreme of a
   // different noise draw), 5 % on the peak motor velocity (a quarter of what a missing sample
   // of delay would move it).
-  const loop::RunFigures& a = epos.summary.figures;
-  const loop::RunFigures& b = sim.figures;
-  EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
-              0.02 * b.force_tracking_rms_error);
-  EXPECT_NEAR(a.max_abs_spring_force, b.max_abs_spring_force, 0.03 * b.max_abs_spring_force);
-  EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.05 * b.max_abs_motor_velocity);
-  EXPECT_FALSE(a.has_ground_truth);  // a rig backend has no ground truth
+  expect_figures_match(epos.summary.figures, sim.figures);
+  EXPECT_FALSE(epos.summary.figures.has_ground_truth);  // a rig backend has no ground truth
   // The drive got every command before the SYNC that applies it.
   rig.stop_drive();
   const hal::epos::VirtualEposReport vr = rig.drive().report();
@@ -100,12 +105,7 @@ TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
 TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
   // The EPOS2 path: PVM (mode 3), velocity in rpm, current in 0x6078 and the potentiometer in
   // 0x207C, and PVM's profile ramp written at configure. The same 10 s as above against the sim.
-  const config::RunConfig sim_rc = [] {
-    config::RunConfig rc = base_config(10.0);
-    rc.sim.measurement_delay = 1;
-    return rc;
-  }();
-  const run::RunSummary sim = hal::run_rig(sim_rc);
+  const run::RunSummary sim = simulated_with_one_sample_of_delay();
   ASSERT_EQ(sim.outcome, run::RunOutcome::kCompleted) << sim.stop_reason;
   VirtualRig rig(base_config(10.0));
   config::RunConfig rc = epos_config(base_config(10.0), rig.spec());
@@ -127,12 +127,9 @@ TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
   // 0.001 rpm): on a force law whose K_2 is ~11-17 rad/s per N this is 0.01 N of force command
   // per sample, a fraction of the 0.5 mV potentiometer rounding the EPOS4 run already has; the
   // same tolerances hold.
+  expect_figures_match(epos.summary.figures, sim.figures);
   const loop::RunFigures& a = epos.summary.figures;
   const loop::RunFigures& b = sim.figures;
-  EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
-              0.02 * b.force_tracking_rms_error);
-  EXPECT_NEAR(a.max_abs_spring_force, b.max_abs_spring_force, 0.03 * b.max_abs_spring_force);
-  EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.05 * b.max_abs_motor_velocity);
   EXPECT_GT(a.rms_drive_current, 0.0);  // 0x6078 reached the master
   std::printf("[ measured ] EPOS2 PVM vs sim: tracking %.3f vs %.3f N, max |F_s| %.1f vs %.1f N\n",
               a.force_tracking_rms_error, b.force_tracking_rms_error, a.max_abs_spring_force,
