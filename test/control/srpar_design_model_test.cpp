@@ -104,12 +104,15 @@ TEST(SrparDesignModel, OmegaSeriesAgainstExactZoh) {
         "[ measured ] %s: ||F_a T_s|| = %.3g, Omega series vs exact ZOH: Ad %.3g, Bd %.3g "
         "(relative)\n",
         std::string(mode_name(mode)).c_str(), (m.fa * h).norm(), ea, eb);
+    // The README's figures: 5e-5 in the fixed mode (measured 4.99e-5, a property of the series,
+    // not of rounding: +-20 %), and about 1e-15 in the others (measured 2.7e-16 .. 1.5e-15;
+    // asserted below 1e-14 for other compilers' and the sanitizer build's rounding).
     if (mode == OperationMode::kFixed) {
-      EXPECT_GT(ea, 1e-6);
-      EXPECT_LT(ea, 1e-3);
+      EXPECT_GT(ea, 4e-5);
+      EXPECT_LT(ea, 6e-5);
     } else {
-      EXPECT_LT(ea, 1e-11);
-      EXPECT_LT(eb, 1e-11);
+      EXPECT_LT(ea, 1e-14);
+      EXPECT_LT(eb, 1e-14);
     }
   }
   // On a matrix with ||A h|| < 1 the remainder bound holds and is tight.
