@@ -20,7 +20,9 @@ out=$(mktemp); trap 'rm -f "$out"' EXIT
 vm_args=()
 while [ $# -gt 0 ] && [ "$1" != "--" ]; do vm_args+=("$1"); shift; done
 [ "${1:-}" = "--" ] && shift
-"$VM" --timeout 240 "${vm_args[@]}" -- "$@" 2>&1 | tee "$out"
+# 1.5 GiB: the guest unpacks PROGRAM and its libraries into RAM, and the sanitizer build's test
+# binary (ASan, debug info) is ~170 MB: at the tool's automatic 536 MB the initramfs did not fit.
+"$VM" --timeout 240 --mem 1536 "${vm_args[@]}" -- "$@" 2>&1 | tee "$out"
 rc=${PIPESTATUS[0]}
 if [ "$rc" -eq 125 ] || [ "$rc" -eq 124 ]; then
   echo "SKIPPED: the vcan VM could not run (exit $rc: $(grep -m1 'vcan-vm:' "$out"));" \
