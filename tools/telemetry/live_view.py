@@ -190,7 +190,7 @@ class View:
     """Four panels: force and reference; angle and desired angle; mode; motor current.
 
     The time axis is fixed (the last `window_s` seconds, 0 = newest) and each panel's y-range
-    only grows, or shrinks when the data fill less than a third of it, so most frames redraw
+    only grows, or shrinks when the data fill less than a fifth of it, so most frames redraw
     just the lines over a saved background (blitting): the axes, ticks and legends are drawn
     again only when a range changes."""
 
@@ -230,7 +230,7 @@ class View:
         self.full_redraws = 0
 
     def _ranges_ok(self, data: dict) -> bool:
-        """Grows a panel's y-range to hold its data, or shrinks it when they fill < 1/3;
+        """Grows a panel's y-range to hold its data, or shrinks it when they fill < 1/5;
         returns False when any range changed (the background must be redrawn)."""
         ok = True
         for k in (0, 1, 3):
@@ -239,8 +239,11 @@ class View:
                 continue
             ylo, yhi = self.ax[k].get_ylim()
             span = max(hi - lo, 1e-9)
-            if lo < ylo or hi > yhi or span < (yhi - ylo) / 3.0:
-                pad = 0.3 * span  # headroom: fewer full redraws while a signal grows
+            if lo < ylo or hi > yhi or span < (yhi - ylo) / 5.0:
+                # Headroom of a whole span each side: a growing signal (a sine whose window
+                # fills, a mode change) re-ranges once or twice instead of at every new peak;
+                # each full redraw costs 150-470 ms on this VM against 20-50 ms for the lines.
+                pad = span
                 self.ax[k].set_ylim(lo - pad, hi + pad)
                 ok = False
         return ok
@@ -295,7 +298,9 @@ def main() -> int:
     src.add_argument("--url", default=None, help="udpm://GROUP:PORT (default LCM's)")
     src.add_argument("--file", help="an LCM log being written")
     p.add_argument("--window", type=float, default=10.0, help="seconds shown (default 10)")
-    p.add_argument("--rate", type=float, default=10.0, help="redraws per second (default 10)")
+    # 12 by default: frames are paced, and a full redraw (an axis re-range) takes several frame
+    # periods; pacing at 12 keeps the average at or above the 10 Hz a live view needs.
+    p.add_argument("--rate", type=float, default=12.0, help="redraws per second (default 12)")
     p.add_argument("--headless", action="store_true", help="draw into --out (Agg), no window")
     p.add_argument("--out", default="live_view.png")
     p.add_argument("--frames", type=int, default=0, help="headless: stop after N frames")
