@@ -36,7 +36,7 @@ import sys
 from PIL import Image
 im = Image.open(sys.argv[1])
 im.load()
-assert im.size == (1100, 990), f"size {im.size}, expected (1100, 990)"
+assert im.size == (1100, 1210), f"size {im.size}, expected (1100, 1210)"
 colours = im.convert("RGB").getcolors(maxcolors=1 << 22)
 assert colours and len(colours) > 16, f"{len(colours or [])} colours"
 print(f"png ok: {im.size[0]} x {im.size[1]}, {len(colours)} colours")

@@ -3,11 +3,13 @@
 
 usage: plot_log.py LOG [--out FILE.png] [--title TEXT] [--lcm-python-dir DIR]
 
-Four panels against time: the force reference F_d and the measured spring force F_s (Figs. 6-8
+Five panels against time: the force reference F_d and the measured spring force F_s (Figs. 6-8
 of the SRPAR paper); the ankle (link) angle and its desired trajectory (Figs. 10-12); the Markov
-mode the controller used and the supervisor's state; the command written to the drive and the
-motor current the drive reports, which is what a drive engineer reads first (a command that
-chatters, a current at its limit). Needs matplotlib (in the project's .venv).
+mode the controller used (the detector's decision) and the supervisor's state; the detector's
+estimates, the patient's ankle stiffness K_h-hat (where the estimate is confident) and torque
+tau_h-hat; the command written to the drive and the motor current the drive reports, which is
+what a drive engineer reads first (a command that chatters, a current at its limit). Needs
+matplotlib (in the project's .venv).
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ def main() -> int:
     t0 = rows[0].time_ns
     t = [(s.time_ns - t0) * 1e-9 for s in rows]
     col = lambda name: [getattr(s, name) for s in rows]  # noqa: E731
-    fig, ax = plt.subplots(4, 1, sharex=True, figsize=(10, 9), constrained_layout=True)
+    fig, ax = plt.subplots(5, 1, sharex=True, figsize=(10, 11), constrained_layout=True)
     ax[0].plot(t, col("force_reference"), label="F_d (reference)", lw=1.2)
     ax[0].plot(t, col("spring_force"), label="F_s (measured)", lw=0.8, alpha=0.8)
     ax[0].set_ylabel("force [N]")
@@ -54,14 +56,23 @@ def main() -> int:
     ax[2].set_ylim(-0.2, 3.5)
     ax[2].set_yticks([0, 1, 2, 3])
     ax[2].legend(loc="upper right")
-    ax[3].plot(t, col("command"), label="command", lw=0.6, color="tab:blue")
-    ax[3].set_ylabel("command [rad/s | N m]")
-    ax3 = ax[3].twinx()
-    ax3.plot(t, col("motor_current"), label="motor current", lw=0.6, color="tab:red", alpha=0.7)
-    ax3.set_ylabel("current [A]", color="tab:red")
-    ax[3].set_xlabel("time [s]")
-    lines = ax[3].get_lines() + ax3.get_lines()
+    nan = float("nan")
+    stiffness = [s.ankle_stiffness if s.impedance_confident else nan for s in rows]
+    ax[3].plot(t, stiffness, label="K_h-hat (confident)", lw=0.8, color="tab:purple")
+    ax[3].set_ylabel("K_h-hat [N m/rad]")
+    ax3e = ax[3].twinx()
+    ax3e.plot(t, col("patient_torque"), label="tau_h-hat", lw=0.6, color="tab:olive", alpha=0.8)
+    ax3e.set_ylabel("tau_h-hat [N m]", color="tab:olive")
+    lines = ax[3].get_lines() + ax3e.get_lines()
     ax[3].legend(lines, [ln.get_label() for ln in lines], loc="upper right")
+    ax[4].plot(t, col("command"), label="command", lw=0.6, color="tab:blue")
+    ax[4].set_ylabel("command [rad/s | N m]")
+    ax4 = ax[4].twinx()
+    ax4.plot(t, col("motor_current"), label="motor current", lw=0.6, color="tab:red", alpha=0.7)
+    ax4.set_ylabel("current [A]", color="tab:red")
+    ax[4].set_xlabel("time [s]")
+    lines = ax[4].get_lines() + ax4.get_lines()
+    ax[4].legend(lines, [ln.get_label() for ln in lines], loc="upper right")
     for x in ax:
         x.grid(True, alpha=0.3)
     fig.suptitle(a.title or os.path.basename(a.log))
