@@ -108,8 +108,8 @@ int main_impl(int argc, char** argv) {
       out = std::string(rest[++i]);
       return true;
     };
-    if (a == "--json" || a == "--force" || a == "--c2d" || a == "--frozen" || a == "--config" ||
-        a == "--out") {
+    if (a == "--json" || a == "--force" || a == "--c2d" || a == "--frozen" || a == "--sweep" ||
+        a == "--log" || a == "--config" || a == "--out") {
       for (std::string_view s : seen) {
         if (s == a) return usage_error(std::string(a) + " given twice");
       }
@@ -148,6 +148,31 @@ int main_impl(int argc, char** argv) {
   }
   if (args.words.empty()) return usage_error("no command given");
   const std::string& cmd = args.words[0];
+  // A flag the command does not read is refused, not ignored: `run --sweep` or `virtual-epos
+  // --frozen` would otherwise look accepted.
+  {
+    const std::string sub = args.words.size() > 1 ? args.words[1] : "";
+    std::vector<std::string_view> allowed = {"--json"};
+    if (cmd == "design" && sub == "rrdmjls") allowed = {"--json", "--force", "--sweep"};
+    if (cmd == "design" && sub == "hinf") allowed = {"--json", "--c2d"};
+    if (cmd == "experiment") allowed = {"--json", "--log", "--frozen"};
+    if (cmd == "canhub") allowed = {};
+    const std::pair<bool, std::string_view> flags[] = {
+        {args.json, "--json"},     {args.force, "--force"}, {args.c2d, "--c2d"},
+        {args.frozen, "--frozen"}, {args.sweep, "--sweep"}, {args.log, "--log"}};
+    for (const auto& [given, name] : flags) {
+      if (!given) continue;
+      bool ok = false;
+      for (std::string_view x : allowed) ok = ok || x == name;
+      if (!ok) {
+        const std::string what = sub.empty() || cmd == "run" || cmd == "check-config" ||
+                                         cmd == "canhub" || cmd == "virtual-epos"
+                                     ? cmd
+                                     : cmd + " " + sub;
+        return usage_error(std::string(name) + " is not an option of '" + what + "'");
+      }
+    }
+  }
   if (cmd == "run" || cmd == "check-config") {
     if (args.words.size() > 1) return usage_error("unexpected argument '" + args.words[1] + "'");
     return run_or_check(args);
