@@ -75,4 +75,9 @@ check "unknown option '--'" canhub -- /tmp/seactl_no_hub.sock
 check "--config given twice" check-config --config "$hinf" --config "$hinf"
 check "--config needs a file" experiment force-steps --controller rrdmjls --mode fixed --config ""
 check "unexpected argument 'junk'" canhub /tmp/seactl_no_hub.sock junk
+# A flag the command does not read is refused, not ignored.
+check "--frozen is not an option of 'virtual-epos'" virtual-epos --bus unix:/tmp/seactl_no_hub.sock --frozen
+check "--sweep is not an option of 'run'" run --config "$hinf" --sweep
+check "--c2d is not an option of 'design rrdmjls'" design rrdmjls --config "$config_dir/srpar/design_rrdmjls_rig.yaml" --c2d
+check "--log given twice" experiment force-steps --controller rrdmjls --mode fixed --log --log
 exit $fail
