@@ -197,6 +197,23 @@ def mutate(rng, base):
     return argv + tail, mentions
 
 
+SOURCE_CONFIG = os.path.abspath(sys.argv[2])
+
+
+def restore_overwritten_inputs(argv):
+    """A case whose --out named one of the copy's input files (a design written over a gain
+    table is a valid command) must not change the inputs of the cases after it."""
+    for i, a in enumerate(argv[:-1]):
+        if a != b"--out":
+            continue
+        target = os.fsdecode(argv[i + 1])
+        if not target.startswith(CONFIG + os.sep):
+            continue
+        original = os.path.join(SOURCE_CONFIG, os.path.relpath(target, CONFIG))
+        if os.path.isfile(original):
+            shutil.copyfile(original, target)
+
+
 def run_case(argv, kind):
     """(exit code or None on a hang, stdout, stderr, seconds)."""
     t0 = time.monotonic()
@@ -252,6 +269,7 @@ def main():
                     base = BASES[0]
                 argv, mentions = mutate(rng, base)
                 rc, out, err, dt = run_case(argv, base[3])
+                restore_overwritten_inputs(argv)
                 counts["cases"] += 1
                 if dt > slowest[0]:
                     slowest = (dt, show(argv))
