@@ -162,12 +162,16 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
   d.dwell_time = 0.0;
   d.residual_noise = 0.05;
   d.threshold = 10.0;
+  // Each model's offset (see ImpedanceModeDetector) over the estimator's memory; a restarted
+  // one counts after the filter's correlation time (below). The gate: 4 sigma, a prediction
+  // difference beyond the residual's noise (measured on 20 + 40 seeds, README).
+  d.evidence_gate = 4.0;
   const double f_max = 0.2 / (2.0 * std::numbers::pi * ts);
   if (mode.has("estimator")) {
     const Node n = mode.at("estimator");
     n.expect_keys({"filter_cutoff", "memory", "excitation_angle", "angle_noise", "load_torque",
                    "locked_stiffness", "min_fit", "observer_bandwidth", "dwell_time",
-                   "residual_noise", "threshold"});
+                   "residual_noise", "threshold", "evidence_gate"});
     const Range filter{0.0, f_max, false, true, "Hz, with 2 pi f T_s <= 0.2"};
     e.filter_cutoff = n.number_or("filter_cutoff", e.filter_cutoff, filter);
     e.memory = n.number_or("memory", e.memory, Range::closed(10.0 * ts, 10.0, "s"));
@@ -189,7 +193,14 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
     d.residual_noise =
         n.number_or("residual_noise", d.residual_noise, Range{0.0, 10.0, false, true, "N m"});
     d.threshold = n.number_or("threshold", d.threshold, Range{0.0, 1e6, false, true, "-"});
+    d.evidence_gate =
+        n.number_or("evidence_gate", d.evidence_gate, Range::closed(0.0, 100.0, "residual_noise"));
   }
+  d.offset_memory = e.memory;
+  // The state-variable filter's correlation time 1 / (zeta w_c) in samples (23 at 10 Hz).
+  d.min_offset_samples =
+      std::max(1, static_cast<int>(std::lround(1.0 / (StateVariableFilter::kZeta * 2.0 *
+                                                      std::numbers::pi * e.filter_cutoff * ts))));
   const AnkleImpedance& initial = modes[mode_index(p.initial_mode)];
   e.initial_stiffness = initial.stiffness;
   e.initial_damping = initial.damping;

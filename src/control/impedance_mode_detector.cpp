@@ -26,6 +26,11 @@ const char* ImpedanceModeDetector::check(const ImpedanceModeDetectorParams& p) {
   if (!(p.transition.array() >= 0.0).all()) return "a transition matrix with entries >= 0";
   if (!(p.residual_noise > 0.0) || !std::isfinite(p.residual_noise)) return "residual_noise > 0";
   if (!(p.threshold > 0.0) || !std::isfinite(p.threshold)) return "threshold > 0";
+  if (!(p.offset_memory >= 10.0 * p.sample_time) || !std::isfinite(p.offset_memory)) {
+    return "offset_memory >= 10 T_s";
+  }
+  if (!(p.min_offset_samples >= 1)) return "min_offset_samples >= 1";
+  if (!(p.evidence_gate >= 0.0) || !std::isfinite(p.evidence_gate)) return "evidence_gate >= 0";
   return nullptr;
 }
 
@@ -36,11 +41,34 @@ ImpedanceModeDetector::ImpedanceModeDetector(const ImpedanceModeDetectorParams& 
   if (const char* why = check(p)) {
     throw std::invalid_argument(std::string("ImpedanceModeDetector: expected ") + why);
   }
+  offset_forgetting_ = std::exp(-p.sample_time / p.offset_memory);
+  reset(initial);
 }
 
 void ImpedanceModeDetector::reset(OperationMode initial) {
   cusum_.fill(0.0);
+  offset_.fill(0.0);
+  offset_weight_.fill(0.0);
+  offset_samples_.fill(0);
+  offset_ready_.fill(false);
+  residual_.fill(0.0);
   dwell_.reset(initial);
+}
+
+void ImpedanceModeDetector::track_offsets(const AnkleImpedanceEstimator& est) noexcept {
+  const Eigen::Vector3d& v = est.regressor();
+  const double y = est.foot_torque();
+  for (OperationMode m : {OperationMode::kResistive, OperationMode::kPassive}) {
+    const std::size_t i = mode_index(m);
+    const double r = y - p_.stiffness[i] * v(0) - p_.damping[i] * v(1) - p_.inertia[i] * v(2);
+    residual_[i] = offset_weight_[i] > 0.0 ? r - offset_[i] : 0.0;
+    offset_ready_[i] = offset_samples_[i] >= p_.min_offset_samples;
+    // The weighted mean normalised by the weight so far (an unbiased restart).
+    const double l = offset_forgetting_;
+    offset_weight_[i] = l * offset_weight_[i] + (1.0 - l);
+    if (offset_samples_[i] < p_.min_offset_samples) ++offset_samples_[i];
+    offset_[i] += (1.0 - l) / offset_weight_[i] * (r - offset_[i]);
+  }
 }
 
 OperationMode ImpedanceModeDetector::classify(const AnkleImpedanceEstimator& est) noexcept {
@@ -70,7 +98,9 @@ OperationMode ImpedanceModeDetector::classify(const AnkleImpedanceEstimator& est
     }
     return best;
   }
-  const double r2_current = residual2(current);
+  const std::size_t c = mode_index(current);
+  if (!offset_ready_[c]) return current;  // restarted at the last switch: not ready yet
+  const double e_current = residual_[c];
   double best_sum = p_.threshold;
   for (OperationMode m : kAllOperationModes) {
     const std::size_t i = mode_index(m);
@@ -78,7 +108,21 @@ OperationMode ImpedanceModeDetector::classify(const AnkleImpedanceEstimator& est
       cusum_[i] = 0.0;
       continue;
     }
-    cusum_[i] = std::max(0.0, cusum_[i] + (r2_current - residual2(m)) * scale);
+    // A restarted b_j needs min_offset_samples before e_j is a prediction (the filter's
+    // correlation time); its sum holds meanwhile.
+    if (!offset_ready_[i]) continue;
+    // How far apart the two models' predictions are on this sample (about the memory's mean).
+    const double apart = (p_.stiffness[c] - p_.stiffness[i]) * dv(0) +
+                         (p_.damping[c] - p_.damping[i]) * dv(1) +
+                         (p_.inertia[c] - p_.inertia[i]) * dv(2);
+    if (std::abs(apart) >= p_.evidence_gate * p_.residual_noise) {
+      cusum_[i] =
+          std::max(0.0, cusum_[i] + (e_current * e_current - residual_[i] * residual_[i]) * scale);
+    }
+    if (cusum_[i] == 0.0) {  // no change since: b_j restarts
+      offset_weight_[i] = 0.0;
+      offset_samples_[i] = 0;
+    }
     if (cusum_[i] > best_sum) {
       best_sum = cusum_[i];
       best = m;
@@ -88,8 +132,17 @@ OperationMode ImpedanceModeDetector::classify(const AnkleImpedanceEstimator& est
 }
 
 OperationMode ImpedanceModeDetector::step(const AnkleImpedanceEstimator& estimator) noexcept {
+  track_offsets(estimator);
   const OperationMode mode = dwell_.step(classify(estimator));
-  if (dwell_.changed()) cusum_.fill(0.0);  // the evidence starts afresh against the new mode
+  if (dwell_.changed()) {
+    cusum_.fill(0.0);  // the evidence starts afresh against the new mode
+    // The new mode's offset restarts as well: it holds data from before CUSUM's change time
+    // and the filter's tail of the previous ankle. Until it is ready again the detector holds
+    // (no flip back on the tail: measured 3-25 ms reversals right after a switch without it).
+    const std::size_t i = mode_index(mode);
+    offset_weight_[i] = 0.0;
+    offset_samples_[i] = 0;
+  }
   return mode;
 }
 

@@ -111,6 +111,8 @@ void AnkleImpedanceEstimator::reset() {
   s_yy_ = 0.0;
   dv_.setZero();
   dy_ = 0.0;
+  v_.setZero();
+  y_ = 0.0;
   weight_ = 0.0;
   theta_ << p_.initial_stiffness, p_.initial_damping, p_.initial_inertia;
   const double n = p_.angle_noise, t = p_.memory;
@@ -133,6 +135,8 @@ const AnkleImpedanceEstimate& AnkleImpedanceEstimator::update(double spring_forc
   tau_.update(torque);
   const Eigen::Vector3d v(phi_.y(), phi_.dy(), phi_.ddy());
   const double y = tau_.y() - p_.platform_inertia * v(2) - p_.platform_damping * v(1);
+  v_ = v;
+  y_ = y;
 
   // Weighted moments, normalised by the weight so far (the first samples are not biased
   // towards zero); Welford-style centred (co)variances with exponential weights.

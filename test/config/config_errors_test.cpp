@@ -272,6 +272,9 @@ const Mistake kMistakes[] = {
     {"min_fit of 1", "srpar/run_default.yaml", "    initial: resistive\n",
      "    initial: resistive\n    estimator:\n      min_fit: 1.0\n", "srpar/run_default.yaml",
      "srpar/run_default.yaml", "controller.mode.estimator.min_fit", "in (0, 1)"},
+    {"negative evidence gate", "srpar/run_default.yaml", "    initial: resistive\n",
+     "    initial: resistive\n    estimator:\n      evidence_gate: -1\n", "srpar/run_default.yaml",
+     "srpar/run_default.yaml", "controller.mode.estimator.evidence_gate", "in [0, 100]"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),

@@ -208,6 +208,9 @@ ImpedanceModeDetectorParams detector_params() {
   d.sample_time = kTs;
   d.residual_noise = 0.05;
   d.threshold = 10.0;
+  d.offset_memory = 0.07;
+  d.min_offset_samples = 23;
+  d.evidence_gate = 4.0;
   return d;
 }
 
@@ -243,6 +246,49 @@ TEST(ImpedanceModeDetector, TakesAllowedJumpsOnly) {
   EXPECT_EQ(est.estimate().excitation, AnkleExcitation::kLocked);
 }
 
+TEST(ImpedanceModeDetector, TakesTheResistiveAnkleAtOnceWhenItStiffensOutOfNeutral) {
+  // A passive ankle 0.077 rad out stiffens to the resistive one and returns towards it within
+  // 30 ms (what the impedance loop does at such a switch): (K_r - K_p) phi = 13.9 N m appears at
+  // once. The resistive model's offset, restarted at its CUSUM's last zero, counts after the
+  // filter's correlation time (23 samples) and the evidence is there a few samples later
+  // (measured 35 ms). Tracked over the memory instead, that offset held the 13.9 N m the model
+  // had failed to explain before the switch, and the detector took 0.3-0.4 s (the README's
+  // passive -> resistive delays before; this test fails so).
+  AnkleImpedanceEstimator est(params());
+  ImpedanceModeDetector det(detector_params(), OperationMode::kPassive);
+  const SyntheticAnkle pas{20.0, 0.5, 0.02, 0.086, 0.25, 0.0};
+  const SyntheticAnkle res{200.0, 5.0, 0.08, 0.014, 0.25, 0.0};
+  constexpr double kSwitch = 2.7, kTau = 0.03;
+  const double w = 2 * kPi * 0.25;
+  const double gap = pas.angle(kSwitch) - res.angle(kSwitch);
+  ASSERT_LT(pas.angle(kSwitch), -0.07);
+  int detected = -1;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * kTs;
+    if (t < kSwitch) {
+      // (The filter's start from rest on a moving ankle may read resistive for a moment.)
+      est.update(pas.force(t), pas.angle(t));
+      const OperationMode m = det.step(est);
+      if (t >= 0.5) {
+        ASSERT_EQ(m, OperationMode::kPassive) << k;
+      }
+      continue;
+    }
+    const double x = gap * std::exp(-(t - kSwitch) / kTau);
+    const double phi = res.angle(t) + x;
+    const double dphi = res.a * w * std::cos(w * t) - x / kTau;
+    const double ddphi = -w * w * res.angle(t) + x / (kTau * kTau);
+    const double force = ((kJplat + res.jh) * ddphi + (kCplat + res.c) * dphi + res.k * phi) / kJac;
+    est.update(force, phi);
+    if (det.step(est) == OperationMode::kResistive && detected < 0) detected = k;
+    if (detected >= 0 && t > kSwitch + 0.2) {
+      ASSERT_EQ(det.mode(), OperationMode::kResistive) << k;
+    }
+  }
+  ASSERT_GE(detected, 0);
+  EXPECT_LE(detected * kTs - kSwitch, 0.05);
+}
+
 TEST(ImpedanceModeDetector, LeavesTheLockedAnkleWhenItMoves) {
   AnkleImpedanceEstimator est(params());
   ImpedanceModeDetector det(detector_params(), OperationMode::kFixed);
@@ -265,6 +311,15 @@ TEST(ImpedanceModeDetector, RefusesPatientsItCannotTellApart) {
   EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
   d = detector_params();
   d.residual_noise = 0.0;
+  EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
+  d = detector_params();
+  d.offset_memory = 0.0;
+  EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
+  d = detector_params();
+  d.min_offset_samples = 0;
+  EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
+  d = detector_params();
+  d.evidence_gate = -1.0;
   EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
 }
 

@@ -134,6 +134,10 @@ class AnkleImpedanceEstimator {
   /// v = (phi, phi', phi'') and of y. y - theta' v about the mean is dy - theta' dv.
   const Eigen::Vector3d& angle_deviation() const { return dv_; }
   double torque_deviation() const { return dy_; }
+  /// This sample's filtered v = (phi, phi', phi'') and y = J F_s - J_plat phi'' - C_plat phi'
+  /// (the foot's torque on the plate): what a model (K, C, J) is held against.
+  const Eigen::Vector3d& regressor() const { return v_; }
+  double foot_torque() const { return y_; }
   /// The weighted variance over the memory of y - (K phi + C phi' + J phi'') about its own mean:
   /// how well a given ankle (K, C, J) explains the latest data, whatever the patient's own
   /// (slow) torque adds [N m^2]. Arithmetic only.
@@ -160,6 +164,8 @@ class AnkleImpedanceEstimator {
       Eigen::Vector3d::Zero();  ///< 0.5 / diag(P): s's bound per unit variance
   Eigen::Vector3d dv_ = Eigen::Vector3d::Zero();
   double dy_ = 0.0;
+  Eigen::Vector3d v_ = Eigen::Vector3d::Zero();
+  double y_ = 0.0;
   Eigen::Vector3d theta_ = Eigen::Vector3d::Zero();  ///< (K, C, J)
   Eigen::Vector3d reg_ = Eigen::Vector3d::Zero();    ///< regularization weights
   double weight_ = 0.0;  ///< sum of the weights so far (1 - lambda^n): unbiased start
