@@ -1,0 +1,85 @@
+# Shared by epos_processes.sh (SRPAR, CSV) and epos_rotary_processes.sh (rotary joint, CST):
+# the hub, the virtual EPOS and seactl each in their own process. Source it after
+# `set -euo pipefail` with SEACTL, CONFIG_DIR and WORK set; it copies the config into WORK and
+# defines SOCK, fail, the cleanup of every started process, and the steps both tests share.
+
+rm -rf "$WORK"; mkdir -p "$WORK"; cp -r "$CONFIG_DIR" "$WORK/config"
+SOCK=$WORK/can0.sock
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+# B runs on the real-time clock on a shared CI machine whose loop wake-ups are sometimes
+# milliseconds late (no PREEMPT_RT): with the default 2 stale cycles such a hiccup ends the run
+# in a (correct) safe stop before the kill. B is about what the drive does when seactl dies,
+# so it tolerates 200 stale cycles; the staleness stop itself is tested in the gtest suite.
+# usage: relax_staleness RUN RUNB
+relax_staleness() {
+  sed -e 's|stale_cycles: 2 |stale_cycles: 200 |' "$1" > "$2"
+  grep -q "stale_cycles: 200" "$2" || fail "could not relax stale_cycles"
+}
+
+# The hub and the drive stand for hardware: give them SCHED_FIFO (below the loop's 80) where
+# the privilege is there, so that a loaded machine does not make their answers late.
+RT=()
+if chrt -f 70 true 2>/dev/null; then RT=(chrt -f 70); fi
+start_hub() {
+  "${RT[@]}" "$SEACTL" canhub "$SOCK" 2>"$WORK/hub.err" & pids+=($!)
+  for _ in $(seq 50); do [ -S "$SOCK" ] && break; sleep 0.05; done
+  [ -S "$SOCK" ] || fail "the hub did not create $SOCK"
+}
+
+# A: the lock-step run against the virtual drive (WORK/epos.json, the drive's WORK/ve_a.json),
+# then the simulated backend (WORK/sim.json); the caller compares them.
+# usage: run_epos_and_sim RUN_FOR_THE_DRIVE RUN_LOCKSTEP RUN_SIM
+run_epos_and_sim() {
+  "$SEACTL" virtual-epos --bus "unix:$SOCK" --node-id 1 --config "$1" --json >"$WORK/ve_a.json" 2>"$WORK/ve_a.err" & VE=$!; pids+=($VE)
+  sleep 0.3
+  "$SEACTL" run --config "$2" --json >"$WORK/epos.json" || fail "epos run: $(cat "$WORK/epos.json")"
+  kill -TERM "$VE"; wait "$VE" || true
+  "$SEACTL" run --config "$3" --json >"$WORK/sim.json" || fail "sim run"
+}
+
+# B: SIGKILL of seactl mid-run (real-time clock): the virtual drive's heartbeat consumer
+# (0x1016:01 = 50 ms) fires within its time and the drive quick-stops (0x6007 = 3) to
+# standstill.
+# usage: kill_mid_run RUN_FOR_THE_DRIVE RUNB WHAT
+kill_mid_run() {
+  "${RT[@]}" "$SEACTL" virtual-epos --bus "unix:$SOCK" --node-id 1 --config "$1" >"$WORK/ve_b.out" 2>"$WORK/ve_b.err" & VE=$!; pids+=($VE)
+  sleep 0.3
+  "$SEACTL" run --config "$2" >"$WORK/run_b.out" 2>&1 & RUNPID=$!; pids+=($RUNPID)
+  sleep 2
+  grep -q "switched on -> operation enabled" "$WORK/ve_b.err" || fail "the drive was not enabled: $(cat "$WORK/ve_b.err" "$WORK/run_b.out")"
+  kill -0 "$RUNPID" 2>/dev/null || fail "seactl ended before the kill: $(tail -3 "$WORK/run_b.out")"
+  kill -KILL "$RUNPID"
+  sleep 0.5
+  kill -TERM "$VE"; wait "$VE" || true
+  echo "B. SIGKILL of seactl $3; the virtual drive said:"
+  grep -E "heartbeat|quick stop" "$WORK/ve_b.err" | sed 's/^/  /'
+  grep -q "NMT enter pre-operational" "$WORK/ve_b.err" && fail "seactl ended normally: not killed mid-run"
+  local line silence
+  line=$(grep -m1 "heartbeat of node 127 lost" "$WORK/ve_b.err") || fail "the heartbeat consumer did not fire"
+  silence=$(sed -E 's/.*none for ([0-9.]+) ms.*/\1/' <<<"$line")
+  # It must not fire early (a master alive for less than 0x1016:01 = 50 ms is not lost), and it
+  # fires at the first millisecond tick past 50 ms of silence: measured 51.0 ms. This VM is not
+  # PREEMPT_RT and stalls for milliseconds now and then (the README's latency figures), so the
+  # upper bound allows 20 ms of scheduling beyond the consumer time; a consumer that did not
+  # work would let the drive run on for the rest of the test (seconds).
+  python3 -c "import sys; s = float('$silence'); sys.exit(0 if 50.0 <= s <= 70.0 else 1)" ||
+    fail "fired after $silence ms (0x1016:01 = 50 ms; expected 50-70 ms)"
+  grep -q "quick stop (abort connection option 3)" "$WORK/ve_b.err" || fail "no quick stop on heartbeat loss"
+  grep -q "quick stop complete" "$WORK/ve_b.err" || fail "the quick stop did not reach standstill"
+}
+
+# A on the simulated clock (lock-step): it runs as fast as the machine allows and a loaded
+# machine may pause it for tens of ms, which the drive's heartbeat consumer (wall time after
+# 20 ms without SYNC) would take for a dead master: 500 ms here; B tests the consumer at its
+# shipped 50 ms on the real-time clock.
+# usage: lockstep_run RUN RUNA
+lockstep_run() {
+  sed -e 's|clock: realtime |clock: simulated|' \
+      -e 's|drive_heartbeat_consumer_ms: 50 |drive_heartbeat_consumer_ms: 500 |' "$1" > "$2"
+  grep -q "clock: simulated" "$2" && grep -q "drive_heartbeat_consumer_ms: 500" "$2" ||
+    fail "could not make the lock-step run file"
+}
