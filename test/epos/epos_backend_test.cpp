@@ -14,6 +14,7 @@
 #include <numbers>
 #include <thread>
 
+#include "../support/epos_fault_cases.h"
 #include "../support/virtual_rig.h"
 #include "seactl/hal/backends.h"
 #include "seactl/hal/can/can_hub.h"
@@ -141,16 +142,12 @@ TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
               b.max_abs_spring_force);
 }
 
-struct FaultCase {
-  const char* fault;
-  std::uint32_t expected_flag;
-  const char* reason;
-};
+using test::EposFaultCase;
 
-class EposFaults : public ::testing::TestWithParam<FaultCase> {};
+class EposFaults : public ::testing::TestWithParam<EposFaultCase> {};
 
 TEST_P(EposFaults, EndInTheSafeStopWithinThreeCyclesWithTheirReason) {
-  const FaultCase& c = GetParam();
+  const EposFaultCase& c = GetParam();
   const VirtualEposFault f = hal::epos::parse_virtual_epos_fault(c.fault);
   VirtualRig rig(base_config(3.0), {f});
   config::RunConfig rc = epos_config(base_config(3.0), rig.spec());
@@ -191,27 +188,8 @@ TEST_P(EposFaults, EndInTheSafeStopWithinThreeCyclesWithTheirReason) {
   EXPECT_NE(rig.drive().state(), hal::canopen::cia402::State::kOperationEnabled);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Injected, EposFaults,
-    ::testing::Values(
-        FaultCase{"drop-tpdo@1000:20", loop::kFaultStaleEncoder, "motor encoder stale"},
-        FaultCase{"late-tpdo@1000:1000000", loop::kFaultStaleEncoder, "motor encoder stale"},
-        FaultCase{"emcy@1000:0x8611", loop::kFaultDrive, "drive fault"},
-        FaultCase{"emcy@1200:0x2310", loop::kFaultDrive, "drive fault"},
-        FaultCase{"quick-stop@1000", loop::kFaultDrive, "drive fault"},
-        FaultCase{"bus-off@1000", loop::kFaultHal, "HAL read/write error"},
-        FaultCase{"power-cycle@1000", loop::kFaultHal, "HAL read/write error"},
-        FaultCase{"heartbeat-loss@1000", loop::kFaultHal, "HAL read/write error"}),
-    // A stable name per case: the default prints the struct's bytes, pointers included, which
-    // differ between the discovery run and the test run (ASLR), and a filter that matches
-    // nothing would pass.
-    [](const ::testing::TestParamInfo<FaultCase>& p) {
-      std::string n = p.param.fault;
-      for (char& c : n) {
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      }
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Injected, EposFaults, ::testing::ValuesIn(test::kEposFaultCases),
+                         test::epos_fault_case_name);
 
 TEST(EposBackend, AnSdoAbortAtConfigureNamesTheObjectAndTheCode) {
   VirtualRig rig(base_config(1.0), {hal::epos::parse_virtual_epos_fault("sdo-abort:0x60C2")});

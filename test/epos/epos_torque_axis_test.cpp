@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <string>
 
+#include "../support/epos_fault_cases.h"
 #include "../support/virtual_rig.h"
 #include "seactl/experiments/trapezoid_experiment.h"
 #include "seactl/hal/backends.h"
@@ -281,16 +282,12 @@ TEST(EposTorqueAxis, TheVirtualDriveAnswersAsACstDrive) {
   EXPECT_EQ(sdo.upload_u32(hal::epos::od::kAdditionalPositionActual, 2), 0u);  // at rest
 }
 
-struct FaultCase {
-  const char* fault;
-  std::uint32_t expected_flag;
-  const char* reason;
-};
+using test::EposFaultCase;
 
-class EposTorqueFaults : public ::testing::TestWithParam<FaultCase> {};
+class EposTorqueFaults : public ::testing::TestWithParam<EposFaultCase> {};
 
 TEST_P(EposTorqueFaults, EndInTheSafeStopWithinThreeCyclesWithTheirReason) {
-  const FaultCase& c = GetParam();
+  const EposFaultCase& c = GetParam();
   const VirtualEposFault f = hal::epos::parse_virtual_epos_fault(c.fault);
   // 1.5 s: the fault strikes at 1 s, while the joint accelerates out of the first waypoint.
   VirtualRig rig(base_config(1.5), {f});
@@ -332,24 +329,8 @@ TEST_P(EposTorqueFaults, EndInTheSafeStopWithinThreeCyclesWithTheirReason) {
   EXPECT_NE(rig.drive().rotary_plant()->sim_drive().power_state(), hal::DriveState::kEnabled);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Injected, EposTorqueFaults,
-    ::testing::Values(
-        FaultCase{"drop-tpdo@1000:20", loop::kFaultStaleEncoder, "motor encoder stale"},
-        FaultCase{"late-tpdo@1000:1000000", loop::kFaultStaleEncoder, "motor encoder stale"},
-        FaultCase{"emcy@1000:0x8611", loop::kFaultDrive, "drive fault"},
-        FaultCase{"emcy@1000:0x2310", loop::kFaultDrive, "drive fault"},
-        FaultCase{"quick-stop@1000", loop::kFaultDrive, "drive fault"},
-        FaultCase{"bus-off@1000", loop::kFaultHal, "HAL read/write error"},
-        FaultCase{"power-cycle@1000", loop::kFaultHal, "HAL read/write error"},
-        FaultCase{"heartbeat-loss@1000", loop::kFaultHal, "HAL read/write error"}),
-    [](const ::testing::TestParamInfo<FaultCase>& p) {
-      std::string n = p.param.fault;
-      for (char& c : n) {
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      }
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Injected, EposTorqueFaults, ::testing::ValuesIn(test::kEposFaultCases),
+                         test::epos_fault_case_name);
 
 }  // namespace
 }  // namespace seactl
