@@ -131,6 +131,8 @@ int experiment_detection(const Args& args) {
     j.key("stiffness_error_1s_mean").value(r.stiffness_error_1s_mean);
     j.key("stiffness_error_1s_max").value(r.stiffness_error_1s_max);
     j.key("stiffness_checks").value(static_cast<long long>(r.stiffness_checks));
+    j.key("stiffness_checks_within_15_percent")
+        .value(static_cast<long long>(r.stiffness_checks_within_15_percent));
     j.key("patient_torque_rms_error_n_m").value(r.patient_torque_rms_error);
     j.key("max_abs_true_patient_torque_n_m").value(r.max_abs_true_patient_torque);
     j.key("tracking_penalty_mean").value(r.tracking_penalty_mean);
@@ -171,9 +173,10 @@ int experiment_detection(const Args& args) {
                 1e3 * r.mean_delay_into[1], static_cast<unsigned long long>(r.detected_into[1]),
                 1e3 * r.mean_delay_into[2], static_cast<unsigned long long>(r.detected_into[2]));
     std::printf(
-        "  K_h-hat 1 s after a switch: %.2f %% mean, %.2f %% max (%llu checks); tau_h-hat "
-        "RMS error %.3f N m (|tau_h| up to %.2f N m)\n",
+        "  K_h-hat 1 s after a switch: %.2f %% mean, %.2f %% max (%llu of %llu checks within "
+        "15 %%); tau_h-hat RMS error %.3f N m (|tau_h| up to %.2f N m)\n",
         100.0 * r.stiffness_error_1s_mean, 100.0 * r.stiffness_error_1s_max,
+        static_cast<unsigned long long>(r.stiffness_checks_within_15_percent),
         static_cast<unsigned long long>(r.stiffness_checks), r.patient_torque_rms_error,
         r.max_abs_true_patient_torque);
   }

@@ -134,7 +134,8 @@ std::string summary_text(const run::RunSummary& s) {
         row("K_h-hat error 1 s after a switch",
             num(100.0 * f.stiffness_error_1s_mean, "% mean, ", 3) +
                 num(100.0 * f.stiffness_error_1s_max, "% max (", 3) +
-                std::to_string(f.stiffness_checks) + " checks)");
+                std::to_string(f.stiffness_checks_within_15_percent) + " of " +
+                std::to_string(f.stiffness_checks) + " checks within 15 %)");
         row("tau_h-hat RMS error (not fixed)",
             num(f.patient_torque_rms_error, "N m, |tau_h| max ") +
                 num(f.max_abs_true_patient_torque, "N m"));
@@ -230,6 +231,8 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
         j.key("stiffness_error_1s_mean").value(f.stiffness_error_1s_mean);
         j.key("stiffness_error_1s_max").value(f.stiffness_error_1s_max);
         j.key("stiffness_checks").value(count(f.stiffness_checks));
+        j.key("stiffness_checks_within_15_percent")
+            .value(count(f.stiffness_checks_within_15_percent));
         j.key("patient_torque_rms_error_n_m").value(f.patient_torque_rms_error);
         j.key("max_abs_true_patient_torque_n_m").value(f.max_abs_true_patient_torque);
       }

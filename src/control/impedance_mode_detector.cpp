@@ -115,7 +115,11 @@ OperationMode ImpedanceModeDetector::classify(const AnkleImpedanceEstimator& est
     const double apart = (p_.stiffness[c] - p_.stiffness[i]) * dv(0) +
                          (p_.damping[c] - p_.damping[i]) * dv(1) +
                          (p_.inertia[c] - p_.inertia[i]) * dv(2);
-    if (std::abs(apart) >= p_.evidence_gate * p_.residual_noise) {
+    // Only the evidence for a softer ankle is gated: a drift never makes the stiffer model the
+    // better one (its residual is the whole d tau), so a resistive ankle that barely moves
+    // still takes back a false passive spell.
+    const bool gated = p_.stiffness[i] < p_.stiffness[c];
+    if (!gated || std::abs(apart) >= p_.evidence_gate * p_.residual_noise) {
       cusum_[i] =
           std::max(0.0, cusum_[i] + (e_current * e_current - residual_[i] * residual_[i]) * scale);
     }

@@ -126,6 +126,7 @@ DetectionReport experiment_detection(const config::RunConfig& base, const Detect
     r.forbidden += f.forbidden_mode_changes;
     k_err_sum += f.stiffness_error_1s_mean * static_cast<double>(f.stiffness_checks);
     r.stiffness_checks += f.stiffness_checks;
+    r.stiffness_checks_within_15_percent += f.stiffness_checks_within_15_percent;
     r.stiffness_error_1s_max = std::max(r.stiffness_error_1s_max, f.stiffness_error_1s_max);
     // The runs' torque errors weighted by their non-fixed share of the cycles.
     const double w = n * (1.0 - f.patient_mode_fraction[mode_index(OperationMode::kFixed)]);

@@ -131,6 +131,7 @@ void RunMetrics::detection(const RigControlOutput& c, const hal::GroundTruth& t)
     sum_stiffness_error_ += err;
     f_.stiffness_error_1s_max = std::max(f_.stiffness_error_1s_max, err);
     ++f_.stiffness_checks;
+    if (err <= 0.15) ++f_.stiffness_checks_within_15_percent;
     stiffness_check_pending_ = false;
   }
   if (t.patient_mode != static_cast<std::uint8_t>(OperationMode::kFixed)) {

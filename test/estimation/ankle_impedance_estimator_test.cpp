@@ -289,6 +289,31 @@ TEST(ImpedanceModeDetector, TakesTheResistiveAnkleAtOnceWhenItStiffensOutOfNeutr
   EXPECT_LE(detected * kTs - kSwitch, 0.05);
 }
 
+TEST(ImpedanceModeDetector, TakesBackAResistiveAnkleThatBarelyMoves) {
+  // The detector (falsely) passive from 2.8 s on, the ankle resistive at the default run's
+  // 0.014 rad and near its turning point at 3 s: the two models' predictions differ there by
+  // less than the evidence gate, but the gate holds back only the evidence for a softer ankle,
+  // so the resistive one is taken back before the ankle is mid-stroke again (measured at
+  // 2.904 s, 104 ms). Gated both ways, the detector waited for the motion to open the gate
+  // (3.592 s).
+  AnkleImpedanceEstimator est(params());
+  const SyntheticAnkle res{200.0, 5.0, 0.08, 0.014, 0.25, 0.0};
+  constexpr int kStart = 2800;
+  for (int k = 0; k < kStart; ++k) est.update(res.force(k * kTs), res.angle(k * kTs));
+  ImpedanceModeDetector det(detector_params(), OperationMode::kPassive);
+  int taken = -1;
+  for (int k = kStart; k < 6000; ++k) {
+    est.update(res.force(k * kTs), res.angle(k * kTs));
+    const OperationMode m = det.step(est);
+    if (taken < 0 && m == OperationMode::kResistive) taken = k;
+    if (taken >= 0) {
+      ASSERT_EQ(m, OperationMode::kResistive) << k;
+    }
+  }
+  ASSERT_GE(taken, 0);
+  EXPECT_LE((taken - kStart) * kTs, 0.3) << "taken at " << taken * kTs << " s";
+}
+
 TEST(ImpedanceModeDetector, LeavesTheLockedAnkleWhenItMoves) {
   AnkleImpedanceEstimator est(params());
   ImpedanceModeDetector det(detector_params(), OperationMode::kFixed);

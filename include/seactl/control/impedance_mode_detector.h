@@ -37,9 +37,10 @@ struct ImpedanceModeDetectorParams {
   /// 1 / (zeta w_c) (23 samples at 10 Hz), over which its filtered signals hardly change, so
   /// that a residual about a younger offset is small for any model.
   int min_offset_samples = 1;
-  /// A sample adds to a CUSUM only where the two models' predictions about the memory's mean
-  /// differ by at least evidence_gate residual_noise: below it the sample cannot tell them
-  /// apart, and what it adds is the patient's drift, not evidence (0: every sample counts).
+  /// A sample adds to the CUSUM of a softer ankle only where the two models' predictions about
+  /// the memory's mean differ by at least evidence_gate residual_noise: below it the sample
+  /// cannot tell them apart, and what it adds is the patient's drift, not evidence (0: every
+  /// sample counts).
   double evidence_gate = 0.0;
   double sample_time = 0.0;  ///< T_s [s]
 };
@@ -65,9 +66,12 @@ struct ImpedanceModeDetectorParams {
 ///   data from before the change time and the filter's tail of the previous ankle), and the
 ///   detector holds until it is ready: no flip back on that tail. A sample whose two models
 ///   predict within evidence_gate sigma of each other (|(theta_cur - theta_j)' dv| about the
-///   estimator's mean) adds nothing: at a turning point of a resistive ankle the patient's own
-///   drifting torque, not the ankle's impedance, is what moves it, and the softer model
-///   explains a drift d tau with (K_v + K_p) / (K_h + K_v) of it.
+///   estimator's mean) adds nothing to the evidence for a softer ankle j: at a turning point of
+///   a resistive ankle the patient's own drifting torque, not the ankle's impedance, is what
+///   moves it, and the softer model explains a drift d tau with (K_v + K_p) / (K_h + K_v) of
+///   it. The gate is one-sided because the drift is: it never favours the stiffer model, and a
+///   resistive ankle moves too little to open a two-sided gate (stuck in a false passive spell
+///   for 1.35 s on one seed).
 ///   Leaving the fixed mode (whose locked ankle no angle sensor can model) takes the allowed
 ///   mode with the best likelihood on the estimator's centred data at once.
 ///   otherwise (no excitation)         -> the mode is kept, the sums are held

@@ -54,7 +54,7 @@ struct DetectionReport {
   std::array<double, kNumOperationModes> mean_delay_into{};  ///< per mode switched into [s]
   std::array<std::uint64_t, kNumOperationModes> detected_into{};
   double stiffness_error_1s_mean = 0.0, stiffness_error_1s_max = 0.0;
-  std::uint64_t stiffness_checks = 0;
+  std::uint64_t stiffness_checks = 0, stiffness_checks_within_15_percent = 0;
   double patient_torque_rms_error = 0.0;  ///< RMS over all non-fixed cycles of all runs [N m]
   double max_abs_true_patient_torque = 0.0;
   /// Force tracking (F_d - F_s RMS) with the detected mode over the same with the true mode,

@@ -66,6 +66,8 @@ struct RunFigures {
   /// |K_h-hat - K_h| / K_h 1 s after each switch into resistive or passive (if still there).
   double stiffness_error_1s_mean = 0.0, stiffness_error_1s_max = 0.0;
   std::uint64_t stiffness_checks = 0;  ///< switches that reached their 1 s check
+  /// Of them, the checks with K_h-hat within 15 % of the patient's (the goal).
+  std::uint64_t stiffness_checks_within_15_percent = 0;
   /// tau_h-hat - tau_h, RMS over the controlled cycles outside the fixed mode (where the locked
   /// ankle's torque and the patient's own cannot be told apart) [N m].
   double patient_torque_rms_error = 0.0;
