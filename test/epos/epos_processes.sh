@@ -19,29 +19,10 @@ sed -e 's|clock: realtime |clock: simulated|' -e 's|measurement_delay: 0 |measur
     -e 's|url: "file://build/seactl_run.lcmlog?mode=w"|url: "memq://"|' \
     -e 's|file://build/seactl_run_paper.lcmlog?mode=w|memq://|' \
     "$WORK/config/srpar/run_paper.yaml" > "$SIMRUN"
-RUNA=$WORK/config/srpar/run_epos_sim_clock.yaml
-lockstep_run "$RUN" "$RUNA"
-RUNB=$WORK/config/srpar/run_epos_kill.yaml
-relax_staleness "$RUN" "$RUNB"
-start_hub
 
 # ---- A: figures ----
-run_epos_and_sim "$RUN" "$RUNA" "$SIMRUN"
-python3 - "$WORK/epos.json" "$WORK/sim.json" "$WORK/ve_a.json" <<'PY' || fail "figures differ"
-import json, sys
-e, s, v = (json.load(open(p)) for p in sys.argv[1:4])
-fe, fs = e["measured"], s["measured"]
-def check(key, rel):
-    a, b = fe[key], fs[key]
-    ok = abs(a - b) <= rel * abs(b)
-    print(f"  {key}: epos {a:.4f}  sim(delay 1) {b:.4f}  (tolerance {100*rel:.0f} %) {'ok' if ok else 'FAIL'}")
-    return ok
-print("A. backend epos (processes) vs backend sim:")
-ok = check("force_tracking_rms_error_n", 0.02) & check("max_abs_spring_force", 0.03) & check("max_abs_motor_velocity_rad_s", 0.05)
-print(f"  virtual drive: {v['syncs']} SYNCs, {v['missed_rpdos']} without their RPDO")
-ok &= e["completed"] and v["missed_rpdos"] == 0
-sys.exit(0 if ok else 1)
-PY
+run_part_a "$RUN" "$WORK/config/srpar" "$SIMRUN" "backend epos (processes) vs backend sim (measurement delay 1)" \
+  force_tracking_rms_error_n=0.02 max_abs_spring_force=0.03 max_abs_motor_velocity_rad_s=0.05
 
 # ---- B: SIGKILL ----
 kill_mid_run "$RUN" "$RUNB" "mid-run"

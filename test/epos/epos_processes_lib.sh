@@ -3,6 +3,7 @@
 # `set -euo pipefail` with SEACTL, CONFIG_DIR and WORK set; it copies the config into WORK and
 # defines SOCK, fail, the cleanup of every started process, and the steps both tests share.
 
+EPOS_TEST_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 rm -rf "$WORK"; mkdir -p "$WORK"; cp -r "$CONFIG_DIR" "$WORK/config"
 SOCK=$WORK/can0.sock
 pids=()
@@ -30,15 +31,26 @@ start_hub() {
   [ -S "$SOCK" ] || fail "the hub did not create $SOCK"
 }
 
-# A: the lock-step run against the virtual drive (WORK/epos.json, the drive's WORK/ve_a.json),
-# then the simulated backend (WORK/sim.json); the caller compares them.
-# usage: run_epos_and_sim RUN_FOR_THE_DRIVE RUN_LOCKSTEP RUN_SIM
-run_epos_and_sim() {
-  "$SEACTL" virtual-epos --bus "unix:$SOCK" --node-id 1 --config "$1" --json >"$WORK/ve_a.json" 2>"$WORK/ve_a.err" & VE=$!; pids+=($VE)
+# A: from RUN (the drive's and seactl's run file, in DIR) the lock-step run file, and the kill
+# run file B needs (RUNB); the hub; the lock-step run against the virtual drive, then the
+# simulated backend's run file SIMRUN; their figures compared by compare_epos_runs.py with the
+# rest of the arguments (LABEL KEY=REL... [--report TEXT]...).
+# usage: run_part_a RUN DIR SIMRUN LABEL KEY=REL...
+run_part_a() {
+  local run=$1 dir=$2 simrun=$3
+  shift 3
+  local runa=$dir/run_epos_sim_clock.yaml
+  lockstep_run "$run" "$runa"
+  RUNB=$dir/run_epos_kill.yaml
+  relax_staleness "$run" "$RUNB"
+  start_hub
+  "$SEACTL" virtual-epos --bus "unix:$SOCK" --node-id 1 --config "$run" --json >"$WORK/ve_a.json" 2>"$WORK/ve_a.err" & VE=$!; pids+=($VE)
   sleep 0.3
-  "$SEACTL" run --config "$2" --json >"$WORK/epos.json" || fail "epos run: $(cat "$WORK/epos.json")"
+  "$SEACTL" run --config "$runa" --json >"$WORK/epos.json" || fail "epos run: $(cat "$WORK/epos.json")"
   kill -TERM "$VE"; wait "$VE" || true
-  "$SEACTL" run --config "$3" --json >"$WORK/sim.json" || fail "sim run"
+  "$SEACTL" run --config "$simrun" --json >"$WORK/sim.json" || fail "sim run"
+  python3 "$EPOS_TEST_DIR/compare_epos_runs.py" "$WORK/epos.json" "$WORK/sim.json" "$WORK/ve_a.json" "$@" ||
+    fail "figures differ"
 }
 
 # B: SIGKILL of seactl mid-run (real-time clock): the virtual drive's heartbeat consumer

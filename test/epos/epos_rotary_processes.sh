@@ -23,34 +23,13 @@ sed -e 's|command_delay: 0 |command_delay: 1 |' \
     -e 's|url: "file://build/seactl_run_fourbythree.lcmlog?mode=w"|url: "memq://"|' \
     "$DIR/run_default.yaml" > "$SIMRUN"
 grep -q "command_delay: 1 " "$SIMRUN" || fail "could not set the command delay"
-RUNA=$DIR/run_epos_sim_clock.yaml
-lockstep_run "$RUN" "$RUNA"
-RUNB=$DIR/run_epos_kill.yaml
-relax_staleness "$RUN" "$RUNB"
-start_hub
 
 # ---- A: figures ----
-run_epos_and_sim "$RUN" "$RUNA" "$SIMRUN"
-python3 - "$WORK/epos.json" "$WORK/sim.json" "$WORK/ve_a.json" <<'PY' || fail "figures differ"
-import json, sys
-e, s, v = (json.load(open(p)) for p in sys.argv[1:4])
-fe, fs = e["measured"], s["measured"]
-def check(key, rel):
-    a, b = fe[key], fs[key]
-    ok = abs(a - b) <= rel * abs(b)
-    print(f"  {key}: epos {a:.5f}  sim(command delay 1) {b:.5f}  (tolerance {100*rel:.1f} %) {'ok' if ok else 'FAIL'}")
-    return ok
-print("A. backend epos, CST (processes) vs backend sim:")
 # The tolerances of the gtest (0.2 %: a missing sample of delay moves the RMS by 0.7 %; the peak
 # torque sees the per-mille rounding itself: 1 %).
-ok = check("force_tracking_rms_error_n", 0.002) & check("max_abs_spring_force", 0.002) \
-     & check("max_abs_motor_velocity_rad_s", 0.002) & check("max_abs_command", 0.01)
-print(f"  virtual drive: {v['syncs']} SYNCs, {v['missed_rpdos']} without their RPDO")
-ok &= e["completed"] and v["missed_rpdos"] == 0 and e["backend"] == "epos"
-ok &= "4 (SYNC, RPDO1 4 B, TPDO1 8 B, TPDO2 8 B)" in e["backend_report"]
-ok &= "CST (10)" in e["backend_report"]
-sys.exit(0 if ok else 1)
-PY
+run_part_a "$RUN" "$DIR" "$SIMRUN" "backend epos, CST (processes) vs backend sim (command delay 1)" \
+  force_tracking_rms_error_n=0.002 max_abs_spring_force=0.002 max_abs_motor_velocity_rad_s=0.002 \
+  max_abs_command=0.01 --report "4 (SYNC, RPDO1 4 B, TPDO1 8 B, TPDO2 8 B)" --report "CST (10)"
 
 # ---- B: SIGKILL ----
 kill_mid_run "$RUN" "$RUNB" "mid-trapezoid"
