@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace seactl {
@@ -50,6 +51,35 @@ double SignalProfile::derivative_at(double t) const {
     default:
       return 0.0;
   }
+}
+
+double SignalProfile::max_rate(double lag) const {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  switch (type) {
+    case Type::kZero:
+    case Type::kConstant:
+      return 0.0;
+    case Type::kSine:
+      return amplitude * kTwoPi * frequency;
+    case Type::kChirp:
+      // The sweep's end (if it ends) drops the sine's value to the offset: a step of at most
+      // the amplitude.
+      return std::max(amplitude * kTwoPi * std::max(f_start, f_end),
+                      end_after_sweep
+                          ? (lag > 0.0 ? amplitude / lag : std::numeric_limits<double>::infinity())
+                          : 0.0);
+    case Type::kSteps: {
+      // value_at is 0 before the first step.
+      double h = 0.0, v = 0.0;
+      for (std::size_t i = 0; i < num_steps; ++i) {
+        h = std::max(h, std::abs(step_values[i] - v));
+        v = step_values[i];
+      }
+      if (h == 0.0) return 0.0;
+      return lag > 0.0 ? h / lag : std::numeric_limits<double>::infinity();
+    }
+  }
+  return 0.0;
 }
 
 double SignalProfile::max_abs() const {

@@ -31,6 +31,9 @@ struct SignalProfile {
   double derivative_at(double t) const;
   /// Largest |value| the profile can take.
   double max_abs() const;
+  /// Largest |d/dt| of the profile seen through a first-order lag of time constant `lag` [s]
+  /// (a step of height h then rises at h / lag at most; with lag 0 a step's rate is infinite).
+  double max_rate(double lag) const;
 };
 
 }  // namespace seactl
