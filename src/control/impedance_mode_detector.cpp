@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "seactl/estimation/forgetting_gain.h"
+
 namespace seactl {
 
 const char* ImpedanceModeDetector::check(const ImpedanceModeDetectorParams& p) {
@@ -64,10 +66,9 @@ void ImpedanceModeDetector::track_offsets(const AnkleImpedanceEstimator& est) no
     residual_[i] = offset_weight_[i] > 0.0 ? r - offset_[i] : 0.0;
     offset_ready_[i] = offset_samples_[i] >= p_.min_offset_samples;
     // The weighted mean normalised by the weight so far (an unbiased restart).
-    const double l = offset_forgetting_;
-    offset_weight_[i] = l * offset_weight_[i] + (1.0 - l);
+    const double g = advance_forgetting_gain(offset_forgetting_, offset_weight_[i]);
     if (offset_samples_[i] < p_.min_offset_samples) ++offset_samples_[i];
-    offset_[i] += (1.0 - l) / offset_weight_[i] * (r - offset_[i]);
+    offset_[i] += g * (r - offset_[i]);
   }
 }
 

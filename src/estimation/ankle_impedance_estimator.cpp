@@ -6,35 +6,55 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "seactl/estimation/forgetting_gain.h"
+
 namespace seactl {
 namespace {
 
-/// x = a^-1 b for a symmetric positive definite 3x3 a by its Cholesky factor a = L L', written
-/// out (no pivoting is needed: a is a covariance plus a positive diagonal). False, and x
-/// untouched, if rounding left a pivot that is not positive.
-bool solve_spd3(const Eigen::Matrix3d& a, const Eigen::Vector3d& b, Eigen::Vector3d& x) noexcept {
-  // The pivots' reciprocals once (three divisions instead of nine).
-  const double d0 = a(0, 0);
-  if (!(d0 > 0.0)) return false;
-  const double r0 = 1.0 / std::sqrt(d0);
-  const double l10 = a(1, 0) * r0, l20 = a(2, 0) * r0;
-  const double d1 = a(1, 1) - l10 * l10;
-  if (!(d1 > 0.0)) return false;
-  const double r1 = 1.0 / std::sqrt(d1);
-  const double l21 = (a(2, 1) - l20 * l10) * r1;
-  const double d2 = a(2, 2) - l20 * l20 - l21 * l21;
-  if (!(d2 > 0.0)) return false;
-  const double r2 = 1.0 / std::sqrt(d2);
-  const double y0 = b(0) * r0;
-  const double y1 = (b(1) - l10 * y0) * r1;
-  const double y2 = (b(2) - l20 * y0 - l21 * y1) * r2;
-  const double x2 = y2 * r2;
-  const double x1 = (y1 - l21 * x2) * r1;
-  const double x0 = (y0 - l10 * x1 - l20 * x2) * r0;
-  if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(x2)) return false;
-  x << x0, x1, x2;
-  return true;
-}
+/// The factor a = L D L' of a symmetric positive definite 3x3 a (L unit lower triangular),
+/// written out: no pivoting is needed (a is a covariance plus a positive diagonal), and no square
+/// root (three divisions for the pivots' reciprocals, once), so that one factor solves several
+/// right-hand sides. `ok` is false if rounding left a pivot that is not positive.
+struct Spd3Factor {
+  double i0 = 0.0, i1 = 0.0, i2 = 0.0, l10 = 0.0, l20 = 0.0, l21 = 0.0;
+  bool ok = false;
+
+  explicit Spd3Factor(const Eigen::Matrix3d& a) noexcept {
+    const double d0 = a(0, 0);
+    if (!(d0 > 0.0)) return;
+    i0 = 1.0 / d0;
+    l10 = a(1, 0) * i0;
+    l20 = a(2, 0) * i0;
+    const double d1 = a(1, 1) - l10 * a(1, 0);
+    if (!(d1 > 0.0)) return;
+    i1 = 1.0 / d1;
+    l21 = (a(2, 1) - l20 * a(1, 0)) * i1;
+    const double d2 = a(2, 2) - l20 * a(2, 0) - l21 * l21 * d1;
+    if (!(d2 > 0.0)) return;
+    i2 = 1.0 / d2;
+    ok = std::isfinite(i0 + i1 + i2 + l10 + l20 + l21);
+  }
+
+  /// (a^-1)_00 = sum_j (L^-1 e_0)_j^2 / d_j (the factor must be ok).
+  double inverse_00() const noexcept {
+    const double u1 = -l10;
+    const double u2 = -l20 - l21 * u1;
+    return i0 + u1 * u1 * i1 + u2 * u2 * i2;
+  }
+
+  /// x = a^-1 b; false, and x untouched, if the factor failed or the result is not finite.
+  bool solve(const Eigen::Vector3d& b, Eigen::Vector3d& x) const noexcept {
+    if (!ok) return false;
+    const double z1 = b(1) - l10 * b(0);
+    const double z2 = b(2) - l20 * b(0) - l21 * z1;
+    const double x2 = z2 * i2;
+    const double x1 = z1 * i1 - l21 * x2;
+    const double x0 = b(0) * i0 - l10 * x1 - l20 * x2;
+    if (!std::isfinite(x0 + x1 + x2)) return false;
+    x << x0, x1, x2;
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -76,6 +96,12 @@ AnkleImpedanceEstimator::AnkleImpedanceEstimator(const AnkleImpedanceEstimatorPa
     throw std::invalid_argument(std::string("AnkleImpedanceEstimator: expected ") + why);
   }
   lambda_ = std::exp(-p.sample_time / p.memory);
+  // The memory holds (1 + lambda) / (1 - lambda) samples' worth of weight (the sum of the
+  // weights squared against their sum), but the filtered signals are correlated over the
+  // state-variable filter's 1 / (zeta w_c): that many samples make one independent one.
+  inverse_independent_samples_ =
+      1.0 / std::max(1.0, (1.0 + lambda_) / (1.0 - lambda_) * StateVariableFilter::kZeta * 2.0 *
+                              std::numbers::pi * p.filter_cutoff * p.sample_time);
   phi_ = StateVariableFilter(p.filter_cutoff, p.sample_time);
   tau_ = StateVariableFilter(p.filter_cutoff, p.sample_time);
   // The filtered white angle error's covariance: the sum of the outer products of the filter's
@@ -111,6 +137,9 @@ void AnkleImpedanceEstimator::reset() {
   s_yy_ = 0.0;
   dv_.setZero();
   dy_ = 0.0;
+  s_vt_.setZero();
+  lag_ = 0.0;
+  drift_.setZero();
   v_.setZero();
   y_ = 0.0;
   weight_ = 0.0;
@@ -140,8 +169,7 @@ const AnkleImpedanceEstimate& AnkleImpedanceEstimator::update(double spring_forc
 
   // Weighted moments, normalised by the weight so far (the first samples are not biased
   // towards zero); Welford-style centred (co)variances with exponential weights.
-  weight_ = lambda_ * weight_ + (1.0 - lambda_);
-  const double g = (1.0 - lambda_) / weight_;
+  const double g = advance_forgetting_gain(lambda_, weight_);
   const Eigen::Vector3d dv = v - m_v_;
   const double dy = y - m_y_;
   dv_ = dv;
@@ -158,6 +186,11 @@ const AnkleImpedanceEstimate& AnkleImpedanceEstimator::update(double spring_forc
   s_vv_(1, 2) = s_vv_(2, 1);
   s_vy_ = h * (s_vy_ + g * dv * dy);
   s_yy_ = h * (s_yy_ + g * dy * dy);
+  // The sample time t as one more (centred) variable: lag = t - mean t before this sample, so
+  // that s_vt is the covariance of v with t over the memory (what a ramp d t in y would add to
+  // s_vy, times d). After the update the mean moves by g lag; the next sample is T_s later.
+  s_vt_ = h * (s_vt_ + g * lag_ * dv);
+  lag_ = h * lag_ + p_.sample_time;
 
   e_.angle_spread = std::sqrt(std::max(s_vv_(0, 0), 0.0));
   e_.torque_spread = std::sqrt(std::max(s_yy_, 0.0));
@@ -173,9 +206,24 @@ const AnkleImpedanceEstimate& AnkleImpedanceEstimator::update(double spring_forc
     Eigen::Matrix3d a = s_vv_ - s * noise_vv_;
     a.diagonal() += reg_;
     const Eigen::Vector3d b = s_vy_ - s * noise_vy_ + reg_.cwiseProduct(theta_);
-    solve_spd3(a, b, theta_);  // a rounding failure keeps the previous estimate
-    const double res = s_yy_ - 2.0 * theta_.dot(s_vy_) + theta_.dot(s_vv_ * theta_);
+    const Spd3Factor chol(a);
+    chol.solve(b, theta_);  // a rounding failure keeps the previous estimate
+    // A patient's torque that ramps at d adds d s_vt to the right-hand side, and d times the
+    // previous estimate's own sensitivity through the regularization's pull, so the estimate
+    // moves by d q with q = a^-1 (s_vt + G q_prev): the drift sensitivity (see the class note;
+    // exact, as the fit is linear in y and the noise's share depends on the angle alone).
+    const Eigen::Vector3d rhs = s_vt_ + reg_.cwiseProduct(drift_);
+    chol.solve(rhs, drift_);
+    e_.drift_sensitivity = drift_(0);
+    const double res = residual_variance(theta_(0), theta_(1), theta_(2));
     e_.fit = s_yy_ > 0.0 ? std::clamp(1.0 - res / s_yy_, 0.0, 1.0) : 0.0;
+    // K-hat's standard error: the residual variance times the first diagonal element of the
+    // inverse moment matrix (the angle's variance left once phi', phi'' and the offset have
+    // explained what they can), over the memory's independent samples.
+    if (chol.ok) {
+      e_.stiffness_standard_error =
+          std::sqrt(std::max(res, 0.0) * chol.inverse_00() * inverse_independent_samples_);
+    }
     e_.confident = e_.fit >= p_.min_fit && theta_(0) > 0.0;
   } else if (e_.torque_spread >= p_.load_torque && e_.stiffness_bound >= p_.locked_stiffness) {
     e_.excitation = AnkleExcitation::kLocked;

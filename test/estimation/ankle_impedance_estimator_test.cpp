@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -41,11 +43,12 @@ AnkleImpedanceEstimatorParams params() {
 /// phi(t) = a sin(2 pi f t) on the platform (load side of Eqs. 7-8).
 struct SyntheticAnkle {
   double k, c, jh, a, f, b;
+  double b_rate = 0.0;  ///< the patient's torque ramps at this [N m/s]: b + b_rate t
   double angle(double t) const { return a * std::sin(2 * kPi * f * t); }
   double force(double t) const {
     const double w = 2 * kPi * f;
     const double phi = angle(t), dphi = a * w * std::cos(w * t), ddphi = -w * w * phi;
-    return ((kJplat + jh) * ddphi + (kCplat + c) * dphi + k * phi + b) / kJac;
+    return ((kJplat + jh) * ddphi + (kCplat + c) * dphi + k * phi + b + b_rate * t) / kJac;
   }
 };
 
@@ -104,6 +107,94 @@ TEST(AnkleImpedanceEstimator, FindsStiffnessAndOffsetOfAMovingAnkle) {
   EXPECT_NEAR(e.stiffness, 200.0, 2.0);
   EXPECT_NEAR(e.torque_offset, 1.0, 0.02);
   EXPECT_GT(e.fit, 0.99);
+}
+
+TEST(AnkleImpedanceEstimator, StatesHowFarADriftingPushMovesTheStiffness) {
+  // The second patient's resistive ankle (350 N m/rad) at its motion under the default
+  // impedance (8.2 mrad at 0.25 Hz) while its push ramps at 0.9 N m/s, the rate 1 s after it
+  // enters the mode. The same ankle without the ramp is fitted alongside: the difference
+  // between the two fits is what the ramp did, and drift_sensitivity must say it beforehand
+  // (the fit is linear in y; what is left is the filter's start on the ramp: measured within
+  // 0.85 % of the shift, 3 % allowed; the sensitivity without the regularization's carried
+  // share was 10x off). The shift itself is tau_h' / phi', up to 21 % of K here: why K_h-hat
+  // of a pushing, stiff ankle needs the uncertainty.
+  const SyntheticAnkle still{350.0, 8.0, 0.06, 0.0082, 0.25, 0.5};
+  SyntheticAnkle pushing = still;
+  pushing.b_rate = 0.9;
+  AnkleImpedanceEstimator a(params()), b(params());
+  int compared = 0;
+  double largest_shift = 0.0, worst = 0.0;
+  for (int k = 0; k < 8000; ++k) {
+    const double t = k * kTs;
+    const AnkleImpedanceEstimate& ea = a.update(still.force(t), still.angle(t));
+    const AnkleImpedanceEstimate& eb = b.update(pushing.force(t), pushing.angle(t));
+    if (k < 1000 || eb.excitation != AnkleExcitation::kMoving) continue;
+    const double shift = eb.stiffness - ea.stiffness;
+    const double said = pushing.b_rate * eb.drift_sensitivity;
+    // Only where the shift is worth stating (beyond 1 % of K; near a turning point the
+    // sensitivity grows as 1 / phi' and the motion leaves the excitation rule).
+    if (std::abs(shift) < 3.5) continue;
+    ++compared;
+    largest_shift = std::max(largest_shift, std::abs(shift));
+    worst = std::max(worst, std::abs(said - shift) / std::abs(shift));
+  }
+  std::printf(
+      "drift: %d samples compared, largest shift %.1f N m/rad, sensitivity off by %.3f %%\n",
+      compared, largest_shift, 100.0 * worst);
+  EXPECT_GT(compared, 5000);
+  EXPECT_GT(largest_shift, 0.2 * 350.0);
+  EXPECT_LT(worst, 0.03);
+  // Without the push the fit is right, and says so (noise-free data: no standard error to
+  // speak of).
+  EXPECT_NEAR(a.estimate().stiffness, 350.0, 3.5);
+}
+
+TEST(AnkleImpedanceEstimator, ItsStandardErrorMatchesTheScatterOverNoiseSeeds) {
+  // The resistive ankle of Table 1 with the rig's potentiometer error (as in
+  // SubtractsThePotentiometersSharedError) over 200 noise seeds: the spread of K_h-hat at one
+  // instant across the seeds against the standard error the fit reports there, on the fast
+  // stretch of the motion and nearer its turning point.
+  constexpr double kKs = 320000.0, kError = 5e-5;
+  const SyntheticAnkle ankle{200.0, 5.0, 0.08, 0.014, 0.25, 1.0};
+  AnkleImpedanceEstimatorParams p = params();
+  p.spring_stiffness = kKs;
+  p.angle_error = kError;
+  constexpr int kSeeds = 200;
+  // Samples: phi' at its largest (t = 4 s) and at a third of it (t = 4.8 s, 0.8 of a quarter
+  // period after the zero crossing: cos(0.4 pi) = 0.31).
+  const std::array<int, 2> at = {4000, 4800};
+  std::array<double, 2> sum{}, sum_sq{}, se_sum{};
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    AnkleImpedanceEstimator est(p);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+    std::normal_distribution<double> n(0.0, kError * kJac);
+    for (int k = 0; k <= at[1]; ++k) {
+      const double t = k * kTs, e = n(rng);
+      const AnkleImpedanceEstimate& a =
+          est.update(ankle.force(t) + kKs * e, ankle.angle(t) - e / kJac);
+      for (std::size_t i = 0; i < at.size(); ++i) {
+        if (k != at[i]) continue;
+        ASSERT_EQ(a.excitation, AnkleExcitation::kMoving);
+        sum[i] += a.stiffness;
+        sum_sq[i] += a.stiffness * a.stiffness;
+        se_sum[i] += a.stiffness_standard_error;
+      }
+    }
+  }
+  std::array<double, 2> ratio{};
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const double mean = sum[i] / kSeeds;
+    const double scatter = std::sqrt(std::max(sum_sq[i] / kSeeds - mean * mean, 0.0));
+    ratio[i] = (se_sum[i] / kSeeds) / scatter;
+    std::printf("t %.1f s: K_h-hat %.1f, scatter %.2f, standard error %.2f N m/rad (ratio %.2f)\n",
+                at[i] * kTs, mean, scatter, se_sum[i] / kSeeds, ratio[i]);
+    // Within a factor 2 either way: the independent-sample count is the filter's correlation
+    // time, a round figure, and the residual also holds the filter's own start.
+    EXPECT_GT(ratio[i], 0.5) << at[i];
+    EXPECT_LT(ratio[i], 2.0) << at[i];
+  }
+  // Where phi' is smaller the error is larger, and the fit says so.
+  EXPECT_GT(se_sum[1], 1.5 * se_sum[0]);
 }
 
 TEST(AnkleImpedanceEstimator, FollowsAPassiveAnkleWithinTheGoal) {

@@ -74,6 +74,14 @@ struct AnkleImpedanceEstimate {
   /// alone, what the locked rule compares [N m/rad].
   double stiffness_bound = 0.0;
   double fit = 0.0;  ///< 1 - residual variance / torque variance of the latest fit, in [0, 1]
+  /// dK_h-hat / d(tau_h'): how far the latest fit's stiffness moves per N m/s at which the
+  /// patient's own torque ramps over the memory [N m/rad per N m/s = s/rad] (held unless moving;
+  /// see the class note on the drift).
+  double drift_sensitivity = 0.0;
+  /// K_h-hat's standard error from the residual over the memory's independent samples
+  /// [N m/rad] (held unless moving): large where the angle's motion is nearly explained by its
+  /// own rate, as at a turning point of a slow trajectory.
+  double stiffness_standard_error = 0.0;
   AnkleExcitation excitation = AnkleExcitation::kNone;
   bool confident = false;  ///< moving with fit >= min_fit, or locked
 };
@@ -115,6 +123,20 @@ struct AnkleImpedanceEstimate {
 /// residual_variance) is computed on the measured moments, uncompensated, as before; an ankle
 /// that does not move is gated by the excitation rule before any of this.
 ///
+/// The drift: the offset b takes the patient's torque as constant over the memory. A torque that
+/// ramps at tau_h' while the ankle moves at phi' along a straight line (the 0.25 Hz therapy
+/// motion is one over 0.07 s) reads as stiffness, K-hat = K + tau_h' / phi' (measured on the
+/// second patient at the 1 s checks: -18.0 % against -17.5 % from drift_sensitivity below,
+/// +28.3 % against +29.0 %). No fit of F_s and phi
+/// alone can tell the two apart while the motion is a straight line: a drift regressor b1 t is
+/// then collinear with phi (tried with 0.5-3 s memories restarted at each detected switch: the
+/// detrended phi left 1e-5 to 7e-5 rad, the sensor's floor, and K-hat went to 0 or beyond 100 %).
+/// The estimate therefore states its exposure: drift_sensitivity = dK-hat / d(tau_h'), the first
+/// element of q = (C_vv - s P + G)^-1 (c_vt + G q_prev), c_vt the covariance of v with the sample
+/// time over the memory and G q_prev what the regularization carries of the last fit's own;
+/// times a bound on the patient's torque rate it bounds the drift's share of K-hat (the caller
+/// holds the bound: it depends on the mode, see SrparController).
+///
 /// Across a mode switch the memory holds both ankles for a while; the fit then follows the new
 /// one within about its memory (measured: 0.11 s resistive to passive). Restarting the memory
 /// at a jump of the prediction error was tried and is worse: the transient right after a switch
@@ -150,6 +172,7 @@ class AnkleImpedanceEstimator {
  private:
   AnkleImpedanceEstimatorParams p_;
   double lambda_ = 0.0;
+  double inverse_independent_samples_ = 1.0;  ///< 1 / the memory's independent samples
   StateVariableFilter phi_, tau_;
   bool started_ = false;
   // Weighted means of v = (phi, phi', phi'') and y, centred (co)variances.
@@ -164,6 +187,9 @@ class AnkleImpedanceEstimator {
       Eigen::Vector3d::Zero();  ///< 0.5 / diag(P): s's bound per unit variance
   Eigen::Vector3d dv_ = Eigen::Vector3d::Zero();
   double dy_ = 0.0;
+  Eigen::Vector3d s_vt_ = Eigen::Vector3d::Zero();  ///< covariance of v with the sample time
+  double lag_ = 0.0;  ///< this sample's time less the memory's mean time [s]
+  Eigen::Vector3d drift_ = Eigen::Vector3d::Zero();  ///< d theta / d(tau_h'), all three
   Eigen::Vector3d v_ = Eigen::Vector3d::Zero();
   double y_ = 0.0;
   Eigen::Vector3d theta_ = Eigen::Vector3d::Zero();  ///< (K, C, J)
