@@ -166,12 +166,21 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
   // one counts after the filter's correlation time (below). The gate: 4 sigma, a prediction
   // difference beyond the residual's noise (measured on 20 + 40 seeds, README).
   d.evidence_gate = 4.0;
+  // The patient's fastest push per mode, from the patient file's voluntary torque (through the
+  // muscles' activation lag), and the share of K_h-hat that push may account for: 15 %, the
+  // stiffness goal of the mode-detection issue (README).
+  for (OperationMode m : kAllOperationModes) {
+    p.patient_torque_rate[mode_index(m)] =
+        rig.patient.voluntary_torque[mode_index(m)].max_rate(rig.patient.activation_time_constant);
+  }
+  p.stiffness_tolerance = 0.15;
   const double f_max = 0.2 / (2.0 * std::numbers::pi * ts);
   if (mode.has("estimator")) {
     const Node n = mode.at("estimator");
     n.expect_keys({"filter_cutoff", "memory", "excitation_angle", "angle_noise", "load_torque",
                    "locked_stiffness", "min_fit", "observer_bandwidth", "dwell_time",
-                   "residual_noise", "threshold", "evidence_gate"});
+                   "residual_noise", "threshold", "evidence_gate", "patient_torque_rate",
+                   "stiffness_tolerance"});
     const Range filter{0.0, f_max, false, true, "Hz, with 2 pi f T_s <= 0.2"};
     e.filter_cutoff = n.number_or("filter_cutoff", e.filter_cutoff, filter);
     e.memory = n.number_or("memory", e.memory, Range::closed(10.0 * ts, 10.0, "s"));
@@ -195,6 +204,23 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
     d.threshold = n.number_or("threshold", d.threshold, Range{0.0, 1e6, false, true, "-"});
     d.evidence_gate =
         n.number_or("evidence_gate", d.evidence_gate, Range::closed(0.0, 100.0, "residual_noise"));
+    p.stiffness_tolerance = n.number_or("stiffness_tolerance", p.stiffness_tolerance,
+                                        Range{0.0, 1.0, false, true, "share of K_h-hat"});
+    if (n.has("patient_torque_rate")) {
+      const Node r = n.at("patient_torque_rate");
+      r.expect_keys({"resistive", "passive"});
+      for (OperationMode m : {OperationMode::kResistive, OperationMode::kPassive}) {
+        double& rate = p.patient_torque_rate[mode_index(m)];
+        rate = r.number_or(mode_name(m), rate, Range::closed(0.0, 1e4, "N m/s"));
+      }
+    }
+  }
+  for (OperationMode m : {OperationMode::kResistive, OperationMode::kPassive}) {
+    if (!std::isfinite(p.patient_torque_rate[mode_index(m)])) {
+      mode.fail_expected(std::string("estimator.patient_torque_rate.") + std::string(mode_name(m)) +
+                         " (N m/s): the patient file's voluntary torque steps with no "
+                         "activation_time_constant, so its rate has no bound to derive");
+    }
   }
   d.offset_memory = e.memory;
   // The state-variable filter's correlation time 1 / (zeta w_c) in samples (23 at 10 Hz).

@@ -275,6 +275,28 @@ const Mistake kMistakes[] = {
     {"negative evidence gate", "srpar/run_default.yaml", "    initial: resistive\n",
      "    initial: resistive\n    estimator:\n      evidence_gate: -1\n", "srpar/run_default.yaml",
      "srpar/run_default.yaml", "controller.mode.estimator.evidence_gate", "in [0, 100]"},
+    {"negative patient torque rate", "srpar/run_default.yaml", "    initial: resistive\n",
+     "    initial: resistive\n    estimator:\n      patient_torque_rate:\n        resistive: -1\n",
+     "srpar/run_default.yaml", "srpar/run_default.yaml",
+     "controller.mode.estimator.patient_torque_rate.resistive", "in [0, 10000] [N m/s]"},
+    {"patient torque rate for the fixed mode", "srpar/run_default.yaml", "    initial: resistive\n",
+     "    initial: resistive\n    estimator:\n      patient_torque_rate:\n        fixed: 1\n",
+     "srpar/run_default.yaml", "srpar/run_default.yaml",
+     "controller.mode.estimator.patient_torque_rate.fixed", "unknown key"},
+    {"stiffness tolerance of 0", "srpar/run_default.yaml", "    initial: resistive\n",
+     "    initial: resistive\n    estimator:\n      stiffness_tolerance: 0\n",
+     "srpar/run_default.yaml", "srpar/run_default.yaml",
+     "controller.mode.estimator.stiffness_tolerance", "in (0, 1]"},
+    {"voluntary steps with no activation lag", kPatient,
+     "activation_time_constant: 0.05   # [s] muscles take 10-100 ms to (de)activate: no steps\n"
+     "  fixed:        # mid-stance, foot loaded: part of the body weight on the plate, ankle "
+     "locked\n    type: constant\n    value: 5.0\n  resistive:    # holds against the platform "
+     "and pushes, slowly (one push in 20 s)\n    type: sine\n    amplitude: 1.0\n    frequency: "
+     "0.05",
+     "activation_time_constant: 0.0\n  fixed:\n    type: constant\n    value: 5.0\n"
+     "  resistive:\n    type: steps\n    times: [1.0]\n    values: [2.0]",
+     "srpar/run_default.yaml", "srpar/run_default.yaml", "controller.mode",
+     "estimator.patient_torque_rate.resistive (N m/s): the patient file's voluntary torque steps"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),

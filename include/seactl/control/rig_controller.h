@@ -59,9 +59,13 @@ struct RigControlOutput {
   double ankle_stiffness = 0.0;        ///< K_h-hat [N m/rad] (held unless the ankle moves)
   double ankle_damping = 0.0;          ///< C_h-hat [N m s/rad]
   double ankle_stiffness_bound = 0.0;  ///< sigma_tau / sigma_phi, what the locked rule tests
-  double impedance_fit = 0.0;          ///< share of the torque variance the fit explains
-  double patient_torque = 0.0;         ///< tau_h-hat of the disturbance observer [N m]
-  std::uint8_t ankle_excitation = 0;   ///< AnkleExcitation: 0 none, 1 moving, 2 locked
+  /// |dK_h-hat / d tau_h'| times the mode's bound on tau_h', plus K_h-hat's standard error
+  /// [N m/rad]: how far the patient's drifting push and the sensor's noise can have moved
+  /// K_h-hat (held unless the ankle moves)
+  double ankle_stiffness_uncertainty = 0.0;
+  double impedance_fit = 0.0;         ///< share of the torque variance the fit explains
+  double patient_torque = 0.0;        ///< tau_h-hat of the disturbance observer [N m]
+  std::uint8_t ankle_excitation = 0;  ///< AnkleExcitation: 0 none, 1 moving, 2 locked
   bool impedance_confident = false;
 };
 

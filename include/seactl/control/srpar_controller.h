@@ -57,6 +57,13 @@ struct SrparControllerParams {
   ImpedanceModeDetectorParams impedance_detector;
   std::array<double, kNumOperationModes> patient_inertia{};  ///< J_h per mode, for the observer
   std::array<double, kNumOperationModes> patient_damping{};  ///< C_h per mode, for the observer
+  /// The fastest the patient's own torque ramps in each mode [N m/s]: with the estimate's
+  /// drift_sensitivity it bounds how much of K_h-hat a drifting push can be; with K_h-hat's
+  /// standard error added, the published uncertainty.
+  std::array<double, kNumOperationModes> patient_torque_rate{};
+  /// K_h-hat of a moving ankle is confident only while that uncertainty is at most this share of
+  /// it (and the fit explains min_fit of the torque).
+  double stiffness_tolerance = 0.15;
   ReferenceType reference = ReferenceType::kForce;
   SignalProfile force_reference;  ///< kForce: F_d(t) [N]
   ImpedanceLawParams impedance;   ///< kImpedance
