@@ -146,6 +146,7 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   sample_.ankle_stiffness = c.ankle_stiffness;
   sample_.ankle_damping = c.ankle_damping;
   sample_.ankle_stiffness_bound = c.ankle_stiffness_bound;
+  sample_.ankle_stiffness_uncertainty = c.ankle_stiffness_uncertainty;
   sample_.impedance_fit = c.impedance_fit;
   sample_.patient_torque = c.patient_torque;
   sample_.ankle_excitation = c.ankle_excitation;

@@ -66,6 +66,7 @@ seactl_lcm::cycle_sample_t LcmTelemetryPublisher::to_lcm(const CycleSample& s) {
   out.ankle_stiffness = s.ankle_stiffness;
   out.ankle_damping = s.ankle_damping;
   out.ankle_stiffness_bound = s.ankle_stiffness_bound;
+  out.ankle_stiffness_uncertainty = s.ankle_stiffness_uncertainty;
   out.impedance_fit = s.impedance_fit;
   out.patient_torque = s.patient_torque;
   out.ankle_excitation = static_cast<std::int8_t>(s.ankle_excitation);

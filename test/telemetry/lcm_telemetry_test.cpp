@@ -51,6 +51,7 @@ void expect_equal(const seactl_lcm::cycle_sample_t& m, const CycleSample& s) {
   EXPECT_EQ(m.ankle_stiffness, s.ankle_stiffness);
   EXPECT_EQ(m.ankle_damping, s.ankle_damping);
   EXPECT_EQ(m.ankle_stiffness_bound, s.ankle_stiffness_bound);
+  EXPECT_EQ(m.ankle_stiffness_uncertainty, s.ankle_stiffness_uncertainty);
   EXPECT_EQ(m.impedance_fit, s.impedance_fit);
   EXPECT_EQ(m.patient_torque, s.patient_torque);
   EXPECT_EQ(static_cast<std::uint8_t>(m.ankle_excitation), s.ankle_excitation);

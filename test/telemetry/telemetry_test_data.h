@@ -33,6 +33,7 @@ inline CycleSample make_sample(std::uint64_t k) {
   s.ankle_stiffness = 200.0 + x;
   s.ankle_damping = 5.0 - 1e-3 * x;
   s.ankle_stiffness_bound = 1e5 * (1.0 + x);
+  s.ankle_stiffness_uncertainty = 30.0 * (1.0 + x);
   s.impedance_fit = 1.0 / (2.0 + x);
   s.patient_torque = -1.5 + 0.125 * x;
   s.ankle_excitation = static_cast<std::uint8_t>(k % 3);

@@ -21,7 +21,8 @@ FIELDS = ["time_ns", "cycle", "mode", "supervisor_state", "fault_flags", "force_
           "spring_force", "ankle_angle", "ankle_velocity", "desired_angle", "motor_angle",
           "motor_velocity", "command", "motor_current", "potentiometer_voltage",
           "encoder_counts", "wake_latency_ns", "compute_ns", "ankle_stiffness", "ankle_damping",
-          "ankle_stiffness_bound", "impedance_fit", "patient_torque", "ankle_excitation",
+          "ankle_stiffness_bound", "ankle_stiffness_uncertainty", "impedance_fit",
+          "patient_torque", "ankle_excitation",
           "impedance_confident"]
 
 

@@ -6,8 +6,8 @@ usage: plot_log.py LOG [--out FILE.png] [--title TEXT] [--lcm-python-dir DIR]
 Five panels against time: the force reference F_d and the measured spring force F_s (Figs. 6-8
 of the SRPAR paper); the ankle (link) angle and its desired trajectory (Figs. 10-12); the Markov
 mode the controller used (the detector's decision) and the supervisor's state; the detector's
-estimates, the patient's ankle stiffness K_h-hat (where the estimate is confident) and torque
-tau_h-hat; the command written to the drive and the motor current the drive reports, which is
+estimates, the patient's ankle stiffness K_h-hat (where the estimate is confident, in a band of
+its uncertainty wherever the ankle moves) and torque tau_h-hat; the command written to the drive and the motor current the drive reports, which is
 what a drive engineer reads first (a command that chatters, a current at its limit). Needs
 matplotlib (in the project's .venv).
 """
@@ -58,13 +58,24 @@ def main() -> int:
     ax[2].legend(loc="upper right")
     nan = float("nan")
     stiffness = [s.ankle_stiffness if s.impedance_confident else nan for s in rows]
+    # The uncertainty band (the patient's drifting push and one standard error) wherever the
+    # ankle moves; logs from before the field have no band.
+    if rows and hasattr(rows[0], "ankle_stiffness_uncertainty"):
+        moving = [s.ankle_excitation == 1 for s in rows]
+        lo = [s.ankle_stiffness - s.ankle_stiffness_uncertainty if m else nan
+              for s, m in zip(rows, moving)]
+        hi = [s.ankle_stiffness + s.ankle_stiffness_uncertainty if m else nan
+              for s, m in zip(rows, moving)]
+        ax[3].fill_between(t, lo, hi, color="tab:purple", alpha=0.15, lw=0,
+                           label="K_h-hat +- uncertainty (moving)")
     ax[3].plot(t, stiffness, label="K_h-hat (confident)", lw=0.8, color="tab:purple")
     ax[3].set_ylabel("K_h-hat [N m/rad]")
     ax3e = ax[3].twinx()
     ax3e.plot(t, col("patient_torque"), label="tau_h-hat", lw=0.6, color="tab:olive", alpha=0.8)
     ax3e.set_ylabel("tau_h-hat [N m]", color="tab:olive")
-    lines = ax[3].get_lines() + ax3e.get_lines()
-    ax[3].legend(lines, [ln.get_label() for ln in lines], loc="upper right")
+    handles, labels = ax[3].get_legend_handles_labels()
+    handles_e, labels_e = ax3e.get_legend_handles_labels()
+    ax[3].legend(handles + handles_e, labels + labels_e, loc="upper right")
     ax[4].plot(t, col("command"), label="command", lw=0.6, color="tab:blue")
     ax[4].set_ylabel("command [rad/s | N m]")
     ax4 = ax[4].twinx()
