@@ -133,6 +133,9 @@ int experiment_detection(const Args& args) {
     j.key("stiffness_checks").value(static_cast<long long>(r.stiffness_checks));
     j.key("stiffness_checks_within_15_percent")
         .value(static_cast<long long>(r.stiffness_checks_within_15_percent));
+    j.key("stiffness_checks_confident").value(static_cast<long long>(r.stiffness_checks_confident));
+    j.key("stiffness_checks_confident_off")
+        .value(static_cast<long long>(r.stiffness_checks_confident_off));
     j.key("patient_torque_rms_error_n_m").value(r.patient_torque_rms_error);
     j.key("max_abs_true_patient_torque_n_m").value(r.max_abs_true_patient_torque);
     j.key("tracking_penalty_mean").value(r.tracking_penalty_mean);
@@ -179,6 +182,13 @@ int experiment_detection(const Args& args) {
         static_cast<unsigned long long>(r.stiffness_checks_within_15_percent),
         static_cast<unsigned long long>(r.stiffness_checks), r.patient_torque_rms_error,
         r.max_abs_true_patient_torque);
+    std::printf(
+        "  K_h-hat confident at %llu of those checks, %llu of them off by more than 15 %% (at the "
+        "rest, a drifting push or the sensor's noise could account for more than %.0f %% of "
+        "it)\n",
+        static_cast<unsigned long long>(r.stiffness_checks_confident),
+        static_cast<unsigned long long>(r.stiffness_checks_confident_off),
+        100.0 * r.stiffness_tolerance);
   }
   return r.completed ? kExitOk : kExitFault;
 }

@@ -97,7 +97,9 @@ std::string summary_text(const run::RunSummary& s) {
       row("ankle K_h-hat per mode (confident)", triple(f.mean_ankle_stiffness, "N m/rad"));
       row("ankle C_h-hat per mode (confident)", triple(f.mean_ankle_damping, "N m s/rad"));
       row("ankle K_h-hat / C_h-hat at the end",
-          num(f.final_ankle_stiffness, "N m/rad / ") + num(f.final_ankle_damping, "N m s/rad"));
+          num(f.final_ankle_stiffness, "N m/rad (+- ") +
+              num(f.final_ankle_stiffness_uncertainty, "N m/rad) / ") +
+              num(f.final_ankle_damping, "N m s/rad"));
       row("ankle moving / locked / unexcited",
           num(100.0 * f.ankle_excitation_fraction[1], "% / ", 3) +
               num(100.0 * f.ankle_excitation_fraction[2], "% / ", 3) +
@@ -136,6 +138,9 @@ std::string summary_text(const run::RunSummary& s) {
                 num(100.0 * f.stiffness_error_1s_max, "% max (", 3) +
                 std::to_string(f.stiffness_checks_within_15_percent) + " of " +
                 std::to_string(f.stiffness_checks) + " checks within 15 %)");
+        row("K_h-hat confident at those checks",
+            std::to_string(f.stiffness_checks_confident) + " (" +
+                std::to_string(f.stiffness_checks_confident_off) + " of them off by > 15 %)");
         row("tau_h-hat RMS error (not fixed)",
             num(f.patient_torque_rms_error, "N m, |tau_h| max ") +
                 num(f.max_abs_true_patient_torque, "N m"));
@@ -199,6 +204,7 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
       per_mode("mean_ankle_stiffness_n_m_rad", f.mean_ankle_stiffness);
       per_mode("mean_ankle_damping_n_m_s_rad", f.mean_ankle_damping);
       j.key("final_ankle_stiffness_n_m_rad").value(f.final_ankle_stiffness);
+      j.key("final_ankle_stiffness_uncertainty_n_m_rad").value(f.final_ankle_stiffness_uncertainty);
       j.key("final_ankle_damping_n_m_s_rad").value(f.final_ankle_damping);
       j.key("ankle_excitation_fraction").object();
       j.key("none").value(f.ankle_excitation_fraction[0]);
@@ -233,6 +239,8 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
         j.key("stiffness_checks").value(count(f.stiffness_checks));
         j.key("stiffness_checks_within_15_percent")
             .value(count(f.stiffness_checks_within_15_percent));
+        j.key("stiffness_checks_confident").value(count(f.stiffness_checks_confident));
+        j.key("stiffness_checks_confident_off").value(count(f.stiffness_checks_confident_off));
         j.key("patient_torque_rms_error_n_m").value(f.patient_torque_rms_error);
         j.key("max_abs_true_patient_torque_n_m").value(f.max_abs_true_patient_torque);
       }

@@ -76,6 +76,7 @@ config::RunConfig detection_config(config::RunConfig rc, const DetectionSettings
 DetectionReport experiment_detection(const config::RunConfig& base, const DetectionSettings& s) {
   DetectionReport r;
   r.settings = s;
+  r.stiffness_tolerance = base.controller.srpar.stiffness_tolerance;
   r.base = run_one(detection_config(base, s, 0), 0, nullptr);
   r.completed = r.base.completed;
   double agree_cycles = 0.0, cycles = 0.0, delay_sum = 0.0, k_err_sum = 0.0;
@@ -127,6 +128,8 @@ DetectionReport experiment_detection(const config::RunConfig& base, const Detect
     k_err_sum += f.stiffness_error_1s_mean * static_cast<double>(f.stiffness_checks);
     r.stiffness_checks += f.stiffness_checks;
     r.stiffness_checks_within_15_percent += f.stiffness_checks_within_15_percent;
+    r.stiffness_checks_confident += f.stiffness_checks_confident;
+    r.stiffness_checks_confident_off += f.stiffness_checks_confident_off;
     r.stiffness_error_1s_max = std::max(r.stiffness_error_1s_max, f.stiffness_error_1s_max);
     // The runs' torque errors weighted by their non-fixed share of the cycles.
     const double w = n * (1.0 - f.patient_mode_fraction[mode_index(OperationMode::kFixed)]);

@@ -5,6 +5,12 @@
 #include <numbers>
 
 namespace seactl::loop {
+namespace {
+
+/// The mode-detection issue's goal for K_h-hat 1 s after a switch: within 15 % of K_h.
+constexpr double kStiffnessGoal = 0.15;
+
+}  // namespace
 
 RunMetrics::RunMetrics(bool closed_loop, double sample_time)
     : closed_loop_(closed_loop), sample_time_(sample_time) {
@@ -67,6 +73,7 @@ void RunMetrics::on_cycle(const CycleRecord& r) noexcept {
         }
       }
       f_.final_ankle_stiffness = c.ankle_stiffness;
+      f_.final_ankle_stiffness_uncertainty = c.ankle_stiffness_uncertainty;
       f_.final_ankle_damping = c.ankle_damping;
       sum_tau_sq_ += c.patient_torque * c.patient_torque;
       f_.max_abs_patient_torque = std::max(f_.max_abs_patient_torque, std::abs(c.patient_torque));
@@ -131,7 +138,12 @@ void RunMetrics::detection(const RigControlOutput& c, const hal::GroundTruth& t)
     sum_stiffness_error_ += err;
     f_.stiffness_error_1s_max = std::max(f_.stiffness_error_1s_max, err);
     ++f_.stiffness_checks;
-    if (err <= 0.15) ++f_.stiffness_checks_within_15_percent;
+    const bool within = err <= kStiffnessGoal;
+    if (within) ++f_.stiffness_checks_within_15_percent;
+    if (c.impedance_confident) {
+      ++f_.stiffness_checks_confident;
+      if (!within) ++f_.stiffness_checks_confident_off;
+    }
     stiffness_check_pending_ = false;
   }
   if (t.patient_mode != static_cast<std::uint8_t>(OperationMode::kFixed)) {

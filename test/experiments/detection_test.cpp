@@ -14,6 +14,21 @@ config::RunConfig load(const std::string& file) {
   return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + file);
 }
 
+/// A K_h-hat that claims confidence is within the 15 % goal at every check, and the claim is
+/// not withheld wholesale: at least 80 % of the checks that are within the goal are confident.
+/// Measured (seeds 1-20): run_default 57 confident of 62 checks (60 within), run_paper 53 (61),
+/// the paper preset on the rig drive 47 (55), the second patient 31 (35); on seeds 21-60
+/// run_default 145 (157), the second patient 74 (85); none of them off. Before the uncertainty
+/// (the drifting push's share plus one standard error) every moving fit with 80 % of the torque
+/// explained was confident: 2 and 27 confident checks off on run_default and the second patient.
+void expect_honest_confidence(const DetectionReport& r, const char* what) {
+  EXPECT_EQ(r.stiffness_checks_confident_off, 0u) << what;
+  EXPECT_EQ(r.base.figures.stiffness_checks_confident_off, 0u) << what;
+  EXPECT_GE(static_cast<double>(r.stiffness_checks_confident),
+            0.8 * static_cast<double>(r.stiffness_checks_within_15_percent))
+      << what;
+}
+
 void expect_goals(const DetectionReport& r, const char* what) {
   ASSERT_TRUE(r.completed) << what;
   // The base file's own schedule (resistive 5 s, then passive): measured 99.73-99.89 %
@@ -45,6 +60,7 @@ void expect_goals(const DetectionReport& r, const char* what) {
   // The stiffness estimate 1 s after a switch, mean over 62 checks: measured 4.4 / 4.7 / 7.6 %; the
   // goal is 15 % (its worst single check is not within it: see the README).
   EXPECT_LE(r.stiffness_error_1s_mean, 0.15) << what;
+  expect_honest_confidence(r, what);
   // RR-DMJLS on the detected modes against the same runs given the true mode: the goal is
   // 10 % (of the force tracking RMS, not e_qc: the same F_d - F_s); measured -0.2 / +0.0 / +1.6 %
   // mean, +1.7 / +0.7 / +7.5 % worst (the rig drive runs Table 2's gains, the paper drive's).
@@ -88,6 +104,7 @@ TEST(Detection, DefaultRunMeetsTheGoalsOnFortyOtherSeeds) {
   EXPECT_LE(r.stiffness_error_1s_mean, 0.15);
   EXPECT_GE(r.stiffness_checks_within_15_percent + 1, r.stiffness_checks);
   EXPECT_LE(r.stiffness_error_1s_max, 0.16);
+  expect_honest_confidence(r, "run_default, seeds 21-60");
   EXPECT_EQ(r.tracking_pairs, 40u);
   EXPECT_LE(r.tracking_penalty_max, 0.10);
 }
@@ -98,8 +115,10 @@ TEST(Detection, PaperPresetMeetsTheGoals) {
 }
 
 TEST(Detection, RigDriveWithTheCanOpenDelayMeetsTheGoals) {
-  // Whatever force law and drive run: the detector works from the measurements.
-  config::RunConfig rc = load("/srpar/run_default.yaml");
+  // Whatever force law and drive run: the detector works from the measurements. The paper
+  // preset (Table 2's gains, designed for the paper's drive) on the rig's drive and CAN delay
+  // (run_default already runs both, with the rig's own design).
+  config::RunConfig rc = load("/srpar/run_paper.yaml");
   rc.sim.drive_model = config::SimDriveModel::kRig;
   rc.sim.command_delay = 1;
   expect_goals(experiment_detection(rc, DetectionSettings{}), "rig drive, delay 1");
@@ -125,6 +144,11 @@ TEST(Detection, TheSecondPatientNeedsNoRetuning) {
   EXPECT_EQ(r.forbidden, 0u);
   // tau_h-hat within 10 % of this patient's 2 N m push (measured 0.037 N m).
   EXPECT_LE(r.base.figures.patient_torque_rms_error, 0.2);
+  // K_h-hat 1 s after a switch is within 15 % at 35 of 62 checks (85 of 158 on seeds 21-60):
+  // the resistive ankle (350 N m/rad) moves at most 13 mrad/s while the push ramps at 0.9 N m/s,
+  // which reads as tau_h' / phi' = 20 % of K at the fastest (see AnkleImpedanceEstimator). The
+  // estimate says so: none of the confident checks is off.
+  expect_honest_confidence(r, "second patient");
   DetectionSettings other;
   other.first_seed = 21;
   other.seeds = 40;
@@ -134,6 +158,7 @@ TEST(Detection, TheSecondPatientNeedsNoRetuning) {
   EXPECT_GE(r2.agreement, 0.95);
   EXPECT_LE(r2.mean_delay, 0.15);
   EXPECT_EQ(r2.forbidden, 0u);
+  expect_honest_confidence(r2, "second patient, seeds 21-60");
 }
 
 TEST(Detection, ThePaperDetectorNeverLeavesItsInitialMode) {

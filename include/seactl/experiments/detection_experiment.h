@@ -55,6 +55,8 @@ struct DetectionReport {
   std::array<std::uint64_t, kNumOperationModes> detected_into{};
   double stiffness_error_1s_mean = 0.0, stiffness_error_1s_max = 0.0;
   std::uint64_t stiffness_checks = 0, stiffness_checks_within_15_percent = 0;
+  std::uint64_t stiffness_checks_confident = 0, stiffness_checks_confident_off = 0;
+  double stiffness_tolerance = 0.0;       ///< the run file's (the confidence's bound on the drift)
   double patient_torque_rms_error = 0.0;  ///< RMS over all non-fixed cycles of all runs [N m]
   double max_abs_true_patient_torque = 0.0;
   /// Force tracking (F_d - F_s RMS) with the detected mode over the same with the true mode,

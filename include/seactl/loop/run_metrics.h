@@ -33,7 +33,8 @@ struct RunFigures {
   // the patient's estimates (SRPAR closed loop; 0 where none)
   std::array<double, kNumOperationModes> mean_ankle_stiffness{};  ///< confident K_h-hat per mode
   std::array<double, kNumOperationModes> mean_ankle_damping{};    ///< confident C_h-hat per mode
-  double final_ankle_stiffness = 0.0;         ///< K_h-hat at the last controlled cycle [N m/rad]
+  double final_ankle_stiffness = 0.0;  ///< K_h-hat at the last controlled cycle [N m/rad]
+  double final_ankle_stiffness_uncertainty = 0.0;  ///< its uncertainty there [N m/rad]
   double final_ankle_damping = 0.0;           ///< C_h-hat at the last controlled cycle [N m s/rad]
   double impedance_confident_fraction = 0.0;  ///< share of controlled cycles confident
   /// Share of controlled cycles per excitation state: none, moving, locked.
@@ -68,6 +69,9 @@ struct RunFigures {
   std::uint64_t stiffness_checks = 0;  ///< switches that reached their 1 s check
   /// Of them, the checks with K_h-hat within 15 % of the patient's (the goal).
   std::uint64_t stiffness_checks_within_15_percent = 0;
+  /// Of them, the checks at which the estimate claimed confidence, and those of these off by
+  /// more than 15 % (a confident K_h-hat that is wrong: what a user must never be shown).
+  std::uint64_t stiffness_checks_confident = 0, stiffness_checks_confident_off = 0;
   /// tau_h-hat - tau_h, RMS over the controlled cycles outside the fixed mode (where the locked
   /// ankle's torque and the patient's own cannot be told apart) [N m].
   double patient_torque_rms_error = 0.0;
