@@ -167,13 +167,12 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
   // difference beyond the residual's noise (measured on 20 + 40 seeds, README).
   d.evidence_gate = 4.0;
   // The patient's fastest push per mode, from the patient file's voluntary torque (through the
-  // muscles' activation lag), and the share of K_h-hat that push may account for: 15 %, the
-  // stiffness goal of the mode-detection issue (README).
+  // muscles' activation lag); the share of K_h-hat it may account for is stiffness_tolerance's
+  // default unless the file sets it.
   for (OperationMode m : kAllOperationModes) {
     p.patient_torque_rate[mode_index(m)] =
         rig.patient.voluntary_torque[mode_index(m)].max_rate(rig.patient.activation_time_constant);
   }
-  p.stiffness_tolerance = 0.15;
   const double f_max = 0.2 / (2.0 * std::numbers::pi * ts);
   if (mode.has("estimator")) {
     const Node n = mode.at("estimator");

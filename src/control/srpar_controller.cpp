@@ -133,6 +133,25 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
   return out_;
 }
 
+double SrparController::stiffness_uncertainty(const AnkleImpedanceEstimate& a,
+                                              OperationMode mode) const noexcept {
+  // The drift's share of K_h-hat (see AnkleImpedanceEstimator's note on the drift). The bound on
+  // the push's rate is the larger of the detected mode's and that of the mode whose stiffness is
+  // nearest K_h-hat in ratio (above or below the two stiffnesses' geometric mean): a detector
+  // that still says passive must not vouch for a resistive-looking estimate with the limp
+  // ankle's zero push.
+  const std::size_t r = mode_index(OperationMode::kResistive);
+  const std::size_t p = mode_index(OperationMode::kPassive);
+  const double kr = params_.impedance_detector.stiffness[r];
+  const double kp = params_.impedance_detector.stiffness[p];
+  const bool above = a.stiffness > 0.0 && a.stiffness * a.stiffness >= kr * kp;
+  const bool nearer_resistive = above == (kr >= kp);
+  const double rate = std::max(params_.patient_torque_rate[mode_index(mode)],
+                               params_.patient_torque_rate[nearer_resistive ? r : p]);
+  // Plus one standard error (the sensor's share, large at a slow turning point).
+  return std::abs(a.drift_sensitivity) * rate + a.stiffness_standard_error;
+}
+
 OperationMode SrparController::select_mode(const SrparEstimate& e, double time) {
   if (impedance_estimator_) {
     const AnkleImpedanceEstimate& a = impedance_estimator_->update(e.spring_force, e.ankle_angle);
@@ -154,25 +173,10 @@ OperationMode SrparController::select_mode(const SrparEstimate& e, double time) 
     }
   }
   if (impedance_estimator_) {
-    // The drift's share of K_h-hat (see AnkleImpedanceEstimator's note on the drift): the
-    // estimate is confident only while the mode's fastest push could not have moved it, nor
-    // the sensor's noise, by more than the tolerance.
-    // The bound is the larger of the detected mode's and that of the mode whose stiffness is
-    // nearest K_h-hat (in ratio): a detector that still says passive must not vouch for a
-    // resistive-looking estimate with the limp ankle's zero push.
+    // The estimate is confident only while the mode's fastest push could not have moved it,
+    // nor the sensor's noise, by more than the tolerance.
     const AnkleImpedanceEstimate& a = impedance_estimator_->estimate();
-    // Nearest in ratio: K_h-hat above or below the two stiffnesses' geometric mean.
-    const std::size_t r = mode_index(OperationMode::kResistive);
-    const std::size_t p = mode_index(OperationMode::kPassive);
-    const double kr = params_.impedance_detector.stiffness[r];
-    const double kp = params_.impedance_detector.stiffness[p];
-    const bool above = a.stiffness > 0.0 && a.stiffness * a.stiffness >= kr * kp;
-    const bool nearer_resistive = above == (kr >= kp);
-    const double rate = std::max(params_.patient_torque_rate[mode_index(mode)],
-                                 params_.patient_torque_rate[nearer_resistive ? r : p]);
-    // Plus one standard error (the sensor's share, large at a slow turning point).
-    out_.ankle_stiffness_uncertainty =
-        std::abs(a.drift_sensitivity) * rate + a.stiffness_standard_error;
+    out_.ankle_stiffness_uncertainty = stiffness_uncertainty(a, mode);
     if (a.excitation == AnkleExcitation::kMoving &&
         !(out_.ankle_stiffness_uncertainty <= params_.stiffness_tolerance * a.stiffness)) {
       out_.impedance_confident = false;

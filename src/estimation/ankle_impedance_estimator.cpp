@@ -138,7 +138,7 @@ void AnkleImpedanceEstimator::reset() {
   dv_.setZero();
   dy_ = 0.0;
   s_vt_.setZero();
-  lag_ = 0.0;
+  time_from_mean_ = 0.0;
   drift_.setZero();
   v_.setZero();
   y_ = 0.0;
@@ -186,11 +186,12 @@ const AnkleImpedanceEstimate& AnkleImpedanceEstimator::update(double spring_forc
   s_vv_(1, 2) = s_vv_(2, 1);
   s_vy_ = h * (s_vy_ + g * dv * dy);
   s_yy_ = h * (s_yy_ + g * dy * dy);
-  // The sample time t as one more (centred) variable: lag = t - mean t before this sample, so
+  // The sample time t as one more (centred) variable: time_from_mean = t - mean t before this
+  // sample, so
   // that s_vt is the covariance of v with t over the memory (what a ramp d t in y would add to
   // s_vy, times d). After the update the mean moves by g lag; the next sample is T_s later.
-  s_vt_ = h * (s_vt_ + g * lag_ * dv);
-  lag_ = h * lag_ + p_.sample_time;
+  s_vt_ = h * (s_vt_ + g * time_from_mean_ * dv);
+  time_from_mean_ = h * time_from_mean_ + p_.sample_time;
 
   e_.angle_spread = std::sqrt(std::max(s_vv_(0, 0), 0.0));
   e_.torque_spread = std::sqrt(std::max(s_yy_, 0.0));

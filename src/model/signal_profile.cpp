@@ -55,6 +55,11 @@ double SignalProfile::derivative_at(double t) const {
 
 double SignalProfile::max_rate(double lag) const {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  // A step of height h through the lag rises at h / lag at most (unbounded without a lag).
+  const auto step_rate = [lag](double h) {
+    if (h == 0.0) return 0.0;
+    return lag > 0.0 ? h / lag : std::numeric_limits<double>::infinity();
+  };
   switch (type) {
     case Type::kZero:
     case Type::kConstant:
@@ -65,9 +70,7 @@ double SignalProfile::max_rate(double lag) const {
       // The sweep's end (if it ends) drops the sine's value to the offset: a step of at most
       // the amplitude.
       return std::max(amplitude * kTwoPi * std::max(f_start, f_end),
-                      end_after_sweep
-                          ? (lag > 0.0 ? amplitude / lag : std::numeric_limits<double>::infinity())
-                          : 0.0);
+                      end_after_sweep ? step_rate(amplitude) : 0.0);
     case Type::kSteps: {
       // value_at is 0 before the first step.
       double h = 0.0, v = 0.0;
@@ -75,8 +78,7 @@ double SignalProfile::max_rate(double lag) const {
         h = std::max(h, std::abs(step_values[i] - v));
         v = step_values[i];
       }
-      if (h == 0.0) return 0.0;
-      return lag > 0.0 ? h / lag : std::numeric_limits<double>::infinity();
+      return step_rate(h);
     }
   }
   return 0.0;

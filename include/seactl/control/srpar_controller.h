@@ -62,7 +62,8 @@ struct SrparControllerParams {
   /// standard error added, the published uncertainty.
   std::array<double, kNumOperationModes> patient_torque_rate{};
   /// K_h-hat of a moving ankle is confident only while that uncertainty is at most this share of
-  /// it (and the fit explains min_fit of the torque).
+  /// it (and the fit explains min_fit of the torque): 15 %, the stiffness goal of the
+  /// mode-detection issue (README).
   double stiffness_tolerance = 0.15;
   ReferenceType reference = ReferenceType::kForce;
   SignalProfile force_reference;  ///< kForce: F_d(t) [N]
@@ -120,6 +121,9 @@ class SrparController final : public RigController {
 
   /// The patient's estimates and the Markov mode of this cycle.
   OperationMode select_mode(const SrparEstimate& e, double time);
+  /// How far the patient's drifting push and the sensor's noise can have moved K_h-hat, with
+  /// `mode` the mode the controller runs [N m/rad].
+  double stiffness_uncertainty(const AnkleImpedanceEstimate& a, OperationMode mode) const noexcept;
 };
 
 }  // namespace seactl

@@ -188,7 +188,7 @@ class AnkleImpedanceEstimator {
   Eigen::Vector3d dv_ = Eigen::Vector3d::Zero();
   double dy_ = 0.0;
   Eigen::Vector3d s_vt_ = Eigen::Vector3d::Zero();  ///< covariance of v with the sample time
-  double lag_ = 0.0;  ///< this sample's time less the memory's mean time [s]
+  double time_from_mean_ = 0.0;  ///< this sample's time less the memory's mean time [s]
   Eigen::Vector3d drift_ = Eigen::Vector3d::Zero();  ///< d theta / d(tau_h'), all three
   Eigen::Vector3d v_ = Eigen::Vector3d::Zero();
   double y_ = 0.0;

@@ -34,13 +34,14 @@ struct CycleSample {
   std::int32_t wake_latency_ns = 0;    ///< this cycle's wake-up latency
   std::int32_t compute_ns = 0;         ///< this cycle's compute time
   // The patient as the SRPAR controller estimates it (0 on the rotary joint).
-  double ankle_stiffness = 0.0;              ///< K_h-hat [N m/rad]
-  double ankle_damping = 0.0;                ///< C_h-hat [N m s/rad]
-  double ankle_stiffness_bound = 0.0;        ///< sigma_tau / sigma_phi [N m/rad]
-  double ankle_stiffness_uncertainty = 0.0;  ///< the drifting push's share bound [N m/rad]
-  double impedance_fit = 0.0;                ///< share of the torque variance the fit explains
-  double patient_torque = 0.0;               ///< tau_h-hat of the disturbance observer [N m]
-  std::uint8_t ankle_excitation = 0;         ///< 0 none, 1 moving, 2 locked
+  double ankle_stiffness = 0.0;        ///< K_h-hat [N m/rad]
+  double ankle_damping = 0.0;          ///< C_h-hat [N m s/rad]
+  double ankle_stiffness_bound = 0.0;  ///< sigma_tau / sigma_phi [N m/rad]
+  /// how far the patient's drifting push and the sensor's noise can have moved K_h-hat [N m/rad]
+  double ankle_stiffness_uncertainty = 0.0;
+  double impedance_fit = 0.0;         ///< share of the torque variance the fit explains
+  double patient_torque = 0.0;        ///< tau_h-hat of the disturbance observer [N m]
+  std::uint8_t ankle_excitation = 0;  ///< 0 none, 1 moving, 2 locked
   std::uint8_t impedance_confident = 0;
 };
 
