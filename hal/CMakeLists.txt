@@ -37,6 +37,8 @@ add_library(seactl_hal_canopen
   canopen/src/sdo_client.cpp
   canopen/src/pdo.cpp
   canopen/src/cia402.cpp
+  canopen/src/device_description.cpp
+  canopen/src/sdo_plan.cpp
 )
 target_include_directories(seactl_hal_canopen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/canopen/include)
 target_link_libraries(seactl_hal_canopen PUBLIC seactl_hal_can PRIVATE seactl_warnings)
@@ -44,6 +46,6 @@ target_link_libraries(seactl_hal_canopen PUBLIC seactl_hal_can PRIVATE seactl_wa
 # The EPOS backend (CiA 402 over the CANopen master) and the virtual EPOS4 (over the sim plant).
 add_library(seactl_hal_epos epos/src/epos_objects.cpp epos/src/epos_backend.cpp epos/src/epos_homing.cpp
   epos/src/virtual_epos.cpp epos/src/virtual_epos_homing.cpp epos/src/epos_torque_axis.cpp
-  epos/src/virtual_rotary_drive.cpp)
+  epos/src/virtual_rotary_drive.cpp epos/src/epos_device_tables.cpp epos/src/epos_startup.cpp)
 target_include_directories(seactl_hal_epos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/epos/include)
 target_link_libraries(seactl_hal_epos PUBLIC seactl_hal_canopen seactl_hal_sim PRIVATE seactl_warnings)

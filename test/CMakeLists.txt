@@ -163,8 +163,10 @@ add_test(NAME can.socketcan_in_vcan_vm
           $<TARGET_FILE:seactl_socketcan_tests>)
 set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
+  canopen/device_description_test.cpp
   LIBS seactl_hal_canopen)
 seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp epos/epos_homing_test.cpp
+  epos/epos_device_description_test.cpp
   epos/epos_restart_test.cpp
   LIBS seactl_backends)
 # The rotary joint's EPOS4 in CST (mode 10): in-process and as processes.

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 
 #include "commands.h"
 #include "json_writer.h"
@@ -22,14 +23,27 @@ int run_or_check(const Args& args) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
   if (args.words[0] == "check-config") {
+    // The backend's own offline check: for an EPOS, every object the master will send against
+    // the drive's device description, before anything is sent.
+    std::string checked;
+    const std::string refused = hal::check_backend(rc, &checked);
+    if (!refused.empty()) {
+      const std::string file =
+          rc.epos.device_description.empty() ? args.config : rc.epos.device_description;
+      return report_config_error(std::runtime_error(args.config + ": epos: " + refused), file,
+                                 "epos", args.json);
+    }
     if (args.json) {
       JsonWriter j;
-      j.begin().key("ok").value(true).key("config").value(args.config).end();
+      j.begin().key("ok").value(true).key("config").value(args.config);
+      if (!checked.empty()) j.key("checked").value(checked);
+      j.end();
       std::printf("%s\n", j.str().c_str());
     } else {
       std::printf("%s: ok (%s rig, %s backend, %.0f Hz)\n", args.config.c_str(),
                   std::string(to_string(rc.rig)).c_str(),
                   std::string(to_string(rc.backend)).c_str(), rc.loop.rate_hz);
+      if (!checked.empty()) std::printf("  checked: %s\n", checked.c_str());
     }
     return kExitOk;
   }
@@ -56,6 +70,11 @@ int run_or_check(const Args& args) {
                      ? " (required by loop.realtime.required: not running)"
                      : ", running anyway",
                  summary.realtime_problems.c_str());
+  }
+  // A run that did not complete says why on stderr too, whole: the summary on stdout may be
+  // going to a file or a pipe nobody reads.
+  if (!summary.ok() && !summary.stop_reason.empty()) {
+    std::fprintf(stderr, "seactl: %s\n", summary.stop_reason.c_str());
   }
   if (args.json) {
     JsonWriter j;

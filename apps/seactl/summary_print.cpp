@@ -52,10 +52,11 @@ std::string summary_text(const run::RunSummary& s) {
   const bool srpar = s.rig == config::RigKind::kSrpar;
   const bool closed = s.controller != ControllerType::kOpenLoop;
   const loop::RunFigures& f = s.figures;
+  // Whole values, however long (a start-up failure names the object, the file and the abort).
   const auto row = [&](const char* label, const std::string& value) {
-    char line[200];
-    std::snprintf(line, sizeof line, "  %-36s %s\n", label, value.c_str());
-    os << line;
+    char pad[64];
+    std::snprintf(pad, sizeof pad, "  %-36s ", label);
+    os << pad << value << "\n";
   };
   os << "seactl run: " << to_string(s.rig) << " on the " << to_string(s.backend) << " backend, "
      << to_string(s.controller) << " controller\n";

@@ -37,7 +37,7 @@ epos:
   node_id: 1                   # the drive's CANopen node-ID (EPOS DIP switches / Studio)
   master_node_id: 127          # this controller's heartbeat producer ID
   device: epos4                # epos4: CSV (mode 9), 0x3160:01; epos2: PVM (mode 3), 0x207C:01
-  velocity_notation: -3        # EPOS4 0x60A9: 0x60FF/0x606C in 10^-3 rpm
+  velocity_notation: -1        # EPOS4 0x60A9: 0x60FF/0x606C in 10^-1 rpm (inside maxon's ranges)
   sdo_timeout_ms: 50
   sdo_retries: 2
   boot_timeout_ms: 2000        # wait for the boot-up message after NMT reset communication

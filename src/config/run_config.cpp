@@ -253,11 +253,26 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
 }
 
 EposOptions parse_epos(const Node& n) {
-  n.expect_keys({"bus", "node_id", "master_node_id", "device", "velocity_notation",
-                 "sdo_timeout_ms", "sdo_retries", "boot_timeout_ms", "boot_attempts",
-                 "heartbeat_producer_ms", "drive_heartbeat_consumer_ms", "drive_heartbeat_ms",
-                 "heartbeat_timeout_ms", "sync_window_us", "lockstep_window_ms", "homing",
-                 "home_check", "restart_after_power_cycle"});
+  n.expect_keys({"bus",
+                 "node_id",
+                 "master_node_id",
+                 "device",
+                 "device_description",
+                 "velocity_notation",
+                 "quick_stop_deceleration",
+                 "sdo_timeout_ms",
+                 "sdo_retries",
+                 "boot_timeout_ms",
+                 "boot_attempts",
+                 "heartbeat_producer_ms",
+                 "drive_heartbeat_consumer_ms",
+                 "drive_heartbeat_ms",
+                 "heartbeat_timeout_ms",
+                 "sync_window_us",
+                 "lockstep_window_ms",
+                 "homing",
+                 "home_check",
+                 "restart_after_power_cycle"});
   EposOptions e;
   e.bus = n.string("bus");
   const bool unix_bus = e.bus.starts_with("unix:") && e.bus.size() > 5 && e.bus.size() < 5 + 108;
@@ -278,8 +293,18 @@ EposOptions parse_epos(const Node& n) {
     e.device = n.choice<EposDevice>("device",
                                     {{"epos4", EposDevice::kEpos4}, {"epos2", EposDevice::kEpos2}});
   }
+  if (n.has("device_description")) {
+    const std::filesystem::path p = n.path("device_description");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) {
+      n.at("device_description")
+          .fail_expected("an EDS or DCF file (the drive's device description, CiA 306); '" +
+                         p.string() + "' is not a regular file");
+    }
+    e.device_description = p.string();
+  }
   e.velocity_notation =
-      optional_int("velocity_notation", e.device == EposDevice::kEpos4 ? -3 : 0, -3, 0);
+      optional_int("velocity_notation", e.device == EposDevice::kEpos4 ? -1 : 0, -3, 0);
   if (e.device == EposDevice::kEpos2 && e.velocity_notation != 0) {
     n.at("velocity_notation").fail_expected("0 for an EPOS2 (its velocity unit is rpm)");
   }
@@ -303,6 +328,11 @@ EposOptions parse_epos(const Node& n) {
         .fail_expected("heartbeat_timeout_ms above drive_heartbeat_ms");
   }
   e.sync_window_us = optional_int("sync_window_us", 800, 50, 1000);
+  if (n.has("quick_stop_deceleration")) {
+    // From a motor's crawl (10 rad/s^2: 5,000 rpm in 52 s) to what no motor does (1e6).
+    e.quick_stop_deceleration =
+        n.number("quick_stop_deceleration", Range::closed(10.0, 1e6, "rad/s^2"));
+  }
   e.lockstep_window_ms = optional_int("lockstep_window_ms", 200, 1, 10000);
   parse_epos_homing(n, e);
   return e;

@@ -262,6 +262,7 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
     if (hooks.on_loop_enter) hooks.on_loop_enter();
     result = executor.run(cycles - std::min(base, cycles) + stop_cycles + 1, body);
     if (hooks.on_loop_exit) hooks.on_loop_exit();
+    hw.loop_exited();
     shared.done = true;
   };
   telemetry.start();
@@ -272,9 +273,12 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
     shared.done = false;
     if (realtime) {
       std::thread loop_thread(run_loop);
-      while (!shared.done.load()) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        if (hooks.on_live_status) {
+      // Awake every 10 ms for the end of the loop thread (the drive is disarmed there, in the
+      // loop thread: this wait only bounds when deactivation starts), every 200 ms for the
+      // live status line.
+      for (int tick = 1; !shared.done.load(); ++tick) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (hooks.on_live_status && tick % 20 == 0) {
           LiveStatus l;
           l.time = static_cast<double>(shared.cycle.load()) * rc.sample_time();
           l.force_reference = shared.force_reference.load();

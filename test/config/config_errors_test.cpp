@@ -220,7 +220,7 @@ const Mistake kMistakes[] = {
     {"backend epos on the rotary joint without its section", kRotaryRun, "backend: sim",
      "backend: epos", kRotaryRun, kRotaryRun, "epos", "missing"},
     {"the rotary joint's CST on an EPOS2", "fourbythree/run_epos_virtual.yaml",
-     "device: epos4                # CST (mode 10) is an EPOS4 mode\n  velocity_notation: -3",
+     "device: epos4                # CST (mode 10) is an EPOS4 mode\n  velocity_notation: -1",
      "device: epos2\n  velocity_notation: 0", "fourbythree/run_epos_virtual.yaml",
      "fourbythree/run_epos_virtual.yaml", "epos.device", "epos4 for the rotary joint"},
     {"homing on the rotary joint's torque drive", "fourbythree/run_epos_virtual.yaml",

@@ -106,6 +106,11 @@ TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
   const hal::epos::VirtualEposReport vr = rig.drive().report();
   EXPECT_EQ(vr.missed_rpdos, 0u);
   EXPECT_GE(vr.rpdos, epos.summary.cycles);
+  // A normal stop: the master disarmed the drive's heartbeat consumer before its heartbeat
+  // stopped, so the drive saw no dead master: no EMCY, and it ends switch on disabled.
+  EXPECT_FALSE(vr.heartbeat_lost);
+  EXPECT_EQ(vr.emcy_sent, 0u);
+  EXPECT_EQ(rig.drive().state(), hal::canopen::cia402::State::kSwitchOnDisabled);
 }
 
 TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
@@ -113,7 +118,9 @@ TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
   // 0x207C, and PVM's profile ramp written at configure. The same 10 s as above against the sim.
   const run::RunSummary sim = simulated_with_one_sample_of_delay();
   ASSERT_EQ(sim.outcome, run::RunOutcome::kCompleted) << sim.stop_reason;
-  VirtualRig rig(base_config(10.0));
+  config::RunConfig epos2 = base_config(10.0);
+  epos2.epos.device = config::EposDevice::kEpos2;  // the virtual drive has an EPOS2's dictionary
+  VirtualRig rig(epos2);
   config::RunConfig rc = epos_config(base_config(10.0), rig.spec());
   rc.epos.device = config::EposDevice::kEpos2;
   rc.epos.velocity_notation = 0;  // rpm

@@ -71,8 +71,9 @@ TEST(EposHoming, PlanConvertsTheAnkleUnitsAndTheStopToTheDrive) {
   EXPECT_EQ(plan.method, -4);
   EXPECT_DOUBLE_EQ(plan.stop_angle, -0.35);  // the URDF's lower limit
   EXPECT_EQ(plan.home_offset, 16800);        // 0.35 rad back to neutral
-  // 0.05 rad/s of ankle = 7.54 rad/s of motor = 72.0 rpm = 72,000 units of 10^-3 rpm.
-  EXPECT_NEAR(static_cast<double>(plan.search_speed), 72000.0, 10.0);
+  // 0.05 rad/s of ankle = 7.54 rad/s of motor = 72.0 rpm = 720 units of 10^-1 rpm (the default
+  // notation; maxon's range for 0x6099:01 is 1..50,000).
+  EXPECT_NEAR(static_cast<double>(plan.search_speed), 720.0, 1.0);
   EXPECT_EQ(plan.current_threshold, 1200u);
   // (0.0302 * 1.2 - 0.00287 * 7.54) * 5026.5 / 320000 / 0.03 = 7.7 mrad.
   EXPECT_NEAR(plan.expected_error, 7.7e-3, 0.1e-3);

@@ -14,6 +14,7 @@
 #include "seactl/config/run_config.h"
 #include "seactl/hal/can/can_bus.h"
 #include "seactl/hal/can/can_hub.h"
+#include "seactl/hal/epos/epos_device_tables.h"
 #include "seactl/hal/epos/virtual_epos.h"
 
 namespace seactl::test {
@@ -35,6 +36,9 @@ class VirtualRig {
     hal::epos::VirtualEposOptions o;
     o.node_id = 1;
     o.faults = std::move(faults);
+    // The drive the run file names (epos.device, epos.device_description): an EPOS2 run meets
+    // an EPOS2's dictionary.
+    o.description = hal::epos::drive_description(rc.epos);
     // The run file's rig: the SRPAR's velocity drive, or the rotary joint's CST personality.
     drive_ = rc.srpar ? std::make_unique<hal::epos::VirtualEpos>(*rc.srpar, rc.sim, *bus_, o)
                       : std::make_unique<hal::epos::VirtualEpos>(*rc.rotary, rc.sim, *bus_, o);

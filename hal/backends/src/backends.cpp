@@ -26,6 +26,25 @@ std::unique_ptr<HardwareBackend> make_backend(const config::RunConfig& rc) {
   throw std::logic_error("make_backend: a backend kind without a backend");
 }
 
+std::string check_backend(const config::RunConfig& rc, std::string* what) {
+  if (rc.backend != config::BackendKind::kEpos) return {};
+  std::unique_ptr<HardwareBackend> hw;
+  try {
+    hw = make_backend(rc);
+  } catch (const std::exception& e) {
+    return std::string("epos.device_description: ") + e.what();
+  }
+  const auto& epos = static_cast<const epos::EposBackend&>(*hw);
+  if (what) {
+    *what = "the EPOS start-up plan against " + epos.description().title();
+  }
+  try {
+    return epos.check_startup_plan();
+  } catch (const std::exception& e) {
+    return e.what();  // plan_homing names the key it refuses
+  }
+}
+
 run::RunSummary run_rig(const config::RunConfig& rc, const run::RunHooks& hooks) {
   const std::unique_ptr<HardwareBackend> hw = make_backend(rc);
   return run::run_session(rc, *hw, hooks);

@@ -1,5 +1,6 @@
 #include "seactl/hal/canopen/pdo.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "seactl/hal/canopen/sdo_client.h"
@@ -12,26 +13,43 @@ std::size_t PdoConfig::bytes() const {
   return (bits + 7) / 8;
 }
 
-void write_pdo(SdoClient& sdo, const PdoConfig& pdo) {
+std::vector<SdoWrite> pdo_writes(const PdoConfig& pdo) {
   if (pdo.bytes() > 8 || pdo.number < 1 || pdo.number > 4) {
     throw std::invalid_argument("PDO " + std::to_string(pdo.number) + ": mapping of " +
                                 std::to_string(pdo.bytes()) + " bytes (at most 8, number 1..4)");
   }
   const std::uint16_t comm = pdo.communication_index();
   const std::uint16_t map = pdo.mapping_index();
-  sdo.download_u32(comm, 1, pdo.cob_id | 0x80000000u);
-  sdo.download_u8(map, 0, 0);
+  const std::string name = std::string(pdo.transmit ? "TPDO" : "RPDO") + std::to_string(pdo.number);
+  std::vector<SdoWrite> w;
+  w.push_back({comm, 1, 4, pdo.cob_id | 0x80000000u, name + " invalid while it is mapped"});
+  w.push_back({map, 0, 1, 0, name + " mapping cleared"});
   for (std::size_t i = 0; i < pdo.entries.size(); ++i) {
-    sdo.download_u32(map, static_cast<std::uint8_t>(i + 1), pdo.entries[i].mapping_word());
+    const PdoEntry& e = pdo.entries[i];
+    w.push_back({map, static_cast<std::uint8_t>(i + 1), 4, e.mapping_word(),
+                 name + " entry " + std::to_string(i + 1) + ": " +
+                     object_name(e.index, e.subindex) + ", " + std::to_string(e.bits) + " bits"});
   }
-  sdo.download_u8(map, 0, static_cast<std::uint8_t>(pdo.entries.size()));
-  sdo.download_u8(comm, 2, pdo.transmission_type);
-  sdo.download_u32(comm, 1, pdo.cob_id);
+  w.push_back({map, 0, 1, static_cast<std::uint32_t>(pdo.entries.size()), name + " entry count"});
+  w.push_back({comm, 2, 1, pdo.transmission_type,
+               name + " transmission type " + std::to_string(pdo.transmission_type) +
+                   (pdo.transmission_type == 1 ? " (every SYNC)" : "")});
+  if (pdo.transmit) {
+    w.push_back({comm, 3, 2, pdo.inhibit_time,
+                 name + " inhibit time " + std::to_string(pdo.inhibit_time) + " x 100 us"});
+  }
+  w.push_back({comm, 1, 4, pdo.cob_id, name + " valid, COB-ID 0x" + [&] {
+                 char b[8];
+                 std::snprintf(b, sizeof(b), "%03X", static_cast<unsigned>(pdo.cob_id));
+                 return std::string(b);
+               }()});
+  return w;
 }
 
-void disable_pdo(SdoClient& sdo, bool transmit, int number, canid_t default_cob_id) {
+SdoWrite disable_pdo_write(bool transmit, int number, canid_t default_cob_id) {
   const auto comm = static_cast<std::uint16_t>((transmit ? 0x1800 : 0x1400) + number - 1);
-  sdo.download_u32(comm, 1, default_cob_id | 0x80000000u);
+  return {comm, 1, 4, default_cob_id | 0x80000000u,
+          std::string(transmit ? "TPDO" : "RPDO") + std::to_string(number) + " unused: invalid"};
 }
 
 int frame_bits(std::size_t bytes, bool worst_case_stuffing) {

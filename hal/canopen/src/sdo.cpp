@@ -251,8 +251,42 @@ std::size_t ObjectDictionary::force_abort(std::uint16_t index, std::uint32_t cod
   return n;
 }
 
+std::pair<std::size_t, std::size_t> ObjectDictionary::conform_to(
+    std::shared_ptr<const DeviceDescription> d) {
+  std::size_t removed = 0, added = 0;
+  for (auto it = entries_.begin(); it != entries_.end();) {
+    if (!d->find(static_cast<std::uint16_t>(it->first >> 8),
+                 static_cast<std::uint8_t>(it->first & 0xFF))) {
+      it = entries_.erase(it);
+      ++removed;
+    } else {
+      ++it;
+    }
+  }
+  for (const auto& [k, o] : d->objects) {
+    Entry* e = find(o.index, o.sub);
+    if (!e) {
+      const std::size_t size = size_of(o.type);
+      if (size == 0) {
+        e = &add_string(o.index, o.sub, "");
+      } else {
+        e = &add(o.index, o.sub, size, o.access,
+                 static_cast<std::uint64_t>(o.default_value.value_or(0)), o.pdo_mappable);
+      }
+      ++added;
+    }
+    e->access = o.access;
+    e->mappable = o.pdo_mappable;
+  }
+  description_ = std::move(d);
+  return {removed, added};
+}
+
 std::uint32_t ObjectDictionary::write(std::uint16_t index, std::uint8_t sub,
                                       std::span<const std::uint8_t> v) {
+  if (description_) {
+    if (const std::uint32_t code = check_download(*description_, index, sub, v)) return code;
+  }
   Entry* e = find(index, sub);
   if (!e) return has_index(index) ? sdo_abort::kNoSubindex : sdo_abort::kNoObject;
   if (e->forced_abort != 0) return e->forced_abort;
@@ -273,6 +307,9 @@ std::uint32_t ObjectDictionary::write(std::uint16_t index, std::uint8_t sub,
 
 std::uint32_t ObjectDictionary::read(std::uint16_t index, std::uint8_t sub,
                                      std::vector<std::uint8_t>& out) const {
+  if (description_) {
+    if (const std::uint32_t code = check_upload(*description_, index, sub)) return code;
+  }
   const Entry* e = find(index, sub);
   if (!e) return has_index(index) ? sdo_abort::kNoSubindex : sdo_abort::kNoObject;
   if (e->forced_abort != 0) return e->forced_abort;

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "seactl/hal/canopen/frames.h"
+#include "seactl/hal/canopen/sdo_plan.h"
+#include "seactl/hal/epos/epos_device_tables.h"
 #include "seactl/hal/epos/epos_objects.h"
 
 namespace seactl::hal::epos {
@@ -52,6 +54,28 @@ EposBackend::EposBackend(const config::SrparRig& rig, const config::EposOptions&
                                rig.platform.spring_potentiometer.taper_base)),
       components_{&drive_, &encoder_, &*pot_} {
   init_cycle_counts(rig.platform.sample_time);
+  init_startup(options.quick_stop_deceleration.value_or(rig.platform.drive.quick_stop_deceleration),
+               rig.platform.drive.max_speed, velocity_scale_);
+}
+
+void EposBackend::init_startup(double quick_stop_deceleration, double max_command,
+                               double command_per_unit) {
+  // The description every object the master touches is checked against: the drive's own
+  // (epos.device_description) or the built-in table of its kind. Parsed once, here, so that a
+  // file that cannot be read fails the construction (check-config, the run) with its name.
+  description_ = drive_description(o_);
+  startup_.torque_axis = axis_ == EposAxis::kTorque;
+  startup_.quick_stop_deceleration = quick_stop_deceleration;
+  startup_.profile_acceleration = profile_acceleration_;
+  startup_.max_command = max_command;
+  startup_.command_per_unit = command_per_unit;
+  startup_.pdos = pdos_;
+}
+
+std::string EposBackend::check_startup_plan() const {
+  std::optional<HomingPlan> plan;
+  if (axis_ == EposAxis::kVelocity) plan = plan_homing(platform_, ankle_, o_, o_.homing.method);
+  return check_startup(*description_, o_, startup_, plan ? &*plan : nullptr);
 }
 
 void EposBackend::init_cycle_counts(double ts) {
@@ -145,74 +169,137 @@ void EposBackend::open_and_boot() {
                     hex(product, 8) + ", name '" + name + "'";
 }
 
+State EposBackend::read_drive_state() {
+  statusword_ = static_cast<std::uint16_t>(sdo_->upload_u32(od::kStatusword, 0));
+  return drive_state();
+}
+
+void EposBackend::wait_standstill(const char* why) {
+  // The quick stop ramps at 0x6085 from at most the command limit: bounded by that time, and
+  // by a second beyond it for the drive's own loops.
+  const double limit = startup_.max_command;  // rad/s of the motor (velocity axis)
+  const double ramp = startup_.torque_axis || startup_.quick_stop_deceleration <= 0.0
+                          ? 1.0
+                          : limit / startup_.quick_stop_deceleration;
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::duration<double>(ramp + 1.0);
+  const double standstill = 2.0 * velocity_scale_ + 0.01;  // [rad/s]: a count or two of 0x606C
+  double v = 0.0;
+  for (;;) {
+    v = static_cast<std::int32_t>(sdo_->upload_u32(od::kVelocityActual, 0)) * velocity_scale_;
+    if (std::abs(v) <= standstill) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      throw std::runtime_error("node " + std::to_string(o_.node_id) + ": " + why +
+                               ": the motor still turns at " + std::to_string(v) +
+                               " rad/s after the quick stop's ramp; not starting");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  char b[96];
+  std::snprintf(b, sizeof(b), "at rest (|velocity actual| %.3f rad/s) after %.0f ms", std::abs(v),
+                ms);
+  startup_steps_.push_back(std::string("  ") + why + ": " + b);
+}
+
+void EposBackend::bring_to_switch_on_disabled() {
+  const std::string node = "node " + std::to_string(o_.node_id);
+  const auto name = [](State st) { return std::string(canopen::cia402::to_string(st)); };
+  const auto command = [&](std::uint16_t word, const char* what) {
+    sdo_->download_u16(od::kControlword, 0, word);
+    // The drive changes state within a cycle or two; 20 ms is ample for any of these.
+    State st = read_drive_state();
+    for (int i = 0;
+         i < 20 && (st == State::kFaultReactionActive || st == State::kNotReadyToSwitchOn); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      st = read_drive_state();
+    }
+    startup_steps_.push_back("  " + std::string(what) + " (controlword " + hex(word, 4) +
+                             "): " + name(st) + " (statusword " + hex(statusword_, 4) + ")");
+    return st;
+  };
+  State st = read_drive_state();
+  startup_steps_.push_back("  found: statusword " + hex(statusword_, 4) + ", " + name(st));
+  // Not ready to switch on and fault reaction active end by themselves (CiA 402 T1, T14).
+  for (int i = 0;
+       i < 200 && (st == State::kNotReadyToSwitchOn || st == State::kFaultReactionActive); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    st = read_drive_state();
+  }
+  switch (st) {
+    case State::kOperationEnabled:
+      // Left enabled by a master that died with its consumer unarmed: the motor may be turning
+      // at the last target. Quick stop (T11) to rest, then off (T12).
+      st = command(cw::kQuickStop, "quick stop: the drive was left operation enabled");
+      if (st == State::kQuickStopActive) wait_standstill("quick stop");
+      st = command(cw::kDisableVoltage, "disable voltage");
+      break;
+    case State::kQuickStopActive:
+      // Its own quick stop (our heartbeat lost, its quick-stop input): only disable voltage
+      // leaves it (T12), once the ramp has ended.
+      wait_standstill("quick stop active");
+      st = command(cw::kDisableVoltage, "disable voltage");
+      break;
+    case State::kFault: {
+      // Fault reset on the rising edge of bit 7 (T15).
+      command(0x0000, "fault: bit 7 low");
+      st = command(cw::kFaultReset, "fault reset");
+      if (st == State::kFault) {
+        const auto [ei, es] = error_code_object(o_.device);
+        const auto code = static_cast<std::uint16_t>(sdo_->upload_u32(ei, es));
+        throw std::runtime_error(node + ": fault " + hex(code, 4) + " (" +
+                                 std::string(canopen::emcy_name(code)) +
+                                 ") does not clear on fault reset");
+      }
+      break;
+    }
+    case State::kSwitchedOn:
+    case State::kReadyToSwitchOn:
+      st = command(cw::kDisableVoltage, "disable voltage");
+      break;
+    default:
+      break;
+  }
+  if (st != State::kSwitchOnDisabled) {
+    throw std::runtime_error(node +
+                             ": start-up could not bring the drive to 'switch on disabled' " +
+                             "(statusword " + hex(statusword_, 4) + ", " + name(st) + ")");
+  }
+}
+
 void EposBackend::configure_node() {
   canopen::SdoClient& s = *sdo_;
-  const bool epos4 = o_.device == config::EposDevice::kEpos4;
-  // Heartbeats: the drive's own, and its consumer of ours with quick stop on loss (0x6007 = 3):
-  // the motor stops if the controller dies.
-  s.download_u16(od::kProducerHeartbeat, 0, static_cast<std::uint16_t>(o_.drive_heartbeat_ms));
-  s.download_u32(od::kConsumerHeartbeat, 1,
-                 (static_cast<std::uint32_t>(o_.master_node_id) << 16) |
-                     static_cast<std::uint32_t>(o_.drive_heartbeat_consumer_ms));
-  s.download_u16(od::kAbortConnectionOption, 0, 3);
-  s.download_u16(od::kQuickStopOption, 0, 6);  // stay in quick stop active at standstill
-  if (epos4) {
-    s.download_u32(od::kVelocityUnit, 0, velocity_unit_object(o_.velocity_notation));
-    s.download_u8(od::kInterpolationPeriod, 1, 1);     // 1 x 10^-3 s
-    s.download_u8(od::kInterpolationPeriod, 2, 0xFD);  // -3
-    s.download_u32(od::kCommunicationCyclePeriod, 0, 1000);
-    s.download_u32(od::kSyncWindow, 0, static_cast<std::uint32_t>(o_.sync_window_us));
-  }
-  const std::int8_t mode = axis_ == EposAxis::kTorque ? kModeCyclicSynchronousTorque
-                           : epos4                    ? kModeCyclicSynchronousVelocity
-                                                      : kModeProfileVelocity;
+  // Nothing is written before the drive is off: a drive left enabled by a crashed master keeps
+  // its last target while we change its mode and PDOs.
+  startup_steps_.clear();
+  bring_to_switch_on_disabled();
   if (axis_ == EposAxis::kTorque) check_rated_torque();
-  if (!epos4) {
-    // PVM ramps every new target at 0x6083/0x6084. The EPOS2's factory 10,000 rpm/s would take
-    // 48 ms to reach 50 rad/s; the platform's value is what the current limit allows.
-    const auto rpm_per_s = static_cast<std::uint32_t>(
-        std::lround(profile_acceleration_ * 60.0 / (2.0 * std::numbers::pi)));
-    s.download_u32(od::kProfileAcceleration, 0, rpm_per_s);
-    s.download_u32(od::kProfileDeceleration, 0, rpm_per_s);
-  }
-  s.download_u8(od::kModesOfOperation, 0, static_cast<std::uint8_t>(mode));
-  const auto node = static_cast<canid_t>(o_.node_id);
-  for (int n = 2; n <= 4; ++n) canopen::disable_pdo(s, false, n, canopen::kRpdoBase[n - 1] + node);
-  for (int n = 3; n <= 4; ++n) canopen::disable_pdo(s, true, n, canopen::kTpdoBase[n - 1] + node);
-  for (const canopen::PdoConfig& p : pdos_) canopen::write_pdo(s, p);
+  canopen::execute(s, startup_writes(o_, startup_));
+  consumer_armed_ = true;
+  const std::int8_t mode = loop_mode(o_, axis_ == EposAxis::kTorque);
   const auto display = static_cast<std::int8_t>(s.upload_u32(od::kModesOfOperationDisplay, 0));
   if (display != mode) {
     throw std::runtime_error("node " + std::to_string(o_.node_id) + ": 0x6061 shows mode " +
                              std::to_string(display) + " after 0x6060 = " + std::to_string(mode));
   }
-  // A drive left in fault: reset it on the rising edge of bit 7, then name what remains.
-  const auto read_state = [&] {
-    statusword_ = static_cast<std::uint16_t>(s.upload_u32(od::kStatusword, 0));
-    return drive_state();
-  };
-  if (read_state() == State::kFault) {
-    s.download_u16(od::kControlword, 0, 0x0000);
-    s.download_u16(od::kControlword, 0, cw::kFaultReset);
-    if (read_state() == State::kFault) {
-      const auto code = static_cast<std::uint16_t>(s.upload_u32(od::kErrorCode, 0));
-      throw std::runtime_error("node " + std::to_string(o_.node_id) + ": fault " + hex(code, 4) +
-                               " (" + std::string(canopen::emcy_name(code)) +
-                               ") does not clear on fault reset");
-    }
-  }
-  const auto step = [&](std::uint16_t word, State want) {
+  const auto step = [&](std::uint16_t word, State want, const char* what) {
     s.download_u16(od::kControlword, 0, word);
     for (int i = 0; i < 20; ++i) {
-      if (read_state() == want) return;
+      if (read_drive_state() == want) {
+        startup_steps_.push_back("  " + std::string(what) + " (controlword " + hex(word, 4) +
+                                 "): " + std::string(canopen::cia402::to_string(want)));
+        return;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    throw std::runtime_error("node " + std::to_string(o_.node_id) + ": controlword " +
-                             hex(word, 4) + " did not reach '" +
+    throw std::runtime_error("node " + std::to_string(o_.node_id) + ": " + what + " (controlword " +
+                             hex(word, 4) + ") did not reach '" +
                              std::string(canopen::cia402::to_string(want)) + "' (statusword " +
                              hex(statusword_, 4) + ")");
   };
-  step(cw::kShutdown, State::kReadyToSwitchOn);
-  step(cw::kSwitchOn, State::kSwitchedOn);
+  step(cw::kShutdown, State::kReadyToSwitchOn, "shutdown");
+  step(cw::kSwitchOn, State::kSwitchedOn, "switch on");
   controlword_ = cw::kSwitchOn;
   configured_ = true;
 }
@@ -279,13 +366,28 @@ void EposBackend::enable_by_sdo() {
   controlword_ = cw::kEnableOperation;
 }
 
+void EposBackend::loop_exited() {
+  if (!sdo_ || !consumer_armed_) return;
+  try {
+    // Our heartbeat first (the consumer's timer restarts), then the consumer off: the drive
+    // stops watching for us within a millisecond of the loop's last SYNC.
+    bus_->write(canopen::encode_heartbeat(static_cast<std::uint8_t>(o_.master_node_id),
+                                          canopen::NmtState::kOperational));
+    sdo_->download_u32(od::kConsumerHeartbeat, 1, 0);
+    consumer_armed_ = false;
+  } catch (const std::exception& e) {
+    last_error_ = std::string("disarming the drive's heartbeat consumer: ") + e.what();
+  }
+}
+
 void EposBackend::stop_node() noexcept {
   if (!sdo_) return;
   try {
-    // Disable voltage now (an RPDO would wait for a SYNC), stop watching our heartbeat (we are
-    // about to stop it on purpose), back to pre-operational: no PDOs.
+    // Disarm the drive's heartbeat consumer while ours still counts (we are about to stop it on
+    // purpose), disable voltage now (an RPDO would wait for a SYNC), back to pre-operational:
+    // no PDOs. The drive ends switch on disabled, with nothing to report.
+    loop_exited();
     sdo_->download_u16(od::kControlword, 0, cw::kDisableVoltage);
-    sdo_->download_u32(od::kConsumerHeartbeat, 1, 0);
     bus_->write(canopen::encode_nmt(canopen::NmtCommand::kEnterPreOperational,
                                     static_cast<std::uint8_t>(o_.node_id)));
   } catch (const std::exception& e) {
@@ -497,6 +599,12 @@ std::string EposBackend::report() const {
     r += b;
   }
   r += home_report_line(home_);
+  r += "    " + std::string("device description") + std::string(34 - 18, ' ') + " " +
+       description_->title() + "\n";
+  if (!startup_steps_.empty()) {
+    r += "    start-up (CiA 402)\n";
+    for (const std::string& step : startup_steps_) r += "    " + step + "\n";
+  }
   if (!last_error_.empty()) r += "    last error                         " + last_error_ + "\n";
   return r;
 }
@@ -505,6 +613,11 @@ std::string EposBackend::report() const {
 
 HalStatus EposDrive::on_configure() {
   try {
+    // Checked before anything is sent: an object the drive lacks, a wrong size, a value out of
+    // its range would otherwise abort half-way through the start-up.
+    if (const std::string why = b_.check_startup_plan(); !why.empty()) {
+      throw std::runtime_error("node " + std::to_string(b_.o_.node_id) + ": " + why);
+    }
     b_.open_and_boot();
     b_.configure_node();
     return HalStatus::kOk;

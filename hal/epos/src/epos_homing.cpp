@@ -14,6 +14,7 @@
 #include "seactl/hal/canopen/frames.h"
 #include "seactl/hal/epos/epos_backend.h"
 #include "seactl/hal/epos/epos_objects.h"
+#include "seactl/hal/epos/epos_startup.h"
 
 namespace seactl::hal::epos {
 
@@ -63,7 +64,7 @@ HomingPlan plan_homing(const SrparPlatform& p, const UrdfJoint& ankle, const con
   plan.zero_speed = speed(h.zero_speed);
   plan.acceleration = static_cast<std::uint32_t>(
       std::lround(h.acceleration * ankle_to_motor * 60.0 / (2.0 * std::numbers::pi)));
-  plan.current_threshold = static_cast<std::uint32_t>(std::lround(h.current_threshold * 1e3));
+  plan.current_threshold = static_cast<std::uint16_t>(std::lround(h.current_threshold * 1e3));
   switch (method) {
     case EposHomingMethod::kActualPosition:
       plan.method = epos4 ? kHomingActualPositionEpos4 : kHomingActualPositionEpos2;
@@ -186,20 +187,7 @@ void EposBackend::run_homing(const HomingPlan& plan) {
   canopen::SdoClient& s = *sdo_;
   const bool epos4 = o_.device == config::EposDevice::kEpos4;
   const std::string node = "node " + std::to_string(o_.node_id);
-  s.download_u8(od::kHomingMethod, 0, static_cast<std::uint8_t>(plan.method));
-  s.download_u32(od::kHomingSpeeds, 1, plan.search_speed);
-  s.download_u32(od::kHomingSpeeds, 2, plan.zero_speed);
-  s.download_u32(od::kHomingAcceleration, 0, plan.acceleration);
-  s.download_u32(od::kHomeOffset, 0, static_cast<std::uint32_t>(plan.home_offset));
-  if (epos4) {
-    s.download_u32(od::kHomePositionEpos4, 0, static_cast<std::uint32_t>(plan.home_position));
-    s.download_u32(od::kHomingCurrentThresholdEpos4, 0, plan.current_threshold);
-  } else {
-    s.download_u32(od::kHomePositionEpos2, 0, static_cast<std::uint32_t>(plan.home_position));
-    s.download_u16(
-        od::kHomingCurrentThresholdEpos2, 0,
-        static_cast<std::uint16_t>(std::min<std::uint32_t>(plan.current_threshold, 0xFFFF)));
-  }
+  canopen::execute(s, homing_writes(plan, o_.device));
   const auto set_mode = [&](std::int8_t mode) {
     s.download_u8(od::kModesOfOperation, 0, static_cast<std::uint8_t>(mode));
     const auto display = static_cast<std::int8_t>(s.upload_u32(od::kModesOfOperationDisplay, 0));
@@ -247,7 +235,8 @@ void EposBackend::run_homing(const HomingPlan& plan) {
       break;
     }
     if (statusword_ & homing_status::kError) {
-      const auto code = static_cast<std::uint16_t>(s.upload_u32(od::kErrorCode, 0));
+      const auto [ei, es] = error_code_object(o_.device);
+      const auto code = static_cast<std::uint16_t>(s.upload_u32(ei, es));
       std::string name = "no error code";
       if (code != 0) name = std::string(canopen::emcy_name(code));
       failure = node + ": homing error (statusword " + hex4(statusword_) + ", bit 13; 0x603F " +

@@ -71,6 +71,11 @@ EposBackend::EposBackend(const config::RotaryRig& rig, const config::EposOptions
     throw std::invalid_argument("EposBackend: the torque axis (CST, mode 10) needs an EPOS4");
   }
   init_cycle_counts(rig.joint.sample_time);
+  // 0x6085 by default: the deceleration the drive's torque limit gives the motor shaft,
+  // max_torque / J_m at theta times N.
+  init_startup(options.quick_stop_deceleration.value_or(
+                   rig.joint.max_torque / rig.joint.motor_inertia * rig.joint.gear_ratio),
+               rig.joint.max_torque, torque_units_.per_mille);
 }
 
 void EposBackend::check_rated_torque() {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "seactl/hal/canopen/pdo.h"
+#include "seactl/hal/epos/epos_device_tables.h"
 #include "seactl/hal/epos/epos_homing.h"
 #include "seactl/hal/epos/epos_objects.h"
 
@@ -217,16 +218,18 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   // Communication profile (CiA 301), EPOS4 defaults.
   od_.add(od::kDeviceType, 0, 4, Access::kConst, kCia402DeviceType);
   od_.add(od::kErrorRegister, 0, 1, Access::kRo, 0);
-  od_.add(od::kCommunicationCyclePeriod, 0, 4, Access::kRw, 0);
-  od_.add(od::kSyncWindow, 0, 4, Access::kRw, 0);
-  if (!communication_only) od_.add_string(od::kDeviceName, 0, "EPOS4 (seactl virtual drive)");
+  const canopen::DeviceDescription& d = *o_.description;
+  if (!communication_only)
+    od_.add_string(od::kDeviceName, 0, d.product + " (seactl virtual drive)");
+  od_.add(od::kErrorHistory, 0, 1, Access::kRw, 0);
+  od_.add(od::kErrorHistory, 1, 4, Access::kRo, 0);
   od_.add(od::kConsumerHeartbeat, 0, 1, Access::kConst, 1);
   od_.add(od::kConsumerHeartbeat, 1, 4, Access::kRw, 0);
   od_.add(od::kProducerHeartbeat, 0, 2, Access::kRw, 0);
   od_.add(od::kIdentity, 0, 1, Access::kConst, 4);
   od_.add(od::kIdentity, 1, 4, Access::kConst, kMaxonVendorId);
-  od_.add(od::kIdentity, 2, 4, Access::kConst, 0x65500000);  // EPOS4 family product code
-  od_.add(od::kIdentity, 3, 4, Access::kConst, 0x01700000);
+  od_.add(od::kIdentity, 2, 4, Access::kConst, d.product_number);
+  od_.add(od::kIdentity, 3, 4, Access::kConst, d.revision_number);
   od_.add(od::kIdentity, 4, 4, Access::kConst, 0x5EAC7100 + n);
   for (int p = 0; p < 4; ++p) {
     const auto ri = static_cast<std::uint16_t>(0x1400 + p);
@@ -236,9 +239,10 @@ void VirtualEpos::build_dictionary(bool communication_only) {
     od_.add(ri, 0, 1, Access::kConst, 2);
     od_.add(ri, 1, 4, Access::kRw, 0x80000000u | (canopen::kRpdoBase[p] + n));
     od_.add(ri, 2, 1, Access::kRw, 255);
-    od_.add(ti, 0, 1, Access::kConst, 2);
+    od_.add(ti, 0, 1, Access::kConst, 3);
     od_.add(ti, 1, 4, Access::kRw, 0x80000000u | (canopen::kTpdoBase[p] + n));
     od_.add(ti, 2, 1, Access::kRw, 255);
+    od_.add(ti, 3, 2, Access::kRw, 10);  // inhibit time [100 us]: maxon's default, 1 ms
     for (std::uint16_t m : {rm, tm}) {
       od_.add(m, 0, 1, Access::kRw, 0).check = [this, m](std::span<const std::uint8_t> v) {
         return check_mapping(m, v, 0);
@@ -304,6 +308,8 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   od_.add(od::kAnalogInputEpos2, 1, 2, Access::kRo, 0, true);
   od_.add(od::kProfileAcceleration, 0, 4, Access::kRw, 10000);  // the EPOS2's factory value
   od_.add(od::kProfileDeceleration, 0, 4, Access::kRw, 10000);
+  od_.add(od::kQuickStopDeceleration, 0, 4, Access::kRw, 10000);  // [rpm/s], the factory value
+  od_.add(od::kDigitalInputs, 0, 4, Access::kRo, 0, true);
   od_.add(od::kSupportedDriveModes, 0, 4, Access::kConst, 0x00000384);  // pp, pv, hm, csp, csv, cst
   if (rotary_) {
     build_rotary_dictionary();
@@ -344,6 +350,10 @@ std::uint32_t VirtualEpos::check_mapping(std::uint16_t mapping_index,
 }
 
 void VirtualEpos::boot(bool full_reset) {
+  if (!o_.description) {
+    o_.description = std::shared_ptr<const canopen::DeviceDescription>(
+        &builtin_description(config::EposDevice::kEpos4), [](const canopen::DeviceDescription*) {});
+  }
   if (full_reset) {
     // Power on: the incremental counter starts at 0 where the motor stands (plus the fault's
     // offset), and homing is undone.
@@ -360,6 +370,15 @@ void VirtualEpos::boot(bool full_reset) {
     set_state(State::kSwitchOnDisabled);
   } else {
     build_dictionary(true);  // reset communication: the 0x1000-0x1FFF objects to defaults
+  }
+  // The dictionary of the drive this one plays: what it lacks, it aborts on, as that drive would.
+  const auto [removed, added] = od_.conform_to(o_.description);
+  if (full_reset) {
+    char b[160];
+    std::snprintf(b, sizeof(b),
+                  "object dictionary: %s (%zu modelled objects it lacks removed, %zu of its added)",
+                  o_.description->title().c_str(), removed, added);
+    event(b);
   }
   sdo_ = std::make_unique<canopen::SdoServer>(od_, o_.node_id);
   consumer_armed_ = false;

@@ -19,15 +19,23 @@ using canopen::cia402::State;
 void VirtualEpos::add_homing_objects() {
   od_.add(od::kHomingMethod, 0, 1, Access::kRw, static_cast<std::uint8_t>(7));
   od_.add(od::kHomingSpeeds, 0, 1, Access::kConst, 2);
-  od_.add(od::kHomingSpeeds, 1, 4, Access::kRw, 100'000);  // 100 rpm in 10^-3 rpm
-  od_.add(od::kHomingSpeeds, 2, 4, Access::kRw, 10'000);
+  od_.add(od::kHomingSpeeds, 1, 4, Access::kRw, 100);  // maxon's defaults
+  od_.add(od::kHomingSpeeds, 2, 4, Access::kRw, 10);
   od_.add(od::kHomingAcceleration, 0, 4, Access::kRw, 1000);  // [rpm/s]
-  od_.add(od::kHomeOffset, 0, 4, Access::kRw, 0);
+  od_.add(od::kHomeOffsetMoveDistanceEpos4, 0, 4, Access::kRw, 0);
   od_.add(od::kHomePositionEpos4, 0, 4, Access::kRw, 0);
-  od_.add(od::kHomingCurrentThresholdEpos4, 0, 4, Access::kRw, 500);  // [mA]
-  // The EPOS2's, so that a master configured for either meets its objects.
+  od_.add(od::kHomingCurrentThresholdEpos4, 0, 2, Access::kRw, 500);  // [mA]
+  // The EPOS2's, so that a master configured for either meets its objects (the description the
+  // drive conforms to keeps one device's).
+  od_.add(od::kHomeOffsetEpos2, 0, 4, Access::kRw, 0);
   od_.add(od::kHomingCurrentThresholdEpos2, 0, 2, Access::kRw, 500);
   od_.add(od::kHomePositionEpos2, 0, 4, Access::kRw, 0);
+}
+
+std::int32_t VirtualEpos::home_offset() const {
+  return od_.find(od::kHomeOffsetMoveDistanceEpos4, 0)
+             ? od_.get_signed(od::kHomeOffsetMoveDistanceEpos4, 0)
+             : od_.get_signed(od::kHomeOffsetEpos2, 0);
 }
 
 std::int64_t VirtualEpos::raw_counts() const {
@@ -92,14 +100,13 @@ void VirtualEpos::step_homing() {
     const double angle = sim_->ground_truth()->angle;
     if ((homing_.direction < 0 && angle <= rig_.ankle.lower) ||
         (homing_.direction > 0 && angle >= rig_.ankle.upper)) {
-      homing_.target = counter + od_.get_signed(od::kHomeOffset, 0);
+      homing_.target = counter + home_offset();
       homing_.phase = Phase::kOffsetMove;
       std::snprintf(text, sizeof(text),
                     "homing: hard stop at phi_l %.4f rad after %llu SYNCs (counter %lld); "
                     "offset move of %d inc",
                     angle, static_cast<unsigned long long>(homing_.syncs),
-                    static_cast<long long>(counter),
-                    static_cast<int>(od_.get_signed(od::kHomeOffset, 0)));
+                    static_cast<long long>(counter), static_cast<int>(home_offset()));
       event(text);
       target = 0.0;
     }

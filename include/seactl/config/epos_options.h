@@ -86,8 +86,17 @@ struct EposOptions {
   int node_id = 1;           ///< the drive's CANopen node-ID (1..127)
   int master_node_id = 127;  ///< the controller's heartbeat producer ID
   EposDevice device = EposDevice::kEpos4;
+  /// The drive's device description (an EDS or DCF, CiA 306; EPOS Studio exports it), resolved
+  /// against the run file; empty: the built-in table of `device` (hal/epos/epos_device_tables.h).
+  /// Every object the master writes is checked against it before anything is sent.
+  std::string device_description;
   /// EPOS4 0x60A9 velocity notation: the unit of 0x60FF/0x606C is 10^n rpm (n = 0, -1, -2, -3).
-  int velocity_notation = -3;
+  /// -1 keeps every velocity the SRPAR sends inside maxon's literal ranges (epos_startup.h).
+  int velocity_notation = -1;
+  /// 0x6085 [rad/s^2 of the motor]: the ramp of every quick stop, the drive's own on a lost
+  /// heartbeat included. Unset: the platform's drive.quick_stop_deceleration (SRPAR), or what
+  /// the joint's torque limit makes on its motor inertia (rotary joint).
+  std::optional<double> quick_stop_deceleration;
   int sdo_timeout_ms = 50;
   int sdo_retries = 2;
   int boot_timeout_ms = 2000;  ///< wait for the boot-up message after an NMT reset

@@ -31,6 +31,11 @@ class HardwareBackend {
   /// plant advances one sample with the commands written. Real-time safe.
   virtual HalStatus sync() = 0;
 
+  /// The loop thread has left its last cycle (called there, right after it; not real-time any
+  /// more). A CANopen master disarms the drive's watch of its heartbeat here, before the
+  /// heartbeat stops with the loop.
+  virtual void loop_exited() {}
+
   /// The plant's true state as of the last sensor sample: a simulator has it, a rig does not
   /// (nullptr). Metrics use it only to report figures marked as ground truth; the controller
   /// never sees it. Real-time safe.

@@ -123,6 +123,8 @@ constexpr std::uint32_t kTooLong = 0x06070012;
 constexpr std::uint32_t kTooShort = 0x06070013;
 constexpr std::uint32_t kNoSubindex = 0x06090011;
 constexpr std::uint32_t kValueRange = 0x06090030;
+constexpr std::uint32_t kValueTooHigh = 0x06090031;
+constexpr std::uint32_t kValueTooLow = 0x06090032;
 constexpr std::uint32_t kDeviceState = 0x08000022;
 }  // namespace sdo_abort
 

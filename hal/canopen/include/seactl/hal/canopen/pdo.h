@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "seactl/hal/canopen/frames.h"
+#include "seactl/hal/canopen/sdo_plan.h"
 
 namespace seactl::hal::canopen {
 
@@ -30,6 +31,10 @@ struct PdoConfig {
   /// 1: synchronous, every SYNC (TPDO: sampled at the SYNC; RPDO: applied at the next SYNC).
   std::uint8_t transmission_type = 1;
   std::vector<PdoEntry> entries;
+  /// TPDO only: the minimum time between two transmissions (0x18xx:03) [100 us]. 0 for a PDO
+  /// sent on every SYNC: a device's default (maxon: 10 = 1 ms) would hold back a TPDO whose
+  /// SYNC came early by the loop's jitter.
+  std::uint16_t inhibit_time = 0;
 
   std::uint16_t communication_index() const {
     return static_cast<std::uint16_t>((transmit ? 0x1800 : 0x1400) + number - 1);
@@ -41,12 +46,12 @@ struct PdoConfig {
   std::size_t bytes() const;
 };
 
-/// Writes `pdo` by SDO in CiA 301's order: invalidate (COB-ID bit 31), zero the mapping count,
-/// write the entries, set the count, the transmission type, then the valid COB-ID. Throws
-/// SdoError (naming the object) or std::invalid_argument for a mapping over 8 bytes.
-void write_pdo(SdoClient& sdo, const PdoConfig& pdo);
-/// Invalidates PDO `number` (bit 31 of its COB-ID), so that it is not sent nor received.
-void disable_pdo(SdoClient& sdo, bool transmit, int number, canid_t default_cob_id);
+/// The SDO writes of `pdo` in CiA 301's order: invalidate (COB-ID bit 31), zero the mapping
+/// count, the entries, the count, the transmission type, a TPDO's inhibit time, then the valid
+/// COB-ID. Throws std::invalid_argument for a mapping over 8 bytes or a number outside 1..4.
+std::vector<SdoWrite> pdo_writes(const PdoConfig& pdo);
+/// The write that invalidates PDO `number` (bit 31 of its COB-ID): neither sent nor received.
+SdoWrite disable_pdo_write(bool transmit, int number, canid_t default_cob_id);
 
 /// Bits on the wire of one classic CAN data frame with an 11-bit identifier and `bytes` data
 /// bytes: 47 + 8n without stuff bits; `worst_case_stuffing` adds the most the 34 + 8n stuffed

@@ -7,11 +7,13 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "seactl/hal/canopen/device_description.h"
 #include "seactl/hal/canopen/frames.h"
 
 namespace seactl::hal::canopen {
@@ -69,9 +71,6 @@ class SdoClientTransfer {
   bool client_aborted_ = false;
 };
 
-/// Access rights of an object dictionary entry.
-enum class Access : std::uint8_t { kRo, kWo, kRw, kConst };
-
 /// A node's object dictionary: (index, subindex) -> a value of fixed size (or a string/domain
 /// of any size up to kMaxSdoValue), with access rights and an optional write check.
 class ObjectDictionary {
@@ -101,6 +100,14 @@ class ObjectDictionary {
   std::int32_t get_signed(std::uint16_t index, std::uint8_t sub) const;
   void set(std::uint16_t index, std::uint8_t sub, std::uint32_t value);
 
+  /// Makes this dictionary the one `d` describes: entries `d` lacks are removed, entries it has
+  /// and this one lacks are added (its default, else 0), every entry takes `d`'s access; from
+  /// then on every SDO access is first checked as such a device checks it (check_download /
+  /// check_upload: 0x06020000, 0x06090011, 0x06010002, 0x06070010, 0x06090031/32) and only then
+  /// by the entry's own check. Returns the entries removed and added, for the drive's log.
+  std::pair<std::size_t, std::size_t> conform_to(std::shared_ptr<const DeviceDescription> d);
+  const DeviceDescription* description() const { return description_.get(); }
+
   /// Fault injection: every access to every subindex of `index` aborts with `code`; returns the
   /// number of entries affected.
   std::size_t force_abort(std::uint16_t index, std::uint32_t code);
@@ -112,6 +119,7 @@ class ObjectDictionary {
 
  private:
   std::map<std::uint32_t, Entry> entries_;
+  std::shared_ptr<const DeviceDescription> description_;
 };
 
 /// The SDO server of node `node` over `od`: one request frame in, at most one response out.

@@ -11,9 +11,11 @@
 #include "seactl/config/rig_config.h"
 #include "seactl/hal/can/can_bus.h"
 #include "seactl/hal/canopen/cia402.h"
+#include "seactl/hal/canopen/device_description.h"
 #include "seactl/hal/canopen/pdo.h"
 #include "seactl/hal/canopen/sdo_client.h"
 #include "seactl/hal/epos/epos_homing.h"
+#include "seactl/hal/epos/epos_startup.h"
 #include "seactl/hal/epos/epos_torque_axis.h"
 #include "seactl/hal/hardware_backend.h"
 
@@ -125,6 +127,9 @@ class EposBackend final : public HardwareBackend {
   PotentiometerReader* spring_potentiometer() override { return pot_ ? &*pot_ : nullptr; }
   std::span<HardwareComponent* const> components() override { return components_; }
   HalStatus sync() override;
+  /// Disarms the drive's watch of our heartbeat (0x1016:01 = 0) while our heartbeat still
+  /// runs: a normal stop must not look like a dead master to the drive (no EMCY 0x8130).
+  void loop_exited() override;
   std::string error_detail() const override { return last_error_; }
   std::string report() const override;
 
@@ -132,6 +137,16 @@ class EposBackend final : public HardwareBackend {
   /// The reason of the last failure of configure/activate, named ("node 1: SDO abort ...").
   const std::string& last_error() const { return last_error_; }
   const std::vector<canopen::PdoConfig>& pdos() const { return pdos_; }
+  /// The description the start-up plan is checked against (epos.device_description, or the
+  /// built-in table of epos.device).
+  const canopen::DeviceDescription& description() const { return *description_; }
+  const StartupInputs& startup_inputs() const { return startup_; }
+  /// The start-up plan against the description: empty, or why the drive would refuse it. Also
+  /// what check-config reports; configure() refuses to send anything unless it is empty.
+  std::string check_startup_plan() const;
+  /// What start-up did to bring the drive from the state it found to switched on, one step a
+  /// line ("statusword 0x0617: quick stop active (left by an earlier run)", ...).
+  const std::vector<std::string>& startup_steps() const { return startup_steps_; }
   EposAxis axis() const { return axis_; }
   /// How the last start-up set the encoder's zero, and what the home check measured.
   const HomeReport& home_report() const { return home_; }
@@ -146,6 +161,8 @@ class EposBackend final : public HardwareBackend {
   friend class EposPotentiometer;
 
   void init_cycle_counts(double sample_time);
+  /// The description and the start-up inputs (both constructors).
+  void init_startup(double quick_stop_deceleration, double max_command, double command_per_unit);
   /// The RPDO1 of this cycle: controlword and target (velocity or torque), at the mapped length.
   can::Frame command_frame(std::uint16_t controlword, std::int32_t target) const;
   // The torque axis (epos_torque_axis.cpp).
@@ -156,6 +173,12 @@ class EposBackend final : public HardwareBackend {
   // Configure-time (blocking).
   void open_and_boot();
   void configure_node();
+  /// From whatever CiA 402 state the drive is in (fault, quick stop active, operation enabled
+  /// left by a master that died, switched on, ...) to switch on disabled, by SDO, each step
+  /// named in startup_steps_; a drive still moving is quick-stopped to rest first.
+  void bring_to_switch_on_disabled();
+  canopen::cia402::State read_drive_state();
+  void wait_standstill(const char* why);
   void start_node();
   void enable_by_sdo();
   void stop_node() noexcept;
@@ -192,6 +215,10 @@ class EposBackend final : public HardwareBackend {
   double profile_acceleration_;  ///< PVM's 0x6083/0x6084 [rad/s^2] (EPOS2)
   double velocity_scale_;        // rad/s per unit
   std::vector<canopen::PdoConfig> pdos_;
+  std::shared_ptr<const canopen::DeviceDescription> description_;
+  StartupInputs startup_;
+  std::vector<std::string> startup_steps_;
+  bool consumer_armed_ = false;  // 0x1016:01 holds our heartbeat (until loop_exited/stop)
   EposDrive drive_;
   EposEncoder encoder_;
   std::optional<EposPotentiometer> pot_;  // the SRPAR

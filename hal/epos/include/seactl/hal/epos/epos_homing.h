@@ -14,12 +14,15 @@
 namespace seactl::hal::epos {
 
 namespace od {
-constexpr std::uint16_t kHomeOffset = 0x607C;  ///< EPOS4 "home offset move distance" [inc]
+/// The move from the homing position back to neutral [inc]: the EPOS4's "home offset move
+/// distance" 0x30B1 (it has no 0x607C), the EPOS2's "home offset" 0x607C.
+constexpr std::uint16_t kHomeOffsetMoveDistanceEpos4 = 0x30B1;
+constexpr std::uint16_t kHomeOffsetEpos2 = 0x607C;
 constexpr std::uint16_t kHomingMethod = 0x6098;
 constexpr std::uint16_t kHomingSpeeds = 0x6099;  ///< :01 switch search, :02 zero search
 constexpr std::uint16_t kHomingAcceleration = 0x609A;
 constexpr std::uint16_t kHomePositionEpos4 = 0x30B0;            ///< [inc] the position set at home
-constexpr std::uint16_t kHomingCurrentThresholdEpos4 = 0x30B2;  ///< [mA], UNSIGNED32
+constexpr std::uint16_t kHomingCurrentThresholdEpos4 = 0x30B2;  ///< [mA], UNSIGNED16 0..30000
 constexpr std::uint16_t kHomingCurrentThresholdEpos2 = 0x2080;  ///< [mA], UNSIGNED16
 constexpr std::uint16_t kHomePositionEpos2 = 0x2081;            ///< [inc]
 }  // namespace od
@@ -50,12 +53,12 @@ double counts_per_ankle_radian(const SrparPlatform& p);
 struct HomingPlan {
   std::int8_t method = 0;               ///< 0x6098
   double stop_angle = 0.0;              ///< [rad] of the ankle (the hard-stop methods)
-  std::int32_t home_offset = 0;         ///< 0x607C [inc]: from the stop back to neutral
+  std::int32_t home_offset = 0;         ///< 0x30B1 / 0x607C [inc]: from the stop to neutral
   std::int32_t home_position = 0;       ///< 0x30B0 / 0x2081 [inc]: neutral reads this
   std::uint32_t search_speed = 0;       ///< 0x6099:01 [velocity unit]
   std::uint32_t zero_speed = 0;         ///< 0x6099:02 [velocity unit]
   std::uint32_t acceleration = 0;       ///< 0x609A [rpm/s]
-  std::uint32_t current_threshold = 0;  ///< 0x30B2 / 0x2080 [mA]
+  std::uint16_t current_threshold = 0;  ///< 0x30B2 / 0x2080 [mA], UNSIGNED16 on both
   /// Where a hard-stop homing leaves the zero, for the report: the spring is compressed
   /// against the stop until the current reaches the threshold, (K_t i - C_m w) rho N_p / K_s,
   /// which the drive counts as travel: phi_l reads this much [rad] toward the stop's side.

@@ -17,10 +17,9 @@ namespace od {
 constexpr std::uint16_t kDeviceType = 0x1000;  ///< 0x00020192: CiA 402 servo drive
 constexpr std::uint16_t kErrorRegister = 0x1001;
 constexpr std::uint16_t kDeviceName = 0x1008;
-constexpr std::uint16_t kCommunicationCyclePeriod = 0x1006;  ///< [us]
-constexpr std::uint16_t kSyncWindow = 0x1007;                ///< [us]
-constexpr std::uint16_t kConsumerHeartbeat = 0x1016;         ///< :01 = (node << 16) | time [ms]
-constexpr std::uint16_t kProducerHeartbeat = 0x1017;         ///< [ms]
+constexpr std::uint16_t kErrorHistory = 0x1003;       ///< :01 the newest error (EPOS2: no 0x603F)
+constexpr std::uint16_t kConsumerHeartbeat = 0x1016;  ///< :01 = (node << 16) | time [ms]
+constexpr std::uint16_t kProducerHeartbeat = 0x1017;  ///< [ms]
 constexpr std::uint16_t kIdentity = 0x1018;  ///< :01 vendor, :02 product, :03 revision, :04 serial
 constexpr std::uint16_t kCurrentActualEpos4 = 0x30D1;  ///< :02 current actual value [mA], int32
 constexpr std::uint16_t kAnalogInputEpos4 = 0x3160;    ///< :01 analog input 1 voltage [mV], int16
@@ -40,9 +39,11 @@ constexpr std::uint16_t kTorqueActual = 0x6077;
 constexpr std::uint16_t kCurrentActualEpos2 = 0x6078;   ///< [mA], int16
 constexpr std::uint16_t kInterpolationPeriod = 0x60C2;  ///< :01 value, :02 index (10^x s)
 constexpr std::uint16_t kTargetVelocity = 0x60FF;
-constexpr std::uint16_t kProfileAcceleration = 0x6083;  ///< PVM [rpm/s] (EPOS2)
-constexpr std::uint16_t kProfileDeceleration = 0x6084;  ///< PVM [rpm/s] (EPOS2)
-constexpr std::uint16_t kVelocityUnit = 0x60A9;         ///< SI unit velocity
+constexpr std::uint16_t kProfileAcceleration = 0x6083;    ///< PVM [rpm/s] (EPOS2)
+constexpr std::uint16_t kProfileDeceleration = 0x6084;    ///< PVM [rpm/s] (EPOS2)
+constexpr std::uint16_t kQuickStopDeceleration = 0x6085;  ///< [rpm/s]
+constexpr std::uint16_t kDigitalInputs = 0x60FD;          ///< EPOS4 (CiA 402 bit layout)
+constexpr std::uint16_t kVelocityUnit = 0x60A9;           ///< SI unit velocity
 constexpr std::uint16_t kSupportedDriveModes = 0x6502;
 }  // namespace od
 

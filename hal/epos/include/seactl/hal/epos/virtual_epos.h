@@ -50,6 +50,9 @@ VirtualEposFault parse_virtual_epos_fault(std::string_view text);
 
 struct VirtualEposOptions {
   std::uint8_t node_id = 1;
+  /// The object dictionary the drive has: a vendor's EDS/DCF, or the built-in table of its kind
+  /// (nullptr: the EPOS4's). It aborts where such a drive would (ObjectDictionary::conform_to).
+  std::shared_ptr<const canopen::DeviceDescription> description;
   std::vector<VirtualEposFault> faults;
   std::FILE* log = nullptr;  ///< events, one a line (nullptr: none)
 };
@@ -133,7 +136,8 @@ class VirtualEpos {
   // Homing mode 6 (virtual_epos_homing.cpp): its objects, and one step per SYNC.
   void add_homing_objects();
   void step_homing();
-  std::int64_t raw_counts() const;  // the plant's encoder, from its neutral
+  std::int64_t raw_counts() const;   // the plant's encoder, from its neutral
+  std::int32_t home_offset() const;  // 0x30B1 (EPOS4) or 0x607C (EPOS2), whichever it has
   void set_counter(std::int64_t value);
 
   /// The position counter 0x6064 is the plant's counts plus this (the boot's arbitrary zero,
