@@ -180,10 +180,17 @@ add_test(NAME epos.processes_end_to_end_and_sigkill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/epos_processes.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/epos_processes)
 set_tests_properties(epos.processes_end_to_end_and_sigkill PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
-add_test(NAME epos.python_canopen_peer_both_ways
+add_test(NAME epos.python_canopen_master_drives_virtual_epos
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/canopen_peer.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/canopen_peer)
-set_tests_properties(epos.python_canopen_peer_both_ways PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+set_tests_properties(epos.python_canopen_master_drives_virtual_epos PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+# seactl's master against python-canopen's LocalNode with maxon's own EPOS4 / EPOS2 object
+# dictionary (tools/canopen_peer/strict_epos.py): skipped (77) where maxon's files are not at hand.
+add_test(NAME epos.strict_drive_with_maxons_dictionary
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/strict_drive.sh $<TARGET_FILE:seactl>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/strict_drive)
+set_tests_properties(epos.strict_drive_with_maxons_dictionary PROPERTIES SKIP_RETURN_CODE 77
+  TIMEOUT 300 RUN_SERIAL TRUE)
 seactl_test(seactl_estimation_tests SOURCES estimation/link_inertia_estimator_test.cpp
   estimation/ankle_impedance_estimator_test.cpp
   LIBS seactl_hal_sim)

@@ -218,6 +218,7 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
     s.outcome = RunOutcome::kStartFailed;
     hw.drive().disable();
     hw.deactivate_all();
+    s.backend_report = hw.report();  // what start-up did before it failed (the drive's steps)
     return s;
   }
 

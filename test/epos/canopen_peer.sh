@@ -1,11 +1,9 @@
 #!/usr/bin/env bash
 # python-canopen (PyPI canopen + python-can, pinned in tools/requirements.txt, in .venv) as an
-# independent CANopen peer on the unix hub, both ways:
-#  1. its LocalNode as an EPOS-like slave (tools/canopen_peer/local_epos.py) against seactl's
-#     EPOS backend (`seactl run`, backend: epos, the open-loop velocity run, 10 s of loop time);
-#  2. its RemoteNode as the master (tools/canopen_peer/remote_master.py) of `seactl
-#     virtual-epos`: boot, SDO, PDO mapping, enable, 10 s of 1 kHz SYNC/PDO exchange, quick stop,
-#     disable.
+# independent CANopen master on the unix hub: its RemoteNode (tools/canopen_peer/remote_master.py)
+# drives `seactl virtual-epos`: boot, SDO, PDO mapping, enable, 10 s of 1 kHz SYNC/PDO exchange,
+# quick stop, disable. (The other way, seactl's master against python-canopen's LocalNode as the
+# drive, is test/epos/strict_drive.sh, with maxon's own object dictionary.)
 # usage: canopen_peer.sh SEACTL REPO WORK
 set -euo pipefail
 SEACTL=$1 REPO=$2 WORK=$3
@@ -22,19 +20,7 @@ RT=(); if chrt -f 70 true 2>/dev/null; then RT=(chrt -f 70); fi
 for _ in $(seq 50); do [ -S "$SOCK" ] && break; sleep 0.05; done
 cd "$REPO/tools/canopen_peer"
 
-echo "1. python-canopen LocalNode (slave) <- seactl EPOS backend (master)"
-RUN=$WORK/config/srpar/run_open_loop_epos.yaml
-sed -e "s|^backend: sim|backend: epos\nepos:\n  bus: unix:$SOCK\n  node_id: 1|" -e 's|duration: 5.0 |duration: 10.0 |' \
-    -e 's|url: "udpm://239.255.76.67:7667?ttl=0"|url: "memq://"|' "$WORK/config/srpar/run_open_loop.yaml" > "$RUN"
-grep -q "backend: epos" "$RUN" || fail "could not make the epos run file"
-"$PY" local_epos.py "$SOCK" 1 10000 120 >"$WORK/local.out" 2>&1 & SLAVE=$!; pids+=($SLAVE)
-sleep 1
-"$SEACTL" run --config "$RUN" >"$WORK/run1.out" 2>&1 || { cat "$WORK/run1.out"; fail "seactl run against the LocalNode"; }
-grep -q "result *completed" "$WORK/run1.out" || { cat "$WORK/run1.out"; fail "the run did not complete"; }
-wait "$SLAVE" || { cat "$WORK/local.out"; fail "the LocalNode's checks"; }
-cat "$WORK/local.out"
-
-echo "2. python-canopen RemoteNode (master) -> seactl virtual-epos (slave)"
+echo "python-canopen RemoteNode (master) -> seactl virtual-epos (slave)"
 # The plant of part 1 (Table 1's idealized drive): this part checks the protocol, and its
 # standstill check needs a velocity actual finer than the rig-like drive's, which differences a
 # 2,000-count encoder at 1 kHz (3.14 rad/s per count) like a real EPOS.

@@ -6,6 +6,9 @@
 #  B. SIGKILL of seactl mid-run (real-time clock): the virtual drive's heartbeat consumer
 #     (0x1016:01 = 50 ms) fires within its time and the drive quick-stops (0x6007 = 3) to
 #     standstill.
+#  C. The same drive on the real-time clock with its shipped 50 ms heartbeat consumer: two
+#     normal stops are quiet (no EMCY, no heartbeat loss); after a SIGKILL has left it in quick
+#     stop active, the next run starts from there.
 # usage: epos_processes.sh SEACTL CONFIG_DIR WORK
 set -euo pipefail
 SEACTL=$1 CONFIG_DIR=$2 WORK=$3
@@ -26,4 +29,7 @@ run_part_a "$RUN" "$WORK/config/srpar" "$SIMRUN" "backend epos (processes) vs ba
 
 # ---- B: SIGKILL ----
 kill_mid_run "$RUN" "$RUNB" "mid-run"
+
+# ---- C: quiet stops, restart from quick stop active ----
+quiet_stop_and_restart "$RUN" "$RUNB" "SRPAR, CSV" 's|max_rest_force: 20.0 |max_rest_force: 300.0|'
 echo "PASS"

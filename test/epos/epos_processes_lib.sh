@@ -95,3 +95,64 @@ lockstep_run() {
   grep -q "clock: simulated" "$2" && grep -q "drive_heartbeat_consumer_ms: 500" "$2" ||
     fail "could not make the lock-step run file"
 }
+
+# C: on the real-time clock with the shipped 50 ms consumer: a normal stop is quiet (the master
+# disarms 0x1016:01 while its heartbeat runs: no EMCY, no heartbeat loss, the drive ends switch
+# on disabled), twice in a row on the same drive; then a SIGKILL leaves the drive in quick stop
+# active (its consumer fired), and the next run on that same drive, not power-cycled, starts
+# from there (quick stop active -> disable voltage -> switched on) and completes.
+# usage: quiet_stop_and_restart RUN_FOR_THE_DRIVE RUNB WHAT [RESTART_SED]
+quiet_stop_and_restart() {
+  local runc
+  runc=$(dirname "$2")/run_epos_quiet.yaml  # beside it: its paths are relative to it
+  sed -e 's|^  duration: [0-9.]*|  duration: 4.0|' "$2" > "$runc"
+  grep -q "^  duration: 4.0" "$runc" || fail "could not shorten $2"
+  "${RT[@]}" "$SEACTL" virtual-epos --bus "unix:$SOCK" --node-id 1 --config "$1" --json >"$WORK/ve_c.json" 2>"$WORK/ve_c.err" & VE=$!; pids+=($VE)
+  sleep 0.3
+  local n
+  for n in 1 2; do
+    "$SEACTL" run --config "$runc" >"$WORK/run_c$n.out" 2>&1 || fail "run $n: $(tail -5 "$WORK/run_c$n.out")"
+    grep -q "result *completed" "$WORK/run_c$n.out" || fail "run $n did not complete: $(tail -3 "$WORK/run_c$n.out")"
+  done
+  grep -q "heartbeat of node 127 lost" "$WORK/ve_c.err" && fail "a normal stop fired the drive's heartbeat consumer: $(grep -m1 'heartbeat of node' "$WORK/ve_c.err")"
+  grep -q "EMCY sent" "$WORK/ve_c.err" && fail "the drive sent an EMCY at a normal stop: $(grep -m1 'EMCY' "$WORK/ve_c.err")"
+  # The SIGKILL: the consumer fires, the drive quick-stops and stays in quick stop active.
+  "$SEACTL" run --config "$2" >"$WORK/run_c3.out" 2>&1 & RUNPID=$!; pids+=($RUNPID)
+  sleep 1.5
+  kill -KILL "$RUNPID"; wait "$RUNPID" 2>/dev/null || true
+  sleep 0.5
+  grep -q "heartbeat of node 127 lost" "$WORK/ve_c.err" || fail "the SIGKILL did not fire the consumer"
+  # The SRPAR's quick stop held the ankle against the simulated patient's push: its home check
+  # rightly refuses the loaded platform first (it measures the load), then the restart run file
+  # accepts that load (RESTART_SED: this part tests the CiA 402 restart, not the home check).
+  local rund=$runc
+  if [[ -n "${4:-}" ]]; then
+    "$SEACTL" run --config "$runc" >"$WORK/run_c4a.out" 2>&1 && fail "a loaded platform passed the home check"
+    grep -q "the platform is loaded" "$WORK/run_c4a.out" || fail "not refused for the load: $(grep -E 'result' "$WORK/run_c4a.out")"
+    grep -q "found: statusword 0x[0-9A-F]*, quick stop active" "$WORK/run_c4a.out" ||
+      fail "the first run after the SIGKILL did not find the drive in quick stop active"
+    echo "   the home check refused the platform the quick stop left loaded: $(grep -o 'spring force up to [0-9.]* N' "$WORK/run_c4a.out")"
+    rund=$(dirname "$2")/run_epos_quiet_loaded.yaml
+    sed -e "$4" "$runc" > "$rund"
+    cmp -s "$runc" "$rund" && fail "could not apply '$4'"
+  fi
+  "$SEACTL" run --config "$rund" >"$WORK/run_c4.out" 2>&1 || fail "the run after the SIGKILL: $(grep -E 'result|seactl:' "$WORK/run_c4.out")"
+  grep -q "result *completed" "$WORK/run_c4.out" || fail "the run after the SIGKILL did not complete"
+  if [[ -z "${4:-}" ]]; then
+    grep -q "found: statusword 0x[0-9A-F]*, quick stop active" "$WORK/run_c4.out" ||
+      fail "the run after the SIGKILL did not find the drive in quick stop active: $(grep -A6 'start-up (CiA 402)' "$WORK/run_c4.out")"
+  fi
+  kill -TERM "$VE"; wait "$VE" || true
+  python3 - "$WORK/ve_c.json" <<'PY' || fail "the drive's report after the runs"
+import json, sys
+r = json.load(open(sys.argv[1]))
+# One EMCY (0x8130) and one heartbeat loss: the SIGKILL's, none of the three normal stops'.
+assert r["emcy_sent"] == 1, r
+assert r["state"] == "switch on disabled", r
+print(f"  drive after 3 normal stops and 1 SIGKILL: {r['emcy_sent']} EMCY, state {r['state']}, "
+      f"SYNC interval p50 {r['sync_interval']['p50_us']:.0f} us p99 {r['sync_interval']['p99_us']:.0f} us")
+PY
+  echo "C. $3: 2 normal stops with the 50 ms consumer: 0 EMCY, no heartbeat loss; after a SIGKILL"
+  echo "   the next run started from quick stop active:"
+  grep -A8 "start-up (CiA 402)" "${WORK}/run_c4${4:+a}.out" | sed 's/^/  /'
+}

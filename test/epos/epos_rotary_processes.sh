@@ -7,6 +7,9 @@
 #  B. SIGKILL of seactl mid-trapezoid (real-time clock): the virtual drive's heartbeat consumer
 #     (0x1016:01 = 50 ms) fires and the drive quick-stops (0x6007 = 3): torque to zero, the joint
 #     coasts to standstill.
+#  C. The same drive on the real-time clock with its shipped 50 ms heartbeat consumer: two
+#     normal stops are quiet (no EMCY, no heartbeat loss); after a SIGKILL has left it in quick
+#     stop active, the next run starts from there.
 # usage: epos_rotary_processes.sh SEACTL CONFIG_DIR WORK
 set -euo pipefail
 SEACTL=$1 CONFIG_DIR=$2 WORK=$3
@@ -33,4 +36,7 @@ run_part_a "$RUN" "$DIR" "$SIMRUN" "backend epos, CST (processes) vs backend sim
 
 # ---- B: SIGKILL ----
 kill_mid_run "$RUN" "$RUNB" "mid-trapezoid"
+
+# ---- C: quiet stops, restart from quick stop active ----
+quiet_stop_and_restart "$RUN" "$RUNB" "rotary joint, CST"
 echo "PASS"

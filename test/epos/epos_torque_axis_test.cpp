@@ -91,7 +91,7 @@ TEST(EposTorqueAxis, TorqueUnitsArePerMilleOfTheMotorRatedTorqueThroughTheGear) 
   const hal::epos::TorqueUnits u = hal::epos::TorqueUnits::of(rc.rotary->joint);
   // joint1.yaml: N = 100, 0x6076 = 0.2 N m: one per mille is 0.02 N m at theta.
   EXPECT_DOUBLE_EQ(u.per_mille, 0.02);
-  EXPECT_EQ(u.rated_torque_mnm, 200u);
+  EXPECT_EQ(u.rated_torque_unm, 200000u);  // 0x6076 is in uN m (maxon's DCF)
   EXPECT_EQ(u.to_target(1.0), 50);
   EXPECT_EQ(u.to_target(1.013), 51);
   EXPECT_EQ(u.to_target(-40.0), -2000);  // the drive's limit
@@ -247,8 +247,8 @@ TEST(EposTorqueAxis, ADriveWhoseRatedTorqueDisagreesWithTheJointFileIsNamed) {
   const run::RunSummary s = run::run_session(rc, hw);
   EXPECT_EQ(s.outcome, run::RunOutcome::kStartFailed);
   EXPECT_NE(s.stop_reason.find("epos_torque_drive: configure failed (communication error): node "
-                               "1: 0x6076 (motor rated torque) is 177 mN m, the joint file's "
-                               "drive.motor_rated_torque is 200 mN m"),
+                               "1: 0x6076 (motor rated torque) is 177000 uN m, the joint file's "
+                               "drive.motor_rated_torque is 200000 uN m"),
             std::string::npos)
       << s.stop_reason;
 }
@@ -277,7 +277,7 @@ TEST(EposTorqueAxis, TheVirtualDriveAnswersAsACstDrive) {
   }
   sdo.download_u8(hal::epos::od::kModesOfOperation, 0, 10);
   EXPECT_EQ(sdo.upload_u32(hal::epos::od::kModesOfOperationDisplay, 0), 10u);
-  EXPECT_EQ(sdo.upload_u32(hal::epos::od::kMotorRatedTorque, 0), 200u);
+  EXPECT_EQ(sdo.upload_u32(hal::epos::od::kMotorRatedTorque, 0), 200000u);  // [uN m]
   EXPECT_EQ(sdo.upload_u32(hal::epos::od::kAdditionalPositionActual, 0), 3u);
   EXPECT_EQ(sdo.upload_u32(hal::epos::od::kAdditionalPositionActual, 2), 0u);  // at rest
 }

@@ -594,8 +594,8 @@ std::string EposBackend::report() const {
   std::string r = b;
   if (axis_ == EposAxis::kTorque) {
     std::snprintf(
-        b, sizeof(b), "    %-34s CST (10), 1 per mille = %.4f N m at theta (0x6076 = %u mN m)\n",
-        "mode", torque_units_.per_mille, static_cast<unsigned>(torque_units_.rated_torque_mnm));
+        b, sizeof(b), "    %-34s CST (10), 1 per mille = %.4f N m at theta (0x6076 = %u uN m)\n",
+        "mode", torque_units_.per_mille, static_cast<unsigned>(torque_units_.rated_torque_unm));
     r += b;
   }
   r += home_report_line(home_);

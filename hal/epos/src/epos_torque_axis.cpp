@@ -19,7 +19,7 @@ TorqueUnits TorqueUnits::of(const RotaryJoint& j) {
   TorqueUnits u;
   u.per_mille = j.gear_ratio * j.motor_rated_torque * 1e-3;
   u.amperes_per_torque = 1.0 / (j.gear_ratio * j.motor_torque_constant);
-  u.rated_torque_mnm = static_cast<std::uint32_t>(std::lround(j.motor_rated_torque * 1e3));
+  u.rated_torque_unm = static_cast<std::uint32_t>(std::lround(j.motor_rated_torque * 1e6));
   return u;
 }
 
@@ -82,12 +82,12 @@ void EposBackend::check_rated_torque() {
   // Every torque on the bus is per mille of 0x6076: a drive whose motor data disagree with the
   // joint file would scale every command by their ratio. Refuse it, naming both.
   const std::uint32_t drive = sdo_->upload_u32(od::kMotorRatedTorque, 0);
-  if (drive != torque_units_.rated_torque_mnm) {
+  if (drive != torque_units_.rated_torque_unm) {
     throw std::runtime_error(
         "node " + std::to_string(o_.node_id) + ": 0x6076 (motor rated torque) is " +
-        std::to_string(drive) + " mN m, the joint file's drive.motor_rated_torque is " +
-        std::to_string(torque_units_.rated_torque_mnm) +
-        " mN m: every per-mille torque would be off by their ratio (set the motor data in EPOS "
+        std::to_string(drive) + " uN m, the joint file's drive.motor_rated_torque is " +
+        std::to_string(torque_units_.rated_torque_unm) +
+        " uN m: every per-mille torque would be off by their ratio (set the motor data in EPOS "
         "Studio, or correct the joint file)");
   }
 }

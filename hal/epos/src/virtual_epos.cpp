@@ -224,7 +224,14 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   od_.add(od::kErrorHistory, 0, 1, Access::kRw, 0);
   od_.add(od::kErrorHistory, 1, 4, Access::kRo, 0);
   od_.add(od::kConsumerHeartbeat, 0, 1, Access::kConst, 1);
-  od_.add(od::kConsumerHeartbeat, 1, 4, Access::kRw, 0);
+  od_.add(od::kConsumerHeartbeat, 1, 4, Access::kRw, 0).check =
+      [this](std::span<const std::uint8_t> v) {
+        if (canopen::get_u32(v.data()) == 0 && consumer_armed_) {
+          disarmed_by_master_ = true;  // a master ending its run on purpose
+          consumer_armed_ = false;
+        }
+        return std::uint32_t{0};
+      };
   od_.add(od::kProducerHeartbeat, 0, 2, Access::kRw, 0);
   od_.add(od::kIdentity, 0, 1, Access::kConst, 4);
   od_.add(od::kIdentity, 1, 4, Access::kConst, kMaxonVendorId);
@@ -282,7 +289,7 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   od_.add(od::kVelocityActual, 0, 4, Access::kRo, 0, true);
   od_.add(od::kTargetVelocity, 0, 4, Access::kRw, 0, true);
   od_.add(od::kTargetTorque, 0, 2, Access::kRw, 0, true);
-  od_.add(od::kMotorRatedTorque, 0, 4, Access::kRw, 177);  // RE 40: 177 mN m nominal
+  od_.add(od::kMotorRatedTorque, 0, 4, Access::kRw, 177000);  // [uN m]: an RE 40's 177 mN m
   od_.add(od::kTorqueActual, 0, 2, Access::kRo, 0, true);
   od_.add(od::kVelocityUnit, 0, 4, Access::kRw, velocity_unit_object(0)).check =
       [](std::span<const std::uint8_t> v) {
@@ -490,7 +497,8 @@ void VirtualEpos::refresh_measurements() {
               std::clamp<std::int32_t>(ma, std::numeric_limits<std::int16_t>::min(),
                                        std::numeric_limits<std::int16_t>::max()))));
   od_.set(od::kAnalogInputEpos2, 1, static_cast<std::uint16_t>(mv));
-  const double rated = std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-3;
+  const double rated =
+      std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-6;  // [uN m]
   od_.set(
       od::kTorqueActual, 0,
       static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(ds.torque / rated * 1e3))));
@@ -547,8 +555,26 @@ void VirtualEpos::step_plant() {
   }
 }
 
+void VirtualEpos::reset_plant() {
+  if (rotary_) {
+    rotary_ = std::make_unique<sim::RotarySimBackend>(rotary_rig_, sim_options_);
+    rotary_->configure_all();
+    rotary_->activate_all();
+    plant_backend_ = rotary_.get();
+    sim_drive_ = &rotary_->sim_drive();
+  } else {
+    sim_ = std::make_unique<sim::SrparSimBackend>(rig_, sim_options_);
+    sim_->configure_all();
+    sim_->activate_all();
+    plant_backend_ = sim_.get();
+    sim_drive_ = &sim_->sim_drive();
+  }
+  homing_ = Homing{};
+}
+
 void VirtualEpos::on_sync(const can::Received& r, std::int64_t now_ns) {
   ++report_.syncs;
+  if (state_ == State::kOperationEnabled) ran_ = true;
   const std::int64_t ts = r.timestamp_ns != 0 ? r.timestamp_ns : realtime_ns();
   if (last_sync_ts_ != 0) {
     if (sync_interval_us_.size() < sync_interval_us_.capacity()) {
@@ -677,12 +703,19 @@ void VirtualEpos::on_frame(const can::Received& r, std::int64_t now_ns) {
         break;
       case canopen::NmtCommand::kEnterPreOperational:
         nmt_ = canopen::NmtState::kPreOperational;
+        ended_quietly_ = ran_ && disarmed_by_master_ && state_ == State::kSwitchOnDisabled;
         break;
       case canopen::NmtCommand::kResetNode:
-        boot(true);
-        break;
       case canopen::NmtCommand::kResetCommunication:
-        boot(false);
+        // A new master's boot after a run that ended normally: the rig is set up again (the
+        // patient relaxed at neutral, as before the first run), so that runs repeat. After a
+        // run that did not end so (a killed master, a fault) the plant stays as it was left.
+        if (ended_quietly_) {
+          reset_plant();
+          event("new run: the simulated plant starts again from its initial state");
+        }
+        ran_ = disarmed_by_master_ = ended_quietly_ = false;
+        boot(nmt->command == canopen::NmtCommand::kResetNode);
         break;
     }
     send(canopen::encode_heartbeat(o_.node_id, nmt_));  // answer with the new state at once
@@ -758,6 +791,9 @@ void VirtualEpos::on_idle(std::int64_t now_ns) {
       if (report_.heartbeat_lost &&
           (state_ == State::kOperationEnabled || state_ == State::kQuickStopActive)) {
         step_plant();
+        // A drive's actual values follow its motor between SYNCs too: a master that reads
+        // 0x606C by SDO (start-up from quick stop active) sees the ramp, not its first sample.
+        refresh_measurements();
       }
       heartbeat_timers(now_ns);
     }

@@ -46,8 +46,8 @@ VirtualEpos::VirtualEpos(const config::RotaryRig& rig, const config::SimOptions&
 
 void VirtualEpos::build_rotary_dictionary() {
   using canopen::Access;
-  // The motor data as EPOS Studio stored them: 0x6076 [mN m] from the joint file.
-  od_.set(od::kMotorRatedTorque, 0, TorqueUnits::of(rotary_rig_.joint).rated_torque_mnm);
+  // The motor data as EPOS Studio stored them: 0x6076 [uN m] from the joint file.
+  od_.set(od::kMotorRatedTorque, 0, TorqueUnits::of(rotary_rig_.joint).rated_torque_unm);
   od_.add(od::kAdditionalPositionActual, 0, 1, Access::kConst, 3);
   for (std::uint8_t s = 1; s <= 3; ++s) {
     od_.add(od::kAdditionalPositionActual, s, 4, Access::kRo, 0, true);
@@ -62,7 +62,8 @@ void VirtualEpos::refresh_rotary_measurements() {
   sim_drive_->read(ds);
   const RotaryJoint& j = rotary_rig_.joint;
   // Torques per mille of the rated torque this drive holds in 0x6076 (what the master checked).
-  const double rated = std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-3;
+  const double rated =
+      std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-6;  // [uN m]
   const double per_mille = j.gear_ratio * rated * 1e-3;
   const double scale =
       rad_per_s_per_unit(static_cast<std::int8_t>(od_.get(od::kVelocityUnit, 0) >> 24));
@@ -86,7 +87,8 @@ void VirtualEpos::refresh_rotary_measurements() {
 
 void VirtualEpos::apply_target_torque() {
   // 0x6071 [per mille of 0x6076 at the motor shaft] to the torque at theta, N T_motor.
-  const double rated = std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-3;
+  const double rated =
+      std::max<std::uint32_t>(1, od_.get(od::kMotorRatedTorque, 0)) * 1e-6;  // [uN m]
   const double per_mille = rotary_rig_.joint.gear_ratio * rated * 1e-3;
   sim_drive_->write({od_.get_signed(od::kTargetTorque, 0) * per_mille});
 }

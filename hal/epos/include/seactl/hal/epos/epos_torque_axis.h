@@ -20,12 +20,17 @@ constexpr std::uint8_t kLinkEncoderSensor = 2;
 }  // namespace od
 
 /// The torques of one joint in the drive's units. 0x6071 (target) and 0x6077 (actual) are
-/// INTEGER16 per mille of 0x6076, the motor's rated torque at the motor shaft [mN m]; the loop's
+/// INTEGER16 per mille of 0x6076, the motor's rated torque at the motor shaft [uN m]; the loop's
 /// torque acts on theta, after the gear: tau = N T_motor.
+///
+/// 0x6076 is in micro-newton metres on the EPOS4: maxon's DCF of the EPOS4 Module 50/15 (fw
+/// 0x0170) holds 0x6076 = 512,871 for a motor with 0x3001:05 torque constant 107,746 (uN m/A)
+/// and 0x3001:01 nominal current 4,760 mA: 107,746 x 4.760 = 512,871. (An earlier reading as
+/// mN m was found by the independent drive, tools/canopen_peer/strict_epos.py.)
 struct TorqueUnits {
   double per_mille = 0.0;  ///< [N m] at theta per unit of 0x6071 / 0x6077: N T_rated / 1000
   double amperes_per_torque = 0.0;     ///< motor current per N m at theta: 1 / (N K_t) [A/(N m)]
-  std::uint32_t rated_torque_mnm = 0;  ///< 0x6076 as the joint file gives it [mN m]
+  std::uint32_t rated_torque_unm = 0;  ///< 0x6076 as the joint file gives it [uN m]
 
   static TorqueUnits of(const RotaryJoint& joint);
   /// The nearest per-mille value, clamped to INTEGER16 (the loader keeps max_torque inside it).

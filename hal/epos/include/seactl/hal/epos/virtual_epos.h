@@ -136,8 +136,10 @@ class VirtualEpos {
   // Homing mode 6 (virtual_epos_homing.cpp): its objects, and one step per SYNC.
   void add_homing_objects();
   void step_homing();
-  std::int64_t raw_counts() const;   // the plant's encoder, from its neutral
-  std::int32_t home_offset() const;  // 0x30B1 (EPOS4) or 0x607C (EPOS2), whichever it has
+  std::int64_t raw_counts() const;  // the plant's encoder, from its neutral
+  std::int32_t home_offset() const;
+  /// The simulated plant (SRPAR or rotary joint) back to its initial state: a new run.
+  void reset_plant();  // 0x30B1 (EPOS4) or 0x607C (EPOS2), whichever it has
   void set_counter(std::int64_t value);
 
   /// The position counter 0x6064 is the plant's counts plus this (the boot's arbitrary zero,
@@ -185,6 +187,11 @@ class VirtualEpos {
   std::int64_t next_heartbeat_ns_ = 0;
   std::int64_t master_heartbeat_ns_ = -1;  // drive time of the master's last heartbeat
   bool consumer_armed_ = false;
+  // A run that ended the way a master ends one (it cleared 0x1016:01 while watched, then NMT
+  // pre-operational, the drive off): the next master's boot starts a new run on a fresh plant.
+  bool ran_ = false;                 // operation enabled since the last boot
+  bool disarmed_by_master_ = false;  // 0x1016:01 = 0 written while the consumer was armed
+  bool ended_quietly_ = false;
   bool quick_stop_reported_ = false;
   std::int64_t quick_stop_start_ns_ = 0;
 
