@@ -1,6 +1,7 @@
 // seactl canhub / virtual-epos: parsing and printing; the hub and the drive live in hal/.
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 
 #include "commands.h"
@@ -9,6 +10,7 @@
 #include "seactl/config/run_config.h"
 #include "seactl/hal/can/can_bus.h"
 #include "seactl/hal/can/can_hub.h"
+#include "seactl/hal/epos/epos_device_tables.h"
 #include "seactl/hal/epos/virtual_epos.h"
 
 namespace seactl::apps {
@@ -97,10 +99,14 @@ int virtual_epos(const Args& args) {
     }
   }
   // The plant behind the drive: the run file's SRPAR platform, patient and sim section, or its
-  // rotary joint, payload (and payload changes) and sim section (the CST personality).
-  const std::string file = args.config.empty()
-                               ? std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml"
-                               : args.config;
+  // rotary joint, payload (and payload changes) and sim section (the CST personality). The run
+  // file the master will use: a default would simulate another plant than the master's.
+  if (args.config.empty()) {
+    return bad_input(
+        "'virtual-epos' needs --config RUN.yaml: the run file the master will use (the drive "
+        "simulates its plant and has the dictionary of its epos.device)");
+  }
+  const std::string& file = args.config;
   config::RunConfig rc;
   try {
     rc = config::load_run_config(file);
@@ -108,6 +114,12 @@ int virtual_epos(const Args& args) {
     return report_config_error(e, file, "", args.json);
   }
   try {
+    // The dictionary of the drive the run file names (epos.device, epos.device_description):
+    // the virtual drive aborts where that drive would.
+    if (rc.backend == config::BackendKind::kEpos)
+      o.description = hal::epos::drive_description(rc.epos);
+    o.plant_hash = rc.plant_hash;
+    o.plant_file = std::filesystem::path(file).filename().string();
     const std::unique_ptr<hal::can::CanBus> b = hal::can::open_bus(*bus);
     install_stop_signals();
     const std::unique_ptr<hal::epos::VirtualEpos> owned =

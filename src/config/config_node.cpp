@@ -221,6 +221,12 @@ bool Node::as_bool() const {
   fail_expected("true or false");
 }
 
+std::string Node::dump() const {
+  YAML::Emitter out;
+  out << yaml_;
+  return out.c_str();
+}
+
 std::string Node::as_string() const {
   if (!yaml_.IsScalar() || yaml_.Scalar().empty()) fail_expected("a non-empty string");
   return yaml_.Scalar();

@@ -783,6 +783,25 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   // The URL last: it may not point at any of the files read above.
   validate_telemetry_url(tel.at("url"), inputs);
   rc.config_hash = hash_string(hash.value());
+  InputsHash plant;
+  const auto add_plant_file = [&plant](const std::filesystem::path& f) {
+    plant.add(read_input_file(f, "file"));
+  };
+  if (rc.srpar) {
+    add_plant_file(root.path("platform"));
+    add_plant_file(root.path("patient"));
+    add_plant_file(rc.srpar->platform.urdf_file);
+  } else {
+    add_plant_file(root.path("joint"));
+    add_plant_file(root.path("payload"));
+    add_plant_file(rc.rotary->joint.urdf_file);
+    for (const auto& f : rc.rotary->payload_change_files) add_plant_file(f);
+    // The payload schedule moves the simulated joint's inertia (RotaryRig::payload_changes).
+    for (const auto& c : rc.rotary->payload_changes) plant.add(c.time);
+  }
+  plant.add(root.at("sim").dump());
+  rc.plant_hash = hash_string(plant.value());
+  rc.epos.plant_hash = rc.plant_hash;
   return rc;
 }
 

@@ -210,6 +210,28 @@ TEST(EposBackend, AnSdoAbortAtConfigureNamesTheObjectAndTheCode) {
       << r.summary.stop_reason;
 }
 
+TEST(EposBackend, AVirtualDriveSimulatingAnotherPlantIsRefusedNamingIt) {
+  // The drive simulates run_default.yaml's plant (the rig drive model), the master runs
+  // run_paper.yaml (the paper's drive): the run would give figures of neither. Refused at boot.
+  VirtualRig rig(test::lockstep_run_config("srpar/run_default.yaml", 1.0));
+  const config::RunConfig rc = epos_config(base_config(1.0), rig.spec());
+  ASSERT_NE(rc.plant_hash, test::lockstep_run_config("srpar/run_default.yaml", 1.0).plant_hash);
+  const EposRun r = run_epos(rc);
+  EXPECT_EQ(r.summary.outcome, run::RunOutcome::kStartFailed);
+  EXPECT_NE(r.summary.stop_reason.find("node 1: the virtual drive simulates another plant"),
+            std::string::npos)
+      << r.summary.stop_reason;
+  EXPECT_NE(r.summary.stop_reason.find("of run_default.yaml"), std::string::npos)
+      << r.summary.stop_reason;
+  EXPECT_NE(r.summary.stop_reason.find("this run file's plant is " + rc.plant_hash),
+            std::string::npos)
+      << r.summary.stop_reason;
+  // The same run file's plant on both sides starts (the clock and the duration are not the plant).
+  VirtualRig same(base_config(5.0));
+  const EposRun ok = run_epos(epos_config(base_config(0.5), same.spec()));
+  EXPECT_EQ(ok.summary.outcome, run::RunOutcome::kCompleted) << ok.summary.stop_reason;
+}
+
 TEST(EposBackend, ANodeThatNeverBootsIsNamed) {
   VirtualRig rig(base_config(1.0), {}, /*with_drive=*/false);
   config::RunConfig rc = epos_config(base_config(1.0), rig.spec());

@@ -39,6 +39,8 @@ class VirtualRig {
     // The drive the run file names (epos.device, epos.device_description): an EPOS2 run meets
     // an EPOS2's dictionary.
     o.description = hal::epos::drive_description(rc.epos);
+    o.plant_hash = rc.plant_hash;
+    o.plant_file = rc.file.filename().string();
     // The run file's rig: the SRPAR's velocity drive, or the rotary joint's CST personality.
     drive_ = rc.srpar ? std::make_unique<hal::epos::VirtualEpos>(*rc.srpar, rc.sim, *bus_, o)
                       : std::make_unique<hal::epos::VirtualEpos>(*rc.rotary, rc.sim, *bus_, o);
@@ -81,6 +83,7 @@ inline config::RunConfig lockstep_run_config(const std::string& file, double dur
 inline config::RunConfig epos_config(config::RunConfig rc, const std::string& bus) {
   rc.backend = config::BackendKind::kEpos;
   rc.epos = config::EposOptions{};
+  rc.epos.plant_hash = rc.plant_hash;  // the virtual drive simulates this run file's plant
   rc.epos.bus = bus;
   rc.epos.node_id = 1;
   // The lock-step wait for a SYNC's TPDOs. A loaded CI machine (a neighbour test, the sanitizer

@@ -13,6 +13,7 @@
 #include "seactl/hal/canopen/sdo_plan.h"
 #include "seactl/hal/epos/epos_device_tables.h"
 #include "seactl/hal/epos/epos_objects.h"
+#include "seactl/hal/epos/virtual_epos.h"
 
 namespace seactl::hal::epos {
 
@@ -167,6 +168,23 @@ void EposBackend::open_and_boot() {
   }
   stats_.identity = "device type " + hex(type, 8) + ", vendor " + hex(vendor, 8) + ", product " +
                     hex(product, 8) + ", name '" + name + "'";
+  // A virtual drive names the plant it simulates: it must be this run file's (the README's
+  // walkthrough once ran the paper's gains against another run file's plant, without a word).
+  if (const std::size_t at = name.find(kVirtualDriveTag);
+      at != std::string::npos && !o_.plant_hash.empty()) {
+    std::string hash = name.substr(at + kVirtualDriveTag.size());
+    hash =
+        hash.substr(hash.find_first_not_of(' ') == std::string::npos ? hash.size()
+                                                                     : hash.find_first_not_of(' '));
+    hash = hash.substr(0, hash.find_first_of(" )"));
+    if (hash != o_.plant_hash) {
+      throw std::runtime_error(
+          "node " + std::to_string(o_.node_id) + ": the virtual drive simulates another plant ('" +
+          name + "'), this run file's plant is " + o_.plant_hash +
+          " (its platform, patient or payload, URDF and sim section): start the drive with "
+          "`seactl virtual-epos --config` this run file");
+    }
+  }
 }
 
 State EposBackend::read_drive_state() {

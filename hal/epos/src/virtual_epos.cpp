@@ -219,8 +219,13 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   od_.add(od::kDeviceType, 0, 4, Access::kConst, kCia402DeviceType);
   od_.add(od::kErrorRegister, 0, 1, Access::kRo, 0);
   const canopen::DeviceDescription& d = *o_.description;
-  if (!communication_only)
-    od_.add_string(od::kDeviceName, 0, d.product + " (seactl virtual drive)");
+  if (!communication_only) {
+    od_.add_string(
+        od::kDeviceName, 0,
+        d.product + " (" + std::string(kVirtualDriveTag) +
+            (o_.plant_hash.empty() ? std::string() : " " + o_.plant_hash + " of " + o_.plant_file) +
+            ")");
+  }
   od_.add(od::kErrorHistory, 0, 1, Access::kRw, 0);
   od_.add(od::kErrorHistory, 1, 4, Access::kRo, 0);
   od_.add(od::kConsumerHeartbeat, 0, 1, Access::kConst, 1);

@@ -81,6 +81,8 @@ class Node {
   long long as_integer(long long min, long long max) const;
   bool as_bool() const;
   std::string as_string() const;
+  /// This node as YAML text (canonical: what the file says, without its comments or layout).
+  std::string dump() const;
   std::string as_enum(std::initializer_list<std::string_view> choices) const;
   /// The scalar as one of the named values of an enum: {{"skip", Policy::kSkip}, ...}. This is
   /// where a YAML word becomes a typed value; nothing compares the word after loading.

@@ -97,6 +97,9 @@ struct EposOptions {
   /// heartbeat included. Unset: the platform's drive.quick_stop_deceleration (SRPAR), or what
   /// the joint's torque limit makes on its motor inertia (rotary joint).
   std::optional<double> quick_stop_deceleration;
+  /// Set by the loader, not a key: the run file's RunConfig::plant_hash, which a virtual drive
+  /// must name to be taken (a real drive names none).
+  std::string plant_hash;
   int sdo_timeout_ms = 50;
   int sdo_retries = 2;
   int boot_timeout_ms = 2000;  ///< wait for the boot-up message after an NMT reset

@@ -101,6 +101,10 @@ struct RunConfig {
   std::filesystem::path file;
   /// Hash of the text of the run file and of every file it names (status telemetry, logs).
   std::string config_hash;
+  /// Hash of what the simulated plant is made of: the platform (or joint), patient (or payload)
+  /// and URDF files and the sim section. A virtual drive names it (its 0x1008) and the EPOS
+  /// master refuses a virtual drive that simulates another plant than its run file's.
+  std::string plant_hash;
   RigKind rig = RigKind::kSrpar;
   std::optional<SrparRig> srpar;
   std::optional<RotaryRig> rotary;

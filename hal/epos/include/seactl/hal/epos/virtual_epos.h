@@ -48,11 +48,19 @@ std::string_view to_string(VirtualEposFault::Kind k);
 /// Throws std::invalid_argument naming what was expected.
 VirtualEposFault parse_virtual_epos_fault(std::string_view text);
 
+/// What the virtual drive's device name says before its plant hash.
+constexpr std::string_view kVirtualDriveTag = "seactl virtual drive; plant";
+
 struct VirtualEposOptions {
   std::uint8_t node_id = 1;
   /// The object dictionary the drive has: a vendor's EDS/DCF, or the built-in table of its kind
   /// (nullptr: the EPOS4's). It aborts where such a drive would (ObjectDictionary::conform_to).
   std::shared_ptr<const canopen::DeviceDescription> description;
+  /// The plant it simulates: its run file's RunConfig::plant_hash and name, told in its device
+  /// name 0x1008 ("... (seactl virtual drive; plant HASH of FILE)") so that the master can refuse
+  /// a drive that simulates another plant than its own run file's.
+  std::string plant_hash;
+  std::string plant_file;
   std::vector<VirtualEposFault> faults;
   std::FILE* log = nullptr;  ///< events, one a line (nullptr: none)
 };
