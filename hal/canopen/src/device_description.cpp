@@ -222,7 +222,10 @@ class Parser {
       // A signed type's limit written in hex is its two's complement (0x80000000 = INT32_MIN).
       if (x && is_signed(o.type) && trim(*v).size() > 2 && lower(trim(*v)).rfind("0x", 0) == 0) {
         const std::size_t bits = 8 * size_of(o.type);
-        if (bits < 64 && (*x >> (bits - 1)) == 1) *x -= std::int64_t{1} << bits;
+        const auto u = static_cast<std::uint64_t>(*x);
+        if (bits < 64 && ((u >> (bits - 1)) & 1u) != 0) {
+          *x = static_cast<std::int64_t>(u | (~std::uint64_t{0} << bits));  // sign-extended
+        }
       }
       return x;
     };

@@ -176,7 +176,7 @@ void EposBackend::open_and_boot() {
     hash =
         hash.substr(hash.find_first_not_of(' ') == std::string::npos ? hash.size()
                                                                      : hash.find_first_not_of(' '));
-    hash = hash.substr(0, hash.find_first_of(" )"));
+    hash.resize(std::min(hash.size(), hash.find_first_of(" )")));
     if (hash != o_.plant_hash) {
       throw std::runtime_error(
           "node " + std::to_string(o_.node_id) + ": the virtual drive simulates another plant ('" +
@@ -216,7 +216,7 @@ void EposBackend::wait_standstill(const char* why) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   char b[96];
-  std::snprintf(b, sizeof(b), "at rest (|velocity actual| %.3f rad/s) after %.0f ms", std::abs(v),
+  std::snprintf(b, sizeof(b), "at rest (|velocity actual| %.3f rad/s) after %.0f ms", std::fabs(v),
                 ms);
   startup_steps_.push_back(std::string("  ") + why + ": " + b);
 }
