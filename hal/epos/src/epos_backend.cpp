@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ctime>
 #include <numbers>
+#include <sstream>
 #include <thread>
 
 #include "seactl/hal/canopen/frames.h"
@@ -172,11 +173,10 @@ void EposBackend::open_and_boot() {
   // walkthrough once ran the paper's gains against another run file's plant, without a word).
   if (const std::size_t at = name.find(kVirtualDriveTag);
       at != std::string::npos && !o_.plant_hash.empty()) {
-    std::string hash = name.substr(at + kVirtualDriveTag.size());
-    hash =
-        hash.substr(hash.find_first_not_of(' ') == std::string::npos ? hash.size()
-                                                                     : hash.find_first_not_of(' '));
-    hash.resize(std::min(hash.size(), hash.find_first_of(" )")));
+    std::istringstream rest(name.substr(at + kVirtualDriveTag.size()));
+    std::string hash;
+    rest >> hash;  // "HASH of FILE)" or "HASH)"
+    if (!hash.empty() && hash.back() == ')') hash.pop_back();
     if (hash != o_.plant_hash) {
       throw std::runtime_error(
           "node " + std::to_string(o_.node_id) + ": the virtual drive simulates another plant ('" +
