@@ -760,43 +760,34 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     rc.rotary->payload_change_files = rc.controller.payload_files;
   }
 
-  InputsHash hash;
+  // The files the simulated plant is made of: the platform (or joint), patient (or payload and
+  // the payloads it changes to) and URDF.
+  std::vector<std::filesystem::path> plant_files;
+  if (rc.srpar) {
+    plant_files = {root.path("platform"), root.path("patient"), rc.srpar->platform.urdf_file};
+  } else {
+    plant_files = {root.path("joint"), root.path("payload"), rc.rotary->joint.urdf_file};
+    for (const auto& f : rc.rotary->payload_change_files) plant_files.push_back(f);
+  }
+  InputsHash hash, plant;
   std::vector<std::filesystem::path> inputs;
   const auto add_file = [&hash, &inputs](const std::filesystem::path& f) {
-    hash.add(read_input_file(f, "file"));
+    const std::string text = read_input_file(f, "file");
+    hash.add(text);
     inputs.push_back(f);
+    return text;
   };
   add_file(file);
-  if (rc.srpar) {
-    add_file(root.path("platform"));
-    add_file(root.path("patient"));
-    add_file(rc.srpar->platform.urdf_file);
-  } else {
-    add_file(root.path("joint"));
-    add_file(root.path("payload"));
-    add_file(rc.rotary->joint.urdf_file);
-    for (const auto& f : rc.rotary->payload_change_files) add_file(f);
-  }
+  for (const auto& f : plant_files) plant.add(add_file(f));
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);
   if (!rc.controller.rrdmjls_design.empty()) inputs.push_back(rc.controller.rrdmjls_design);
   // The URL last: it may not point at any of the files read above.
   validate_telemetry_url(tel.at("url"), inputs);
   rc.config_hash = hash_string(hash.value());
-  InputsHash plant;
-  const auto add_plant_file = [&plant](const std::filesystem::path& f) {
-    plant.add(read_input_file(f, "file"));
-  };
-  if (rc.srpar) {
-    add_plant_file(root.path("platform"));
-    add_plant_file(root.path("patient"));
-    add_plant_file(rc.srpar->platform.urdf_file);
-  } else {
-    add_plant_file(root.path("joint"));
-    add_plant_file(root.path("payload"));
-    add_plant_file(rc.rotary->joint.urdf_file);
-    for (const auto& f : rc.rotary->payload_change_files) add_plant_file(f);
-    // The payload schedule moves the simulated joint's inertia (RotaryRig::payload_changes).
+  // The plant: its files, the payload schedule that moves the simulated joint's inertia
+  // (RotaryRig::payload_changes) and the sim section.
+  if (rc.rotary) {
     for (const auto& c : rc.rotary->payload_changes) plant.add(c.time);
   }
   plant.add(root.at("sim").dump());
