@@ -127,6 +127,8 @@ TEST(SocketCan, FullCanopenExchangeWithTheVirtualEpos) {
   auto drive_bus = open_bus(kBus);
   epos::VirtualEposOptions o;
   o.node_id = 1;
+  o.plant_hash = rc.plant_hash;  // it simulates this run file's plant (the master checks)
+  o.plant_file = rc.file.filename().string();
   epos::VirtualEpos drive(*rc.srpar, rc.sim, *drive_bus, o);
   std::atomic<bool> stop{false};
   std::thread t([&] { drive.run(stop); });
