@@ -5,7 +5,7 @@
 # interval, SYNCs without their RPDO) and the run's summary (frames per cycle, bus load, missed
 # cycles, overruns, wake-up latency).
 # usage: tools/epos_latency.sh [SECONDS] [BUILD_DIR]
-# STALE_CYCLES (default 2, the shipped value): set it higher on a shared machine whose
+# STALE_CYCLES (default 20, run_epos_virtual.yaml's): set it higher on a shared machine whose
 # scheduling hiccups would otherwise end the measurement in a (correct) staleness safe stop;
 # the missed cycles are counted either way.
 set -euo pipefail
@@ -17,7 +17,7 @@ pids=()
 cp -r "$ROOT/config" "$WORK/config"
 RUN=$WORK/config/srpar/run_epos_virtual.yaml
 sed -i -e "s|bus: unix:/tmp/seactl_can0.sock|bus: unix:$WORK/can0.sock|" \
-       -e "s|duration: 10.0 |duration: $SECONDS_RUN |" -e "s|stale_cycles: 2 |stale_cycles: ${STALE_CYCLES:-2} |" -e 's|url: "file://build/seactl_run_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
+       -e "s|duration: 10.0 |duration: $SECONDS_RUN |" -e "s|stale_cycles: [0-9]*|stale_cycles: ${STALE_CYCLES:-20}|" -e 's|url: "file://build/seactl_run_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
 RT=(); if chrt -f 70 true 2>/dev/null; then RT=(chrt -f 70); fi
 "${RT[@]}" "$SEACTL" canhub "$WORK/can0.sock" 2>/dev/null & pids+=($!)
 sleep 0.3

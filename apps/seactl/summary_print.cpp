@@ -69,6 +69,8 @@ std::string summary_text(const run::RunSummary& s) {
   row("wake-up latency", latency(s.wake_latency));
   row("compute time", latency(s.compute));
   row("supervisor", s.supervisor);
+  row("longest sensor wait", std::to_string(s.longest_stale_cycles) + " cycles (stale beyond " +
+                                 std::to_string(s.stale_cycles_limit) + ")");
   row("telemetry published (dropped)",
       std::to_string(s.telemetry_published) + " (" + std::to_string(s.telemetry_drops) + ")");
   if (!s.backend_report.empty()) os << "  backend\n" << s.backend_report;
@@ -178,6 +180,8 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
     j.end_object();
   }
   j.key("supervisor").value(s.supervisor);
+  j.key("longest_stale_cycles").value(static_cast<long long>(s.longest_stale_cycles));
+  j.key("stale_cycles_limit").value(static_cast<long long>(s.stale_cycles_limit));
   j.key("fault_flags").value(static_cast<long long>(s.fault_flags));
   j.key("telemetry_published").value(count(s.telemetry_published));
   j.key("telemetry_drops").value(count(s.telemetry_drops));

@@ -20,7 +20,14 @@ loop:
     fault_after: 5      # consecutive overruns that fault (policy: fault)
 
 supervisor:             # limits come from the URDF (angle, effort) and the platform (speed)
-  stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
+  # A sensor that has not advanced for more cycles than this is stale. 20 here, against 2 in
+  # run_epos_rig.yaml: this file runs the virtual drive on the same machine as seactl, and on a
+  # shared machine without PREEMPT_RT the host stalls even a SCHED_FIFO 80 thread for up to
+  # ~6 ms now and then (measured under the test suite: master wake-ups up to 5.7 ms late, runs
+  # of 4-8 cycles without a fresh TPDO): with 2 such a stall ends 9 runs of 10 in a staleness
+  # stop that says nothing about the loop. The summary's "longest sensor wait" shows the margin.
+  # A rig PC runs PREEMPT_RT and keeps 2.
+  stale_cycles: 20
   stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
   standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
 

@@ -1,5 +1,6 @@
 #include "seactl/loop/supervisor.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace seactl::loop {
@@ -38,6 +39,9 @@ void Supervisor::latch(std::uint32_t flags) {
 void Supervisor::watch(std::uint64_t cycle, std::uint64_t sample, std::uint64_t& last_sample,
                        std::uint64_t& last_advance, std::uint32_t flag) {
   if (!watching_ || sample != last_sample) {
+    if (watching_ && cycle > last_advance + 1) {
+      longest_stale_ = std::max<std::uint64_t>(longest_stale_, cycle - last_advance - 1);
+    }
     last_sample = sample;
     last_advance = cycle;
   } else if (cycle - last_advance > static_cast<std::uint64_t>(limits_.stale_cycles)) {

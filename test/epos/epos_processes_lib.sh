@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 # so it tolerates 200 stale cycles; the staleness stop itself is tested in the gtest suite.
 # usage: relax_staleness RUN RUNB
 relax_staleness() {
-  sed -e 's|stale_cycles: 2 |stale_cycles: 200 |' "$1" > "$2"
+  sed -e 's|stale_cycles: [0-9]*|stale_cycles: 200|' "$1" > "$2"
   grep -q "stale_cycles: 200" "$2" || fail "could not relax stale_cycles"
 }
 

@@ -132,6 +132,22 @@ TEST_P(SupervisedRig, StaleEncoderWithin3Cycles) {
                                   kFaultStaleEncoder);
 }
 
+TEST_P(SupervisedRig, TheLongestSensorWaitIsCountedAndAWaitAtTheLimitPasses) {
+  // A clean run: every sample advances each cycle, so no wait at all.
+  Rig rig(default_run());
+  ASSERT_EQ(rig.run_until_fault(500), -1);
+  EXPECT_EQ(rig.supervisor.longest_stale(), 0u);
+  // The encoder frozen for exactly stale_cycles (2) cycles, then moving again: no stop, and
+  // the wait is counted as 2 (what the run summary calls the longest sensor wait).
+  ASSERT_EQ(rig.limits.stale_cycles, 2);
+  rig.hw.encoder_fault = Fault::kFreeze;
+  rig.step();
+  rig.step();
+  rig.hw.encoder_fault = Fault::kNone;
+  EXPECT_EQ(rig.run_until_fault(100), -1) << fault_name(rig.supervisor.faults());
+  EXPECT_EQ(rig.supervisor.longest_stale(), 2u);
+}
+
 TEST_P(SupervisedRig, StalePotentiometerWithin3Cycles) {
   if (!srpar()) GTEST_SKIP() << "the rotary joint has no potentiometer";
   expect_detected_within_3_cycles([](Rig& rig) { rig.hw.pot_fault = Fault::kFreeze; },

@@ -91,6 +91,9 @@ class Supervisor {
   /// What the last observe() found wrong now (what a reset() waits for to clear).
   std::uint32_t active_faults() const { return active_; }
   std::uint64_t fault_cycle() const { return fault_cycle_; }
+  /// The most cycles any watched sample went without advancing while the loop was watching
+  /// (what limits_.stale_cycles bounds): how close the run came to a staleness stop.
+  std::uint64_t longest_stale() const { return longest_stale_; }
   /// From kStopped back to running, only if the cause is gone (limits back in range, sensors
   /// fresh, drive not faulted). Returns false otherwise.
   /// After the owner restarted the hardware that latched the stop (a drive power cycle: boot,
@@ -109,6 +112,7 @@ class Supervisor {
   telemetry::SupervisorState state_ = telemetry::SupervisorState::kRunning;
   std::uint32_t faults_ = 0, first_faults_ = 0, active_ = 0;
   std::uint64_t cycle_ = 0, fault_cycle_ = 0;
+  std::uint64_t longest_stale_ = 0;
   std::uint64_t stop_cycles_ = 0;
   bool quick_stop_sent_ = false;
   std::uint64_t enc_sample_ = 0, enc_advance_ = 0, pot_sample_ = 0, pot_advance_ = 0,

@@ -78,6 +78,10 @@ struct RunSummary {
   std::string supervisor;         ///< what latched the stop ("stop requested" at the end)
   std::uint32_t fault_flags = 0;
   std::uint64_t fault_cycle = 0;
+  /// The most cycles a sensor sample went without advancing, and the limit
+  /// (supervisor.stale_cycles) beyond which the supervisor stops.
+  std::uint64_t longest_stale_cycles = 0;
+  int stale_cycles_limit = 0;
   std::uint64_t telemetry_published = 0, telemetry_drops = 0;
   double link_inertia = 0.0;  ///< rotary joint: J_l of the run [kg m^2]
   loop::RunFigures figures;
