@@ -28,6 +28,7 @@ std::vector<std::uint8_t> SdoClient::transfer(std::uint16_t index, std::uint8_t 
   for (int attempt = 0; attempt <= options_.retries; ++attempt) {
     if (attempt > 0) ++retries_used_;
     SdoClientTransfer t(node_, index, sub);
+    if (before_request_) before_request_();
     const can::Frame first = upload ? t.start_upload() : t.start_download(value);
     if (bus_.write(first) != can::BusStatus::kOk) {
       throw SdoError(who + "cannot send the SDO request " + what + " on " + bus_.name(),

@@ -97,6 +97,15 @@ EposBackend::~EposBackend() = default;
 
 void EposBackend::collect(const can::Received& r) { handle(r); }
 
+void EposBackend::keep_alive() {
+  if (!bus_ || looping_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_keep_alive_ < std::chrono::milliseconds(o_.heartbeat_producer_ms)) return;
+  last_keep_alive_ = now;
+  bus_->write(canopen::encode_heartbeat(static_cast<std::uint8_t>(o_.master_node_id),
+                                        canopen::NmtState::kOperational));
+}
+
 void EposBackend::open_and_boot() {
   // A (re)configuration starts from nothing: after a power cycle the drive has lost its
   // configuration and its position counter, and our loop state belongs to the last run.
@@ -119,6 +128,7 @@ void EposBackend::open_and_boot() {
       *bus_, static_cast<std::uint8_t>(o_.node_id),
       canopen::SdoClientOptions{o_.sdo_timeout_ms, o_.sdo_retries},
       [this](const can::Received& r) { collect(r); });
+  sdo_->set_before_request([this] { keep_alive(); });
   // Boot: reset communication, wait for the boot-up message (CiA 301 heartbeat state 0).
   bool booted = false;
   for (int attempt = 0; attempt < o_.boot_attempts && !booted; ++attempt) {
@@ -349,6 +359,7 @@ void EposBackend::start_node() {
                         std::chrono::milliseconds(4 * o_.drive_heartbeat_ms + o_.sdo_timeout_ms);
   bool operational = false;
   while (!operational && std::chrono::steady_clock::now() < deadline) {
+    keep_alive();
     can::Received r;
     if (bus_->read(r, 5) != can::BusStatus::kOk) continue;
     const auto hb = canopen::decode_heartbeat(r.frame);

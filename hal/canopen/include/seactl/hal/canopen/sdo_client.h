@@ -49,6 +49,9 @@ class SdoClient {
   void download_u32(std::uint16_t index, std::uint8_t sub, std::uint32_t v);
 
   std::uint8_t node() const { return node_; }
+  /// Called before every request (and retry) is sent: a master keeps its heartbeat going
+  /// through long SDO phases with it (the drive watches that heartbeat meanwhile).
+  void set_before_request(std::function<void()> f) { before_request_ = std::move(f); }
   /// Transfers retried after a timeout, since construction.
   std::uint64_t retries_used() const { return retries_used_; }
 
@@ -59,6 +62,7 @@ class SdoClient {
   std::uint8_t node_;
   SdoClientOptions options_;
   FrameSink other_;
+  std::function<void()> before_request_;
   std::uint64_t retries_used_ = 0;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -183,6 +184,10 @@ class EposBackend final : public HardwareBackend {
   void enable_by_sdo();
   void stop_node() noexcept;
   void collect(const can::Received& r);  // frames met during SDO transfers
+  /// Outside the loop (start-up, homing, stop): our heartbeat if heartbeat_producer_ms has
+  /// passed since the last, so that the drive's consumer never sees a silent master while we
+  /// talk to it by SDO. The loop's sync() produces it in the loop.
+  void keep_alive();
   // Homing and the home check (epos_homing.cpp): configure time, blocking, named errors.
   void home_and_check();
   void run_homing(const HomingPlan& plan);
@@ -219,6 +224,7 @@ class EposBackend final : public HardwareBackend {
   StartupInputs startup_;
   std::vector<std::string> startup_steps_;
   bool consumer_armed_ = false;  // 0x1016:01 holds our heartbeat (until loop_exited/stop)
+  std::chrono::steady_clock::time_point last_keep_alive_{};
   EposDrive drive_;
   EposEncoder encoder_;
   std::optional<EposPotentiometer> pot_;  // the SRPAR
