@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include "../support/virtual_rig.h"
 #include "seactl/config/epos_homing_config.h"
@@ -33,11 +35,15 @@ struct Started {
   std::string error;
   hal::epos::HomeReport home;
   double true_angle = 0.0;  ///< the plant's phi_l when the drive was stopped
+  hal::epos::VirtualEposReport drive;
 };
 
 /// configure + activate (homing and its check) against a virtual drive with `faults`; the
 /// drive is stopped right after, so that its plant can be read.
-Started start_with(config::RunConfig rc, const std::vector<std::string>& faults) {
+/// `linger`: after the start, wait past the drive's heartbeat-consumer time (epos_config: 500 ms)
+/// with the backend still alive, so that the drive's report says whether it saw a dead master.
+Started start_with(config::RunConfig rc, const std::vector<std::string>& faults,
+                   bool linger = false) {
   std::vector<hal::epos::VirtualEposFault> f;
   for (const std::string& s : faults) f.push_back(parse_virtual_epos_fault(s));
   VirtualRig rig(rc, f);
@@ -50,7 +56,9 @@ Started start_with(config::RunConfig rc, const std::vector<std::string>& faults)
   if (s.status == hal::HalStatus::kOk) s.status = hw.activate_all();
   s.error = hw.error_detail();
   s.home = hw.home_report();
+  if (linger) std::this_thread::sleep_for(std::chrono::milliseconds(800));
   rig.stop_drive();
+  s.drive = rig.drive().report();
   s.true_angle = rig.drive().plant().ground_truth()->angle;
   return s;
 }
@@ -161,12 +169,17 @@ TEST(EposHoming, TheCheckRefusesALoadedPlatform) {
   config::RunConfig rc = base_config(1.0);
   rc.sim.disturbance_torque.type = SignalProfile::Type::kConstant;
   rc.sim.disturbance_torque.offset = 1.5;
-  const Started s = start_with(rc, {});
+  const Started s = start_with(rc, {}, /*linger=*/true);
   EXPECT_NE(s.status, hal::HalStatus::kOk);
   EXPECT_NE(s.error.find("home check: spring force up to "), std::string::npos) << s.error;
   EXPECT_NE(s.error.find("above epos.home_check.max_rest_force 20.0 N: the platform is loaded"),
             std::string::npos)
       << s.error;
+  // The refused start left the drive quiet: the master cleared its heartbeat consumer (the
+  // lifecycle does not deactivate a component in error), so its heartbeat stopping after the
+  // home check's SYNCs is no dead master to the drive.
+  EXPECT_FALSE(s.drive.heartbeat_lost) << s.drive.heartbeat_silence_ms << " ms of silence";
+  EXPECT_EQ(s.drive.emcy_sent, 0u);
 }
 
 TEST(EposHoming, AHomingErrorIsNamed) {

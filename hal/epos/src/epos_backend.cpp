@@ -91,7 +91,18 @@ void EposBackend::init_cycle_counts(double ts) {
                          : std::int64_t{o_.sync_window_us} * 1'000;
 }
 
-EposBackend::~EposBackend() = default;
+// Whatever ended the backend's life, the drive is not left watching a master that is gone.
+EposBackend::~EposBackend() {
+  if (consumer_armed_) stop_node();
+}
+
+void EposBackend::stop_after_failed_start() noexcept {
+  // A component in error is not deactivated by the lifecycle: stop the node here, quietly
+  // (heartbeat consumer cleared, voltage off, pre-operational), keeping the reason it failed.
+  const std::string why = last_error_;
+  stop_node();
+  last_error_ = why;
+}
 
 // ------------------------------------------------------------------ configure time
 
@@ -652,6 +663,7 @@ HalStatus EposDrive::on_configure() {
     return HalStatus::kOk;
   } catch (const std::exception& e) {
     b_.last_error_ = e.what();
+    b_.stop_after_failed_start();
     return HalStatus::kCommunicationError;
   }
 }
@@ -665,6 +677,7 @@ HalStatus EposDrive::on_activate() {
     return HalStatus::kOk;
   } catch (const std::exception& e) {
     b_.last_error_ = e.what();
+    b_.stop_after_failed_start();
     return HalStatus::kCommunicationError;
   }
 }

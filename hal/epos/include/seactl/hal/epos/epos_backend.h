@@ -183,6 +183,7 @@ class EposBackend final : public HardwareBackend {
   void start_node();
   void enable_by_sdo();
   void stop_node() noexcept;
+  void stop_after_failed_start() noexcept;
   void collect(const can::Received& r);  // frames met during SDO transfers
   /// Outside the loop (start-up, homing, stop): our heartbeat if heartbeat_producer_ms has
   /// passed since the last, so that the drive's consumer never sees a silent master while we
