@@ -129,7 +129,7 @@ add_test(NAME cli.bad_config_exits_2
 add_subdirectory(telemetry)
 add_test(NAME cli.signal_safe_stop_srpar COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config srpar/run_default.yaml
-  INT TERM HUP QUIT USR1 USR2 ALRM)
+  INT TERM HUP QUIT USR1 USR2 ALRM XCPU XFSZ VTALRM PROF STKFLT PWR SYS TRAP)
 # The real-time tests run alone: a neighbour (the qemu of the vcan test, a sanitized build)
 # stalls a non-PREEMPT_RT machine past the supervisor's staleness and heartbeat limits.
 set_tests_properties(cli.signal_safe_stop_srpar PROPERTIES RUN_SERIAL TRUE)

@@ -25,13 +25,23 @@ static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_stop_signal(int signal) { g_stop_signal.store(signal); }
 
-/// Every signal whose default action would kill the process without the safe stop asks for the
-/// stop instead; SIGPIPE (a closed pipe on stdout, a telemetry peer gone) is ignored. The
-/// previous dispositions come back when the run ends.
+/// Every signal whose default action would end the process (or freeze it) without the safe
+/// stop asks for the stop instead, in every phase of a run from the first start-up step (boot,
+/// homing, the home check) to the last cycle: the terminal's (INT, QUIT, HUP), a service
+/// manager's (TERM), the kernel's for a limit reached (XCPU: RLIMIT_RTTIME, a real-time loop
+/// that hogged the CPU; XFSZ: the telemetry log at RLIMIT_FSIZE), the timers' (ALRM, VTALRM,
+/// PROF), the user's (USR1, USR2), and the rarely sent PWR, STKFLT, SYS, TRAP when sent by
+/// kill. Ignored: PIPE (a closed pipe on stdout, a telemetry peer gone: the write fails and
+/// says so) and the job-control stops TSTP, TTIN, TTOU (a loop frozen with the drive enabled is
+/// worse than a loop that runs on; SIGSTOP cannot be caught, and the drive's heartbeat
+/// consumer is what stops the motor then). The previous dispositions come back when the run
+/// ends.
 class StopSignals {
  public:
-  static constexpr std::array<int, 7> kStop = {SIGINT,  SIGTERM, SIGHUP, SIGQUIT,
-                                               SIGUSR1, SIGUSR2, SIGALRM};
+  static constexpr std::array<int, 15> kStop = {SIGINT,  SIGTERM,   SIGHUP,  SIGQUIT, SIGUSR1,
+                                                SIGUSR2, SIGALRM,   SIGXCPU, SIGXFSZ, SIGVTALRM,
+                                                SIGPROF, SIGSTKFLT, SIGPWR,  SIGSYS,  SIGTRAP};
+  static constexpr std::array<int, 4> kIgnore = {SIGPIPE, SIGTSTP, SIGTTIN, SIGTTOU};
   StopSignals() {
     g_stop_signal = 0;
     struct sigaction sa {};
@@ -41,18 +51,20 @@ class StopSignals {
     struct sigaction ignore {};
     ignore.sa_handler = SIG_IGN;
     sigemptyset(&ignore.sa_mask);
-    sigaction(SIGPIPE, &ignore, &old_pipe_);
+    for (std::size_t i = 0; i < kIgnore.size(); ++i)
+      sigaction(kIgnore[i], &ignore, &old_ignored_[i]);
   }
   ~StopSignals() {
     for (std::size_t i = 0; i < kStop.size(); ++i) sigaction(kStop[i], &old_[i], nullptr);
-    sigaction(SIGPIPE, &old_pipe_, nullptr);
+    for (std::size_t i = 0; i < kIgnore.size(); ++i)
+      sigaction(kIgnore[i], &old_ignored_[i], nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
 
  private:
   std::array<struct sigaction, kStop.size()> old_{};
-  struct sigaction old_pipe_ {};
+  std::array<struct sigaction, kIgnore.size()> old_ignored_{};
 };
 
 std::string signal_text(int s) {
@@ -213,7 +225,27 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   rig.set_executor(&executor);
   const std::uint64_t cycles = rc.cycles();
 
+  // The signals end the run in the safe stop from here on: the start-up moves the motor too
+  // (homing), and may wait for seconds (boot-up, homing, the home check).
+  const StopSignals signals;
+  backend.set_stop_request(&g_stop_signal);
+  if (&hw != &backend) hw.set_stop_request(&g_stop_signal);
   s.stop_reason = start(hw);
+  // A signal after the start-up's last step: the loop's first cycle takes the safe stop.
+  if (!s.stop_reason.empty() && g_stop_signal.load() != 0) {
+    // Not a failure of the rig: the start-up was asked to stop, and did (homing in the drive's
+    // quick stop to rest); nothing of the loop ran.
+    s.signal = g_stop_signal.load();
+    s.outcome = RunOutcome::kInterrupted;
+    s.stop_reason = signal_text(s.signal) +
+                    " received during the start-up: drive stopped and "
+                    "disabled, the loop did not run (" +
+                    s.stop_reason + ")";
+    hw.drive().disable();
+    hw.deactivate_all();
+    s.backend_report = hw.report();
+    return s;
+  }
   if (!s.stop_reason.empty()) {
     s.outcome = RunOutcome::kStartFailed;
     hw.drive().disable();
@@ -225,7 +257,6 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   SharedStatus shared;
   loop::FixedRateExecutor::Result result;
   bool realtime_refused = false;
-  const StopSignals signals;
   std::uint64_t base = 0;  // cycles of the segments before this one (restarts)
   const auto body = [&](const loop::CycleTiming& segment_timing) {
     loop::CycleTiming t = segment_timing;

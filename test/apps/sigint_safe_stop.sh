@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Every signal that would end a real-time `seactl run` ends it in a safe stop and a clean exit
 # (0), reported as an interruption, not a fault: SIGINT, SIGTERM, SIGHUP (a closed SSH
-# session), SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM. SIGPIPE is ignored and the run goes on.
+# session), SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, the kernel's limit signals SIGXCPU and SIGXFSZ,
+# SIGVTALRM, SIGPROF, SIGSTKFLT, SIGPWR, SIGSYS, SIGTRAP. SIGPIPE and the job-control stops
+# SIGTSTP, SIGTTIN, SIGTTOU are ignored and the run goes on (a loop frozen with the drive enabled
+# is the worst outcome).
 # usage: sigint_safe_stop.sh SEACTL CONFIG_DIR RUN_FILE (relative to CONFIG_DIR) SIGNAL...
 # The run file is run on the real-time clock (a copy of the config folder, clock: realtime).
 set -u
@@ -21,8 +24,11 @@ for sig in "$@"; do
   (cd "$work" && exec "$seactl" run --config "config/$run_file" --json) > "$out" 2>/dev/null &
   pid=$!
   sleep 1.5
-  kill -PIPE "$pid"  # ignored: the run goes on
+  for ignored in PIPE TSTP TTIN TTOU; do kill -"$ignored" "$pid"; done  # the run goes on
   sleep 0.2
+  if [[ $(ps -o state= -p "$pid") == T* ]]; then
+    echo "SIG$sig: the loop was stopped (frozen) by a job-control signal"; kill -KILL "$pid"; exit 1
+  fi
   kill -"$sig" "$pid"
   wait "$pid"
   rc=$?

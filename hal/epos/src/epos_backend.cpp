@@ -152,6 +152,11 @@ void EposBackend::open_and_boot() {
     const auto deadline =
         std::chrono::steady_clock::now() + std::chrono::milliseconds(o_.boot_timeout_ms);
     while (!boot_seen_ && std::chrono::steady_clock::now() < deadline) {
+      if (stop_requested()) {
+        throw std::runtime_error("node " + std::to_string(o_.node_id) +
+                                 ": a stop was requested (a signal) while waiting for the "
+                                 "drive's boot-up");
+      }
       can::Received r;
       if (bus_->read(r, 10) == can::BusStatus::kOk) handle(r);
     }
@@ -370,6 +375,10 @@ void EposBackend::start_node() {
                         std::chrono::milliseconds(4 * o_.drive_heartbeat_ms + o_.sdo_timeout_ms);
   bool operational = false;
   while (!operational && std::chrono::steady_clock::now() < deadline) {
+    if (stop_requested()) {
+      throw std::runtime_error("node " + std::to_string(o_.node_id) +
+                               ": a stop was requested (a signal) after NMT start");
+    }
     keep_alive();
     can::Received r;
     if (bus_->read(r, 5) != can::BusStatus::kOk) continue;

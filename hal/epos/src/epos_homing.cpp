@@ -213,7 +213,15 @@ void EposBackend::run_homing(const HomingPlan& plan) {
           ? platform_.torque_constant * o_.homing.current_threshold * platform_.motor_to_nut()
           : 0.0;
   const LogTaperCalibration& cal = pot_->calibration();
+  bool stop_requested_now = false;
   for (; k < cycles; ++k) {
+    if (stop_requested()) {
+      stop_requested_now = true;
+      failure = node +
+                ": a stop was requested (a signal) during homing: quick stop to rest, then "
+                "disable voltage; the encoder's zero is not set";
+      break;
+    }
     exchange_sync(start_word);
     const State st = drive_state();
     const double v = std::clamp(analog_mv_ * 1e-3, 0.0, cal.supply_voltage());
@@ -261,6 +269,33 @@ void EposBackend::run_homing(const HomingPlan& plan) {
               ")";
   }
   home_.homing_time = failure.empty() ? static_cast<double>(k + 1) * ts_ : 0.0;
+  if (stop_requested_now) {
+    // The search may be moving the platform toward its stop: the drive's quick stop (0x6085's
+    // ramp, CiA 402 transition 11) with the SYNCs going on as in the loop's own stop, for the
+    // ramp from the speed it had plus 200 ms; then off (transition 12) in any case, saying
+    // whether it came to rest (below 1 rad/s of the motor, the supervisor's default
+    // standstill_velocity).
+    const double v0 = std::abs(static_cast<double>(velocity_raw_) * velocity_scale_);
+    const double ramp =
+        startup_.quick_stop_deceleration > 0.0 ? v0 / startup_.quick_stop_deceleration : 1.0;
+    const auto stop_cycles = static_cast<std::uint64_t>(std::ceil((ramp + 0.2) / ts_));
+    double v = v0;
+    for (std::uint64_t i = 0; i < stop_cycles; ++i) {
+      try {
+        exchange_sync(cw::kQuickStop);
+      } catch (const std::exception& e) {
+        failure += std::string("; during the quick stop: ") + e.what();
+        break;
+      }
+      v = std::abs(static_cast<double>(velocity_raw_) * velocity_scale_);
+    }
+    failure += v < 1.0 ? fmt("; at rest (%.3f rad/s of the motor, from %.3f)", v, v0)
+                       : fmt("; the motor still turned at %.3f rad/s after the quick stop's "
+                             "ramp: voltage disabled",
+                             v);
+    s.download_u16(od::kControlword, 0, cw::kDisableVoltage);
+    throw std::runtime_error(failure);
+  }
   // Stop the homing (halt, bit 4 low), then back to switched on and the loop's mode.
   try {
     exchange_sync(cw::kEnableOperation | kControlwordHalt);
@@ -284,6 +319,10 @@ void EposBackend::check_home(const config::EposHomeCheckOptions& o) {
   double sum = 0.0, lo = 0.0, hi = 0.0, fmax = 0.0;
   const LogTaperCalibration& cal = pot_->calibration();
   for (std::uint64_t k = 0; k < n;) {
+    if (stop_requested()) {
+      throw std::runtime_error("node " + std::to_string(o_.node_id) +
+                               ": a stop was requested (a signal) during the home check");
+    }
     exchange_sync(cw::kSwitchOn);
     // A sample the machine let come late is not one of the window's (50 in a row throw).
     if (!fresh()) continue;

@@ -118,7 +118,9 @@ std::unique_ptr<RigController> make_rig_controller(const config::RunConfig& rc);
 /// One run on one backend, from start-up to the summary: configure, activate and enable the
 /// HAL (naming the component that fails), the rig's controller and supervisor, telemetry, the
 /// real-time set-up and the clock of the run file, the signals that end a run in a safe stop
-/// (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM; SIGPIPE ignored), the rig loop
+/// (from the first start-up step: INT, TERM, HUP, QUIT, USR1, USR2, ALRM, XCPU, XFSZ, VTALRM,
+/// PROF, STKFLT, PWR, SYS, TRAP; PIPE, TSTP, TTIN, TTOU ignored; a signal during homing ends in
+/// the drive's quick stop to rest, outcome kInterrupted), the rig loop
 /// on the fixed-rate executor, the safe stop at the end, and the summary. Every `seactl run`,
 /// every experiment and every closed-loop test goes through here. Throws only for what start-up
 /// cannot do (e.g. a telemetry URL LCM refuses), never once the loop runs.

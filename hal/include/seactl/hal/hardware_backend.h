@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -56,6 +57,19 @@ class HardwareBackend {
   HalStatus configure_all();
   HalStatus activate_all();
   HalStatus deactivate_all();
+
+  /// A stop asked for outside the loop: the run session points this at the flag its signal
+  /// handlers set, before the start-up. Every start-up step that moves the motor or waits
+  /// (an EPOS's boot-up, homing, the home check, a restart after a power cycle) polls it and
+  /// ends at once, homing in the drive's quick stop to rest: a SIGTERM during a 30 s homing
+  /// must not leave the motor moving. Not real-time; the flag outlives the backend's use.
+  void set_stop_request(const std::atomic<int>* flag) { stop_request_ = flag; }
+  bool stop_requested() const {
+    return stop_request_ != nullptr && stop_request_->load(std::memory_order_relaxed) != 0;
+  }
+
+ private:
+  const std::atomic<int>* stop_request_ = nullptr;
 };
 
 }  // namespace seactl::hal
