@@ -36,6 +36,7 @@ add_library(seactl_core
   loop/latency_histogram.cpp
   loop/loop_clock.cpp
   loop/realtime.cpp
+  loop/loop_watchdogs.cpp
   loop/supervisor.cpp
   loop/rig_loop.cpp
   loop/run_metrics.cpp

@@ -33,9 +33,10 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/frequency_response_test.cpp
   experiments/hinf_rig_test.cpp
   experiments/detection_test.cpp
+  experiments/watchdog_closed_loop_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
-  SOURCES loop/executor_test.cpp loop/supervisor_test.cpp
+  SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp
   LIBS seactl_backends)
 seactl_test(seactl_hal_tests
   SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp

@@ -71,6 +71,33 @@ std::string summary_text(const run::RunSummary& s) {
   row("supervisor", s.supervisor);
   row("longest sensor wait", std::to_string(s.longest_stale_cycles) + " cycles (stale beyond " +
                                  std::to_string(s.stale_cycles_limit) + ")");
+  {
+    // How close the run came to each watchdog's stop (peak / limit).
+    const loop::WatchdogPeaks& p = s.watchdog_peaks;
+    const loop::WatchdogLimits& l = s.watchdog_limits;
+    char b[256];
+    std::snprintf(b, sizeof b, "current RMS %.2f of %.2f A, I2t %.3f of %.2f", p.current_rms,
+                  l.current_rms_limit, p.i2t_load, l.i2t_limit);
+    row(l.stop ? "watchdogs (peak of limit)" : "watchdogs (report only)", b);
+    std::snprintf(b, sizeof b,
+                  "command above %.0f Hz %.1f %% of %.0f %% for %.3f of %.2f s (RMS %.3g, floor "
+                  "%.3g %s)",
+                  l.oscillation_cutoff, 100.0 * p.oscillation_share, 100.0 * l.oscillation_share,
+                  p.oscillation_over_time, l.oscillation_window, p.oscillation_rms,
+                  l.oscillation_floor, srpar ? "rad/s" : "N m");
+    row("", b);
+    if (l.tracking_bound > 0.0) {
+      std::snprintf(b, sizeof b, "tracking error max %.3g %s, beyond %.3g for %.3f of %.2f s",
+                    p.tracking_error, srpar ? "N" : "rad", l.tracking_bound, p.tracking_over_time,
+                    l.tracking_time);
+      row("", b);
+    }
+    if (!l.stop && p.tripped != 0) {
+      row("", "would have stopped the run at cycle " + std::to_string(p.first_trip_cycle) + ": " +
+                  std::string(loop::fault_name(p.tripped)) +
+                  " (supervisor.watchdogs.action: report, the paper's idealized drive)");
+    }
+  }
   row("telemetry published (dropped)",
       std::to_string(s.telemetry_published) + " (" + std::to_string(s.telemetry_drops) + ")");
   if (!s.backend_report.empty()) os << "  backend\n" << s.backend_report;
@@ -183,6 +210,25 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
   j.key("longest_stale_cycles").value(static_cast<long long>(s.longest_stale_cycles));
   j.key("stale_cycles_limit").value(static_cast<long long>(s.stale_cycles_limit));
   j.key("fault_flags").value(static_cast<long long>(s.fault_flags));
+  j.key("watchdogs").object();
+  j.key("current_rms_peak").value(s.watchdog_peaks.current_rms);
+  j.key("current_rms_limit").value(s.watchdog_limits.current_rms_limit);
+  j.key("i2t_peak").value(s.watchdog_peaks.i2t_load);
+  j.key("i2t_limit").value(s.watchdog_limits.i2t_limit);
+  j.key("oscillation_share_peak").value(s.watchdog_peaks.oscillation_share);
+  j.key("oscillation_share_limit").value(s.watchdog_limits.oscillation_share);
+  j.key("oscillation_rms_peak").value(s.watchdog_peaks.oscillation_rms);
+  j.key("oscillation_over_time_peak").value(s.watchdog_peaks.oscillation_over_time);
+  j.key("oscillation_window").value(s.watchdog_limits.oscillation_window);
+  j.key("oscillation_floor").value(s.watchdog_limits.oscillation_floor);
+  j.key("tracking_error_peak").value(s.watchdog_peaks.tracking_error);
+  j.key("tracking_bound").value(s.watchdog_limits.tracking_bound);
+  j.key("tracking_over_time_peak").value(s.watchdog_peaks.tracking_over_time);
+  j.key("tracking_time").value(s.watchdog_limits.tracking_time);
+  j.key("stop").value(s.watchdog_limits.stop);
+  j.key("tripped").value(static_cast<long long>(s.watchdog_peaks.tripped));
+  j.key("first_trip_cycle").value(static_cast<long long>(s.watchdog_peaks.first_trip_cycle));
+  j.end_object();
   j.key("telemetry_published").value(count(s.telemetry_published));
   j.key("telemetry_drops").value(count(s.telemetry_drops));
   j.key("measured").object();

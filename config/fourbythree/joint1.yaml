@@ -25,6 +25,10 @@ drive:
   gear_ratio: 100.0          # N: motor-shaft turns per turn of theta (the harmonic drive)
   motor_rated_torque: 0.2    # [N m] at the motor shaft: 0x6076; 1 per mille = 0.02 N m at theta
   motor_torque_constant: 0.05  # [N m/A] at the motor shaft: current = tau / (N K_t)
+  # The winding's thermal time constant, for the supervisor's I2t watchdog (the rated current is
+  # motor_rated_torque / motor_torque_constant = 4 A). Illustrative like the rest of this motor:
+  # maxon's brushless motors of this torque class list 10-40 s; a rig's own motor sheet goes here.
+  motor_thermal_time_constant: 20.0  # [s]
 
 sensors:
   motor_encoder:             # after the harmonic drive (Sec. 4)

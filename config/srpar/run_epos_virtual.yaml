@@ -30,6 +30,11 @@ supervisor:             # limits come from the URDF (angle, effort) and the plat
   stale_cycles: 20
   stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
   standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
+  watchdogs:
+    # The virtual drive simulates the paper's idealized drive (sim.drive_model: paper) under the
+    # paper's design, whose current sits at its limit about half the time: the trips are only
+    # reported. The master refuses 'report' on any drive but seactl's virtual one.
+    action: report
 
 telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
   enabled: true

@@ -22,6 +22,12 @@ supervisor:             # limits come from the URDF (angle, effort) and the plat
   stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
   stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
   standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
+  watchdogs:
+    # The paper's idealized drive (Table 1's velocity PI, no winding, no I2t) with the paper's
+    # design: its motor current sits at the limit about half the time (README, "SRPAR force
+    # control"), which would stop any motor's run. Here the trips are only reported, so that the
+    # paper's figures can be reproduced; check-config refuses 'report' on any other drive.
+    action: report
 
 telemetry:
   enabled: false

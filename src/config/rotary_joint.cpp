@@ -31,7 +31,8 @@ RotaryJoint parse_rotary_joint(const Node& root) {
   j.spring_damping = spring.number("damping", Range::closed(0.0, 100.0, "N m s/rad"));
   j.backlash = root.number("backlash", Range::closed(0.0, 0.5, "rad"));
   const Node drive = root.at("drive");
-  drive.expect_keys({"max_torque", "gear_ratio", "motor_rated_torque", "motor_torque_constant"});
+  drive.expect_keys({"max_torque", "gear_ratio", "motor_rated_torque", "motor_torque_constant",
+                     "motor_thermal_time_constant"});
   // Joints of the class deliver up to a few hundred N m at the link (FourByThree: 40 N m).
   j.max_torque = drive.number("max_torque", Range::positive_up_to(500.0, "N m"));
   // The motor behind the drive (an EPOS in CST: its torques are per mille of the motor's rated
@@ -41,6 +42,10 @@ RotaryJoint parse_rotary_joint(const Node& root) {
   j.motor_rated_torque = drive.number("motor_rated_torque", Range::closed(1e-3, 100.0, "N m"));
   j.motor_torque_constant =
       drive.number("motor_torque_constant", Range::closed(1e-3, 5.0, "N m/A"));
+  // A winding's thermal time constant: seconds (small motors) to minutes; at most an hour (as
+  // the SRPAR platform's winding.thermal_time_constant).
+  j.motor_thermal_time_constant =
+      drive.number("motor_thermal_time_constant", Range::closed(1.0, 3600.0, "s"));
   // 0x6071 is an INTEGER16 of per mille: the drive's torque must fit in 32,767 of them.
   const double per_mille = j.gear_ratio * j.motor_rated_torque * 1e-3;  // [N m] at theta
   if (j.max_torque > 32767.0 * per_mille) {

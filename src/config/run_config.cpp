@@ -20,6 +20,77 @@
 
 namespace seactl::config {
 
+/// supervisor.watchdogs (every key optional), after the rig is known: the bounds are the rig's.
+void parse_watchdogs(const Node& sup, RunConfig& rc) {
+  WatchdogSpec& w = rc.supervisor.watchdogs;
+  const std::optional<Node> n = sup.find("watchdogs");
+  if (!n) return;
+  n->expect_keys({"action", "current_window", "current_rms_limit", "i2t_limit",
+                  "oscillation_cutoff", "oscillation_window", "oscillation_share",
+                  "oscillation_floor", "tracking_bound", "tracking_time"});
+  const bool srpar = rc.rig == RigKind::kSrpar;
+  if (n->has("action")) {
+    w.stop = n->choice<bool>("action", {{"stop", true}, {"report", false}});
+    // Only the paper's idealized drive may run on with a watchdog tripped: it has no winding
+    // to heat and is nobody's motor; the summary still says when each would have stopped it.
+    // On backend epos that is the virtual drive (a canhub's unix: bus; the master also refuses
+    // at boot a drive that does not name itself seactl's virtual drive of this plant).
+    const bool virtual_bus = rc.backend == BackendKind::kEpos && rc.epos.bus.starts_with("unix:");
+    if (!w.stop && (!(rc.backend == BackendKind::kSim || virtual_bus) || !srpar ||
+                    rc.sim.drive_model != SimDriveModel::kPaper)) {
+      n->at("action").fail_expected(
+          "stop: 'report' is for the paper's idealized drive only (sim.drive_model: paper, on "
+          "backend sim or the virtual EPOS on a unix: bus); a rig's motor, or a simulation of "
+          "one, is stopped");
+    }
+    rc.epos.require_virtual_drive = !w.stop && rc.backend == BackendKind::kEpos;
+  }
+  // The motor's current limit (SRPAR: the drive's; rotary: max_torque / (N K_t)); the command
+  // limit (SRPAR: the drive's speed; rotary: max_torque).
+  const double peak_current =
+      srpar ? rc.srpar->platform.drive.current_limit
+            : rc.rotary->joint.max_torque /
+                  (rc.rotary->joint.gear_ratio * rc.rotary->joint.motor_torque_constant);
+  const double command_limit =
+      srpar ? rc.srpar->platform.drive.max_speed : rc.rotary->joint.max_torque;
+  // A window of 10 ms (ten samples) to a minute: shorter is one cycle's noise, longer lets a
+  // loop buzz for a minute.
+  w.current_window =
+      n->number_or("current_window", w.current_window, Range::closed(0.01, 60.0, "s"));
+  if (n->has("current_rms_limit")) {
+    w.current_rms_limit = n->number("current_rms_limit", Range::closed(0.01, peak_current,
+                                                                       "A (up to the motor's "
+                                                                       "current limit)"));
+  }
+  // Below fold-back (1) and above what a warm motor idles at.
+  w.i2t_limit = n->number_or("i2t_limit", w.i2t_limit, Range::closed(0.05, 0.99, ""));
+  const double nyquist = 0.5 * rc.loop.rate_hz;
+  w.oscillation_cutoff =
+      n->number_or("oscillation_cutoff", w.oscillation_cutoff,
+                   Range::closed(1.0, 0.9 * nyquist, "Hz (up to 0.9 of the loop's Nyquist)"));
+  w.oscillation_window =
+      n->number_or("oscillation_window", w.oscillation_window, Range::closed(0.01, 10.0, "s"));
+  w.oscillation_share =
+      n->number_or("oscillation_share", w.oscillation_share, Range::closed(0.01, 0.99, ""));
+  if (n->has("oscillation_floor")) {
+    w.oscillation_floor = n->number(
+        "oscillation_floor", Range::closed(0.0, 0.5 * command_limit,
+                                           srpar ? "rad/s (up to half the drive's speed limit)"
+                                                 : "N m (up to half drive.max_torque)"));
+  }
+  if (n->has("tracking_bound")) {
+    // SRPAR: a force error up to the spring-force limit (URDF effort / J); rotary: a position
+    // error up to the URDF joint's range.
+    const double hi = srpar ? rc.srpar->ankle.effort / rc.srpar->platform.jacobian
+                            : rc.rotary->urdf_joint.upper - rc.rotary->urdf_joint.lower;
+    w.tracking_bound = n->number("tracking_bound",
+                                 Range{0.0, hi, false, false,
+                                       srpar ? "N (up to the spring-force limit, URDF effort / J)"
+                                             : "rad (up to the URDF joint's range)"});
+  }
+  w.tracking_time = n->number_or("tracking_time", w.tracking_time, Range::closed(0.01, 60.0, "s"));
+}
+
 SignalProfile parse_signal_profile(const Node& node, const std::string& unit) {
   SignalProfile s;
   using T = SignalProfile::Type;
@@ -655,7 +726,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   rc.loop.overrun_fault_after = static_cast<int>(ov.integer("fault_after", 1, 1000000));
 
   const Node sup = root.at("supervisor");
-  sup.expect_keys({"stale_cycles", "stop_timeout", "standstill_velocity"});
+  sup.expect_keys({"stale_cycles", "stop_timeout", "standstill_velocity", "watchdogs"});
   rc.supervisor.stale_cycles = static_cast<int>(sup.integer("stale_cycles", 1, 1000));
   rc.supervisor.stop_timeout = sup.number("stop_timeout", Range::closed(0.001, 10.0, "s"));
   rc.supervisor.standstill_velocity = sup.number("standstill_velocity", Range::positive("rad/s"));
@@ -752,6 +823,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     root.at("epos").fail("an 'epos' section needs backend: epos");
   }
   rc.sim = parse_sim(root.at("sim"), srpar, platform_ts);
+  parse_watchdogs(sup, rc);
 
   rc.controller = parse_controller(root.at("controller"), rc,
                                    patient_file ? &*patient_file : nullptr, platform_ts);

@@ -105,6 +105,8 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
     proposed = c.command;
     o.angle = c.angle;
     o.spring_force = c.spring_force;
+    o.force_error = c.force_reference - c.spring_force;
+    o.position_error = c.desired_angle - c.angle;
   } else {
     o.angle = sample_.ankle_angle;
     o.spring_force = sample_.spring_force;

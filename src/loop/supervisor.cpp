@@ -20,9 +20,18 @@ std::string_view fault_name(std::uint32_t f) {
   if (f & kFaultSensorRange) return "sensor at its rail";
   if (f & kFaultNonFiniteMeasurement) return "non-finite measurement";
   if (f & kFaultOverrun) return "deadline overruns";
+  if (f & kFaultCurrentRms) return "motor current RMS above its limit";
+  if (f & kFaultI2t) return "motor I2t near the drive's fold-back";
+  if (f & kFaultOscillation) return "command oscillating (limit cycle)";
+  if (f & kFaultTracking) return "tracking error beyond its bound";
   if (f & kStopRequested) return "stop requested";
   return "none";
 }
+
+Supervisor::Supervisor(const SupervisorLimits& limits)
+    : limits_(limits),
+      watchdogs_(limits.watchdogs,
+                 {kFaultCurrentRms, kFaultI2t, kFaultOscillation, kFaultTracking}) {}
 
 void Supervisor::latch(std::uint32_t flags) {
   if (flags == 0) return;
@@ -85,6 +94,16 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
     if (std::abs(o.drive.velocity) > limits_.motor_speed) active_ |= kFaultMotorSpeed;
     if (std::abs(o.spring_force) > limits_.spring_force) active_ |= kFaultSpringForce;
   }
+  // While it runs: a stopping loop's error says nothing of the law, and its current is the
+  // stop's. The current's mean square and I2t are the motor's: they are updated always.
+  const double error = limits_.tracking == SupervisorLimits::Tracking::kForce ? o.force_error
+                       : limits_.tracking == SupervisorLimits::Tracking::kPosition
+                           ? o.position_error
+                           : 0.0;
+  std::uint32_t dog = watchdogs_.observe(o.drive.current, error);
+  if (state_ != telemetry::SupervisorState::kRunning) dog &= ~kFaultTracking;
+  if (state_ == telemetry::SupervisorState::kRunning) watchdogs_.record_trip(dog, cycle);
+  if (limits_.watchdogs.stop) active_ |= dog;
   latch(active_ | (stop_requested_ ? kStopRequested : 0u));
   stop_requested_ = false;
 }
@@ -96,7 +115,12 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity) {
       latch(kFaultNonFiniteCommand);
     } else if (std::abs(proposed) > limits_.command) {
       latch(kFaultCommandLimit);
+    } else if (const std::uint32_t dog = watchdogs_.observe_command(proposed);
+               dog != 0 && limits_.watchdogs.stop) {
+      watchdogs_.record_trip(dog, cycle_);
+      latch(dog);
     } else {
+      watchdogs_.record_trip(dog, cycle_);
       a.command = proposed;
       return a;
     }
@@ -128,6 +152,7 @@ bool Supervisor::reset() {
   state_ = telemetry::SupervisorState::kRunning;
   faults_ = first_faults_ = 0;
   watching_ = false;
+  watchdogs_.restart();
   return true;
 }
 

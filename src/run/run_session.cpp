@@ -356,6 +356,8 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   s.fault_cycle = supervisor.fault_cycle();
   s.longest_stale_cycles = supervisor.longest_stale();
   s.stale_cycles_limit = rc.supervisor.stale_cycles;
+  s.watchdog_peaks = supervisor.watchdog_peaks();
+  s.watchdog_limits = supervisor.limits().watchdogs;
   const std::uint32_t first = supervisor.first_faults();
   s.supervisor = std::string(loop::fault_name(first));
   s.signal = g_stop_signal.load();

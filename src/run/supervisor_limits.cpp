@@ -3,6 +3,14 @@
 #include <cmath>
 
 namespace seactl::run {
+namespace {
+
+// Defaults of the watchdogs that depend on the rig (the reasons in the README, "Supervisor").
+constexpr double kDefaultForceTrackingShare = 0.25;     // of the spring-force limit [N]
+constexpr double kDefaultPositionTrackingBound = 0.2;   // [rad] of link position error
+constexpr double kDefaultOscillationFloorShare = 0.01;  // of the command limit
+
+}  // namespace
 
 loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
   loop::SupervisorLimits l;
@@ -21,6 +29,35 @@ loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
     l.motor_speed = r.urdf_joint.velocity;
     l.command = r.joint.max_torque;
   }
+  // The watchdogs of a misbehaving loop (loop_watchdogs.h; README, "Supervisor").
+  const config::WatchdogSpec& w = rc.supervisor.watchdogs;
+  loop::WatchdogLimits& d = l.watchdogs;
+  d.sample_time = rc.sample_time();
+  d.stop = w.stop;
+  if (rc.rig == config::RigKind::kSrpar) {
+    const config::SrparRig& r = *rc.srpar;
+    d.rated_current = r.platform.winding.rated_current;
+    d.thermal_time_constant = r.platform.winding.thermal_time_constant;
+    d.tracking_bound = w.tracking_bound.value_or(kDefaultForceTrackingShare * l.spring_force);
+  } else {
+    const RotaryJoint& j = rc.rotary->joint;
+    d.rated_current = j.motor_rated_torque / j.motor_torque_constant;
+    d.thermal_time_constant = j.motor_thermal_time_constant;
+    d.tracking_bound = w.tracking_bound.value_or(kDefaultPositionTrackingBound);
+  }
+  d.current_window = w.current_window;
+  d.current_rms_limit = w.current_rms_limit.value_or(d.rated_current);
+  d.i2t_limit = w.i2t_limit;
+  d.oscillation_cutoff = w.oscillation_cutoff;
+  d.oscillation_window = w.oscillation_window;
+  d.oscillation_share = w.oscillation_share;
+  d.oscillation_floor = w.oscillation_floor.value_or(kDefaultOscillationFloorShare * l.command);
+  d.tracking_time = w.tracking_time;
+  l.tracking = rc.controller_type() == ControllerType::kOpenLoop
+                   ? loop::SupervisorLimits::Tracking::kNone
+               : rc.rig == config::RigKind::kSrpar ? loop::SupervisorLimits::Tracking::kForce
+                                                   : loop::SupervisorLimits::Tracking::kPosition;
+  if (l.tracking == loop::SupervisorLimits::Tracking::kNone) d.tracking_bound = 0.0;
   l.stale_cycles = rc.supervisor.stale_cycles;
   l.stop_timeout_cycles =
       static_cast<int>(std::lround(rc.supervisor.stop_timeout * rc.loop.rate_hz));

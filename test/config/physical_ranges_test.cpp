@@ -120,6 +120,7 @@ const Bound kBounds[] = {
     {J, "drive.gear_ratio", 1.0, 1000.0, false, false},
     {J, "drive.motor_rated_torque", 1e-3, 100.0, false, false},
     {J, "drive.motor_torque_constant", 1e-3, 5.0, false, false},
+    {J, "drive.motor_thermal_time_constant", 1.0, 3600.0, false, false},
     {J, "sensors.motor_encoder.counts_per_rev", 4, 4294967296.0, false, true},
     {J, "sensors.link_encoder.counts_per_rev", 4, 4294967296.0, false, true},
     {L, "mass", 0.0, 20.0, false, false},

@@ -222,6 +222,9 @@ TEST(HinfRig, PaperEq53OnTheHarshPlantChattersAtTheCurrentLimit) {
   rc.controller.srpar.hinf_filter =
       config::load_discrete_filter(rc.controller.hinf_filter, rc.srpar->platform.sample_time).model;
   prepare_experiment(rc, "hinf_paper_rig");
+  // The record of what the watchdogs stop (Watchdogs.* in test/loop): here they only report, so
+  // that the limit cycle runs its 10 s.
+  rc.supervisor.watchdogs.stop = false;
   const SrparRun r = record_srpar_run(rc);
   const loop::RunFigures& f = r.run.figures;
   std::printf(

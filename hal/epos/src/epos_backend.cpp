@@ -195,6 +195,12 @@ void EposBackend::open_and_boot() {
   }
   stats_.identity = "device type " + hex(type, 8) + ", vendor " + hex(vendor, 8) + ", product " +
                     hex(product, 8) + ", name '" + name + "'";
+  if (o_.require_virtual_drive && name.find(kVirtualDriveTag) == std::string::npos) {
+    throw std::runtime_error(
+        "node " + std::to_string(o_.node_id) + ": '" + name +
+        "' is not the seactl virtual drive, and supervisor.watchdogs.action: report is for the "
+        "paper's idealized drive only: a real motor's run stops on a watchdog (action: stop)");
+  }
   // A virtual drive names the plant it simulates: it must be this run file's (the README's
   // walkthrough once ran the paper's gains against another run file's plant, without a word).
   if (const std::size_t at = name.find(kVirtualDriveTag);

@@ -12,7 +12,8 @@ RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig, const config::S
       motor_encoder_("motor_encoder", rig.joint.motor_encoder.counts_per_rev),
       link_encoder_("link_encoder", rig.joint.link_encoder.counts_per_rev),
       components_{&drive_, &motor_encoder_, &link_encoder_},
-      payload_changes_(rig.payload_changes) {
+      payload_changes_(rig.payload_changes),
+      amperes_per_torque_(1.0 / (rig.joint.gear_ratio * rig.joint.motor_torque_constant)) {
   measure();
 }
 
@@ -23,7 +24,9 @@ void RotarySimBackend::measure() {
   const std::uint64_t stamp = delayed ? sample_ - 1 : sample_;
   motor_encoder_.measure(m.theta, options_.quantize, stamp);
   link_encoder_.measure(m.q, options_.quantize, stamp);
-  drive_.set_measurements(m.velocity, m.torque, 0.0, stamp);
+  // The motor's current behind the joint torque: tau / (N K_t), what the watchdogs' RMS and I2t
+  // are measured in (the drive's own current, as the EPOS in CST reports it).
+  drive_.set_measurements(m.velocity, m.torque, m.torque * amperes_per_torque_, stamp);
   previous_ = now;
   have_previous_ = true;
   truth_.sample = sample_;

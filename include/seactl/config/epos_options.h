@@ -100,6 +100,10 @@ struct EposOptions {
   /// Set by the loader, not a key: the run file's RunConfig::plant_hash, which a virtual drive
   /// must name to be taken (a real drive names none).
   std::string plant_hash;
+  /// Set by the loader, not a key: the supervisor's watchdogs only report (the paper's idealized
+  /// drive), so the drive must be the seactl virtual drive simulating this run file's plant;
+  /// the master refuses any other at boot.
+  bool require_virtual_drive = false;
   int sdo_timeout_ms = 50;
   int sdo_retries = 2;
   int boot_timeout_ms = 2000;  ///< wait for the boot-up message after an NMT reset

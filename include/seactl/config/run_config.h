@@ -68,11 +68,29 @@ struct LoopSpec {
   int overrun_fault_after = 0;
 };
 
+/// The watchdogs of a loop that misbehaves (supervisor.watchdogs, every key optional): the
+/// defaults and their reasons are in run_config.cpp and the README ("Supervisor").
+struct WatchdogSpec {
+  /// stop (a trip is a safe stop), or report (the trip is only recorded: the paper's idealized
+  /// drive, backend sim, nothing else).
+  bool stop = true;
+  double current_window = 0.5;              ///< [s]
+  std::optional<double> current_rms_limit;  ///< [A]; default: the motor's rated current
+  double i2t_limit = 0.8;                   ///< of the rated current squared
+  double oscillation_cutoff = 50.0;         ///< [Hz]
+  double oscillation_window = 0.2;          ///< [s]
+  double oscillation_share = 0.2;           ///< [-]
+  std::optional<double> oscillation_floor;  ///< [rad/s] / [N m]; default: 1 % of the command limit
+  std::optional<double> tracking_bound;     ///< [N] / [rad]; default: per rig (run_config.cpp)
+  double tracking_time = 0.5;               ///< [s]
+};
+
 /// The supervisor's own settings; its limits come from the URDF and the platform.
 struct SupervisorSpec {
   int stale_cycles = 0;
   double stop_timeout = 0.0;         ///< [s]
   double standstill_velocity = 0.0;  ///< [rad/s]
+  WatchdogSpec watchdogs;
 };
 
 /// Telemetry over LCM.

@@ -5,6 +5,7 @@
 
 #include "seactl/hal/drive.h"
 #include "seactl/hal/hal_status.h"
+#include "seactl/loop/loop_watchdogs.h"
 #include "seactl/telemetry/telemetry_types.h"
 
 namespace seactl::loop {
@@ -26,6 +27,11 @@ enum FaultFlag : std::uint32_t {
   kFaultOverrun = 1u << 12,   ///< too many consecutive deadline overruns
   kStopRequested = 1u << 13,  ///< a signal, an operator stop or the end of the run: not a fault
   kFaultStaleLinkEncoder = 1u << 14,  ///< the link encoder stopped producing new samples
+  // The watchdogs of a loop that runs but misbehaves (loop_watchdogs.h).
+  kFaultCurrentRms = 1u << 15,   ///< the motor current's RMS over its window above the limit
+  kFaultI2t = 1u << 16,          ///< the winding's I2t load near the drive's fold-back
+  kFaultOscillation = 1u << 17,  ///< the command's power above the cut-off: a limit cycle
+  kFaultTracking = 1u << 18,     ///< the force (position) error beyond its bound too long
 };
 
 /// Text of the lowest set flag.
@@ -40,6 +46,10 @@ struct SupervisorLimits {
   int stale_cycles = 2;              ///< a sensor not advancing for more cycles than this is stale
   int stop_timeout_cycles = 200;     ///< quick stop allowed this long before the drive is disabled
   double standstill_velocity = 1.0;  ///< |w_m| [rad/s] below which the quick stop is complete
+  /// What the tracking watchdog watches: the force error (SRPAR force laws), the position
+  /// error (the rotary joint's cascade), or nothing (open loop).
+  enum class Tracking : std::uint8_t { kNone, kForce, kPosition } tracking = Tracking::kNone;
+  WatchdogLimits watchdogs;
 };
 
 /// What the supervisor saw this cycle.
@@ -54,8 +64,10 @@ struct SupervisorObservation {
   bool has_link_encoder = false;
   hal::HalStatus drive_status = hal::HalStatus::kOk;
   hal::DriveStatus drive;
-  double angle = 0.0;         ///< ankle / link angle [rad]
-  double spring_force = 0.0;  ///< [N] or [N m]
+  double angle = 0.0;           ///< ankle / link angle [rad]
+  double spring_force = 0.0;    ///< [N] or [N m]
+  double force_error = 0.0;     ///< F_d - F_s [N] (SRPAR) / tau_d - tau_s [N m]
+  double position_error = 0.0;  ///< q_d - q [rad] (the rotary joint's)
 };
 
 /// What the loop must do to the drive this cycle.
@@ -66,13 +78,14 @@ struct SupervisorAction {
 };
 
 /// The safety supervisor: limits from the URDF and the configuration, a staleness watchdog on
-/// every sensor, a NaN/inf guard on the command, drive faults and HAL errors. Any of them
+/// every sensor, a NaN/inf guard on the command, drive faults and HAL errors, and the watchdogs
+/// of a loop that misbehaves (current RMS, I2t, a buzzing command, a lost reference). Any of them
 /// latches a safe stop: zero command at once, the drive's quick stop (a velocity drive ramps to
 /// standstill), then disable when stopped or after the timeout. A latched stop needs reset().
 /// Checks are pure arithmetic on the cycle's observation: real-time safe.
 class Supervisor {
  public:
-  explicit Supervisor(const SupervisorLimits& limits) : limits_(limits) {}
+  explicit Supervisor(const SupervisorLimits& limits);
 
   /// Start of cycle `cycle`, before the control law.
   void observe(std::uint64_t cycle, const SupervisorObservation& o);
@@ -94,6 +107,9 @@ class Supervisor {
   /// The most cycles any watched sample went without advancing while the loop was watching
   /// (what limits_.stale_cycles bounds): how close the run came to a staleness stop.
   std::uint64_t longest_stale() const { return longest_stale_; }
+  /// The highest each watchdog's quantity came: how close the run came to those stops.
+  const WatchdogPeaks& watchdog_peaks() const { return watchdogs_.peaks(); }
+  const SupervisorLimits& limits() const { return limits_; }
   /// From kStopped back to running, only if the cause is gone (limits back in range, sensors
   /// fresh, drive not faulted). Returns false otherwise.
   /// After the owner restarted the hardware that latched the stop (a drive power cycle: boot,
@@ -109,6 +125,7 @@ class Supervisor {
              std::uint64_t& last_advance, std::uint32_t flag);
 
   SupervisorLimits limits_;
+  LoopWatchdogs watchdogs_;
   telemetry::SupervisorState state_ = telemetry::SupervisorState::kRunning;
   std::uint32_t faults_ = 0, first_faults_ = 0, active_ = 0;
   std::uint64_t cycle_ = 0, fault_cycle_ = 0;

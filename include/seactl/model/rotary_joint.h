@@ -20,11 +20,12 @@ struct RotaryJoint {
   double max_torque = 0.0;        ///< |tau| the drive can deliver [N m]
   // The motor behind the torque drive, for backend: epos (CST's per-mille units, README "EPOS
   // backend"); not in the paper, whose current loop is an FPGA's.
-  double gear_ratio = 0.0;             ///< N: motor-shaft turns per turn of theta
-  double motor_rated_torque = 0.0;     ///< [N m] at the motor shaft (EPOS 0x6076)
-  double motor_torque_constant = 0.0;  ///< K_t [N m/A] at the motor shaft
-  EncoderSpec motor_encoder;           ///< after the harmonic drive
-  EncoderSpec link_encoder;            ///< after the spring
+  double gear_ratio = 0.0;                   ///< N: motor-shaft turns per turn of theta
+  double motor_rated_torque = 0.0;           ///< [N m] at the motor shaft (EPOS 0x6076)
+  double motor_torque_constant = 0.0;        ///< K_t [N m/A] at the motor shaft
+  double motor_thermal_time_constant = 0.0;  ///< of the winding [s] (the I2t watchdog's)
+  EncoderSpec motor_encoder;                 ///< after the harmonic drive
+  EncoderSpec link_encoder;                  ///< after the spring
   std::filesystem::path urdf_file;
   std::string joint;  ///< the URDF joint whose child is the link
   std::string link;   ///< the URDF link whose axis inertia is J_l without payload

@@ -12,6 +12,7 @@
 #include "seactl/hal/hardware_backend.h"
 #include "seactl/loop/loop_clock.h"
 #include "seactl/loop/loop_observer.h"
+#include "seactl/loop/loop_watchdogs.h"
 #include "seactl/loop/run_metrics.h"
 #include "seactl/telemetry/telemetry_types.h"
 
@@ -82,6 +83,9 @@ struct RunSummary {
   /// (supervisor.stale_cycles) beyond which the supervisor stops.
   std::uint64_t longest_stale_cycles = 0;
   int stale_cycles_limit = 0;
+  /// How close the run came to each watchdog's stop: the peaks, and the limits they are held to.
+  loop::WatchdogPeaks watchdog_peaks;
+  loop::WatchdogLimits watchdog_limits;
   std::uint64_t telemetry_published = 0, telemetry_drops = 0;
   double link_inertia = 0.0;  ///< rotary joint: J_l of the run [kg m^2]
   loop::RunFigures figures;

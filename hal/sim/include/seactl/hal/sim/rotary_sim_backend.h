@@ -43,6 +43,7 @@ class RotarySimBackend final : public HardwareBackend {
   SimEncoder link_encoder_;
   std::array<HardwareComponent*, 3> components_;
   std::vector<PayloadChange> payload_changes_;  ///< the run's announced payload changes
+  double amperes_per_torque_;                   ///< 1 / (N K_t): joint torque to motor current
   std::size_t next_change_ = 0;
   std::uint64_t sample_ = 0;
   double torque_ = 0.0;
