@@ -7,12 +7,12 @@
 #include <filesystem>
 #include <string>
 
+#include "../support/config_sandbox.h"
 #include "seactl/config/discrete_filter_file.h"
 #include "seactl/experiments/srpar_experiments.h"
 #include "seactl/hal/backends.h"
 #include "seactl/loop/supervisor.h"
 #include "seactl/run/run_session.h"
-#include "support/config_sandbox.h"
 
 namespace seactl::experiments {
 namespace {
@@ -31,6 +31,12 @@ void expect_watchdog_stop(const run::RunSummary& s, const char* what) {
               std::string(to_string(s.outcome)).c_str(),
               static_cast<unsigned long long>(s.fault_cycle),
               static_cast<double>(s.fault_cycle) * 1e-3, s.stop_reason.c_str());
+  std::printf(
+      "[ measured ]   current RMS %.2f A (window peak %.2f), I2t %.3f, command power above "
+      "50 Hz %.1f %% (window share peak %.1f %% for %.3f s), at the current limit %.2f %%\n",
+      s.figures.rms_drive_current, s.watchdog_peaks.current_rms, s.watchdog_peaks.i2t_load,
+      100.0 * s.figures.command_power_above_50hz, 100.0 * s.watchdog_peaks.oscillation_share,
+      s.watchdog_peaks.oscillation_over_time, 100.0 * s.figures.current_limited_time);
   EXPECT_EQ(s.outcome, run::RunOutcome::kFault) << what;
   EXPECT_NE(s.fault_flags & kWatchdogFaults, 0u) << what << ": " << s.supervisor;
   EXPECT_EQ(s.fault_flags & ~(kWatchdogFaults | loop::kStopRequested), 0u)
@@ -51,29 +57,32 @@ TEST(WatchdogStops, PaperEq53OnTheRigDriveWithTheCanOpenDelay) {
   expect_watchdog_stop(record_srpar_run(rc).run, "Eq. 53, rig drive, delay 1");
 }
 
-TEST(WatchdogStops, TheRigDesignOnASpringTwoAndAHalfTimesStiffer) {
-  // The shipped rig design (gains designed for K_s = 320 kN/m) on a 784 kN/m spring, the
-  // platform file saying so: a 56 Hz limit cycle at 12.5 A RMS when it ran its 10 s.
-  test::ConfigSandbox box;
-  box.replace("srpar/platform.yaml", "  stiffness: 320000.0 ", "  stiffness: 784000.0 ");
-  config::RunConfig rc = config::load_run_config(box.path("srpar/run_default.yaml"));
+TEST(WatchdogStops, TheRigDesignOnASpringThreeTimesStiffer) {
+  // The shipped rig design (its gain table designed for K_s = 320 kN/m) on a rig whose spring
+  // is 3 times stiffer, the platform's K_s changed and the table kept (as a test may: a run
+  // file would be refused by the table's inputs_hash). Measured with the watchdogs reporting:
+  // x2.45 and x2.5 stay stable (1.9 A RMS, 6.5-7 % of the command's power above 50 Hz), x2.6
+  // limit-cycles after ~2 s (the oscillation watchdog stops it at 2.34 s), x3 from the start.
+  config::RunConfig rc = load("/srpar/run_default.yaml");
+  rc.srpar->platform.spring_stiffness *= 3.0;
   prepare_experiment(rc, "watchdog_stiff_spring");
-  expect_watchdog_stop(record_srpar_run(rc).run, "rig design, K_s x2.45");
+  expect_watchdog_stop(record_srpar_run(rc).run, "rig design, K_s x3");
 }
 
 TEST(WatchdogStops, TheRotaryCascadeOnAPlantItWasNotTunedFor) {
-  // The rotary joint's cascade tuned (Tables 1-8's rules) for the joint file's spring, run on a
-  // joint whose spring is six times stiffer and whose motor has twice the delay: the tuning
-  // rules' margins are gone and the inner loop rings. The controller comes from one
-  // configuration, the simulated plant from another.
+  // The rotary joint's cascade tuned (Tables 1-8's rules) for the joint file's motor, run on a
+  // joint whose motor inertia is a tenth of it and whose torque comes two samples late: the
+  // inner velocity loop's gain is ten times the tuned one and rings. (The rules' margins hold
+  // for a spring 0.2-20 times the file's and a motor inertia 0.3-3 times: tried, no trip.)
+  // The controller comes from one configuration, the simulated plant from another.
   config::RunConfig rc = load("/fourbythree/run_default.yaml");
   config::RunConfig plant = rc;
-  plant.rotary->joint.spring_stiffness *= 6.0;
+  plant.rotary->joint.motor_inertia *= 0.1;
   plant.sim.command_delay = 2;
   const auto backend = hal::make_backend(plant);
   rc.loop.clock = config::ClockKind::kSimulated;
   rc.telemetry.enabled = false;
-  expect_watchdog_stop(run::run_session(rc, *backend), "rotary cascade, k x6, delay 2");
+  expect_watchdog_stop(run::run_session(rc, *backend), "rotary cascade, plant J_m x0.1, delay 2");
 }
 
 /// Every shipped run file of the simulated backend, on the simulated clock: completed, no
@@ -100,7 +109,8 @@ void expect_no_trip(const std::string& rel) {
 
 TEST(WatchdogStops, NoShippedRunTripsThem) {
   for (const char* rig : {"/srpar", "/fourbythree"}) {
-    for (const auto& e : std::filesystem::directory_iterator(std::string(SEACTL_CONFIG_DIR) + rig)) {
+    for (const auto& e :
+         std::filesystem::directory_iterator(std::string(SEACTL_CONFIG_DIR) + rig)) {
       const std::string name = e.path().filename().string();
       if (name.starts_with("run_") && e.path().extension() == ".yaml") {
         expect_no_trip(std::string(rig) + "/" + name);
