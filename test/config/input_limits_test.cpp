@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <string>
 
 #include "../support/config_sandbox.h"
@@ -72,6 +73,62 @@ TEST(InputFiles, ADeeplyNestedUrdfIsRefusedBeforeTheParserRecurses) {
   box.write("urdf/srpar.urdf", urdf);
   expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf",
                  "nested at most 64 elements deep");
+}
+
+/// The srpar URDF with `inject` written before its base link.
+void inject_into_urdf(const test::ConfigSandbox& box, const std::string& inject) {
+  std::string urdf = box.read("urdf/srpar.urdf");
+  urdf.replace(urdf.find("<link name=\"base_link\"/>"), 0, inject);
+  box.write("urdf/srpar.urdf", urdf);
+}
+
+TEST(InputFiles, ANulByteInACommentIsRefused) {
+  test::ConfigSandbox box;
+  box.write("srpar/run_open_loop.yaml",
+            std::string("# a\0b\n", 6) + box.read("srpar/run_open_loop.yaml"));
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "run_open_loop.yaml",
+                 "line 1, column 4 (byte offset 3): expected UTF-8 text, got a NUL byte");
+}
+
+TEST(InputFiles, InvalidUtf8InANameIsRefused) {
+  test::ConfigSandbox box;
+  const std::string file = "srpar/patients/table1_subject.yaml";
+  const std::string text = box.read(file);
+  const std::size_t at = text.find("name: table1_subject");
+  ASSERT_NE(at, std::string::npos);
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+  box.replace(file, "name: table1_subject", "name: t\xC3(able1_subject");
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "table1_subject.yaml",
+                 "line " + std::to_string(line) + ", column 8 (byte offset " +
+                     std::to_string(at + 7) +
+                     "): expected UTF-8 text, got a byte 0xC3 that is not valid UTF-8");
+}
+
+TEST(InputFiles, InvalidUtf8InAUrdfCommentIsRefused) {
+  test::ConfigSandbox box;
+  inject_into_urdf(box, "<!-- \xFF -->");
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf",
+                 "expected UTF-8 text, got a byte 0xFF that is not valid UTF-8");
+}
+
+TEST(InputText, EveryKindOfInvalidUtf8IsRefusedAndValidTextPasses) {
+  // Overlong forms, UTF-16 surrogates, beyond U+10FFFF, a lone continuation byte, a sequence
+  // cut short (also by the end of the text).
+  for (const std::string bad : {"\xC0\xAF", "\xE0\x80\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80",
+                                "\xF5\x80\x80\x80", "\x80", "\xE2\x82", "a\xE2\x82x"}) {
+    EXPECT_THROW(check_input_text("ok: 1\n" + bad, "t.yaml"), ConfigError) << bad;
+  }
+  EXPECT_NO_THROW(
+      check_input_text("name: J\xC3\xBCrgen \xE2\x82\xAC \xF0\x9F\x98\x80\n", "t.yaml"));
+  try {
+    check_input_text("a: \xE2\x82\xAC\n\xE2\x82\xAC x\xFF", "t.yaml");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    // Columns count characters, the offset bytes.
+    EXPECT_NE(std::string(e.what()).find("t.yaml: line 2, column 4 (byte offset 12)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(InputFiles, AShallowUrdfStillLoads) {
