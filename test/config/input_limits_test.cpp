@@ -82,6 +82,83 @@ void inject_into_urdf(const test::ConfigSandbox& box, const std::string& inject)
   box.write("urdf/srpar.urdf", urdf);
 }
 
+std::string repeated(const std::string& s, int n) {
+  std::string out;
+  out.reserve(s.size() * static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+struct HiddenNesting {
+  const char* name;
+  const char* before;  // once, before the nesting
+  const char* level;   // one level, written 50,000 times
+  const char* says;
+};
+
+void PrintTo(const HiddenNesting& h, std::ostream* os) { *os << h.name; }
+
+class UrdfDepthScan : public ::testing::TestWithParam<HiddenNesting> {};
+
+TEST_P(UrdfDepthScan, SeesTheNestingTheXmlParserWould) {
+  // Issue 22: `<x a="/>">` opens an element (the '/>' is inside the quotes), but the old scan
+  // took it for a self-closing tag: 50,000 of them reached the parser, which crashed. A comment
+  // or CDATA opener inside a quoted value, a '<!DOCTYPE' literal or a processing instruction
+  // hid the rest of the file from it the same way. Each is now refused before parsing.
+  const HiddenNesting& h = GetParam();
+  test::ConfigSandbox box;
+  inject_into_urdf(box, std::string(h.before) + repeated(h.level, 50000));
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf", h.says);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Issue22, UrdfDepthScan,
+    ::testing::Values(
+        HiddenNesting{"slash_in_double_quotes", "", "<x a=\"/>\">",
+                      "nested at most 64 elements deep"},
+        HiddenNesting{"slash_in_single_quotes", "", "<x a='/>'>",
+                      "nested at most 64 elements deep"},
+        HiddenNesting{"comment_opener_in_a_value", "", "<x a=\"><!--\">",
+                      "a '<' inside the value of attribute 'a'"},
+        HiddenNesting{"cdata_opener_in_a_value", "", "<x a='<![CDATA['>",
+                      "a '<' inside the value of attribute 'a'"},
+        HiddenNesting{"comment_opener_in_a_doctype_literal", "<!DOCTYPE robot \"<!--\">", "<x>",
+                      "nested at most 64 elements deep"},
+        HiddenNesting{"comment_opener_in_a_processing_instruction", "<?seactl <!-- ?>", "<x>",
+                      "a '<' inside a processing instruction"},
+        HiddenNesting{"doctype_internal_subset", "<!DOCTYPE robot [ <!ENTITY e \"-->\"> ]>", "<x>",
+                      "internal subset"},
+        HiddenNesting{"stray_closing_tags_first", "</x></x></x>", "<x>",
+                      "expected '</robot>', got '</x>'"},
+        HiddenNesting{"unquoted_attribute", "", "<x a=/>",
+                      "expected a quoted value (\"...\" or '...') of attribute 'a'"}),
+    [](const auto& p) { return std::string(p.param.name); });
+
+TEST(InputFiles, AMalformedUrdfIsRefusedWithItsLineAndColumn) {
+  test::ConfigSandbox box;
+  inject_into_urdf(box, "<x a=\"1\"></y>");
+  const std::string urdf = box.read("urdf/srpar.urdf");
+  const std::size_t at = urdf.find("</y>");
+  const auto line = 1 + std::count(urdf.begin(), urdf.begin() + static_cast<long>(at), '\n');
+  const std::size_t column = at - urdf.rfind('\n', at);
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf",
+                 "(line " + std::to_string(line) + ", column " + std::to_string(column) +
+                     "): expected '</x>', got '</y>'");
+}
+
+TEST(InputFiles, AShallowUrdfWithEveryConstructStillLoads) {
+  // Comments with markup and quotes in them, CDATA, a DOCTYPE, a processing instruction, values
+  // with '>' and '/' in either quotes: what XML allows and both parsers read alike.
+  test::ConfigSandbox box;
+  std::string urdf = box.read("urdf/srpar.urdf");
+  urdf.replace(urdf.find("<robot"), 0, "<!DOCTYPE robot SYSTEM \"urdf.dtd\">\n<?seactl a note?>\n");
+  box.write("urdf/srpar.urdf", urdf);
+  inject_into_urdf(box,
+                   "<!-- <x><x> \" ' > --><![CDATA[ <x><x> ]]>"
+                   "<seactl_note text='a > b, \"quoted\" /> here' other=\"it's\"/>\n  ");
+  EXPECT_NO_THROW(load_run_config(box.path("srpar/run_open_loop.yaml")));
+}
+
 TEST(InputFiles, ANulByteInACommentIsRefused) {
   test::ConfigSandbox box;
   box.write("srpar/run_open_loop.yaml",
