@@ -12,6 +12,12 @@
 #include "seactl/control/discrete_filter.h"
 
 namespace seactl::config {
+namespace {
+
+// M_u: a motor speed, at most the fastest of the drive class (platform.yaml's max_speed range).
+const Range kOutputLimit = Range::positive_up_to(1e4, "rad/s, at most 1e4 (95,000 rpm)");
+
+}  // namespace
 
 ContinuousControllerFile load_continuous_controller(const std::filesystem::path& file) {
   const Node root = Node::load_file(file);
@@ -30,7 +36,7 @@ ContinuousControllerFile load_continuous_controller(const std::filesystem::path&
   if (c.tf.den.size() - 1 > static_cast<std::size_t>(DiscreteFilter::kMaxOrder)) {
     ct.at("den").fail_expected("order <= " + std::to_string(DiscreteFilter::kMaxOrder));
   }
-  c.output_limit = root.number("output_limit", Range::positive("rad/s"));
+  c.output_limit = root.number("output_limit", kOutputLimit);
   return c;
 }
 
@@ -105,13 +111,13 @@ DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, doubl
   DiscreteFilterFile f;
   f.name = root.string("name");
   f.source_hash = root.string("source_hash");
-  f.sample_time = root.number("sample_time", Range::positive("s"));
+  f.sample_time = root.number("sample_time", Range::closed(1e-5, 0.1, "s, as platform.yaml's"));
   if (std::abs(f.sample_time - ts) > 1e-12) {
     root.at("sample_time")
         .fail_expected(exact_text(ts) +
                        " s, the loop's sample time (re-run seactl design hinf --c2d)");
   }
-  f.output_limit = root.number("output_limit", Range::positive("rad/s"));
+  f.output_limit = root.number("output_limit", kOutputLimit);
   const std::vector<double> b = root.numbers("b", 0, Range::any(""));
   const auto n = static_cast<Eigen::Index>(b.size());
   if (n > DiscreteFilter::kMaxOrder) {

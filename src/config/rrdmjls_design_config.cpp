@@ -8,9 +8,19 @@
 namespace seactl::config {
 namespace {
 
+// The design's numbers are weights and model entries of a recursion in double precision (16
+// digits), each bounded on both sides. Model entries (F, B, H, E_F, E_B of an explicit design,
+// H of Eq. 33): |x| <= 1e12, which keeps 4 digits of unit-size entries next to it.
+const Range kEntry = Range::closed(-1e12, 1e12, "-, a model entry of magnitude at most 1e12");
+// Weights (Q, R) and the terminal P(N): positive and at most 1e12, as the rig design's.
+const Range kWeight = Range::positive_up_to(1e12, "-, a weight of at most 1e12");
+// mu and lambda (Eq. 44; the paper's: 1e7, 1e17): lambda must exceed mu ||H^T H||. At most
+// 1e30, 1e18 times the largest weight, beyond which no digit of the weights is left next to it.
+const Range kPenalty = Range{1e-12, 1e30, true, true, "-, a penalty in [1e-12, 1e30]"};
+
 Eigen::MatrixXd matrix_any(const Node& n, std::string_view key, Eigen::Index rows,
                            Eigen::Index cols) {
-  return n.matrix(key, rows, cols, Range::any(""));
+  return n.matrix(key, rows, cols, kEntry);
 }
 
 /// Reads a matrix whose shape is given by the YAML itself (a list of equal-length rows).
@@ -104,7 +114,7 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   const double sd = est.number("disturbance_step", Range{1e-9, 1e3, true, true, "N m rms"});
   const double sv = est.number("velocity_noise", Range{1e-9, 1e3, true, true, "rad/s rms"});
   for (double v : {sf, se, sd, sv}) hash.add(v);
-  const double p_n = root.number("terminal_p", Range::positive(""));
+  const double p_n = root.number("terminal_p", kWeight);
   hash.add(p_n);
   const SrparRigModelSpec spec{d.rig.delay()};
   const auto n = static_cast<Eigen::Index>(3 + spec.delay_samples);
@@ -185,12 +195,12 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
     hash_physics(hash, own_platform, own_patient);
     hash.add(dm.string("reading"));
     hash.add(dm.string("discretization"));
-    const double p_n = root.number("terminal_p", Range::positive(""));
+    const double p_n = root.number("terminal_p", kWeight);
     hash.add(p_n);
     const Node wts = root.at("weights");
     wts.expect_keys({"q", "r"});
-    const std::vector<double> q = wts.numbers("q", 5, Range::positive(""));
-    const double r = wts.number("r", Range::positive(""));
+    const std::vector<double> q = wts.numbers("q", 5, kWeight);
+    const double r = wts.number("r", kWeight);
     const Node unc = root.at("uncertainty");
     unc.expect_keys({"fixed", "resistive", "passive"});
     for (OperationMode mode : kAllOperationModes) {
@@ -204,7 +214,7 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
       m.b = dmod.b;
       // H of Eq. 33 has four entries for five states: the integral state's is 0 (README, 'Models,
       // and what was decided where the papers are garbled').
-      const std::vector<double> h = u.numbers("h", 5, Range::any(""));
+      const std::vector<double> h = u.numbers("h", 5, kEntry);
       m.h = Eigen::Map<const Eigen::VectorXd>(h.data(), 5);
       m.e_f = matrix_free(u, "e_f");
       if (m.e_f.cols() != 5) u.at("e_f").fail_expected("rows of 5 numbers (one per state)");
@@ -241,8 +251,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
     hash.add(pr.transition);
     d.inputs_hash = hash.value();
   }
-  pr.mu = root.number("mu", Range::positive(""));
-  pr.lambda = root.number("lambda", Range::positive(""));
+  pr.mu = root.number("mu", kPenalty);
+  pr.lambda = root.number("lambda", kPenalty);
   pr.tolerance = root.number("tolerance", Range{0.0, 1.0, false, false, "relative"});
   pr.max_iterations = static_cast<int>(root.integer("max_iterations", 1, 100000000));
   const std::string problem = validate_rrdmjls(pr);

@@ -19,8 +19,31 @@
 #include "seactl/control/sea_tuning_rules.h"
 
 namespace seactl::config {
+namespace {
 
-SignalProfile parse_signal_profile(const Node& node, const std::string& unit) {
+/// The longest time a run file may name (a run's duration, a step, a sweep): 30 days. A run
+/// longer than that is a mistake, and its cycle count stays exact.
+constexpr double kMaxRunTime = 30.0 * 86400.0;  // [s]
+
+/// A number for an error message: 6 significant digits ("523.6", not "523.600000").
+std::string short_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+}  // namespace
+
+SignalProfile parse_signal_profile(const Node& node, const std::string& unit, double max_abs,
+                                   const std::string& limit, double sample_time) {
+  // Every number two-sided: magnitudes within the limit the caller names (the drive's, the
+  // URDF's, a person's), frequencies below the Nyquist frequency of the loop (a sine at or above
+  // it is sampled as another frequency or not at all), phases within a turn either way, times
+  // from 0 (or one loop period, for a sweep) to kMaxRunTime.
+  const Range value = Range::closed(-max_abs, max_abs, unit + ", within " + limit);
+  const Range amplitude = Range::closed(0.0, max_abs, unit + ", within " + limit);
+  const double nyquist = 0.5 / sample_time;
+  const std::string below_nyquist = "Hz, below the Nyquist frequency (half the loop rate)";
   SignalProfile s;
   using T = SignalProfile::Type;
   const T type = node.choice<T>("type", {{"zero", T::kZero},
@@ -34,27 +57,31 @@ SignalProfile parse_signal_profile(const Node& node, const std::string& unit) {
   } else if (type == T::kConstant) {
     node.expect_keys({"type", "value"});
     s.type = SignalProfile::Type::kConstant;
-    s.offset = node.number("value", Range::any(unit));
+    s.offset = node.number("value", value);
   } else if (type == T::kSine) {
     node.expect_keys({"type", "amplitude", "frequency", "offset", "phase"});
     s.type = SignalProfile::Type::kSine;
-    s.amplitude = node.number("amplitude", Range::non_negative(unit));
-    s.frequency = node.number("frequency", Range::positive("Hz"));
-    s.offset = node.number_or("offset", 0.0, Range::any(unit));
-    s.phase = node.number_or("phase", 0.0, Range::any("rad"));
+    s.amplitude = node.number("amplitude", amplitude);
+    s.frequency = node.number("frequency", Range{0.0, nyquist, false, false, below_nyquist});
+    s.offset = node.number_or("offset", 0.0, value);
+    s.phase = node.number_or("phase", 0.0,
+                             Range::closed(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi,
+                                           "rad, within a turn either way"));
   } else if (type == T::kChirp) {
     node.expect_keys({"type", "amplitude", "f_start", "f_end", "sweep_time", "offset"});
     s.type = SignalProfile::Type::kChirp;
-    s.amplitude = node.number("amplitude", Range::non_negative(unit));
-    s.f_start = node.number("f_start", Range::non_negative("Hz"));
-    s.f_end = node.number("f_end", Range::non_negative("Hz"));
-    s.sweep_time = node.number("sweep_time", Range::positive("s"));
-    s.offset = node.number_or("offset", 0.0, Range::any(unit));
+    s.amplitude = node.number("amplitude", amplitude);
+    s.f_start = node.number("f_start", Range{0.0, nyquist, true, false, below_nyquist});
+    s.f_end = node.number("f_end", Range{0.0, nyquist, true, false, below_nyquist});
+    s.sweep_time = node.number("sweep_time", Range::closed(sample_time, kMaxRunTime,
+                                                           "s, from one loop period to 30 days"));
+    s.offset = node.number_or("offset", 0.0, value);
   } else {
     node.expect_keys({"type", "times", "values"});
     s.type = SignalProfile::Type::kSteps;
-    const auto times = node.numbers("times", 0, Range::non_negative("s"));
-    const auto values = node.numbers("values", times.size(), Range::any(unit));
+    const auto times =
+        node.numbers("times", 0, Range::closed(0.0, kMaxRunTime, "s, from 0 to 30 days"));
+    const auto values = node.numbers("values", times.size(), value);
     if (times.size() > SignalProfile::kMaxSteps) {
       node.at("times").fail_expected("at most " + std::to_string(SignalProfile::kMaxSteps) +
                                      " steps");
@@ -85,7 +112,7 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
   if (ms.type == ModeSwitching::Type::kSchedule) {
     n.expect_keys({"type", "times", "modes"});
     ms.type = ModeSwitching::Type::kSchedule;
-    ms.times = n.numbers("times", 0, Range::non_negative("s"));
+    ms.times = n.numbers("times", 0, Range::closed(0.0, kMaxRunTime, "s, from 0 to 30 days"));
     const Node modes = n.at("modes");
     if (!modes.is_sequence() || modes.size() != ms.times.size()) {
       modes.fail_expected("a list of " + std::to_string(ms.times.size()) +
@@ -103,7 +130,8 @@ ModeSwitching parse_mode_switching(const Node& n, double sample_time) {
     n.expect_keys({"type", "initial_mode", "period"});
     ms.type = ModeSwitching::Type::kMarkov;
     ms.initial_mode = parse_mode(n.at("initial_mode"));
-    ms.markov_period = n.number("period", Range::positive("s"));
+    ms.markov_period = n.number(
+        "period", Range::closed(sample_time, kMaxRunTime, "s, from one sample time to 30 days"));
     const double ratio = ms.markov_period / sample_time;
     if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
       n.at("period").fail_expected("a whole number of sample times (" +
@@ -338,7 +366,8 @@ EposOptions parse_epos(const Node& n) {
   return e;
 }
 
-SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
+SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
+  const bool srpar = rc.rig == RigKind::kSrpar;
   SimOptions s;
   if (srpar) {
     n.expect_keys({"seed", "substeps", "drive_model", "command_delay", "mode_switching",
@@ -354,20 +383,34 @@ SimOptions parse_sim(const Node& n, bool srpar, double sample_time) {
   s.substeps = static_cast<int>(n.integer("substeps", 1, 1000));
   if (srpar) {
     s.mode_switching = parse_mode_switching(n.at("mode_switching"), sample_time);
-    s.disturbance_torque = parse_signal_profile(n.at("patient_torque"), "N m");
+    // The patient's torque on the ankle: a healthy adult's maximal plantarflexion is ~150 N m.
+    s.disturbance_torque = parse_signal_profile(
+        n.at("patient_torque"), "N m", 150.0,
+        "a person's ankle torque (maximal plantarflexion ~150 N m)", sample_time);
     if (n.has("voluntary_torque")) {
       s.patient_voluntary_torque =
           n.choice<bool>("voluntary_torque", {{"patient", true}, {"none", false}});
     }
   } else {
-    s.disturbance_torque = parse_signal_profile(n.at("external_torque"), "N m");
+    // A torque from outside on the link: beyond the joint's URDF effort it breaks the joint.
+    const UrdfJoint& u = rc.rotary->urdf_joint;
+    s.disturbance_torque = parse_signal_profile(
+        n.at("external_torque"), "N m", u.effort,
+        "the URDF effort limit of joint '" + u.name + "' (" + short_text(u.effort) + " N m)",
+        sample_time);
     s.coulomb_friction = n.boolean("coulomb_friction");
     s.backlash = n.boolean("backlash");
   }
   const Node sensors = n.at("sensors");
   if (srpar) {
     sensors.expect_keys({"quantize", "potentiometer_noise", "measurement_delay"});
-    s.potentiometer_noise = sensors.number("potentiometer_noise", Range::non_negative("V"));
+    // Noise at the ADC input: at most the potentiometer's full scale (its supply voltage).
+    const double full_scale = rc.srpar->platform.spring_potentiometer.supply_voltage;
+    s.potentiometer_noise = sensors.number(
+        "potentiometer_noise",
+        Range::closed(0.0, full_scale,
+                      "V rms, at most the potentiometer's full scale (its supply_voltage, " +
+                          short_text(full_scale) + " V)"));
   } else {
     sensors.expect_keys({"quantize", "measurement_delay"});
   }
@@ -390,12 +433,15 @@ void check_tuning_box(const RotaryJoint& j, double link_inertia, int velocity_cr
           " (Eqs. 6, 17-18; the rules are not extrapolated)");
 }
 
-TrapezoidTrajectoryParams parse_trapezoid(const Node& n, const UrdfJoint& urdf) {
+TrapezoidTrajectoryParams parse_trapezoid(const Node& n, const UrdfJoint& urdf,
+                                          const Range& acceleration) {
   enum class TrajectoryType : std::uint8_t { kTrapezoid };
   n.choice<TrajectoryType>("type", {{"trapezoid", TrajectoryType::kTrapezoid}});
   n.expect_keys({"type", "waypoints", "max_velocity", "max_acceleration", "start", "dwell"});
   TrapezoidTrajectoryParams t;
-  const std::vector<double> w = n.numbers("waypoints", 0, Range::any("rad"));
+  const std::vector<double> w = n.numbers(
+      "waypoints", 0,
+      Range::closed(-2.0 * std::numbers::pi, 2.0 * std::numbers::pi, "rad, within a turn"));
   if (w.size() > TrapezoidTrajectoryParams::kMaxWaypoints) {
     n.at("waypoints").fail_expected("at most 16 waypoints");
   }
@@ -408,15 +454,15 @@ TrapezoidTrajectoryParams parse_trapezoid(const Node& n, const UrdfJoint& urdf) 
     t.waypoints[i] = w[i];
   }
   t.num_waypoints = w.size();
-  t.max_velocity = n.number("max_velocity", Range::positive("rad/s"));
+  t.max_velocity = n.number("max_velocity", Range::positive_up_to(1e3, "rad/s"));
   if (t.max_velocity > urdf.velocity) {
     n.at("max_velocity")
         .fail_expected("at most the URDF velocity limit " + std::to_string(urdf.velocity) +
                        " rad/s of joint '" + urdf.name + "'");
   }
-  t.max_acceleration = n.number("max_acceleration", Range::positive("rad/s^2"));
-  t.start = n.number("start", Range::non_negative("s"));
-  t.dwell = n.number("dwell", Range::non_negative("s"));
+  t.max_acceleration = n.number("max_acceleration", acceleration);
+  t.start = n.number("start", Range::closed(0.0, kMaxRunTime, "s, from 0 to 30 days"));
+  t.dwell = n.number("dwell", Range::closed(0.0, kMaxRunTime, "s, from 0 to 30 days"));
   return t;
 }
 
@@ -456,7 +502,13 @@ void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double
   p.law.max_torque = rig.joint.max_torque;
   p.law.bumpless_time_constant =
       n.number("bumpless_time_constant", Range{0.0, 10.0, false, true, "s"});
-  p.trajectory = parse_trapezoid(n.at("trajectory"), rig.urdf_joint);
+  // The most the drive's torque gives the motor and the bare link (the payload only slows it):
+  // an acceleration beyond it is not one the joint can follow.
+  const double a_max =
+      rig.joint.max_torque / (rig.joint.motor_inertia + rig.urdf_joint.child_axis_inertia);
+  const Range acceleration{0.0, a_max, false, true,
+                           "rad/s^2, at most drive.max_torque / (J_m + J_l of the bare link)"};
+  p.trajectory = parse_trapezoid(n.at("trajectory"), rig.urdf_joint, acceleration);
   if (const std::optional<Node> ie = n.find("inertia_estimate")) {
     // Beyond the paper: the link-inertia estimate driving the schedule (README, rotary joint).
     ie->expect_keys({"enabled", "filter_cutoff", "memory", "confident_residual", "check_window",
@@ -473,10 +525,17 @@ void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double
     e.confident_residual =
         ie->number("confident_residual", Range{0.0, 1.0, false, false, "share of the torque"});
     e.check_window = ie->number("check_window", Range{ts, 10.0, true, true, "s"});
-    e.min_acceleration = ie->number("min_acceleration", Range::positive("rad/s^2"));
+    e.min_acceleration = ie->number("min_acceleration", acceleration);
     e.initial_inertia = rig.link_inertia;
     s.min_change = ie->number("min_change", Range{0.0, 1.0, true, false, "relative"});
-    s.rate = ie->number("rate", Range::positive("kg m^2/s"));
+    // At most the tuning rules' whole J_l range ((2.0 - 0.5) J_m) in one loop period: a faster
+    // rate is no rate limit at all.
+    const double max_rate = (TuningRuleBox::kLinkInertiaMax - TuningRuleBox::kLinkInertiaMin) *
+                            rig.joint.motor_inertia / ts;
+    s.rate = ie->number(
+        "rate", Range{0.0, max_rate, false, true,
+                      "kg m^2/s, at most the tuning rules' whole J_l range (1.5 J_m) per loop "
+                      "period"});
   }
   if (const std::optional<Node> sched = n.find("payload_schedule")) {
     sched->expect_sequence();
@@ -516,14 +575,20 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
                                                   {"cascade", ControllerType::kCascade}});
   const Node est = ctl.at("estimator");
   est.expect_keys({"velocity_cutoff"});
+  // From 1 Hz (a slower rate filter lags the motion it measures, a 0.25 Hz therapy or the
+  // supervisor's stop, by more than 0.16 s) to below the Nyquist frequency.
   const double velocity_cutoff =
-      est.number("velocity_cutoff", Range{0.0, 0.5 / ts, false, false, "Hz, below Nyquist"});
+      est.number("velocity_cutoff", Range{1.0, 0.5 / ts, true, false,
+                                          "Hz, from 1 Hz (slower lags the motion by more than "
+                                          "0.16 s) to below the Nyquist frequency"});
   if (!srpar) {
     c.rotary.type = type;
     c.rotary.velocity_cutoff = velocity_cutoff;
     if (type == ControllerType::kOpenLoop) {
       ctl.expect_keys({"type", "command", "estimator"});
-      c.rotary.open_loop_command = parse_signal_profile(ctl.at("command"), "N m");
+      c.rotary.open_loop_command = parse_signal_profile(
+          ctl.at("command"), "N m", rc.rotary->joint.max_torque,
+          "the drive's max_torque (" + short_text(rc.rotary->joint.max_torque) + " N m)", ts);
       // What the supervisor would refuse mid-run is refused here.
       if (c.rotary.open_loop_command.max_abs() > rc.rotary->joint.max_torque) {
         ctl.at("command").fail_expected("a torque profile within the drive's max_torque (" +
@@ -547,7 +612,9 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
   p.impedance.effort_limit = rc.srpar->ankle.effort;
   if (type == ControllerType::kOpenLoop) {
     ctl.expect_keys({"type", "command", "estimator"});
-    p.open_loop_command = parse_signal_profile(ctl.at("command"), "rad/s");
+    p.open_loop_command = parse_signal_profile(
+        ctl.at("command"), "rad/s", rc.srpar->platform.drive.max_speed,
+        "the drive's max_speed (" + short_text(rc.srpar->platform.drive.max_speed) + " rad/s)", ts);
     if (p.open_loop_command.max_abs() > rc.srpar->platform.drive.max_speed) {
       ctl.at("command").fail_expected("a velocity profile within the drive's max_speed (" +
                                       std::to_string(rc.srpar->platform.drive.max_speed) +
@@ -556,12 +623,13 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     return c;
   }
   ctl.expect_keys({"type", "estimator", "output_limit", "rrdmjls", "hinf", "mode", "reference"});
-  p.output_limit = ctl.number("output_limit", Range::positive("rad/s"));
-  if (p.output_limit > rc.srpar->platform.drive.max_speed) {
-    ctl.at("output_limit")
-        .fail_expected("at most the drive's max_speed (" +
-                       std::to_string(rc.srpar->platform.drive.max_speed) + " rad/s)");
-  }
+  // M_u (Eq. 52): above the supervisor's standstill velocity (a controller held below it could
+  // not move the motor faster than what the supervisor counts as standing still), at most the
+  // drive's max_speed.
+  p.output_limit = ctl.number(
+      "output_limit",
+      Range{rc.supervisor.standstill_velocity, rc.srpar->platform.drive.max_speed, false, true,
+            "rad/s, above supervisor.standstill_velocity and at most the drive's max_speed"});
   if (type == ControllerType::kRrDmjls) {
     const Node r = ctl.at("rrdmjls");
     r.expect_keys({"design", "gains"});
@@ -594,7 +662,10 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
       "type", {{"force", ReferenceType::kForce}, {"impedance", ReferenceType::kImpedance}});
   if (p.reference == ReferenceType::kForce) {
     ref.expect_keys({"type", "force"});
-    p.force_reference = parse_signal_profile(ref.at("force"), "N");
+    const double force_limit = rc.srpar->ankle.effort / rc.srpar->platform.jacobian;
+    p.force_reference = parse_signal_profile(
+        ref.at("force"), "N", force_limit,
+        "the spring-force limit (" + short_text(force_limit) + " N, URDF ankle effort / J)", ts);
     // The supervisor stops the rig above the URDF effort over the Jacobian: refuse a reference
     // that asks for more.
     const double limit = rc.srpar->ankle.effort / rc.srpar->platform.jacobian;
@@ -604,8 +675,12 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     }
   } else {
     ref.expect_keys({"type", "trajectory"});
-    p.impedance.trajectory = parse_signal_profile(ref.at("trajectory"), "rad");
     const UrdfJoint& ankle = rc.srpar->ankle;
+    p.impedance.trajectory =
+        parse_signal_profile(ref.at("trajectory"), "rad", std::min(-ankle.lower, ankle.upper),
+                             "the ankle's URDF limits [" + short_text(ankle.lower) + ", " +
+                                 short_text(ankle.upper) + "] rad",
+                             ts);
     if (p.impedance.trajectory.max_abs() > std::min(-ankle.lower, ankle.upper)) {
       ref.at("trajectory")
           .fail_expected("a trajectory within the ankle's URDF limits [" +
@@ -636,8 +711,11 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   const Node loop = root.at("loop");
   loop.expect_keys({"rate", "duration", "clock", "realtime", "overrun"});
   rc.loop.rate_hz = loop.number("rate", Range::closed(1.0, 20000.0, "Hz"));
-  // At most 30 days: a run longer than that is a mistake, and its cycle count stays exact.
-  rc.loop.duration = loop.number("duration", Range{0.0, 30.0 * 86400.0, false, true, "s"});
+  // From one loop period to 30 days: a run longer than that is a mistake, and its cycle count
+  // stays exact.
+  rc.loop.duration =
+      loop.number("duration", Range::closed(1.0 / rc.loop.rate_hz, kMaxRunTime,
+                                            "s, from one loop period to 30 days (2592000 s)"));
   rc.loop.clock = loop.choice<ClockKind>(
       "clock", {{"realtime", ClockKind::kRealtime}, {"simulated", ClockKind::kSimulated}});
   const Node rt = loop.at("realtime");
@@ -658,7 +736,6 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   sup.expect_keys({"stale_cycles", "stop_timeout", "standstill_velocity"});
   rc.supervisor.stale_cycles = static_cast<int>(sup.integer("stale_cycles", 1, 1000));
   rc.supervisor.stop_timeout = sup.number("stop_timeout", Range::closed(0.001, 10.0, "s"));
-  rc.supervisor.standstill_velocity = sup.number("standstill_velocity", Range::positive("rad/s"));
 
   const Node tel = root.at("telemetry");
   tel.expect_keys({"enabled", "url", "channel_prefix", "accept_commands"});
@@ -722,6 +799,16 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     rc.rotary = std::move(r);
   }
 
+  // Below the supervisor's motor speed limit (above it, any speed it lets run would count as
+  // standing still and end a quick stop at once).
+  const double speed_limit =
+      srpar ? rc.srpar->platform.drive.max_speed : rc.rotary->urdf_joint.velocity;
+  rc.supervisor.standstill_velocity = sup.number(
+      "standstill_velocity",
+      Range{0.0, speed_limit, false, false,
+            srpar ? "rad/s, below the drive's max_speed (the supervisor's motor speed limit)"
+                  : "rad/s, below the URDF velocity limit (the supervisor's speed limit)"});
+
   // The loop rate and the sample time the models were designed for must agree exactly.
   if (std::abs(rc.loop.rate_hz * platform_ts - 1.0) > 1e-9) {
     loop.at("rate").fail_expected(std::to_string(1.0 / platform_ts) +
@@ -751,7 +838,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   } else if (root.has("epos")) {
     root.at("epos").fail("an 'epos' section needs backend: epos");
   }
-  rc.sim = parse_sim(root.at("sim"), srpar, platform_ts);
+  rc.sim = parse_sim(root.at("sim"), rc, platform_ts);
 
   rc.controller = parse_controller(root.at("controller"), rc,
                                    patient_file ? &*patient_file : nullptr, platform_ts);

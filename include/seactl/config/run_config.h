@@ -19,7 +19,11 @@
 namespace seactl::config {
 
 /// Reads a SignalProfile from a mapping such as {type: sine, amplitude: 60, frequency: 0.5}.
-SignalProfile parse_signal_profile(const Node& node, const std::string& unit);
+/// Every number is two-sided: values, offsets and amplitudes within +-max_abs [unit] (`limit`
+/// names that bound in the error: "the drive's max_torque (40 N m)"), frequencies below the
+/// Nyquist frequency of `sample_time`, phases within +-2 pi, times from 0 to 30 days.
+SignalProfile parse_signal_profile(const Node& node, const std::string& unit, double max_abs,
+                                   const std::string& limit, double sample_time);
 
 /// The loop's time source.
 enum class ClockKind : std::uint8_t {

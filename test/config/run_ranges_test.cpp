@@ -1,0 +1,139 @@
+// Every number of a run file has a two-sided physical range (issue 22: one-sided ranges let
+// 1e308 or 4e-5 through check-config): a value beyond either end is refused at load with an
+// error naming the file, the key, the expected range and its unit. Table-driven: each case is
+// one edit of a shipped run file and a phrase of the error it must give.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../support/config_sandbox.h"
+#include "seactl/config/run_config.h"
+
+namespace seactl::config {
+namespace {
+
+struct OutOfRange {
+  const char* name;
+  const char* run;   // the run file edited and loaded, relative to config/
+  const char* from;  // text replaced (once in the file)
+  const char* to;
+  const char* key;   // the key path the error must name
+  const char* says;  // the range (and unit) it must state
+};
+
+void PrintTo(const OutOfRange& c, std::ostream* os) { *os << c.name; }
+
+constexpr const char* kOpenLoop = "srpar/run_open_loop.yaml";
+constexpr const char* kDefault = "srpar/run_default.yaml";
+constexpr const char* kRotary = "fourbythree/run_default.yaml";
+constexpr const char* kRotaryOpenLoop = "fourbythree/run_open_loop.yaml";
+constexpr const char* kMarkov = "srpar/run_markov.yaml";
+
+const OutOfRange kCases[] = {
+    // The reproducers of issue 22.
+    {"standstill velocity 1e308", kOpenLoop, "standstill_velocity: 1.0",
+     "standstill_velocity: 1e308", "supervisor.standstill_velocity",
+     "in (0, 523.6) [rad/s, below the drive's max_speed"},
+    {"standstill velocity of the rotary joint beyond its URDF velocity", kRotary,
+     "standstill_velocity: 1.0", "standstill_velocity: 3.0", "supervisor.standstill_velocity",
+     "in (0, 3) [rad/s, below the URDF velocity limit"},
+    {"potentiometer noise 1e308", kOpenLoop, "potentiometer_noise: 0.0005",
+     "potentiometer_noise: 1e308", "sim.sensors.potentiometer_noise",
+     "[V rms, at most the potentiometer's full scale"},
+    {"trajectory frequency 1e308", kDefault, "frequency: 0.25", "frequency: 1e308",
+     "controller.reference.trajectory.frequency",
+     "in (0, 500) [Hz, below the Nyquist frequency (half the loop rate)]"},
+    {"trajectory frequency at Nyquist", kDefault, "frequency: 0.25", "frequency: 500",
+     "controller.reference.trajectory.frequency", "in (0, 500) [Hz"},
+    {"command frequency 1e308", kOpenLoop, "frequency: 0.5", "frequency: 1e308",
+     "controller.command.frequency", "in (0, 500) [Hz, below the Nyquist frequency"},
+    {"command phase 1e308", kOpenLoop, "phase: 1.5707963", "phase: 1e308",
+     "controller.command.phase", "in [-6.28318530718, 6.28318530718] [rad"},
+    {"velocity cutoff 4e-5 Hz", kOpenLoop, "velocity_cutoff: 40.0", "velocity_cutoff: 4e-5",
+     "controller.estimator.velocity_cutoff", "in [1, 500) [Hz, from 1 Hz"},
+    {"output limit 5e-4 rad/s", kDefault, "output_limit: 523.6", "output_limit: 5e-4",
+     "controller.output_limit",
+     "in (1, 523.6] [rad/s, above supervisor.standstill_velocity and at most the drive's "
+     "max_speed]"},
+    {"loop duration 1e-5 s", kOpenLoop, "duration: 5.0", "duration: 1e-5", "loop.duration",
+     "in [0.001, 2592000] [s, from one loop period to 30 days"},
+    {"rotary max acceleration 1e300", kRotary, "max_acceleration: 2.0", "max_acceleration: 1e300",
+     "controller.cascade.trajectory.max_acceleration",
+     "[rad/s^2, at most drive.max_torque / (J_m + J_l of the bare link)]"},
+    {"inertia estimate rate 1e300", kRotary, "rate: 1.0   ", "rate: 1e300   ",
+     "controller.cascade.inertia_estimate.rate",
+     "[kg m^2/s, at most the tuning rules' whole J_l range (1.5 J_m) per loop period]"},
+    // The rest of the one-sided ranges the loaders had.
+    {"command amplitude beyond the drive", kOpenLoop, "amplitude: 60.0", "amplitude: 1e308",
+     "controller.command.amplitude", "[rad/s, within the drive's max_speed"},
+    {"command offset beyond the drive", kOpenLoop, "phase: 1.5707963",
+     "phase: 1.5707963\n    offset: -1e308", "controller.command.offset",
+     "[rad/s, within the drive's max_speed"},
+    {"rotary torque command 1e308", kRotaryOpenLoop,
+     "type: sine\n    amplitude: 8.0\n    frequency: 0.5", "type: constant\n    value: 1e308",
+     "controller.command.value", "[N m, within the drive's max_torque"},
+    {"patient torque beyond a person", kMarkov, "amplitude: 2.0", "amplitude: 1e308",
+     "sim.patient_torque.amplitude", "in [0, 150] [N m, within a person's ankle torque"},
+    {"external torque beyond the joint", kRotary, "external_torque:\n    type: zero",
+     "external_torque:\n    type: constant\n    value: -1e9", "sim.external_torque.value",
+     "in [-40, 40] [N m, within the URDF effort limit of joint"},
+    {"trajectory amplitude beyond the ankle", kDefault, "amplitude: 0.2", "amplitude: 1e308",
+     "controller.reference.trajectory.amplitude", "[rad, within the ankle's URDF limits"},
+    {"markov period 1e308", kMarkov, "period: 0.5 ", "period: 1e308 ", "sim.mode_switching.period",
+     "[s, from one sample time to 30 days]"},
+    {"schedule time 1e308", kDefault, "times: [0.0, 5.0]", "times: [0.0, 1e308]",
+     "sim.mode_switching.times[1]", "in [0, 2592000] [s, from 0 to 30 days]"},
+    {"trapezoid dwell 1e308", kRotary, "dwell: 1.0 ", "dwell: 1e308 ",
+     "controller.cascade.trajectory.dwell", "in [0, 2592000] [s, from 0 to 30 days]"},
+    {"trapezoid start 1e308", kRotary, "start: 0.5 ", "start: 1e308 ",
+     "controller.cascade.trajectory.start", "in [0, 2592000] [s"},
+    {"trapezoid waypoint 1e308", kRotary, "waypoints: [0.0, 1.5708, 0.0]",
+     "waypoints: [0.0, 1e308, 0.0]", "controller.cascade.trajectory.waypoints[1]",
+     "[rad, within a turn]"},
+    {"trapezoid velocity 1e308", kRotary, "max_velocity: 1.0 ", "max_velocity: 1e308 ",
+     "controller.cascade.trajectory.max_velocity", "in (0, 1000] [rad/s]"},
+    {"inertia estimate min acceleration 1e300", kRotary, "min_acceleration: 0.5",
+     "min_acceleration: 1e300", "controller.cascade.inertia_estimate.min_acceleration",
+     "[rad/s^2, at most drive.max_torque"},
+    {"chirp sweep 1e308", kOpenLoop, "type: sine\n    amplitude: 60.0\n    frequency: 0.5",
+     "type: chirp\n    amplitude: 60.0\n    f_start: 0.5\n    f_end: 2.0\n    sweep_time: 1e308",
+     "controller.command.sweep_time", "[s, from one loop period to 30 days]"},
+    {"chirp end frequency 1e308", kOpenLoop, "type: sine\n    amplitude: 60.0\n    frequency: 0.5",
+     "type: chirp\n    amplitude: 60.0\n    f_start: 0.5\n    f_end: 1e308\n    sweep_time: 4",
+     "controller.command.f_end", "in [0, 500) [Hz, below the Nyquist frequency"},
+};
+
+class RunFileRange : public ::testing::TestWithParam<OutOfRange> {};
+
+TEST_P(RunFileRange, IsRefusedNamingFileKeyAndRange) {
+  const OutOfRange& c = GetParam();
+  test::ConfigSandbox box;
+  box.replace(c.run, c.from, c.to);
+  // A chirp has no phase: drop it where the case made the sine one.
+  if (std::string(c.to).find("chirp") != std::string::npos) {
+    box.replace(c.run, "\n    phase: 1.5707963", "");
+  }
+  try {
+    load_run_config(box.path(c.run));
+    FAIL() << c.name << ": loaded without an error";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(e.file().ends_with(c.run)) << c.name << ": names file " << e.file();
+    EXPECT_EQ(e.key_path(), c.key) << c.name << ": " << what;
+    EXPECT_NE(what.find(c.run), std::string::npos) << what;
+    EXPECT_NE(what.find(c.key), std::string::npos) << what;
+    EXPECT_NE(what.find(c.says), std::string::npos) << c.name << ": " << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Issue22, RunFileRange, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<OutOfRange>& p) {
+                           std::string n = p.param.name;
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace seactl::config
