@@ -9,7 +9,7 @@ endfunction()
 seactl_test(seactl_config_tests
   SOURCES config/config_errors_test.cpp config/config_node_test.cpp config/urdf_test.cpp
           config/input_limits_test.cpp config/physical_ranges_test.cpp
-          config/run_ranges_test.cpp
+          config/run_ranges_test.cpp config/gain_table_file_test.cpp
   LIBS seactl_core)
 seactl_test(seactl_config_fuzz_tests SOURCES config/config_fuzz_test.cpp LIBS seactl_backends)
 seactl_test(seactl_model_tests

@@ -48,18 +48,64 @@ void write_convergence(std::ostream& os, const RrDmjlsDesign& d, const RrDmjlsSo
      << "  removed_states: " << st.removed_states << "\n";
 }
 
-/// Refuses a table that did not converge or is not mean-square stable (a --force table);
-/// returns the reduced radius.
-double checked_reduced_radius(const Node& root) {
+/// The radii of a table's mean_square_stability block.
+struct Radii {
+  double reduced = 0.0;
+  double delayed = 0.0;  ///< the rig table's only
+};
+
+/// Refuses a table that did not converge or is not mean-square stable (a --force table), and
+/// checks every bookkeeping field of its convergence and mean_square_stability blocks strictly
+/// (its keys, each once; each number in the range the design can write). `states` is the
+/// length of a gain row.
+///
+/// Only `converged`, `reduced_radius` and (rig) `delayed_radius` are under the content digest:
+/// the digest of the committed tables (config/srpar/gains_rrdmjls*.yaml) was defined over what
+/// the runtime uses, and content_hash is one FNV-1a stream, so adding iterations,
+/// final_relative_change, tolerance, full_radius or removed_states to it would change the
+/// digest of every table already written (each would have to be designed again). They are
+/// checked here instead, and the runtime takes nothing from them.
+Radii checked_bookkeeping(const Node& root, std::size_t states, bool rig) {
   const Node conv = root.at("convergence");
+  conv.expect_keys({"converged", "iterations", "final_relative_change", "tolerance"});
   if (!conv.boolean("converged")) conv.at("converged").fail_expected("a converged design");
+  // The design's own ranges: max_iterations in [1, 1e8], tolerance in (0, 1); converged means
+  // the last relative change of P was below the tolerance.
+  conv.integer("iterations", 1, 100000000);
+  const double tolerance = conv.number("tolerance", Range{0.0, 1.0, false, false, "relative"});
+  conv.number("final_relative_change",
+              Range{0.0, tolerance, true, false, "relative, below the tolerance (converged)"});
   const Node mss = root.at("mean_square_stability");
-  const double radius = mss.number("reduced_radius", Range::non_negative(""));
-  if (!(radius < 1.0)) {
+  if (rig) {
+    mss.expect_keys({"reduced_radius", "full_radius", "removed_states", "delayed_radius"});
+  } else {
+    mss.expect_keys({"reduced_radius", "full_radius", "removed_states"});
+  }
+  Radii r;
+  r.reduced = mss.number("reduced_radius", Range::closed(0.0, 1e3, "-"));
+  if (!(r.reduced < 1.0)) {
     mss.at("reduced_radius")
         .fail_expected("a mean-square stable design (reduced radius < 1); it was forced");
   }
-  return radius;
+  // The states removed are common uncontrollable invariants; at least one state remains.
+  const long long removed = mss.integer("removed_states", 0, static_cast<long long>(states) - 1);
+  // The full closed loop contains the reduced one, so its radius is at least the reduced
+  // radius; it is the reduced radius when nothing was removed, and the removed invariants
+  // (the integrators of the plant) put it at 1 at most.
+  constexpr double kRounding = 1e-9;
+  const double full_hi = removed == 0 ? r.reduced + kRounding : 1.0 + kRounding;
+  mss.number("full_radius",
+             Range::closed(r.reduced - kRounding, full_hi,
+                           removed == 0 ? "-, the reduced radius (no state removed)"
+                                        : "-, from the reduced radius to 1 (removed invariants)"));
+  if (rig) {
+    r.delayed = mss.number("delayed_radius", Range::closed(0.0, 1e3, "-"));
+    if (!(r.delayed < 1.0)) {
+      mss.at("delayed_radius")
+          .fail_expected("a design mean-square stable with one more sample of delay (< 1)");
+    }
+  }
+  return r;
 }
 
 /// Last of every load: the file is what the design wrote, untouched.
@@ -211,13 +257,9 @@ RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash
     rows.emplace_back(name + ".c", c);
     rows.emplace_back(name + ".l", l);
   }
-  t.reduced_radius = checked_reduced_radius(root);
-  const Node mss = root.at("mean_square_stability");
-  rig.delayed_radius = mss.number("delayed_radius", Range::non_negative(""));
-  if (!(rig.delayed_radius < 1.0)) {
-    mss.at("delayed_radius")
-        .fail_expected("a design mean-square stable with one more sample of delay (< 1)");
-  }
+  const Radii radii = checked_bookkeeping(root, n, true);
+  t.reduced_radius = radii.reduced;
+  rig.delayed_radius = radii.delayed;
   rows.emplace_back("delay", std::vector<double>{static_cast<double>(rig.delay)});
   rows.emplace_back("velocity_source_gain", std::vector<double>{rig.velocity_source_gain});
   rows.emplace_back("delayed_radius", std::vector<double>{rig.delayed_radius});
@@ -264,7 +306,7 @@ RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
           "a non-zero K_int (the integral gain of Eq. 46)");
     }
   }
-  t.reduced_radius = checked_reduced_radius(root);
+  t.reduced_radius = checked_bookkeeping(root, RrDmjlsGainTable::kStates, false).reduced;
   check_digest(root,
                content_hash(t.inputs_hash, reading_word(t.reading), rows, true, t.reduced_radius));
   return t;

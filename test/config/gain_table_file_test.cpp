@@ -1,0 +1,93 @@
+// A gain table's bookkeeping (its convergence and mean_square_stability blocks) is checked as
+// strictly as its gains: keys once each, none unknown, every number in the range the design
+// writes (issue 22: `iterations: banana` or `full_radius: -7` loaded).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../support/config_sandbox.h"
+#include "seactl/config/run_config.h"
+
+namespace seactl::config {
+namespace {
+
+struct Edit {
+  const char* name;
+  const char* file;  // file edited, relative to config/
+  const char* from;  // text replaced (once in the file)
+  const char* to;
+  const char* run;   // run file loaded
+  const char* key;   // key path the error must name
+  const char* says;  // a phrase of the explanation
+};
+
+void PrintTo(const Edit& e, std::ostream* os) { *os << e.name; }
+
+constexpr const char* kTable = "srpar/gains_rrdmjls.yaml";
+constexpr const char* kRigTable = "srpar/gains_rrdmjls_rig.yaml";
+constexpr const char* kPaper = "srpar/run_paper.yaml";
+constexpr const char* kDefault = "srpar/run_default.yaml";
+
+const Edit kTableEdits[] = {
+    {"iterations banana", kTable, "iterations: 23593", "iterations: banana", kPaper,
+     "convergence.iterations", "expected an integer in [1, 100000000], got 'banana'"},
+    {"full radius -7", kTable, "full_radius: 0.999999999999995", "full_radius: -7", kPaper,
+     "mean_square_stability.full_radius", "from the reduced radius to 1"},
+    {"removed states nan", kTable, "removed_states: 1", "removed_states: .nan", kPaper,
+     "mean_square_stability.removed_states", "expected an integer in [0, 4], got '.nan'"},
+    {"duplicate key in convergence", kTable, "  iterations: 23593\n",
+     "  iterations: 23593\n  iterations: 23593\n", kPaper, "convergence.iterations", "given twice"},
+    {"unknown key in convergence", kTable, "  iterations: 23593\n",
+     "  iterations: 23593\n  speed: fast\n", kPaper, "convergence.speed", "unknown key"},
+    {"duplicate key in mean_square_stability", kTable, "  removed_states: 1",
+     "  removed_states: 1\n  removed_states: 1", kPaper, "mean_square_stability.removed_states",
+     "given twice"},
+    {"unknown key in mean_square_stability", kTable, "  removed_states: 1",
+     "  removed_states: 1\n  delayed_radius: 0.5", kPaper, "mean_square_stability.delayed_radius",
+     "unknown key"},
+    {"final change beyond the tolerance", kTable, "final_relative_change: 9.9944685370886981e-13",
+     "final_relative_change: 1e308", kPaper, "convergence.final_relative_change",
+     "below the tolerance (converged)"},
+    {"tolerance nan", kTable, "tolerance: 9.9999999999999998e-13", "tolerance: .nan", kPaper,
+     "convergence.tolerance", "in (0, 1) [relative]"},
+    {"rig table: removed states beyond its states", kRigTable, "removed_states: 0",
+     "removed_states: 9", kDefault, "mean_square_stability.removed_states",
+     "expected an integer in [0, 5]"},
+    {"rig table: full radius not the reduced one", kRigTable, "full_radius: 0.96900310730962369",
+     "full_radius: 0.5", kDefault, "mean_square_stability.full_radius",
+     "the reduced radius (no state removed)"},
+    {"rig table: iterations negative", kRigTable, "iterations: 274", "iterations: -274", kDefault,
+     "convergence.iterations", "expected an integer in [1, 100000000]"},
+    {"rig table: unknown key in convergence", kRigTable, "  iterations: 274\n",
+     "  iterations: 274\n  note: x\n", kDefault, "convergence.note", "unknown key"},
+};
+
+class GainTableBookkeeping : public ::testing::TestWithParam<Edit> {};
+
+TEST_P(GainTableBookkeeping, IsRefusedNamingFileAndKey) {
+  const Edit& m = GetParam();
+  test::ConfigSandbox box;
+  box.replace(m.file, m.from, m.to);
+  try {
+    load_run_config(box.path(m.run));
+    FAIL() << m.name << ": loaded without an error";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(e.file().ends_with(m.file)) << m.name << ": names file " << e.file();
+    EXPECT_EQ(e.key_path(), m.key) << m.name << ": " << what;
+    EXPECT_NE(what.find(m.says), std::string::npos) << m.name << ": " << what;
+    EXPECT_NE(what.find(m.file), std::string::npos) << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Issue22, GainTableBookkeeping, ::testing::ValuesIn(kTableEdits),
+                         [](const ::testing::TestParamInfo<Edit>& p) {
+                           std::string n = p.param.name;
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace seactl::config
