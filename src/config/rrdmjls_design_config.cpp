@@ -70,6 +70,46 @@ void hash_physics(InputsHash& hash, const SrparPlatform& p, const Patient& patie
   hash.add(Eigen::MatrixXd(patient.transition_matrix));
 }
 
+std::uint64_t physics_hash(const SrparPlatform& p, const Patient& patient) {
+  InputsHash h;
+  hash_physics(h, p, patient);
+  return h.value();
+}
+
+/// The platform and patient a design is made for. `seactl design` reads the files the design
+/// names; at run time the run's own platform and patient are given, and the files the design
+/// names are read all the same: they must be a valid platform and patient file (every key and
+/// range checked) describing the same physics as the run's, or the design file is refused
+/// naming the entry. (Otherwise anything there would be accepted at run time, and a design
+/// that names another rig or patient would pass until its gain table's inputs_hash is checked.)
+struct DesignPlant {
+  SrparPlatform platform;
+  Patient patient;
+};
+DesignPlant design_plant(const Node& root, RrDmjlsDesign& d, const SrparPlatform* platform,
+                         const Patient* patient) {
+  d.platform_file = root.path("platform");
+  d.patient_file = root.path("patient");
+  DesignPlant own{load_srpar_platform(d.platform_file), {}};
+  own.patient = load_patient(d.patient_file, own.platform.sample_time).patient;
+  if (!platform && !patient) return own;
+  DesignPlant run{platform ? *platform : own.platform, patient ? *patient : own.patient};
+  const std::uint64_t want = physics_hash(run.platform, run.patient);
+  if (physics_hash(own.platform, run.patient) != want) {
+    root.at("platform")
+        .fail("names " + d.platform_file.string() + " ('" + own.platform.name +
+              "'), whose physics differ from the run's platform ('" + run.platform.name +
+              "'): expected the platform the run uses (the design's gains are for its platform)");
+  }
+  if (physics_hash(run.platform, own.patient) != want) {
+    root.at("patient").fail(
+        "names " + d.patient_file.string() + " ('" + own.patient.name +
+        "'), whose modes or transition matrix differ from the run's patient ('" + run.patient.name +
+        "'): expected the patient the run uses (the design's gains are for its modes)");
+  }
+  return run;
+}
+
 /// plant: srpar_rig. The design model of SrparRigRegulatorModel with its uncertainty rows from
 /// the parameter ranges, and the steady-state Kalman filter's model and noises.
 void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& plat,
@@ -168,20 +208,14 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   if (d.plant == RrDmjlsDesign::Plant::kSrparRig) {
     root.expect_keys({"plant", "platform", "patient", "delay", "parameter_ranges", "weights",
                       "estimator", "mu", "lambda", "terminal_p", "tolerance", "max_iterations"});
-    d.platform_file = root.path("platform");
-    d.patient_file = root.path("patient");
-    const SrparPlatform own_platform = platform ? *platform : load_srpar_platform(d.platform_file);
-    const Patient own_patient =
-        patient ? *patient : load_patient(d.patient_file, own_platform.sample_time).patient;
-    load_rig_design(root, d, own_platform, own_patient);
+    const DesignPlant plant = design_plant(root, d, platform, patient);
+    load_rig_design(root, d, plant.platform, plant.patient);
   } else if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
     root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",
                       "tolerance", "max_iterations", "weights", "uncertainty"});
-    d.platform_file = root.path("platform");
-    d.patient_file = root.path("patient");
-    const SrparPlatform own_platform = platform ? *platform : load_srpar_platform(d.platform_file);
-    const Patient own_patient =
-        patient ? *patient : load_patient(d.patient_file, own_platform.sample_time).patient;
+    const DesignPlant plant = design_plant(root, d, platform, patient);
+    const SrparPlatform& own_platform = plant.platform;
+    const Patient& own_patient = plant.patient;
     const Node dm = root.at("design_model");
     dm.expect_keys({"reading", "discretization"});
     d.reading = dm.choice<SrparDesignReading>(

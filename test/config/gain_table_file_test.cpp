@@ -1,6 +1,7 @@
 // A gain table's bookkeeping (its convergence and mean_square_stability blocks) is checked as
 // strictly as its gains: keys once each, none unknown, every number in the range the design
-// writes (issue 22: `iterations: banana` or `full_radius: -7` loaded).
+// writes (issue 22: `iterations: banana` or `full_radius: -7` loaded). A design file's
+// `platform:` and `patient:`, which a run replaces by its own, are read and checked too.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -60,6 +61,10 @@ const Edit kTableEdits[] = {
      "convergence.iterations", "expected an integer in [1, 100000000]"},
     {"rig table: unknown key in convergence", kRigTable, "  iterations: 274\n",
      "  iterations: 274\n  note: x\n", kDefault, "convergence.note", "unknown key"},
+    // The design file's platform and patient, replaced at run time by the run's own.
+    {"rig design names another patient", "srpar/design_rrdmjls_rig.yaml",
+     "patient: patients/table1_subject.yaml", "patient: patients/second_subject.yaml", kDefault,
+     "patient", "whose modes or transition matrix differ from the run's patient"},
 };
 
 class GainTableBookkeeping : public ::testing::TestWithParam<Edit> {};
@@ -88,6 +93,48 @@ INSTANTIATE_TEST_SUITE_P(Issue22, GainTableBookkeeping, ::testing::ValuesIn(kTab
                            }
                            return n;
                          });
+
+TEST(DesignPlant, ADesignNamingAMissingPlatformIsRefusedAtRunTime) {
+  // Before, a run never read the design's platform: a file that does not exist was accepted.
+  test::ConfigSandbox box;
+  box.replace("srpar/design_rrdmjls.yaml", "platform: platform.yaml", "platform: nowhere.yaml");
+  try {
+    load_run_config(box.path(kPaper));
+    FAIL() << "loaded without an error";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(e.file().ends_with("nowhere.yaml")) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DesignPlant, ADesignNamingAnotherPlatformIsRefusedAtRunTime) {
+  // A valid platform file with another lever: the design's gains are not for the run's rig.
+  test::ConfigSandbox box;
+  std::string other = box.read("srpar/platform.yaml");
+  other.replace(other.find("jacobian: 0.03 "), 15, "jacobian: 0.04 ");
+  box.write("srpar/platform_other.yaml", other);
+  box.replace("srpar/design_rrdmjls.yaml", "platform: platform.yaml",
+              "platform: platform_other.yaml");
+  try {
+    load_run_config(box.path(kPaper));
+    FAIL() << "loaded without an error";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(e.file().ends_with("srpar/design_rrdmjls.yaml")) << e.what();
+    EXPECT_EQ(e.key_path(), "platform") << e.what();
+    EXPECT_NE(std::string(e.what()).find("whose physics differ from the run's platform"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(DesignPlant, ACopyOfTheRunsPlatformIsAccepted) {
+  // The same physics under another file name (and comments) is the same platform.
+  test::ConfigSandbox box;
+  box.write("srpar/platform_copy.yaml", "# a copy\n" + box.read("srpar/platform.yaml"));
+  box.replace("srpar/design_rrdmjls.yaml", "platform: platform.yaml",
+              "platform: platform_copy.yaml");
+  EXPECT_NO_THROW(load_run_config(box.path(kPaper)));
+}
 
 }  // namespace
 }  // namespace seactl::config

@@ -47,9 +47,10 @@ struct RrDmjlsDesign {
   std::uint64_t inputs_hash = 0;
 };
 
-/// Loads and validates a design file. For plant: srpar, `platform` and `patient` override the
-/// files the design names (the runtime checks a gain table against its own run's platform and
-/// patient this way); pass nullptr to use the design's own.
+/// Loads and validates a design file. For plant: srpar and srpar_rig, `platform` and `patient`
+/// are the run's (the runtime checks a gain table against its own run's platform and patient
+/// this way); the files the design names are read and checked all the same, and must describe
+/// the same physics. Pass nullptr to use the design's own.
 RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
                                   const SrparPlatform* platform = nullptr,
                                   const Patient* patient = nullptr);
