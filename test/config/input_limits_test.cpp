@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <string>
 
 #include "../support/config_sandbox.h"
@@ -72,6 +73,139 @@ TEST(InputFiles, ADeeplyNestedUrdfIsRefusedBeforeTheParserRecurses) {
   box.write("urdf/srpar.urdf", urdf);
   expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf",
                  "nested at most 64 elements deep");
+}
+
+/// The srpar URDF with `inject` written before its base link.
+void inject_into_urdf(const test::ConfigSandbox& box, const std::string& inject) {
+  std::string urdf = box.read("urdf/srpar.urdf");
+  urdf.replace(urdf.find("<link name=\"base_link\"/>"), 0, inject);
+  box.write("urdf/srpar.urdf", urdf);
+}
+
+std::string repeated(const std::string& s, int n) {
+  std::string out;
+  out.reserve(s.size() * static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+struct HiddenNesting {
+  const char* name;
+  const char* before;  // once, before the nesting
+  const char* level;   // one level, written 50,000 times
+  const char* says;
+};
+
+void PrintTo(const HiddenNesting& h, std::ostream* os) { *os << h.name; }
+
+class UrdfDepthScan : public ::testing::TestWithParam<HiddenNesting> {};
+
+TEST_P(UrdfDepthScan, SeesTheNestingTheXmlParserWould) {
+  // Issue 22: `<x a="/>">` opens an element (the '/>' is inside the quotes), but the old scan
+  // took it for a self-closing tag: 50,000 of them reached the parser, which crashed. A comment
+  // or CDATA opener inside a quoted value, a '<!DOCTYPE' literal or a processing instruction
+  // hid the rest of the file from it the same way. Each is now refused before parsing.
+  const HiddenNesting& h = GetParam();
+  test::ConfigSandbox box;
+  inject_into_urdf(box, std::string(h.before) + repeated(h.level, 50000));
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf", h.says);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Issue22, UrdfDepthScan,
+    ::testing::Values(
+        HiddenNesting{"slash_in_double_quotes", "", "<x a=\"/>\">",
+                      "nested at most 64 elements deep"},
+        HiddenNesting{"slash_in_single_quotes", "", "<x a='/>'>",
+                      "nested at most 64 elements deep"},
+        HiddenNesting{"comment_opener_in_a_value", "", "<x a=\"><!--\">",
+                      "a '<' inside the value of attribute 'a'"},
+        HiddenNesting{"cdata_opener_in_a_value", "", "<x a='<![CDATA['>",
+                      "a '<' inside the value of attribute 'a'"},
+        HiddenNesting{"comment_opener_in_a_doctype_literal", "<!DOCTYPE robot \"<!--\">", "<x>",
+                      "nested at most 64 elements deep"},
+        HiddenNesting{"comment_opener_in_a_processing_instruction", "<?seactl <!-- ?>", "<x>",
+                      "a '<' inside a processing instruction"},
+        HiddenNesting{"doctype_internal_subset", "<!DOCTYPE robot [ <!ENTITY e \"-->\"> ]>", "<x>",
+                      "internal subset"},
+        HiddenNesting{"stray_closing_tags_first", "</x></x></x>", "<x>",
+                      "expected '</robot>', got '</x>'"},
+        HiddenNesting{"unquoted_attribute", "", "<x a=/>",
+                      "expected a quoted value (\"...\" or '...') of attribute 'a'"}),
+    [](const auto& p) { return std::string(p.param.name); });
+
+TEST(InputFiles, AMalformedUrdfIsRefusedWithItsLineAndColumn) {
+  test::ConfigSandbox box;
+  inject_into_urdf(box, "<x a=\"1\"></y>");
+  const std::string urdf = box.read("urdf/srpar.urdf");
+  const std::size_t at = urdf.find("</y>");
+  const auto line = 1 + std::count(urdf.begin(), urdf.begin() + static_cast<long>(at), '\n');
+  const std::size_t column = at - urdf.rfind('\n', at);
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf",
+                 "(line " + std::to_string(line) + ", column " + std::to_string(column) +
+                     "): expected '</x>', got '</y>'");
+}
+
+TEST(InputFiles, AShallowUrdfWithEveryConstructStillLoads) {
+  // Comments with markup and quotes in them, CDATA, a DOCTYPE, a processing instruction, values
+  // with '>' and '/' in either quotes: what XML allows and both parsers read alike.
+  test::ConfigSandbox box;
+  std::string urdf = box.read("urdf/srpar.urdf");
+  urdf.replace(urdf.find("<robot"), 0, "<!DOCTYPE robot SYSTEM \"urdf.dtd\">\n<?seactl a note?>\n");
+  box.write("urdf/srpar.urdf", urdf);
+  inject_into_urdf(box,
+                   "<!-- <x><x> \" ' > --><![CDATA[ <x><x> ]]>"
+                   "<seactl_note text='a > b, \"quoted\" /> here' other=\"it's\"/>\n  ");
+  EXPECT_NO_THROW(load_run_config(box.path("srpar/run_open_loop.yaml")));
+}
+
+TEST(InputFiles, ANulByteInACommentIsRefused) {
+  test::ConfigSandbox box;
+  box.write("srpar/run_open_loop.yaml",
+            std::string("# a\0b\n", 6) + box.read("srpar/run_open_loop.yaml"));
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "run_open_loop.yaml",
+                 "line 1, column 4 (byte offset 3): expected UTF-8 text, got a NUL byte");
+}
+
+TEST(InputFiles, InvalidUtf8InANameIsRefused) {
+  test::ConfigSandbox box;
+  const std::string file = "srpar/patients/table1_subject.yaml";
+  const std::string text = box.read(file);
+  const std::size_t at = text.find("name: table1_subject");
+  ASSERT_NE(at, std::string::npos);
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+  box.replace(file, "name: table1_subject", "name: t\xC3(able1_subject");
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "table1_subject.yaml",
+                 "line " + std::to_string(line) + ", column 8 (byte offset " +
+                     std::to_string(at + 7) +
+                     "): expected UTF-8 text, got a byte 0xC3 that is not valid UTF-8");
+}
+
+TEST(InputFiles, InvalidUtf8InAUrdfCommentIsRefused) {
+  test::ConfigSandbox box;
+  inject_into_urdf(box, "<!-- \xFF -->");
+  expect_refused(box.path("srpar/run_open_loop.yaml"), "srpar.urdf",
+                 "expected UTF-8 text, got a byte 0xFF that is not valid UTF-8");
+}
+
+TEST(InputText, EveryKindOfInvalidUtf8IsRefusedAndValidTextPasses) {
+  // Overlong forms, UTF-16 surrogates, beyond U+10FFFF, a lone continuation byte, a sequence
+  // cut short (also by the end of the text).
+  for (const std::string bad : {"\xC0\xAF", "\xE0\x80\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80",
+                                "\xF5\x80\x80\x80", "\x80", "\xE2\x82", "a\xE2\x82x"}) {
+    EXPECT_THROW(check_input_text("ok: 1\n" + bad, "t.yaml"), ConfigError) << bad;
+  }
+  EXPECT_NO_THROW(
+      check_input_text("name: J\xC3\xBCrgen \xE2\x82\xAC \xF0\x9F\x98\x80\n", "t.yaml"));
+  try {
+    check_input_text("a: \xE2\x82\xAC\n\xE2\x82\xAC x\xFF", "t.yaml");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    // Columns count characters, the offset bytes.
+    EXPECT_NE(std::string(e.what()).find("t.yaml: line 2, column 4 (byte offset 12)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(InputFiles, AShallowUrdfStillLoads) {
