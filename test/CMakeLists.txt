@@ -12,7 +12,7 @@ seactl_test(seactl_config_tests
   LIBS seactl_core)
 seactl_test(seactl_config_fuzz_tests SOURCES config/config_fuzz_test.cpp LIBS seactl_backends)
 seactl_test(seactl_model_tests
-  SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp
+  SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp model/state_space_test.cpp
   LIBS seactl_core)
 seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp

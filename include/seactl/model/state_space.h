@@ -17,7 +17,9 @@ struct StateSpace {
 /// A balanced realization of a proper transfer function: the controllable companion form, then
 /// a diagonal similarity (Osborne balancing, powers of two) so that rows and columns of A have
 /// comparable norms. Coefficients spanning many decades (Eq. 53 runs from 1 to 7e13) are then
-/// safe to exponentiate.
+/// safe to exponentiate. Throws std::invalid_argument for a zero denominator, an improper
+/// function, a non-finite coefficient, or one whose realization overflows double precision
+/// (every loop is bounded: a coefficient of 1e308 once made the balancing spin forever).
 StateSpace realize(const TransferFunction& tf);
 
 /// Exact ZOH discretization of a continuous SISO model with sample time ts.
