@@ -12,6 +12,14 @@
 #include "seactl/control/discrete_filter.h"
 
 namespace seactl::config {
+namespace {
+
+/// Every coefficient of a controller, continuous or discrete, is bounded: 1e60 is s^12 with
+/// all 12 poles at 1e5 rad/s, far beyond any force loop sampled at 1 kHz; 1e308 (issue 22)
+/// overflowed the realization's balancing and hung it.
+const Range kCoefficientRange = Range::closed(-1e60, 1e60, "");
+
+}  // namespace
 
 ContinuousControllerFile load_continuous_controller(const std::filesystem::path& file) {
   const Node root = Node::load_file(file);
@@ -21,8 +29,8 @@ ContinuousControllerFile load_continuous_controller(const std::filesystem::path&
   c.plant = root.string("plant");
   const Node ct = root.at("continuous");
   ct.expect_keys({"num", "den"});
-  c.tf.num = ct.numbers("num", 0, Range::any(""));
-  c.tf.den = ct.numbers("den", 0, Range::any(""));
+  c.tf.num = ct.numbers("num", 0, kCoefficientRange);
+  c.tf.den = ct.numbers("den", 0, kCoefficientRange);
   if (c.tf.den.front() == 0.0) ct.at("den")[0].fail_expected("a non-zero leading coefficient");
   if (c.tf.num.size() > c.tf.den.size()) {
     ct.at("num").fail_expected("a proper controller (numerator degree <= denominator degree)");
@@ -31,6 +39,14 @@ ContinuousControllerFile load_continuous_controller(const std::filesystem::path&
     ct.at("den").fail_expected("order <= " + std::to_string(DiscreteFilter::kMaxOrder));
   }
   c.output_limit = root.number("output_limit", Range::positive("rad/s"));
+  // The realization the discretization starts from: coefficients whose ratios overflow (or a
+  // realization that does) are refused here, with the file named.
+  try {
+    const StateSpace ss = realize(c.tf);
+    static_cast<void>(ss);
+  } catch (const std::invalid_argument& e) {
+    ct.fail(std::string("cannot be realized: ") + e.what());
+  }
   return c;
 }
 
@@ -112,16 +128,16 @@ DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, doubl
                        " s, the loop's sample time (re-run seactl design hinf --c2d)");
   }
   f.output_limit = root.number("output_limit", Range::positive("rad/s"));
-  const std::vector<double> b = root.numbers("b", 0, Range::any(""));
+  const std::vector<double> b = root.numbers("b", 0, kCoefficientRange);
   const auto n = static_cast<Eigen::Index>(b.size());
   if (n > DiscreteFilter::kMaxOrder) {
     root.at("b").fail_expected("order <= " + std::to_string(DiscreteFilter::kMaxOrder));
   }
-  f.model.a = root.matrix("a", n, n, Range::any(""));
+  f.model.a = root.matrix("a", n, n, kCoefficientRange);
   f.model.b = Eigen::Map<const Eigen::VectorXd>(b.data(), n);
-  const std::vector<double> c = root.numbers("c", static_cast<std::size_t>(n), Range::any(""));
+  const std::vector<double> c = root.numbers("c", static_cast<std::size_t>(n), kCoefficientRange);
   f.model.c = Eigen::Map<const Eigen::RowVectorXd>(c.data(), n);
-  f.model.d = root.number("d", Range::any(""));
+  f.model.d = root.number("d", kCoefficientRange);
   // A filter that is not stable on its own (beyond a pure integrator at z = 1) is a bad file.
   const Eigen::VectorXcd eig = f.model.a.eigenvalues();
   for (Eigen::Index i = 0; i < eig.size(); ++i) {
@@ -147,7 +163,8 @@ DiscreteFilterFile load_discrete_filter(const std::filesystem::path& file, doubl
             "digest is " +
             digest + "): discretize again rather than editing it");
   }
-  const ContinuousControllerFile src = load_continuous_controller(root.path("source"));
+  f.source_file = root.path("source");
+  const ContinuousControllerFile src = load_continuous_controller(f.source_file);
   if (continuous_controller_hash(src) != f.source_hash) {
     root.at("source_hash")
         .fail("the source controller " + root.path("source").lexically_normal().string() +

@@ -14,7 +14,8 @@ struct DiscreteFilterFile {
   double sample_time = 0.0;
   double output_limit = 0.0;
   StateSpace model;
-  std::string source_hash;  ///< hash of the continuous file it was made from
+  std::string source_hash;            ///< hash of the continuous file it was made from
+  std::filesystem::path source_file;  ///< the continuous file it names (read for its hash)
 };
 
 /// Continuous controller YAML (num/den, highest power first) as tools/hinf writes it.
