@@ -10,6 +10,7 @@ seactl_test(seactl_config_tests
   SOURCES config/config_errors_test.cpp config/config_node_test.cpp config/urdf_test.cpp
           config/input_limits_test.cpp config/physical_ranges_test.cpp
   LIBS seactl_core)
+seactl_test(seactl_config_output_tests SOURCES config/telemetry_inputs_test.cpp LIBS seactl_core)
 seactl_test(seactl_config_fuzz_tests SOURCES config/config_fuzz_test.cpp LIBS seactl_backends)
 seactl_test(seactl_model_tests
   SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp model/state_space_test.cpp

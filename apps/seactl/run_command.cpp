@@ -37,6 +37,10 @@ int run_or_check(const Args& args) {
       JsonWriter j;
       j.begin().key("ok").value(true).key("config").value(args.config);
       if (!checked.empty()) j.key("checked").value(checked);
+      // Every file the run reads (what a telemetry log may not be).
+      j.key("inputs").array();
+      for (const auto& f : rc.input_files) j.value(f.lexically_normal().string());
+      j.end_array();
       j.end();
       std::printf("%s\n", j.str().c_str());
     } else {

@@ -576,7 +576,9 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     const Node h = ctl.at("hinf");
     h.expect_keys({"filter"});
     c.hinf_filter = h.path("filter");
-    p.hinf_filter = load_discrete_filter(c.hinf_filter, ts).model;
+    const DiscreteFilterFile filter = load_discrete_filter(c.hinf_filter, ts);
+    p.hinf_filter = filter.model;
+    c.hinf_source = filter.source_file;
   }
   const Node mode = ctl.at("mode");
   mode.expect_keys({"source", "initial", "detector", "estimator"});
@@ -782,6 +784,11 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);
   if (!rc.controller.rrdmjls_design.empty()) inputs.push_back(rc.controller.rrdmjls_design);
+  // Read, not hashed (the filter records the source's hash; the backend checks the drive
+  // against its device description).
+  if (!rc.controller.hinf_source.empty()) inputs.push_back(rc.controller.hinf_source);
+  if (!rc.epos.device_description.empty()) inputs.push_back(rc.epos.device_description);
+  rc.input_files = inputs;
   // The URL last: it may not point at any of the files read above.
   validate_telemetry_url(tel.at("url"), inputs);
   rc.config_hash = hash_string(hash.value());

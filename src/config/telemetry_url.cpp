@@ -3,6 +3,8 @@
 #include <charconv>
 #include <system_error>
 
+#include "seactl/config/file_identity.h"
+
 namespace seactl::config {
 namespace {
 
@@ -44,7 +46,7 @@ void check_udpm(const Node& node, std::string_view rest) {
   }
 }
 
-void check_file(const Node& node, std::string_view rest,
+void check_file(const Node& node, std::string_view url, std::string_view rest,
                 const std::vector<std::filesystem::path>& inputs) {
   const std::size_t q = rest.find('?');
   const std::string path(rest.substr(0, q));
@@ -52,17 +54,17 @@ void check_file(const Node& node, std::string_view rest,
     node.fail_expected("file://PATH?mode=w (a telemetry log is written, never read)");
   }
   std::error_code ec;
-  const std::filesystem::path log = std::filesystem::weakly_canonical(path, ec);
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
     node.fail_expected("a log file path, not a directory, device or FIFO ('" + path + "')");
   }
-  for (const std::filesystem::path& in : inputs) {
-    std::error_code e2;
-    if (std::filesystem::weakly_canonical(in, e2) == log) {
-      node.fail_expected("a log file that is not one of the run's input files ('" + path + "' is " +
-                         in.lexically_normal().string() + ")");
-    }
+  // By device and inode, not by path: a hard link or a symbolic link to an input, or another
+  // spelling of its path, is the input (issue 22: `ln platform.yaml p.lcmlog` was accepted and
+  // the run overwrote the platform).
+  if (const std::filesystem::path* in = same_file_among(path, inputs)) {
+    node.fail("'" + std::string(url) + "' would overwrite " + in->lexically_normal().string() +
+              ", an input file of this run (the same file, by device and inode): the log must "
+              "be a file of its own");
   }
 }
 
@@ -74,7 +76,7 @@ void validate_telemetry_url(const Node& url, const std::vector<std::filesystem::
   if (v.starts_with("udpm://")) {
     check_udpm(url, v.substr(7));
   } else if (v.starts_with("file://")) {
-    check_file(url, v.substr(7), inputs);
+    check_file(url, v, v.substr(7), inputs);
   } else if (v != "memq://") {
     url.fail_expected("an LCM URL (udpm://..., file://...?mode=w, memq://)");
   }

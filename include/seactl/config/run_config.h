@@ -91,6 +91,7 @@ struct ControllerSpec {
   std::filesystem::path rrdmjls_design;  ///< kRrDmjls
   std::filesystem::path rrdmjls_gains;
   std::filesystem::path hinf_filter;  ///< kHinf
+  std::filesystem::path hinf_source;  ///< kHinf: the continuous controller the filter names
   /// kCascade: controller.cascade.payload_schedule, and the payload files it names.
   std::vector<PayloadChange> payload_changes;
   std::vector<std::filesystem::path> payload_files;
@@ -105,6 +106,10 @@ struct RunConfig {
   /// and URDF files and the sim section. A virtual drive names it (its 0x1008) and the EPOS
   /// master refuses a virtual drive that simulates another plant than its run file's.
   std::string plant_hash;
+  /// Every file the run reads: the run file, the platform (or joint), the patient (or payloads),
+  /// the URDF, the controller's gain table and design or its filter and the filter's source,
+  /// the drive's device description. A telemetry log may be none of them (by device and inode).
+  std::vector<std::filesystem::path> input_files;
   RigKind rig = RigKind::kSrpar;
   std::optional<SrparRig> srpar;
   std::optional<RotaryRig> rotary;

@@ -16,9 +16,12 @@ inline constexpr std::size_t kMaxChannelPrefix = 63 - 6;
 ///   udpm://A.B.C.D:PORT[?ttl=N]  an IPv4 multicast group (224.0.0.0/4), a port in 1-65535,
 ///                                a TTL in 0-255;
 ///   file://PATH?mode=w           a log to write (relative paths from the working directory),
-///                                not an input file of the run, not a device or a directory;
+///                                not an input file of the run (by device and inode: not
+///                                a hard or symbolic link to one either), not a device or a
+///                                directory;
 ///   memq://                      in-process (tests).
-/// `inputs`: every file the run reads. Raises a ConfigError at `url`.
+/// `inputs`: every file the run reads (RunConfig::input_files). Raises a ConfigError at `url`
+/// naming the URL and the input it would overwrite.
 void validate_telemetry_url(const Node& url, const std::vector<std::filesystem::path>& inputs);
 
 /// The channel prefix: letters, digits and '_', at most kMaxChannelPrefix characters.
