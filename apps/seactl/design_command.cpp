@@ -19,6 +19,8 @@ namespace seactl::apps {
 
 namespace {
 
+constexpr OutputKind kGainTableKind{"kind: rrdmjls_gain_table", false, "an RR-DMJLS gain table"};
+
 /// The designed rows (u_s + K, zero on the extra delay state) on the model with one more sample
 /// of delay than designed for: the mean-square spectral radius of that MJLS.
 double rig_delay_margin_radius(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol) {
@@ -206,8 +208,15 @@ int design_rrdmjls(const Args& args) {
   const bool rig = design.plant == config::RrDmjlsDesign::Plant::kSrparRig;
   if (args.sweep) {
     if (!rig) return bad_input("--sweep needs a design with plant: srpar_rig");
+    if (!args.out.empty()) {
+      return bad_input(
+          "--out is not an option of 'design rrdmjls --sweep' (the sweep writes "
+          "no gain table)");
+    }
     return design_rrdmjls_sweep(design, args.json);
   }
+  // Before the recursion: --out may not name the design or any file it read.
+  if (const int e = check_output_file(args.out, design.input_files, kGainTableKind)) return e;
   const RrDmjlsSolution sol = solve_rrdmjls(design.problem);
   const MjlsStabilityReport st = closed_loop_mean_square_stability(design.problem, sol.k);
   std::vector<Eigen::MatrixXd> kalman;
@@ -292,7 +301,7 @@ int design_rrdmjls(const Args& args) {
       args.out,
       rig ? config::rrdmjls_rig_gain_table_yaml(design, sol, st, kalman, delayed_radius)
           : config::rrdmjls_gain_table_yaml(design, sol, st),
-      args.json);
+      args.json, design.input_files, kGainTableKind);
 }
 
 }  // namespace seactl::apps

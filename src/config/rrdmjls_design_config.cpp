@@ -150,6 +150,7 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   const Node root = Node::load_file(file);
   RrDmjlsDesign d;
   d.file = file;
+  d.input_files = {file};
   d.plant =
       root.choice<RrDmjlsDesign::Plant>("plant", {{"srpar", RrDmjlsDesign::Plant::kSrpar},
                                                   {"srpar_rig", RrDmjlsDesign::Plant::kSrparRig},
@@ -163,6 +164,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
     const SrparPlatform own_platform = platform ? *platform : load_srpar_platform(d.platform_file);
     const Patient own_patient =
         patient ? *patient : load_patient(d.patient_file, own_platform.sample_time).patient;
+    d.input_files.insert(d.input_files.end(),
+                         {d.platform_file, d.patient_file, own_platform.urdf_file});
     load_rig_design(root, d, own_platform, own_patient);
   } else if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
     root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",
@@ -172,6 +175,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
     const SrparPlatform own_platform = platform ? *platform : load_srpar_platform(d.platform_file);
     const Patient own_patient =
         patient ? *patient : load_patient(d.patient_file, own_platform.sample_time).patient;
+    d.input_files.insert(d.input_files.end(),
+                         {d.platform_file, d.patient_file, own_platform.urdf_file});
     const Node dm = root.at("design_model");
     dm.expect_keys({"reading", "discretization"});
     d.reading = dm.choice<SrparDesignReading>(

@@ -44,6 +44,8 @@ FIFO = os.path.join(TMP, "fifo.yaml")
 os.mkfifo(FIFO)
 HUB = os.path.join(TMP, "hub.sock")
 OUT = os.path.join(TMP, "out.yaml")
+# Its own: --out refuses to replace a file of another kind (the gain table of the line above).
+FILTER_OUT = os.path.join(TMP, "filter.yaml")
 
 
 def cfg(rel):
@@ -110,7 +112,7 @@ BASES = [
     (["experiment", "trapezoid"], [("--payload", PAYLOADS[2])], ["--json"], "plain"),
     (["design", "rrdmjls"], [("--config", cfg("srpar/design_rrdmjls.yaml")), ("--out", OUT)],
      ["--json"], "slow"),
-    (["design", "hinf"], [("--config", cfg("srpar/hinf_synthesized.yaml")), ("--out", OUT),
+    (["design", "hinf"], [("--config", cfg("srpar/hinf_synthesized.yaml")), ("--out", FILTER_OUT),
                           ("--sample-time", "0.001")], ["--c2d", "--json"], "plain"),
     (["design", "tune"], [("--config", cfg("fourbythree/run_default.yaml")),
                           ("--payload", PAYLOADS[1]), ("--box", "3")], ["--json"], "plain"),

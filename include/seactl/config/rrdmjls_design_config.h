@@ -18,6 +18,10 @@ namespace seactl::config {
 /// of Eq. 24 built from a platform and a patient) or any MJLS written out (plant: explicit).
 struct RrDmjlsDesign {
   std::filesystem::path file;
+  /// The design file, and for plant: srpar / srpar_rig the platform and patient files it names
+  /// (read unless overridden) and the platform's URDF: what `design rrdmjls --out` must not
+  /// overwrite.
+  std::vector<std::filesystem::path> input_files;
   /// The SRPAR model of Eq. 24 built from a platform and a patient, or any MJLS written out.
   enum class Plant : std::uint8_t { kSrpar, kSrparRig, kExplicit };
   Plant plant = Plant::kSrpar;
