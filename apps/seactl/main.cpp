@@ -28,9 +28,10 @@ usage:
       exact ZOH discretization (double precision) of a continuous H-infinity controller, as
       tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads
   seactl design tune [--config RUN.yaml] [--payload PAYLOAD.yaml] [--box 5] [--json]
+                     [--out REPORT.json]
       the rotary joint's cascade gains by the tuning rules (Eqs. 17-18), crossovers, phase
       margin and Ms of both loops, continuous and at 1 kHz with one sample of delay, and Ms
-      over the rules' box
+      over the rules' box; --out writes that report (the --json document) to a file
   seactl experiment force-steps --controller rrdmjls|hinf
                                --mode fixed|resistive|passive|resistive-passive [--json]
   seactl experiment markov-switch --controller rrdmjls|hinf [--json]
@@ -47,8 +48,10 @@ usage:
       --config overrides the base run file (and names the controller); --log writes the LCM
       log (build/experiment_NAME.lcmlog) even if the run file does not
   seactl experiment nyquist [--velocity-crossover 10] [--box 3] [--points 400] [--json]
+                            [--out CURVES.json]
       rotary joint: the Nyquist curves of the inner and outer loops the tuning rules give over
-      their box and for the run file's joint, with Ms (Figs. 6 and 7 of Ghidini et al.)
+      their box and for the run file's joint, with Ms (Figs. 6 and 7 of Ghidini et al.); --out
+      writes the curves (the --json document) to a file
   seactl experiment detection [--detector impedance|paper] [--period 0.5] [--seeds 20] [--seed 1]
                               [--initial fixed] [--duration 30] [--voluntary patient|none]
                               [--config RUN.yaml] [--json]
@@ -71,7 +74,10 @@ usage:
 
 options:
   --config FILE  input file, e.g. config/srpar/run_default.yaml
-  --out FILE     output file of a design command
+  --out FILE     output file of a design command (design rrdmjls, design hinf, design tune,
+                 experiment nyquist; refused elsewhere); never one of the files the command
+                 reads (compared by device and inode), never an existing file of another kind;
+                 written to a temporary file and renamed into place, so whole or not at all
   --json         machine-readable result on stdout
 
 exit codes: 0 ok, 2 bad input (usage, configuration, or a design that fails its checks),
@@ -157,14 +163,20 @@ int main_impl(int argc, char** argv) {
   // --frozen` would otherwise look accepted.
   {
     const std::string sub = args.words.size() > 1 ? args.words[1] : "";
+    // --out only where a command writes a file: the designs, the tuning report and the
+    // Nyquist curves (issue 22: run, check-config, experiment nyquist and design tune took it
+    // and wrote nothing).
     std::vector<std::string_view> allowed = {"--json"};
-    if (cmd == "design" && sub == "rrdmjls") allowed = {"--json", "--force", "--sweep"};
-    if (cmd == "design" && sub == "hinf") allowed = {"--json", "--c2d"};
+    if (cmd == "design" && sub == "rrdmjls") allowed = {"--json", "--force", "--sweep", "--out"};
+    if (cmd == "design" && sub == "hinf") allowed = {"--json", "--c2d", "--out"};
+    if (cmd == "design" && sub == "tune") allowed = {"--json", "--out"};
     if (cmd == "experiment") allowed = {"--json", "--log", "--frozen"};
+    if (cmd == "experiment" && sub == "nyquist") allowed = {"--json", "--out"};
     if (cmd == "canhub") allowed = {};
     const std::pair<bool, std::string_view> flags[] = {
-        {args.json, "--json"},     {args.force, "--force"}, {args.c2d, "--c2d"},
-        {args.frozen, "--frozen"}, {args.sweep, "--sweep"}, {args.log, "--log"}};
+        {args.json, "--json"},       {args.force, "--force"}, {args.c2d, "--c2d"},
+        {args.frozen, "--frozen"},   {args.sweep, "--sweep"}, {args.log, "--log"},
+        {!args.out.empty(), "--out"}};
     for (const auto& [given, name] : flags) {
       if (!given) continue;
       bool ok = false;

@@ -7,11 +7,15 @@
 
 #include "commands.h"
 #include "json_writer.h"
+#include "output_file.h"
 #include "seactl/config/run_config.h"
 #include "seactl/experiments/nyquist_curves.h"
 
 namespace seactl::apps {
 namespace {
+
+constexpr OutputKind kCurvesKind{"\"experiment\":\"nyquist\"", true,
+                                 "Nyquist curves of `seactl experiment nyquist`"};
 
 void curves_json(JsonWriter& j, const char* key, const std::vector<experiments::NyquistCurve>& cs) {
   j.key(key).array();
@@ -48,12 +52,15 @@ int experiment_nyquist(const Args& args) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
   if (!rc.rotary) return bad_input(file + ": expected a rotary-joint run file");
+  if (const int e = check_output_file(args.out, rc.input_files, kCurvesKind)) return e;
   const RotaryJoint& jt = rc.rotary->joint;
   const RotaryJointLinearModel tested{jt.motor_inertia, rc.rotary->link_inertia, jt.motor_viscous,
                                       jt.spring_stiffness, jt.spring_damping};
   const experiments::NyquistReport r = experiments::nyquist_curves(
       static_cast<int>(*wdv), static_cast<int>(*box), tested, static_cast<std::size_t>(*points));
-  if (args.json) {
+  // --out: the curves as --json prints them (the document tools/report plots), in a file.
+  std::string doc;
+  if (args.json || !args.out.empty()) {
     JsonWriter j;
     j.begin().key("experiment").value("nyquist");
     j.key("velocity_crossover").value(static_cast<long long>(r.velocity_crossover));
@@ -63,8 +70,11 @@ int experiment_nyquist(const Args& args) {
     curves_json(j, "inner", r.inner);
     curves_json(j, "outer", r.outer);
     j.key("ok").value(true).end();
-    std::printf("%s\n", j.str().c_str());
-    return kExitOk;
+    doc = j.str() + "\n";
+  }
+  if (args.json) {
+    std::fputs(doc.c_str(), stdout);
+    return write_output_file(args.out, doc, true, rc.input_files, kCurvesKind);
   }
   std::printf(
       "Nyquist curves, reduced units, w_dv-hat = %d, w_dp-hat = 1 (Figs. 6, 7 of Ghidini et al.)\n",
@@ -83,7 +93,7 @@ int experiment_nyquist(const Args& args) {
         rc.rotary->payload.name.c_str(), r.inner[i].link_inertia, r.inner[i].motor_friction,
         r.inner[i].spring_damping, r.inner[i].ms, r.outer[i].ms);
   }
-  return kExitOk;
+  return write_output_file(args.out, doc, false, rc.input_files, kCurvesKind);
 }
 
 }  // namespace seactl::apps

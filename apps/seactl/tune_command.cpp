@@ -7,12 +7,16 @@
 
 #include "commands.h"
 #include "json_writer.h"
+#include "output_file.h"
 #include "seactl/config/rotary_joint.h"
 #include "seactl/config/run_config.h"
 #include "seactl/control/sea_loop_analysis.h"
 
 namespace seactl::apps {
 namespace {
+
+constexpr OutputKind kTuneKind{"\"design\":\"tune\"", true,
+                               "a tuning report of `seactl design tune`"};
 
 void margins_json(JsonWriter& j, const char* key, const LoopMargins& m) {
   j.key(key).object();
@@ -68,6 +72,9 @@ int design_tune(const Args& args) {
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
+  std::vector<std::filesystem::path> inputs = rc.input_files;
+  if (const std::string* p = args.option("payload")) inputs.emplace_back(*p);
+  if (const int e = check_output_file(args.out, inputs, kTuneKind)) return e;
   const RotaryJoint& jt = rc.rotary->joint;
   const RotaryJointLinearModel m{jt.motor_inertia, jl, jt.motor_viscous, jt.spring_stiffness,
                                  jt.spring_damping};
@@ -93,7 +100,9 @@ int design_tune(const Args& args) {
     outer_max = std::max(outer_max, p.outer_ms);
   }
   const CascadeGains& g = r.gains;
-  if (args.json) {
+  // --out: the report as --json prints it, the tuned gains with their margins, in a file.
+  std::string doc;
+  if (args.json || !args.out.empty()) {
     JsonWriter j;
     j.begin().key("design").value(std::string("tune")).key("payload").value(payload_name);
     j.key("link_inertia_kg_m2")
@@ -141,8 +150,11 @@ int design_tune(const Args& args) {
     }
     j.end_object();
     j.key("ok").value(true).end();
-    std::printf("%s\n", j.str().c_str());
-    return kExitOk;
+    doc = j.str() + "\n";
+  }
+  if (args.json) {
+    std::fputs(doc.c_str(), stdout);
+    return write_output_file(args.out, doc, true, inputs, kTuneKind);
   }
   std::printf(
       "tuning rules for %s, payload '%s' (J_l %.3f kg m^2, J_l-hat %.4f, f_m-hat %.4f, "
@@ -166,7 +178,7 @@ int design_tune(const Args& args) {
                 worst->motor_friction, worst->spring_damping);
   }
   std::printf("\n");
-  return kExitOk;
+  return write_output_file(args.out, doc, false, inputs, kTuneKind);
 }
 
 }  // namespace seactl::apps
