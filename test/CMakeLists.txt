@@ -137,6 +137,11 @@ set_tests_properties(cli.signal_safe_stop_srpar PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME cli.signal_safe_stop_rotary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config fourbythree/run_default.yaml INT TERM HUP)
 set_tests_properties(cli.signal_safe_stop_rotary PROPERTIES RUN_SERIAL TRUE)
+# Issue 22: no output replaces an input (telemetry log, --out; by device and inode), a design
+# that fails its self-check writes nothing, --out only where a command writes a file.
+add_test(NAME cli.outputs_spare_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/outputs_spare_inputs.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
+set_tests_properties(cli.outputs_spare_inputs PROPERTIES TIMEOUT 300)
 add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_options.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 # Randomized command lines against the binary (a fixed and a rotating seed, printed): no crash,
