@@ -142,6 +142,9 @@ set_tests_properties(cli.signal_safe_stop_rotary PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME cli.outputs_spare_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/outputs_spare_inputs.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 set_tests_properties(cli.outputs_spare_inputs PROPERTIES TIMEOUT 300)
+# Stdout's reader gone: no death by SIGPIPE; a run's summary goes to stderr.
+add_test(NAME cli.stdout_gone_no_sigpipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/stdout_gone.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_options.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 # Randomized command lines against the binary (a fixed and a rotating seed, printed): no crash,

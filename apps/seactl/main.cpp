@@ -1,5 +1,11 @@
 // seactl: the SEA controller program. Wiring only: configuration, backend, report.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <string_view>
@@ -81,7 +87,9 @@ options:
   --json         machine-readable result on stdout
 
 exit codes: 0 ok, 2 bad input (usage, configuration, or a design that fails its checks),
-            3 fault during a run
+            3 fault during a run; output that cannot be written to stdout (its reader gone)
+            is said on stderr and exits 2 (a run then prints its summary on stderr and keeps
+            its exit code)
 )";
 
 int usage_error(const std::string& msg) {
@@ -209,4 +217,44 @@ int main_impl(int argc, char** argv) {
 
 }  // namespace seactl::apps
 
-int main(int argc, char** argv) { return seactl::apps::main_impl(argc, argv); }
+namespace {
+
+/// A closed standard descriptor is reopened on /dev/null before anything opens a file: else
+/// the first file opened (a run file, a telemetry log, a design's --out) would become fd 1 and
+/// the report would be written into it. Stdout is reopened read-only, so that writing to it
+/// fails (EBADF) and is reported like a closed pipe; stdin and stderr as plain /dev/null.
+void reopen_closed_standard_fds() {
+  for (int fd : {STDIN_FILENO, STDOUT_FILENO, STDERR_FILENO}) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    const int flags = fd == STDERR_FILENO ? O_WRONLY : O_RDONLY;
+    const int got = ::open("/dev/null", flags | O_CLOEXEC);
+    if (got >= 0 && got != fd) {
+      ::dup2(got, fd);  // the lowest free descriptor is fd itself; kept for safety
+      ::close(got);
+    } else if (got == fd) {
+      ::fcntl(fd, F_SETFD, 0);  // a standard descriptor is inherited by children
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Before anything else: a reader of stdout that is gone (`seactl run ... | head -c 10`) must
+  // give a write error to report, not a death by SIGPIPE (exit 141) in the middle of printing
+  // the summary of a run. The run session saves and restores this disposition (ignored).
+  std::signal(SIGPIPE, SIG_IGN);
+  reopen_closed_standard_fds();
+  int rc = seactl::apps::main_impl(argc, argv);
+  // Whatever is still buffered goes out now, and a lost stdout (a closed pipe, a full disk) is
+  // said on stderr: the command's result did not reach its reader (exit 2 if it had none).
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int err = errno;
+  if (!flushed || std::ferror(stdout)) {
+    std::fprintf(stderr, "seactl: cannot write to stdout (%s): its output was lost\n",
+                 flushed || err == 0 ? "a write failed" : std::strerror(err));
+    if (rc == seactl::apps::kExitOk) rc = seactl::apps::kExitBadInput;
+  }
+  return rc;
+}

@@ -1,9 +1,13 @@
 // seactl run / check-config: load a run file, run its rig through the run session, print.
+#include <stdio_ext.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <stdexcept>
+#include <string>
 
 #include "commands.h"
 #include "json_writer.h"
@@ -80,14 +84,27 @@ int run_or_check(const Args& args) {
   if (!summary.ok() && !summary.stop_reason.empty()) {
     std::fprintf(stderr, "seactl: %s\n", summary.stop_reason.c_str());
   }
+  std::string report;
   if (args.json) {
     JsonWriter j;
     j.begin();
     write_summary_json(j, summary);
     j.end();
-    std::printf("%s\n", j.str().c_str());
+    report = j.str() + "\n";
   } else {
-    std::fputs(summary_text(summary).c_str(), stdout);
+    report = summary_text(summary);
+  }
+  std::fputs(report.c_str(), stdout);
+  // Stdout's reader gone (`| head -c 10`, a closed pipe, a full disk): the summary of a run
+  // that happened is not lost with it; it goes to stderr, and the exit code stays the run's.
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    const int err = errno;
+    std::fprintf(stderr, "seactl: cannot write the run's summary to stdout (%s); here it is:\n%s",
+                 err ? std::strerror(err) : "a write failed", report.c_str());
+    // What stdout still holds would fail again at exit: dropped (said once, here).
+    __fpurge(stdout);
+    std::clearerr(stdout);
   }
   return summary.ok() ? kExitOk : kExitFault;
 }
