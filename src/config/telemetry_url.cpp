@@ -63,8 +63,8 @@ void check_file(const Node& node, std::string_view url, std::string_view rest,
   // the run overwrote the platform).
   if (const std::filesystem::path* in = same_file_among(path, inputs)) {
     node.fail("'" + std::string(url) + "' would overwrite " + in->lexically_normal().string() +
-              ", an input file of this run (the same file, by device and inode): the log must "
-              "be a file of its own");
+              ": expected a log file that is not one of the run's input files (compared by "
+              "device and inode: a hard or symbolic link to one is that file)");
   }
 }
 
