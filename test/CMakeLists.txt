@@ -11,9 +11,10 @@ seactl_test(seactl_config_tests
           config/input_limits_test.cpp config/physical_ranges_test.cpp
           config/run_ranges_test.cpp config/gain_table_file_test.cpp
   LIBS seactl_core)
+seactl_test(seactl_config_output_tests SOURCES config/telemetry_inputs_test.cpp LIBS seactl_core)
 seactl_test(seactl_config_fuzz_tests SOURCES config/config_fuzz_test.cpp LIBS seactl_backends)
 seactl_test(seactl_model_tests
-  SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp
+  SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp model/state_space_test.cpp
   LIBS seactl_core)
 seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp
@@ -137,6 +138,14 @@ set_tests_properties(cli.signal_safe_stop_srpar PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME cli.signal_safe_stop_rotary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigint_safe_stop.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config fourbythree/run_default.yaml INT TERM HUP)
 set_tests_properties(cli.signal_safe_stop_rotary PROPERTIES RUN_SERIAL TRUE)
+# Issue 22: no output replaces an input (telemetry log, --out; by device and inode), a design
+# that fails its self-check writes nothing, --out only where a command writes a file.
+add_test(NAME cli.outputs_spare_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/outputs_spare_inputs.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
+set_tests_properties(cli.outputs_spare_inputs PROPERTIES TIMEOUT 300)
+# Stdout's reader gone: no death by SIGPIPE; a run's summary goes to stderr.
+add_test(NAME cli.stdout_gone_no_sigpipe COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/stdout_gone.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_options.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 # Randomized command lines against the binary (a fixed and a rotating seed, printed): no crash,

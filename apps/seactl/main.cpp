@@ -1,5 +1,11 @@
 // seactl: the SEA controller program. Wiring only: configuration, backend, report.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <string_view>
@@ -28,9 +34,10 @@ usage:
       exact ZOH discretization (double precision) of a continuous H-infinity controller, as
       tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads
   seactl design tune [--config RUN.yaml] [--payload PAYLOAD.yaml] [--box 5] [--json]
+                     [--out REPORT.json]
       the rotary joint's cascade gains by the tuning rules (Eqs. 17-18), crossovers, phase
       margin and Ms of both loops, continuous and at 1 kHz with one sample of delay, and Ms
-      over the rules' box
+      over the rules' box; --out writes that report (the --json document) to a file
   seactl experiment force-steps --controller rrdmjls|hinf
                                --mode fixed|resistive|passive|resistive-passive [--json]
   seactl experiment markov-switch --controller rrdmjls|hinf [--json]
@@ -47,8 +54,10 @@ usage:
       --config overrides the base run file (and names the controller); --log writes the LCM
       log (build/experiment_NAME.lcmlog) even if the run file does not
   seactl experiment nyquist [--velocity-crossover 10] [--box 3] [--points 400] [--json]
+                            [--out CURVES.json]
       rotary joint: the Nyquist curves of the inner and outer loops the tuning rules give over
-      their box and for the run file's joint, with Ms (Figs. 6 and 7 of Ghidini et al.)
+      their box and for the run file's joint, with Ms (Figs. 6 and 7 of Ghidini et al.); --out
+      writes the curves (the --json document) to a file
   seactl experiment detection [--detector impedance|paper] [--period 0.5] [--seeds 20] [--seed 1]
                               [--initial fixed] [--duration 30] [--voluntary patient|none]
                               [--config RUN.yaml] [--json]
@@ -71,11 +80,16 @@ usage:
 
 options:
   --config FILE  input file, e.g. config/srpar/run_default.yaml
-  --out FILE     output file of a design command
+  --out FILE     output file of a design command (design rrdmjls, design hinf, design tune,
+                 experiment nyquist; refused elsewhere); never one of the files the command
+                 reads (compared by device and inode), never an existing file of another kind;
+                 written to a temporary file and renamed into place, so whole or not at all
   --json         machine-readable result on stdout
 
 exit codes: 0 ok, 2 bad input (usage, configuration, or a design that fails its checks),
-            3 fault during a run
+            3 fault during a run; output that cannot be written to stdout (its reader gone)
+            is said on stderr and exits 2 (a run then prints its summary on stderr and keeps
+            its exit code)
 )";
 
 int usage_error(const std::string& msg) {
@@ -157,14 +171,20 @@ int main_impl(int argc, char** argv) {
   // --frozen` would otherwise look accepted.
   {
     const std::string sub = args.words.size() > 1 ? args.words[1] : "";
+    // --out only where a command writes a file: the designs, the tuning report and the
+    // Nyquist curves (issue 22: run, check-config, experiment nyquist and design tune took it
+    // and wrote nothing).
     std::vector<std::string_view> allowed = {"--json"};
-    if (cmd == "design" && sub == "rrdmjls") allowed = {"--json", "--force", "--sweep"};
-    if (cmd == "design" && sub == "hinf") allowed = {"--json", "--c2d"};
+    if (cmd == "design" && sub == "rrdmjls") allowed = {"--json", "--force", "--sweep", "--out"};
+    if (cmd == "design" && sub == "hinf") allowed = {"--json", "--c2d", "--out"};
+    if (cmd == "design" && sub == "tune") allowed = {"--json", "--out"};
     if (cmd == "experiment") allowed = {"--json", "--log", "--frozen"};
+    if (cmd == "experiment" && sub == "nyquist") allowed = {"--json", "--out"};
     if (cmd == "canhub") allowed = {};
     const std::pair<bool, std::string_view> flags[] = {
-        {args.json, "--json"},     {args.force, "--force"}, {args.c2d, "--c2d"},
-        {args.frozen, "--frozen"}, {args.sweep, "--sweep"}, {args.log, "--log"}};
+        {args.json, "--json"},       {args.force, "--force"}, {args.c2d, "--c2d"},
+        {args.frozen, "--frozen"},   {args.sweep, "--sweep"}, {args.log, "--log"},
+        {!args.out.empty(), "--out"}};
     for (const auto& [given, name] : flags) {
       if (!given) continue;
       bool ok = false;
@@ -197,4 +217,44 @@ int main_impl(int argc, char** argv) {
 
 }  // namespace seactl::apps
 
-int main(int argc, char** argv) { return seactl::apps::main_impl(argc, argv); }
+namespace {
+
+/// A closed standard descriptor is reopened on /dev/null before anything opens a file: else
+/// the first file opened (a run file, a telemetry log, a design's --out) would become fd 1 and
+/// the report would be written into it. Stdout is reopened read-only, so that writing to it
+/// fails (EBADF) and is reported like a closed pipe; stdin and stderr as plain /dev/null.
+void reopen_closed_standard_fds() {
+  for (int fd : {STDIN_FILENO, STDOUT_FILENO, STDERR_FILENO}) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    const int flags = fd == STDERR_FILENO ? O_WRONLY : O_RDONLY;
+    const int got = ::open("/dev/null", flags | O_CLOEXEC);
+    if (got >= 0 && got != fd) {
+      ::dup2(got, fd);  // the lowest free descriptor is fd itself; kept for safety
+      ::close(got);
+    } else if (got == fd) {
+      ::fcntl(fd, F_SETFD, 0);  // a standard descriptor is inherited by children
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Before anything else: a reader of stdout that is gone (`seactl run ... | head -c 10`) must
+  // give a write error to report, not a death by SIGPIPE (exit 141) in the middle of printing
+  // the summary of a run. The run session saves and restores this disposition (ignored).
+  std::signal(SIGPIPE, SIG_IGN);
+  reopen_closed_standard_fds();
+  int rc = seactl::apps::main_impl(argc, argv);
+  // Whatever is still buffered goes out now, and a lost stdout (a closed pipe, a full disk) is
+  // said on stderr: the command's result did not reach its reader (exit 2 if it had none).
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int err = errno;
+  if (!flushed || std::ferror(stdout)) {
+    std::fprintf(stderr, "seactl: cannot write to stdout (%s): its output was lost\n",
+                 flushed || err == 0 ? "a write failed" : std::strerror(err));
+    if (rc == seactl::apps::kExitOk) rc = seactl::apps::kExitBadInput;
+  }
+  return rc;
+}
