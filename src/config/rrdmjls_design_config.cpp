@@ -200,6 +200,7 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   const Node root = Node::load_file(file);
   RrDmjlsDesign d;
   d.file = file;
+  d.input_files = {file};
   d.plant =
       root.choice<RrDmjlsDesign::Plant>("plant", {{"srpar", RrDmjlsDesign::Plant::kSrpar},
                                                   {"srpar_rig", RrDmjlsDesign::Plant::kSrparRig},
@@ -209,11 +210,15 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
     root.expect_keys({"plant", "platform", "patient", "delay", "parameter_ranges", "weights",
                       "estimator", "mu", "lambda", "terminal_p", "tolerance", "max_iterations"});
     const DesignPlant plant = design_plant(root, d, platform, patient);
+    d.input_files.insert(d.input_files.end(),
+                         {d.platform_file, d.patient_file, plant.platform.urdf_file});
     load_rig_design(root, d, plant.platform, plant.patient);
   } else if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
     root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",
                       "tolerance", "max_iterations", "weights", "uncertainty"});
     const DesignPlant plant = design_plant(root, d, platform, patient);
+    d.input_files.insert(d.input_files.end(),
+                         {d.platform_file, d.patient_file, plant.platform.urdf_file});
     const SrparPlatform& own_platform = plant.platform;
     const Patient& own_patient = plant.patient;
     const Node dm = root.at("design_model");
