@@ -22,6 +22,12 @@ supervisor:             # limits come from the URDF (angle, effort) and the plat
   stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
   stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
   standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
+  watchdogs:
+    # The paper's idealized drive (sim.drive_model: paper, no winding, no I2t): the experiments
+    # of this preset (the 20 N chirps, B_v = 5, Markov switching) pass the rated current of a
+    # real motor; here the trips are only reported (README, "Supervisor"). check-config refuses
+    # 'report' on any other drive.
+    action: report
 
 telemetry:
   enabled: false
