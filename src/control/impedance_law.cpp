@@ -18,6 +18,7 @@ ImpedanceLaw::Output ImpedanceLaw::step(double t, double phi, double w) const {
                                gains_.damping * (o.desired_velocity - w));
   o.limited = std::abs(f) > max_force_;
   o.force = o.limited ? std::copysign(max_force_, f) : f;
+  o.damping_force = o.limited ? 0.0 : inv_jac_ * gains_.damping * (o.desired_velocity - w);
   return o;
 }
 
@@ -31,6 +32,7 @@ ImpedanceLaw::Output ImpedanceLaw::step_from(double t, double phi, double w, dou
                                gains_.damping * (o.desired_velocity - w));
   o.limited = std::abs(f) > max_force_;
   o.force = o.limited ? std::copysign(max_force_, f) : f;
+  o.damping_force = o.limited ? 0.0 : inv_jac_ * gains_.damping * (o.desired_velocity - w);
   return o;
 }
 

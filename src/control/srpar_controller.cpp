@@ -45,6 +45,7 @@ void SrparController::reset() {
   if (rrdmjls_) rrdmjls_->reset();
   if (rrdmjls_rig_) rrdmjls_rig_->reset();
   previous_reference_ = 0.0;
+  damping_force_ = previous_damping_force_ = 0.0;
   first_step_ = true;
   blending_ = have_pose_ = false;
   if (hinf_) hinf_->reset();
@@ -96,6 +97,7 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
                                         b_rate)
                 : impedance_->step(in.time, e.ankle_angle, e.ankle_velocity);
     out_.force_reference = o.force;
+    damping_force_ = o.damping_force;
     out_.desired_angle = o.desired_angle;
     out_.desired_velocity = o.desired_velocity;
     out_.reference_limited = o.limited;
@@ -106,10 +108,20 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
   // Force law.
   if (rrdmjls_rig_) {
     // dF_d/dt for the velocity-source feedforward: the profile's own derivative, or the
-    // impedance law's output differenced (its first sample has no past: no feedforward).
+    // impedance law's output differenced (its first sample has no past: no feedforward) less
+    // its damping term's difference. That term, B_v (w_l^d - w_l) / J (Eq. 22), differenced is
+    // B_v / J times the measured ankle acceleration: the velocity estimate's noise differenced
+    // at 1 kHz. Fed forward through 1 / a it made the command swing +-115 rad/s sample to
+    // sample at B_v = 5 (experiment impedance on the rig design, 14 A current spikes); without
+    // it the damping part of F_d is tracked by the regulator's feedback alone, as a step is.
+    // B_v = 0 (the default runs): the same rate as before, bit for bit.
     double rate = 0.0;
     if (impedance_) {
-      rate = !first_step_ ? (out_.force_reference - previous_reference_) / ts_ : 0.0;
+      rate = !first_step_ ? (out_.force_reference - previous_reference_ -
+                             (damping_force_ - previous_damping_force_)) /
+                                ts_
+                          : 0.0;
+      previous_damping_force_ = damping_force_;
     } else {
       rate = params_.force_reference.derivative_at(in.time);
       if (b < 1.0) {

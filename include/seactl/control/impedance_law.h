@@ -31,6 +31,9 @@ class ImpedanceLaw {
     double force = 0.0;          ///< F_d [N]
     double desired_angle = 0.0;  ///< phi_l^d [rad]
     double desired_velocity = 0.0;
+    /// The damping term B_v (w_l^d - w_l) / J of F_d [N] (0 when limited): what carries the
+    /// measured ankle velocity's noise into F_d.
+    double damping_force = 0.0;
     bool limited = false;
   };
   Output step(double t, double ankle_angle, double ankle_velocity) const;

@@ -112,6 +112,7 @@ class SrparController final : public RigController {
   std::optional<RrDmjlsRigForceController> rrdmjls_rig_;
   double ts_;
   double previous_reference_ = 0.0;
+  double damping_force_ = 0.0, previous_damping_force_ = 0.0;  // F_d's B_v term [N]
   bool first_step_ = true;
   // resume(): the blend from the measured pose.
   bool blending_ = false, have_pose_ = false;
