@@ -9,6 +9,7 @@ namespace {
 constexpr double kDefaultForceTrackingShare = 0.25;     // of the spring-force limit [N]
 constexpr double kDefaultPositionTrackingBound = 0.2;   // [rad] of link position error
 constexpr double kDefaultOscillationFloorShare = 0.01;  // of the command limit
+constexpr double kDefaultCurrentRmsFactor = 2.0;        // of the rated current
 
 }  // namespace
 
@@ -46,7 +47,11 @@ loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
     d.tracking_bound = w.tracking_bound.value_or(kDefaultPositionTrackingBound);
   }
   d.current_window = w.current_window;
-  d.current_rms_limit = w.current_rms_limit.value_or(d.rated_current);
+  // Twice the rated current over a second: a gross fault (a stall, a buzz). What the winding
+  // can take between that and its rating is the I2t watchdog's: the paper's 100 N force chirps
+  // on the rig design reach 6.7-8.1 A RMS over a second (1.15-1.41 x rated) within the drive's
+  // thermal budget, and the passive one's I2t reaches 0.8 (the I2t watchdog's limit).
+  d.current_rms_limit = w.current_rms_limit.value_or(kDefaultCurrentRmsFactor * d.rated_current);
   d.i2t_limit = w.i2t_limit;
   d.oscillation_cutoff = w.oscillation_cutoff;
   d.oscillation_window = w.oscillation_window;

@@ -78,8 +78,8 @@ struct WatchdogSpec {
   /// stop (a trip is a safe stop), or report (the trip is only recorded: the paper's idealized
   /// drive, backend sim, nothing else).
   bool stop = true;
-  double current_window = 0.5;              ///< [s]
-  std::optional<double> current_rms_limit;  ///< [A]; default: the motor's rated current
+  double current_window = 1.0;              ///< [s]
+  std::optional<double> current_rms_limit;  ///< [A]; default: twice the motor's rated current
   double i2t_limit = 0.8;                   ///< of the rated current squared
   double oscillation_cutoff = 50.0;         ///< [Hz]
   double oscillation_window = 0.2;          ///< [s]
