@@ -101,6 +101,26 @@ const OutOfRange kCases[] = {
     {"chirp end frequency 1e308", kOpenLoop, "type: sine\n    amplitude: 60.0\n    frequency: 0.5",
      "type: chirp\n    amplitude: 60.0\n    f_start: 0.5\n    f_end: 1e308\n    sweep_time: 4",
      "controller.command.f_end", "in [0, 500) [Hz, below the Nyquist frequency"},
+    // The watchdogs (supervisor.watchdogs): 'report' only on the paper's idealized drive, and
+    // every number two-sided.
+    {"watchdogs report on the rig drive", kDefault, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  watchdogs:\n    action: report", "supervisor.watchdogs.action",
+     "'report' is for the paper's idealized drive only"},
+    {"watchdogs report on the rotary joint", kRotary, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  watchdogs:\n    action: report", "supervisor.watchdogs.action",
+     "'report' is for the paper's idealized drive only"},
+    {"current RMS limit above the drive's current limit", kDefault, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  watchdogs:\n    current_rms_limit: 30",
+     "supervisor.watchdogs.current_rms_limit", "A (up to the motor's current limit)"},
+    {"oscillation cut-off at Nyquist", kDefault, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  watchdogs:\n    oscillation_cutoff: 500",
+     "supervisor.watchdogs.oscillation_cutoff", "Hz (up to 0.9 of the loop's Nyquist)"},
+    {"I2t limit at fold-back", kDefault, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  watchdogs:\n    i2t_limit: 1.0", "supervisor.watchdogs.i2t_limit",
+     "[0.05, 0.99]"},
+    {"tracking bound beyond the spring-force limit", kDefault, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  watchdogs:\n    tracking_bound: 1e6",
+     "supervisor.watchdogs.tracking_bound", "N (up to the spring-force limit"},
 };
 
 class RunFileRange : public ::testing::TestWithParam<OutOfRange> {};
