@@ -60,10 +60,28 @@ void chirp_text_header(const char* what, const std::string& controller,
               o.amplitude, unit, o.sweep(), o.rest, controller.c_str());
 }
 
+// The run, and how near it came to the limits: a frequency response counts only where none
+// bound (the drive's I2t well below its fold-back, no sample at the current limit).
 void print_run_line(const run::RunSummary& s) {
   std::printf("    run: %llu cycles, %s%s%s\n", static_cast<unsigned long long>(s.cycles),
               std::string(to_string(s.outcome)).c_str(), s.stop_reason.empty() ? "" : ": ",
               s.stop_reason.c_str());
+  std::printf("    current RMS over %.3g s at most %.2f A (watchdog %.2f A), I2t peak %.3f",
+              s.watchdog_limits.current_window, s.watchdog_peaks.current_rms,
+              s.watchdog_limits.current_rms_limit, s.watchdog_peaks.i2t_load);
+  if (s.figures.has_ground_truth) {
+    std::printf(", %llu cycles at the current limit (ground truth)",
+                static_cast<unsigned long long>(s.figures.current_limited_cycles));
+  }
+  std::printf("\n");
+  // Issue 21's small-signal test: no sample at the current limit, I2t below 0.3.
+  const bool bound = (s.figures.has_ground_truth && s.figures.current_limited_cycles > 0) ||
+                     s.watchdog_peaks.i2t_load >= 0.3 || s.outcome != run::RunOutcome::kCompleted;
+  if (bound) {
+    std::printf(
+        "    a limit bound (or the run stopped): not the loop's small-signal response; a smaller "
+        "--amplitude measures it\n");
+  }
 }
 
 }  // namespace
@@ -86,7 +104,7 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
       return kExitBadInput;
     }
     if (!chirp_inputs(args, 0.2, 1.0, "rad", modes, o)) return kExitBadInput;
-    bv = number_option(args, "bv", 0.0, 0.0, 1000.0, "N m s/rad");
+    bv = number_option(args, "bv", 0.0, 0.0, 100.0, "N m s/rad");  // the patient file's range
     if (!bv) return kExitBadInput;
   }
   JsonWriter j;
@@ -120,12 +138,17 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
         write_summary_json(j, r.run);
         j.end_object().key("completed").value(r.completed()).end_object();
       } else {
-        std::printf("  %-9s |G|max %6.2f dB at %.2f Hz, -3 dB bandwidth ", name.c_str(),
-                    f.peak_magnitude_db, f.peak_frequency);
-        if (std::isfinite(f.bandwidth)) {
-          std::printf("%6.3f Hz, phase there %7.1f deg\n", f.bandwidth, f.phase_at_cutoff_deg);
+        if (std::isnan(f.peak_magnitude_db)) {
+          std::printf("  %-9s not measured: the run was stopped\n", name.c_str());
+        } else if (std::isfinite(f.bandwidth)) {
+          std::printf(
+              "  %-9s |G|max %6.2f dB at %.2f Hz, -3 dB bandwidth %6.3f Hz, phase there "
+              "%7.1f deg\n",
+              name.c_str(), f.peak_magnitude_db, f.peak_frequency, f.bandwidth,
+              f.phase_at_cutoff_deg);
         } else {
-          std::printf("beyond %.3g Hz\n", o.f_end);
+          std::printf("  %-9s |G|max %6.2f dB at %.2f Hz, -3 dB bandwidth beyond %.3g Hz\n",
+                      name.c_str(), f.peak_magnitude_db, f.peak_frequency, o.f_end);
         }
         print_run_line(r.run);
       }
@@ -146,6 +169,9 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
         j.key("run").object();
         write_summary_json(j, r.run);
         j.end_object().key("completed").value(r.completed()).end_object();
+      } else if (std::isnan(r.stiffness_low)) {
+        std::printf("  %-9s not measured: the run was stopped\n", name.c_str());
+        print_run_line(r.run);
       } else {
         std::printf("  %-9s |Z| %.2f N m/rad at %.2f Hz (K_v %.1f), within 10 %% of K_v up to ",
                     name.c_str(), r.stiffness_low, o.f_lo, r.kv);

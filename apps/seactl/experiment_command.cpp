@@ -197,7 +197,8 @@ int experiment(const Args& args) {
   }
   if (which == "impedance") {
     if (!expect_options(args, {"controller", "bv"})) return kExitBadInput;
-    const std::optional<double> bv = number_option(args, "bv", 0.0, 0.0, 1000.0, "N m s/rad");
+    // The patient file's range for the impedance law's damping (config/patient.cpp).
+    const std::optional<double> bv = number_option(args, "bv", 0.0, 0.0, 100.0, "N m s/rad");
     if (!bv) return kExitBadInput;
     if (const int e = load(rc)) return e;
     controller_key();
@@ -216,9 +217,13 @@ int experiment(const Args& args) {
       std::printf("impedance K_v = %.1f N m/rad, B_v = %.1f N m s/rad, %s (Eqs. 56-58):\n", r.kv,
                   r.bv, controller_name.c_str());
       for (int p = 0; p < 2; ++p) {
+        const char* phase = p == 0 ? "resistive" : "passive";
+        if (std::isnan(r.kr[p])) {
+          std::printf("  %-9s not measured: the run was stopped before the phase's end\n", phase);
+          continue;
+        }
         std::printf("  %-9s K_r %7.2f (e %6.2f %%)  B_r %7.2f (e %6.2f %%)  RMS phi_e %.4f rad\n",
-                    p == 0 ? "resistive" : "passive", r.kr[p], r.e_kv[p], r.br[p], r.e_bv[p],
-                    r.rms_angle_error[p]);
+                    phase, r.kr[p], r.e_kv[p], r.br[p], r.e_bv[p], r.rms_angle_error[p]);
       }
     }
     return finish(r);

@@ -68,6 +68,8 @@ ForceChirpReport experiment_force_chirp(const config::RunConfig& base, Operation
   static_cast<SrparRun&>(r) = record_srpar_run(rc, hooks);
   r.mode = mode;
   r.options = o;
+  // A stopped run has no frequency response: every figure NaN (printed "not measured").
+  r.figures = {kNaN, kNaN, kNaN, kNaN};
   if (!r.completed() || r.trace.size() < 2) return r;
   r.response = estimate_frequency_response(r.trace.force_reference, r.trace.force, rc.sample_time(),
                                            evaluated(o));

@@ -257,11 +257,14 @@ ImpedanceReport experiment_impedance(const config::RunConfig& base, double bv,
   }
   // Each phase's RMS over its 10 s (Eq. 57), skipping the first second of each for the start
   // transient and the jump.
+  // A phase counts only if the run recorded it to its end: a run the supervisor stopped in
+  // the passive phase has no passive figures (and none at all if stopped in the first).
   const std::size_t bounds[2][2] = {{sample_at(rc, 1.0), sample_at(rc, 10.0)},
                                     {sample_at(rc, 11.0), n}};
+  const bool whole[2] = {n >= bounds[0][1], r.completed()};
   for (int p = 0; p < 2; ++p) {
     const std::size_t b = bounds[p][0], e = std::min(bounds[p][1], n);
-    if (e <= b) continue;
+    if (!whole[p] || e <= b) continue;
     r.rms_angle_error[p] = rms(phi_e, b, e);
     r.rms_velocity_error[p] = rms(w_e, b, e);
     r.kr[p] = rms(tau_kv, b, e) / r.rms_angle_error[p];  // Eq. 58

@@ -20,8 +20,8 @@ check() {  # expected-message-fragment, then the command line
   echo "ok: seactl $* -> $err"
 }
 hinf=$config_dir/srpar/hinf_paper.yaml
-for v in abc nan inf -1 1e999 "" 0.5x 2000; do
-  check "--bv: expected a number in [0, 1000] N m s/rad, got '$v'" \
+for v in abc nan inf -1 1e999 "" 0.5x 101 2000; do
+  check "--bv: expected a number in [0, 100] N m s/rad, got '$v'" \
     experiment impedance --controller rrdmjls --bv "$v"
 done
 for v in abc 0 1e-4 nan inf 1e999 31 1x; do

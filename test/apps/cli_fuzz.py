@@ -68,7 +68,7 @@ VALID = {
     "--mode": ["fixed", "resistive", "passive"],
     "--period": ["0.2", "1.0", "2.5"],
     "--seed": ["0", "1", "7", "4611686018427387904"],
-    "--bv": ["0", "5", "1000", "0.5"],
+    "--bv": ["0", "5", "100", "1000", "0.5"],
     # Not the parser's maximum 21: a 21^3 sweep of the box takes 23 s (a valid, slow run; the
     # bad values around it are the parser's business and are fuzzed).
     "--box": ["2", "3", "5"],
@@ -251,7 +251,7 @@ def main():
             break
         time.sleep(0.05)
     failures = []
-    counts = {"cases": 0, "refused": 0, "accepted": 0}
+    counts = {"cases": 0, "refused": 0, "accepted": 0, "stopped": 0}
     slowest = (0.0, "")
     try:
         for base in BASES:  # every base line runs as given
@@ -298,8 +298,12 @@ def main():
                             json.loads(out)
                         except ValueError:
                             failures.append(f"--json output is not JSON: {line}\n  {out[:300]}")
+                elif rc == 3 and b"safe stop at cycle" in out + err:
+                    # A run the supervisor stopped, with the fault named (e.g. B_v = 100 makes
+                    # the rig design limit-cycle and the oscillation watchdog stops it).
+                    counts["stopped"] += 1
                 else:
-                    failures.append(f"exit {rc} (expected 0 or 2): {line}\n  "
+                    failures.append(f"exit {rc} (expected 0, 2, or 3 with a named safe stop): {line}\n  "
                                     f"{err.decode(errors='replace')[-1500:]}")
     finally:
         hub.send_signal(signal.SIGINT)
@@ -308,7 +312,7 @@ def main():
         except subprocess.TimeoutExpired:
             hub.kill()
     print(f"cli fuzz: {counts['cases']} cases, {counts['refused']} refused (exit 2), "
-          f"{counts['accepted']} accepted (exit 0), {len(failures)} failures; "
+          f"{counts['accepted']} accepted (exit 0), {counts['stopped']} safe-stopped (exit 3), {len(failures)} failures; "
           f"slowest {slowest[0]:.2f} s: seactl {slowest[1][:200]}")
     for f in failures[:40]:
         print("FAIL:", f)

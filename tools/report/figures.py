@@ -188,13 +188,14 @@ def p1_fig9(results, log_of, outdir):
     fig, ax = plt.subplots(2, 3, figsize=(14, 7), sharex=True, constrained_layout=True)
     cols = [("chirp_paper_hinf", "(A) reproduction: H-infinity, synthesized"),
             ("chirp_paper_rrdmjls", "(B) reproduction: RR-DMJLS, Table 2"),
-            ("chirp_product", "the product's design")]
+            ("chirp_product", "the product's design, rig drive, 30 N")]
     for k, (rid, title) in enumerate(cols):
         r = results.get(rid, {})
         _bode(ax[0, k], ax[1, k], r)
         ax[0, k].set_title(title + (f" ({label(r)})" if "product" in rid else ""), fontsize=10)
         ax[0, k].set_ylim(-30, 6)
-    fig.suptitle("Paper 1, Fig. 9: closed-loop force response to a 100 N 0-8 Hz chirp")
+    fig.suptitle("Paper 1, Fig. 9: closed-loop force response to a 100 N 0-8 Hz chirp "
+                 "(the product: 30 N, no limit binds)")
     return save(fig, outdir, "p1_fig09_force_chirp.png")
 
 
@@ -249,7 +250,7 @@ def p1_fig12(results, log_of, outdir):
     fig, ax = plt.subplots(2, 3, figsize=(14, 7), sharex=True, constrained_layout=True)
     cols = [("impchirp_paper_rrdmjls", "(A) reproduction: RR-DMJLS"),
             ("impchirp_paper_hinf", "(B) reproduction: H-infinity"),
-            ("impchirp_product", "the product's design")]
+            ("impchirp_product", "the product's design, rig drive, 0.05 rad")]
     for k, (rid, title) in enumerate(cols):
         r = results.get(rid, {})
         for m in r.get("modes", []):
@@ -273,7 +274,7 @@ def p1_fig12(results, log_of, outdir):
             a.grid(True, which="both", alpha=0.3)
             a.legend(loc="upper left", fontsize=8)
     fig.suptitle("Paper 1, Fig. 12: rendered impedance and force error, 0.2 rad 0-8 Hz ankle "
-                 "chirp, K_v 15, B_v 0")
+                 "chirp, K_v 15, B_v 0 (the product: 0.05 rad, no limit binds)")
     return save(fig, outdir, "p1_fig12_impedance_chirp.png")
 
 

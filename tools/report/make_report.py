@@ -69,6 +69,12 @@ class Progress:
                              f"{time.monotonic() - self.start:.0f} s\n")
 
 
+# The product's chirp amplitudes [N, rad]: small-signal on the rig drive (measured: I2t peak
+# 0.087 / 0.060, current RMS over 1 s at most 2.5 / 2.1 A against 5.77 A rated, no sample at
+# the current limit; the response in dB is the same at 20, 30 and 50 N to 0.01 dB).
+PRODUCT_CHIRP = ("30", "0.05")
+
+
 def jobs() -> list[dict]:
     """Every run: an id, the seactl arguments, and what it is for."""
     out = []
@@ -85,8 +91,12 @@ def jobs() -> list[dict]:
             add(f"steps_{preset}_{m}", "force-steps", "--config", cfg, "--mode", m)
     for preset, cfg in (("paper_rrdmjls", rr), ("paper_hinf", hinf), ("product", product)):
         add(f"markov_{preset}", "markov-switch", "--config", cfg)
-        add(f"chirp_{preset}", "force-chirp", "--config", cfg)
-        add(f"impchirp_{preset}", "impedance-chirp", "--config", cfg)
+        # The paper's chirps (100 N, 0.2 rad) on the paper's idealized drive; the product's on
+        # the rig drive at PRODUCT_CHIRP amplitudes, where no limit binds (100 N drives the
+        # passive mode's I2t to the fold-back watchdog: not a frequency response).
+        force_amp, angle_amp = PRODUCT_CHIRP if preset == "product" else ("100", "0.2")
+        add(f"chirp_{preset}", "force-chirp", "--config", cfg, "--amplitude", force_amp)
+        add(f"impchirp_{preset}", "impedance-chirp", "--config", cfg, "--amplitude", angle_amp)
         for bv in ("0", "5"):
             add(f"impedance_{preset}_bv{bv}", "impedance", "--config", cfg, "--bv", bv)
     add("chirp_paper_hinf53", "force-chirp", "--config", hinf53)
@@ -97,6 +107,24 @@ def jobs() -> list[dict]:
     for p in PAYLOADS:
         add(f"trapezoid_log_{p}", "trapezoid", "--payload",
             os.path.join(ROTARY, "payloads", f"{p}.yaml"))
+    return out
+
+
+# A chirp on the rig drive is a frequency response only where no limit binds (issue 21): no
+# sample at the current limit and the drive's I2t below 0.3 of its fold-back.
+SMALL_SIGNAL_I2T = 0.3
+
+
+def small_signal_violations(results: dict) -> list[tuple[str, str]]:
+    out = []
+    for rid in ("chirp_product", "impchirp_product"):
+        for m in results.get(rid, {}).get("modes", []):
+            truth = m.get("run", {}).get("ground_truth") or {}  # the simulated drive's own
+            i2t, limited = truth.get("max_i2t_load"), truth.get("current_limited_cycles")
+            if i2t is None or i2t >= SMALL_SIGNAL_I2T:
+                out.append((rid, f"{m['mode']} I2t peak {i2t} (expected below {SMALL_SIGNAL_I2T})"))
+            if limited is None or limited > 0:
+                out.append((rid, f"{m['mode']} {limited} samples at the current limit"))
     return out
 
 
@@ -164,6 +192,7 @@ def main() -> int:
     with open(os.path.join(a.out, "README.md"), "w") as f:
         f.write(md)
     failed = sorted(k for k, v in results.items() if v.get("exit_code") != 0)
+    failed += sorted(f"{k} (a limit bound: {why})" for k, why in small_signal_violations(results))
     if a.json:
         print(json.dumps({"ok": not failed, "failed": failed, "numbers": numbers,
                           "figures": drawn}, sort_keys=True))

@@ -34,6 +34,18 @@ def chirp_mode(results, rid, mode):
     return {}
 
 
+def small_signal_text(results, rid):
+    """The limits of a chirp run per mode, from the simulated drive's ground truth."""
+    parts = []
+    for m in get(results, rid, "modes") or []:
+        t = get(m, "run", "ground_truth") or {}
+        w = get(m, "run", "watchdogs") or {}
+        parts.append(f"{m['mode']} I2t peak {num(t.get('max_i2t_load'), 3)}, current RMS over "
+                     f"1 s at most {num(w.get('current_rms_peak'))} A, "
+                     f"{t.get('current_limited_cycles', 'n/a')} cycles at the current limit")
+    return "; ".join(parts) + "."
+
+
 def ctl_name(results, rid):
     c = get(results, rid, "controller")
     return {"rrdmjls": "RR-DMJLS", "hinf": "H-infinity"}.get(c, c or "n/a")
@@ -126,7 +138,7 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
     w(figure_line(drawn, "p1_fig07"))
 
     # ---------------------------------------------------------------- Fig. 9
-    w("### Closed-loop force chirp, Fig. 9 (100 N, 0-8 Hz)\n")
+    w("### Closed-loop force chirp, Fig. 9 (100 N, 0-8 Hz; the product at 30 N)\n")
     w("F_s/F_d estimated from the run as the ratio of the discrete-time Fourier transforms of "
       "the measured force and the reference (the chirp followed by 3 s at rest, so the record "
       "holds the whole response: no window, no leakage; tested against systems with known "
@@ -219,11 +231,15 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
               f"{'; '.join(why) or '-'} |")
     numbers["table3"] = t3
     w("")
+    w("The product's column is measured on the rig drive at 30 N, where no limit binds: "
+      + small_signal_text(results, "chirp_product") + " At the paper's 100 N the passive "
+      "mode drives the drive's I2t to the supervisor's fold-back watchdog (0.8) and the run is "
+      "stopped: a response measured while a limit binds would not be the loop's.\n")
     w(figure_line(drawn, "p1_fig10"))
     w(figure_line(drawn, "p1_fig11"))
 
     # ---------------------------------------------------------------- Fig. 12
-    w("### Impedance chirp, Fig. 12 (0.2 rad, 0-8 Hz, K_v 15, B_v 0)\n")
+    w("### Impedance chirp, Fig. 12 (0.2 rad, 0-8 Hz, K_v 15, B_v 0; the product at 0.05 rad)\n")
     w("The paper: the rendered impedance J F_s/phi_e stays near K_v up to about 1 Hz. Ours, "
       "per mode: |Z| at 0.05 Hz and the first frequency where |Z| leaves K_v +- 10 %:\n")
     w("| controller | fixed | resistive | passive |")
@@ -240,6 +256,8 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
         who = "product, " if "product" in rid else ""
         w(f"| {who}{ctl_name(results, rid)} | " + " | ".join(cells) + " |")
     numbers["impedance_chirp"] = imp
+    w("\nThe product's row is measured on the rig drive at 0.05 rad, where no limit binds: "
+      + small_signal_text(results, "impchirp_product") + "\n")
     w("\nThe flat band ends where the force loop's bandwidth does (Fig. 9): the impedance law "
       "asks for J F_d = K_v phi_e and the force loop delivers it only below its cut-off.\n")
     w(figure_line(drawn, "p1_fig12"))

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "seactl/config/run_config.h"
@@ -80,8 +81,15 @@ RandomSwitchReport experiment_random_switching(const config::RunConfig& base, do
 /// trajectory; K_r and B_r by Eqs. 56-58 for each phase.
 struct ImpedanceReport : SrparRun {
   double kv = 0.0, bv = 0.0;
-  std::array<double, 2> kr{}, br{}, e_kv{}, e_bv{};  ///< [resistive, passive]
-  std::array<double, 2> rms_angle_error{}, rms_velocity_error{};
+  /// [resistive, passive]; NaN for a phase the run did not record to its end (a stopped run
+  /// measures nothing it did not see whole).
+  std::array<double, 2> kr = nan2(), br = nan2(), e_kv = nan2(), e_bv = nan2();
+  std::array<double, 2> rms_angle_error = nan2(), rms_velocity_error = nan2();
+
+ private:
+  static constexpr std::array<double, 2> nan2() {
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  }
 };
 config::RunConfig impedance_config(config::RunConfig base, double bv);
 ImpedanceReport experiment_impedance(const config::RunConfig& base, double bv,
