@@ -38,7 +38,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/watchdog_closed_loop_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
-  SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp
+  SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp loop/stop_kind_test.cpp
   LIBS seactl_backends)
 seactl_test(seactl_hal_tests
   SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp
@@ -67,7 +67,8 @@ function(seactl_cli_test name exit_code pattern kind)
     $<TARGET_FILE:seactl> ${ARGN})
 endfunction()
 # 10 s at 1 kHz plus the stop; the rotary joint's 7 s trapezoid under the cascade likewise.
-seactl_cli_test(cli.run_default_srpar 0 "\"controller\":\"rrdmjls\",\"cycles\":100[0-9][0-9],.*\"completed\":true" json
+# The run's 10 s, then the compliant stop at its end (the ankle released, then rest: < 1 s).
+seactl_cli_test(cli.run_default_srpar 0 "\"controller\":\"rrdmjls\",\"cycles\":10[0-9][0-9][0-9],.*\"stop\":{\"first\":\"compliant stop\",\"done\":\"compliant stop\",\"compliant_timed_out\":false.*\"completed\":true" json
   run --config ${CFG}/srpar/run_default.yaml --json)
 seactl_cli_test(cli.run_default_fourbythree 0 "\"controller\":\"cascade\",\"cycles\":70[0-9][0-9],.*\"completed\":true" json
   run --config ${CFG}/fourbythree/run_default.yaml --json)

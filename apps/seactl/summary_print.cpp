@@ -69,6 +69,19 @@ std::string summary_text(const run::RunSummary& s) {
   row("wake-up latency", latency(s.wake_latency));
   row("compute time", latency(s.compute));
   row("supervisor", s.supervisor);
+  if (s.first_stop_kind != loop::StopKind::kNone) {
+    std::string stop(loop::to_string(s.first_stop_kind));
+    if (s.first_stop_kind == loop::StopKind::kCompliant) {
+      if (s.compliant_timed_out) {
+        stop += ", not at rest by its timeout: then the quick stop";
+      } else if (s.stop_kind != s.first_stop_kind) {
+        stop += ", then the " + std::string(loop::to_string(s.stop_kind)) + " (a later fault)";
+      } else {
+        stop += ": force released and at rest in " + num(s.compliant_release_time, "s");
+      }
+    }
+    row("stop", stop);
+  }
   row("longest sensor wait", std::to_string(s.longest_stale_cycles) + " cycles (stale beyond " +
                                  std::to_string(s.stale_cycles_limit) + ")");
   {
@@ -207,6 +220,12 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
     j.end_object();
   }
   j.key("supervisor").value(s.supervisor);
+  j.key("stop").object();
+  j.key("first").value(std::string(loop::to_string(s.first_stop_kind)));
+  j.key("done").value(std::string(loop::to_string(s.stop_kind)));
+  j.key("compliant_timed_out").value(s.compliant_timed_out);
+  j.key("compliant_release_time_s").value(s.compliant_release_time);
+  j.end_object();
   j.key("longest_stale_cycles").value(static_cast<long long>(s.longest_stale_cycles));
   j.key("stale_cycles_limit").value(static_cast<long long>(s.stale_cycles_limit));
   j.key("fault_flags").value(static_cast<long long>(s.fault_flags));

@@ -32,6 +32,30 @@ std::string short_text(double v) {
   return b;
 }
 
+/// supervisor.compliant_stop (every key optional), after the rig is known.
+void parse_compliant_stop(const Node& sup, RunConfig& rc) {
+  CompliantStopSpec& c = rc.supervisor.compliant_stop;
+  const std::optional<Node> n = sup.find("compliant_stop");
+  if (!n) return;
+  if (rc.rig != RigKind::kSrpar) {
+    n->fail_expected(
+        "no compliant_stop section: the rotary joint's position cascade holds its payload, so "
+        "every stop of it is the quick stop (docs/safety.md)");
+  }
+  n->expect_keys({"ramp_time", "timeout", "rest_force"});
+  // Long enough that the ramp's rate (pi F_d / 2 T) asks nothing sudden of the drive, short
+  // enough that a stop is a stop.
+  c.ramp_time = n->number_or("ramp_time", c.ramp_time, Range::closed(0.05, 5.0, "s"));
+  c.timeout = n->number_or(
+      "timeout", c.timeout,
+      Range{c.ramp_time, 30.0, false, true, "s, above compliant_stop.ramp_time and at most 30"});
+  const double force_limit = rc.srpar->ankle.effort / rc.srpar->platform.jacobian;
+  c.rest_force =
+      n->number_or("rest_force", c.rest_force,
+                   Range{0.0, 0.5 * force_limit, false, true,
+                         "N, above 0 and at most half the spring-force limit (URDF effort / J)"});
+}
+
 /// supervisor.watchdogs (every key optional), after the rig is known: the bounds are the rig's.
 void parse_watchdogs(const Node& sup, RunConfig& rc) {
   WatchdogSpec& w = rc.supervisor.watchdogs;
@@ -806,7 +830,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   rc.loop.overrun_fault_after = static_cast<int>(ov.integer("fault_after", 1, 1000000));
 
   const Node sup = root.at("supervisor");
-  sup.expect_keys({"stale_cycles", "stop_timeout", "standstill_velocity", "watchdogs"});
+  sup.expect_keys(
+      {"stale_cycles", "stop_timeout", "standstill_velocity", "watchdogs", "compliant_stop"});
   rc.supervisor.stale_cycles = static_cast<int>(sup.integer("stale_cycles", 1, 1000));
   rc.supervisor.stop_timeout = sup.number("stop_timeout", Range::closed(0.001, 10.0, "s"));
 
@@ -913,6 +938,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   }
   rc.sim = parse_sim(root.at("sim"), rc, platform_ts);
   parse_watchdogs(sup, rc);
+  parse_compliant_stop(sup, rc);
 
   rc.controller = parse_controller(root.at("controller"), rc,
                                    patient_file ? &*patient_file : nullptr, platform_ts);

@@ -46,6 +46,8 @@ void SrparController::reset() {
   if (rrdmjls_rig_) rrdmjls_rig_->reset();
   previous_reference_ = 0.0;
   damping_force_ = previous_damping_force_ = 0.0;
+  release_scale_ = 1.0;
+  release_rate_ = 0.0;
   first_step_ = true;
   blending_ = have_pose_ = false;
   if (hinf_) hinf_->reset();
@@ -105,6 +107,13 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     out_.force_reference = params_.force_reference.value_at(in.time);
     if (b < 1.0) out_.force_reference = (1.0 - b) * pose_force_ + b * out_.force_reference;
   }
+  // The compliant stop: the outer law's F_d (and its damping term) scaled by s, 1 -> 0.
+  const bool releasing = release_scale_ < 1.0 || release_rate_ != 0.0;
+  const double unscaled_reference = out_.force_reference;
+  if (releasing) {
+    out_.force_reference *= release_scale_;
+    damping_force_ *= release_scale_;
+  }
   // Force law.
   if (rrdmjls_rig_) {
     // dF_d/dt for the velocity-source feedforward: the profile's own derivative, or the
@@ -127,6 +136,8 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
       if (b < 1.0) {
         rate = b_rate * (params_.force_reference.value_at(in.time) - pose_force_) + b * rate;
       }
+      // d(s F_d)/dt = s dF_d/dt + F_d ds/dt (the impedance path differences s F_d itself).
+      if (releasing) rate = release_scale_ * rate + release_rate_ * unscaled_reference;
     }
     previous_reference_ = out_.force_reference;
     first_step_ = false;

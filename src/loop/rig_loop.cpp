@@ -101,6 +101,9 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
                          pot.deflection,
                          link.angle,
                          drive_.current};
+    // A compliant stop under way scales the force reference (1 otherwise).
+    const ForceRelease release = supervisor_.force_release();
+    controller_.set_force_release(release.scale, release.scale_rate);
     const RigControlOutput& c = controller_.step(in);
     proposed = c.command;
     o.angle = c.angle;
@@ -164,7 +167,8 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   const std::uint32_t new_faults = supervisor_.faults() & ~reported_faults_;
   if (new_faults) {
     char text[96];
-    std::snprintf(text, sizeof text, "safe stop: %s", fault_name(new_faults).data());
+    std::snprintf(text, sizeof text, "safe stop (%s): %s",
+                  to_string(supervisor_.stop_kind()).data(), fault_name(new_faults).data());
     event(t, telemetry::EventKind::kFault, static_cast<std::int32_t>(new_faults), text);
     reported_faults_ |= new_faults;
   }

@@ -28,6 +28,83 @@ std::string_view fault_name(std::uint32_t f) {
   return "none";
 }
 
+std::string_view to_string(StopKind k) {
+  switch (k) {
+    case StopKind::kNone:
+      return "none";
+    case StopKind::kCompliant:
+      return "compliant stop";
+    case StopKind::kQuick:
+      return "quick stop";
+    case StopKind::kDisable:
+      return "disable";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// Issue 22, item 3: each fault's stop, and why. The compliant stop needs the force sensing
+// (potentiometer fresh and in range) and the force law (finite, within its limits, not
+// buzzing) to be trustworthy; where either is in doubt the quick stop is the only safe one.
+constexpr FaultStopRule kFaultStops[] = {
+    {kStopRequested, StopKind::kCompliant,
+     "an operator's stop, a signal or the end of the run: nothing is wrong, so the ankle is "
+     "released first instead of held by a loaded spring"},
+    {kFaultSpringForce, StopKind::kCompliant,
+     "an interaction force above its limit with the force sensing healthy (a spasm, a push): "
+     "releasing the spring lowers it, a quick stop would hold the spring loaded against the "
+     "ankle"},
+    {kFaultAnkleAngle, StopKind::kQuick,
+     "the platform beyond its travel (the URDF limits): yielding to the ankle would let it run "
+     "on into the end stop"},
+    {kFaultMotorSpeed, StopKind::kQuick, "a motor running away: stopped on the drive's ramp"},
+    {kFaultStaleEncoder, StopKind::kQuick, "the motor position is not measured: no law can run"},
+    {kFaultStalePotentiometer, StopKind::kQuick,
+     "the spring force is not measured: no force law can run"},
+    {kFaultStaleLinkEncoder, StopKind::kQuick, "the link position is not measured: no law can run"},
+    {kFaultStaleDrive, StopKind::kQuick,
+     "the drive's status is not fresh: its velocity and current are unknown"},
+    {kFaultSensorRange, StopKind::kQuick,
+     "a sensor at its rail: what it reads is not the quantity any more"},
+    {kFaultNonFiniteMeasurement, StopKind::kQuick, "a measurement is not a number"},
+    {kFaultNonFiniteCommand, StopKind::kQuick,
+     "the law's output is not a number: the law cannot be trusted"},
+    {kFaultCommandLimit, StopKind::kQuick,
+     "the law asked for more than the drive may do: the law cannot be trusted"},
+    {kFaultOverrun, StopKind::kQuick,
+     "the loop lost its timing: a law on late samples cannot be trusted"},
+    {kFaultCurrentRms, StopKind::kQuick,
+     "the loop draws too much current: running the law on would go on doing so"},
+    {kFaultI2t, StopKind::kQuick,
+     "the winding near the drive's thermal fold-back: the law must stop loading it"},
+    {kFaultOscillation, StopKind::kQuick,
+     "the command in a limit cycle: the law itself buzzes, releasing through it would too"},
+    {kFaultTracking, StopKind::kQuick,
+     "the law lost its reference: it cannot be trusted to release the force either"},
+    {kFaultDrive, StopKind::kDisable,
+     "the drive reports a fault: it stops on its own fault reaction, and is disabled at once"},
+    {kFaultHal, StopKind::kDisable,
+     "a read or write to the hardware failed: the drive may not hear a quick stop, so it is "
+     "disabled at once (and its heartbeat consumer stops it if it hears nothing)"},
+};
+
+}  // namespace
+
+std::span<const FaultStopRule> fault_stop_table() { return kFaultStops; }
+
+StopKind stop_for(std::uint32_t flags, bool compliant_available) {
+  StopKind k = StopKind::kNone;
+  std::uint32_t known = 0;
+  for (const FaultStopRule& r : kFaultStops) {
+    known |= r.flag;
+    if (flags & r.flag) k = std::max(k, r.stop);
+  }
+  if (flags & ~known) k = std::max(k, StopKind::kQuick);  // a flag with no rule: the quick stop
+  if (k == StopKind::kCompliant && !compliant_available) k = StopKind::kQuick;
+  return k;
+}
+
 Supervisor::Supervisor(const SupervisorLimits& limits)
     : limits_(limits),
       watchdogs_(limits.watchdogs,
@@ -36,13 +113,38 @@ Supervisor::Supervisor(const SupervisorLimits& limits)
 void Supervisor::latch(std::uint32_t flags) {
   if (flags == 0) return;
   faults_ |= flags;
+  const StopKind wanted = stop_for(flags, limits_.compliant.available);
   if (state_ == telemetry::SupervisorState::kRunning) {
     first_faults_ = flags;
     fault_cycle_ = cycle_;
-    state_ = telemetry::SupervisorState::kStopping;
+    first_stop_kind_ = stop_kind_ = wanted;
     stop_cycles_ = 0;
     quick_stop_sent_ = false;
+    quick_stop_cycle_ = cycle_;
+    state_ = wanted == StopKind::kCompliant ? telemetry::SupervisorState::kReleasing
+                                            : telemetry::SupervisorState::kStopping;
+  } else if (state_ == telemetry::SupervisorState::kReleasing && wanted > StopKind::kCompliant) {
+    stop_kind_ = wanted;  // a harder fault during the release: its stop, from now
+    begin_quick_stop();
+  } else if (state_ == telemetry::SupervisorState::kStopping && wanted > stop_kind_) {
+    stop_kind_ = wanted;  // e.g. the drive faults during the quick stop: disable
   }
+}
+
+void Supervisor::begin_quick_stop() {
+  quick_stop_cycle_ = cycle_;
+  state_ = telemetry::SupervisorState::kStopping;
+  stop_cycles_ = 0;
+  quick_stop_sent_ = false;
+}
+
+ForceRelease Supervisor::force_release() const {
+  if (state_ != telemetry::SupervisorState::kReleasing) return {};
+  const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;
+  const double T = limits_.compliant.ramp_time;
+  if (t >= T) return {0.0, 0.0};
+  constexpr double kPi = 3.14159265358979323846;
+  return {0.5 * (1.0 + std::cos(kPi * t / T)), -0.5 * kPi / T * std::sin(kPi * t / T)};
 }
 
 void Supervisor::watch(std::uint64_t cycle, std::uint64_t sample, std::uint64_t& last_sample,
@@ -100,6 +202,7 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
                        : limits_.tracking == SupervisorLimits::Tracking::kPosition
                            ? o.position_error
                            : 0.0;
+  spring_force_ = o.spring_force;
   std::uint32_t dog = watchdogs_.observe(o.drive.current, error);
   if (state_ != telemetry::SupervisorState::kRunning) dog &= ~kFaultTracking;
   if (state_ == telemetry::SupervisorState::kRunning) watchdogs_.record_trip(dog, cycle);
@@ -125,6 +228,36 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity) {
       return a;
     }
   }
+  if (state_ == telemetry::SupervisorState::kReleasing) {
+    // The compliant stop: the law's command (its reference scaled by force_release()) goes on
+    // through every check of a running loop; a check that fails turns it into the quick stop.
+    if (!std::isfinite(proposed)) {
+      latch(kFaultNonFiniteCommand);
+    } else if (std::abs(proposed) > limits_.command) {
+      latch(kFaultCommandLimit);
+    } else if (const std::uint32_t dog = watchdogs_.observe_command(proposed);
+               dog != 0 && limits_.watchdogs.stop) {
+      latch(dog);
+    } else {
+      ++stop_cycles_;
+      const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;
+      const bool released = t >= limits_.compliant.ramp_time &&
+                            std::abs(spring_force_) < limits_.compliant.rest_force &&
+                            std::isfinite(measured_velocity) &&
+                            std::abs(measured_velocity) < limits_.standstill_velocity;
+      if (released) {
+        release_time_ = t;
+        begin_quick_stop();  // from rest at zero force: the drive's stop, then disable
+      } else if (t >= limits_.compliant.timeout) {
+        compliant_timed_out_ = true;
+        stop_kind_ = StopKind::kQuick;
+        begin_quick_stop();
+      } else {
+        a.command = proposed;
+        return a;
+      }
+    }
+  }
   a.command = 0.0;  // stopping or stopped: never anything but zero
   if (state_ == telemetry::SupervisorState::kStopping) {
     if (!quick_stop_sent_) {
@@ -132,7 +265,7 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity) {
       quick_stop_sent_ = true;
     }
     ++stop_cycles_;
-    const bool drive_dead = (faults_ & (kFaultDrive | kFaultHal)) != 0;
+    const bool drive_dead = stop_kind_ == StopKind::kDisable;
     const bool at_rest = std::isfinite(measured_velocity) &&
                          std::abs(measured_velocity) < limits_.standstill_velocity;
     if (drive_dead || at_rest ||
@@ -151,6 +284,9 @@ bool Supervisor::reset() {
   if (active_ != 0) return false;
   state_ = telemetry::SupervisorState::kRunning;
   faults_ = first_faults_ = 0;
+  stop_kind_ = first_stop_kind_ = StopKind::kNone;
+  compliant_timed_out_ = false;
+  release_time_ = 0.0;
   watching_ = false;
   watchdogs_.restart();
   return true;

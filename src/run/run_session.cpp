@@ -173,6 +173,27 @@ std::unique_ptr<RigController> make_rig_controller(const config::RunConfig& rc) 
   return std::make_unique<RotaryJointController>(rc.rotary->joint, rc.controller.rotary);
 }
 
+namespace {
+// What stop was done, in the summary's words.
+std::string stop_text(const RunSummary& s) {
+  std::string t(loop::to_string(s.first_stop_kind));
+  if (s.first_stop_kind == loop::StopKind::kCompliant) {
+    char b[96];
+    if (s.compliant_timed_out) {
+      std::snprintf(b, sizeof b, ", not at rest by its timeout: then the quick stop");
+    } else if (s.stop_kind != loop::StopKind::kCompliant) {
+      std::snprintf(b, sizeof b, ", turned into the %s by a later fault",
+                    std::string(loop::to_string(s.stop_kind)).c_str());
+    } else {
+      std::snprintf(b, sizeof b, ": force released, at rest %.3f s after the stop began",
+                    s.compliant_release_time);
+    }
+    t += b;
+  }
+  return t;
+}
+}  // namespace
+
 RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backend,
                        const RunHooks& hooks) {
   RunSummary s;
@@ -185,7 +206,9 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
 
   // Everything that allocates or may fail happens here, before anything moves.
   const std::unique_ptr<RigController> controller = make_rig_controller(rc);
-  loop::Supervisor supervisor(supervisor_limits(rc));
+  loop::SupervisorLimits limits = supervisor_limits(rc);
+  limits.compliant.available = limits.compliant.available && controller->can_release_force();
+  loop::Supervisor supervisor(limits);
   std::array<char, 32> hash{};
   std::snprintf(hash.data(), hash.size(), "%s", rc.config_hash.c_str());
   TelemetryRuntime telemetry(rc);
@@ -217,9 +240,12 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   ec.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.loop.rate_hz));
   ec.policy = rc.loop.overrun_policy;
   ec.fault_after = rc.loop.overrun_fault_after;
-  // The supervisor's stop may take its timeout, plus a cycle to disable.
-  const auto stop_cycles =
-      static_cast<std::uint64_t>(std::llround(rc.supervisor.stop_timeout * rc.loop.rate_hz)) + 2;
+  // The supervisor's stop may take its timeout, plus a cycle to disable; a compliant stop
+  // first its own timeout.
+  const double compliant_time = limits.compliant.available ? limits.compliant.timeout : 0.0;
+  const auto stop_cycles = static_cast<std::uint64_t>(std::llround(
+                               (compliant_time + rc.supervisor.stop_timeout) * rc.loop.rate_hz)) +
+                           2;
   ec.fault_grace = stop_cycles;
   loop::FixedRateExecutor executor(*clock, ec);
   rig.set_executor(&executor);
@@ -360,6 +386,10 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   s.watchdog_limits = supervisor.limits().watchdogs;
   const std::uint32_t first = supervisor.first_faults();
   s.supervisor = std::string(loop::fault_name(first));
+  s.stop_kind = supervisor.stop_kind();
+  s.first_stop_kind = supervisor.first_stop_kind();
+  s.compliant_timed_out = supervisor.compliant_timed_out();
+  s.compliant_release_time = supervisor.compliant_release_time();
   s.signal = g_stop_signal.load();
   if (realtime_refused) {
     s.outcome = RunOutcome::kRealtimeRefused;
@@ -369,7 +399,8 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
     s.stop_reason = s.restart_failure;
   } else if (first != loop::kStopRequested) {
     s.outcome = RunOutcome::kFault;
-    s.stop_reason = "safe stop at cycle " + std::to_string(s.fault_cycle) + ": " + s.supervisor;
+    s.stop_reason = "safe stop at cycle " + std::to_string(s.fault_cycle) + " (" + stop_text(s) +
+                    "): " + s.supervisor;
     if (!supervisor.stopped()) s.stop_reason += " (stop timed out; drive disabled)";
     if (hw.power_cycled() && restart_policy.max_restarts > 0) {
       s.stop_reason += " (a drive power cycle; epos.restart_after_power_cycle.max_restarts = " +
@@ -377,7 +408,7 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
     }
   } else if (s.signal != 0 && supervisor.fault_cycle() < cycles) {
     s.outcome = RunOutcome::kInterrupted;
-    s.stop_reason = signal_text(s.signal) + " received: safe stop completed";
+    s.stop_reason = signal_text(s.signal) + " received: safe stop completed (" + stop_text(s) + ")";
   } else {
     s.outcome = RunOutcome::kCompleted;
   }

@@ -67,6 +67,14 @@ loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
   l.stop_timeout_cycles =
       static_cast<int>(std::lround(rc.supervisor.stop_timeout * rc.loop.rate_hz));
   l.standstill_velocity = rc.supervisor.standstill_velocity;
+  // The compliant stop: available where the controller can release the force (run_session
+  // asks the controller; an SRPAR force law can).
+  const config::CompliantStopSpec& c = rc.supervisor.compliant_stop;
+  l.compliant.available =
+      rc.rig == config::RigKind::kSrpar && rc.controller_type() != ControllerType::kOpenLoop;
+  l.compliant.ramp_time = c.ramp_time;
+  l.compliant.timeout = c.timeout;
+  l.compliant.rest_force = c.rest_force;
   return l;
 }
 

@@ -32,6 +32,6 @@ rc=$?
 echo "$out" | tail -c 600
 [[ $rc -eq 3 ]] || { echo "FAIL: exit code $rc, expected 3"; exit 1; }
 echo "$out" | grep -q '"outcome":"fault"' || { echo "FAIL: not reported as a fault"; exit 1; }
-echo "$out" | grep -Eq '"stop_reason":"safe stop at cycle [0-9]+: (spring force above its limit|sensor at its rail|motor current RMS above its limit)' ||
+echo "$out" | grep -Eq '"stop_reason":"safe stop at cycle [0-9]+ \([a-z ]+\): (spring force above its limit|sensor at its rail|motor current RMS above its limit)' ||
   { echo "FAIL: the reason is not named"; exit 1; }
 echo "ok: exit 3, safe stop named"

@@ -19,6 +19,12 @@ sed -i 's/^  clock: simulated/  clock: realtime/' "$work/config/$run_file"
 grep -q '^  clock: realtime' "$work/config/$run_file" || { echo "no loop.clock in $run_file"; exit 1; }
 duration=$(sed -n 's/^  duration: *\([0-9.]*\).*/\1/p' "$work/config/$run_file")
 full=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 1000 }')
+# The stop a signal gets (docs/safety.md): the SRPAR's force law releases the ankle first; the
+# rotary joint's cascade holds its payload with the quick stop.
+case "$run_file" in
+  srpar/*) stop="compliant stop" ;;
+  *) stop="quick stop" ;;
+esac
 for sig in "$@"; do
   out="$work/out.json"
   (cd "$work" && exec "$seactl" run --config "config/$run_file" --json) > "$out" 2>/dev/null &
@@ -36,7 +42,8 @@ for sig in "$@"; do
     echo "SIG$sig: exit code $rc, expected 0"; cat "$out"; exit 1
   fi
   if ! grep -q '"interrupted":true' "$out" || ! grep -q '"supervisor":"stop requested"' "$out" ||
-     ! grep -q "\"stop_reason\":\"SIG$sig received: safe stop completed\"" "$out"; then
+     ! grep -q "\"stop_reason\":\"SIG$sig received: safe stop completed ($stop" "$out" ||
+     ! grep -q "\"stop\":{\"first\":\"$stop\",\"done\":\"$stop\"" "$out"; then
     echo "SIG$sig: not reported as an interrupted safe stop:"; cat "$out"; exit 1
   fi
   cycles=$(sed -n 's/^{"rig[^}]*"cycles":\([0-9]*\).*/\1/p' "$out")

@@ -84,7 +84,8 @@ struct Rig {
   }
   /// After a fault: the stop completes, the drive is disabled, and nothing bad was written.
   void expect_safe_stop() {
-    for (int k = 0; k < 1000 && step() == CycleVerdict::kContinue; ++k) {
+    // A compliant stop takes at most its timeout before the quick stop's own.
+    for (int k = 0; k < 5000 && step() == CycleVerdict::kContinue; ++k) {
     }
     EXPECT_TRUE(supervisor.stopped());
     hal::DriveStatus s;
@@ -95,9 +96,13 @@ struct Rig {
       ASSERT_TRUE(std::isfinite(c));
       ASSERT_LE(std::abs(c), limits.command);
     }
-    // From the fault on, only zeros were written.
-    const auto fault = static_cast<std::size_t>(supervisor.fault_cycle());
-    for (std::size_t i = fault; i < hw.written.size(); ++i) ASSERT_EQ(hw.written[i], 0.0) << i;
+    // From the quick stop on (the fault's cycle, or a compliant stop's end), only zeros.
+    const auto quick = static_cast<std::size_t>(supervisor.quick_stop_cycle());
+    EXPECT_GE(quick, supervisor.fault_cycle());
+    if (supervisor.first_stop_kind() != StopKind::kCompliant) {
+      EXPECT_EQ(quick, supervisor.fault_cycle());
+    }
+    for (std::size_t i = quick; i < hw.written.size(); ++i) ASSERT_EQ(hw.written[i], 0.0) << i;
   }
 };
 

@@ -26,7 +26,18 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 cycles = [int(r["cycle"]) for r in rows]
 assert cycles == list(range(len(rows))), "cycles not 0..N-1 in order"
 assert all(r["motor_current"] != "" for r in rows)
-print("csv ok:", len(rows), "rows, cycles in order")
+# The end of the run is the compliant stop (docs/safety.md): running (1), then releasing (4)
+# for at least its 0.5 s ramp, then the quick stop from rest (2 or 3), in that order.
+states = [int(r["supervisor_state"]) for r in rows]
+runs = []
+for s in states:
+    if not runs or runs[-1][0] != s:
+        runs.append([s, 0])
+    runs[-1][1] += 1
+order = [s for s, _ in runs]
+assert order[:2] == [1, 4] and set(order[2:]) <= {2, 3} and len(order) >= 3, f"states {runs}"
+assert runs[1][1] >= 500, f"released for {runs[1][1]} cycles, the ramp is 500"
+print("csv ok:", len(rows), "rows, cycles in order; supervisor states", runs)
 PY
 env -u PYTHONPATH "$python" "$repo/tools/telemetry/plot_log.py" "$log" --out p.png || exit 1
 # The PNG decodes, at the figure's size (10 x 9 in at 110 dpi), with more than a few colours

@@ -51,7 +51,7 @@ def main() -> int:
     ax[1].set_ylabel("angle [rad]")
     ax[1].legend(loc="upper right")
     ax[2].step(t, col("mode"), where="post", label="mode (1 fixed, 2 resistive, 3 passive)")
-    ax[2].step(t, col("supervisor_state"), where="post", label="supervisor (1 running, 3 stopped)",
+    ax[2].step(t, col("supervisor_state"), where="post", label="supervisor (1 running, 2 stopping, 3 stopped, 4 releasing)",
                alpha=0.7)
     ax[2].set_ylim(-0.2, 3.5)
     ax[2].set_yticks([0, 1, 2, 3])

@@ -89,12 +89,20 @@ struct WatchdogSpec {
   double tracking_time = 0.5;               ///< [s]
 };
 
+/// The compliant stop (supervisor.compliant_stop, SRPAR only; every key optional).
+struct CompliantStopSpec {
+  double ramp_time = 0.5;    ///< F_d's half-cosine ramp to zero [s]
+  double timeout = 3.0;      ///< from the fault to the quick stop if not at rest by then [s]
+  double rest_force = 10.0;  ///< |F_s| below which the spring has let go [N]
+};
+
 /// The supervisor's own settings; its limits come from the URDF and the platform.
 struct SupervisorSpec {
   int stale_cycles = 0;
   double stop_timeout = 0.0;         ///< [s]
   double standstill_velocity = 0.0;  ///< [rad/s]
   WatchdogSpec watchdogs;
+  CompliantStopSpec compliant_stop;
 };
 
 /// Telemetry over LCM.

@@ -84,6 +84,15 @@ class RigController {
     (void)ramp;
     reset();
   }
+  /// The compliant stop (Supervisor, StopKind::kCompliant): whether this controller can bring
+  /// its force to zero on a ramp, and the ramp's scale s in [0, 1] (with ds/dt) by which the
+  /// next step() multiplies its force reference. A controller that cannot (a position cascade
+  /// holding a payload, open loop) says false and the supervisor uses the quick stop.
+  virtual bool can_release_force() const { return false; }
+  virtual void set_force_release(double scale, double scale_rate) {
+    (void)scale;
+    (void)scale_rate;
+  }
   virtual const RigControlOutput& step(const RigReadings& in) = 0;
   virtual const RigControlOutput& output() const = 0;
   virtual ControllerType type() const = 0;

@@ -85,6 +85,12 @@ class SrparController final : public RigController {
   /// neither the reference nor its rate jumps.
   void resume(double time, double ramp) override;
   const RigControlOutput& step(const RigReadings& in) override;
+  /// The force laws release (F_d scaled by s, its rate by the product rule); open loop cannot.
+  bool can_release_force() const override { return params_.type != ControllerType::kOpenLoop; }
+  void set_force_release(double scale, double scale_rate) override {
+    release_scale_ = scale;
+    release_rate_ = scale_rate;
+  }
   const RigControlOutput& output() const override { return out_; }
   ControllerType type() const override { return params_.type; }
 
@@ -113,6 +119,7 @@ class SrparController final : public RigController {
   double ts_;
   double previous_reference_ = 0.0;
   double damping_force_ = 0.0, previous_damping_force_ = 0.0;  // F_d's B_v term [N]
+  double release_scale_ = 1.0, release_rate_ = 0.0;            // the compliant stop's s, ds/dt
   bool first_step_ = true;
   // resume(): the blend from the measured pose.
   bool blending_ = false, have_pose_ = false;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 #include "seactl/hal/drive.h"
@@ -37,6 +38,44 @@ enum FaultFlag : std::uint32_t {
 /// Text of the lowest set flag.
 std::string_view fault_name(std::uint32_t flags);
 
+/// How the supervisor stops the rig for a fault, from the kindest to the hardest.
+enum class StopKind : std::uint8_t {
+  kNone = 0,
+  /// Force control to zero: the force law runs on with its reference ramped to zero, so the
+  /// spring lets go of the ankle and the platform follows it; at rest at zero force the quick
+  /// stop (from rest) and disable follow; past its timeout the quick stop follows anyway.
+  kCompliant = 1,
+  /// The drive's quick stop: zero motor velocity on its ramp, then disable. The spring holds the
+  /// ankle where the fault found it.
+  kQuick = 2,
+  /// Disable at once (the drive is faulted or unreachable: a quick stop cannot be relied on).
+  kDisable = 3,
+};
+std::string_view to_string(StopKind k);
+
+/// The stop each fault gets, and why (docs/safety.md prints this table): the fault's flag, the
+/// stop on a rig whose controller can release the force (the SRPAR's force laws), and the reason.
+struct FaultStopRule {
+  std::uint32_t flag;
+  StopKind stop;
+  std::string_view reason;
+};
+/// Every FaultFlag with its stop. Faults that leave the force sensing and the force law
+/// trustworthy get the compliant stop; a sensor, a law or a timing that cannot be trusted gets
+/// the quick stop; a drive that cannot take commands is disabled.
+std::span<const FaultStopRule> fault_stop_table();
+/// The hardest stop any of `flags` asks for; a rig whose controller cannot release the force
+/// (the rotary joint's position cascade, open loop) turns kCompliant into kQuick.
+StopKind stop_for(std::uint32_t flags, bool compliant_available);
+
+/// The compliant stop's settings (supervisor.compliant_stop).
+struct CompliantStopLimits {
+  bool available = false;    ///< the controller can release the force (SrparController)
+  double ramp_time = 0.5;    ///< the force reference's ramp from the law's value to zero [s]
+  double timeout = 3.0;      ///< from the fault to the quick stop if not at rest by then [s]
+  double rest_force = 10.0;  ///< |F_s| [N] below which the spring has let go
+};
+
 struct SupervisorLimits {
   double angle_lower = 0.0;          ///< [rad], URDF
   double angle_upper = 0.0;          ///< [rad], URDF
@@ -50,6 +89,7 @@ struct SupervisorLimits {
   /// error (the rotary joint's cascade), or nothing (open loop).
   enum class Tracking : std::uint8_t { kNone, kForce, kPosition } tracking = Tracking::kNone;
   WatchdogLimits watchdogs;
+  CompliantStopLimits compliant;
 };
 
 /// What the supervisor saw this cycle.
@@ -72,16 +112,26 @@ struct SupervisorObservation {
 
 /// What the loop must do to the drive this cycle.
 struct SupervisorAction {
-  double command = 0.0;     ///< to write (0 while stopping)
+  double command = 0.0;     ///< to write (0 while stopping; the law's during a compliant stop)
   bool quick_stop = false;  ///< call drive.quick_stop() (once, on entering the stop)
   bool disable = false;     ///< call drive.disable()
+};
+
+/// The force law's reference scale during a compliant stop: s from 1 to 0 on a half cosine
+/// over the ramp (no step in s or in its rate at either end), and ds/dt for the feedforward.
+struct ForceRelease {
+  double scale = 1.0;
+  double scale_rate = 0.0;  ///< [1/s]
 };
 
 /// The safety supervisor: limits from the URDF and the configuration, a staleness watchdog on
 /// every sensor, a NaN/inf guard on the command, drive faults and HAL errors, and the watchdogs
 /// of a loop that misbehaves (current RMS, I2t, a buzzing command, a lost reference). Any of them
-/// latches a safe stop: zero command at once, the drive's quick stop (a velocity drive ramps to
-/// standstill), then disable when stopped or after the timeout. A latched stop needs reset().
+/// latches a safe stop of the kind the fault asks for (fault_stop_table): the compliant stop
+/// (the law's reference to zero, then rest), or zero command at once with the drive's quick stop
+/// (a velocity drive ramps to standstill), then disable when stopped or after the timeout. A
+/// fault that asks for a harder stop than the one under way turns it into that one. A latched
+/// stop needs reset().
 /// Checks are pure arithmetic on the cycle's observation: real-time safe.
 class Supervisor {
  public:
@@ -104,6 +154,18 @@ class Supervisor {
   /// What the last observe() found wrong now (what a reset() waits for to clear).
   std::uint32_t active_faults() const { return active_; }
   std::uint64_t fault_cycle() const { return fault_cycle_; }
+  /// The stop under way or done (kNone while running), and the one the first fault asked for
+  /// (they differ when a harder fault came during a compliant stop, or its timeout passed).
+  StopKind stop_kind() const { return stop_kind_; }
+  StopKind first_stop_kind() const { return first_stop_kind_; }
+  /// The cycle the quick stop (or disable) began: the fault's, or a compliant stop's end.
+  std::uint64_t quick_stop_cycle() const { return quick_stop_cycle_; }
+  /// True if a compliant stop ended in the quick stop because its timeout passed.
+  bool compliant_timed_out() const { return compliant_timed_out_; }
+  /// The compliant stop's time from the fault to rest at zero force [s] (0 unless it got there).
+  double compliant_release_time() const { return release_time_; }
+  /// What the controller's force reference is scaled by this cycle (1 unless releasing).
+  ForceRelease force_release() const;
   /// The most cycles any watched sample went without advancing while the loop was watching
   /// (what limits_.stale_cycles bounds): how close the run came to a staleness stop.
   std::uint64_t longest_stale() const { return longest_stale_; }
@@ -121,6 +183,7 @@ class Supervisor {
 
  private:
   void latch(std::uint32_t flags);
+  void begin_quick_stop();
   void watch(std::uint64_t cycle, std::uint64_t sample, std::uint64_t& last_sample,
              std::uint64_t& last_advance, std::uint32_t flag);
 
@@ -128,10 +191,14 @@ class Supervisor {
   LoopWatchdogs watchdogs_;
   telemetry::SupervisorState state_ = telemetry::SupervisorState::kRunning;
   std::uint32_t faults_ = 0, first_faults_ = 0, active_ = 0;
-  std::uint64_t cycle_ = 0, fault_cycle_ = 0;
+  std::uint64_t cycle_ = 0, fault_cycle_ = 0, quick_stop_cycle_ = 0;
   std::uint64_t longest_stale_ = 0;
   std::uint64_t stop_cycles_ = 0;
   bool quick_stop_sent_ = false;
+  StopKind stop_kind_ = StopKind::kNone, first_stop_kind_ = StopKind::kNone;
+  bool compliant_timed_out_ = false;
+  double release_time_ = 0.0;
+  double spring_force_ = 0.0;  ///< the last observation's, for the compliant stop's rest test
   std::uint64_t enc_sample_ = 0, enc_advance_ = 0, pot_sample_ = 0, pot_advance_ = 0,
                 link_sample_ = 0, link_advance_ = 0, drv_sample_ = 0, drv_advance_ = 0;
   bool watching_ = false;

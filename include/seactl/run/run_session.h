@@ -14,6 +14,7 @@
 #include "seactl/loop/loop_observer.h"
 #include "seactl/loop/loop_watchdogs.h"
 #include "seactl/loop/run_metrics.h"
+#include "seactl/loop/supervisor.h"
 #include "seactl/telemetry/telemetry_types.h"
 
 namespace seactl::run {
@@ -79,6 +80,11 @@ struct RunSummary {
   std::string supervisor;         ///< what latched the stop ("stop requested" at the end)
   std::uint32_t fault_flags = 0;
   std::uint64_t fault_cycle = 0;
+  /// The stop the first fault asked for, the one done in the end (they differ when a harder
+  /// fault came during a compliant stop or its timeout passed), and the compliant stop's figures.
+  loop::StopKind first_stop_kind = loop::StopKind::kNone, stop_kind = loop::StopKind::kNone;
+  bool compliant_timed_out = false;
+  double compliant_release_time = 0.0;  ///< from the stop to rest at zero force [s]
   /// The most cycles a sensor sample went without advancing, and the limit
   /// (supervisor.stale_cycles) beyond which the supervisor stops.
   std::uint64_t longest_stale_cycles = 0;

@@ -11,6 +11,9 @@ enum class SupervisorState : std::uint8_t {
   kRunning = 1,
   kStopping = 2,  ///< safe stop in progress (zero command, then quick stop / disable)
   kStopped = 3,   ///< latched safe stop: needs an explicit reset
+  /// Compliant stop in progress: the force law runs on, its reference ramped to zero, until
+  /// the rig is at rest at zero force (then the quick stop from rest, and disable).
+  kReleasing = 4,
 };
 
 /// Per-cycle sample, pushed by the real-time thread. Plain, fixed-size, trivially copyable.
