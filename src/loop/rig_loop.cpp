@@ -101,10 +101,15 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
                          pot.deflection,
                          link.angle,
                          drive_.current};
+    // A compliant stop under way scales the force reference (1 otherwise).
+    const ForceRelease release = supervisor_.force_release();
+    controller_.set_force_release(release.scale, release.scale_rate);
     const RigControlOutput& c = controller_.step(in);
     proposed = c.command;
     o.angle = c.angle;
     o.spring_force = c.spring_force;
+    o.force_error = c.force_reference - c.spring_force;
+    o.position_error = c.desired_angle - c.angle;
   } else {
     o.angle = sample_.ankle_angle;
     o.spring_force = sample_.spring_force;
@@ -162,7 +167,8 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   const std::uint32_t new_faults = supervisor_.faults() & ~reported_faults_;
   if (new_faults) {
     char text[96];
-    std::snprintf(text, sizeof text, "safe stop: %s", fault_name(new_faults).data());
+    std::snprintf(text, sizeof text, "safe stop (%s): %s",
+                  to_string(supervisor_.stop_kind()).data(), fault_name(new_faults).data());
     event(t, telemetry::EventKind::kFault, static_cast<std::int32_t>(new_faults), text);
     reported_faults_ |= new_faults;
   }
