@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "../support/fault_injection.h"
 #include "seactl/hal/backends.h"
@@ -174,13 +175,21 @@ TEST(CompliantStop, NotAtRestByItsTimeoutIsTheQuickStop) {
   EXPECT_TRUE(s.stopped());
 }
 
+// A supervisor whose stop request at cycle 1 began a compliant stop, its first cycle of release
+// done (the law's command went through).
+Supervisor releasing(bool compliant = true) {
+  Supervisor s(unit_limits(compliant));
+  s.observe(0, seen(0, 50.0));
+  s.request_stop();
+  s.observe(1, seen(1, 50.0));
+  s.act(1.0, 3.0);
+  return s;
+}
+
 TEST(CompliantStop, AHarderFaultDuringTheReleaseTakesOver) {
-  {  // the potentiometer goes stale: the quick stop
-    Supervisor s(unit_limits(true));
-    s.observe(0, seen(0, 50.0));
-    s.request_stop();
-    s.observe(1, seen(1, 50.0));
-    EXPECT_EQ(s.act(1.0, 3.0).command, 1.0);
+  {  // the potentiometer at its rail: the quick stop
+    Supervisor s = releasing();
+    ASSERT_EQ(s.state(), telemetry::SupervisorState::kReleasing);
     SupervisorObservation o = seen(2, 50.0);
     o.potentiometer_status = hal::HalStatus::kOutOfRange;
     o.has_potentiometer = true;
@@ -192,11 +201,7 @@ TEST(CompliantStop, AHarderFaultDuringTheReleaseTakesOver) {
     EXPECT_EQ(s.quick_stop_cycle(), 2u);
   }
   {  // the drive faults: disabled at once
-    Supervisor s(unit_limits(true));
-    s.observe(0, seen(0, 50.0));
-    s.request_stop();
-    s.observe(1, seen(1, 50.0));
-    s.act(1.0, 3.0);
+    Supervisor s = releasing();
     SupervisorObservation o = seen(2, 50.0);
     o.drive.state = hal::DriveState::kFault;
     s.observe(2, o);
@@ -205,29 +210,15 @@ TEST(CompliantStop, AHarderFaultDuringTheReleaseTakesOver) {
     EXPECT_TRUE(s.stopped());
     EXPECT_EQ(s.stop_kind(), StopKind::kDisable);
   }
-  {  // the law's command is not a number: the quick stop, and nothing but zero written
-    Supervisor s(unit_limits(true));
-    s.observe(0, seen(0, 50.0));
-    s.request_stop();
-    s.observe(1, seen(1, 50.0));
-    s.act(1.0, 3.0);
+  // The law's command not a number, or above the limit (refused, not clamped): the quick stop.
+  for (const auto& [command, flag] :
+       {std::pair{std::nan(""), kFaultNonFiniteCommand}, std::pair{101.0, kFaultCommandLimit}}) {
+    Supervisor s = releasing();
     s.observe(2, seen(2, 50.0));
-    const SupervisorAction a = s.act(std::nan(""), 3.0);
+    const SupervisorAction a = s.act(command, 3.0);
     EXPECT_EQ(a.command, 0.0);
     EXPECT_TRUE(a.quick_stop);
-    EXPECT_TRUE(s.faults() & kFaultNonFiniteCommand);
-    EXPECT_EQ(s.stop_kind(), StopKind::kQuick);
-  }
-  {  // above the command limit: refused, not clamped, the quick stop
-    Supervisor s(unit_limits(true));
-    s.observe(0, seen(0, 50.0));
-    s.request_stop();
-    s.observe(1, seen(1, 50.0));
-    s.act(1.0, 3.0);
-    s.observe(2, seen(2, 50.0));
-    const SupervisorAction a = s.act(101.0, 3.0);
-    EXPECT_EQ(a.command, 0.0);
-    EXPECT_TRUE(s.faults() & kFaultCommandLimit);
+    EXPECT_TRUE(s.faults() & flag) << fault_name(flag);
     EXPECT_EQ(s.stop_kind(), StopKind::kQuick);
   }
 }
