@@ -918,6 +918,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
                                         {{"sim", BackendKind::kSim}, {"epos", BackendKind::kEpos}});
   if (rc.backend == BackendKind::kEpos) {
     rc.epos = parse_epos(root.at("epos"));
+    rc.epos.standstill_velocity = rc.supervisor.standstill_velocity;
     // The rotary joint's drive runs Cyclic Synchronous Torque (mode 10), an EPOS4 mode.
     if (!srpar && rc.epos.device != EposDevice::kEpos4) {
       root.at("epos").at("device").fail_expected(

@@ -180,5 +180,26 @@ INSTANTIATE_TEST_SUITE_P(Issue22, RunFileRange, ::testing::ValuesIn(kCases),
                            return n;
                          });
 
+TEST(RunFileSettings, TheEposMasterTakesTheSupervisorsStandstillVelocity) {
+  // A quick stop during homing has come to rest below the same speed as the loop's.
+  test::ConfigSandbox box;
+  box.replace("srpar/run_epos_virtual.yaml", "standstill_velocity: 1.0",
+              "standstill_velocity: 2.5");
+  const RunConfig rc = load_run_config(box.path("srpar/run_epos_virtual.yaml"));
+  EXPECT_EQ(rc.supervisor.standstill_velocity, 2.5);
+  EXPECT_EQ(rc.epos.standstill_velocity, 2.5);
+}
+
+TEST(RunFileSettings, TheCompliantStopsKeysReachTheRunConfig) {
+  test::ConfigSandbox box;
+  box.replace(kDefault, "standstill_velocity: 1.0",
+              "standstill_velocity: 1.0\n  compliant_stop:\n    ramp_time: 0.8\n    timeout: "
+              "4.0\n    rest_force: 6.0");
+  const RunConfig rc = load_run_config(box.path(kDefault));
+  EXPECT_EQ(rc.supervisor.compliant_stop.ramp_time, 0.8);
+  EXPECT_EQ(rc.supervisor.compliant_stop.timeout, 4.0);
+  EXPECT_EQ(rc.supervisor.compliant_stop.rest_force, 6.0);
+}
+
 }  // namespace
 }  // namespace seactl::config

@@ -273,8 +273,7 @@ void EposBackend::run_homing(const HomingPlan& plan) {
     // The search may be moving the platform toward its stop: the drive's quick stop (0x6085's
     // ramp, CiA 402 transition 11) with the SYNCs going on as in the loop's own stop, for the
     // ramp from the speed it had plus 200 ms; then off (transition 12) in any case, saying
-    // whether it came to rest (below 1 rad/s of the motor, the supervisor's default
-    // standstill_velocity).
+    // whether it came to rest (below the supervisor's standstill_velocity).
     const double v0 = std::abs(static_cast<double>(velocity_raw_) * velocity_scale_);
     const double ramp =
         startup_.quick_stop_deceleration > 0.0 ? v0 / startup_.quick_stop_deceleration : 1.0;
@@ -289,10 +288,11 @@ void EposBackend::run_homing(const HomingPlan& plan) {
       }
       v = std::abs(static_cast<double>(velocity_raw_) * velocity_scale_);
     }
-    failure += v < 1.0 ? fmt("; at rest (%.3f rad/s of the motor, from %.3f)", v, v0)
-                       : fmt("; the motor still turned at %.3f rad/s after the quick stop's "
-                             "ramp: voltage disabled",
-                             v);
+    failure += v < o_.standstill_velocity
+                   ? fmt("; at rest (%.3f rad/s of the motor, from %.3f)", v, v0)
+                   : fmt("; the motor still turned at %.3f rad/s after the quick stop's "
+                         "ramp: voltage disabled",
+                         v);
     s.download_u16(od::kControlword, 0, cw::kDisableVoltage);
     throw std::runtime_error(failure);
   }

@@ -104,6 +104,9 @@ struct EposOptions {
   /// drive), so the drive must be the seactl virtual drive simulating this run file's plant;
   /// the master refuses any other at boot.
   bool require_virtual_drive = false;
+  /// Set by the loader, not a key: supervisor.standstill_velocity [rad/s of the motor], below
+  /// which a quick stop during the start-up (homing) has come to rest.
+  double standstill_velocity = 1.0;
   int sdo_timeout_ms = 50;
   int sdo_retries = 2;
   int boot_timeout_ms = 2000;  ///< wait for the boot-up message after an NMT reset
