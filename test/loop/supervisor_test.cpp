@@ -328,5 +328,55 @@ TEST(SupervisorUnit, CommandGuard) {
   EXPECT_TRUE(s.faults() & kFaultNonFiniteCommand);
 }
 
+// Issue 24: every limit on a signed quantity, on both sides and with both signs, on an
+// asymmetric range (a check that uses the wrong side, or only one sign, fails here).
+TEST(SupervisorUnit, EveryLimitHoldsOnBothSidesAndBothSigns) {
+  SupervisorLimits l;
+  l.angle_lower = -0.6;  // asymmetric: plantar- and dorsiflexion differ
+  l.angle_upper = 0.3;
+  l.motor_speed = 100.0;
+  l.spring_force = 500.0;
+  l.command = 80.0;
+  l.watchdogs.stop = false;
+  struct Case {
+    const char* name;
+    double angle, velocity, force, command;
+    std::uint32_t expected;  // 0: no fault
+  };
+  const Case cases[] = {
+      {"inside everything", 0.0, 0.0, 0.0, 0.0, 0},
+      {"angle just inside the lower limit", -0.599, 0.0, 0.0, 0.0, 0},
+      {"angle just below the lower limit", -0.601, 0.0, 0.0, 0.0, kFaultAnkleAngle},
+      {"angle just inside the upper limit", 0.299, 0.0, 0.0, 0.0, 0},
+      {"angle just above the upper limit", 0.301, 0.0, 0.0, 0.0, kFaultAnkleAngle},
+      {"angle at the mirror of the lower limit", 0.45, 0.0, 0.0, 0.0, kFaultAnkleAngle},
+      {"motor speed above, positive", 0.0, 100.5, 0.0, 0.0, kFaultMotorSpeed},
+      {"motor speed above, negative", 0.0, -100.5, 0.0, 0.0, kFaultMotorSpeed},
+      {"motor speed inside, negative", 0.0, -99.5, 0.0, 0.0, 0},
+      {"spring force above, tension", 0.0, 0.0, 501.0, 0.0, kFaultSpringForce},
+      {"spring force above, compression", 0.0, 0.0, -501.0, 0.0, kFaultSpringForce},
+      {"spring force inside, compression", 0.0, 0.0, -499.0, 0.0, 0},
+      {"command above, positive", 0.0, 0.0, 0.0, 80.5, kFaultCommandLimit},
+      {"command above, negative", 0.0, 0.0, 0.0, -80.5, kFaultCommandLimit},
+      {"command inside, negative", 0.0, 0.0, 0.0, -79.5, 0},
+  };
+  for (const Case& c : cases) {
+    Supervisor s(l);
+    SupervisorObservation o;
+    o.angle = c.angle;
+    o.spring_force = c.force;
+    o.drive.velocity = c.velocity;
+    s.observe(0, o);
+    const SupervisorAction a = s.act(c.command, c.velocity);
+    if (c.expected == 0) {
+      EXPECT_TRUE(s.running()) << c.name << ": " << fault_name(s.faults());
+      EXPECT_EQ(a.command, c.command) << c.name;
+    } else {
+      EXPECT_EQ(s.first_faults(), c.expected) << c.name << ": " << fault_name(s.first_faults());
+      EXPECT_EQ(a.command, 0.0) << c.name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace seactl::loop
