@@ -194,6 +194,10 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
       f"(RR-DMJLS wider than H-infinity in the passive mode) "
       f"{'holds' if (chirp_mode(results, 'chirp_paper_rrdmjls', 'passive').get('bandwidth_hz') or 0) > (chirp_mode(results, 'chirp_paper_hinf', 'passive').get('bandwidth_hz') or 0) else 'does not hold'}"
       f" on the reproduction preset.\n")
+    w("The product's column is measured on the rig drive at 30 N, where no limit binds: "
+      + small_signal_text(results, "chirp_product") + " At the paper's 100 N the passive "
+      "mode drives the drive's I2t to the supervisor's fold-back watchdog (0.8) and the run is "
+      "stopped: a response measured while a limit binds would not be the loop's.\n")
     w(figure_line(drawn, "p1_fig09"))
 
     # ---------------------------------------------------------------- Table 3
@@ -231,10 +235,6 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
               f"{'; '.join(why) or '-'} |")
     numbers["table3"] = t3
     w("")
-    w("The product's column is measured on the rig drive at 30 N, where no limit binds: "
-      + small_signal_text(results, "chirp_product") + " At the paper's 100 N the passive "
-      "mode drives the drive's I2t to the supervisor's fold-back watchdog (0.8) and the run is "
-      "stopped: a response measured while a limit binds would not be the loop's.\n")
     w(figure_line(drawn, "p1_fig10"))
     w(figure_line(drawn, "p1_fig11"))
 
@@ -258,7 +258,7 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
     numbers["impedance_chirp"] = imp
     w("\nThe product's row is measured on the rig drive at 0.05 rad, where no limit binds: "
       + small_signal_text(results, "impchirp_product") + "\n")
-    w("\nThe flat band ends where the force loop's bandwidth does (Fig. 9): the impedance law "
+    w("The flat band ends where the force loop's bandwidth does (Fig. 9): the impedance law "
       "asks for J F_d = K_v phi_e and the force loop delivers it only below its cut-off.\n")
     w(figure_line(drawn, "p1_fig12"))
 
