@@ -9,6 +9,7 @@
 
 #include "../support/config_sandbox.h"
 #include "seactl/config/discrete_filter_file.h"
+#include "seactl/experiments/chirp_experiments.h"
 #include "seactl/experiments/srpar_experiments.h"
 #include "seactl/hal/backends.h"
 #include "seactl/loop/supervisor.h"
@@ -116,6 +117,29 @@ TEST(WatchdogStops, NoShippedRunTripsThem) {
         expect_no_trip(std::string(rig) + "/" + name);
       }
     }
+  }
+}
+
+// A legitimate excitation is no limit cycle: the small-signal force chirp to 40 Hz on the
+// product (README), whose command carries most of its power at 30-40 Hz at the sweep's end,
+// trips no watchdog in any mode (a second-order 50 Hz high-pass tripped it at 36 Hz).
+TEST(WatchdogStops, TheProductsSmallSignalChirpTo40HzTripsNone) {
+  const config::RunConfig base =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  experiments::ChirpOptions o;
+  o.f_end = 40.0;
+  o.amplitude = 5.0;
+  for (OperationMode m : kAllOperationModes) {
+    const experiments::ForceChirpReport r = experiments::experiment_force_chirp(base, m, o);
+    EXPECT_TRUE(r.completed()) << mode_name(m) << ": " << r.run.stop_reason;
+    EXPECT_EQ(r.run.watchdog_peaks.tripped, 0u) << mode_name(m);
+    EXPECT_LT(r.run.watchdog_peaks.oscillation_share, r.run.watchdog_limits.oscillation_share)
+        << mode_name(m);
+    std::printf(
+        "[ measured ] chirp 5 N to 40 Hz, %s: oscillation share peak %.3f of %.2f, "
+        "I2t %.3f\n",
+        std::string(mode_name(m)).c_str(), r.run.watchdog_peaks.oscillation_share,
+        r.run.watchdog_limits.oscillation_share, r.run.watchdog_peaks.i2t_load);
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace seactl::loop {
@@ -21,7 +22,7 @@ struct WatchdogLimits {
   double thermal_time_constant = 0.0;
   double i2t_limit = 0.8;  ///< of the rated current squared: stop before the drive folds back
   /// A limit cycle: the share of the command's mean square above `oscillation_cutoff` (a
-  /// second-order Butterworth high-pass), both over an exponential window, above
+  /// fourth-order Butterworth high-pass), both over an exponential window, above
   /// `oscillation_share` while the RMS above the cut-off is above `oscillation_floor` (the
   /// command's unit: below it the share is quantization and sensor noise, not a buzz), for
   /// longer than the window: a step's transient passes (its high-pass energy is gone in a few
@@ -81,9 +82,13 @@ class LoopWatchdogs {
   Flags flags_;
   double current_alpha_, i2t_alpha_, oscillation_alpha_;
   double current_ms_ = 0.0, i2t_ = 0.0;
-  // Second-order Butterworth high-pass, direct form I.
-  double b0_, b1_, b2_, a1_, a2_;
-  double x1_ = 0.0, x2_ = 0.0, y1_ = 0.0, y2_ = 0.0;
+  // Fourth-order Butterworth high-pass: two second-order sections, direct form I.
+  struct Biquad {
+    double b0 = 0.0, b1 = 0.0, b2 = 0.0, a1 = 0.0, a2 = 0.0;
+    double x1 = 0.0, x2 = 0.0, y1 = 0.0, y2 = 0.0;
+    double step(double u);
+  };
+  std::array<Biquad, 2> high_pass_;
   double high_ms_ = 0.0, total_ms_ = 0.0;
   std::uint64_t over_cycles_ = 0, oscillating_cycles_ = 0;
   WatchdogPeaks peaks_;
