@@ -53,8 +53,8 @@ def main() -> int:
     ax[2].step(t, col("mode"), where="post", label="mode (1 fixed, 2 resistive, 3 passive)")
     ax[2].step(t, col("supervisor_state"), where="post", label="supervisor (1 running, 2 stopping, 3 stopped, 4 releasing)",
                alpha=0.7)
-    ax[2].set_ylim(-0.2, 3.5)
-    ax[2].set_yticks([0, 1, 2, 3])
+    ax[2].set_ylim(-0.2, 4.5)
+    ax[2].set_yticks([0, 1, 2, 3, 4])
     ax[2].legend(loc="upper right")
     nan = float("nan")
     stiffness = [s.ankle_stiffness if s.impedance_confident else nan for s in rows]
