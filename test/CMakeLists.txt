@@ -218,3 +218,6 @@ seactl_cli_test(cli.canhub_needs_a_path 2 "'canhub' needs the socket path" text 
 add_test(NAME report.smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_smoke.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(report.smoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "report_smoke: PASS")
+# Issue 22: the hazard list in docs/safety.md names only tests that exist.
+add_test(NAME docs.safety_names_existing_tests
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/safety_tests_exist.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
