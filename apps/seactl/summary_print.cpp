@@ -69,19 +69,7 @@ std::string summary_text(const run::RunSummary& s) {
   row("wake-up latency", latency(s.wake_latency));
   row("compute time", latency(s.compute));
   row("supervisor", s.supervisor);
-  if (s.first_stop_kind != loop::StopKind::kNone) {
-    std::string stop(loop::to_string(s.first_stop_kind));
-    if (s.first_stop_kind == loop::StopKind::kCompliant) {
-      if (s.compliant_timed_out) {
-        stop += ", not at rest by its timeout: then the quick stop";
-      } else if (s.stop_kind != s.first_stop_kind) {
-        stop += ", then the " + std::string(loop::to_string(s.stop_kind)) + " (a later fault)";
-      } else {
-        stop += ": force released and at rest in " + num(s.compliant_release_time, "s");
-      }
-    }
-    row("stop", stop);
-  }
+  if (s.first_stop_kind != loop::StopKind::kNone) row("stop", run::stop_text(s));
   row("longest sensor wait", std::to_string(s.longest_stale_cycles) + " cycles (stale beyond " +
                                  std::to_string(s.stale_cycles_limit) + ")");
   {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace seactl::loop {
 
@@ -143,7 +144,7 @@ ForceRelease Supervisor::force_release() const {
   const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;
   const double T = limits_.compliant.ramp_time;
   if (t >= T) return {0.0, 0.0};
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kPi = std::numbers::pi;
   return {0.5 * (1.0 + std::cos(kPi * t / T)), -0.5 * kPi / T * std::sin(kPi * t / T)};
 }
 
@@ -211,19 +212,20 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
   stop_requested_ = false;
 }
 
+std::uint32_t Supervisor::check_command(double proposed) {
+  if (!std::isfinite(proposed)) return kFaultNonFiniteCommand;
+  if (std::abs(proposed) > limits_.command) return kFaultCommandLimit;
+  const std::uint32_t dog = watchdogs_.observe_command(proposed);
+  if (state_ == telemetry::SupervisorState::kRunning) watchdogs_.record_trip(dog, cycle_);
+  return limits_.watchdogs.stop ? dog : 0u;
+}
+
 SupervisorAction Supervisor::act(double proposed, double measured_velocity) {
   SupervisorAction a;
   if (state_ == telemetry::SupervisorState::kRunning) {
-    if (!std::isfinite(proposed)) {
-      latch(kFaultNonFiniteCommand);
-    } else if (std::abs(proposed) > limits_.command) {
-      latch(kFaultCommandLimit);
-    } else if (const std::uint32_t dog = watchdogs_.observe_command(proposed);
-               dog != 0 && limits_.watchdogs.stop) {
-      watchdogs_.record_trip(dog, cycle_);
-      latch(dog);
+    if (const std::uint32_t bad = check_command(proposed)) {
+      latch(bad);
     } else {
-      watchdogs_.record_trip(dog, cycle_);
       a.command = proposed;
       return a;
     }
@@ -231,13 +233,8 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity) {
   if (state_ == telemetry::SupervisorState::kReleasing) {
     // The compliant stop: the law's command (its reference scaled by force_release()) goes on
     // through every check of a running loop; a check that fails turns it into the quick stop.
-    if (!std::isfinite(proposed)) {
-      latch(kFaultNonFiniteCommand);
-    } else if (std::abs(proposed) > limits_.command) {
-      latch(kFaultCommandLimit);
-    } else if (const std::uint32_t dog = watchdogs_.observe_command(proposed);
-               dog != 0 && limits_.watchdogs.stop) {
-      latch(dog);
+    if (const std::uint32_t bad = check_command(proposed)) {
+      latch(bad);
     } else {
       ++stop_cycles_;
       const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;

@@ -173,8 +173,6 @@ std::unique_ptr<RigController> make_rig_controller(const config::RunConfig& rc) 
   return std::make_unique<RotaryJointController>(rc.rotary->joint, rc.controller.rotary);
 }
 
-namespace {
-// What stop was done, in the summary's words.
 std::string stop_text(const RunSummary& s) {
   std::string t(loop::to_string(s.first_stop_kind));
   if (s.first_stop_kind == loop::StopKind::kCompliant) {
@@ -192,7 +190,6 @@ std::string stop_text(const RunSummary& s) {
   }
   return t;
 }
-}  // namespace
 
 RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backend,
                        const RunHooks& hooks) {

@@ -184,6 +184,9 @@ class Supervisor {
  private:
   void latch(std::uint32_t flags);
   void begin_quick_stop();
+  /// The checks of a command the law proposes (finite, within the limit, not buzzing): the
+  /// fault to latch, or 0. A running loop's watchdog trips are recorded even in report mode.
+  std::uint32_t check_command(double proposed);
   void watch(std::uint64_t cycle, std::uint64_t sample, std::uint64_t& last_sample,
              std::uint64_t& last_advance, std::uint32_t flag);
 

@@ -125,6 +125,10 @@ struct RunHooks {
 /// The controller of a run's rig and law.
 std::unique_ptr<RigController> make_rig_controller(const config::RunConfig& rc);
 
+/// The stop a run ended in, in words: "quick stop", or "compliant stop: force released, at rest
+/// 0.675 s after the stop began" (the stop reason and the summary's `stop` row).
+std::string stop_text(const RunSummary& s);
+
 /// One run on one backend, from start-up to the summary: configure, activate and enable the
 /// HAL (naming the component that fails), the rig's controller and supervisor, telemetry, the
 /// real-time set-up and the clock of the run file, the signals that end a run in a safe stop
