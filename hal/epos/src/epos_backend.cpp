@@ -54,10 +54,34 @@ EposBackend::EposBackend(const config::SrparRig& rig, const config::EposOptions&
            LogTaperCalibration(rig.platform.spring_potentiometer.supply_voltage,
                                rig.platform.spring_potentiometer.travel,
                                rig.platform.spring_potentiometer.taper_base)),
-      components_{&drive_, &encoder_, &*pot_} {
+      components_{&drive_, &encoder_, &*pot_, nullptr} {
+  init_emergency_stop();
   init_cycle_counts(rig.platform.sample_time);
   init_startup(options.quick_stop_deceleration.value_or(rig.platform.drive.quick_stop_deceleration),
                rig.platform.drive.max_speed, velocity_scale_);
+}
+
+void EposBackend::init_emergency_stop() {
+  if (!o_.emergency_stop_bit) return;
+  estop_.emplace(*this, *o_.emergency_stop_bit);
+  components_[3] = &*estop_;
+}
+
+bool EposBackend::emergency_stop_pressed() const {
+  return estop_ && tpdo3_cycle_ != ~std::uint64_t{0} &&
+         ((digital_inputs_ >> *o_.emergency_stop_bit) & 1u) == 0;
+}
+
+void EposBackend::require_emergency_stop_released(const char* when) {
+  if (!emergency_stop_pressed()) return;
+  const canopen::PdoEntry e = digital_inputs_entry(o_.device);
+  throw std::runtime_error(
+      "node " + std::to_string(o_.node_id) +
+      ": the emergency stop is pressed (or its circuit is "
+      "open) " +
+      when + ": " + hex(e.index, 4) + (e.subindex ? ":" + std::to_string(e.subindex) : "") + " = " +
+      hex(digital_inputs_, e.bits / 4) + ", bit " + std::to_string(*o_.emergency_stop_bit) +
+      " (epos.emergency_stop_input) is 0; release it (and check its wiring) before the start");
 }
 
 void EposBackend::init_startup(double quick_stop_deceleration, double max_command,
@@ -134,6 +158,7 @@ void EposBackend::open_and_boot() {
         canopen::kEmcyBase + node, canopen::kHeartbeatBase + node}) {
     bo.filters.push_back({id, CAN_SFF_MASK | CAN_EFF_FLAG});
   }
+  if (estop_) bo.filters.push_back({canopen::kTpdoBase[2] + node, CAN_SFF_MASK | CAN_EFF_FLAG});
   bus_ = can::open_bus(o_.bus, bo);
   sdo_ = std::make_unique<canopen::SdoClient>(
       *bus_, static_cast<std::uint8_t>(o_.node_id),
@@ -399,10 +424,11 @@ void EposBackend::start_node() {
                              ": no heartbeat 'operational' after NMT start (0x1017 = " +
                              std::to_string(o_.drive_heartbeat_ms) + " ms)");
   }
-  tpdo1_cycle_ = tpdo2_cycle_ = ~std::uint64_t{0};
+  tpdo1_cycle_ = tpdo2_cycle_ = tpdo3_cycle_ = ~std::uint64_t{0};
   if (!prime()) {
     throw std::runtime_error("node " + std::to_string(o_.node_id) +
-                             ": no TPDO1 and TPDO2 answered the first SYNC (PDO mapping?)");
+                             (estop_ ? ": no TPDO1, TPDO2 and TPDO3" : ": no TPDO1 and TPDO2") +
+                             " answered the first SYNC (PDO mapping?)");
   }
 }
 
@@ -505,6 +531,16 @@ void EposBackend::handle(const can::Received& r) {
       tpdo2_cycle_ = cycle_;
       return;
     }
+    case canopen::Function::kTpdo3: {
+      if (!estop_ || f.len != digital_inputs_entry(o_.device).bits / 8) return;
+      if (!in_window) {
+        ++stats_.late_tpdos;
+        return;
+      }
+      digital_inputs_ = canopen::unpack(f.data, 0, f.len);
+      tpdo3_cycle_ = cycle_;
+      return;
+    }
     case canopen::Function::kEmcy: {
       const auto e = canopen::decode_emcy(f);
       if (!e) return;
@@ -543,7 +579,9 @@ void EposBackend::pump() {
   }
 }
 
-bool EposBackend::fresh() const { return tpdo1_cycle_ == cycle_ && tpdo2_cycle_ == cycle_; }
+bool EposBackend::fresh() const {
+  return tpdo1_cycle_ == cycle_ && tpdo2_cycle_ == cycle_ && (!estop_ || tpdo3_cycle_ == cycle_);
+}
 
 HalStatus EposBackend::link_status() const {
   const can::BusErrorState& e = bus_->error_state();
@@ -625,19 +663,21 @@ can::Frame EposBackend::command_frame(std::uint16_t word, std::int32_t target) c
 
 std::string EposBackend::report() const {
   char b[1024];
+  const std::string tpdo3 = estop_ ? ", TPDO3 " + std::to_string(pdos_[3].bytes()) + " B" : "";
   std::snprintf(b, sizeof(b),
                 "    %-34s %s\n    %-34s %s, node %d, master heartbeat %d\n"
-                "    %-34s %d (SYNC, RPDO1 %zu B, TPDO1 %zu B, TPDO2 %zu B)\n"
+                "    %-34s %d (SYNC, RPDO1 %zu B, TPDO1 %zu B, TPDO2 %zu B%s)\n"
                 "    %-34s %d bits nominal, %d worst-case stuffed\n"
                 "    %-34s %.1f %% nominal, %.1f %% worst case\n"
                 "    %-34s %llu sent, %llu with every TPDO in the window, %llu missing\n"
                 "    %-34s %llu late TPDOs, %llu EMCY (last 0x%04X: %s), %llu tx dropped\n",
                 "drive", stats_.identity.c_str(), "bus", o_.bus.c_str(), o_.node_id,
                 o_.master_node_id, "frames per cycle", stats_.bus_load.frames, pdos_[0].bytes(),
-                pdos_[1].bytes(), pdos_[2].bytes(), "bits per cycle", stats_.bus_load.bits_nominal,
-                stats_.bus_load.bits_worst_case, "bus load at 1 Mbit/s",
-                100.0 * stats_.bus_load.load_nominal, 100.0 * stats_.bus_load.load_worst_case,
-                "SYNCs", static_cast<unsigned long long>(stats_.syncs),
+                pdos_[1].bytes(), pdos_[2].bytes(), tpdo3.c_str(), "bits per cycle",
+                stats_.bus_load.bits_nominal, stats_.bus_load.bits_worst_case,
+                "bus load at 1 Mbit/s", 100.0 * stats_.bus_load.load_nominal,
+                100.0 * stats_.bus_load.load_worst_case, "SYNCs",
+                static_cast<unsigned long long>(stats_.syncs),
                 static_cast<unsigned long long>(stats_.fresh_cycles),
                 static_cast<unsigned long long>(stats_.missing_cycles), "faults seen",
                 static_cast<unsigned long long>(stats_.late_tpdos),
@@ -651,6 +691,13 @@ std::string EposBackend::report() const {
     std::snprintf(
         b, sizeof(b), "    %-34s CST (10), 1 per mille = %.4f N m at theta (0x6076 = %u uN m)\n",
         "mode", torque_units_.per_mille, static_cast<unsigned>(torque_units_.rated_torque_unm));
+    r += b;
+  }
+  if (estop_) {
+    const canopen::PdoEntry e = digital_inputs_entry(o_.device);
+    std::snprintf(b, sizeof(b),
+                  "    %-34s bit %d of 0x%04X%s (normally closed: 1 while released)\n",
+                  "emergency-stop input", *o_.emergency_stop_bit, e.index, e.subindex ? ":01" : "");
     r += b;
   }
   r += home_report_line(home_);
@@ -768,6 +815,7 @@ HalStatus EposDrive::enable() {
   b_.reached_enabled_ = false;
   if (!b_.looping_) {
     try {
+      b_.require_emergency_stop_released("before the enable");
       b_.enable_by_sdo();
     } catch (const std::exception& e) {
       b_.last_error_ = e.what();
@@ -804,6 +852,16 @@ HalStatus EposEncoder::read(EncoderSample& s) {
   s.counts = b_.counts_;
   s.angle = static_cast<double>(b_.counts_) * radians_per_count();
   s.sample = b_.tpdo1_cycle_;
+  return HalStatus::kOk;
+}
+
+HalStatus EposEmergencyStop::read(EmergencyStopSample& s) {
+  if (!active()) return HalStatus::kNotActive;
+  b_.pump();
+  const HalStatus link = b_.link_status();
+  if (link != HalStatus::kOk) return link;
+  s.released = ((b_.digital_inputs_ >> bit_) & 1u) != 0;
+  s.sample = b_.tpdo3_cycle_;
   return HalStatus::kOk;
 }
 

@@ -223,6 +223,13 @@ void EposBackend::run_homing(const HomingPlan& plan) {
       break;
     }
     exchange_sync(start_word);
+    if (emergency_stop_pressed()) {
+      stop_requested_now = true;
+      failure = node +
+                ": the emergency stop was pressed (or its circuit opened) during homing: quick "
+                "stop to rest, then disable voltage; the encoder's zero is not set";
+      break;
+    }
     const State st = drive_state();
     const double v = std::clamp(analog_mv_ * 1e-3, 0.0, cal.supply_voltage());
     const double force = std::abs(platform_.spring_stiffness * cal.voltage_to_deflection(v));
@@ -326,6 +333,7 @@ void EposBackend::check_home(const config::EposHomeCheckOptions& o) {
     exchange_sync(cw::kSwitchOn);
     // A sample the machine let come late is not one of the window's (50 in a row throw).
     if (!fresh()) continue;
+    require_emergency_stop_released("during the home check");
     const double v = analog_mv_ * 1e-3;
     if (analog_mv_ <= 0 || v >= cal.supply_voltage()) {
       throw std::runtime_error(
@@ -351,6 +359,9 @@ void EposBackend::check_home(const config::EposHomeCheckOptions& o) {
 
 void EposBackend::home_and_check() {
   home_ = HomeReport{};
+  // The switch as the first SYNC's TPDO3 showed it: homing moves the platform, and a pressed
+  // emergency stop must not see it move.
+  require_emergency_stop_released("before homing");
   // Start-up is not the loop: a TPDO answers its SYNC if it comes before the next one is sent
   // (the wait above), however late the machine lets it be read; the loop's window comes back
   // after.

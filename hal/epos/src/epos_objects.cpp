@@ -24,7 +24,24 @@ std::vector<canopen::PdoConfig> velocity_axis_pdos(const config::EposOptions& o)
                            {{od::kVelocityActual, 0, 32},
                             epos4 ? canopen::PdoEntry{od::kCurrentActualEpos4, 2, 32}
                                   : canopen::PdoEntry{od::kCurrentActualEpos2, 0, 16}}};
-  return {rpdo1, tpdo1, tpdo2};
+  std::vector<canopen::PdoConfig> pdos{rpdo1, tpdo1, tpdo2};
+  add_emergency_stop_pdo(o, pdos);
+  return pdos;
+}
+
+canopen::PdoEntry digital_inputs_entry(config::EposDevice device) {
+  return device == config::EposDevice::kEpos4
+             ? canopen::PdoEntry{od::kDigitalInputs, 0, 32}
+             : canopen::PdoEntry{od::kDigitalInputFunctionalitiesEpos2, 1, 16};
+}
+
+void add_emergency_stop_pdo(const config::EposOptions& o, std::vector<canopen::PdoConfig>& pdos) {
+  if (!o.emergency_stop_bit) return;
+  pdos.push_back({true,
+                  3,
+                  canopen::kTpdoBase[2] + static_cast<canid_t>(o.node_id),
+                  1,
+                  {digital_inputs_entry(o.device)}});
 }
 
 }  // namespace seactl::hal::epos

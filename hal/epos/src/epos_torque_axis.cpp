@@ -49,7 +49,9 @@ std::vector<canopen::PdoConfig> torque_axis_pdos(const config::EposOptions& o) {
       canopen::kTpdoBase[1] + node,
       1,
       {{od::kAdditionalPositionActual, od::kLinkEncoderSensor, 32}, {od::kVelocityActual, 0, 32}}};
-  return {rpdo1, tpdo1, tpdo2};
+  std::vector<canopen::PdoConfig> pdos{rpdo1, tpdo1, tpdo2};
+  add_emergency_stop_pdo(o, pdos);
+  return pdos;
 }
 
 EposBackend::EposBackend(const config::RotaryRig& rig, const config::EposOptions& options,
@@ -66,7 +68,8 @@ EposBackend::EposBackend(const config::RotaryRig& rig, const config::EposOptions
       drive_(*this, rig.joint.max_torque, EposAxis::kTorque),
       encoder_(*this, rig.joint.motor_encoder.counts_per_rev),
       link_(std::in_place, *this, rig.joint.link_encoder.counts_per_rev),
-      components_{&drive_, &encoder_, &*link_} {
+      components_{&drive_, &encoder_, &*link_, nullptr} {
+  init_emergency_stop();
   if (options.device != config::EposDevice::kEpos4) {
     throw std::invalid_argument("EposBackend: the torque axis (CST, mode 10) needs an EPOS4");
   }

@@ -42,6 +42,8 @@ std::string_view to_string(Kind k) {
       return "encoder-offset";
     case Kind::kHomingError:
       return "homing-error";
+    case Kind::kEmergencyStopPress:
+      return "estop-press";
   }
   return "unknown";
 }
@@ -108,7 +110,8 @@ VirtualEposFault parse_virtual_epos_fault(std::string_view text) {
       {"power-cycle", Kind::kPowerCycle},
       {"quick-stop", Kind::kQuickStop},
       {"encoder-offset", Kind::kEncoderOffset},
-      {"homing-error", Kind::kHomingError}};
+      {"homing-error", Kind::kHomingError},
+      {"estop-press", Kind::kEmergencyStopPress}};
   const std::size_t end = text.find_first_of("@:");
   const std::string_view name = text.substr(0, end);
   VirtualEposFault f;
@@ -123,7 +126,7 @@ VirtualEposFault parse_virtual_epos_fault(std::string_view text) {
     throw std::invalid_argument(
         "fault '" + std::string(text) +
         "': expected drop-tpdo, late-tpdo, emcy, heartbeat-loss, bus-off, "
-        "sdo-abort, power-cycle, quick-stop, encoder-offset or homing-error");
+        "sdo-abort, power-cycle, quick-stop, encoder-offset, homing-error or estop-press");
   }
   std::string_view rest = end == std::string_view::npos ? "" : text.substr(end);
   if (f.kind == Kind::kHomingError) {
@@ -322,6 +325,8 @@ void VirtualEpos::build_dictionary(bool communication_only) {
   od_.add(od::kProfileDeceleration, 0, 4, Access::kRw, 10000);
   od_.add(od::kQuickStopDeceleration, 0, 4, Access::kRw, 10000);  // [rpm/s], the factory value
   od_.add(od::kDigitalInputs, 0, 4, Access::kRo, 0, true);
+  od_.add(od::kDigitalInputFunctionalitiesEpos2, 0, 1, Access::kConst, 4);
+  od_.add(od::kDigitalInputFunctionalitiesEpos2, 1, 2, Access::kRo, 0, true);
   od_.add(od::kSupportedDriveModes, 0, 4, Access::kConst, 0x00000384);  // pp, pv, hm, csp, csv, cst
   if (rotary_) {
     build_rotary_dictionary();
@@ -519,6 +524,11 @@ void VirtualEpos::send_tpdos(std::int64_t now_ns) {
     const std::uint32_t cob = od_.get(comm, 1);
     const std::uint32_t type = od_.get(comm, 2);
     if ((cob & 0x80000000u) || type == 0 || type > 240 || report_.syncs % type != 0) continue;
+    if (emergency_stop_lost()) {
+      // The switch's data lost (sim.emergency_stop.lost_at): the PDO that carries it stops.
+      const std::uint32_t first = od_.get(map, 1) >> 16;
+      if (first == od::kDigitalInputs || first == od::kDigitalInputFunctionalitiesEpos2) continue;
+    }
     can::Frame f{};
     f.can_id = cob & CAN_SFF_MASK;
     std::size_t off = 0;
@@ -561,6 +571,8 @@ void VirtualEpos::step_plant() {
 }
 
 void VirtualEpos::reset_plant() {
+  oe_first_sync_ = -1;  // a new run: the switch's clock starts at its first enabled SYNC
+  estop_reported_ = false;
   if (rotary_) {
     rotary_ = std::make_unique<sim::RotarySimBackend>(rotary_rig_, sim_options_);
     rotary_->configure_all();
@@ -618,6 +630,9 @@ void VirtualEpos::on_sync(const can::Received& r, std::int64_t now_ns) {
       case Kind::kQuickStop:
         if (state_ == State::kOperationEnabled) set_state(State::kQuickStopActive);
         break;
+      case Kind::kEmergencyStopPress:
+        estop_forced_ = true;
+        break;
       default:
         break;
     }
@@ -650,9 +665,41 @@ void VirtualEpos::on_sync(const can::Received& r, std::int64_t now_ns) {
         rad_per_s_per_unit(static_cast<std::int8_t>(od_.get(od::kVelocityUnit, 0) >> 24));
     sim_drive_->write({od_.get_signed(od::kTargetVelocity, 0) * scale});
   }
+  update_digital_inputs();
   refresh_measurements();
   send_tpdos(now_ns);
   step_plant();
+}
+
+bool VirtualEpos::emergency_stop_lost() const {
+  const config::SimEmergencyStopOptions& e = sim_options_.emergency_stop;
+  return o_.emergency_stop_bit && oe_first_sync_ >= 0 &&
+         static_cast<double>(static_cast<std::int64_t>(report_.syncs) - oe_first_sync_) * ts_ >=
+             e.lost_at - 1e-12;
+}
+
+void VirtualEpos::update_digital_inputs() {
+  if (!o_.emergency_stop_bit) return;
+  if (oe_first_sync_ < 0 && state_ == State::kOperationEnabled &&
+      static_cast<std::int8_t>(od_.get(od::kModesOfOperationDisplay, 0)) != kModeHoming) {
+    oe_first_sync_ = static_cast<std::int64_t>(report_.syncs);
+  }
+  const double t =
+      oe_first_sync_ < 0
+          ? -1.0
+          : static_cast<double>(static_cast<std::int64_t>(report_.syncs) - oe_first_sync_) * ts_;
+  // press_at 0: pressed from power-on (the master's start-up must refuse to enable).
+  const double press_at = sim_options_.emergency_stop.press_at;
+  const bool released = !estop_forced_ && press_at > 0.0 && t < press_at - 1e-12;
+  if (!released && !estop_reported_) {
+    estop_reported_ = true;
+    event("emergency stop pressed at SYNC " + std::to_string(report_.syncs) + " (" +
+          std::to_string(t) + " s after the first enabled SYNC)");
+  }
+  const std::uint32_t bit = 1u << *o_.emergency_stop_bit;
+  const std::uint32_t v = released ? bit : 0u;
+  od_.set(od::kDigitalInputs, 0, v);
+  od_.set(od::kDigitalInputFunctionalitiesEpos2, 1, static_cast<std::uint16_t>(v & 0xFFFFu));
 }
 
 void VirtualEpos::heartbeat_timers(std::int64_t) {

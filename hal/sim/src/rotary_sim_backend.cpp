@@ -11,9 +11,13 @@ RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig, const config::S
       drive_("joint_torque_drive", DriveMode::kTorque, rig.joint.max_torque),
       motor_encoder_("motor_encoder", rig.joint.motor_encoder.counts_per_rev),
       link_encoder_("link_encoder", rig.joint.link_encoder.counts_per_rev),
-      components_{&drive_, &motor_encoder_, &link_encoder_},
+      components_{&drive_, &motor_encoder_, &link_encoder_, nullptr},
       payload_changes_(rig.payload_changes),
       amperes_per_torque_(1.0 / (rig.joint.gear_ratio * rig.joint.motor_torque_constant)) {
+  if (options.emergency_stop.wired) {
+    estop_.emplace("emergency_stop", options.emergency_stop);
+    components_[3] = &*estop_;
+  }
   measure();
 }
 
@@ -29,6 +33,7 @@ void RotarySimBackend::measure() {
   drive_.set_measurements(m.velocity, m.torque, m.torque * amperes_per_torque_, stamp);
   previous_ = now;
   have_previous_ = true;
+  if (estop_) estop_->measure(time(), sample_);
   truth_.sample = sample_;
   truth_.spring_force = plant_.spring_torque();
   truth_.angle = plant_.link_angle();

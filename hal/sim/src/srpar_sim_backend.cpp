@@ -35,14 +35,18 @@ SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimO
                                rig.platform.spring_potentiometer.travel,
                                rig.platform.spring_potentiometer.taper_base),
            static_cast<int>(rig.platform.spring_potentiometer.adc_bits)),
-      components_{&drive_, &encoder_, &pot_},
+      components_{&drive_, &encoder_, &pot_, nullptr},
       rng_(options.seed),
       voluntary_torque_(options.patient_voluntary_torque
-                            ? rig.patient.voluntary_torque
+                            ? options.voluntary_torque
                             : std::array<SignalProfile, kNumOperationModes>{}),
       ankle_(rig.patient.modes) {
-  if (rig.patient.activation_time_constant > 0.0) {
-    activation_ = 1.0 - std::exp(-rig.platform.sample_time / rig.patient.activation_time_constant);
+  if (options.emergency_stop.wired) {
+    estop_.emplace("emergency_stop", options.emergency_stop);
+    components_[3] = &*estop_;
+  }
+  if (options.activation_time_constant > 0.0) {
+    activation_ = 1.0 - std::exp(-rig.platform.sample_time / options.activation_time_constant);
   }
   if (switching_.type == config::ModeSwitching::Type::kSchedule) {
     plant_->set_mode(switching_.modes.front());
@@ -99,6 +103,7 @@ void SrparSimBackend::measure() {
   drive_.set_measurements(m.velocity, m.torque, m.current, stamp);
   previous_ = now;
   have_previous_ = true;
+  if (estop_) estop_->measure(time(), sample_);
   truth_.sample = sample_;
   truth_.spring_force = plant_->spring_force();
   truth_.angle = plant_->ankle_angle();

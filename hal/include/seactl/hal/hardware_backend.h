@@ -7,6 +7,7 @@
 #include <string>
 
 #include "seactl/hal/drive.h"
+#include "seactl/hal/emergency_stop_input.h"
 #include "seactl/hal/encoder_reader.h"
 #include "seactl/hal/ground_truth.h"
 #include "seactl/hal/potentiometer_reader.h"
@@ -15,7 +16,7 @@ namespace seactl::hal {
 
 /// The set of components of one rig that share a bus or a plant. The loop sees only this.
 /// A rig has one drive and a motor encoder; the SRPAR adds the spring potentiometer, the rotary
-/// joint a link encoder.
+/// joint a link encoder; either may have an emergency-stop input.
 class HardwareBackend {
  public:
   virtual ~HardwareBackend() = default;
@@ -24,6 +25,9 @@ class HardwareBackend {
   virtual EncoderReader& motor_encoder() = 0;
   virtual EncoderReader* link_encoder() { return nullptr; }
   virtual PotentiometerReader* spring_potentiometer() { return nullptr; }
+  /// The operator's emergency-stop switch, when the rig has one wired and configured
+  /// (epos.emergency_stop_input, sim.emergency_stop); nullptr otherwise.
+  virtual EmergencyStopInput* emergency_stop_input() { return nullptr; }
 
   /// Every component, for lifecycle transitions.
   virtual std::span<HardwareComponent* const> components() = 0;

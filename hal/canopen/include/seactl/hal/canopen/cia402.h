@@ -82,7 +82,8 @@ constexpr Command decode_controlword(std::uint16_t cw, bool bit7_rising) {
   if ((cw & 0x04) == 0) return Command::kQuickStop;
   if ((cw & 0x0F) == 0x0F) return Command::kEnableOperation;
   if ((cw & 0x0F) == 0x07) return Command::kSwitchOn;  // also "disable operation" from enabled
-  if ((cw & 0x0F) == 0x06) return Command::kShutdown;
+  // Shutdown is "0 x 1 1 0" (bit 3 either): 0x0E too, as the standard's table has it.
+  if ((cw & 0x07) == 0x06) return Command::kShutdown;
   return Command::kNone;
 }
 

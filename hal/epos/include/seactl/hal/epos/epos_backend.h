@@ -15,6 +15,7 @@
 #include "seactl/hal/canopen/device_description.h"
 #include "seactl/hal/canopen/pdo.h"
 #include "seactl/hal/canopen/sdo_client.h"
+#include "seactl/hal/emergency_stop_input.h"
 #include "seactl/hal/epos/epos_homing.h"
 #include "seactl/hal/epos/epos_startup.h"
 #include "seactl/hal/epos/epos_torque_axis.h"
@@ -108,6 +109,20 @@ class EposPotentiometer final : public PotentiometerReader {
   EposBackend& b_;
 };
 
+/// The operator's emergency-stop switch on a digital input of the drive
+/// (epos.emergency_stop_input): a view on bit N of 0x60FD (EPOS4) / 0x2071:01 (EPOS2) in TPDO3, 1
+/// while released.
+class EposEmergencyStop final : public EmergencyStopInput {
+ public:
+  EposEmergencyStop(EposBackend& b, int bit)
+      : EmergencyStopInput("emergency_stop"), b_(b), bit_(bit) {}
+  HalStatus read(EmergencyStopSample& s) override;
+
+ private:
+  EposBackend& b_;
+  int bit_;
+};
+
 /// The SRPAR on a maxon EPOS over CANopen: one drive, its encoder and the potentiometer on its
 /// analog input, on one bus. configure() boots and configures the node by NMT and SDO (PDO
 /// mapping, mode, units, heartbeats); activate() starts it; the loop's read()/write()/sync()
@@ -126,7 +141,10 @@ class EposBackend final : public HardwareBackend {
   EncoderReader& motor_encoder() override { return encoder_; }
   EncoderReader* link_encoder() override { return link_ ? &*link_ : nullptr; }
   PotentiometerReader* spring_potentiometer() override { return pot_ ? &*pot_ : nullptr; }
-  std::span<HardwareComponent* const> components() override { return components_; }
+  EmergencyStopInput* emergency_stop_input() override { return estop_ ? &*estop_ : nullptr; }
+  std::span<HardwareComponent* const> components() override {
+    return {components_.data(), estop_ ? 4u : 3u};
+  }
   HalStatus sync() override;
   /// Disarms the drive's watch of our heartbeat (0x1016:01 = 0) while our heartbeat still
   /// runs: a normal stop must not look like a dead master to the drive (no EMCY 0x8130).
@@ -160,8 +178,14 @@ class EposBackend final : public HardwareBackend {
   friend class EposEncoder;
   friend class EposLinkEncoder;
   friend class EposPotentiometer;
+  friend class EposEmergencyStop;
 
   void init_cycle_counts(double sample_time);
+  void init_emergency_stop();  // both constructors, after the components
+  /// Start-up (homing, the home check, before the enable): the switch as the last TPDO3 showed
+  /// it; pressed (or its circuit open) throws, naming it. Not real-time.
+  void require_emergency_stop_released(const char* when);
+  bool emergency_stop_pressed() const;
   /// The description and the start-up inputs (both constructors).
   void init_startup(double quick_stop_deceleration, double max_command, double command_per_unit);
   /// The RPDO1 of this cycle: controlword and target (velocity or torque), at the mapped length.
@@ -228,9 +252,10 @@ class EposBackend final : public HardwareBackend {
   std::chrono::steady_clock::time_point last_keep_alive_{};
   EposDrive drive_;
   EposEncoder encoder_;
-  std::optional<EposPotentiometer> pot_;  // the SRPAR
-  std::optional<EposLinkEncoder> link_;   // the rotary joint
-  std::array<HardwareComponent*, 3> components_;
+  std::optional<EposPotentiometer> pot_;    // the SRPAR
+  std::optional<EposLinkEncoder> link_;     // the rotary joint
+  std::optional<EposEmergencyStop> estop_;  // epos.emergency_stop_input
+  std::array<HardwareComponent*, 4> components_;
 
   std::unique_ptr<can::CanBus> bus_;
   std::unique_ptr<canopen::SdoClient> sdo_;
@@ -245,6 +270,8 @@ class EposBackend final : public HardwareBackend {
   std::int64_t window_ns_ = 0;
   std::uint64_t pumped_cycle_ = ~std::uint64_t{0};
   std::uint64_t tpdo1_cycle_ = 0, tpdo2_cycle_ = 0;    // cycle of the last fresh TPDO
+  std::uint64_t tpdo3_cycle_ = 0;                      // (the emergency-stop input's)
+  std::uint32_t digital_inputs_ = 0;                   // 0x60FD / 0x2071:01 of TPDO3
   std::uint64_t tpdo1_sample_ = 0, tpdo2_sample_ = 0;  // sample index the readers report
   std::uint64_t heartbeat_cycle_ = 0;
   std::uint64_t heartbeat_timeout_cycles_ = 0;

@@ -43,7 +43,9 @@ constexpr std::uint16_t kProfileAcceleration = 0x6083;    ///< PVM [rpm/s] (EPOS
 constexpr std::uint16_t kProfileDeceleration = 0x6084;    ///< PVM [rpm/s] (EPOS2)
 constexpr std::uint16_t kQuickStopDeceleration = 0x6085;  ///< [rpm/s]
 constexpr std::uint16_t kDigitalInputs = 0x60FD;          ///< EPOS4 (CiA 402 bit layout)
-constexpr std::uint16_t kVelocityUnit = 0x60A9;           ///< SI unit velocity
+/// EPOS2: :01 digital input functionalities state (UNSIGNED16), PDO-mappable.
+constexpr std::uint16_t kDigitalInputFunctionalitiesEpos2 = 0x2071;
+constexpr std::uint16_t kVelocityUnit = 0x60A9;  ///< SI unit velocity
 constexpr std::uint16_t kSupportedDriveModes = 0x6502;
 }  // namespace od
 
@@ -72,5 +74,12 @@ inline double rad_per_s_per_unit(int notation) {
 ///   TPDO1: statusword 0x6041 (16) + position actual 0x6064 (32) + analog (16)  8 bytes
 ///   TPDO2: velocity actual 0x606C (32) + current actual (32 EPOS4 / 16 EPOS2)  8 / 6 bytes
 std::vector<canopen::PdoConfig> velocity_axis_pdos(const config::EposOptions& o);
+
+/// The object that carries the drive's digital inputs (epos.emergency_stop_input): 0x60FD
+/// (EPOS4, 32 bits) or 0x2071:01 (EPOS2, 16 bits).
+canopen::PdoEntry digital_inputs_entry(config::EposDevice device);
+/// TPDO3, on every SYNC, with the digital inputs alone, when an emergency-stop input is
+/// configured (one more frame a cycle, 4 or 2 bytes): appended to either axis's layout.
+void add_emergency_stop_pdo(const config::EposOptions& o, std::vector<canopen::PdoConfig>& pdos);
 
 }  // namespace seactl::hal::epos

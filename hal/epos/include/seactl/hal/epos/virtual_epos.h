@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,6 +35,9 @@ struct VirtualEposFault {
     kEncoderOffset,
     /// From the start: every homing ends in a homing error (statusword bit 13).
     kHomingError,
+    /// From SYNC `at_sync` on: the emergency-stop input (epos.emergency_stop_input) reads
+    /// pressed, whatever sim.emergency_stop says and whatever the drive is doing (homing too).
+    kEmergencyStopPress,
   };
   Kind kind = Kind::kDropTpdo;
   std::uint64_t at_sync = 0;
@@ -44,7 +48,8 @@ std::string_view to_string(VirtualEposFault::Kind k);
 
 /// Parses "drop-tpdo@2000[:N]", "late-tpdo@2000:3000", "emcy@2000:0x8611",
 /// "heartbeat-loss@2000", "bus-off@2000", "sdo-abort:0x60C2", "power-cycle@2000",
-/// "quick-stop@2000", "encoder-offset:0.5" (radians of the ankle), "homing-error".
+/// "quick-stop@2000", "encoder-offset:0.5" (radians of the ankle), "homing-error",
+/// "estop-press@2000".
 /// Throws std::invalid_argument naming what was expected.
 VirtualEposFault parse_virtual_epos_fault(std::string_view text);
 
@@ -62,6 +67,10 @@ struct VirtualEposOptions {
   std::string plant_hash;
   std::string plant_file;
   std::vector<VirtualEposFault> faults;
+  /// The run file's epos.emergency_stop_input.bit: the drive's input that the rig's switch
+  /// (sim.emergency_stop: released, pressed at press_at, its data lost at lost_at, from the
+  /// first SYNC in operation enabled) sets, 1 while released. Unset: no switch wired.
+  std::optional<int> emergency_stop_bit;
   std::FILE* log = nullptr;  ///< events, one a line (nullptr: none)
 };
 
@@ -132,6 +141,9 @@ class VirtualEpos {
   void send(const can::Frame& f);
   void send_tpdos(std::int64_t now_ns);
   void refresh_measurements();
+  /// 0x60FD and 0x2071:01 from the switch of sim.emergency_stop, at this SYNC.
+  void update_digital_inputs();
+  bool emergency_stop_lost() const;
   // The rotary personality (virtual_rotary_drive.cpp).
   void build_rotary_dictionary();
   void refresh_rotary_measurements();
@@ -203,6 +215,9 @@ class VirtualEpos {
   bool quick_stop_reported_ = false;
   std::int64_t quick_stop_start_ns_ = 0;
 
+  std::int64_t oe_first_sync_ = -1;  // the first SYNC in operation enabled (the switch's t = 0)
+  bool estop_reported_ = false;
+  bool estop_forced_ = false;  ///< an estop-press fault has pressed the switch
   // Measurement.
   std::int64_t last_sync_ts_ = 0;
   std::int64_t last_rpdo_ts_ = 0;

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "seactl/config/rig_config.h"
@@ -23,7 +24,12 @@ class RotarySimBackend final : public HardwareBackend {
   Drive& drive() override { return drive_; }
   EncoderReader& motor_encoder() override { return motor_encoder_; }
   EncoderReader* link_encoder() override { return &link_encoder_; }
-  std::span<HardwareComponent* const> components() override { return components_; }
+  EmergencyStopInput* emergency_stop_input() override {
+    return estop_.has_value() ? &*estop_ : nullptr;
+  }
+  std::span<HardwareComponent* const> components() override {
+    return {components_.data(), estop_.has_value() ? 4u : 3u};
+  }
   HalStatus sync() override;
   const GroundTruth* ground_truth() const override { return &truth_; }
 
@@ -41,7 +47,8 @@ class RotarySimBackend final : public HardwareBackend {
   SimDrive drive_;
   SimEncoder motor_encoder_;
   SimEncoder link_encoder_;
-  std::array<HardwareComponent*, 3> components_;
+  std::optional<SimEmergencyStop> estop_;  // sim.emergency_stop
+  std::array<HardwareComponent*, 4> components_;
   std::vector<PayloadChange> payload_changes_;  ///< the run's announced payload changes
   double amperes_per_torque_;                   ///< 1 / (N K_t): joint torque to motor current
   std::size_t next_change_ = 0;

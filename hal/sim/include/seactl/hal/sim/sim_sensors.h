@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "seactl/config/rig_config.h"
+#include "seactl/hal/emergency_stop_input.h"
 #include "seactl/hal/encoder_reader.h"
 #include "seactl/hal/potentiometer_reader.h"
 
@@ -61,6 +63,32 @@ class SimPotentiometer final : public PotentiometerReader {
   double full_scale_code_;
   bool at_rail_ = false;
   PotentiometerSample latest_;
+};
+
+/// The operator's emergency-stop switch of sim.emergency_stop: released until its press_at, read
+/// every sample until its lost_at (then its sample stops advancing, as a lost input's would).
+class SimEmergencyStop final : public EmergencyStopInput {
+ public:
+  SimEmergencyStop(std::string name, const config::SimEmergencyStopOptions& o)
+      : EmergencyStopInput(std::move(name)), o_(o) {}
+
+  HalStatus read(EmergencyStopSample& s) override {
+    if (!active()) return HalStatus::kNotActive;
+    s = latest_;
+    return HalStatus::kOk;
+  }
+
+  /// The input at time `t` [s] of the loop (sample `sample`): not delayed, a digital input is
+  /// sampled with the cycle.
+  void measure(double t, std::uint64_t sample) {
+    if (t >= o_.lost_at - 1e-12) return;
+    latest_.released = t < o_.press_at - 1e-12;
+    latest_.sample = sample;
+  }
+
+ private:
+  config::SimEmergencyStopOptions o_;
+  EmergencyStopSample latest_;
 };
 
 }  // namespace seactl::hal::sim

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "seactl/config/rig_config.h"
@@ -27,7 +28,12 @@ class SrparSimBackend final : public HardwareBackend {
   Drive& drive() override { return drive_; }
   EncoderReader& motor_encoder() override { return encoder_; }
   PotentiometerReader* spring_potentiometer() override { return &pot_; }
-  std::span<HardwareComponent* const> components() override { return components_; }
+  EmergencyStopInput* emergency_stop_input() override {
+    return estop_.has_value() ? &*estop_ : nullptr;
+  }
+  std::span<HardwareComponent* const> components() override {
+    return {components_.data(), estop_.has_value() ? 4u : 3u};
+  }
   HalStatus sync() override;
   const GroundTruth* ground_truth() const override { return &truth_; }
 
@@ -52,7 +58,8 @@ class SrparSimBackend final : public HardwareBackend {
   SimDrive drive_;
   SimEncoder encoder_;
   SimPotentiometer pot_;
-  std::array<HardwareComponent*, 3> components_;
+  std::optional<SimEmergencyStop> estop_;  // sim.emergency_stop
+  std::array<HardwareComponent*, 4> components_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
