@@ -2,9 +2,11 @@
 # rig loop and its supervisor. It includes no HAL backend: the loop sees HAL interfaces only.
 add_library(seactl_core
   config/config_node.cpp
+  config/config_trace.cpp
   config/input_file.cpp
   config/srpar_platform.cpp
   config/patient.cpp
+  config/prescription.cpp
   config/rotary_joint.cpp
   config/urdf_model.cpp
   config/run_config.cpp
@@ -23,6 +25,7 @@ add_library(seactl_core
   control/mode_detector.cpp
   control/impedance_mode_detector.cpp
   control/impedance_law.cpp
+  control/virtual_wall.cpp
   control/discrete_filter.cpp
   control/srpar_controller.cpp
   control/sea_tuning_rules.cpp
@@ -31,6 +34,7 @@ add_library(seactl_core
   control/rotary_joint_controller.cpp
   estimation/srpar_estimator.cpp
   estimation/rotary_joint_estimator.cpp
+  estimation/sampled_rate.cpp
   estimation/link_inertia_estimator.cpp
   estimation/ankle_impedance_estimator.cpp
   estimation/patient_torque_observer.cpp

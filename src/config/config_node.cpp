@@ -1,9 +1,12 @@
 #include "seactl/config/config_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
+#include "seactl/config/config_trace.h"
 #include "seactl/config/input_file.h"
 
 namespace seactl::config {
@@ -16,7 +19,19 @@ std::string format_number(double v) {
   return os.str();
 }
 
+std::string format_list(const std::vector<double>& v) {
+  if (v.size() > 8) return "[" + std::to_string(v.size()) + " numbers]";
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + format_number(v[i]);
+  return out + "]";
+}
+
 }  // namespace
+
+std::string Range::unit_symbol() const {
+  const std::size_t cut = std::min(unit.find(" ("), unit.find(", "));
+  return cut == std::string::npos ? unit : unit.substr(0, cut);
+}
 
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;
@@ -175,7 +190,7 @@ void Node::expect_keys(std::initializer_list<std::string_view> allowed) const {
   }
 }
 
-double Node::as_number(const Range& range) const {
+double Node::as_number(const Range& range, const Plausible* plausible) const {
   if (!yaml_.IsScalar()) fail_expected(range.describe());
   double v = 0.0;
   const std::string& s = yaml_.Scalar();
@@ -187,12 +202,33 @@ double Node::as_number(const Range& range) const {
     fail_expected(range.describe());
   }
   if (!range.contains(v)) fail_expected(range.describe());
+  check_plausible(v, range, plausible);
+  ConfigTrace::record({file_, path_, format_number(v), range.unit_symbol(), false});
   return v;
+}
+
+void Node::check_plausible(double v, const Range& range, const Plausible* plausible) const {
+  const std::string unit = range.unit_symbol();
+  std::string why;
+  if (plausible) {
+    const Plausible& p = *plausible;
+    const bool ok = (p.zero_ok && v == 0.0) || (v >= p.lo && v <= p.hi);
+    if (!ok) why = p.why;
+  } else if (unit == "rad" && std::abs(v) > 2.0 * std::numbers::pi) {
+    // No angle a run file gives is more than a turn: degrees where radians are expected.
+    why = "more than a turn (2 pi rad); given in degrees?";
+  }
+  if (why.empty()) return;
+  warn({file_, path_,
+        file_ + ": key '" + path_ + "': " + format_number(v) + (unit.empty() ? "" : " " + unit) +
+            " is implausible (expected " + unit + "): " + why + location()});
 }
 
 double Node::number_or(std::string_view key, double fallback, const Range& range) const {
   const auto child = find(key);
-  return child ? child->as_number(range) : fallback;
+  if (child) return child->as_number(range);
+  ConfigTrace::record({file_, child_path(key), format_number(fallback), range.unit_symbol(), true});
+  return fallback;
 }
 
 long long Node::as_integer(long long min, long long max) const {
@@ -209,14 +245,17 @@ long long Node::as_integer(long long min, long long max) const {
     fail_expected(expected);
   }
   if (v < min || v > max) fail_expected(expected);
+  ConfigTrace::record({file_, path_, std::to_string(v), "", false});
   return v;
 }
 
 bool Node::as_bool() const {
   if (yaml_.IsScalar()) {
     const std::string& s = yaml_.Scalar();
-    if (s == "true") return true;
-    if (s == "false") return false;
+    if (s == "true" || s == "false") {
+      ConfigTrace::record({file_, path_, s, "", false});
+      return s == "true";
+    }
   }
   fail_expected("true or false");
 }
@@ -229,6 +268,7 @@ std::string Node::dump() const {
 
 std::string Node::as_string() const {
   if (!yaml_.IsScalar() || yaml_.Scalar().empty()) fail_expected("a non-empty string");
+  ConfigTrace::record({file_, path_, yaml_.Scalar(), "", false});
   return yaml_.Scalar();
 }
 
@@ -242,7 +282,9 @@ std::size_t Node::as_choice_index(std::span<const std::string_view> names) const
   for (auto c : names) list += (list.empty() ? "" : ", ") + std::string(c);
   if (yaml_.IsScalar()) {
     for (std::size_t i = 0; i < names.size(); ++i) {
-      if (names[i] == yaml_.Scalar()) return i;
+      if (names[i] != yaml_.Scalar()) continue;
+      ConfigTrace::record({file_, path_, yaml_.Scalar(), "", false});
+      return i;
     }
   }
   fail_expected("one of: " + list);
@@ -260,7 +302,11 @@ std::vector<double> Node::numbers(std::string_view key, std::size_t expected_siz
   }
   std::vector<double> out;
   out.reserve(list.yaml_.size());
-  for (std::size_t i = 0; i < list.yaml_.size(); ++i) out.push_back(list[i].as_number(range));
+  {
+    const ConfigTrace::Quiet whole;  // recorded as one list below
+    for (std::size_t i = 0; i < list.yaml_.size(); ++i) out.push_back(list[i].as_number(range));
+  }
+  ConfigTrace::record({file_, list.path_, format_list(out), range.unit_symbol(), false});
   return out;
 }
 
@@ -273,15 +319,21 @@ Eigen::MatrixXd Node::matrix(std::string_view key, Eigen::Index rows, Eigen::Ind
                     " rows");
   }
   Eigen::MatrixXd out(rows, cols);
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    const Node row = m[static_cast<std::size_t>(r)];
-    if (!row.yaml_.IsSequence() || row.yaml_.size() != static_cast<std::size_t>(cols)) {
-      row.fail_expected("a row of " + std::to_string(cols) + " numbers (matrix " + shape + ")");
-    }
-    for (Eigen::Index c = 0; c < cols; ++c) {
-      out(r, c) = row[static_cast<std::size_t>(c)].as_number(range);
+  {
+    const ConfigTrace::Quiet whole;  // recorded as one matrix below
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const Node row = m[static_cast<std::size_t>(r)];
+      if (!row.yaml_.IsSequence() || row.yaml_.size() != static_cast<std::size_t>(cols)) {
+        row.fail_expected("a row of " + std::to_string(cols) + " numbers (matrix " + shape + ")");
+      }
+      for (Eigen::Index c = 0; c < cols; ++c) {
+        out(r, c) = row[static_cast<std::size_t>(c)].as_number(range);
+      }
     }
   }
+  ConfigTrace::record({file_, m.path_,
+                       "[" + std::to_string(rows) + "x" + std::to_string(cols) + " matrix]",
+                       range.unit_symbol(), false});
   return out;
 }
 

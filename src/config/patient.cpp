@@ -26,7 +26,11 @@ AnkleImpedance parse_impedance(const Node& n, bool allow_zero_inertia) {
       n.number("inertia", allow_zero_inertia ? Range::closed(0.0, kMaxAnkleInertia, "kg m^2")
                                              : Range::positive_up_to(kMaxAnkleInertia, "kg m^2"));
   a.damping = n.number("damping", Range::closed(0.0, kMaxAnkleDamping, "N m s/rad"));
-  a.stiffness = n.number("stiffness", Range::closed(0.0, kMaxAnkleStiffness, "N m/rad"));
+  // A living ankle is 1 N m/rad or stiffer (Table 1: 20 passive, 200 resistive); a value
+  // between 0 and 1 is most likely N m/deg.
+  a.stiffness = n.number("stiffness", Range::closed(0.0, kMaxAnkleStiffness, "N m/rad"),
+                         Plausible{1.0, kMaxAnkleStiffness, true,
+                                   "an ankle's stiffness is 0 or 1 to 1e6 N m/rad; N m/deg?"});
   return a;
 }
 
@@ -34,6 +38,11 @@ AnkleImpedance parse_impedance(const Node& n, bool allow_zero_inertia) {
 // and voluntary torque modulation does not reach beyond a few hertz.
 constexpr double kMaxVoluntaryTorque = 150.0;   // [N m]
 constexpr double kMaxVoluntaryFrequency = 3.0;  // [Hz]
+// The fastest voluntary torque change: the whole 150 N m within a muscle's fastest activation
+// (~10 ms) is 15,000 N m/s; 1e4 bounds it.
+constexpr double kMaxPushRate = 1e4;  // [N m/s]
+
+}  // namespace
 
 SignalProfile parse_voluntary_torque(const Node& n) {
   using T = SignalProfile::Type;
@@ -77,8 +86,6 @@ SignalProfile parse_voluntary_torque(const Node& n) {
   return s;
 }
 
-}  // namespace
-
 void validate_transition_matrix(const Node& node, const Eigen::MatrixXd& p) {
   for (Eigen::Index r = 0; r < p.rows(); ++r) {
     const double sum = p.row(r).sum();
@@ -90,8 +97,11 @@ void validate_transition_matrix(const Node& node, const Eigen::MatrixXd& p) {
 }
 
 PatientFile parse_patient(const Node& root, double sample_time) {
-  root.expect_keys({"name", "modes", "lower_limits", "transition_matrix", "impedance",
-                    "mode_detector", "voluntary_torque"});
+  // The impedance law's K_v, B_v are a therapist's: the prescription's (prescription.h).
+  // The simulated patient's own torque is the simulator's (the run file's sim.voluntary_torque);
+  // how fast this person can push (push_rate) is theirs.
+  root.expect_keys(
+      {"name", "modes", "lower_limits", "transition_matrix", "push_rate", "mode_detector"});
   PatientFile file;
   Patient& p = file.patient;
   p.name = root.string("name");
@@ -124,27 +134,12 @@ PatientFile parse_patient(const Node& root, double sample_time) {
   validate_transition_matrix(root.at("transition_matrix"), tm);
   p.transition_matrix = tm;
 
-  // The simulated patient's own torque per mode (optional: none without it).
-  if (root.has("voluntary_torque")) {
-    const Node vt = root.at("voluntary_torque");
-    vt.expect_keys({"activation_time_constant", "fixed", "resistive", "passive"});
-    // Muscle activation and deactivation take 10-100 ms (Hill-type activation dynamics).
-    p.activation_time_constant =
-        vt.number_or("activation_time_constant", 0.0, Range::closed(0.0, 1.0, "s"));
-    for (OperationMode m : kAllOperationModes) {
-      if (vt.has(mode_name(m))) {
-        p.voluntary_torque[mode_index(m)] = parse_voluntary_torque(vt.at(mode_name(m)));
-      }
-    }
+  // How fast the person changes their own torque, per mode in which the ankle moves.
+  const Node pr = root.at("push_rate");
+  pr.expect_keys({"resistive", "passive"});
+  for (OperationMode m : {OperationMode::kResistive, OperationMode::kPassive}) {
+    p.push_rate[mode_index(m)] = pr.number(mode_name(m), Range::closed(0.0, kMaxPushRate, "N m/s"));
   }
-
-  const Node imp = root.at("impedance");
-  imp.expect_keys({"stiffness", "damping"});
-  // The impedance a therapy renders (Eq. 22): no stiffer than a living ankle at full
-  // co-contraction (~1e3 N m/rad; Table 3: K_v = 15) and no more damped than 100 N m s/rad
-  // (Table 3: B_v = 5), which at the 0.35 rad/s of a slow exercise already resists with 35 N m.
-  file.impedance.stiffness = imp.number("stiffness", Range::closed(0.0, 1e3, "N m/rad"));
-  file.impedance.damping = imp.number("damping", Range::closed(0.0, 100.0, "N m s/rad"));
 
   const Node md = root.at("mode_detector");
   md.expect_keys({"cutoff_frequency", "fixed_max_velocity", "resistive_max_velocity",

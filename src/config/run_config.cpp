@@ -129,6 +129,44 @@ void parse_watchdogs(const Node& sup, RunConfig& rc) {
 
 }  // namespace
 
+// sim.simulated_patient: the simulated person (the simulator's file, not a therapist's nor the
+// patient model's): their own torque per mode through the muscles' activation lag, each no
+// faster than the patient file's push_rate. The impedance estimator's bound on tau_h' is that
+// push rate; a simulated patient who pushed faster would test the estimator against a person it
+// was not set up for.
+void load_simulated_patient(const std::filesystem::path& file, const Patient& patient,
+                            SimOptions& s) {
+  const Node root = Node::load_file(file);
+  root.expect_keys({"name", "patient", "voluntary_torque"});
+  root.string("name");
+  const std::string of = root.string("patient");
+  if (of != patient.name) {
+    root.at("patient").fail_expected("the run's patient '" + patient.name + "', got '" + of + "'");
+  }
+  const Node vt = root.at("voluntary_torque");
+  vt.expect_keys({"activation_time_constant", "fixed", "resistive", "passive"});
+  // Muscle activation and deactivation take 10-100 ms (Hill-type activation dynamics).
+  s.activation_time_constant =
+      vt.number_or("activation_time_constant", 0.0, Range::closed(0.0, 1.0, "s"));
+  for (OperationMode m : kAllOperationModes) {
+    if (!vt.has(mode_name(m))) continue;
+    SignalProfile& p = s.voluntary_torque[mode_index(m)];
+    p = parse_voluntary_torque(vt.at(mode_name(m)));
+    if (m == OperationMode::kFixed) continue;  // the ankle is locked: nothing is estimated
+    const double rate = p.max_rate(s.activation_time_constant);
+    const double bound = patient.push_rate[mode_index(m)];
+    if (!(rate <= bound * (1.0 + 1e-9))) {
+      vt.at(mode_name(m))
+          .fail("expected a torque no faster than the patient file's push_rate." +
+                std::string(mode_name(m)) + " (" + short_text(bound) +
+                " N m/s, the estimator's bound), got one changing at up to " +
+                (std::isfinite(rate)
+                     ? short_text(rate) + " N m/s"
+                     : std::string("infinite N m/s (steps with no activation_time_constant)")));
+    }
+  }
+}
+
 SignalProfile parse_signal_profile(const Node& node, const std::string& unit, double max_abs,
                                    const std::string& limit, double sample_time) {
   // Every number two-sided: magnitudes within the limit the caller names (the drive's, the
@@ -289,13 +327,10 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
   // one counts after the filter's correlation time (below). The gate: 4 sigma, a prediction
   // difference beyond the residual's noise (measured on 20 + 40 seeds, README).
   d.evidence_gate = 4.0;
-  // The patient's fastest push per mode, from the patient file's voluntary torque (through the
-  // muscles' activation lag); the share of K_h-hat it may account for is stiffness_tolerance's
-  // default unless the file sets it.
-  for (OperationMode m : kAllOperationModes) {
-    p.patient_torque_rate[mode_index(m)] =
-        rig.patient.voluntary_torque[mode_index(m)].max_rate(rig.patient.activation_time_constant);
-  }
+  // The patient's fastest push per mode: the patient file's push_rate (a property of the
+  // person); the share of K_h-hat it may account for is stiffness_tolerance's default unless
+  // the file sets it.
+  p.patient_torque_rate = rig.patient.push_rate;
   const double f_max = 0.2 / (2.0 * std::numbers::pi * ts);
   if (mode.has("estimator")) {
     const Node n = mode.at("estimator");
@@ -335,13 +370,6 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
         double& rate = p.patient_torque_rate[mode_index(m)];
         rate = r.number_or(mode_name(m), rate, Range::closed(0.0, 1e4, "N m/s"));
       }
-    }
-  }
-  for (OperationMode m : {OperationMode::kResistive, OperationMode::kPassive}) {
-    if (!std::isfinite(p.patient_torque_rate[mode_index(m)])) {
-      mode.fail_expected(std::string("estimator.patient_torque_rate.") + std::string(mode_name(m)) +
-                         " (N m/s): the patient file's voluntary torque steps with no "
-                         "activation_time_constant, so its rate has no bound to derive");
     }
   }
   d.offset_memory = e.memory;
@@ -395,7 +423,8 @@ EposOptions parse_epos(const Node& n) {
                  "lockstep_window_ms",
                  "homing",
                  "home_check",
-                 "restart_after_power_cycle"});
+                 "restart_after_power_cycle",
+                 "emergency_stop_input"});
   EposOptions e;
   e.bus = n.string("bus");
   const bool unix_bus = e.bus.starts_with("unix:") && e.bus.size() > 5 && e.bus.size() < 5 + 108;
@@ -415,6 +444,14 @@ EposOptions parse_epos(const Node& n) {
   if (n.has("device")) {
     e.device = n.choice<EposDevice>("device",
                                     {{"epos4", EposDevice::kEpos4}, {"epos2", EposDevice::kEpos2}});
+  }
+  if (n.has("emergency_stop_input")) {
+    // The bit of the drive's digital-input object the operator's switch sets, on a
+    // normally-closed circuit (1 while released); checked against the device in
+    // check_emergency_stop_bit, once the device is known to suit the rig.
+    const Node in = n.at("emergency_stop_input");
+    in.expect_keys({"bit"});
+    e.emergency_stop_bit = static_cast<int>(in.integer("bit", 0, 31));
   }
   if (n.has("device_description")) {
     const std::filesystem::path p = n.path("device_description");
@@ -461,17 +498,36 @@ EposOptions parse_epos(const Node& n) {
   return e;
 }
 
+/// EPOS4: 0x60FD, whose bits 16-31 are the manufacturer's (the inputs configured as general
+/// purpose by 0x3142 show there; 0-2 are the limit and home switches, 3-15 reserved, CiA 402);
+/// EPOS2: 0x2071:01, 16 bits of input functionalities.
+void check_emergency_stop_bit(const Node& epos, const EposOptions& e) {
+  if (!e.emergency_stop_bit) return;
+  const bool epos4 = e.device == EposDevice::kEpos4;
+  const int bit = *e.emergency_stop_bit;
+  if (epos4 ? bit >= 16 : bit <= 15) return;
+  epos.at("emergency_stop_input")
+      .at("bit")
+      .fail_expected(epos4
+                         ? "a bit in [16, 31] of the EPOS4's 0x60FD (its manufacturer bits, where "
+                           "the general-purpose inputs show; 0-2 are the limit and home "
+                           "switches, 3-15 reserved)"
+                         : "a bit in [0, 15] of the EPOS2's 0x2071:01 (16 bits of input "
+                           "functionalities)");
+}
+
 SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
   const bool srpar = rc.rig == RigKind::kSrpar;
   SimOptions s;
   if (srpar) {
     n.expect_keys({"seed", "substeps", "drive_model", "command_delay", "mode_switching",
-                   "patient_torque", "voluntary_torque", "sensors"});
+                   "patient_torque", "simulated_patient", "voluntary_torque", "sensors",
+                   "emergency_stop"});
     s.drive_model = n.choice<SimDriveModel>(
         "drive_model", {{"paper", SimDriveModel::kPaper}, {"rig", SimDriveModel::kRig}});
   } else {
     n.expect_keys({"seed", "substeps", "command_delay", "external_torque", "sensors",
-                   "coulomb_friction", "backlash"});
+                   "coulomb_friction", "backlash", "emergency_stop"});
   }
   s.command_delay = static_cast<int>(n.integer("command_delay", 0, 2));
   s.seed = static_cast<std::uint64_t>(n.integer("seed", 0, (1LL << 62)));
@@ -482,6 +538,8 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
     s.disturbance_torque = parse_signal_profile(
         n.at("patient_torque"), "N m", 150.0,
         "a person's ankle torque (maximal plantarflexion ~150 N m)", sample_time);
+    s.simulated_patient_file = n.path("simulated_patient");
+    load_simulated_patient(s.simulated_patient_file, rc.srpar->patient, s);
     if (n.has("voluntary_torque")) {
       s.patient_voluntary_torque =
           n.choice<bool>("voluntary_torque", {{"patient", true}, {"none", false}});
@@ -511,6 +569,17 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
   }
   s.quantize = sensors.boolean("quantize");
   s.measurement_delay = static_cast<int>(sensors.integer("measurement_delay", 0, 1));
+  if (n.has("emergency_stop")) {
+    // The simulated rig's switch: present (wired, released) with the section, pressed or lost
+    // at a time of the run. A time past the run's end would never happen: refused.
+    const Node e = n.at("emergency_stop");
+    e.expect_keys({"press_at", "lost_at"});
+    s.emergency_stop.wired = true;
+    const Range within = Range::closed(0.0, rc.loop.duration,
+                                       "s from the loop's start, within the run (loop.duration)");
+    if (e.has("press_at")) s.emergency_stop.press_at = e.number("press_at", within);
+    if (e.has("lost_at")) s.emergency_stop.lost_at = e.number("lost_at", within);
+  }
   return s;
 }
 
@@ -702,9 +771,13 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
   p.detector.thresholds = patient->mode_detector;
   p.detector.transition = rc.srpar->patient.transition_matrix;
   p.detector.sample_time = ts;
-  p.impedance.gains = patient->impedance;
+  // The prescription's: the impedance law's gains, its torque limited to the prescribed
+  // interaction torque (narrower than the URDF effort), and the virtual wall.
+  const Prescription& rx = rc.srpar->prescription;
+  p.impedance.gains = rx.impedance;
   p.impedance.jacobian = rc.srpar->platform.jacobian;
-  p.impedance.effort_limit = rc.srpar->ankle.effort;
+  p.impedance.effort_limit = rx.max_interaction_torque;
+  p.wall = rx.wall();
   if (type == ControllerType::kOpenLoop) {
     ctl.expect_keys({"type", "command", "estimator"});
     p.open_loop_command = parse_signal_profile(
@@ -770,6 +843,13 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
       ref.at("force").fail_expected("a force reference within the spring-force limit of " +
                                     std::to_string(limit) + " N (URDF ankle effort / J)");
     }
+    // And above the prescribed interaction torque over the Jacobian.
+    const double rx_limit = rx.max_interaction_torque / rc.srpar->platform.jacobian;
+    if (p.force_reference.max_abs() > rx_limit) {
+      ref.at("force").fail_expected(
+          "a force reference within the prescription's max_interaction_torque / J = " +
+          short_text(rx_limit) + " N (" + short_text(rx.max_interaction_torque) + " N m)");
+    }
   } else {
     ref.expect_keys({"type", "trajectory"});
     const UrdfJoint& ankle = rc.srpar->ankle;
@@ -784,6 +864,12 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
                          std::to_string(ankle.lower) + ", " + std::to_string(ankle.upper) +
                          "] rad");
     }
+    // And within the prescribed range of motion (the supervisor stops the rig outside it).
+    if (p.impedance.trajectory.max_abs() > std::min(-rx.angle_lower, rx.angle_upper)) {
+      ref.at("trajectory")
+          .fail_expected("a trajectory within the prescription's range of motion [" +
+                         short_text(rx.angle_lower) + ", " + short_text(rx.angle_upper) + "] rad");
+    }
   }
   return c;
 }
@@ -791,6 +877,7 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
 }  // namespace
 
 RunConfig load_run_config(const std::filesystem::path& file) {
+  take_warnings();  // this load's own, from here
   const Node root = Node::load_file(file);
   RunConfig rc;
   rc.file = file;
@@ -798,8 +885,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
       "rig", {{"srpar", RigKind::kSrpar}, {"fourbythree_joint", RigKind::kRotaryJoint}});
   const bool srpar = rc.rig == RigKind::kSrpar;
   if (srpar) {
-    root.expect_keys({"rig", "platform", "patient", "loop", "supervisor", "telemetry", "backend",
-                      "sim", "epos", "controller"});
+    root.expect_keys({"rig", "platform", "patient", "prescription", "loop", "supervisor",
+                      "telemetry", "backend", "sim", "epos", "controller"});
   } else {
     root.expect_keys({"rig", "joint", "payload", "loop", "supervisor", "telemetry", "backend",
                       "sim", "epos", "controller"});
@@ -874,6 +961,12 @@ RunConfig load_run_config(const std::filesystem::path& file) {
               " kg m^2, expected " + std::to_string(r.platform.platform_inertia) +
               " (platform.inertia of " + platform_file + ")");
     }
+    // The therapist's prescription, checked against the device: the URDF's limits and the
+    // spring's stiffness as the ankle sees it, K_s J^2.
+    const PrescriptionDevice device{
+        r.ankle, r.platform.spring_stiffness * r.platform.jacobian * r.platform.jacobian,
+        r.platform.urdf_file.string()};
+    r.prescription = load_prescription(root.path("prescription"), device, r.patient.name);
     rc.srpar = std::move(r);
   } else {
     RotaryRig r;
@@ -924,6 +1017,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
       root.at("epos").at("device").fail_expected(
           "epos4 for the rotary joint (its torque drive runs CST, mode 10, which the EPOS2 lacks)");
     }
+    check_emergency_stop_bit(root.at("epos"), rc.epos);
     // Homing, the home check and the restart after a power cycle are the SRPAR's: its ankle
     // angle rests on the motor encoder's zero. The rotary joint reads its link angle from the
     // link encoder, and a restart would need its motor encoder's zero restored too (not built).
@@ -938,6 +1032,17 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     root.at("epos").fail("an 'epos' section needs backend: epos");
   }
   rc.sim = parse_sim(root.at("sim"), rc, platform_ts);
+  // On backend epos the sim section is the virtual drive's plant: its switch reaches the master
+  // only through the drive's input.
+  if (rc.backend == BackendKind::kEpos && rc.sim.emergency_stop.wired &&
+      !rc.epos.emergency_stop_bit) {
+    root.at("sim")
+        .at("emergency_stop")
+        .fail_expected(
+            "epos.emergency_stop_input as well (on backend epos the switch is read through the "
+            "drive's "
+            "digital input: name its bit)");
+  }
   parse_watchdogs(sup, rc);
   parse_compliant_stop(sup, rc);
 
@@ -967,6 +1072,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   };
   add_file(file);
   for (const auto& f : plant_files) plant.add(add_file(f));
+  if (rc.srpar) plant.add(add_file(rc.sim.simulated_patient_file));  // the simulated person
+  if (rc.srpar) add_file(root.path("prescription"));  // the therapist's: not the plant's
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);
   if (!rc.controller.rrdmjls_design.empty()) inputs.push_back(rc.controller.rrdmjls_design);
@@ -976,7 +1083,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   if (!rc.epos.device_description.empty()) inputs.push_back(rc.epos.device_description);
   rc.input_files = inputs;
   // The URL last: it may not point at any of the files read above.
-  validate_telemetry_url(tel.at("url"), inputs);
+  rc.telemetry.url = validate_telemetry_url(tel.at("url"), inputs, file.parent_path());
   rc.config_hash = hash_string(hash.value());
   // The plant: its files, the payload schedule that moves the simulated joint's inertia
   // (RotaryRig::payload_changes) and the sim section.
@@ -986,6 +1093,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   plant.add(root.at("sim").dump());
   rc.plant_hash = hash_string(plant.value());
   rc.epos.plant_hash = rc.plant_hash;
+  rc.warnings = take_warnings();
   return rc;
 }
 

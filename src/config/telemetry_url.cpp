@@ -46,12 +46,18 @@ void check_udpm(const Node& node, std::string_view rest) {
   }
 }
 
-void check_file(const Node& node, std::string_view url, std::string_view rest,
-                const std::vector<std::filesystem::path>& inputs) {
+std::string check_file(const Node& node, std::string_view url, std::string_view rest,
+                       const std::vector<std::filesystem::path>& inputs,
+                       const std::filesystem::path& base_dir) {
   const std::size_t q = rest.find('?');
-  const std::string path(rest.substr(0, q));
+  std::string path(rest.substr(0, q));
   if (path.empty() || q == std::string_view::npos || rest.substr(q + 1) != "mode=w") {
     node.fail_expected("file://PATH?mode=w (a telemetry log is written, never read)");
+  }
+  // Relative to the file that names it, as every path of a run file (issue 23: it was the
+  // working directory's, so a run from config/srpar logged into the configuration).
+  if (std::filesystem::path(path).is_relative()) {
+    path = std::filesystem::absolute(base_dir / path).lexically_normal().string();
   }
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
@@ -66,20 +72,24 @@ void check_file(const Node& node, std::string_view url, std::string_view rest,
               ": expected a log file that is not one of the run's input files (compared by "
               "device and inode: a hard or symbolic link to one is that file)");
   }
+  return "file://" + path + "?mode=w";
 }
 
 }  // namespace
 
-void validate_telemetry_url(const Node& url, const std::vector<std::filesystem::path>& inputs) {
+std::string validate_telemetry_url(const Node& url,
+                                   const std::vector<std::filesystem::path>& inputs,
+                                   const std::filesystem::path& base_dir) {
   const std::string u = url.as_string();
   const std::string_view v(u);
   if (v.starts_with("udpm://")) {
     check_udpm(url, v.substr(7));
   } else if (v.starts_with("file://")) {
-    check_file(url, v, v.substr(7), inputs);
+    return check_file(url, v, v.substr(7), inputs, base_dir);
   } else if (v != "memq://") {
     url.fail_expected("an LCM URL (udpm://..., file://...?mode=w, memq://)");
   }
+  return u;
 }
 
 void validate_channel_prefix(const Node& prefix) {

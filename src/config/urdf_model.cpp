@@ -6,10 +6,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
 #include "seactl/config/config_error.h"
+#include "seactl/config/config_trace.h"
 #include "seactl/config/input_file.h"
 
 namespace seactl::config {
@@ -280,6 +282,17 @@ UrdfJoint load_urdf_joint(const std::filesystem::path& file, const std::string& 
     throw ConfigError(label, where + "/limit",
                       "expected an effort in (0, 1e4] N m and a velocity in (0, 1e3] rad/s");
   }
+  // check-config --print: the URDF's limits are what the supervisor holds the rig to.
+  const auto record = [&](const std::string& key, double v, const char* unit) {
+    std::ostringstream os;
+    os.precision(12);
+    os << v;
+    ConfigTrace::record({label, where + "/limit@" + key, os.str(), unit, false});
+  };
+  record("lower", out.lower, "rad");
+  record("upper", out.upper, "rad");
+  record("effort", out.effort, "N m");
+  record("velocity", out.velocity, "rad/s");
   out.axis = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z);
   if (!(out.axis.norm() > 0.0))
     throw ConfigError(label, where + "/axis", "expected a non-zero axis");

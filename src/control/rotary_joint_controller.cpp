@@ -69,7 +69,8 @@ void RotaryJointController::reset() {
 }
 
 const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
-  const RotaryJointEstimate& e = estimator_.update(in.motor_angle, in.link_angle);
+  const RotaryJointEstimate& e =
+      estimator_.update(in.motor_angle, in.link_angle, in.motor_angle_new, in.link_angle_new);
   out_.spring_force = e.spring_torque;
   out_.angle = e.link_angle;
   out_.velocity = e.link_velocity;
@@ -93,7 +94,8 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
       ++refused_;  // keep the gains in use: never extrapolate the rules
     }
   }
-  const LinkInertiaEstimate& est = inertia_.update(in.motor_angle, in.link_angle);
+  const LinkInertiaEstimate& est =
+      inertia_.update(in.motor_angle, in.link_angle, in.motor_angle_new && in.link_angle_new);
   if (c.inertia_estimate.enabled && c.gains == GainSchedule::kScheduled) follow_estimate(est);
   const TrajectorySample r = trajectory_.sample(in.time);
   const SeaCascadeOutput& u = law_->step({r.position, r.velocity, e.link_angle, e.motor_velocity});
@@ -103,6 +105,10 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
   out_.desired_velocity = r.velocity;
   out_.velocity_error = u.velocity_error;
   out_.force_reference = jl_ * r.acceleration;
+  out_.link_inertia = jl_;
+  out_.gain_link_inertia = gain_jl_;
+  out_.link_inertia_estimate = est.inertia;
+  out_.link_inertia_confident = est.confident;
   return out_;
 }
 

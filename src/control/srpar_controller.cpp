@@ -10,7 +10,9 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
     : params_(p),
       estimator_(platform, p.velocity_cutoff),
       detector_(p.detector, p.initial_mode),
-      ts_(platform.sample_time) {
+      ts_(platform.sample_time),
+      wall_(p.wall),
+      inv_jacobian_(1.0 / platform.jacobian) {
   if (p.type != ControllerType::kOpenLoop && p.reference == ReferenceType::kImpedance) {
     impedance_.emplace(p.impedance);
   }
@@ -63,7 +65,8 @@ void SrparController::resume(double time, double ramp) {
 }
 
 const RigControlOutput& SrparController::step(const RigReadings& in) {
-  const SrparEstimate& e = estimator_.update(in.motor_angle, in.spring_deflection);
+  const SrparEstimate& e = estimator_.update(in.motor_angle, in.spring_deflection,
+                                             in.motor_angle_new, in.spring_deflection_new);
   out_.spring_force = e.spring_force;
   out_.angle = e.ankle_angle;
   out_.velocity = e.ankle_velocity;
@@ -107,6 +110,21 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     out_.force_reference = params_.force_reference.value_at(in.time);
     if (b < 1.0) out_.force_reference = (1.0 - b) * pose_force_ + b * out_.force_reference;
   }
+  // The prescription's virtual wall (virtual_wall.h): tau_w / J joins F_d, within the outer law's
+  // effort limit (the prescribed interaction torque). For a force profile its rate,
+  // -k_w(phi_l) w_l / J, joins the profile's (the impedance path differences F_d itself).
+  out_.wall_torque = wall_.torque(e.ankle_angle);
+  double wall_rate = 0.0;
+  if (out_.wall_torque != 0.0) {
+    double f = out_.force_reference + out_.wall_torque * inv_jacobian_;
+    const double limit = params_.impedance.effort_limit * inv_jacobian_;
+    if (limit > 0.0 && std::abs(f) > limit) {
+      f = std::copysign(limit, f);
+      out_.reference_limited = true;
+    }
+    out_.force_reference = f;
+    wall_rate = -wall_.stiffness_at(e.ankle_angle) * e.ankle_velocity * inv_jacobian_;
+  }
   // The compliant stop: the outer law's F_d (and its damping term) scaled by s, 1 -> 0.
   const bool releasing = release_scale_ < 1.0 || release_rate_ != 0.0;
   const double unscaled_reference = out_.force_reference;
@@ -136,6 +154,7 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
       if (b < 1.0) {
         rate = b_rate * (params_.force_reference.value_at(in.time) - pose_force_) + b * rate;
       }
+      rate += wall_rate;
       // d(s F_d)/dt = s dF_d/dt + F_d ds/dt (the impedance path differences s F_d itself).
       if (releasing) rate = release_scale_ * rate + release_rate_ * unscaled_reference;
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -16,7 +17,10 @@ constexpr double kCovInitial = 1e-3;
 constexpr double kCovMax = 1e-2;
 }  // namespace
 
-LinkInertiaEstimator::LinkInertiaEstimator(const LinkInertiaEstimatorParams& p) : p_(p) {
+LinkInertiaEstimator::LinkInertiaEstimator(const LinkInertiaEstimatorParams& p)
+    : p_(p),
+      deflection_rate_(p.sample_time > 0.0 ? p.sample_time : 1.0,
+                       std::numeric_limits<double>::infinity()) {
   if (!(p.sample_time > 0.0) || !(p.spring_stiffness > 0.0) || !(p.memory > p.sample_time) ||
       !(p.filter_cutoff > 0.0) || !(p.initial_inertia > 0.0) ||
       2.0 * std::numbers::pi * p.filter_cutoff * p.sample_time > 0.2) {
@@ -31,6 +35,7 @@ LinkInertiaEstimator::LinkInertiaEstimator(const LinkInertiaEstimatorParams& p) 
 
 void LinkInertiaEstimator::reset() {
   q_ = tau_ = Svf{};
+  deflection_rate_.reset();
   started_ = false;
   theta_hat_ = p_.initial_inertia;
   cov_ = kCovInitial;
@@ -46,23 +51,20 @@ void LinkInertiaEstimator::filter(Svf& f, double u) const noexcept {
   f.y += p_.sample_time * f.dy;
 }
 
-const LinkInertiaEstimate& LinkInertiaEstimator::update(double theta, double q) noexcept {
+const LinkInertiaEstimate& LinkInertiaEstimator::update(double theta, double q,
+                                                        bool is_new) noexcept {
   if (!started_) {
     // Start the filters at rest on the first sample: no transient from zero.
     q_ = Svf{q, 0.0, 0.0};
-    last_theta_ = theta;
-    last_q_ = q;
     started_ = true;
   }
   // The spring torque on the link, through the backlash's dead zone.
   const double d = theta - q, half = 0.5 * p_.backlash;
+  const double rate = deflection_rate_.update(d, is_new);
   double tau = 0.0;
   if (d > half || d < -half) {
-    const double rate = ((theta - last_theta_) - (q - last_q_)) / p_.sample_time;
     tau = p_.spring_stiffness * (d > half ? d - half : d + half) + p_.spring_damping * rate;
   }
-  last_theta_ = theta;
-  last_q_ = q;
   filter(q_, q);
   filter(tau_, tau);
   const double phi = q_.ddy, y = tau_.y;

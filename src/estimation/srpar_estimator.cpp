@@ -1,7 +1,5 @@
 #include "seactl/estimation/srpar_estimator.h"
 
-#include <cmath>
-#include <numbers>
 #include <stdexcept>
 
 namespace seactl {
@@ -11,14 +9,15 @@ SrparEstimator::SrparEstimator(const SrparPlatform& p, double velocity_cutoff)
       inv_a_(1.0 / p.motor_to_nut()),
       inv_jac_(1.0 / p.jacobian),
       jac_(p.jacobian),
-      ts_(p.sample_time),
-      alpha_(1.0 - std::exp(-2.0 * std::numbers::pi * velocity_cutoff * p.sample_time)) {
+      force_rate_(p.sample_time, velocity_cutoff > 0.0 ? velocity_cutoff : 1.0),
+      ankle_rate_(p.sample_time, velocity_cutoff > 0.0 ? velocity_cutoff : 1.0) {
   if (!(velocity_cutoff > 0.0)) throw std::invalid_argument("SrparEstimator: cut-off > 0");
 }
 
 void SrparEstimator::reset() {
   e_ = SrparEstimate{};
-  started_ = false;
+  force_rate_.reset();
+  ankle_rate_.reset();
 }
 
 SrparEstimate SrparEstimator::estimate(double motor_angle, double spring_deflection) const {
@@ -30,20 +29,16 @@ SrparEstimate SrparEstimator::estimate(double motor_angle, double spring_deflect
   return e;
 }
 
-const SrparEstimate& SrparEstimator::update(double motor_angle, double spring_deflection) {
+const SrparEstimate& SrparEstimator::update(double motor_angle, double spring_deflection,
+                                            bool motor_new, bool spring_new) {
   const SrparEstimate now = estimate(motor_angle, spring_deflection);
-  if (started_) {
-    const double df = (now.spring_force - e_.spring_force) / ts_;
-    const double dw = (now.ankle_angle - e_.ankle_angle) / ts_;
-    e_.spring_force_rate += alpha_ * (df - e_.spring_force_rate);
-    e_.ankle_velocity += alpha_ * (dw - e_.ankle_velocity);
-  }
+  e_.spring_force_rate = force_rate_.update(now.spring_force, spring_new);
+  e_.ankle_velocity = ankle_rate_.update(now.ankle_angle, motor_new && spring_new);
   e_.spring_force = now.spring_force;
   e_.motor_angle = now.motor_angle;
   e_.nut_position = now.nut_position;
   e_.ankle_angle = now.ankle_angle;
   e_.load_spring_rate = -ks_ * jac_ * e_.ankle_velocity;
-  started_ = true;
   return e_;
 }
 

@@ -81,6 +81,13 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
     o.link_encoder_status = l->read(link);
     o.link_encoder_sample = link.sample;
   }
+  if (hal::EmergencyStopInput* e = hw_.emergency_stop_input()) {
+    hal::EmergencyStopSample es;
+    o.has_emergency_stop = true;
+    o.emergency_stop_status = e->read(es);
+    o.emergency_stop_released = es.released;
+    o.emergency_stop_sample = es.sample;
+  }
   o.drive_status = hw_.drive().read(drive_);
   o.drive = drive_;
   const hal::GroundTruth* truth = hw_.ground_truth();
@@ -100,18 +107,26 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
                          drive_.velocity,
                          pot.deflection,
                          link.angle,
-                         drive_.current};
+                         drive_.current,
+                         enc.sample != last_encoder_sample_,
+                         pot.sample != last_potentiometer_sample_,
+                         link.sample != last_link_sample_};
+    last_encoder_sample_ = enc.sample;
+    last_potentiometer_sample_ = pot.sample;
+    last_link_sample_ = link.sample;
     // A compliant stop under way scales the force reference (1 otherwise).
     const ForceRelease release = supervisor_.force_release();
     controller_.set_force_release(release.scale, release.scale_rate);
     const RigControlOutput& c = controller_.step(in);
     proposed = c.command;
     o.angle = c.angle;
+    o.velocity = c.velocity;
     o.spring_force = c.spring_force;
     o.force_error = c.force_reference - c.spring_force;
     o.position_error = c.desired_angle - c.angle;
   } else {
     o.angle = sample_.ankle_angle;
+    o.velocity = sample_.ankle_velocity;
     o.spring_force = sample_.spring_force;
   }
   // Supervise, then act: the drive never gets anything but the supervisor's command.
@@ -156,6 +171,13 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   sample_.patient_torque = c.patient_torque;
   sample_.ankle_excitation = c.ankle_excitation;
   sample_.impedance_confident = c.impedance_confident ? 1 : 0;
+  // The rig by what it measures: the SRPAR's spring potentiometer, the joint's link encoder.
+  sample_.rig = hw_.spring_potentiometer() ? telemetry::kRigSrpar : telemetry::kRigRotary;
+  sample_.link_inertia = c.link_inertia;
+  sample_.gain_link_inertia = c.gain_link_inertia;
+  sample_.link_inertia_estimate = c.link_inertia_estimate;
+  sample_.link_inertia_confident = c.link_inertia_confident ? 1 : 0;
+  sample_.wall_torque = c.wall_torque;
   if (sink_) sink_->push(sample_);
   if (c.mode != last_mode_) {
     char text[96];

@@ -7,6 +7,8 @@
 namespace seactl::loop {
 
 std::string_view fault_name(std::uint32_t f) {
+  if (f & kFaultEmergencyStop) return "emergency stop pressed (or its circuit open)";
+  if (f & kFaultStaleEmergencyStop) return "emergency-stop input stale";
   if (f & kFaultAnkleAngle) return "angle outside its limits";
   if (f & kFaultMotorSpeed) return "motor speed above its limit";
   if (f & kFaultSpringForce) return "spring force above its limit";
@@ -25,6 +27,9 @@ std::string_view fault_name(std::uint32_t f) {
   if (f & kFaultI2t) return "motor I2t near the drive's fold-back";
   if (f & kFaultOscillation) return "command oscillating (limit cycle)";
   if (f & kFaultTracking) return "tracking error beyond its bound";
+  if (f & kFaultRangeOfMotion) return "ankle outside the prescribed range of motion";
+  if (f & kFaultInteractionTorque) return "interaction torque above the prescribed maximum";
+  if (f & kFaultAnkleSpeed) return "ankle speed above the prescribed maximum";
   if (f & kStopRequested) return "stop requested";
   return "none";
 }
@@ -56,6 +61,18 @@ constexpr FaultStopRule kFaultStops[] = {
      "an interaction force above its limit with the force sensing healthy (a spasm, a push): "
      "releasing the spring lowers it, a quick stop would hold the spring loaded against the "
      "ankle"},
+    {kFaultRangeOfMotion, StopKind::kCompliant,
+     "the ankle past the prescribed range of motion, inside the device's travel, with the force "
+     "sensing healthy: releasing the spring lets the ankle back without a loaded spring holding "
+     "it at its edge; the URDF limits beyond stay guarded by the quick stop"},
+    {kFaultInteractionTorque, StopKind::kCompliant,
+     "the interaction torque J F_s above the prescribed maximum with the force sensing healthy: "
+     "releasing the spring lowers it, a quick stop would hold the spring loaded against the "
+     "ankle"},
+    {kFaultAnkleSpeed, StopKind::kCompliant,
+     "the ankle faster than prescribed with the force sensing healthy: the force law is what "
+     "drives the plate, so releasing it takes away what accelerates the ankle; a quick stop "
+     "would stop the motor against a moving ankle and load the spring with its momentum"},
     {kFaultAnkleAngle, StopKind::kQuick,
      "the platform beyond its travel (the URDF limits): yielding to the ankle would let it run "
      "on into the end stop"},
@@ -83,6 +100,11 @@ constexpr FaultStopRule kFaultStops[] = {
      "the command in a limit cycle: the law itself buzzes, releasing through it would too"},
     {kFaultTracking, StopKind::kQuick,
      "the law lost its reference: it cannot be trusted to release the force either"},
+    {kFaultEmergencyStop, StopKind::kQuick,
+     "the operator's switch (or its circuit broken): the stop a person asks for by hand is the "
+     "drive's, at once, whatever the law or the patient is doing"},
+    {kFaultStaleEmergencyStop, StopKind::kQuick,
+     "the emergency-stop switch is not read any more: a press would go unseen"},
     {kFaultDrive, StopKind::kDisable,
      "the drive reports a fault: it stops on its own fault reaction, and is disabled at once"},
     {kFaultHal, StopKind::kDisable,
@@ -175,6 +197,14 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
     }
   }
   if (o.has_link_encoder && bad(o.link_encoder_status)) active_ |= kFaultHal;
+  if (o.has_emergency_stop) {
+    // Judged first and on its own: a press stops the rig in this cycle whatever else is wrong.
+    if (bad(o.emergency_stop_status)) {
+      active_ |= kFaultHal;
+    } else if (!o.emergency_stop_released) {
+      active_ |= kFaultEmergencyStop;
+    }
+  }
   if (o.drive_status == HalStatus::kDeviceFault || o.drive.state == hal::DriveState::kFault) {
     active_ |= kFaultDrive;
   } else if (bad(o.drive_status)) {
@@ -188,14 +218,22 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
     watch(cycle, o.link_encoder_sample, link_sample_, link_advance_, kFaultStaleLinkEncoder);
   }
   watch(cycle, o.drive.sample, drv_sample_, drv_advance_, kFaultStaleDrive);
+  if (o.has_emergency_stop) {
+    watch(cycle, o.emergency_stop_sample, estop_sample_, estop_advance_, kFaultStaleEmergencyStop);
+  }
   watching_ = true;
   if (!std::isfinite(o.angle) || !std::isfinite(o.spring_force) ||
-      !std::isfinite(o.drive.velocity)) {
+      !std::isfinite(o.drive.velocity) || !std::isfinite(o.velocity)) {
     active_ |= kFaultNonFiniteMeasurement;
   } else {
     if (o.angle < limits_.angle_lower || o.angle > limits_.angle_upper) active_ |= kFaultAnkleAngle;
     if (std::abs(o.drive.velocity) > limits_.motor_speed) active_ |= kFaultMotorSpeed;
     if (std::abs(o.spring_force) > limits_.spring_force) active_ |= kFaultSpringForce;
+    // The prescription's (infinite without one).
+    const PrescriptionLimits& rx = limits_.prescription;
+    if (o.angle < rx.angle_lower || o.angle > rx.angle_upper) active_ |= kFaultRangeOfMotion;
+    if (std::abs(o.spring_force) > rx.spring_force) active_ |= kFaultInteractionTorque;
+    if (std::abs(o.velocity) > rx.ankle_speed) active_ |= kFaultAnkleSpeed;
   }
   // While it runs: a stopping loop's error says nothing of the law, and its current is the
   // stop's. The current's mean square and I2t are the motor's: they are updated always.

@@ -368,6 +368,15 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
 
   s.cycles = total_cycles;
   s.simulated_time = static_cast<double>(s.cycles) * rc.sample_time();
+  if (rc.rotary) {
+    // The payloads the run reached (the controller schedules on the same time, cycle k T_s).
+    s.link_inertia_at_end = s.link_inertia;
+    for (const PayloadChange& c : rc.rotary->payload_changes) {
+      if (c.time > s.simulated_time) break;
+      s.payload_changes.push_back(c);
+      s.link_inertia_at_end = c.link_inertia;
+    }
+  }
   s.overruns = total_overruns;
   s.skipped = total_skipped;
   s.wake_latency = executor.wake_latency().stats();

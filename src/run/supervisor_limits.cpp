@@ -22,6 +22,15 @@ loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
     l.spring_force = r.ankle.effort / r.platform.jacobian;
     l.motor_speed = r.platform.drive.max_speed;
     l.command = r.platform.drive.max_speed;
+    // The therapist's limits (checked at load to lie inside the device's above). The interaction
+    // torque is the spring's, J F_s: the one torque between plate and foot the rig measures (the
+    // observer's tau_h-hat is a model's estimate, and the plate's own inertia, 1.3e-3 kg m^2,
+    // adds under 1e-3 N m at a therapy's accelerations).
+    const config::Prescription& rx = r.prescription;
+    l.prescription.angle_lower = rx.angle_lower;
+    l.prescription.angle_upper = rx.angle_upper;
+    l.prescription.spring_force = rx.max_interaction_torque / r.platform.jacobian;
+    l.prescription.ankle_speed = rx.max_ankle_speed;
   } else {
     const config::RotaryRig& r = *rc.rotary;
     l.angle_lower = r.urdf_joint.lower;

@@ -71,6 +71,12 @@ seactl_lcm::cycle_sample_t LcmTelemetryPublisher::to_lcm(const CycleSample& s) {
   out.patient_torque = s.patient_torque;
   out.ankle_excitation = static_cast<std::int8_t>(s.ankle_excitation);
   out.impedance_confident = static_cast<std::int8_t>(s.impedance_confident);
+  out.rig = static_cast<std::int8_t>(s.rig);
+  out.link_inertia = s.link_inertia;
+  out.gain_link_inertia = s.gain_link_inertia;
+  out.link_inertia_estimate = s.link_inertia_estimate;
+  out.link_inertia_confident = static_cast<std::int8_t>(s.link_inertia_confident);
+  out.wall_torque = s.wall_torque;
   return out;
 }
 

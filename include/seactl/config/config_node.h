@@ -42,6 +42,17 @@ struct Range {
 
   bool contains(double v) const;
   std::string describe() const;
+  /// The unit alone, without the range's explanation ("s, from one loop period ..." -> "s").
+  std::string unit_symbol() const;
+};
+
+/// Where a value is plausible, inside its admissible Range: outside it the value loads with a
+/// warning (ConfigWarning) that says what was expected and what the value may have been given
+/// in. `zero_ok`: 0 (the term switched off) is plausible too.
+struct Plausible {
+  double lo = 0.0, hi = 0.0;
+  bool zero_ok = false;
+  std::string why;  ///< "an ankle's stiffness is 1 to 1000 N m/rad; N m/deg?"
 };
 
 /// A YAML node that remembers which file it came from and its key path, so that every
@@ -77,7 +88,9 @@ class Node {
   void expect_sequence() const;
 
   // Scalars of this node.
-  double as_number(const Range& range) const;
+  /// A number in `range`; outside `plausible` (if given) it loads with a warning. Angles in
+  /// rad get one anyway beyond a turn (degrees given?).
+  double as_number(const Range& range, const Plausible* plausible = nullptr) const;
   long long as_integer(long long min, long long max) const;
   bool as_bool() const;
   std::string as_string() const;
@@ -97,6 +110,9 @@ class Node {
 
   // Convenience: the child's scalar.
   double number(std::string_view key, const Range& range) const { return at(key).as_number(range); }
+  double number(std::string_view key, const Range& range, const Plausible& plausible) const {
+    return at(key).as_number(range, &plausible);
+  }
   double number_or(std::string_view key, double fallback, const Range& range) const;
   long long integer(std::string_view key, long long min, long long max) const {
     return at(key).as_integer(min, max);
@@ -129,6 +145,7 @@ class Node {
       : yaml_(std::move(yaml)), file_(std::move(file)), path_(std::move(path)) {}
   std::string child_path(std::string_view key) const;
   std::string location() const;
+  void check_plausible(double v, const Range& range, const Plausible* plausible) const;
   std::string describe_value() const;
 
   YAML::Node yaml_;

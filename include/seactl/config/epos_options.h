@@ -120,6 +120,11 @@ struct EposOptions {
   /// Simulated clock only: the SYNC window, waited for in lock-step (the loop runs as fast as
   /// the drive answers).
   int lockstep_window_ms = 200;
+  /// `emergency_stop_input.bit`: the operator's emergency-stop switch on a digital input of the
+  /// drive, wired normally closed (the bit is 1 while the switch is released and its circuit
+  /// intact): bit 16-31 of 0x60FD (EPOS4) or 0-15 of 0x2071:01 (EPOS2), read every cycle in
+  /// TPDO3. Unset: no switch on the drive.
+  std::optional<int> emergency_stop_bit;
   EposHomingOptions homing;
   EposHomeCheckOptions home_check;
   EposPowerCycleRestartOptions restart_after_power_cycle;

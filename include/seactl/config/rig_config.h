@@ -2,8 +2,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <vector>
 
+#include "seactl/config/prescription.h"
 #include "seactl/model/operation_mode.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/rotary_joint.h"
@@ -21,6 +23,7 @@ struct SrparRig {
   SrparPlatform platform;
   UrdfJoint ankle;
   Patient patient;
+  Prescription prescription;  ///< the therapist's limits and impedance for this patient
 };
 
 /// The FourByThree joint with its payload; link_inertia = URDF link axis inertia + payload.
@@ -53,6 +56,17 @@ enum class SimDriveModel : std::uint8_t {
   kRig,    ///< a real EPOS: winding, current and velocity loops at their rates, I2t, supply
 };
 
+/// `sim.emergency_stop`: the simulated rig has an operator's emergency-stop switch on a
+/// normally-closed circuit (docs/safety.md). Times from the loop's start (the drive's first
+/// enabled sample on a virtual EPOS) [s]; unset: never.
+struct SimEmergencyStopOptions {
+  bool wired = false;  ///< the section is present: the rig has the switch
+  double press_at = std::numeric_limits<double>::infinity();  ///< the operator presses it
+  /// The input's samples stop (its data lost, e.g. a PDO that stops coming): the stale check's
+  /// case. A broken wire reads as a press on a normally-closed circuit: that is `press_at`.
+  double lost_at = std::numeric_limits<double>::infinity();
+};
+
 /// Options of the simulated-plant backend.
 struct SimOptions {
   SimDriveModel drive_model = SimDriveModel::kPaper;  ///< SRPAR only
@@ -63,14 +77,22 @@ struct SimOptions {
   int substeps = 0;                  ///< integration sub-steps per sample
   ModeSwitching mode_switching;      ///< SRPAR only
   SignalProfile disturbance_torque;  ///< tau_h (SRPAR) or external link torque (rotary) [N m]
-  /// SRPAR: the patient file's voluntary torque per mode is applied (sim.voluntary_torque:
-  /// patient); `none` leaves tau_h to patient_torque alone, as the paper's experiments have it.
+  /// SRPAR: the simulated patient's own torque per mode (the file sim.simulated_patient names),
+  /// as a function of the time since the mode was entered [N m], applied when
+  /// `patient_voluntary_torque` (sim.voluntary_torque: patient); `none` leaves tau_h to
+  /// patient_torque alone, as the paper's experiments have it.
   bool patient_voluntary_torque = false;
+  std::filesystem::path simulated_patient_file;  ///< SRPAR: sim.simulated_patient
+  std::array<SignalProfile, kNumOperationModes> voluntary_torque{};
+  /// The muscles' activation time constant: the voluntary torque follows its profile through a
+  /// first-order lag of this much, so it never steps at a mode change [s] (0: no lag).
+  double activation_time_constant = 0.0;
   bool quantize = true;              ///< encoder counts and ADC quantization
   double potentiometer_noise = 0.0;  ///< ADC input noise, standard deviation [V]
   int measurement_delay = 0;         ///< 0 or 1 sample of sensor delay
   bool coulomb_friction = true;      ///< rotary joint: C_m on/off
   bool backlash = true;              ///< rotary joint: backlash on/off
+  SimEmergencyStopOptions emergency_stop;
 };
 
 }  // namespace seactl::config

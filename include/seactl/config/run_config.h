@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "seactl/config/config_node.h"
+#include "seactl/config/config_trace.h"
 #include "seactl/config/epos_options.h"
 #include "seactl/config/rig_config.h"
 #include "seactl/control/rig_controller.h"
@@ -140,6 +141,9 @@ struct RunConfig {
   /// the URDF, the controller's gain table and design or its filter and the filter's source,
   /// the drive's device description. A telemetry log may be none of them (by device and inode).
   std::vector<std::filesystem::path> input_files;
+  /// Values loaded but implausible for their unit (a stiffness in N m/deg?): `seactl run` and
+  /// `check-config` print them; they do not stop a run.
+  std::vector<ConfigWarning> warnings;
   RigKind rig = RigKind::kSrpar;
   std::optional<SrparRig> srpar;
   std::optional<RotaryRig> rotary;

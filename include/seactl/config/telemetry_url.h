@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "seactl/config/config_node.h"
@@ -15,14 +16,18 @@ inline constexpr std::size_t kMaxChannelPrefix = 63 - 6;
 /// refuses first:
 ///   udpm://A.B.C.D:PORT[?ttl=N]  an IPv4 multicast group (224.0.0.0/4), a port in 1-65535,
 ///                                a TTL in 0-255;
-///   file://PATH?mode=w           a log to write (relative paths from the working directory),
+///   file://PATH?mode=w           a log to write (a relative PATH from `base_dir`, the
+///                                directory of the file naming it, as every path of a run file),
 ///                                not an input file of the run (by device and inode: not
 ///                                a hard or symbolic link to one either), not a device or a
 ///                                directory;
 ///   memq://                      in-process (tests).
-/// `inputs`: every file the run reads (RunConfig::input_files). Raises a ConfigError at `url`
-/// naming the URL and the input it would overwrite.
-void validate_telemetry_url(const Node& url, const std::vector<std::filesystem::path>& inputs);
+/// `inputs`: every file the run reads (RunConfig::input_files). Returns the URL with a file://
+/// path made absolute (the others as they are). Raises a ConfigError at `url` naming the URL and
+/// the input it would overwrite.
+std::string validate_telemetry_url(const Node& url,
+                                   const std::vector<std::filesystem::path>& inputs,
+                                   const std::filesystem::path& base_dir);
 
 /// The channel prefix: letters, digits and '_', at most kMaxChannelPrefix characters.
 void validate_channel_prefix(const Node& prefix);

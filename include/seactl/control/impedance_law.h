@@ -15,13 +15,14 @@ struct ImpedanceLawParams {
   ImpedanceGains gains;
   SignalProfile trajectory;   ///< desired ankle angle phi_l^d(t) [rad]
   double jacobian = 0.0;      ///< J [m/rad] of the platform (Eq. 6 linearised)
-  double effort_limit = 0.0;  ///< |J F_d| allowed [N m] (URDF ankle effort)
+  double effort_limit = 0.0;  ///< |J F_d| allowed [N m] (the prescribed interaction torque)
 };
 
 /// The outer impedance law, Eq. 22:
 ///   F_d = J^-1 (K_v (phi_l^d - phi_l) + B_v (w_l^d - w_l)),
 /// with the desired ankle trajectory phi_l^d(t) (constant, sinusoid, chirp) and its derivative.
-/// The platform torque it asks for, J F_d, is limited to the URDF effort limit; a limited sample
+/// The platform torque it asks for, J F_d, is limited to effort_limit (a run file's: the
+/// prescription's max_interaction_torque, under the URDF effort); a limited sample
 /// is reported, not hidden.
 class ImpedanceLaw {
  public:

@@ -38,6 +38,13 @@ struct RigReadings {
   double spring_deflection = 0.0;  ///< SRPAR: potentiometer through its calibration [m]
   double link_angle = 0.0;         ///< rotary joint: link encoder [rad]
   double motor_current = 0.0;      ///< as the drive reports it [A]
+  /// Whether each sensor brought a new sample this cycle (its sample counter advanced). False:
+  /// the HAL repeated its last reading (a TPDO late or lost on the bus); the estimators then
+  /// hold their rates and take the next new sample's difference over the periods between the
+  /// two (SampledRate), instead of seeing a stop and a jump.
+  bool motor_angle_new = true;
+  bool spring_deflection_new = true;
+  bool link_angle_new = true;
 };
 
 /// What one cycle decided, for the drive, the supervisor and telemetry. The rig-neutral names
@@ -54,7 +61,9 @@ struct RigControlOutput {
   OperationMode mode = OperationMode::kFixed;  ///< SRPAR: the gain row in use
   bool mode_changed = false;
   bool command_limited = false;    ///< the law hit its own output limit
-  bool reference_limited = false;  ///< the outer law hit the URDF effort limit
+  bool reference_limited = false;  ///< the outer law hit its effort limit
+  /// SRPAR: the virtual wall's torque tau_w in F_d (J F_d includes it) [N m]; 0 between walls.
+  double wall_torque = 0.0;
   // SRPAR: the patient as the controller estimates it (0 where a controller estimates nothing).
   double ankle_stiffness = 0.0;        ///< K_h-hat [N m/rad] (held unless the ankle moves)
   double ankle_damping = 0.0;          ///< C_h-hat [N m s/rad]
@@ -67,6 +76,11 @@ struct RigControlOutput {
   double patient_torque = 0.0;        ///< tau_h-hat of the disturbance observer [N m]
   std::uint8_t ankle_excitation = 0;  ///< AnkleExcitation: 0 none, 1 moving, 2 locked
   bool impedance_confident = false;
+  // The rotary joint: its link inertia (0 on the SRPAR).
+  double link_inertia = 0.0;           ///< J_l of the payload in place (the schedule) [kg m^2]
+  double gain_link_inertia = 0.0;      ///< J_l the cascade's gains are tuned for [kg m^2]
+  double link_inertia_estimate = 0.0;  ///< J_l-hat of the estimator [kg m^2]
+  bool link_inertia_confident = false;
 };
 
 /// A rig's controller as the one rig loop sees it: a plain object with reset() and a step()

@@ -11,6 +11,7 @@
 #include "seactl/control/rrdmjls_force_controller.h"
 #include "seactl/control/rrdmjls_gain_table.h"
 #include "seactl/control/rrdmjls_rig_force_controller.h"
+#include "seactl/control/virtual_wall.h"
 #include "seactl/estimation/ankle_impedance_estimator.h"
 #include "seactl/estimation/patient_torque_observer.h"
 #include "seactl/estimation/srpar_estimator.h"
@@ -68,6 +69,8 @@ struct SrparControllerParams {
   ReferenceType reference = ReferenceType::kForce;
   SignalProfile force_reference;  ///< kForce: F_d(t) [N]
   ImpedanceLawParams impedance;   ///< kImpedance
+  /// The prescription's virtual wall, added to F_d of either reference (margin 0: none).
+  VirtualWallParams wall;
 };
 
 /// The SRPAR controller of one cycle, Fig. 3/4 of the paper: estimate -> mode detector (Eqs.
@@ -125,6 +128,8 @@ class SrparController final : public RigController {
   bool blending_ = false, have_pose_ = false;
   double blend_start_ = 0.0, blend_ramp_ = 0.0, pose_angle_ = 0.0, pose_force_ = 0.0;
   std::optional<DiscreteFilter> hinf_;
+  VirtualWall wall_;
+  double inv_jacobian_;  // 1 / J [rad/m]
   RigControlOutput out_;
 
   /// The patient's estimates and the Markov mode of this cycle.

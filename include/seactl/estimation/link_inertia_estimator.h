@@ -1,5 +1,7 @@
 #pragma once
 
+#include "seactl/estimation/sampled_rate.h"
+
 namespace seactl {
 
 /// Settings of the link-inertia estimate (beyond Ghidini et al.: their J_l comes from a payload
@@ -39,8 +41,10 @@ class LinkInertiaEstimator {
  public:
   explicit LinkInertiaEstimator(const LinkInertiaEstimatorParams& p);
   void reset();
-  /// One sample of the two encoders: motor theta and link q [rad].
-  const LinkInertiaEstimate& update(double motor_angle, double link_angle) noexcept;
+  /// One cycle of the two encoders: motor theta and link q [rad]. `is_new`: both brought a
+  /// new sample this cycle (false: the HAL repeated one; the spring's rate then holds).
+  const LinkInertiaEstimate& update(double motor_angle, double link_angle,
+                                    bool is_new = true) noexcept;
   const LinkInertiaEstimate& estimate() const { return e_; }
 
  private:
@@ -52,7 +56,7 @@ class LinkInertiaEstimator {
   LinkInertiaEstimatorParams p_;
   double lambda_ = 0.0, wf_ = 0.0;
   Svf q_, tau_;
-  double last_theta_ = 0.0, last_q_ = 0.0;
+  SampledRate deflection_rate_;  ///< (theta - q)' for the damping h, unfiltered
   bool started_ = false;
   double window_ = 0.0;  ///< exponential weight of the check window per sample
   double theta_hat_ = 0.0, cov_ = 0.0, res2_ = 0.0, y2_ = 0.0, phi2_ = 0.0;

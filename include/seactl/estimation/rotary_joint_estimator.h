@@ -1,5 +1,6 @@
 #pragma once
 
+#include "seactl/estimation/sampled_rate.h"
 #include "seactl/model/rotary_joint.h"
 
 namespace seactl {
@@ -14,19 +15,23 @@ struct RotaryJointEstimate {
 };
 
 /// Backward differences through a first-order low-pass of cut-off f_v (one pole, exact
-/// discretization: y += (1 - e^{-2 pi f_v T_s}) (diff - y)), as the SRPAR's estimator does.
+/// discretization: y += (1 - e^{-2 pi f_v T_s}) (diff - y)), as the SRPAR's estimator does,
+/// each over the samples its encoder really has (SampledRate).
 class RotaryJointEstimator {
  public:
   RotaryJointEstimator(const RotaryJoint& joint, double velocity_cutoff);
 
   void reset();
-  const RotaryJointEstimate& update(double motor_angle, double link_angle);
+  /// One cycle. `motor_new` / `link_new`: the encoder brought a new sample this cycle (false:
+  /// the HAL repeated its last one, whose rate then holds).
+  const RotaryJointEstimate& update(double motor_angle, double link_angle, bool motor_new = true,
+                                    bool link_new = true);
   const RotaryJointEstimate& last() const { return e_; }
 
  private:
-  double k_, ts_, alpha_;
+  double k_;
+  SampledRate motor_rate_, link_rate_;
   RotaryJointEstimate e_;
-  bool started_ = false;
 };
 
 }  // namespace seactl

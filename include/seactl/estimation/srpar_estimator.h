@@ -1,5 +1,6 @@
 #pragma once
 
+#include "seactl/estimation/sampled_rate.h"
 #include "seactl/model/srpar_platform.h"
 
 namespace seactl {
@@ -19,7 +20,9 @@ struct SrparEstimate {
 /// variables. Sec. 2: the nut position comes from the motor rotation, the spring force from the
 /// deflection, and the ankle angle from both through the linearised Jacobian of Eq. 6 (there is
 /// no ankle sensor). Rates are backward differences through a first-order low-pass of cut-off
-/// f_v (one pole, exact discretization: y += (1 - e^{-2 pi f_v T_s}) (diff - y)).
+/// f_v (one pole, exact discretization: y += (1 - e^{-2 pi f_v T_s}) (diff - y)), each over
+/// the samples its sensors really have (SampledRate): dF_s over the potentiometer's, w_l over
+/// the cycles in which both the encoder and the potentiometer brought a new sample.
 class SrparEstimator {
  public:
   SrparEstimator(const SrparPlatform& p, double velocity_cutoff);
@@ -27,14 +30,16 @@ class SrparEstimator {
   void reset();
   /// Positions and force only, no filter state (for one-off conversions).
   SrparEstimate estimate(double motor_angle, double spring_deflection) const;
-  /// One sample: updates the filtered rates.
-  const SrparEstimate& update(double motor_angle, double spring_deflection);
+  /// One cycle: updates the filtered rates. `motor_new` / `spring_new`: the encoder / the
+  /// potentiometer brought a new sample this cycle (false: the HAL repeated its last one).
+  const SrparEstimate& update(double motor_angle, double spring_deflection, bool motor_new = true,
+                              bool spring_new = true);
   const SrparEstimate& last() const { return e_; }
 
  private:
-  double ks_, inv_a_, inv_jac_, jac_, ts_, alpha_;
+  double ks_, inv_a_, inv_jac_, jac_;
+  SampledRate force_rate_, ankle_rate_;
   SrparEstimate e_;
-  bool started_ = false;
 };
 
 }  // namespace seactl

@@ -14,7 +14,7 @@ struct SrparTrace {
       desired_angle, desired_velocity, command;
   std::vector<int> plant_mode, controller_mode;
   std::uint64_t command_limited = 0;    ///< the force law at M_u
-  std::uint64_t reference_limited = 0;  ///< the impedance law at the URDF effort
+  std::uint64_t reference_limited = 0;  ///< the outer law at its torque limit
   std::uint64_t current_limited = 0;    ///< ground truth: the drive at its current limit
   std::uint64_t dropped = 0;            ///< samples beyond the capacity (none if sized right)
 

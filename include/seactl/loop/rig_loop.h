@@ -67,6 +67,11 @@ class RigLoop {
   std::uint64_t overruns_ = 0;
   hal::DriveStatus drive_;
   hal::GroundTruth truth_;
+  /// Each sensor's sample counter as last read: a reading whose counter did not advance is a
+  /// repeat (RigReadings::*_new). The maximum is "none read yet".
+  static constexpr std::uint64_t kNoSample = ~std::uint64_t{0};
+  std::uint64_t last_encoder_sample_ = kNoSample, last_potentiometer_sample_ = kNoSample,
+                last_link_sample_ = kNoSample;
 };
 
 }  // namespace seactl::loop

@@ -27,7 +27,7 @@ struct RunFigures {
   double max_abs_spring_force = 0.0;           ///< measured F_s [N] / tau_s [N m]
   double force_tracking_rms_error = 0.0;       ///< F_d - F_s (measured), closed loop [N]
   std::uint64_t law_limited_cycles = 0;        ///< the force law at its output limit M_u
-  std::uint64_t reference_limited_cycles = 0;  ///< the impedance law at the URDF effort
+  std::uint64_t reference_limited_cycles = 0;  ///< the outer law at its torque limit
   std::uint64_t controller_mode_changes = 0;   ///< the gain row changed
   std::array<double, kNumOperationModes> controller_mode_fraction{};
   // the patient's estimates (SRPAR closed loop; 0 where none)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -33,6 +34,13 @@ enum FaultFlag : std::uint32_t {
   kFaultI2t = 1u << 16,          ///< the winding's I2t load near the drive's fold-back
   kFaultOscillation = 1u << 17,  ///< the command's power above the cut-off: a limit cycle
   kFaultTracking = 1u << 18,     ///< the force (position) error beyond its bound too long
+  /// The operator's emergency-stop switch reads open: pressed, or its circuit broken.
+  kFaultEmergencyStop = 1u << 19,
+  kFaultStaleEmergencyStop = 1u << 20,  ///< the emergency-stop input stopped producing samples
+  // The prescription's limits (a therapist's, narrower than the device's: prescription.h).
+  kFaultRangeOfMotion = 1u << 21,      ///< ankle angle outside the prescribed range of motion
+  kFaultInteractionTorque = 1u << 22,  ///< |J F_s| above the prescribed interaction torque
+  kFaultAnkleSpeed = 1u << 23,         ///< |w_l| above the prescribed ankle speed
 };
 
 /// Text of the lowest set flag.
@@ -76,6 +84,17 @@ struct CompliantStopLimits {
   double rest_force = 10.0;  ///< |F_s| [N] below which the spring has let go
 };
 
+/// The therapist's limits for the patient strapped in (the run's prescription file), checked
+/// beside the device's: each only narrows the device's own.
+struct PrescriptionLimits {
+  double angle_lower = -std::numeric_limits<double>::infinity();  ///< range of motion [rad]
+  double angle_upper = std::numeric_limits<double>::infinity();   ///< [rad]
+  /// |F_s| [N] above which the interaction torque J F_s exceeds the prescribed torque: the
+  /// torque the spring applies to the foot plate, the one interaction torque the rig measures.
+  double spring_force = std::numeric_limits<double>::infinity();
+  double ankle_speed = std::numeric_limits<double>::infinity();  ///< |w_l| [rad/s]
+};
+
 struct SupervisorLimits {
   double angle_lower = 0.0;          ///< [rad], URDF
   double angle_upper = 0.0;          ///< [rad], URDF
@@ -90,6 +109,8 @@ struct SupervisorLimits {
   enum class Tracking : std::uint8_t { kNone, kForce, kPosition } tracking = Tracking::kNone;
   WatchdogLimits watchdogs;
   CompliantStopLimits compliant;
+  /// The prescription's limits (none unless a prescription is given: a rotary joint, a test).
+  PrescriptionLimits prescription;
 };
 
 /// What the supervisor saw this cycle.
@@ -102,9 +123,14 @@ struct SupervisorObservation {
   hal::HalStatus link_encoder_status = hal::HalStatus::kOk;  ///< kOk when the rig has none
   std::uint64_t link_encoder_sample = 0;
   bool has_link_encoder = false;
+  hal::HalStatus emergency_stop_status = hal::HalStatus::kOk;  ///< kOk when the rig has none
+  std::uint64_t emergency_stop_sample = 0;
+  bool emergency_stop_released = true;
+  bool has_emergency_stop = false;
   hal::HalStatus drive_status = hal::HalStatus::kOk;
   hal::DriveStatus drive;
   double angle = 0.0;           ///< ankle / link angle [rad]
+  double velocity = 0.0;        ///< ankle / link velocity, the estimator's [rad/s]
   double spring_force = 0.0;    ///< [N] or [N m]
   double force_error = 0.0;     ///< F_d - F_s [N] (SRPAR) / tau_d - tau_s [N m]
   double position_error = 0.0;  ///< q_d - q [rad] (the rotary joint's)
@@ -203,7 +229,8 @@ class Supervisor {
   double release_time_ = 0.0;
   double spring_force_ = 0.0;  ///< the last observation's, for the compliant stop's rest test
   std::uint64_t enc_sample_ = 0, enc_advance_ = 0, pot_sample_ = 0, pot_advance_ = 0,
-                link_sample_ = 0, link_advance_ = 0, drv_sample_ = 0, drv_advance_ = 0;
+                link_sample_ = 0, link_advance_ = 0, drv_sample_ = 0, drv_advance_ = 0,
+                estop_sample_ = 0, estop_advance_ = 0;
   bool watching_ = false;
   bool stop_requested_ = false;
 };

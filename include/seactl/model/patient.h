@@ -23,12 +23,12 @@ struct Patient {
   std::array<AnkleImpedance, kNumOperationModes> modes;  ///< indexed by mode_index()
   AnkleImpedance lower_limits;                           ///< Table 1, last column
   Eigen::Matrix3d transition_matrix;                     ///< P of Eq. 36 (rows sum to 1), per T_s
-  /// The patient's own torque tau_h per mode, as a function of the time since the mode was
-  /// entered [N m] (the simulated patient's behaviour; zero unless the file says otherwise).
-  std::array<SignalProfile, kNumOperationModes> voluntary_torque{};
-  /// The muscles' activation time constant: the voluntary torque follows its profile through a
-  /// first-order lag of this much, so it never steps at a mode change [s] (0: no lag).
-  double activation_time_constant = 0.0;
+  /// The fastest this patient changes their own ankle torque tau_h per mode [N m/s]: the
+  /// impedance estimator's bound on tau_h' (how far a push can move K_h-hat). A property of the
+  /// person (a clinician's estimate, or measured), not of a simulation; the simulated patient's
+  /// torque (the run file's sim.voluntary_torque) must stay within it. Fixed mode: the ankle is
+  /// locked and nothing is estimated (0).
+  std::array<double, kNumOperationModes> push_rate{};
 
   const AnkleImpedance& mode(OperationMode m) const { return modes[mode_index(m)]; }
 };

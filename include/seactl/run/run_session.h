@@ -93,7 +93,11 @@ struct RunSummary {
   loop::WatchdogPeaks watchdog_peaks;
   loop::WatchdogLimits watchdog_limits;
   std::uint64_t telemetry_published = 0, telemetry_drops = 0;
-  double link_inertia = 0.0;  ///< rotary joint: J_l of the run [kg m^2]
+  double link_inertia = 0.0;  ///< rotary joint: J_l at the run's start [kg m^2]
+  /// Rotary joint: the payload changes the run reached (time [s], J_l [kg m^2]), in order, and
+  /// the J_l in force at its end.
+  std::vector<PayloadChange> payload_changes;
+  double link_inertia_at_end = 0.0;
   loop::RunFigures figures;
   std::string backend_report;  ///< HardwareBackend::report() after the run (EPOS: bus, PDOs)
   std::vector<RestartRecord> restarts;  ///< after drive power cycles, in order

@@ -46,7 +46,17 @@ struct CycleSample {
   double patient_torque = 0.0;        ///< tau_h-hat of the disturbance observer [N m]
   std::uint8_t ankle_excitation = 0;  ///< 0 none, 1 moving, 2 locked
   std::uint8_t impedance_confident = 0;
+  /// Which rig the log is of (the tools pick their layout from it): kRigSrpar, kRigRotary.
+  std::uint8_t rig = 0;
+  // The rotary joint's link inertia (0 on the SRPAR) [kg m^2].
+  double link_inertia = 0.0;           ///< J_l of the payload in place (the schedule)
+  double gain_link_inertia = 0.0;      ///< J_l the cascade's gains are tuned for
+  double link_inertia_estimate = 0.0;  ///< J_l-hat
+  std::uint8_t link_inertia_confident = 0;
+  double wall_torque = 0.0;  ///< SRPAR: the virtual wall's tau_w in F_d [N m] (0 between walls)
 };
+constexpr std::uint8_t kRigSrpar = 1;
+constexpr std::uint8_t kRigRotary = 2;
 
 /// Latency percentiles of one quantity [ns].
 struct LatencyStats {
