@@ -4,6 +4,7 @@ add_executable(seactl
   seactl/main.cpp
   seactl/options.cpp
   seactl/run_command.cpp
+  seactl/config_print.cpp
   seactl/summary_print.cpp
   seactl/design_command.cpp
   seactl/hinf_command.cpp

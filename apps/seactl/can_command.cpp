@@ -110,14 +110,17 @@ int virtual_epos(const Args& args) {
   config::RunConfig rc;
   try {
     rc = config::load_run_config(file);
+    print_config_warnings(rc);
   } catch (const config::ConfigError& e) {
     return report_config_error(e, file, "", args.json);
   }
   try {
     // The dictionary of the drive the run file names (epos.device, epos.device_description):
     // the virtual drive aborts where that drive would.
-    if (rc.backend == config::BackendKind::kEpos)
+    if (rc.backend == config::BackendKind::kEpos) {
       o.description = hal::epos::drive_description(rc.epos);
+      o.emergency_stop_bit = rc.epos.emergency_stop_bit;  // the switch on its input
+    }
     o.plant_hash = rc.plant_hash;
     o.plant_file = std::filesystem::path(file).filename().string();
     const std::unique_ptr<hal::can::CanBus> b = hal::can::open_bus(*bus);

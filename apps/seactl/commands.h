@@ -11,7 +11,8 @@
 
 namespace seactl::config {
 struct RunConfig;
-}
+struct ConfigRead;
+}  // namespace seactl::config
 
 namespace seactl::apps {
 
@@ -30,6 +31,7 @@ struct Args {
   bool frozen = false;  ///< experiment trapezoid: gains frozen at the no-payload value
   bool sweep = false;   ///< design rrdmjls: the weight trade-off instead of one design
   bool log = false;     ///< experiment: write the LCM log even if the run file does not
+  bool print = false;   ///< check-config: the effective configuration
   std::vector<std::pair<std::string, std::string>> options;  ///< --controller rrdmjls, ...
 
   const std::string* option(const std::string& key) const {
@@ -57,6 +59,12 @@ std::optional<std::uint64_t> integer_option(const Args& args, const std::string&
                                             std::uint64_t fallback, std::uint64_t lo,
                                             std::uint64_t hi);
 
+/// The shipped configuration the commands' defaults name: <prefix>/share/seactl/config beside an
+/// installed binary (<prefix>/bin/seactl), else the source tree's config/ it was built from.
+std::string shipped_config_dir();
+/// An experiment's first line (text output only): the run file it used, and its controller.
+void say_run_file(const Args& args, const std::string& file, const std::string& controller);
+
 int run_or_check(const Args& args);
 int design_rrdmjls(const Args& args);
 int design_hinf(const Args& args);
@@ -70,6 +78,13 @@ int experiment_nyquist(const Args& args);
 int experiment_detection(const Args& args);
 int canhub(const Args& args);
 int virtual_epos(const Args& args);
+
+/// Prints each plausibility warning of the run file's load on stderr ("seactl: warning: ...").
+void print_config_warnings(const config::RunConfig& rc);
+/// check-config --print: every value read, by file, with its unit; defaults marked.
+void print_effective_configuration(const std::vector<config::ConfigRead>& reads);
+/// check-config --print: the supervisor's limits as the run derives them.
+void print_supervisor_limits(const config::RunConfig& rc);
 
 /// Prints "seactl: configuration error: ..." (and a JSON error object with --json); returns 2.
 int report_config_error(const std::exception& e, const std::string& file, const std::string& key,

@@ -85,18 +85,19 @@ int experiment_detection(const Args& args) {
       return bad_input("--initial: expected fixed, resistive or passive, got '" + *m + "'");
     s.initial = *mode;
   }
-  const std::string file = !args.config.empty()
-                               ? args.config
-                               : std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml";
+  const std::string file =
+      !args.config.empty() ? args.config : shipped_config_dir() + "/srpar/run_default.yaml";
   config::RunConfig rc;
   try {
     rc = config::load_run_config(file);
+    print_config_warnings(rc);
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
   if (rc.rig != config::RigKind::kSrpar || rc.controller_type() == ControllerType::kOpenLoop) {
     return bad_input(file + ": expected a closed-loop SRPAR run file");
   }
+  say_run_file(args, file, std::string(to_string(rc.controller_type())));
   const double ratio = s.period / rc.sample_time();
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     return bad_input("--period: expected a whole number of samples (" +

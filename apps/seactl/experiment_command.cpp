@@ -52,15 +52,16 @@ int experiment(const Args& args) {
   }
   std::optional<ControllerType> type;
   if (ctl) type = *ctl == "rrdmjls" ? ControllerType::kRrDmjls : ControllerType::kHinf;
-  const std::string file = !args.config.empty()
-                               ? args.config
-                               : std::string(SEACTL_CONFIG_DIR) + (*type == ControllerType::kRrDmjls
-                                                                       ? "/srpar/run_default.yaml"
-                                                                       : "/srpar/run_hinf.yaml");
+  const std::string file =
+      !args.config.empty()
+          ? args.config
+          : shipped_config_dir() + (*type == ControllerType::kRrDmjls ? "/srpar/run_default.yaml"
+                                                                      : "/srpar/run_hinf.yaml");
   std::string controller_name = ctl ? *ctl : std::string();
   const auto load = [&](config::RunConfig& rc) -> int {
     try {
       rc = config::load_run_config(file);
+      print_config_warnings(rc);
     } catch (const config::ConfigError& e) {
       return report_config_error(e, e.file(), e.key_path(), args.json);
     }
@@ -71,6 +72,7 @@ int experiment(const Args& args) {
                        (ctl ? *ctl : std::string("rrdmjls or hinf")));
     }
     controller_name = t == ControllerType::kRrDmjls ? "rrdmjls" : "hinf";
+    say_run_file(args, file, controller_name);
     // --log: write the LCM log even if the base run file does not (prepare_experiment names it
     // build/experiment_<name>.lcmlog).
     if (args.log) {
@@ -86,7 +88,7 @@ int experiment(const Args& args) {
     return experiment_chirp(args, which, base, controller_name);
   }
   JsonWriter j;
-  j.begin().key("experiment").value(which);
+  j.begin().key("experiment").value(which).key("run_file").value(file);
   config::RunConfig rc;
   const auto controller_key = [&] { j.key("controller").value(controller_name); };
   const auto finish = [&](const experiments::SrparRun& r) {

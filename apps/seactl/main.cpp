@@ -25,8 +25,9 @@ usage:
   seactl run --config RUN.yaml [--json]
       run the rig of RUN.yaml on its backend and clock, print a summary; SIGINT, SIGTERM,
       SIGHUP, SIGQUIT, SIGUSR1/2 and SIGALRM end the run in a safe stop
-  seactl check-config --config RUN.yaml [--json]
-      load and validate RUN.yaml and every file it names, then exit
+  seactl check-config --config RUN.yaml [--print] [--json]
+      load and validate RUN.yaml and every file it names, then exit; --print lists every value
+      the run uses (after defaults) with its unit and the file it comes from
   seactl design rrdmjls --config DESIGN.yaml [--out GAINS.yaml] [--json] [--force] [--sweep]
       RR-DMJLS gain tables by the backward recursion of Eq. 43; refuses to write a table whose
       closed loop is not mean-square stable unless --force
@@ -75,7 +76,8 @@ usage:
       a simulated EPOS4 speaking CANopen (SDO, PDO, SYNC, NMT, heartbeat, EMCY, CiA 402) over
       the plant of RUN.yaml (the SRPAR's in CSV, the rotary joint's in CST); faults: drop-tpdo@SYNC[:N], late-tpdo@SYNC:US,
       emcy@SYNC:CODE, heartbeat-loss@SYNC, bus-off@SYNC, power-cycle@SYNC, quick-stop@SYNC,
-      sdo-abort:INDEX, encoder-offset:RAD (the counter boots RAD of ankle off), homing-error
+      sdo-abort:INDEX, encoder-offset:RAD (the counter boots RAD of ankle off), homing-error,
+      estop-press@SYNC (the emergency-stop input reads pressed from then on)
   seactl help
 
 options:
@@ -124,7 +126,7 @@ int main_impl(int argc, char** argv) {
       return true;
     };
     if (a == "--json" || a == "--force" || a == "--c2d" || a == "--frozen" || a == "--sweep" ||
-        a == "--log" || a == "--config" || a == "--out") {
+        a == "--log" || a == "--print" || a == "--config" || a == "--out") {
       for (std::string_view s : seen) {
         if (s == a) return usage_error(std::string(a) + " given twice");
       }
@@ -132,6 +134,8 @@ int main_impl(int argc, char** argv) {
     }
     if (a == "--help" || a == "-h" || a == "help") {
       std::fputs(kUsage, stdout);
+      // Where the commands' defaults come from: the installed configuration, or the sources'.
+      std::printf("\nshipped configuration: %s\n", shipped_config_dir().c_str());
       return kExitOk;
     } else if (a == "--json") {
       args.json = true;
@@ -145,6 +149,8 @@ int main_impl(int argc, char** argv) {
       args.sweep = true;
     } else if (a == "--log") {
       args.log = true;
+    } else if (a == "--print") {
+      args.print = true;
     } else if (a == "--config") {
       // An empty path would read as "not given" and fall back to a default file.
       if (!value(args.config) || args.config.empty()) return usage_error("--config needs a file");
@@ -180,11 +186,12 @@ int main_impl(int argc, char** argv) {
     if (cmd == "design" && sub == "tune") allowed = {"--json", "--out"};
     if (cmd == "experiment") allowed = {"--json", "--log", "--frozen"};
     if (cmd == "experiment" && sub == "nyquist") allowed = {"--json", "--out"};
+    if (cmd == "check-config") allowed = {"--json", "--print"};
     if (cmd == "canhub") allowed = {};
     const std::pair<bool, std::string_view> flags[] = {
-        {args.json, "--json"},       {args.force, "--force"}, {args.c2d, "--c2d"},
-        {args.frozen, "--frozen"},   {args.sweep, "--sweep"}, {args.log, "--log"},
-        {!args.out.empty(), "--out"}};
+        {args.json, "--json"},     {args.force, "--force"},     {args.c2d, "--c2d"},
+        {args.frozen, "--frozen"}, {args.sweep, "--sweep"},     {args.log, "--log"},
+        {args.print, "--print"},   {!args.out.empty(), "--out"}};
     for (const auto& [given, name] : flags) {
       if (!given) continue;
       bool ok = false;

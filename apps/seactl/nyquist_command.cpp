@@ -42,16 +42,17 @@ int experiment_nyquist(const Args& args) {
   const std::optional<std::uint64_t> box = integer_option(args, "box", 3, 1, 9);
   const std::optional<std::uint64_t> points = integer_option(args, "points", 400, 10, 20000);
   if (!wdv || !box || !points) return kExitBadInput;
-  const std::string file = !args.config.empty()
-                               ? args.config
-                               : std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml";
+  const std::string file =
+      !args.config.empty() ? args.config : shipped_config_dir() + "/fourbythree/run_default.yaml";
   config::RunConfig rc;
   try {
     rc = config::load_run_config(file);
+    print_config_warnings(rc);
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
   if (!rc.rotary) return bad_input(file + ": expected a rotary-joint run file");
+  say_run_file(args, file, std::string(to_string(rc.controller_type())));
   if (const int e = check_output_file(args.out, rc.input_files, kCurvesKind)) return e;
   const RotaryJoint& jt = rc.rotary->joint;
   const RotaryJointLinearModel tested{jt.motor_inertia, rc.rotary->link_inertia, jt.motor_viscous,

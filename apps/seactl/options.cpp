@@ -1,4 +1,6 @@
 // Command-line values: every number is checked whole, finite and in range, and named when not.
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -6,6 +8,24 @@
 #include "commands.h"
 
 namespace seactl::apps {
+
+std::string shipped_config_dir() {
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n > 0) {
+    exe[n] = '\0';
+    std::string dir(exe);
+    dir.erase(dir.find_last_of('/'));  // <prefix>/bin
+    const std::string installed = dir + "/../share/seactl/config";
+    if (::access((installed + "/srpar/run_default.yaml").c_str(), R_OK) == 0) return installed;
+  }
+  return SEACTL_CONFIG_DIR;
+}
+
+void say_run_file(const Args& args, const std::string& file, const std::string& controller) {
+  if (args.json) return;
+  std::printf("run file %s, controller %s\n", file.c_str(), controller.c_str());
+}
 
 int bad_input(const std::string& message) {
   std::fprintf(stderr, "seactl: %s\n", message.c_str());

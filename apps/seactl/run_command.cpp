@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "commands.h"
 #include "json_writer.h"
+#include "seactl/config/config_trace.h"
 #include "seactl/config/run_config.h"
 #include "seactl/hal/backends.h"
 #include "summary_print.h"
@@ -21,11 +23,15 @@ int run_or_check(const Args& args) {
   if (!expect_options(args, {})) return kExitBadInput;
   if (args.config.empty()) return bad_input("'" + args.words[0] + "' needs --config FILE");
   config::RunConfig rc;
+  // Records only while it lives: check-config --print reads it; nothing else needs it.
+  std::optional<config::ConfigTrace> trace;
+  if (args.print) trace.emplace();
   try {
     rc = config::load_run_config(args.config);
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
+  print_config_warnings(rc);
   if (args.words[0] == "check-config") {
     // The backend's own offline check: for an EPOS, every object the master will send against
     // the drive's device description, before anything is sent.
@@ -45,6 +51,17 @@ int run_or_check(const Args& args) {
       j.key("inputs").array();
       for (const auto& f : rc.input_files) j.value(f.lexically_normal().string());
       j.end_array();
+      j.key("warnings").array();
+      for (const auto& w : rc.warnings) j.value(w.message);
+      j.end_array();
+      if (args.print) {
+        j.key("values").array();
+        for (const config::ConfigRead& r : trace->reads()) {
+          j.object().key("file").value(r.file).key("key").value(r.key).key("value").value(r.value);
+          j.key("unit").value(r.unit).key("default").value(r.defaulted).end_object();
+        }
+        j.end_array();
+      }
       j.end();
       std::printf("%s\n", j.str().c_str());
     } else {
@@ -52,6 +69,10 @@ int run_or_check(const Args& args) {
                   std::string(to_string(rc.rig)).c_str(),
                   std::string(to_string(rc.backend)).c_str(), rc.loop.rate_hz);
       if (!checked.empty()) std::printf("  checked: %s\n", checked.c_str());
+      if (args.print) {
+        print_effective_configuration(trace->reads());
+        print_supervisor_limits(rc);
+      }
     }
     return kExitOk;
   }

@@ -140,7 +140,11 @@ std::string summary_text(const run::RunSummary& s) {
           num(f.patient_torque_rms, "N m / ") + num(f.max_abs_patient_torque, "N m"));
     }
   } else {
-    row("link inertia J_l", num(s.link_inertia, "kg m^2"));
+    std::string jl = num(s.link_inertia, "kg m^2") + " at the start";
+    for (const PayloadChange& c : s.payload_changes) {
+      jl += ", " + num(c.link_inertia, "kg m^2") + " from " + num(c.time, "s");
+    }
+    row("link inertia J_l", jl + ", " + num(s.link_inertia_at_end, "kg m^2") + " at the end");
     row("max |command| (motor torque)", num(f.max_abs_command, "N m"));
     row("max |spring torque|", num(f.max_abs_spring_force, "N m"));
     row("max |motor velocity|", num(f.max_abs_motor_velocity, "rad/s"));
@@ -273,7 +277,20 @@ void write_summary_json(JsonWriter& j, const run::RunSummary& s) {
       j.key("max_abs_patient_torque_n_m").value(f.max_abs_patient_torque);
     }
   }
-  if (s.rig == config::RigKind::kRotaryJoint) j.key("link_inertia_kg_m2").value(s.link_inertia);
+  if (s.rig == config::RigKind::kRotaryJoint) {
+    j.key("link_inertia_kg_m2").value(s.link_inertia);
+    j.key("link_inertia_at_end_kg_m2").value(s.link_inertia_at_end);
+    j.key("payload_changes").array();
+    for (const PayloadChange& c : s.payload_changes) {
+      j.object()
+          .key("time_s")
+          .value(c.time)
+          .key("link_inertia_kg_m2")
+          .value(c.link_inertia)
+          .end_object();
+    }
+    j.end_array();
+  }
   j.end_object();
   if (f.has_ground_truth) {
     j.key("ground_truth").object();

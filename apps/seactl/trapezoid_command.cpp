@@ -33,18 +33,19 @@ int experiment_trapezoid(const Args& args) {
   if (const std::string* p = args.option("payload"); p && p->empty()) {
     return bad_input("--payload needs a file");
   }
-  const std::string file = !args.config.empty()
-                               ? args.config
-                               : std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml";
+  const std::string file =
+      !args.config.empty() ? args.config : shipped_config_dir() + "/fourbythree/run_default.yaml";
   config::RunConfig base;
   try {
     base = config::load_run_config(file);
+    print_config_warnings(base);
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
   if (!base.rotary || base.controller_type() != ControllerType::kCascade) {
     return bad_input(file + ": expected a rotary-joint run file whose controller.type is cascade");
   }
+  say_run_file(args, file, std::string(to_string(base.controller_type())));
   const std::filesystem::path dir = std::filesystem::path(file).parent_path();
   struct Item {
     std::filesystem::path payload;

@@ -50,18 +50,19 @@ int design_tune(const Args& args) {
   }
   const std::optional<std::uint64_t> box = integer_option(args, "box", 5, 2, 21);
   if (!box) return kExitBadInput;
-  const std::string file = !args.config.empty()
-                               ? args.config
-                               : std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_default.yaml";
+  const std::string file =
+      !args.config.empty() ? args.config : shipped_config_dir() + "/fourbythree/run_default.yaml";
   config::RunConfig rc;
   double jl = 0.0;
   std::string payload_name;
   try {
     rc = config::load_run_config(file);
+    print_config_warnings(rc);
     if (!rc.rotary || rc.controller_type() != ControllerType::kCascade) {
       return bad_input(file +
                        ": expected a rotary-joint run file whose controller.type is cascade");
     }
+    say_run_file(args, file, "cascade");
     jl = rc.rotary->link_inertia;
     payload_name = rc.rotary->payload.name;
     if (const std::string* p = args.option("payload")) {

@@ -24,7 +24,7 @@ supervisor:             # limits come from the URDF (angle, velocity, effort) an
 
 telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
   enabled: true
-  url: "file://build/seactl_run_fourbythree.lcmlog?mode=w"   # decode: tools/telemetry/decode_log.py
+  url: "file://../../build/seactl_run_fourbythree.lcmlog?mode=w"   # decode: tools/telemetry/decode_log.py
   channel_prefix: SEACTL_
   accept_commands: false  # a rehabilitation robot must not move because of a network message
 

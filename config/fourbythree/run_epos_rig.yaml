@@ -36,6 +36,8 @@ epos:
   bus: socketcan:can0         # ip link set can0 up type can bitrate 1000000
   node_id: 1                   # the drive's CANopen node-ID (EPOS DIP switches / Studio)
   master_node_id: 127          # this controller's heartbeat producer ID
+  emergency_stop_input:        # the operator's emergency stop, wired normally closed to a
+    bit: 16                    # drive input: its bit of 0x60FD, 1 while released (docs/safety.md)
   device: epos4                # CST (mode 10) is an EPOS4 mode
   velocity_notation: -1        # EPOS4 0x60A9: 0x606C in 10^-1 rpm (inside maxon's ranges)
   sdo_timeout_ms: 50

@@ -31,7 +31,7 @@ supervisor:             # limits come from the URDF (angle, velocity, effort) an
 
 telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
   enabled: true
-  url: "file://build/seactl_run_fourbythree_epos.lcmlog?mode=w"   # decode: tools/telemetry/decode_log.py
+  url: "file://../../build/seactl_run_fourbythree_epos.lcmlog?mode=w"   # decode: tools/telemetry/decode_log.py
   channel_prefix: SEACTL_
   accept_commands: false  # a rehabilitation robot must not move because of a network message
 
@@ -45,6 +45,8 @@ epos:
   bus: unix:/tmp/seactl_can0.sock   # unix:PATH (seactl canhub PATH) or socketcan:IFACE
   node_id: 1                   # the drive's CANopen node-ID (EPOS DIP switches / Studio)
   master_node_id: 127          # this controller's heartbeat producer ID
+  emergency_stop_input:        # the operator's emergency stop, wired normally closed to a
+    bit: 16                    # drive input: its bit of 0x60FD, 1 while released (docs/safety.md)
   device: epos4                # CST (mode 10) is an EPOS4 mode
   velocity_notation: -1        # EPOS4 0x60A9: 0x606C in 10^-1 rpm (inside maxon's ranges)
   sdo_timeout_ms: 50

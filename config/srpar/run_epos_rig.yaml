@@ -4,6 +4,7 @@
 rig: srpar
 platform: platform.yaml
 patient: patients/table1_subject.yaml
+prescription: prescriptions/table1_subject.yaml   # the therapist's limits, impedance and wall
 
 loop:
   rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
@@ -36,6 +37,8 @@ epos:
   bus: socketcan:can0         # ip link set can0 up type can bitrate 1000000
   node_id: 1                   # the drive's CANopen node-ID (EPOS DIP switches / Studio)
   master_node_id: 127          # this controller's heartbeat producer ID
+  emergency_stop_input:        # the operator's emergency stop, wired normally closed to a
+    bit: 16                    # drive input: its bit of 0x60FD, 1 while released (docs/safety.md)
   device: epos4                # epos4: CSV (mode 9), 0x3160:01; epos2: PVM (mode 3), 0x207C:01
   velocity_notation: -1        # EPOS4 0x60A9: 0x60FF/0x606C in 10^-1 rpm (inside maxon's ranges)
   sdo_timeout_ms: 50
@@ -79,6 +82,7 @@ sim:
     modes: [resistive, passive]
   patient_torque:
     type: zero
+  simulated_patient: simulated/table1_subject.yaml   # what the simulated person does of their own accord
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input

@@ -5,6 +5,7 @@
 rig: srpar
 platform: platform.yaml
 patient: patients/table1_subject.yaml
+prescription: prescriptions/table1_subject.yaml   # the therapist's limits, impedance and wall
 
 loop:
   rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
@@ -38,7 +39,7 @@ supervisor:             # limits come from the URDF (angle, effort) and the plat
 
 telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
   enabled: true
-  url: "file://build/seactl_run_epos.lcmlog?mode=w"   # this run's log; decode: tools/telemetry/decode_log.py
+  url: "file://../../build/seactl_run_epos.lcmlog?mode=w"   # this run's log; decode: tools/telemetry/decode_log.py
   channel_prefix: SEACTL_
   accept_commands: false  # a rehabilitation robot must not move because of a network message
 
@@ -50,6 +51,8 @@ epos:
   bus: unix:/tmp/seactl_can0.sock   # unix:PATH (seactl canhub PATH) or socketcan:IFACE
   node_id: 1                   # the drive's CANopen node-ID (EPOS DIP switches / Studio)
   master_node_id: 127          # this controller's heartbeat producer ID
+  emergency_stop_input:        # the operator's emergency stop, wired normally closed to a
+    bit: 16                    # drive input: its bit of 0x60FD, 1 while released (docs/safety.md)
   device: epos4                # epos4: CSV (mode 9), 0x3160:01; epos2: PVM (mode 3), 0x207C:01
   velocity_notation: -1        # EPOS4 0x60A9: 0x60FF/0x606C in 10^-1 rpm (inside maxon's ranges)
   sdo_timeout_ms: 50
@@ -93,7 +96,8 @@ sim:
     modes: [resistive, passive]
   patient_torque:
     type: zero
-  voluntary_torque: none      # none: as the paper (run_paper.yaml); patient: the patient file's own torque per mode
+  voluntary_torque: none      # none: as the paper (run_paper.yaml); patient: the simulated patient's own torque
+  simulated_patient: simulated/table1_subject.yaml   # what the simulated person does of their own accord
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input

@@ -3,6 +3,7 @@
 rig: srpar
 platform: platform.yaml
 patient: patients/table1_subject.yaml
+prescription: prescriptions/table1_subject.yaml   # the therapist's limits, impedance and wall
 loop:
   rate: 1000.0
   duration: 10.0
@@ -40,6 +41,7 @@ sim:
     type: sine
     amplitude: 2.0    # [N m]
     frequency: 0.3
+  simulated_patient: simulated/table1_subject.yaml   # what the simulated person does of their own accord
   sensors:
     quantize: true
     potentiometer_noise: 0.0005

@@ -3,6 +3,7 @@
 rig: srpar
 platform: platform.yaml
 patient: patients/table1_subject.yaml
+prescription: prescriptions/table1_subject.yaml   # the therapist's limits, impedance and wall
 
 loop:
   rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
@@ -41,6 +42,7 @@ sim:
     modes: [passive]
   patient_torque:
     type: zero
+  simulated_patient: simulated/table1_subject.yaml   # what the simulated person does of their own accord
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input

@@ -6,6 +6,7 @@
 rig: srpar
 platform: platform.yaml
 patient: patients/table1_subject.yaml
+prescription: prescriptions/table1_subject.yaml   # the therapist's limits, impedance and wall
 
 loop:
   rate: 1000.0        # [Hz]; must be 1 / platform.sample_time
@@ -33,7 +34,7 @@ supervisor:             # limits come from the URDF (angle, effort) and the plat
 
 telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
   enabled: true
-  url: "file://build/seactl_run_paper.lcmlog?mode=w"   # this run's log; decode: tools/telemetry/decode_log.py
+  url: "file://../../build/seactl_run_paper.lcmlog?mode=w"   # this run's log; decode: tools/telemetry/decode_log.py
   channel_prefix: SEACTL_
   accept_commands: false  # a rehabilitation robot must not move because of a network message
 
@@ -50,6 +51,7 @@ sim:
     modes: [resistive, passive]
   patient_torque:
     type: zero
+  simulated_patient: simulated/table1_subject.yaml   # what the simulated person does of their own accord
   sensors:
     quantize: true
     potentiometer_noise: 0.0005   # [V] rms at the ADC input

@@ -1,7 +1,7 @@
 # A second subject with other ankle impedances than Table 1's (a stiffer resistive ankle, a
 # more limp passive one, heavier pushes), to check that the impedance detector needs no
-# retuning: its bounds come from these numbers. Markov chain, impedance law and the paper
-# detector's thresholds as for the Table 1 subject.
+# retuning: its bounds come from these numbers. Markov chain and the paper detector's
+# thresholds as for the Table 1 subject (its prescription: prescriptions/second_subject.yaml).
 # Modes are numbered as in Table 1: 1 fixed, 2 resistive, 3 passive.
 name: second_subject
 
@@ -30,24 +30,13 @@ transition_matrix:
   - [0.0,  0.9,  0.1]
   - [0.0,  0.1,  0.9]
 
-# The simulated patient's own torque tau_h per mode [N m], timed from the mode's entry (not in
-# the paper; Sec. 5.2 asks for its estimate). Each: zero | constant (value) | sine (amplitude,
-# frequency <= 3 Hz, offset, phase) | steps (times, values); |tau_h| <= 150 N m.
-voluntary_torque:
-  activation_time_constant: 0.05   # [s] muscles take 10-100 ms to (de)activate: no steps
-  fixed:        # mid-stance, foot loaded: part of the body weight on the plate, ankle locked
-    type: constant
-    value: 5.0
-  resistive:
-    type: sine
-    amplitude: 2.0
-    frequency: 0.08
-  passive:      # limp: the platform leads
-    type: zero
-
-impedance:      # Eq. 22, Table 3's first test
-  stiffness: 15.0       # K_v [N m/rad]
-  damping: 0.0          # B_v [N m s/rad]
+# How fast this person changes their own ankle torque tau_h, per mode in which the ankle moves
+# [N m/s]: the impedance estimator's bound on tau_h' (how far a push can move K_h-hat). A
+# property of the person (a clinician's estimate, or measured); the simulated patient
+# (simulated/second_subject.yaml) pushes no faster.
+push_rate:
+  resistive: 1.0053096492  # the simulated push's fastest: 2.0 N m x 2 pi x 0.08 Hz
+  passive: 0.0              # limp: no push of their own
 
 mode_detector:  # Eqs. 37-38 with Table 1 numbering
   cutoff_frequency: 0.1        # f_c [Hz] of the |w_l| low-pass
