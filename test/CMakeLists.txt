@@ -9,7 +9,8 @@ endfunction()
 seactl_test(seactl_config_tests
   SOURCES config/config_errors_test.cpp config/config_node_test.cpp config/urdf_test.cpp
           config/input_limits_test.cpp config/physical_ranges_test.cpp
-          config/run_ranges_test.cpp config/gain_table_file_test.cpp
+          config/run_ranges_test.cpp config/gain_table_file_test.cpp config/prescription_test.cpp
+          config/config_trace_test.cpp
   LIBS seactl_core)
 seactl_test(seactl_config_output_tests SOURCES config/telemetry_inputs_test.cpp LIBS seactl_core)
 seactl_test(seactl_config_fuzz_tests SOURCES config/config_fuzz_test.cpp LIBS seactl_backends)
@@ -19,10 +20,10 @@ seactl_test(seactl_model_tests
 seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp
           control/mode_detector_test.cpp control/mode_dwell_filter_test.cpp
-          control/impedance_law_test.cpp
+          control/impedance_law_test.cpp control/virtual_wall_test.cpp
           control/force_controller_test.cpp control/discrete_filter_test.cpp
           control/sea_tuning_rules_test.cpp control/sea_cascade_test.cpp
-          control/rrdmjls_rig_design_test.cpp
+          control/rrdmjls_rig_design_test.cpp control/srpar_resume_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
@@ -36,9 +37,11 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/hinf_rig_test.cpp
   experiments/detection_test.cpp
   experiments/watchdog_closed_loop_test.cpp
+  experiments/virtual_wall_run_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp loop/stop_kind_test.cpp
+          loop/emergency_stop_test.cpp loop/stop_per_fault_test.cpp loop/prescription_limits_test.cpp
   LIBS seactl_backends)
 seactl_test(seactl_hal_tests
   SOURCES hal/log_taper_test.cpp hal/lifecycle_test.cpp hal/sim_drive_test.cpp
@@ -76,6 +79,16 @@ seactl_cli_test(cli.no_config_exits_2 2 "needs --config FILE" text run)
 seactl_cli_test(cli.help 0 "check-config" text --help)
 seactl_cli_test(cli.check_config_ok 0 "ok \\(srpar rig, sim backend, 1000 Hz\\)" text
   check-config --config ${CFG}/srpar/run_default.yaml)
+# check-config --print: every value with its unit and file (issue 23, item 5), the supervisor's
+# derived limits; a flag of check-config only.
+seactl_cli_test(cli.check_config_print_values 0 "^    impedance\\.stiffness +15 N m/rad$" text
+  check-config --config ${CFG}/srpar/run_default.yaml --print)
+seactl_cli_test(cli.check_config_print_limits 0 "^      current RMS limit +11\\.54 A$" text
+  check-config --config ${CFG}/srpar/run_default.yaml --print)
+seactl_cli_test(cli.check_config_print_json 0 "\"key\":\"impedance\\.stiffness\",\"value\":\"15\",\"unit\":\"N m/rad\",\"default\":false" json
+  check-config --config ${CFG}/srpar/run_default.yaml --print --json)
+seactl_cli_test(cli.print_is_check_configs_only 2 "--print is not an option of 'run'" text
+  run --config ${CFG}/srpar/run_default.yaml --print)
 seactl_cli_test(cli.check_config_error_json 2 "\"ok\":false,\"error\":\"config\"" json
   check-config --config ${CFG}/srpar/patients/table1_subject.yaml --json)
 seactl_cli_test(cli.design_rrdmjls 0 "\"ok\":true,\"converged\":true" json
@@ -94,7 +107,8 @@ seactl_cli_test(cli.design_hinf_c2d 0 "\"ok\":true" json
   design hinf --c2d --config ${CFG}/srpar/hinf_paper.yaml --json)
 seactl_cli_test(cli.design_to_a_full_disk_exits_2 2 "cannot write /dev/full" text
   design rrdmjls --config ${CFG}/srpar/design_rrdmjls.yaml --out /dev/full)
-# RR-DMJLS passive force steps: e_qc 8.2 % (README); under 10 % and completed.
+# RR-DMJLS passive force steps on the default base run file: e_qc 1.82 % (8.22 % on run_paper.yaml,
+# docs/reproducing-the-papers.md); under 10 % and completed.
 seactl_cli_test(cli.experiment_force_steps 0 "\"e_qc_percent\":[0-9]\\.[0-9]+,.*\"completed\":true" json
   experiment force-steps --controller rrdmjls --mode passive --json)
 # The user jumps at random: jumps are counted, and the run completes.
@@ -116,7 +130,8 @@ seactl_cli_test(cli.experiment_json_has_the_run_block 0
   "\"run\":\\{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":\\{.*\"supervisor\":\"stop requested\".*\"ground_truth\":\\{.*\"outcome\":\"completed\"" json
   experiment impedance --controller rrdmjls --bv 5 --json)
 # The closed-loop force chirp (Fig. 9) on the paper preset, one mode, the controller from the
-# file: a bandwidth below the 8 Hz sweep (0.76 Hz passive, README), and the run completes.
+# file: a bandwidth below the 8 Hz sweep (0.76 Hz passive, docs/reproducing-the-papers.md), and
+# the run completes.
 seactl_cli_test(cli.experiment_force_chirp 0
   "\"controller\":\"rrdmjls\".*\"mode\":\"passive\".*\"bandwidth_hz\":0\\.[0-9]+.*\"completed\":true\\}\\],\"completed\":true" json
   experiment force_chirp --config ${CFG}/srpar/run_paper.yaml --mode passive --json)
@@ -155,6 +170,11 @@ add_test(NAME cli.bad_numeric_options_exit_2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}
 add_test(NAME cli.argument_fuzz COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_fuzz.py
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR}/config)
 set_tests_properties(cli.argument_fuzz PROPERTIES TIMEOUT 1200)
+# The mutation runner's own checks (tools/mutate, issue 24): its operators on sample lines, the
+# seeded choice, the byte-exact restore on a temporary file. Builds nothing; ~2 s. The mutation
+# run itself (tools/mutate --report ...) is too slow for CI.
+add_test(NAME tools.mutate_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/mutate --self-test)
+set_tests_properties(tools.mutate_self_test PROPERTIES TIMEOUT 30)
 add_test(NAME layers.includes_point_one_way COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh
   ${PROJECT_SOURCE_DIR})
 # The rotary joint's cascade: the tuning report and the trapezoid experiment.
@@ -175,11 +195,12 @@ add_test(NAME can.socketcan_in_vcan_vm
           $<TARGET_FILE:seactl_socketcan_tests>)
 set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
-  canopen/device_description_test.cpp
+  canopen/device_description_test.cpp canopen/cia402_table_test.cpp
   LIBS seactl_hal_canopen)
 seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp epos/epos_homing_test.cpp
   epos/epos_device_description_test.cpp
-  epos/epos_restart_test.cpp
+  epos/epos_restart_test.cpp epos/epos_emergency_stop_test.cpp
+  epos/epos_lost_sample_test.cpp
   LIBS seactl_backends)
 # The rotary joint's EPOS4 in CST (mode 10): in-process and as processes.
 seactl_test(seactl_epos_torque_tests SOURCES epos/epos_torque_axis_test.cpp
@@ -204,7 +225,7 @@ add_test(NAME epos.strict_drive_with_maxons_dictionary
 set_tests_properties(epos.strict_drive_with_maxons_dictionary PROPERTIES SKIP_RETURN_CODE 77
   TIMEOUT 300 RUN_SERIAL TRUE)
 seactl_test(seactl_estimation_tests SOURCES estimation/link_inertia_estimator_test.cpp
-  estimation/ankle_impedance_estimator_test.cpp
+  estimation/ankle_impedance_estimator_test.cpp estimation/sampled_rate_test.cpp
   LIBS seactl_hal_sim)
 seactl_cli_test(cli.help_lists_can_commands 0 "seactl canhub PATH" text help)
 seactl_cli_test(cli.virtual_epos_bad_fault_is_named 2 "--fault: fault 'explode@1': expected drop-tpdo" text
@@ -221,3 +242,20 @@ set_tests_properties(report.smoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION
 # Issue 22: the hazard list in docs/safety.md names only tests that exist.
 add_test(NAME docs.safety_names_existing_tests
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/safety_tests_exist.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+# Issue 23: the README (at most 200 lines) and docs/ name only commands the binary lists, paths
+# that exist and links that resolve; the configuration reference's key table is the loaders'.
+add_test(NAME docs.names_exist
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_names_exist.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:seactl>)
+set_tests_properties(docs.names_exist PROPERTIES PASS_REGULAR_EXPRESSION "^ok: ")
+
+# The install a rig PC uses: cmake --install into a staging root, the installed program on its
+# installed configuration, the tools with a plain python3, the systemd unit (systemd-analyze
+# verify), the Debian package (cpack -G DEB).
+add_test(NAME install.tree_package_and_unit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+set_tests_properties(install.tree_package_and_unit PROPERTIES TIMEOUT 180)
+# No generated file (a log, a build product, a package) is tracked by git.
+add_test(NAME repo.no_generated_files_tracked
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_generated_files.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(repo.no_generated_files_tracked PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The layers of the README's layout table, checked on the includes of the tree:
+# The layers of the layout table in docs/architecture.md, checked on the includes of the tree:
 #   - the HAL interfaces (hal/include) include nothing of the core;
 #   - no file under control/, estimation/ or model/ includes a configuration header;
 #   - the core (include/, src/) includes no backend: neither hal/sim nor the backend registry,

@@ -91,7 +91,7 @@ BAD_FILES = [b"/dev/zero", b"/dev/full", b"/dev/null", b"/", TMP.encode(), FIFO.
              os.path.join(TMP, "missing.yaml").encode(), cfg("urdf/srpar.urdf").encode(),
              cfg("srpar/gains_rrdmjls.yaml").encode(), cfg("srpar/patients").encode(), b""]
 FILE_OPTIONS = {"--config", "--payload", "--out"}
-FLAGS = ["--json", "--force", "--c2d", "--frozen"]
+FLAGS = ["--json", "--force", "--c2d", "--frozen", "--print"]
 JUNK_WORDS = [b"junk", b"run", b"-x", b"--", b"help2", b"\xff", b"check-config", b"1"]
 
 # Base command lines: (words, [(option, value)], [flags], kind). kind "server": runs until

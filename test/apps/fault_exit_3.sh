@@ -2,8 +2,9 @@
 # A fault during a run ends it in the safe stop and exit code 3, with the reason. The open-loop
 # SRPAR run with a fixed (locked) ankle and a held 20 rad/s velocity command winds the spring up
 # at 4 mm/s: within a second the motor's current, pushing against the wound spring, passes its
-# rating over the RMS watchdog's window (0.8 s: "motor current RMS above its limit"), just before
-# the spring force passes the URDF's limit (effort / J); either way the supervisor stops the drive.
+# rating over the RMS watchdog's window (0.8 s: "motor current RMS above its limit"), or the spring
+# force passes the prescription's interaction torque (20 N m / J = 667 N, at 0.5 s) before the
+# URDF's limit (effort / J); either way the supervisor stops the drive.
 set -u
 seactl=$(realpath "$1")
 config_dir=$2
@@ -32,6 +33,6 @@ rc=$?
 echo "$out" | tail -c 600
 [[ $rc -eq 3 ]] || { echo "FAIL: exit code $rc, expected 3"; exit 1; }
 echo "$out" | grep -q '"outcome":"fault"' || { echo "FAIL: not reported as a fault"; exit 1; }
-echo "$out" | grep -Eq '"stop_reason":"safe stop at cycle [0-9]+ \([a-z ]+\): (spring force above its limit|sensor at its rail|motor current RMS above its limit)' ||
+echo "$out" | grep -Eq '"stop_reason":"safe stop at cycle [0-9]+ \([a-z ]+\): (interaction torque above the prescribed maximum|spring force above its limit|sensor at its rail|motor current RMS above its limit)' ||
   { echo "FAIL: the reason is not named"; exit 1; }
 echo "ok: exit 3, safe stop named"

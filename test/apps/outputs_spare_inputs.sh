@@ -52,17 +52,18 @@ PY
 # 1. The telemetry log. A hard link to the platform: the run overwrote platform.yaml.
 ln config/srpar/platform.yaml p.lcmlog
 cp config/srpar/run_open_loop.yaml run_link.yaml
-sed -i 's|^platform: .*|platform: config/srpar/platform.yaml|; s|^patient: .*|patient: config/srpar/patients/table1_subject.yaml|' run_link.yaml
+sed -i 's|^platform: .*|platform: config/srpar/platform.yaml|; s|^patient: .*|patient: config/srpar/patients/table1_subject.yaml|; s|^prescription: .*|prescription: config/srpar/prescriptions/table1_subject.yaml|; s|^  simulated_patient: [^ ]*|  simulated_patient: config/srpar/simulated/table1_subject.yaml|' run_link.yaml
 set_url run_link.yaml "file://p.lcmlog?mode=w"
 for cmd in check-config run; do
   expect 2 "'file://p.lcmlog?mode=w' would overwrite config/srpar/platform.yaml" \
     $cmd --config run_link.yaml
 done
 intact srpar/platform.yaml
-# The filter's source, which the runtime reads for its hash.
-set_url config/srpar/run_hinf_rig.yaml "file://config/srpar/hinf_rig.yaml?mode=w"
+# The filter's source, which the runtime reads for its hash (the URL's path is relative to the
+# run file that names it, as every path there).
+set_url config/srpar/run_hinf_rig.yaml "file://hinf_rig.yaml?mode=w"
 for cmd in check-config run; do
-  expect 2 "'file://config/srpar/hinf_rig.yaml?mode=w' would overwrite config/srpar/hinf_rig.yaml" \
+  expect 2 "'file://hinf_rig.yaml?mode=w' would overwrite config/srpar/hinf_rig.yaml" \
     $cmd --config config/srpar/run_hinf_rig.yaml
 done
 intact srpar/hinf_rig.yaml

@@ -48,6 +48,7 @@ TEST_P(ConfigMistake, IsANamedError) {
 constexpr const char* kSrparRun = "srpar/run_open_loop.yaml";
 constexpr const char* kPlatform = "srpar/platform.yaml";
 constexpr const char* kPatient = "srpar/patients/table1_subject.yaml";
+constexpr const char* kSimPatient = "srpar/simulated/table1_subject.yaml";
 constexpr const char* kRotaryRun = "fourbythree/run_default.yaml";
 constexpr const char* kEposRun = "srpar/run_epos_virtual.yaml";
 
@@ -235,21 +236,32 @@ const Mistake kMistakes[] = {
     {"a joint torque 0x6071 cannot carry", "fourbythree/joint1.yaml", "gear_ratio: 100.0",
      "gear_ratio: 1.0", kRotaryRun, "fourbythree/joint1.yaml", "drive.max_torque",
      "at most 32,767 per mille of gear_ratio x motor_rated_torque"},
-    // The simulated patient's voluntary torque and the impedance detector: every key bounded on
-    // both sides, named with file and key.
-    {"voluntary torque beyond a person's", kPatient, "    amplitude: 1.0\n",
-     "    amplitude: 400.0\n", kSrparRun, kPatient, "voluntary_torque.resistive.amplitude",
+    // The simulated patient's voluntary torque (its own file, the simulator's) and the impedance
+    // detector: every key bounded on both sides, named with file and key.
+    {"voluntary torque beyond a person's", kSimPatient, "    amplitude: 1.0\n",
+     "    amplitude: 400.0\n", kSrparRun, kSimPatient, "voluntary_torque.resistive.amplitude",
      "in [0, 150] [N m]"},
-    {"voluntary torque too fast", kPatient, "    frequency: 0.05", "    frequency: 30.0", kSrparRun,
-     kPatient, "voluntary_torque.resistive.frequency", "(0, 3]"},
-    {"voluntary torque with a negative amplitude", kPatient, "    amplitude: 1.0\n",
-     "    amplitude: -1.0\n", kSrparRun, kPatient, "voluntary_torque.resistive.amplitude",
+    {"voluntary torque too fast", kSimPatient, "    frequency: 0.05", "    frequency: 30.0",
+     kSrparRun, kSimPatient, "voluntary_torque.resistive.frequency", "(0, 3]"},
+    {"voluntary torque with a negative amplitude", kSimPatient, "    amplitude: 1.0\n",
+     "    amplitude: -1.0\n", kSrparRun, kSimPatient, "voluntary_torque.resistive.amplitude",
      "in [0, 150]"},
-    {"activation lag of seconds", kPatient, "activation_time_constant: 0.05",
-     "activation_time_constant: 5.0", kSrparRun, kPatient,
+    {"activation lag of seconds", kSimPatient, "activation_time_constant: 0.05",
+     "activation_time_constant: 5.0", kSrparRun, kSimPatient,
      "voluntary_torque.activation_time_constant", "in [0, 1] [s]"},
-    {"voluntary torque for an unknown mode", kPatient, "  passive:      # limp",
-     "  floppy:      # limp", kSrparRun, kPatient, "voluntary_torque.floppy", "unknown key"},
+    {"voluntary torque for an unknown mode", kSimPatient, "  passive:      # limp",
+     "  floppy:      # limp", kSrparRun, kSimPatient, "voluntary_torque.floppy", "unknown key"},
+    {"a simulated push faster than the patient's push_rate", kSimPatient, "    amplitude: 1.0\n",
+     "    amplitude: 3.0\n", kSrparRun, kSimPatient, "voluntary_torque.resistive",
+     "no faster than the patient file's push_rate.resistive (0.314159 N m/s, the estimator's "
+     "bound), got one changing at up to 0.942478 N m/s"},
+    {"a simulated patient of another patient", kSimPatient, "patient: table1_subject ",
+     "patient: second_subject ", kSrparRun, kSimPatient, "patient",
+     "the run's patient 'table1_subject', got 'second_subject'"},
+    {"no simulated patient", kSrparRun, "  simulated_patient: simulated/table1_subject.yaml", "",
+     kSrparRun, kSrparRun, "sim.simulated_patient", "missing (required)"},
+    {"a patient file without its push rate", kPatient, "  resistive: 0.3141592654",
+     "  resistivee: 0.3141592654", kSrparRun, kPatient, "push_rate.resistivee", "unknown key"},
     {"unknown detector", "srpar/run_default.yaml", "detector: impedance", "detector: psychic",
      "srpar/run_default.yaml", "srpar/run_default.yaml", "controller.mode.detector", "psychic"},
     {"estimator memory below 10 samples", "srpar/run_default.yaml", "    initial: resistive\n",
@@ -287,7 +299,7 @@ const Mistake kMistakes[] = {
      "    initial: resistive\n    estimator:\n      stiffness_tolerance: 0\n",
      "srpar/run_default.yaml", "srpar/run_default.yaml",
      "controller.mode.estimator.stiffness_tolerance", "in (0, 1]"},
-    {"voluntary steps with no activation lag", kPatient,
+    {"voluntary steps with no activation lag", kSimPatient,
      "activation_time_constant: 0.05   # [s] muscles take 10-100 ms to (de)activate: no steps\n"
      "  fixed:        # mid-stance, foot loaded: part of the body weight on the plate, ankle "
      "locked\n    type: constant\n    value: 5.0\n  resistive:    # holds against the platform "
@@ -295,8 +307,8 @@ const Mistake kMistakes[] = {
      "0.05",
      "activation_time_constant: 0.0\n  fixed:\n    type: constant\n    value: 5.0\n"
      "  resistive:\n    type: steps\n    times: [1.0]\n    values: [2.0]",
-     "srpar/run_default.yaml", "srpar/run_default.yaml", "controller.mode",
-     "estimator.patient_torque_rate.resistive (N m/s): the patient file's voluntary torque steps"},
+     kSrparRun, kSimPatient, "voluntary_torque.resistive",
+     "infinite N m/s (steps with no activation_time_constant)"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Mistakes, ConfigMistake, ::testing::ValuesIn(kMistakes),
@@ -386,6 +398,34 @@ TEST(ConfigDefaults, PayloadAddsToTheUrdfLinkInertia) {
   EXPECT_NEAR(0.650 / j.motor_inertia, 0.736, 5e-4);
   EXPECT_NEAR(j.spring_damping / std::sqrt(j.spring_stiffness * j.motor_inertia), 0.3097, 5e-5);
   EXPECT_NEAR(j.motor_viscous / std::sqrt(j.spring_stiffness * j.motor_inertia), 0.2734, 5e-5);
+}
+
+// Issue 24: the voluntary torque's step times are strictly increasing: increasing times load, a
+// repeated or an earlier one is refused naming the entry (a check with the comparison turned
+// the wrong way round refuses every profile of more than one step, and no shipped patient has
+// one).
+TEST(SimulatedPatientFile, VoluntaryTorqueStepsLoadWhenTheirTimesIncreaseAndAreRefusedOtherwise) {
+  const std::string fixed =
+      "  fixed:        # mid-stance, foot loaded: part of the body weight on the plate, ankle "
+      "locked\n    type: constant\n    value: 5.0\n";
+  const auto load_with_steps = [&fixed](const std::string& times) {
+    test::ConfigSandbox box;
+    box.replace(
+        kSimPatient, fixed,
+        "  fixed:\n    type: steps\n    times: " + times + "\n    values: [2.0, -3.0, 0.0]\n");
+    (void)load_run_config(box.path("srpar/run_default.yaml"));
+  };
+  EXPECT_NO_THROW(load_with_steps("[1.0, 2.0, 4.0]"));
+  for (const std::string bad : {"[1.0, 1.0, 4.0]", "[1.0, 3.0, 2.0]"}) {
+    try {
+      load_with_steps(bad);
+      ADD_FAILURE() << bad << ": loaded";
+    } catch (const ConfigError& e) {
+      EXPECT_TRUE(e.file().ends_with(kSimPatient)) << e.file();
+      EXPECT_NE(std::string(e.what()).find("times strictly increasing"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

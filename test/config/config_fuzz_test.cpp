@@ -32,6 +32,7 @@ const Target kTargets[] = {
     {"srpar/run_markov.yaml", "srpar/run_markov.yaml"},
     {"srpar/platform.yaml", "srpar/run_open_loop.yaml"},
     {"srpar/patients/table1_subject.yaml", "srpar/run_open_loop.yaml"},
+    {"srpar/prescriptions/table1_subject.yaml", "srpar/run_default.yaml"},
     {"srpar/run_paper.yaml", "srpar/run_paper.yaml"},
     {"srpar/design_rrdmjls.yaml", "srpar/run_paper.yaml"},
     {"srpar/gains_rrdmjls.yaml", "srpar/run_paper.yaml"},

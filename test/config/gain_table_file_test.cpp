@@ -136,5 +136,24 @@ TEST(DesignPlant, ACopyOfTheRunsPlatformIsAccepted) {
   EXPECT_NO_THROW(load_run_config(box.path(kPaper)));
 }
 
+// Issue 24: the filter's error dynamics (I - L C) A are checked, not A alone: the rig's A is
+// stable to 1 - 4e-15 in every mode, so only the L of the check can fail it. The fixed mode's
+// L with its first entry a hundred times larger is refused there, before the digest.
+TEST(RigGainTable, AnUnstableKalmanFilterIsRefusedNamingTheModesL) {
+  test::ConfigSandbox box;
+  std::string t = box.read(kRigTable);
+  const std::size_t l = t.find("    l: [36.033183563608517,", t.find("  fixed:"));
+  ASSERT_NE(l, std::string::npos);
+  t.replace(l, 27, "    l: [3603.3183563608517,");
+  box.write(kRigTable, t);
+  try {
+    load_run_config(box.path(kDefault));
+    FAIL() << "loaded without an error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "modes.fixed.l") << e.what();
+    EXPECT_NE(std::string(e.what()).find("a stable Kalman filter"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace seactl::config

@@ -225,7 +225,7 @@ class TelemetryUrl : public ::testing::TestWithParam<BadUrl> {};
 
 TEST_P(TelemetryUrl, IsRefusedAtLoad) {
   test::ConfigSandbox box;
-  box.replace("srpar/run_default.yaml", "\"file://build/seactl_run.lcmlog?mode=w\"",
+  box.replace("srpar/run_default.yaml", "\"file://../../build/seactl_run.lcmlog?mode=w\"",
               std::string("\"") + GetParam().url + "\"");
   expect_refused(box.path("srpar/run_default.yaml"), "run_default.yaml", GetParam().says,
                  "telemetry.url");
@@ -248,7 +248,7 @@ TEST(TelemetryUrlGains, TheRunsOwnGainTableCannotBeItsLog) {
   // file://config/srpar/gains_rrdmjls_rig.yaml?mode=w would overwrite the table the run reads.
   test::ConfigSandbox box;
   const std::string gains = box.path("srpar/gains_rrdmjls_rig.yaml").string();
-  box.replace("srpar/run_default.yaml", "\"file://build/seactl_run.lcmlog?mode=w\"",
+  box.replace("srpar/run_default.yaml", "\"file://../../build/seactl_run.lcmlog?mode=w\"",
               "\"file://" + gains + "?mode=w\"");
   expect_refused(box.path("srpar/run_default.yaml"), "run_default.yaml",
                  "not one of the run's input files", "telemetry.url");

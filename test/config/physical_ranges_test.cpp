@@ -10,6 +10,7 @@
 #include <string>
 
 #include "seactl/config/patient.h"
+#include "seactl/config/prescription.h"
 #include "seactl/config/rotary_joint.h"
 #include "seactl/config/run_config.h"
 #include "seactl/config/srpar_platform.h"
@@ -17,7 +18,7 @@
 namespace seactl::config {
 namespace {
 
-enum class FileKind { kPlatform, kPatient, kJoint, kPayload };
+enum class FileKind { kPlatform, kPatient, kPrescription, kJoint, kPayload };
 
 struct Bound {
   FileKind kind;
@@ -34,6 +35,8 @@ const char* file_of(FileKind k) {
       return "srpar/platform.yaml";
     case FileKind::kPatient:
       return "srpar/patients/table1_subject.yaml";
+    case FileKind::kPrescription:
+      return "srpar/prescriptions/table1_subject.yaml";
     case FileKind::kJoint:
       return "fourbythree/joint1.yaml";
     case FileKind::kPayload:
@@ -44,6 +47,7 @@ const char* file_of(FileKind k) {
 
 constexpr FileKind P = FileKind::kPlatform;
 constexpr FileKind H = FileKind::kPatient;
+constexpr FileKind R = FileKind::kPrescription;
 constexpr FileKind J = FileKind::kJoint;
 constexpr FileKind L = FileKind::kPayload;
 
@@ -98,17 +102,21 @@ const Bound kBounds[] = {
     {H, "lower_limits.inertia", 0.0, 100.0, false, false},
     {H, "lower_limits.damping", 0.0, 1e6, false, false},
     {H, "lower_limits.stiffness", 0.0, 1e6, false, false},
-    {H, "impedance.stiffness", 0.0, 1e3, false, false},
-    {H, "impedance.damping", 0.0, 100.0, false, false},
+    {R, "range_of_motion.lower", -1.5707963267948966, 0.0, false, false},  // [-pi/2, 0)
+    {R, "range_of_motion.upper", 0.0, 1.5707963267948966, true, false},
+    {R, "max_interaction_torque", 0.0, 150.0, true, false},
+    {R, "max_ankle_speed", 0.0, 50.0, true, false},
+    {R, "impedance.stiffness", 0.0, 1e3, false, false},
+    {R, "impedance.damping", 0.0, 100.0, false, false},
+    {R, "virtual_wall.margin", 0.0, 0.5, true, false},
+    {R, "virtual_wall.stiffness", 0.0, 1e3, true, false},
     {H, "mode_detector.cutoff_frequency", 0.0, 500.0, true, false},
     {H, "mode_detector.fixed_max_velocity", 0.0, 50.0, true, false},
     {H, "mode_detector.resistive_max_velocity", 0.0, 50.0, true, false},
     {H, "mode_detector.angle_threshold", 0.0, 1.5707963267948966, true, false},
     {H, "mode_detector.dwell_time", 0.0, 10.0, false, false},
-    {H, "voluntary_torque.activation_time_constant", 0.0, 1.0, false, false},
-    {H, "voluntary_torque.fixed.value", -150.0, 150.0, false, false},
-    {H, "voluntary_torque.resistive.amplitude", 0.0, 150.0, false, false},
-    {H, "voluntary_torque.resistive.frequency", 0.0, 3.0, true, false},
+    {H, "push_rate.resistive", 0.0, 1e4, false, false},
+    {H, "push_rate.passive", 0.0, 1e4, false, false},
     {J, "sample_time", 1e-5, 0.1, false, false},
     {J, "motor.inertia", 1e-3, 100.0, false, false},
     {J, "motor.viscous_friction", 0.0, 500.0, false, false},
@@ -155,6 +163,9 @@ void load_with(FileKind kind, const std::string& key, const std::string& value) 
       break;
     case FileKind::kPatient:
       parse_patient(parsed, 0.001);
+      break;
+    case FileKind::kPrescription:
+      parse_prescription(parsed);
       break;
     case FileKind::kJoint:
       parse_rotary_joint(parsed);
@@ -269,6 +280,20 @@ TEST(PhysicalRange, EveryShippedFileLoads) {
     }
   }
   EXPECT_GE(runs, 10u);
+}
+
+// Issue 24: the drive's peak current may equal the winding's rated current (5.77 A), not fall
+// below it: the boundary itself loads, a hundredth of an ampere below is refused.
+TEST(PhysicalRange, ADriveCurrentLimitAtTheRatedCurrentLoadsAndBelowItIsRefused) {
+  EXPECT_NO_THROW(load_with(FileKind::kPlatform, "drive.current_limit", "5.77"));
+  try {
+    load_with(FileKind::kPlatform, "drive.current_limit", "5.76");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "drive.current_limit") << e.what();
+    EXPECT_NE(std::string(e.what()).find(">= motor.winding.rated_current"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // one edit of a shipped run file and a phrase of the error it must give.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "../support/config_sandbox.h"
@@ -28,6 +29,7 @@ constexpr const char* kDefault = "srpar/run_default.yaml";
 constexpr const char* kRotary = "fourbythree/run_default.yaml";
 constexpr const char* kRotaryOpenLoop = "fourbythree/run_open_loop.yaml";
 constexpr const char* kMarkov = "srpar/run_markov.yaml";
+constexpr const char* kEposVirtual = "srpar/run_epos_virtual.yaml";
 
 const OutOfRange kCases[] = {
     // The reproducers of issue 22.
@@ -146,6 +148,27 @@ const OutOfRange kCases[] = {
     {"compliant stop unknown key", kDefault, "standstill_velocity: 1.0",
      "standstill_velocity: 1.0\n  compliant_stop:\n    ramp: 0.5", "supervisor.compliant_stop.ramp",
      "ramp_time, timeout, rest_force"},
+    // The emergency-stop input (sim.emergency_stop, epos.emergency_stop_input).
+    {"emergency stop pressed after the run's end", kDefault, "  sensors:\n    quantize: true",
+     "  emergency_stop:\n    press_at: 100\n  sensors:\n    quantize: true",
+     "sim.emergency_stop.press_at", "within the run (loop.duration)"},
+    {"emergency stop lost before the start", kRotary, "  sensors:\n    quantize: true",
+     "  emergency_stop:\n    lost_at: -1\n  sensors:\n    quantize: true",
+     "sim.emergency_stop.lost_at", "[s from the loop's start, within the run (loop.duration)]"},
+    {"emergency stop unknown key", kDefault, "  sensors:\n    quantize: true",
+     "  emergency_stop:\n    pressed: 1\n  sensors:\n    quantize: true",
+     "sim.emergency_stop.pressed", "press_at, lost_at"},
+    {"emergency stop input on an EPOS4's limit-switch bit", kEposVirtual, "bit: 16 ", "bit: 1 ",
+     "epos.emergency_stop_input.bit", "a bit in [16, 31] of the EPOS4's 0x60FD"},
+    {"emergency stop input beyond an EPOS2's 16 bits", kEposVirtual,
+     "device: epos4                # epos4: CSV (mode 9), 0x3160:01; epos2: PVM (mode 3), "
+     "0x207C:01\n  velocity_notation: -1",
+     "device: epos2\n  velocity_notation: 0", "epos.emergency_stop_input.bit",
+     "a bit in [0, 15] of the EPOS2's 0x2071:01"},
+    {"emergency stop input bit 32", kEposVirtual, "bit: 16 ", "bit: 32 ",
+     "epos.emergency_stop_input.bit", "an integer in [0, 31]"},
+    {"emergency stop input without its bit", kEposVirtual, "bit: 16 ", "line: 16 ",
+     "epos.emergency_stop_input.line", "bit"},
 };
 
 class RunFileRange : public ::testing::TestWithParam<OutOfRange> {};
@@ -199,6 +222,47 @@ TEST(RunFileSettings, TheCompliantStopsKeysReachTheRunConfig) {
   EXPECT_EQ(rc.supervisor.compliant_stop.ramp_time, 0.8);
   EXPECT_EQ(rc.supervisor.compliant_stop.timeout, 4.0);
   EXPECT_EQ(rc.supervisor.compliant_stop.rest_force, 6.0);
+}
+
+TEST(RunFileSettings, TheSimulatedSwitchOfAnEposRunNeedsTheDrivesInput) {
+  // On backend epos the sim section is the virtual drive's plant: its switch reaches the master
+  // only through the drive's input, so a sim.emergency_stop without epos.emergency_stop_input
+  // would be pressed and never seen.
+  test::ConfigSandbox box;
+  box.replace(kEposVirtual, "  sensors:\n    quantize: true",
+              "  emergency_stop:\n    press_at: 1\n  sensors:\n    quantize: true");
+  const RunConfig rc = load_run_config(box.path(kEposVirtual));
+  EXPECT_EQ(rc.epos.emergency_stop_bit, 16);
+  EXPECT_TRUE(rc.sim.emergency_stop.wired);
+  EXPECT_EQ(rc.sim.emergency_stop.press_at, 1.0);
+  box.replace(kEposVirtual,
+              "  emergency_stop_input:        # the operator's emergency stop, wired normally "
+              "closed to a\n    bit: 16                    # drive input: its bit of 0x60FD, 1 "
+              "while released (docs/safety.md)\n",
+              "");
+  try {
+    load_run_config(box.path(kEposVirtual));
+    FAIL() << "loaded without an error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "sim.emergency_stop") << e.what();
+    EXPECT_NE(std::string(e.what()).find("epos.emergency_stop_input as well"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RunFileSettings, AFileTelemetryLogIsRelativeToTheRunFile) {
+  // As every path of a run file (issue 23: it was the working directory's, so a run started in
+  // config/srpar logged into the configuration); an absolute path stays as it is.
+  test::ConfigSandbox box;
+  const RunConfig rc = load_run_config(box.path(kDefault));
+  const std::filesystem::path dir = std::filesystem::absolute(box.path(kDefault)).parent_path();
+  EXPECT_EQ(rc.telemetry.url,
+            "file://" + (dir / "../../build/seactl_run.lcmlog").lexically_normal().string() +
+                "?mode=w");
+  box.replace(kDefault, "\"file://../../build/seactl_run.lcmlog?mode=w\"",
+              "\"file:///tmp/seactl_abs.lcmlog?mode=w\"");
+  EXPECT_EQ(load_run_config(box.path(kDefault)).telemetry.url,
+            "file:///tmp/seactl_abs.lcmlog?mode=w");
 }
 
 }  // namespace

@@ -68,6 +68,27 @@ TEST(DiscreteFilter, StepMatchesTheStateSpaceAndLimitsWithoutWindup) {
   EXPECT_LT(f.step(-1.0), 10.0);
 }
 
+// Issue 24 (one-sided checks): the limit holds on both signs, at the limit's magnitude with the
+// output's own sign, and the integral is held on the negative side as on the positive one.
+TEST(DiscreteFilter, TheLimitHoldsOnBothSignsWithTheOutputsOwnSign) {
+  StateSpace pi;  // the PI above: x+ = x + T e, u = 2 e + 50 x
+  pi.a = Eigen::MatrixXd::Identity(1, 1);
+  pi.b = Eigen::VectorXd::Constant(1, 1e-3);
+  pi.c = Eigen::RowVectorXd::Constant(1, 50.0);
+  pi.d = 2.0;
+  for (const double sign : {1.0, -1.0}) {
+    DiscreteFilter f(pi, 10.0);
+    double u = 0.0;
+    for (int k = 0; k < 10000; ++k) u = f.step(sign);
+    EXPECT_TRUE(f.output_limited()) << sign;
+    EXPECT_EQ(u, sign * 10.0);  // exactly the limit: copysign(limit, u)
+    // Held at the limit: the reversed error brings the output off it at once (to about
+    // sign * (50 * 0.16 - 2) = sign * 6).
+    EXPECT_LT(sign * f.step(-sign), 10.0) << sign;
+    EXPECT_FALSE(f.output_limited()) << sign;
+  }
+}
+
 TEST(DiscreteFilter, RefusesANegativeGainOrTooHighOrder) {
   StateSpace neg;
   neg.a = Eigen::MatrixXd::Constant(1, 1, 0.5);

@@ -56,5 +56,21 @@ TEST(RrDmjlsForceController, OutputLimitHoldsTheIntegral) {
   EXPECT_FALSE(c.output_limited());
 }
 
+// Issue 24 (one-sided checks): the output limit and its integral hold on the negative side as
+// on the positive one (a force reference far below the measured force).
+TEST(RrDmjlsForceController, OutputLimitHoldsTheIntegralOnTheNegativeSideToo) {
+  RrDmjlsForceController c({table2(), 1e-3, 5.0});
+  const SrparForceMeasurement y{0.0, 0.0, 0.0, 0.0, 0.0};
+  double u = 0.0;
+  for (int k = 0; k < 5000; ++k) u = c.step(-100.0, y, OperationMode::kFixed);
+  EXPECT_EQ(u, -5.0);
+  EXPECT_TRUE(c.output_limited());
+  EXPECT_GT(c.integral_state() * 11.027, -5.0 - 11.027 * 1e-3 * 100.0);
+  double back = -5.0;
+  for (int k = 0; k < 2; ++k) back = c.step(100.0, y, OperationMode::kFixed);
+  EXPECT_GT(back, -5.0);
+  EXPECT_FALSE(c.output_limited());
+}
+
 }  // namespace
 }  // namespace seactl

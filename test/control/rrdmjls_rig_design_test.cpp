@@ -261,6 +261,35 @@ struct LinearLoop {
   }
 };
 
+/// F_s / F_d of the runtime law on the analysis's linear plant at `fr` Hz, demodulated over 2 s
+/// after a 2 s transient (no noise; for any mode).
+std::complex<double> simulated_gain(const Fixture& f, const RrDmjlsRigRows& rows,
+                                    OperationMode mode, double fr) {
+  const LinearLoop plant(f.platform, f.patient.mode(mode), rows.delay);
+  RrDmjlsRigForceController c({rows, f.platform.sample_time, 1e9, 1e9, 0.9});
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  std::vector<double> hist(static_cast<std::size_t>(plant.delay) + 1, 0.0);
+  const double ts = f.platform.sample_time;
+  std::complex<double> num = 0.0, den = 0.0;
+  double r_prev = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * ts;
+    const double r = 10.0 * std::sin(2.0 * std::numbers::pi * fr * t);
+    const double phim = plant.rn * (x(1) / plant.ks + plant.jac * x(2));
+    const double u = c.step(r, k ? (r - r_prev) / ts : 0.0, {x(1), phim, 0.0}, mode);
+    r_prev = r;
+    if (k >= 2000) {
+      const std::complex<double> e = std::polar(1.0, -2.0 * std::numbers::pi * fr * t);
+      num += x(1) * e;
+      den += r * e;
+    }
+    for (std::size_t j = hist.size() - 1; j > 0; --j) hist[j] = hist[j - 1];
+    hist[0] = u;
+    x = plant.ad * x + plant.bd * hist[static_cast<std::size_t>(plant.delay)];
+  }
+  return num / den;
+}
+
 TEST(RigLoopAnalysis, PredictsWhatTheRuntimeLawDoesOnTheSamePlant) {
   Fixture f;
   const RrDmjlsRigRows rows = shipped_rows();
@@ -294,28 +323,7 @@ TEST(RigLoopAnalysis, PredictsWhatTheRuntimeLawDoesOnTheSamePlant) {
   // 200,000 samples of a correlated process: a few per cent of sampling error at most.
   EXPECT_NEAR(sim_rms, pr.command_change_rms, 0.03 * pr.command_change_rms);
   // Gain: a 5 Hz, 10 N sine, no noise, measured after the transient.
-  c.reset();
-  x.setZero();
-  std::fill(hist.begin(), hist.end(), 0.0);
-  const double fr = 5.0, ts = f.platform.sample_time;
-  std::complex<double> num = 0.0, den = 0.0;
-  double r_prev = 0.0;
-  for (int k = 0; k < 4000; ++k) {
-    const double t = k * ts;
-    const double r = 10.0 * std::sin(2.0 * std::numbers::pi * fr * t);
-    const double phim = plant.rn * (x(1) / plant.ks + plant.jac * x(2));
-    const double u = c.step(r, k ? (r - r_prev) / ts : 0.0, {x(1), phim, 0.0}, mode);
-    r_prev = r;
-    if (k >= 2000) {
-      const std::complex<double> e = std::polar(1.0, -2.0 * std::numbers::pi * fr * t);
-      num += x(1) * e;
-      den += r * e;
-    }
-    for (std::size_t j = hist.size() - 1; j > 0; --j) hist[j] = hist[j - 1];
-    hist[0] = u;
-    x = plant.ad * x + plant.bd * hist[static_cast<std::size_t>(plant.delay)];
-  }
-  const std::complex<double> sim_gain = num / den;
+  const std::complex<double> sim_gain = simulated_gain(f, rows, mode, 5.0);
   std::printf(
       "[ measured ] F_s/F_d at 5 Hz: predicted %.4f at %.2f deg, simulated %.4f at %.2f deg\n",
       std::abs(pr.probe_gain), std::arg(pr.probe_gain) * 180.0 / std::numbers::pi,
@@ -323,6 +331,37 @@ TEST(RigLoopAnalysis, PredictsWhatTheRuntimeLawDoesOnTheSamePlant) {
   // 2 s of steady sine after a 2 s transient of a loop with a radius well inside 1: the
   // demodulated gain is the linear one to well under 1 %.
   EXPECT_LT(std::abs(sim_gain - pr.probe_gain), 0.01 * std::abs(pr.probe_gain));
+}
+
+// Issue 24 (tolerances far looser than the code achieves; one mode of three): the prediction
+// against the runtime law in every mode, at 2, 5 and 20 Hz, to the agreement the correct code
+// reaches. A whole-sample error in the delayed-command states of the analysis passed the 1 %
+// above. Measured: a relative difference of 4.0e-8 at worst (passive, 2 Hz: the slowest
+// transient left after 2 s), 9e-9 and 6e-10 at 5 and 20 Hz, 3e-11 to 2e-15 in the fixed and
+// resistive modes. Hence 1e-6: 25 times the worst residual, four orders below the 1 % above.
+TEST(RigLoopAnalysis, PredictsTheRuntimeLawsGainInEveryModeToTheDigitsItAchieves) {
+  Fixture f;
+  const RrDmjlsRigRows rows = shipped_rows();
+  const Eigen::Matrix2d v = Eigen::Vector2d(0.25, 1e-6).asDiagonal();
+  double worst = 0.0;
+  for (const OperationMode mode : kAllOperationModes) {
+    for (const double fr : {2.0, 5.0, 20.0}) {
+      const RigLoopPrediction pr =
+          predict_rig_loop(f.platform, f.patient.mode(mode), rows, mode, v, rows.delay, fr);
+      ASSERT_LT(pr.spectral_radius, 1.0);
+      const std::complex<double> sim = simulated_gain(f, rows, mode, fr);
+      const double rel = std::abs(sim - pr.probe_gain) / std::abs(pr.probe_gain);
+      worst = std::max(worst, rel);
+      std::printf(
+          "[ measured ] %s %4.1f Hz: F_s/F_d predicted %.6f at %.3f deg, simulated %.6f at "
+          "%.3f deg, relative difference %.2e\n",
+          std::string(mode_name(mode)).c_str(), fr, std::abs(pr.probe_gain),
+          std::arg(pr.probe_gain) * 180.0 / std::numbers::pi, std::abs(sim),
+          std::arg(sim) * 180.0 / std::numbers::pi, rel);
+      EXPECT_LT(rel, 1e-6) << mode_name(mode) << " at " << fr << " Hz";
+    }
+  }
+  std::printf("[ measured ] worst relative difference %.2e\n", worst);
 }
 
 }  // namespace

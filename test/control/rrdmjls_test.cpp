@@ -239,3 +239,33 @@ TEST(ShippedFiles, AStaleGainTableIsRefused) {
 
 }  // namespace
 }  // namespace seactl
+
+namespace seactl {
+namespace {
+
+// Issue 24: the reduction basis itself, not only the radius it leads to (on the paper's design
+// the full radius is 1 - 5e-15, so a reduction that removes nothing still passes "reduced
+// radius < 1"): n - r orthonormal rows orthogonal to every invariant. Measured: residuals of
+// ~1e-16; 1e-12 leaves room for any SVD and is ten orders below a wrong basis.
+TEST(MeanSquareStability, TheReductionBasisSpansTheComplementOfTheInvariants) {
+  Eigen::MatrixXd one(4, 1);
+  one << 1.0, 2.0, -0.5, 0.25;
+  Eigen::MatrixXd two(5, 2);
+  two << 1.0, 0.0, 0.5, 1.0, 0.0, -2.0, 0.25, 0.0, 0.0, 0.75;
+  for (const Eigen::MatrixXd& inv : {one, two}) {
+    const Eigen::MatrixXd v = reduction_basis(inv);
+    ASSERT_EQ(v.rows(), inv.rows() - inv.cols());
+    ASSERT_EQ(v.cols(), inv.rows());
+    const double orthogonal = (v * inv).norm();
+    const double orthonormal =
+        (v * v.transpose() - Eigen::MatrixXd::Identity(v.rows(), v.rows())).norm();
+    std::printf("[ measured ] reduction basis %ldx%ld: |V inv| %.1e, |V V^T - I| %.1e\n",
+                static_cast<long>(v.rows()), static_cast<long>(v.cols()), orthogonal, orthonormal);
+    EXPECT_LT(orthogonal, 1e-12);
+    EXPECT_LT(orthonormal, 1e-12);
+  }
+  EXPECT_TRUE(reduction_basis(Eigen::MatrixXd(3, 0)).isIdentity(0.0));  // nothing to remove
+}
+
+}  // namespace
+}  // namespace seactl

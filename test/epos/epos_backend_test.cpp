@@ -22,6 +22,7 @@
 #include "seactl/hal/canopen/frames.h"
 #include "seactl/hal/epos/epos_objects.h"
 #include "seactl/hal/epos/virtual_epos.h"
+#include "seactl/loop/loop_observer.h"
 #include "seactl/loop/supervisor.h"
 #include "seactl/run/run_session.h"
 
@@ -68,6 +69,23 @@ void expect_figures_match(const loop::RunFigures& a, const loop::RunFigures& b) 
   EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.05 * b.max_abs_motor_velocity);
 }
 
+/// The drive's current as the master reports it (0x30D1 / 0x6078 in mA, to A) against what the
+/// simulated backend's drive reports for the same run (issue 24: units on the rig's path; a
+/// factor of 1000 on the current passed every test). Measured: RMS 12.297 (EPOS4 CSV) and
+/// 12.308 (EPOS2 PVM) vs 12.139 A, 1.3 % apart for the reasons the tracking figures differ (the
+/// noise draws one sample apart, the potentiometer's mV rounding); the peak is the drive's
+/// 25 A current limit in all three runs, to the mA. Hence 3 % on the RMS (twice the measured
+/// difference) and 1 % on the peak (the limit, with the 1 mA resolution of 0x30D1 / 0x6078
+/// far inside it).
+void expect_drive_current_matches(const char* what, const loop::RunFigures& a,
+                                  const loop::RunFigures& b) {
+  std::printf("[ measured ] %s vs sim: drive current RMS %.4f vs %.4f A, max %.4f vs %.4f A\n",
+              what, a.rms_drive_current, b.rms_drive_current, a.max_abs_drive_current,
+              b.max_abs_drive_current);
+  EXPECT_NEAR(a.rms_drive_current, b.rms_drive_current, 0.03 * b.rms_drive_current);
+  EXPECT_NEAR(a.max_abs_drive_current, b.max_abs_drive_current, 0.01 * b.max_abs_drive_current);
+}
+
 TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
   // 10 s of the default run: RR-DMJLS impedance control, resistive then passive at 5 s.
   const run::RunSummary sim = simulated_with_one_sample_of_delay();
@@ -101,6 +119,7 @@ TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
       sim.figures.max_abs_spring_force, a.max_abs_motor_velocity,
       sim.figures.max_abs_motor_velocity);
   expect_figures_match(epos.summary.figures, sim.figures);
+  expect_drive_current_matches("EPOS4 CSV", epos.summary.figures, sim.figures);
   EXPECT_FALSE(epos.summary.figures.has_ground_truth);  // a rig backend has no ground truth
   // The drive got every command before the SYNC that applies it.
   rig.stop_drive();
@@ -112,6 +131,83 @@ TEST(EposBackend, ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay) {
   EXPECT_FALSE(vr.heartbeat_lost);
   EXPECT_EQ(vr.emcy_sent, 0u);
   EXPECT_EQ(rig.drive().state(), hal::canopen::cia402::State::kSwitchOnDisabled);
+}
+
+/// The cycle of the controller's first gain-row change and how many there were.
+class ModeChanges final : public loop::LoopObserver {
+ public:
+  void on_cycle(const loop::CycleRecord& r) noexcept override {
+    if (!r.controlled || !r.control.mode_changed) return;
+    if (count++ == 0) first = r.timing.cycle;
+  }
+  std::uint64_t first = 0;
+  int count = 0;
+};
+
+TEST(EposBackend, TheRigDesignMatchesTheSimulatedBackend) {
+  // Issue 24, item 3: the product's own run (run_default.yaml: the rig design's RR-DMJLS gains,
+  // the impedance law, the impedance detector choosing the gain row, the rig drive model; the
+  // sim section's command_delay 1 is the CANopen sample the EPOS path has by itself) over the
+  // EPOS backend against the simulated backend, 7 s: resistive, then passive from 5 s.
+  const double duration = 7.0;
+  config::RunConfig base = test::lockstep_run_config("srpar/run_default.yaml", duration);
+  ModeChanges sim_modes, epos_modes;
+  run::RunHooks sim_hooks, epos_hooks;
+  sim_hooks.observers.push_back(&sim_modes);
+  epos_hooks.observers.push_back(&epos_modes);
+  const std::unique_ptr<hal::HardwareBackend> hw = hal::make_backend(base);
+  const run::RunSummary sim = run::run_session(base, *hw, sim_hooks);
+  ASSERT_EQ(sim.outcome, run::RunOutcome::kCompleted) << sim.stop_reason;
+  VirtualRig rig(base);
+  const config::RunConfig rc = epos_config(base, rig.spec());
+  hal::epos::EposBackend backend(*rc.srpar, rc.epos, true);
+  const run::RunSummary epos = run::run_session(rc, backend, epos_hooks);
+  ASSERT_EQ(epos.outcome, run::RunOutcome::kCompleted) << epos.stop_reason;
+  EXPECT_EQ(backend.stats().missing_cycles, 0u);
+  const loop::RunFigures& a = epos.figures;
+  const loop::RunFigures& b = sim.figures;
+  std::printf(
+      "[ measured ] rig design, EPOS4 CSV vs sim: tracking %.4f vs %.4f N, max |F_s| %.2f vs "
+      "%.2f N, max |w_m| %.2f vs %.2f rad/s, drive current RMS %.4f vs %.4f A (max %.3f vs "
+      "%.3f), command change RMS %.4f vs %.4f rad/s; mode changes %d vs %d, first at cycle %llu "
+      "vs %llu\n",
+      a.force_tracking_rms_error, b.force_tracking_rms_error, a.max_abs_spring_force,
+      b.max_abs_spring_force, a.max_abs_motor_velocity, b.max_abs_motor_velocity,
+      a.rms_drive_current, b.rms_drive_current, a.max_abs_drive_current, b.max_abs_drive_current,
+      a.command_change_rms, b.command_change_rms, epos_modes.count, sim_modes.count,
+      static_cast<unsigned long long>(epos_modes.first),
+      static_cast<unsigned long long>(sim_modes.first));
+  // What differs is what differs in ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay:
+  // the potentiometer in whole mV (0.29 mV rms of rounding on its 0.5 mV of noise, so the
+  // force's noise and the command's rise: tracking 1.470 vs 1.355 N, command change 0.975 vs
+  // 0.904 rad/s, both +8 %), the noise draws one sample apart. The peak motor velocity tells a
+  // missing sample of delay apart: 62.14 vs 62.17 rad/s, and 59.69 without the CANopen sample
+  // (-4 %). Hence 15 % on the two noise-borne figures, 1 % on the peak velocity (a quarter of
+  // the missing sample), 5 % on the peak force (94.6 vs 96.2 N) and the drive current's RMS
+  // (1.377 vs 1.351 A: a unit error of the current is off by orders), the same one gain-row
+  // change, each detected within 30 cycles of its own switch (the virtual drive's patient
+  // switches at its SYNC 5000, which the loop's cycle counts less the start-up's SYNCs:
+  // measured 5 and 11 cycles after).
+  config::RunConfig undelayed = base;
+  undelayed.sim.command_delay = 0;
+  const std::unique_ptr<hal::HardwareBackend> hw0 = hal::make_backend(undelayed);
+  const run::RunSummary sim0 = run::run_session(undelayed, *hw0);
+  EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
+              0.15 * b.force_tracking_rms_error);
+  EXPECT_NEAR(a.command_change_rms, b.command_change_rms, 0.15 * b.command_change_rms);
+  EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.01 * b.max_abs_motor_velocity);
+  EXPECT_GT(std::abs(sim0.figures.max_abs_motor_velocity - b.max_abs_motor_velocity),
+            4.0 * 0.01 * b.max_abs_motor_velocity);  // the tolerance tells the delay apart
+  EXPECT_NEAR(a.max_abs_spring_force, b.max_abs_spring_force, 0.05 * b.max_abs_spring_force);
+  EXPECT_NEAR(a.rms_drive_current, b.rms_drive_current, 0.05 * b.rms_drive_current);
+  ASSERT_EQ(epos_modes.count, 1);
+  ASSERT_EQ(sim_modes.count, 1);
+  const std::uint64_t sim_switch = 5000;
+  const std::uint64_t epos_switch = sim_switch - backend.home_report().syncs;
+  EXPECT_GE(sim_modes.first, sim_switch);
+  EXPECT_LE(sim_modes.first, sim_switch + 30);
+  EXPECT_GE(epos_modes.first, epos_switch);
+  EXPECT_LE(epos_modes.first, epos_switch + 30);
 }
 
 TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
@@ -145,6 +241,7 @@ TEST(EposBackend, Epos2InProfileVelocityModeRunsTheSameLoop) {
   const loop::RunFigures& a = epos.summary.figures;
   const loop::RunFigures& b = sim.figures;
   EXPECT_GT(a.rms_drive_current, 0.0);  // 0x6078 reached the master
+  expect_drive_current_matches("EPOS2 PVM", a, b);
   std::printf("[ measured ] EPOS2 PVM vs sim: tracking %.3f vs %.3f N, max |F_s| %.1f vs %.1f N\n",
               a.force_tracking_rms_error, b.force_tracking_rms_error, a.max_abs_spring_force,
               b.max_abs_spring_force);
@@ -296,6 +393,56 @@ TEST(EposBackend, RecoversFromADrivePowerCycleThroughItsLifecycle) {
   EXPECT_NEAR(ds.velocity, 1.0, 0.05);  // the re-enabled drive follows the command again
   hw.drive().disable();
   hw.deactivate_all();
+}
+
+// Issue 24 (one-sided checks): a command beyond the drive's limit goes out as the limit with
+// its own sign, on both sides; a command inside goes out as it is. The target the virtual
+// drive received (0x60FF, in the drive's velocity units) is compared with the one of a command
+// at the limit, so that no unit is assumed. A clamp with the sign taken from the limit sends a
+// negative command beyond the limit as the positive limit (the motor reverses); one that keeps
+// the command's magnitude sends it unlimited.
+TEST(EposBackend, ACommandBeyondTheDriveLimitGoesOutAsTheLimitWithItsSign) {
+  const config::RunConfig base = base_config(1.0);
+  struct Written {
+    std::int32_t raw = 0;
+    bool limited = false;
+  };
+  auto write = [&base](double times_the_limit) {
+    Written w;
+    VirtualRig rig(base);
+    const config::RunConfig rc = epos_config(base, rig.spec());
+    hal::epos::EposBackend hw(*rc.srpar, rc.epos, true);
+    EXPECT_EQ(hw.configure_all(), hal::HalStatus::kOk) << hw.error_detail();
+    EXPECT_EQ(hw.activate_all(), hal::HalStatus::kOk) << hw.error_detail();
+    EXPECT_EQ(hw.drive().enable(), hal::HalStatus::kOk) << hw.error_detail();
+    const double limit = hw.drive().command_limit();
+    EXPECT_GT(limit, 0.0);
+    hal::DriveStatus ds;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(hw.drive().read(ds), hal::HalStatus::kOk) << k;
+      EXPECT_EQ(hw.drive().write({times_the_limit * limit}), hal::HalStatus::kOk) << k;
+      hw.sync();
+    }
+    EXPECT_EQ(hw.drive().read(ds), hal::HalStatus::kOk);
+    w.limited = ds.command_limited;
+    hw.drive().disable();
+    hw.deactivate_all();  // over SDO: the last RPDO's target stays in the dictionary
+    rig.stop_drive();
+    w.raw = rig.drive().dictionary().get_signed(hal::epos::od::kTargetVelocity, 0);
+    return w;
+  };
+  const Written at = write(1.0), above = write(3.0), below = write(-3.0), inside = write(-0.5);
+  std::printf("[ measured ] 0x60FF at the limit %d, at 3x %d, at -3x %d, at -0.5x %d\n", at.raw,
+              above.raw, below.raw, inside.raw);
+  ASSERT_GT(at.raw, 0);
+  EXPECT_FALSE(at.limited);
+  EXPECT_TRUE(above.limited);
+  EXPECT_TRUE(below.limited);
+  EXPECT_FALSE(inside.limited);
+  EXPECT_EQ(above.raw, at.raw);
+  EXPECT_EQ(below.raw, -at.raw);
+  // Half the limit, rounded to the drive's unit: within one unit of half the limit's.
+  EXPECT_NEAR(inside.raw, -0.5 * at.raw, 1.0);
 }
 
 TEST(VirtualEpos, FaultSpecsAreParsedOrNamed) {

@@ -119,6 +119,56 @@ TEST(EposHoming, HardStopHomingFromABootAwayFromNeutralFindsTheZero) {
       s.home.ankle_angle, s.true_angle, s.home.homing_time);
 }
 
+TEST(EposHoming, AnEmergencyStopPressedDuringTheSearchQuickStopsItToRest) {
+  // Issue 22, item 4: the switch pressed 3000 SYNCs into the start-up, in the middle of the
+  // 10.5 s hard-stop search (the SYNCs before it: the start-up's few). The master reads the
+  // press from TPDO3 at that SYNC's answer, quick-stops the search (0x6085's ramp), then
+  // disables; the zero is not set and the drive never reaches the stop.
+  config::RunConfig rc =
+      with_method(unloaded(base_config(1.0)), EposHomingMethod::kCurrentThresholdNegative);
+  rc.epos.emergency_stop_bit = 16;  // what the virtual drive's input sets
+  rc.sim.emergency_stop.wired = true;
+  rc.sim.emergency_stop.press_at = 1000.0;  // released unless the fault presses it
+  std::vector<hal::epos::VirtualEposFault> f = {parse_virtual_epos_fault("encoder-offset:0.3"),
+                                                parse_virtual_epos_fault("estop-press@3000")};
+  VirtualRig rig(rc, f);
+  const config::EposHomingOptions homing = rc.epos.homing;
+  const std::optional<unsigned> bit = rc.epos.emergency_stop_bit;
+  rc = epos_config(rc, rig.spec());
+  rc.epos.homing = homing;
+  rc.epos.emergency_stop_bit = bit;
+  hal::epos::EposBackend hw(*rc.srpar, rc.epos, true);
+  hal::HalStatus st = hw.configure_all();
+  if (st == hal::HalStatus::kOk) st = hw.activate_all();
+  const std::string error = hw.error_detail();
+  const hal::epos::HomeReport home = hw.home_report();
+  rig.stop_drive();
+  const hal::epos::VirtualEposReport drive = rig.drive().report();
+  EXPECT_NE(st, hal::HalStatus::kOk);
+  EXPECT_NE(error.find("the emergency stop was pressed (or its circuit opened) during homing: "
+                       "quick stop to rest, then disable voltage; the encoder's zero is not set"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("; at rest ("), std::string::npos) << error;  // below standstill
+  EXPECT_FALSE(home.done);
+  EXPECT_EQ(rig.drive().state(), hal::canopen::cia402::State::kSwitchOnDisabled);
+  bool quick_stopped = false, pressed = false;
+  for (const std::string& e : drive.events) {
+    pressed = pressed || e.find("emergency stop pressed at SYNC 3000") != std::string::npos;
+    quick_stopped = quick_stopped || e.find("-> quick stop active") != std::string::npos;
+  }
+  EXPECT_TRUE(pressed);
+  EXPECT_TRUE(quick_stopped);
+  // Stopped mid-search (measured -0.1475 rad, ~3 s at 0.05 rad/s from neutral): short of the
+  // lower stop at -0.35 rad, and away from neutral, where a completed homing would have left it.
+  const double angle = rig.drive().plant().ground_truth()->angle;
+  EXPECT_GT(angle, -0.34);
+  EXPECT_LT(angle, -0.05);
+  std::printf(
+      "[ measured ] e-stop at SYNC 3000 of a homing search: stopped at phi_l %.4f rad; %s\n", angle,
+      error.c_str());
+}
+
 TEST(EposHoming, HardStopHomingWithAPatientStrappedInIsRefused) {
   // The patient's ankle (table1_subject, resistive first) resists the run to the stop: the
   // spring carries more than the threshold current could push, and the zero would be off by

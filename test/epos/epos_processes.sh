@@ -20,11 +20,11 @@ SEACTL=$1 CONFIG_DIR=$2 WORK=$3
 RUN=$WORK/config/srpar/run_epos_virtual.yaml
 SIMRUN=$WORK/config/srpar/run_sim_delay1.yaml
 
-sed -i -e "s|bus: unix:/tmp/seactl_can0.sock|bus: unix:$SOCK|" -e 's|url: "file://build/seactl_run_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
+sed -i -e "s|bus: unix:/tmp/seactl_can0.sock|bus: unix:$SOCK|" -e 's|url: "file://../../build/seactl_run_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
 grep -q "bus: unix:$SOCK" "$RUN" || fail "could not point $RUN at the hub"
 sed -e 's|clock: realtime |clock: simulated|' -e 's|measurement_delay: 0 |measurement_delay: 1 |' \
-    -e 's|url: "file://build/seactl_run.lcmlog?mode=w"|url: "memq://"|' \
-    -e 's|file://build/seactl_run_paper.lcmlog?mode=w|memq://|' \
+    -e 's|url: "file://../../build/seactl_run.lcmlog?mode=w"|url: "memq://"|' \
+    -e 's|file://../../build/seactl_run_paper.lcmlog?mode=w|memq://|' \
     "$WORK/config/srpar/run_paper.yaml" > "$SIMRUN"
 
 # ---- A: figures ----

@@ -18,12 +18,12 @@ DIR=$WORK/config/fourbythree
 RUN=$DIR/run_epos_virtual.yaml
 
 sed -i -e "s|bus: unix:/tmp/seactl_can0.sock|bus: unix:$SOCK|" \
-    -e 's|url: "file://build/seactl_run_fourbythree_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
+    -e 's|url: "file://../../build/seactl_run_fourbythree_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
 grep -q "bus: unix:$SOCK" "$RUN" || fail "could not point $RUN at the hub"
 # The simulated backend with the CANopen path's one sample: command_delay 1.
 SIMRUN=$DIR/run_sim_command_delay1.yaml
 sed -e 's|command_delay: 0 |command_delay: 1 |' \
-    -e 's|url: "file://build/seactl_run_fourbythree.lcmlog?mode=w"|url: "memq://"|' \
+    -e 's|url: "file://../../build/seactl_run_fourbythree.lcmlog?mode=w"|url: "memq://"|' \
     "$DIR/run_default.yaml" > "$SIMRUN"
 grep -q "command_delay: 1 " "$SIMRUN" || fail "could not set the command delay"
 
@@ -32,7 +32,7 @@ grep -q "command_delay: 1 " "$SIMRUN" || fail "could not set the command delay"
 # torque sees the per-mille rounding itself: 1 %).
 run_part_a "$RUN" "$DIR" "$SIMRUN" "backend epos, CST (processes) vs backend sim (command delay 1)" \
   force_tracking_rms_error_n=0.002 max_abs_spring_force=0.002 max_abs_motor_velocity_rad_s=0.002 \
-  max_abs_command=0.01 --report "4 (SYNC, RPDO1 4 B, TPDO1 8 B, TPDO2 8 B)" --report "CST (10)"
+  max_abs_command=0.01 --report "5 (SYNC, RPDO1 4 B, TPDO1 8 B, TPDO2 8 B, TPDO3 4 B)" --report "CST (10)"
 
 # ---- B: SIGKILL ----
 kill_mid_run "$RUN" "$RUNB" "mid-trapezoid"

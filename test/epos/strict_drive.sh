@@ -12,6 +12,8 @@
 #  3. SRPAR from each --initial-state a crashed master leaves (fault, quick stop active, switched
 #     on, operation enabled, switch on disabled)
 #  4. SRPAR, EPOS2 70/10 EDS, device: epos2 (PVM, homing method 35)
+#  5. the emergency-stop input (0x60FD bit 16 in TPDO3) pressed 1 s into the loop, both rigs: the
+#     quick stop named for it, the drive in quick stop active one SYNC after it sampled the press
 # Checked per run: the run completes (summary "result completed"), the drive ends switch on
 # disabled (pre-operational), no EMCY, no NMT state change by the drive itself, homing done (SRPAR:
 # method 37 on the EPOS4, 35 on the EPOS2); every SDO the drive aborted is printed with its code.
@@ -53,9 +55,9 @@ bad() { echo "  FAIL $*"; failed=$((failed + 1)); }
 # run_epos_virtual.yaml's epos section; the rotary joint's EPOS run. Lock-step (simulated clock)
 # with the drive's consumer of our heartbeat at 500 ms, as test/epos/epos_processes_lib.sh does
 # for the lock-step runs (a loaded machine may pause a simulated-clock master for tens of ms).
-# usage: make_run KIND OUT [DEVICE]
+# usage: make_run KIND OUT [DEVICE [PRESS_AT]]
 make_run() {
-  "$PY" - "$1" "$2" "${3:-epos4}" "$WORK/config" "$SOCK" <<'EOF'
+  "$PY" - "$1" "$2" "${3:-epos4}" "$WORK/config" "$SOCK" ${4:+"$4"} <<'EOF'
 import sys, yaml
 kind, out, device, cfg, sock = sys.argv[1:6]
 load = lambda p: yaml.safe_load(open(p))
@@ -68,10 +70,13 @@ if kind == "srpar":
     epos.setdefault("homing", {})["method"] = "actual_position"
     if device == "epos2":
         epos["velocity_notation"] = 0  # an EPOS2's velocity unit is rpm
+        epos["emergency_stop_input"] = {"bit": 15}  # 0x2071:01 has 16 bits
 else:
     run = load(f"{cfg}/fourbythree/run_epos_virtual.yaml")
     epos = run["epos"]
 epos.update(bus=f"unix:{sock}", node_id=1, device=device, drive_heartbeat_consumer_ms=500)
+if len(sys.argv) > 6:  # the operator presses the emergency stop at this time [s] of the loop
+    run["sim"]["emergency_stop"] = {"press_at": float(sys.argv[6])}
 run["loop"]["clock"] = "simulated"
 run["telemetry"]["url"] = "memq://"
 yaml.safe_dump(run, open(out, "w"), sort_keys=False)
@@ -80,7 +85,10 @@ EOF
 RUN=$WORK/config/srpar/run_strict_epos4.yaml
 RUN2=$WORK/config/srpar/run_strict_epos2.yaml
 RUNR=$WORK/config/fourbythree/run_strict_epos4.yaml
-make_run srpar "$RUN" epos4 && make_run srpar "$RUN2" epos2 && make_run rotary "$RUNR" epos4 ||
+RUNE=$WORK/config/srpar/run_strict_estop.yaml
+RUNRE=$WORK/config/fourbythree/run_strict_estop.yaml
+make_run srpar "$RUN" epos4 && make_run srpar "$RUN2" epos2 && make_run rotary "$RUNR" epos4 &&
+  make_run srpar "$RUNE" epos4 2.0 && make_run rotary "$RUNRE" epos4 1.0 ||
   hard_fail "could not write the run files"
 
 # The drive: DESCRIPTION RUN_FOR_ITS_PLANT NAME [strict_epos options]; its status file (the
@@ -228,6 +236,59 @@ run_and_judge srpar_epos2 "$RUN2" run1 35 "SRPAR EPOS2 run"
 "$PY" -c "import json,sys; sys.exit(0 if 3 in json.load(open(sys.argv[1]))['modes_seen'] else 1)" \
   "$WORK/srpar_epos2.status.json" && ok "SRPAR EPOS2: profile velocity mode (3) used" || bad "SRPAR EPOS2: mode 3 (PVM) never set"
 stop_drive srpar_epos2
+
+# The operator's emergency stop on the drive's input (epos.emergency_stop_input, 0x60FD in
+# TPDO3), pressed while the motor turns (2 s into the SRPAR's sine, 1 s into the rotary
+# trapezoid): the run ends in the quick stop named for it, and the drive goes to quick stop
+# active at the SYNC after the one whose TPDO3 first carried the press.
+# usage: judge_estop NAME RUN_OUT SESSIONS_BEFORE EXIT_CODE WHAT
+judge_estop() {
+  "$PY" - "$WORK/$1.status.json" "$2" "$3" "$4" "$5" <<'EOF'
+import json, re, sys
+status, out_path, before, rc, what = sys.argv[1:6]
+s = json.load(open(status))
+out = open(out_path).read()
+sessions = s["sessions"][int(before):]
+fails = 0
+def check(ok, text):
+    global fails
+    print(("  ok   " if ok else "  FAIL ") + text)
+    fails += 0 if ok else 1
+m = re.search(r"^\s*result\s+(.*)$", out, re.M)
+result = m.group(1).strip() if m else f"(no result line; exit {rc})"
+check(rc == "3" and "safe stop at cycle" in result and "(quick stop): emergency stop pressed" in result,
+      f"{what}: the run ends in the quick stop for the emergency stop (exit {rc}; result: {result})")
+press = [x["emergency_stop"]["pressed_sync"] for x in sessions if x["emergency_stop"]["pressed_sync"] is not None]
+# The drive's first state change out of operation enabled after the press: the quick stop
+# (CiA 402 transition 11), one SYNC after the press was sampled.
+left = [c for c in s["state_changes"] if c["from"] == "operation enabled" and press and c["sync"] >= press[0]]
+first = left[0] if left else None
+check(first is not None and first["to"] == "quick stop active" and first["sync"] - press[0] == 1,
+      f"{what}: the press sampled at SYNC {press[0] if press else None}, the drive left operation enabled "
+      f"for '{first['to'] if first else None}' at SYNC {first['sync'] if first else None}: latency "
+      f"{first['sync'] - press[0] if first else None} cycle (1 expected, to quick stop active)")
+check(s["cia402_state"] == "switch on disabled",
+      f"{what}: the drive ends switch on disabled ({s['cia402_state']}, statusword {s['statusword']})")
+emcy = [e for x in sessions for e in x["emcy"]]
+check(not emcy, f"{what}: no EMCY from the drive ({emcy or 'none'})")
+sys.exit(fails)
+EOF
+}
+estop_run() {
+  local name=$1 run=$2 what=$3 before rc j
+  start_drive "$EPOS4" "$run" "$name"
+  before=$(sessions_now "$name")
+  timeout 300 "$SEACTL" run --config "$run" >"$WORK/$name.run.out" 2>&1
+  rc=$?
+  sleep 0.8
+  judge_estop "$name" "$WORK/$name.run.out" "$before" "$rc" "$what"
+  j=$?
+  failed=$((failed + j))
+  stop_drive "$name"
+}
+echo "5. the emergency-stop input, pressed with the motor turning (EPOS4 50/15, 0x60FD bit 16 in TPDO3)"
+estop_run estop_srpar "$RUNE" "SRPAR (CSV)"
+estop_run estop_rotary "$RUNRE" "rotary joint (CST)"
 
 if ((failed)); then
   echo "FAILED: $failed checks"

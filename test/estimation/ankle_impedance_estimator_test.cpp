@@ -439,5 +439,19 @@ TEST(ImpedanceModeDetector, RefusesPatientsItCannotTellApart) {
   EXPECT_NE(ImpedanceModeDetector::check(d), nullptr);
 }
 
+// Issue 24: the parameter check's boundary: a platform without inertia or damping (0, the
+// ideal the papers' model allows) is accepted, the least negative value refused.
+TEST(PatientTorqueObserver, AcceptsAZeroPlatformInertiaAndDampingAndRefusesNegativeOnes) {
+  const PatientTorqueObserverParams zero{kTs, kJac, 0.0, 0.0, 5.0};
+  EXPECT_EQ(PatientTorqueObserver::check(zero), nullptr);
+  EXPECT_NO_THROW(PatientTorqueObserver{zero});
+  PatientTorqueObserverParams neg = zero;
+  neg.platform_inertia = -1e-12;
+  EXPECT_NE(PatientTorqueObserver::check(neg), nullptr);
+  neg = zero;
+  neg.platform_damping = -1e-12;
+  EXPECT_NE(PatientTorqueObserver::check(neg), nullptr);
+}
+
 }  // namespace
 }  // namespace seactl

@@ -134,6 +134,10 @@ TEST(Detection, TheSecondPatientNeedsNoRetuning) {
   test::ConfigSandbox box;
   box.replace("srpar/run_hinf.yaml", "patients/table1_subject.yaml",
               "patients/second_subject.yaml");
+  box.replace("srpar/run_hinf.yaml", "prescriptions/table1_subject.yaml",
+              "prescriptions/second_subject.yaml");  // a prescription is for its patient
+  box.replace("srpar/run_hinf.yaml", "simulated/table1_subject.yaml",
+              "simulated/second_subject.yaml");  // and the simulated person is them
   const DetectionReport r = experiment_detection(
       config::load_run_config(box.path("srpar/run_hinf.yaml")), DetectionSettings{});
   ASSERT_TRUE(r.completed);

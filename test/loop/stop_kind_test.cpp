@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "../support/fault_injection.h"
+#include "../support/supervisor_fixture.h"
 #include "seactl/hal/backends.h"
 #include "seactl/loop/rig_loop.h"
 #include "seactl/loop/supervisor.h"
@@ -21,11 +22,14 @@
 namespace seactl::loop {
 namespace {
 
-constexpr std::uint32_t kLastFaultBit = 18;  // kFaultTracking
+constexpr std::uint32_t kLastFaultBit = 23;  // kFaultAnkleSpeed
+// Bits below it that are no FaultFlag (yet).
+constexpr std::uint32_t kUnusedBits = 0;
 
 TEST(FaultStops, EveryFaultFlagHasExactlyOneRuleWithItsReason) {
   for (std::uint32_t bit = 0; bit <= kLastFaultBit; ++bit) {
     const std::uint32_t flag = 1u << bit;
+    if (flag & kUnusedBits) continue;
     int rules = 0;
     for (const FaultStopRule& r : fault_stop_table()) {
       if (r.flag == flag) {
@@ -40,6 +44,7 @@ TEST(FaultStops, EveryFaultFlagHasExactlyOneRuleWithItsReason) {
   for (const FaultStopRule& r : fault_stop_table()) {
     EXPECT_EQ(r.flag & (r.flag - 1), 0u);
     EXPECT_LT(r.flag, 1u << (kLastFaultBit + 1));
+    EXPECT_EQ(r.flag & kUnusedBits, 0u);
   }
 }
 
@@ -71,16 +76,8 @@ TEST(FaultStops, TheHardestStopOfTheFlagsWins) {
 }
 
 SupervisorLimits unit_limits(bool compliant) {
-  SupervisorLimits l;
-  l.command = 100.0;
-  l.angle_lower = -1.0;
-  l.angle_upper = 1.0;
-  l.motor_speed = 200.0;
-  l.spring_force = 1000.0;
+  SupervisorLimits l = test::unit_limits();
   l.stop_timeout_cycles = 200;
-  l.standstill_velocity = 1.0;
-  l.watchdogs.sample_time = 0.001;
-  l.watchdogs.stop = false;  // the watchdogs are watchdog_test's
   l.compliant.available = compliant;
   l.compliant.ramp_time = 0.5;
   l.compliant.timeout = 3.0;
@@ -88,11 +85,9 @@ SupervisorLimits unit_limits(bool compliant) {
   return l;
 }
 
-// What the supervisor sees at cycle k: every sensor fresh (a new sample each cycle), the spring
-// at `force`.
+// What the supervisor sees at cycle k: every sensor fresh, the spring at `force`.
 SupervisorObservation seen(std::uint64_t k, double force) {
-  SupervisorObservation o;
-  o.encoder_sample = o.drive.sample = k + 1;
+  SupervisorObservation o = test::fresh_observation(k);
   o.spring_force = force;
   return o;
 }

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "../support/config_sandbox.h"
 #include "../support/fault_injection.h"
 #include "seactl/hal/backends.h"
 #include "seactl/hal/sim/rotary_sim_backend.h"
@@ -376,6 +377,28 @@ TEST(SupervisorUnit, EveryLimitHoldsOnBothSidesAndBothSigns) {
       EXPECT_EQ(a.command, 0.0) << c.name;
     }
   }
+}
+
+// Issue 24, item 3: the shipped URDFs are symmetric, so a loader that took one side for both
+// (or swapped them) passed every test. An asymmetric URDF joint, through the loader and the run's
+// supervisor limits, keeps each side its own on both rigs; the prescription likewise.
+TEST(SupervisorLimitsFromFiles, AnAsymmetricUrdfKeepsEachSideItsOwn) {
+  test::ConfigSandbox box;
+  box.replace("urdf/srpar.urdf", "lower=\"-0.35\" upper=\"0.35\"",
+              "lower=\"-0.35\" upper=\"0.25\"");
+  box.replace("srpar/prescriptions/table1_subject.yaml", "  upper: 0.30", "  upper: 0.20");
+  const SupervisorLimits a =
+      run::supervisor_limits(config::load_run_config(box.path("srpar/run_open_loop.yaml")));
+  EXPECT_EQ(a.angle_lower, -0.35);
+  EXPECT_EQ(a.angle_upper, 0.25);
+  EXPECT_EQ(a.prescription.angle_lower, -0.30);
+  EXPECT_EQ(a.prescription.angle_upper, 0.20);
+  box.replace("urdf/fourbythree_joint1.urdf", "lower=\"-2.0\" upper=\"2.0\"",
+              "lower=\"-1.5\" upper=\"2.0\"");
+  const SupervisorLimits b =
+      run::supervisor_limits(config::load_run_config(box.path("fourbythree/run_open_loop.yaml")));
+  EXPECT_EQ(b.angle_lower, -1.5);
+  EXPECT_EQ(b.angle_upper, 2.0);
 }
 
 }  // namespace

@@ -90,5 +90,25 @@ TEST(SignalProfile, MaxRateBoundsTheDerivativeSeenThroughTheLag) {
   EXPECT_EQ(SignalProfile{}.max_rate(0.0), 0.0);
 }
 
+// Issue 24 (one-sided checks): the largest magnitude of a profile on the negative side as on
+// the positive one; the patient file's +-150 N m check and the prescriptions rest on it.
+TEST(SignalProfile, MaxAbsIsTheLargestMagnitudeOfEitherSign) {
+  SignalProfile c;
+  c.type = SignalProfile::Type::kConstant;
+  for (const double v : {3.0, -3.0}) {
+    c.offset = v;
+    EXPECT_EQ(c.max_abs(), 3.0) << v;
+  }
+  // A sine's offset of either sign adds to its amplitude.
+  EXPECT_EQ(sine(1.0, 0.5, -2.0, 0.0).max_abs(), 3.0);
+  EXPECT_EQ(sine(1.0, 0.5, 2.0, 0.0).max_abs(), 3.0);
+  SignalProfile st;
+  st.type = SignalProfile::Type::kSteps;
+  st.num_steps = 3;
+  st.step_times = {0.0, 1.0, 2.0};
+  st.step_values = {2.0, -5.0, 1.0};
+  EXPECT_EQ(st.max_abs(), 5.0);
+}
+
 }  // namespace
 }  // namespace seactl

@@ -3,7 +3,8 @@
 # run completes, every figure is drawn and is a PNG that decodes, at least 800 pixels wide with
 # more than a handful of colours; the README names every figure it embeds; the second report is
 # byte for byte the first (the simulated plant is seeded, the clock simulated); and the
-# progress line shows on a terminal (the second run, under script(1)) and nowhere else.
+# progress line shows on a terminal (the second run, under script(1)) and nowhere else; and the
+# committed report/ is the one this code gives (its README.md byte for byte, the same figures).
 # usage: report_smoke.sh SEACTL REPO
 set -u
 seactl=$(realpath "$1") repo=$(realpath "$2")
@@ -40,4 +41,11 @@ for name, png in s["figures"].items():
 print(f"report ok: {len(s['figures'])} figures")
 PY
 diff -r "$work/out1" "$work/out2" > "$work/diff" || { echo "FAIL: two reports differ"; head -20 "$work/diff"; exit 1; }
+# The committed report/ is this code's (issue 23, item 4): its text byte for byte, and the same
+# figures (the PNGs' pixels may differ with the matplotlib version, not their names).
+diff -u "$repo/report/README.md" "$work/out1/README.md" > "$work/stale" ||
+  { echo "FAIL: report/README.md is not what this code gives: run tools/report.sh and commit report/"; head -40 "$work/stale"; exit 1; }
+committed=$(cd "$repo/report" && ls *.png | sort) generated=$(cd "$work/out1" && ls *.png | sort)
+[[ $committed == "$generated" ]] ||
+  { echo "FAIL: report/ has other figures than this code draws: run tools/report.sh"; diff <(echo "$committed") <(echo "$generated"); exit 1; }
 echo "report_smoke: PASS (two identical reports)"

@@ -182,7 +182,7 @@ TEST(SrparSim, ThePatientPushesPerModeThroughItsMuscles) {
   o.disturbance_torque = SignalProfile{};
   SrparSimBackend hw(*rc.srpar, o);
   start(hw);
-  const double tau = rc.srpar->patient.activation_time_constant;
+  const double tau = o.activation_time_constant;  // simulated/table1_subject.yaml
   ASSERT_EQ(tau, 0.05);
   double at_1s = 0.0;
   for (int k = 0; k < 4000; ++k) {

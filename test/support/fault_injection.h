@@ -24,6 +24,9 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
     components_[n_++] = &encoder_;
     if (inner_.spring_potentiometer()) components_[n_++] = &pot_;
     if (inner_.link_encoder()) components_[n_++] = &link_;
+    // The emergency-stop switch is passed through as it is (its faults are the sim's own:
+    // sim.emergency_stop.press_at, lost_at).
+    if (inner_.emergency_stop_input()) components_[n_++] = inner_.emergency_stop_input();
   }
 
   Fault encoder_fault = Fault::kNone;
@@ -42,6 +45,7 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
     return inner_.spring_potentiometer() ? &pot_ : nullptr;
   }
   hal::EncoderReader* link_encoder() override { return inner_.link_encoder() ? &link_ : nullptr; }
+  hal::EmergencyStopInput* emergency_stop_input() override { return inner_.emergency_stop_input(); }
   std::span<hal::HardwareComponent* const> components() override {
     return std::span(components_.data(), n_);
   }
@@ -188,7 +192,7 @@ class FaultInjectingBackend final : public hal::HardwareBackend {
   Encoder encoder_;
   Pot pot_;
   Link link_;
-  std::array<hal::HardwareComponent*, 4> components_{};
+  std::array<hal::HardwareComponent*, 5> components_{};
   std::size_t n_ = 0;
   std::uint64_t syncs_ = 0;
 };

@@ -39,6 +39,7 @@ class VirtualRig {
     // The drive the run file names (epos.device, epos.device_description): an EPOS2 run meets
     // an EPOS2's dictionary.
     o.description = hal::epos::drive_description(rc.epos);
+    o.emergency_stop_bit = rc.epos.emergency_stop_bit;
     o.plant_hash = rc.plant_hash;
     o.plant_file = rc.file.filename().string();
     // The run file's rig: the SRPAR's velocity drive, or the rotary joint's CST personality.

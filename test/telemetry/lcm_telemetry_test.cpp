@@ -56,6 +56,12 @@ void expect_equal(const seactl_lcm::cycle_sample_t& m, const CycleSample& s) {
   EXPECT_EQ(m.patient_torque, s.patient_torque);
   EXPECT_EQ(static_cast<std::uint8_t>(m.ankle_excitation), s.ankle_excitation);
   EXPECT_EQ(static_cast<std::uint8_t>(m.impedance_confident), s.impedance_confident);
+  EXPECT_EQ(static_cast<std::uint8_t>(m.rig), s.rig);
+  EXPECT_EQ(m.link_inertia, s.link_inertia);
+  EXPECT_EQ(m.gain_link_inertia, s.gain_link_inertia);
+  EXPECT_EQ(m.link_inertia_estimate, s.link_inertia_estimate);
+  EXPECT_EQ(static_cast<std::uint8_t>(m.link_inertia_confident), s.link_inertia_confident);
+  EXPECT_EQ(m.wall_torque, s.wall_torque);
 }
 
 void expect_equal(const seactl_lcm::latency_stats_t& m, const LatencyStats& l) {

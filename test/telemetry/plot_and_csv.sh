@@ -25,7 +25,10 @@ import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 cycles = [int(r["cycle"]) for r in rows]
 assert cycles == list(range(len(rows))), "cycles not 0..N-1 in order"
-assert all(r["motor_current"] != "" for r in rows)
+assert all(r["motor_current_A"] != "" for r in rows)
+assert "force_reference_N" in rows[0] and "spring_force_N" in rows[0], list(rows[0])
+assert "wall_torque_Nm" in rows[0], list(rows[0])
+assert abs(float(rows[0]["t_s"])) < 1e-9 and abs(float(rows[1000]["t_s"]) - 1.0) < 1e-6
 # The end of the run is the compliant stop (docs/safety.md): running (1), then releasing (4)
 # for at least its 0.5 s ramp, then the quick stop from rest (2 or 3), in that order.
 states = [int(r["supervisor_state"]) for r in rows]

@@ -38,6 +38,12 @@ inline CycleSample make_sample(std::uint64_t k) {
   s.patient_torque = -1.5 + 0.125 * x;
   s.ankle_excitation = static_cast<std::uint8_t>(k % 3);
   s.impedance_confident = static_cast<std::uint8_t>(k % 2);
+  s.rig = static_cast<std::uint8_t>(1 + k % 2);
+  s.link_inertia = 0.5 + 1e-3 * x;
+  s.gain_link_inertia = 0.75 - 1e-4 * x;
+  s.link_inertia_estimate = 2.0 / (1.0 + x);
+  s.link_inertia_confident = static_cast<std::uint8_t>((k / 2) % 2);
+  s.wall_torque = -0.75 + 0.0625 * x;
   return s;
 }
 
