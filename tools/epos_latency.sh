@@ -17,7 +17,7 @@ pids=()
 cp -r "$ROOT/config" "$WORK/config"
 RUN=$WORK/config/srpar/run_epos_virtual.yaml
 sed -i -e "s|bus: unix:/tmp/seactl_can0.sock|bus: unix:$WORK/can0.sock|" \
-       -e "s|duration: 10.0 |duration: $SECONDS_RUN |" -e "s|stale_cycles: [0-9]*|stale_cycles: ${STALE_CYCLES:-20}|" -e 's|url: "file://build/seactl_run_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
+       -e "s|duration: 10.0 |duration: $SECONDS_RUN |" -e "s|stale_cycles: [0-9]*|stale_cycles: ${STALE_CYCLES:-20}|" -e 's|url: "file://../../build/seactl_run_epos.lcmlog?mode=w"|url: "memq://"|' "$RUN"
 RT=(); if chrt -f 70 true 2>/dev/null; then RT=(chrt -f 70); fi
 "${RT[@]}" "$SEACTL" canhub "$WORK/can0.sock" 2>/dev/null & pids+=($!)
 sleep 0.3

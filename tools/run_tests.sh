@@ -10,27 +10,34 @@ cd "$(dirname "$0")/.."
 tools/setup.sh
 
 jobs=$(nproc)
+# Each stage's wall time, for the CI budget (45 min on 2 cores).
+start=$SECONDS
+stage() { echo "== [$(((SECONDS - start) / 60)) min $(((SECONDS - start) % 60)) s] $*"; }
 
-echo "== release build and tests"
+stage "release build and tests"
 cmake --preset release
 cmake --build --preset release -j "$jobs"
 ctest --preset release -j "$jobs"
 
-echo "== sanitizer build and tests"
+# The sanitizer suite runs every test; its two fuzzers (10,000 config mutations and 800
+# command lines per seed in release) run 3,000 and 250 per seed there: under ASan + UBSan they
+# are 3-4x slower, and the full counts alone took 5 of the CI's 45 minutes
+# (CMakePresets.json, testPresets.sanitize.environment).
+stage "sanitizer build and tests"
 cmake --preset sanitize
 cmake --build --preset sanitize -j "$jobs"
 ctest --preset sanitize -j "$jobs"
 
-echo "== static check"
+stage "static check"
 cppcheck --enable=warning,performance,portability --inline-suppr --error-exitcode=1 \
   --std=c++20 --quiet -I include -I hal/include -I hal/sim/include -I hal/backends/include \
   -I hal/can/include -I hal/canopen/include -I hal/epos/include src hal apps
 
-echo "== offline H-infinity synthesis checks (tools/hinf)"
+stage "offline H-infinity synthesis checks (tools/hinf)"
 .venv/bin/python tools/hinf/test_hinf_synthesis.py
 
-echo "== benchmarks (report only)"
+stage "benchmarks (report only)"
 build/release/test/seactl_sim_benchmark --benchmark_min_time=0.2
 build/release/test/seactl_controller_benchmark
 
-echo "all tests passed"
+stage "all tests passed"

@@ -9,7 +9,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   cppcheck clang-format rt-tests python3-venv
-  iproute2
+  iproute2 systemd
 )
 
 missing=()

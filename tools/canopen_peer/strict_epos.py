@@ -582,6 +582,20 @@ class Drive:
         self.tpdo_inhibit_until = {}
         self.sync_since = {}
         self.oe_first_sync = None
+        # The operator's emergency stop on a digital input (the run file's
+        # epos.emergency_stop_input.bit; sim.emergency_stop's press_at / lost_at, counted from the
+        # first SYNC in operation enabled outside homing; press_at 0: pressed from power-on). A
+        # normally-closed circuit: the bit is 1 while released. EPOS4: 0x60FD; EPOS2: 0x2071:01.
+        esi = ((self.run_cfg.get("epos") or {}).get("emergency_stop_input")) or None
+        es = ((self.run_cfg.get("sim") or {}).get("emergency_stop")) or {}
+        self.estop_bit = None if esi is None else int(esi["bit"])
+        self.estop_press_at = float(es.get("press_at", math.inf))
+        self.estop_lost_at = float(es.get("lost_at", math.inf))
+        self.estop_sync0 = None
+        self.estop_object = (0x60FD, 0) if self.has(0x60FD) else (0x2071, 1) if self.has(0x2071, 1) else None
+        if self.estop_bit is not None and self.estop_object is None:
+            raise SystemExit(f"{args.description}: no digital-input object (0x60FD or 0x2071:01) for "
+                             "epos.emergency_stop_input")
         self.stop_requested = False
         self.status_written = 0.0
         self.status_dirty = False
@@ -728,7 +742,10 @@ class Drive:
         self.session = {"index": len(self.sessions), "cause": cause, "wall": round(time.time(), 3),
                         "sdo_writes": 0, "sdo_aborts": [], "emcy": [], "own_nmt_changes": [],
                         "modes_seen": [], "homing": None, "syncs": 0, "states": [self.state],
-                        "start_state": self.state}
+                        "start_state": self.state,
+                        "emergency_stop": {"bit": self.estop_bit, "pressed_sync": None,
+                                           "lost_sync": None}}
+        self.estop_sync0 = None
         self.sessions.append(self.session)
 
     def log_sdo(self, op, index, sub, data, code):
@@ -1350,8 +1367,32 @@ class Drive:
         self.plant.step(kind, value)
         self.plant_time += self.ts
 
+    def estop_time(self):
+        """[s] since the first SYNC in operation enabled outside homing (None before it)."""
+        return None if self.estop_sync0 is None else (self.sync_count - self.estop_sync0) * self.ts
+
+    def estop_lost(self):
+        t = self.estop_time()
+        return self.estop_bit is not None and t is not None and t >= self.estop_lost_at - 1e-12
+
+    def publish_digital_inputs(self):
+        if self.estop_bit is None:
+            return
+        if self.estop_sync0 is None and self.state == OE and self.mode() != 6:
+            self.estop_sync0 = self.sync_count
+        t = self.estop_time()
+        released = self.estop_press_at > 0.0 and (t is None or t < self.estop_press_at - 1e-12)
+        log = self.session["emergency_stop"] if self.session is not None else {}
+        if not released and log.get("pressed_sync") is None:
+            log["pressed_sync"] = self.sync_count
+        if self.estop_lost() and log.get("lost_sync") is None:
+            log["lost_sync"] = self.sync_count
+        index, sub = self.estop_object
+        self.put(index, sub, (1 << self.estop_bit) if released else 0)
+
     def publish(self):
         """The drive's measurements and state into the object dictionary."""
+        self.publish_digital_inputs()
         p = self.plant
         self.put(0x6041, 0, self.statusword())
         pos = p.counts() + p.count_offset
@@ -1475,6 +1516,8 @@ class Drive:
         if self.nmt != "OPERATIONAL":
             return
         for n, cob, ttype, inhibit_100us, entries in self.pdo_config()["tx"]:
+            if self.estop_lost() and entries and entries[0][0] in (0x60FD, 0x2071):
+                continue  # the switch's data lost (sim.emergency_stop.lost_at): its PDO stops
             if on_sync and 1 <= ttype <= 240:
                 k = self.sync_since.get(n, 0) + 1
                 if k >= ttype:

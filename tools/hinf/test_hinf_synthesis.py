@@ -74,7 +74,7 @@ def test_synthesized_stabilizes_physical_fixed_at_1khz():
 
 
 def test_the_readme_figures_of_the_paper_and_shipped_controllers():
-    # The figures the top-level README quotes (Models, "H-infinity"), each to the digits it
+    # The figures docs/errata.md quotes (paper 1, "H-infinity"), each to the digits it
     # prints: a deterministic synthesis and loop analysis, so the tolerances are only the
     # printed rounding (plus solver noise far below it).
     d = _loop("syn_physical_fixed", "physical_fixed")["sampled"]

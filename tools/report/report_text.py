@@ -74,7 +74,7 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
       f"- **product**: the design seactl ships for the rig (`config/srpar/run_default.yaml`, "
       f"{product_ctl}).\n\n"
       "The paper's numbers are hardware measurements on one healthy user; ours are the "
-      "simulated plant of the README (the design model's physics plus the drive, sensors, "
+      "simulated plant of docs/force-design.md (the design model's physics plus the drive, sensors, "
       "quantization and noise; the patient of Table 1 switched by a schedule). The simulated "
       "plant is seeded and the clock simulated: running the report twice gives the same "
       "numbers.\n")
@@ -308,7 +308,7 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
         ep, epp = r.get("mean_abs_position_error_rad"), pp.get("mean_abs_position_error_rad")
         why = ("position error " + ("larger" if ep and epp and ep > epp else "smaller") +
                ": the simulated joint's 0.015 rad backlash and 2.3 N m Coulomb friction set it "
-               "(README: the link-inertia estimate section); the rig's trajectory timing is "
+               "(docs/force-design.md, the link-inertia estimate); the rig's trajectory timing is "
                "not printed")
         w(f"| {p} | {num(1e3 * epp if epp else None)} / {num(1e3 * ep if ep else None)} / "
           f"{num(1e3 * fr['mean_abs_position_error_rad'] if fr.get('mean_abs_position_error_rad') else None)} | "
@@ -337,8 +337,7 @@ def figure_line(drawn, key) -> str:
 
 
 ERRATA = """Checked against the physics and against the papers' own printed numbers (details and
-the tests that hold them: the project README, section "Models, and what was decided where the
-papers are garbled"; `include/seactl/model/srpar_design_model.h`;
+the tests that hold them: `docs/errata.md`; `include/seactl/model/srpar_design_model.h`;
 `src/control/sea_tuning_rules.cpp`).
 
 Paper 1 (Jutinico et al. 2017):

@@ -75,7 +75,11 @@ REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 
 def find_lcm_python_dir() -> str | None:
-    """The generated package of this checkout's build: build/release first, then any build."""
+    """The generated package: where an install put it (share/seactl/python beside
+    share/seactl/tools/telemetry), else this checkout's build: build/release first, then any."""
+    installed = os.path.join(REPO, "python")
+    if os.path.isfile(os.path.join(installed, "seactl_lcm", "__init__.py")):
+        return installed
     candidates = [os.path.join(REPO, "build", "release")]
     build = os.path.join(REPO, "build")
     if os.path.isdir(build):
@@ -85,6 +89,17 @@ def find_lcm_python_dir() -> str | None:
         if os.path.isfile(os.path.join(d, "seactl_lcm", "__init__.py")):
             return d
     return None
+
+
+def require(module: str, apt: str, pip: str):
+    """`module`, or one line that says what to install (the tools need nothing else)."""
+    import importlib  # noqa: PLC0415
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise SystemExit(f"{os.path.basename(sys.argv[0])}: needs {pip}: apt install {apt} "
+                         f"(or pip install {pip}, or run it with the checkout's .venv/bin/python)")
 
 
 def load_types(lcm_python_dir: str | None):

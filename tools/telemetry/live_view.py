@@ -32,7 +32,7 @@ import time
 from urllib.parse import parse_qs, urlparse
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from decode_log import HEADER, SYNC, load_types  # noqa: E402
+from decode_log import HEADER, SYNC, load_types, require  # noqa: E402
 
 LCM_SHORT = 0x4C433032  # "LC02": one datagram, one message
 LCM_FRAGMENT = 0x4C433033  # "LC03": a fragment of a large message (cycle samples never are)
@@ -42,7 +42,8 @@ BUCKETS = 500  # min/max pairs per line: 1,000 points across ~700 pixels of axis
 
 
 COLUMNS = ("time_ns", "force_reference", "spring_force", "desired_angle", "ankle_angle",
-           "motor_current", "mode", "cycle")
+           "motor_current", "mode", "cycle", "command")
+RIG_ROTARY = 2  # cycle_sample_t.rig: 1 SRPAR, 2 rotary joint
 
 
 class Window:
@@ -56,7 +57,7 @@ class Window:
         self.received = 0
 
     def add_all(self, msgs) -> None:
-        import numpy as np  # noqa: PLC0415
+        np = require("numpy", "python3-numpy", "numpy")
 
         if not msgs:
             return
@@ -69,7 +70,7 @@ class Window:
 
     def rows(self):
         """The window as one array (None when empty)."""
-        import numpy as np  # noqa: PLC0415
+        np = require("numpy", "python3-numpy", "numpy")
 
         if not self.blocks:
             return None
@@ -187,28 +188,42 @@ def envelope(t, cols, buckets: int):
 
 
 class View:
-    """Four panels: force and reference; angle and desired angle; mode; motor current.
+    """Four panels. SRPAR: force and reference; ankle angle and desired angle; mode; motor
+    current. Rotary joint: spring torque and the torque command; link angle and desired angle;
+    position error; motor current.
 
     The time axis is fixed (the last `window_s` seconds, 0 = newest) and each panel's y-range
     only grows, or shrinks when the data fill less than a fifth of it, so most frames redraw
     just the lines over a saved background (blitting): the axes, ticks and legends are drawn
     again only when a range changes."""
 
-    def __init__(self, plt, window_s: float, title: str):
+    def __init__(self, plt, window_s: float, title: str, rig: int = 1):
         self.fig, ax = plt.subplots(4, 1, sharex=True, figsize=FIGSIZE, dpi=DPI,
                                     constrained_layout=True)
         self.ax = ax
-        (self.f_ref,) = ax[0].plot([], [], label="F_d (reference)", lw=1.2)
-        (self.f_s,) = ax[0].plot([], [], label="F_s (measured)", lw=0.8)
-        ax[0].set_ylabel("force [N]")
-        (self.a_des,) = ax[1].plot([], [], label="desired", lw=1.2)
-        (self.a_meas,) = ax[1].plot([], [], label="measured", lw=0.8)
-        ax[1].set_ylabel("angle [rad]")
-        (self.mode,) = ax[2].plot([], [], drawstyle="steps-post", color="tab:green",
-                                  label="mode (1 fixed, 2 resistive, 3 passive)")
-        ax[2].set_ylim(0.5, 3.5)
-        ax[2].set_yticks([1, 2, 3])
-        ax[2].set_ylabel("mode")
+        self.rotary = rig == RIG_ROTARY
+        if self.rotary:
+            (self.f_ref,) = ax[0].plot([], [], label="torque command", lw=0.8)
+            (self.f_s,) = ax[0].plot([], [], label="spring torque (measured)", lw=0.8)
+            ax[0].set_ylabel("torque [N m]")
+            (self.a_des,) = ax[1].plot([], [], label="desired q_d", lw=1.2)
+            (self.a_meas,) = ax[1].plot([], [], label="link q (measured)", lw=0.8)
+            ax[1].set_ylabel("link angle [rad]")
+            (self.mode,) = ax[2].plot([], [], color="tab:green", lw=0.8,
+                                      label="position error q_d - q")
+            ax[2].set_ylabel("error [mrad]")
+        else:
+            (self.f_ref,) = ax[0].plot([], [], label="F_d (reference)", lw=1.2)
+            (self.f_s,) = ax[0].plot([], [], label="F_s (measured)", lw=0.8)
+            ax[0].set_ylabel("force [N]")
+            (self.a_des,) = ax[1].plot([], [], label="desired", lw=1.2)
+            (self.a_meas,) = ax[1].plot([], [], label="measured", lw=0.8)
+            ax[1].set_ylabel("ankle angle [rad]")
+            (self.mode,) = ax[2].plot([], [], drawstyle="steps-post", color="tab:green",
+                                      label="mode (1 fixed, 2 resistive, 3 passive)")
+            ax[2].set_ylim(0.5, 3.5)
+            ax[2].set_yticks([1, 2, 3])
+            ax[2].set_ylabel("mode")
         (self.cur,) = ax[3].plot([], [], color="tab:red", lw=0.8, label="motor current")
         ax[3].set_ylabel("current [A]")
         ax[3].set_xlabel("time [s] (0 = newest sample)")
@@ -233,7 +248,7 @@ class View:
         """Grows a panel's y-range to hold its data, or shrinks it when they fill < 1/5;
         returns False when any range changed (the background must be redrawn)."""
         ok = True
-        for k in (0, 1, 3):
+        for k in data:
             lo, hi = data[k]
             if lo is None:
                 continue
@@ -249,22 +264,39 @@ class View:
         return ok
 
     def update(self, w: Window, status: str) -> None:
-        import numpy as np  # noqa: PLC0415
+        status_in = status
+        np = require("numpy", "python3-numpy", "numpy")
 
         ranges = {0: (None, None), 1: (None, None), 3: (None, None)}
+        if self.rotary:
+            ranges[2] = (None, None)
         a = w.rows()
         if a is not None:
             t = (a[:, 0] - a[-1, 0]) * 1e-9
-            te, cols = envelope(t, [a[:, k] for k in range(1, 7)], BUCKETS)
+            if self.rotary:  # the torque command, the position error in mrad
+                third = (a[:, 3] - a[:, 4]) * 1e3
+                first = a[:, 8]
+            else:
+                third = a[:, 6]
+                first = a[:, 1]
+            te, cols = envelope(t, [first, a[:, 2], a[:, 3], a[:, 4], a[:, 5], third], BUCKETS)
             for line, c in zip((self.f_ref, self.f_s, self.a_des, self.a_meas, self.cur,
                                 self.mode), cols):
                 line.set_data(te, c)
             ranges = {0: (min(cols[0].min(), cols[1].min()), max(cols[0].max(), cols[1].max())),
                       1: (min(cols[2].min(), cols[3].min()), max(cols[2].max(), cols[3].max())),
                       3: (cols[4].min(), cols[4].max())}
+            if self.rotary:
+                ranges[2] = (cols[5].min(), cols[5].max())
             last = a[-1]
-            status = (f"cycle {int(last[7])}, t {last[0] * 1e-9:.1f} s, mode "
-                      f"{MODE_NAMES.get(int(last[6]), last[6])}, {status}")
+            # The run's time: the cycle index times the loop's period (from the samples' own
+            # stamps), not the clock's time since boot.
+            period = ((a[-1, 0] - a[0, 0]) / (a[-1, 7] - a[0, 7]) * 1e-9
+                      if len(a) > 1 and a[-1, 7] > a[0, 7] else 1e-3)
+            status = f"cycle {int(last[7])}, t {last[7] * period:.1f} s"
+            if not self.rotary:
+                status += f", mode {MODE_NAMES.get(int(last[6]), last[6])}"
+            status += f", {status_in}"
         self.status.set_text(status)
         canvas = self.fig.canvas
         if not self._ranges_ok(ranges) or self.backgrounds is None:
@@ -314,14 +346,15 @@ def main() -> int:
     types = load_types(a.lcm_python_dir)
     source = (FileSource(a.file, types) if a.file
               else UdpmSource(a.url or "udpm://239.255.76.67:7667?ttl=0", types))
-    import matplotlib  # noqa: PLC0415
+    matplotlib = require("matplotlib", "python3-matplotlib", "matplotlib")
 
     if a.headless:
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt  # noqa: PLC0415
 
     w = Window(a.window)
-    view = View(plt, a.window, a.file or a.url or "udpm")
+    title = a.file or a.url or "udpm"
+    view = None  # made at the first samples: their rig picks the layout
     period = 1.0 / a.rate
     frames, start, last_data = 0, time.monotonic(), time.monotonic()
     draw_times: list[float] = []
@@ -331,11 +364,18 @@ def main() -> int:
     next_frame = time.monotonic()
     while True:
         got = source.poll()
+        if view is None and got:
+            view = View(plt, a.window, title, getattr(got[0], "rig", 1))
         w.add_all(got)
         now = time.monotonic()
         if got:
             last_data = now
         t_draw = time.monotonic()
+        if view is None:
+            if a.headless and a.file and now - last_data > a.idle:
+                break
+            time.sleep(period)
+            continue
         view.update(w, f"{w.received} samples received")
         if not a.headless:
             if not plt.fignum_exists(view.fig.number):
@@ -351,6 +391,8 @@ def main() -> int:
         time.sleep(max(0.0, next_frame - time.monotonic()))
         if next_frame < time.monotonic() - period:
             next_frame = time.monotonic()  # fell behind: do not try to catch up
+    if view is None:
+        view = View(plt, a.window, title)
     if a.headless:
         view.save(a.out)
     elapsed = time.monotonic() - start
