@@ -168,7 +168,8 @@ void load_simulated_patient(const std::filesystem::path& file, const Patient& pa
 }
 
 SignalProfile parse_signal_profile(const Node& node, const std::string& unit, double max_abs,
-                                   const std::string& limit, double sample_time) {
+                                   const std::string& limit, double sample_time,
+                                   double step_transition) {
   // Every number two-sided: magnitudes within the limit the caller names (the drive's, the
   // URDF's, a person's), frequencies below the Nyquist frequency of the loop (a sine at or above
   // it is sampled as another frequency or not at all), phases within a turn either way, times
@@ -210,8 +211,11 @@ SignalProfile parse_signal_profile(const Node& node, const std::string& unit, do
                                                            "s, from one loop period to 30 days"));
     s.offset = node.number_or("offset", 0.0, value);
   } else {
-    node.expect_keys({"type", "times", "values"});
+    node.expect_keys({"type", "times", "values", "transition_time"});
     s.type = SignalProfile::Type::kSteps;
+    s.transition_time = node.number_or(
+        "transition_time", step_transition,
+        Range::closed(0.0, 10.0, "s, from 0 (sharp steps) to 10 s (each step's blend)"));
     const auto times =
         node.numbers("times", 0, Range::closed(0.0, kMaxRunTime, "s, from 0 to 30 days"));
     const auto values = node.numbers("values", times.size(), value);
@@ -387,6 +391,7 @@ void parse_patient_estimation(const Node& mode, const SrparRig& rig, SrparContro
     d.inertia[mode_index(m)] = modes[mode_index(m)].inertia;
     p.patient_inertia[mode_index(m)] = modes[mode_index(m)].inertia;
     p.patient_damping[mode_index(m)] = modes[mode_index(m)].damping;
+    p.patient_stiffness[mode_index(m)] = modes[mode_index(m)].stiffness;
   }
   p.estimate_patient = true;
   if (p.detector_kind == ModeDetectorKind::kImpedance) {
@@ -835,7 +840,8 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     const double force_limit = rc.srpar->ankle.effort / rc.srpar->platform.jacobian;
     p.force_reference = parse_signal_profile(
         ref.at("force"), "N", force_limit,
-        "the spring-force limit (" + short_text(force_limit) + " N, URDF ankle effort / J)", ts);
+        "the spring-force limit (" + short_text(force_limit) + " N, URDF ankle effort / J)", ts,
+        kReferenceStepTransition);
     // The supervisor stops the rig above the URDF effort over the Jacobian: refuse a reference
     // that asks for more.
     const double limit = rc.srpar->ankle.effort / rc.srpar->platform.jacobian;
@@ -857,7 +863,7 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
         parse_signal_profile(ref.at("trajectory"), "rad", std::min(-ankle.lower, ankle.upper),
                              "the ankle's URDF limits [" + short_text(ankle.lower) + ", " +
                                  short_text(ankle.upper) + "] rad",
-                             ts);
+                             ts, kReferenceStepTransition);
     if (p.impedance.trajectory.max_abs() > std::min(-ankle.lower, ankle.upper)) {
       ref.at("trajectory")
           .fail_expected("a trajectory within the ankle's URDF limits [" +

@@ -6,6 +6,37 @@
 #include <numbers>
 
 namespace seactl {
+namespace {
+
+// The minimum-jerk blend (Flash & Hogan 1985) of a step over [0, 1] and its derivative: zero
+// rate and acceleration at both ends, monotone, 1.875 its peak rate (at u = 1/2).
+double blend(double u) {
+  if (u <= 0.0) return 0.0;
+  if (u >= 1.0) return 1.0;
+  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+double blend_rate(double u) {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  const double w = u * (1.0 - u);
+  return 30.0 * w * w;
+}
+constexpr double kBlendPeakRate = 1.875;
+
+// The chirp's taper: 1 up to sweep_time - taper, then a raised cosine to 0 at sweep_time.
+double taper(const SignalProfile& p, double t) {
+  const double from = p.sweep_time - p.taper_time;
+  if (!(p.taper_time > 0.0) || t <= from) return 1.0;
+  if (t >= p.sweep_time) return 0.0;
+  return 0.5 * (1.0 + std::cos(std::numbers::pi * (t - from) / p.taper_time));
+}
+double taper_rate(const SignalProfile& p, double t) {
+  const double from = p.sweep_time - p.taper_time;
+  if (!(p.taper_time > 0.0) || t <= from || t >= p.sweep_time) return 0.0;
+  return -0.5 * std::numbers::pi / p.taper_time *
+         std::sin(std::numbers::pi * (t - from) / p.taper_time);
+}
+
+}  // namespace
 
 double SignalProfile::value_at(double t) const {
   switch (type) {
@@ -23,11 +54,21 @@ double SignalProfile::value_at(double t) const {
       const double k = (f_end - f_start) / sweep_time;
       double ph = 2.0 * std::numbers::pi * (f_start * tt + 0.5 * k * tt * tt);
       if (t > sweep_time) ph += 2.0 * std::numbers::pi * f_end * (t - sweep_time);
-      return offset + amplitude * std::sin(ph);
+      return offset + amplitude * (end_after_sweep ? taper(*this, t) : 1.0) * std::sin(ph);
     }
     case Type::kSteps: {
-      double v = 0.0;
-      for (std::size_t i = 0; i < num_steps && step_times[i] <= t; ++i) v = step_values[i];
+      if (transition_time <= 0.0) {
+        double v = 0.0;
+        for (std::size_t i = 0; i < num_steps && step_times[i] <= t; ++i) v = step_values[i];
+        return v;
+      }
+      // Sum of each step's change through its blend: with weights s_i >= s_{i+1} in [0, 1] the
+      // value stays within the hull of 0 and the step values.
+      double v = 0.0, before = 0.0;
+      for (std::size_t i = 0; i < num_steps && step_times[i] <= t; ++i) {
+        v += (step_values[i] - before) * blend((t - step_times[i]) / transition_time);
+        before = step_values[i];
+      }
       return v;
     }
   }
@@ -46,7 +87,18 @@ double SignalProfile::derivative_at(double t) const {
       double ph = kTwoPi * (f_start * tt + 0.5 * k * tt * tt);
       if (t > sweep_time) ph += kTwoPi * f_end * (t - sweep_time);
       const double f_now = t < sweep_time ? f_start + k * t : f_end;
-      return amplitude * std::cos(ph) * kTwoPi * f_now;
+      if (!end_after_sweep) return amplitude * std::cos(ph) * kTwoPi * f_now;
+      return amplitude * (taper(*this, t) * std::cos(ph) * kTwoPi * f_now +
+                          taper_rate(*this, t) * std::sin(ph));
+    }
+    case Type::kSteps: {
+      if (transition_time <= 0.0) return 0.0;
+      double r = 0.0, before = 0.0;
+      for (std::size_t i = 0; i < num_steps && step_times[i] <= t; ++i) {
+        r += (step_values[i] - before) * blend_rate((t - step_times[i]) / transition_time);
+        before = step_values[i];
+      }
+      return r / transition_time;
     }
     default:
       return 0.0;
@@ -54,7 +106,8 @@ double SignalProfile::derivative_at(double t) const {
 }
 
 double SignalProfile::max_rate(double lag) const {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  constexpr double kPi = std::numbers::pi;
+  constexpr double kTwoPi = 2.0 * kPi;
   // A step of height h through the lag rises at h / lag at most (unbounded without a lag).
   const auto step_rate = [lag](double h) {
     if (h == 0.0) return 0.0;
@@ -69,6 +122,10 @@ double SignalProfile::max_rate(double lag) const {
     case Type::kChirp:
       // The sweep's end (if it ends) drops the sine's value to the offset: a step of at most
       // the amplitude.
+      // A taper adds at most A pi / (2 tau) to the sine's rate and ends it without a step.
+      if (end_after_sweep && taper_time > 0.0) {
+        return amplitude * (kTwoPi * std::max(f_start, f_end) + 0.5 * kPi / taper_time);
+      }
       return std::max(amplitude * kTwoPi * std::max(f_start, f_end),
                       end_after_sweep ? step_rate(amplitude) : 0.0);
     case Type::kSteps: {
@@ -78,7 +135,21 @@ double SignalProfile::max_rate(double lag) const {
         h = std::max(h, std::abs(step_values[i] - v));
         v = step_values[i];
       }
-      return step_rate(h);
+      if (transition_time <= 0.0) return step_rate(h);
+      // Blended: at any time the transitions under way are those begun within T; their rates
+      // add, each at most 1.875 |h_i| / T. A first-order lag after it does not raise the peak
+      // (its output's rate is the input's rate through a positive kernel of unit area).
+      double worst = 0.0;
+      for (std::size_t i = 0; i < num_steps; ++i) {
+        double sum = 0.0, before_j = i > 0 ? step_values[i - 1] : 0.0;
+        for (std::size_t j = i; j < num_steps && step_times[j] < step_times[i] + transition_time;
+             ++j) {
+          sum += std::abs(step_values[j] - before_j);
+          before_j = step_values[j];
+        }
+        worst = std::max(worst, sum);
+      }
+      return kBlendPeakRate * worst / transition_time;
     }
   }
   return 0.0;

@@ -110,5 +110,80 @@ TEST(SignalProfile, MaxAbsIsTheLargestMagnitudeOfEitherSign) {
   EXPECT_EQ(st.max_abs(), 5.0);
 }
 
+// Issue 21 item 5: a blended step is continuous in value and rate, monotone, reaches its value
+// at t_i + T, its derivative is that of its value (checked by central differences to the
+// truncation error of a 1 us difference of a quintic), and its peak rate is 1.875 h / T.
+TEST(SignalProfile, BlendedStepsAreSmoothAndTheirRateIsTheValuesDerivative) {
+  SignalProfile st = three_steps({1.0, 3.0, 5.0}, {100.0, 0.0, -100.0});
+  st.transition_time = 0.05;
+  EXPECT_EQ(st.value_at(0.999), 0.0);
+  EXPECT_EQ(st.value_at(1.0), 0.0);             // the blend starts at the step time
+  EXPECT_NEAR(st.value_at(1.025), 50.0, 1e-9);  // half way at T / 2 (odd symmetry)
+  EXPECT_NEAR(st.value_at(1.05), 100.0, 1e-9);  // there at T
+  EXPECT_NEAR(st.value_at(3.05), 0.0, 1e-9);
+  EXPECT_NEAR(st.value_at(7.0), -100.0, 1e-9);
+  EXPECT_NEAR(st.derivative_at(1.025), 1.875 * 100.0 / 0.05, 1e-6);
+  EXPECT_NEAR(st.derivative_at(5.025), -1.875 * 100.0 / 0.05, 1e-6);
+  EXPECT_DOUBLE_EQ(st.max_rate(0.0), 1.875 * 100.0 / 0.05);
+  double previous = st.value_at(0.99), peak = 0.0;
+  for (double t = 0.99; t < 1.07; t += 1e-4) {
+    const double h = 1e-6;
+    const double fd = (st.value_at(t + h) - st.value_at(t - h)) / (2.0 * h);
+    EXPECT_NEAR(st.derivative_at(t), fd, 1e-3) << t;
+    EXPECT_GE(st.value_at(t), previous - 1e-12) << "not monotone at " << t;
+    EXPECT_LE(st.value_at(t), 100.0 + 1e-12) << "overshoots at " << t;
+    previous = st.value_at(t);
+    peak = std::max(peak, std::abs(st.derivative_at(t)));
+  }
+  EXPECT_LE(peak, st.max_rate(0.0) * (1.0 + 1e-12));
+  EXPECT_GT(peak, 0.999 * st.max_rate(0.0));
+}
+
+// Steps closer than T overlap: their changes add, the value stays within the hull of 0 and the
+// step values, and max_rate bounds the summed rate.
+TEST(SignalProfile, OverlappingBlendsAddAndStayWithinTheStepValues) {
+  SignalProfile st = three_steps({0.0, 0.02, 0.04}, {50.0, -80.0, 30.0});
+  st.transition_time = 0.05;
+  double peak = 0.0;
+  for (double t = 0.0; t < 0.2; t += 1e-4) {
+    EXPECT_GE(st.value_at(t), -80.0 - 1e-9) << t;
+    EXPECT_LE(st.value_at(t), 50.0 + 1e-9) << t;
+    peak = std::max(peak, std::abs(st.derivative_at(t)));
+  }
+  EXPECT_NEAR(st.value_at(0.2), 30.0, 1e-9);
+  EXPECT_LE(peak, st.max_rate(0.0));
+  EXPECT_DOUBLE_EQ(st.max_rate(0.0), 1.875 * (50.0 + 130.0 + 110.0) / 0.05);
+}
+
+// The chirp experiments' taper (SignalProfile::taper_time): the sweep ends with neither its value
+// nor its rate stepping, the derivative is the value's (central differences), and max_rate
+// bounds it.
+TEST(SignalProfile, ATaperedChirpEndsWithoutAStepInValueOrRate) {
+  SignalProfile c;
+  c.type = SignalProfile::Type::kChirp;
+  c.amplitude = 5.0;
+  c.f_end = 40.0;
+  c.sweep_time = 4.0;
+  c.end_after_sweep = true;
+  c.taper_time = 2.0 / c.f_end;
+  double peak = 0.0;
+  for (double t = 3.8; t < 4.1; t += 1e-4) {
+    const double h = 1e-7;
+    const double fd = (c.value_at(t + h) - c.value_at(t - h)) / (2.0 * h);
+    if (std::abs(t - c.sweep_time) > 2e-7) {
+      EXPECT_NEAR(c.derivative_at(t), fd, 1e-3 * 1257.0) << t;  // 1257 N/s: A 2 pi f_end
+    }
+    peak = std::max(peak, std::abs(c.derivative_at(t)));
+  }
+  EXPECT_NEAR(c.value_at(c.sweep_time - 1e-9), 0.0, 1e-6);
+  EXPECT_NEAR(c.derivative_at(c.sweep_time - 1e-9), 0.0, 1e-3);
+  EXPECT_EQ(c.derivative_at(c.sweep_time + 1e-6), 0.0);
+  EXPECT_LE(peak, c.max_rate(0.0));
+  // Before the taper nothing changes.
+  SignalProfile plain = c;
+  plain.taper_time = 0.0;
+  EXPECT_EQ(c.value_at(3.9), plain.value_at(3.9));
+}
+
 }  // namespace
 }  // namespace seactl

@@ -22,9 +22,18 @@ namespace seactl::config {
 /// Reads a SignalProfile from a mapping such as {type: sine, amplitude: 60, frequency: 0.5}.
 /// Every number is two-sided: values, offsets and amplitudes within +-max_abs [unit] (`limit`
 /// names that bound in the error: "the drive's max_torque (40 N m)"), frequencies below the
-/// Nyquist frequency of `sample_time`, phases within +-2 pi, times from 0 to 30 days.
+/// Nyquist frequency of `sample_time`, phases within +-2 pi, times from 0 to 30 days. Steps take
+/// `transition_time` [s] (SignalProfile::transition_time), `step_transition` if not given.
 SignalProfile parse_signal_profile(const Node& node, const std::string& unit, double max_abs,
-                                   const std::string& limit, double sample_time);
+                                   const std::string& limit, double sample_time,
+                                   double step_transition = 0.0);
+
+/// The default transition of a reference's steps (force reference, ankle trajectory) [s]: a
+/// sharp step has no derivative, so the force law's feedforward sees none and the step goes
+/// through the regulator's feedback, which overshoots (issue 21: 10.6-16.8 % at 100 N on the rig
+/// design). Blended over this time (minimum jerk, its rate fed forward), measured by
+/// ForceStepsOnTheRigDesign: see test/experiments/rig_design_test.cpp.
+inline constexpr double kReferenceStepTransition = 0.05;
 
 /// The loop's time source.
 enum class ClockKind : std::uint8_t {

@@ -22,12 +22,22 @@ struct SignalProfile {
   /// kChirp: after sweep_time the sweep ends (the value is `offset`) instead of holding f_end.
   /// A frequency-response record needs the input to stop: see experiments/frequency_response.h.
   bool end_after_sweep = false;
+  /// kChirp: the amplitude fades to 0 over the sweep's last `taper_time` seconds (a raised
+  /// cosine), so that the sweep ends with neither its value nor its rate jumping: a rate that
+  /// steps is an acceleration spike to a feedforward through the drive's loop.
+  double taper_time = 0.0;
   std::size_t num_steps = 0;
   std::array<double, kMaxSteps> step_times{};   ///< kSteps: strictly increasing [s]
   std::array<double, kMaxSteps> step_values{};  ///< value from step_times[i] on
+  /// kSteps: each step's change is made over this time [s] from its step time by the
+  /// minimum-jerk blend s(u) = 10u^3 - 15u^4 + 6u^5 (u = (t - t_i) / T), so value, rate and
+  /// acceleration are continuous and the rate, 1.875 h / T at most, is known to the force law's
+  /// feedforward. Overlapping transitions add. 0: sharp steps (a scripted mode schedule, a
+  /// disturbance).
+  double transition_time = 0.0;
 
   double value_at(double t) const;
-  /// d/dt of value_at (0 for constants and between steps).
+  /// d/dt of value_at (0 for constants and between sharp steps).
   double derivative_at(double t) const;
   /// Largest |value| the profile can take.
   double max_abs() const;
