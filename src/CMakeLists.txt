@@ -20,6 +20,8 @@ add_library(seactl_core
   control/steady_state_kalman.cpp
   control/mjls_stability.cpp
   control/rrdmjls_force_controller.cpp
+  control/load_reference_model.cpp
+  control/velocity_loop_inverse.cpp
   control/rrdmjls_rig_force_controller.cpp
   control/rrdmjls_rig_loop_analysis.cpp
   control/mode_detector.cpp
@@ -77,6 +79,7 @@ add_library(seactl_experiments
   experiments/trapezoid_experiment.cpp
   experiments/frequency_response.cpp
   experiments/chirp_experiments.cpp
+  experiments/small_signal_check.cpp
   experiments/nyquist_curves.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

@@ -24,6 +24,7 @@ seactl_test(seactl_control_tests
           control/force_controller_test.cpp control/discrete_filter_test.cpp
           control/sea_tuning_rules_test.cpp control/sea_cascade_test.cpp
           control/rrdmjls_rig_design_test.cpp control/srpar_resume_test.cpp
+          control/load_reference_model_test.cpp control/velocity_loop_inverse_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
@@ -31,7 +32,7 @@ seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/
 # GCC 12 at -O2 sees gtest's `new TestClass` inlined against the malloc-based replacement
 # operator delete and warns of a mismatch that is not one (both sides are the replacements).
 target_compile_options(seactl_allocation_tests PRIVATE -Wno-mismatched-new-delete)
-seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/trapezoid_test.cpp
+seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp experiments/small_signal_check_test.cpp experiments/trapezoid_test.cpp
   experiments/rig_design_test.cpp
   experiments/frequency_response_test.cpp
   experiments/hinf_rig_test.cpp
@@ -129,15 +130,19 @@ seactl_cli_test(cli.experiment_detection_bad_voluntary 2 "--voluntary: expected 
 seactl_cli_test(cli.experiment_json_has_the_run_block 0
   "\"run\":\\{\"rig\":\"srpar\".*\"clock\":\"simulated\".*\"wake_latency_ns\":\\{.*\"supervisor\":\"stop requested\".*\"ground_truth\":\\{.*\"outcome\":\"completed\"" json
   experiment impedance --controller rrdmjls --bv 5 --json)
-# The closed-loop force chirp (Fig. 9) on the paper preset, one mode, the controller from the
-# file: a bandwidth below the 8 Hz sweep (0.76 Hz passive, docs/reproducing-the-papers.md), and
-# the run completes.
+# The closed-loop force chirp (Fig. 9), one mode, the controller from the file. The product's
+# at 5 N to 40 Hz: no limit binds, a bandwidth beyond the sweep (null), the peak measured. The
+# paper preset's at 100 N: its idealized drive sits at the current limit for most of the sweep,
+# so no figure is printed and the limits that bound are named.
 seactl_cli_test(cli.experiment_force_chirp 0
-  "\"controller\":\"rrdmjls\".*\"mode\":\"passive\".*\"bandwidth_hz\":0\\.[0-9]+.*\"completed\":true\\}\\],\"completed\":true" json
+  "\"controller\":\"rrdmjls\".*\"mode\":\"fixed\",\"peak_magnitude_db\":[0-9.]+,.*\"bandwidth_hz\":null.*\"small_signal\":true,\"limits_bound\":\"\".*\"completed\":true\\}\\],\"completed\":true" json
+  experiment force-chirp --config ${CFG}/srpar/run_default.yaml --mode fixed --amplitude 5 --f-end 40 --json)
+seactl_cli_test(cli.experiment_force_chirp_refused_where_a_limit_binds 0
+  "\"mode\":\"passive\",\"peak_magnitude_db\":null,.*\"bandwidth_hz\":null.*\"small_signal\":false,\"limits_bound\":\"peak current 25.00 A, not below 100 % of the 25.00 A limit. [0-9]+ samples at the current limit.*\"completed\":true\\}\\],\"completed\":true" json
   experiment force_chirp --config ${CFG}/srpar/run_paper.yaml --mode passive --json)
 seactl_cli_test(cli.experiment_impedance_chirp 0
-  "\"stiffness_low_nm_rad\":1[45]\\.[0-9]+.*\"completed\":true" json
-  experiment impedance-chirp --controller hinf --mode resistive --f-end 2 --json)
+  "\"stiffness_low_nm_rad\":1[45]\\.[0-9]+.*\"small_signal\":true.*\"completed\":true" json
+  experiment impedance-chirp --config ${CFG}/srpar/run_hinf_rig.yaml --mode resistive --f-end 2 --amplitude 0.05 --json)
 # A fault during a run: exit 3 with the reason.
 add_test(NAME cli.fault_exits_3 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/fault_exit_3.sh
   $<TARGET_FILE:seactl> ${CFG})

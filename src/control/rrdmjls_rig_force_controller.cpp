@@ -19,8 +19,9 @@ void RrDmjlsRigForceController::reset() {
   held_ = false;
 }
 
-double RrDmjlsRigForceController::feedback(const RrDmjlsRigRows::Mode& m, double e_f) const {
-  double v = m.k[0] * x_post_(0) + m.k[1] * e_f;
+double RrDmjlsRigForceController::feedback(const RrDmjlsRigRows::Mode& m, double e_f,
+                                           double s_l) const {
+  double v = m.k[0] * s_l + m.k[1] * e_f;
   for (int j = 0; j < p_.rows.delay; ++j) {
     v += m.k[static_cast<std::size_t>(3 + j)] * z_[static_cast<std::size_t>(j)];
   }
@@ -28,7 +29,7 @@ double RrDmjlsRigForceController::feedback(const RrDmjlsRigRows::Mode& m, double
 }
 
 double RrDmjlsRigForceController::step(double f_d, double f_d_rate, const SrparRigMeasurement& y,
-                                       OperationMode mode) {
+                                       OperationMode mode, double load_rate_reference) {
   const RrDmjlsRigRows::Mode& m = p_.rows.mode(mode);
   if (!started_) {
     // Start from the measurement, at rest: s_l = 0, phi_l from the spring's deflection.
@@ -41,15 +42,16 @@ double RrDmjlsRigForceController::step(double f_d, double f_d_rate, const SrparR
   const Eigen::Vector2d meas(y.spring_force, y.motor_angle);
   x_post_ = x_prior_ + m.l * (meas - m.c * x_prior_);
   const double e_f = x_post_(1) - f_d;
+  const double s_l = x_post_(0) - load_rate_reference;
   if (mode != mode_) {
     // Bumpless transfer: the new row gives the command the old one would have.
     const RrDmjlsRigRows::Mode& old = p_.rows.mode(mode_);
-    const double u_old = feedback(old, e_f) + old.k[2] * x_int_;
-    x_int_ = (u_old - feedback(m, e_f)) / m.k[2];
+    const double u_old = feedback(old, e_f, s_l) + old.k[2] * x_int_;
+    x_int_ = (u_old - feedback(m, e_f, s_l)) / m.k[2];
     mode_ = mode;
   }
   const double u_r = f_d_rate / p_.rows.velocity_source_gain;
-  const double u_raw = u_r + feedback(m, e_f) + m.k[2] * x_int_;
+  const double u_raw = u_r + feedback(m, e_f, s_l) + m.k[2] * x_int_;
   const double u = std::clamp(u_raw, -p_.output_limit, p_.output_limit);
   limited_ = u != u_raw;
   // Anti-windup: hold the integral while a limit binds and the error would push further.

@@ -22,6 +22,29 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
       // its set-point by a few per cent at the limit, and a held integral loses nothing.
       rrdmjls_rig_.emplace(RrDmjlsRigForceControllerParams{p.gain_table.rig, platform.sample_time,
                                                            p.output_limit, p.current_limit, 0.9});
+      feedforward_preview_ = p.gain_table.rig.delay * platform.sample_time;
+      if (p.reference == ReferenceType::kForce) {
+        LoadReferenceModelParams lp;
+        lp.sample_time = platform.sample_time;
+        lp.jacobian = platform.jacobian;
+        lp.spring_stiffness = platform.spring_stiffness;
+        lp.platform_inertia = platform.platform_inertia;
+        lp.platform_damping = platform.platform_damping;
+        for (OperationMode m : kAllOperationModes) {
+          const std::size_t i = mode_index(m);
+          lp.ankle[i] = {p.patient_inertia[i], p.patient_damping[i], p.patient_stiffness[i]};
+        }
+        lp.preview = p.gain_table.rig.delay;
+        load_reference_.emplace(lp);
+        // The motor's side as the drive's velocity loop sees it (Eq. 2: M_meq and B_meq at the
+        // nut, over (rho N_p)^2 at the motor); the spring's force reaches it through the screw.
+        motor_to_nut_ = platform.motor_to_nut();
+        const double a2 = motor_to_nut_ * motor_to_nut_;
+        velocity_loop_inverse_.emplace(VelocityLoopInverseParams{
+            platform.sample_time, platform.m_meq() / a2, platform.b_meq() / a2,
+            platform.torque_constant, platform.rig_drive.velocity_kp,
+            platform.rig_drive.velocity_ki});
+      }
     } else {
       rrdmjls_.emplace(
           RrDmjlsForceControllerParams{p.gain_table, platform.sample_time, p.output_limit});
@@ -46,6 +69,8 @@ void SrparController::reset() {
   if (impedance_detector_) impedance_detector_->reset(params_.initial_mode);
   if (rrdmjls_) rrdmjls_->reset();
   if (rrdmjls_rig_) rrdmjls_rig_->reset();
+  if (load_reference_) load_reference_->reset();
+  if (velocity_loop_inverse_) velocity_loop_inverse_->reset();
   previous_reference_ = 0.0;
   damping_force_ = previous_damping_force_ = 0.0;
   release_scale_ = 1.0;
@@ -142,7 +167,8 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     // sample at B_v = 5 (experiment impedance on the rig design, 14 A current spikes); without
     // it the damping part of F_d is tracked by the regulator's feedback alone, as a step is.
     // B_v = 0 (the default runs): the same rate as before, bit for bit.
-    double rate = 0.0;
+    double rate = 0.0, load_rate_now = 0.0, load_rate_ahead = 0.0, drive_correction = 0.0;
+    out_.command_feedforward = 0.0;
     if (impedance_) {
       rate = !first_step_ ? (out_.force_reference - previous_reference_ -
                              (damping_force_ - previous_damping_force_)) /
@@ -150,18 +176,49 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
                           : 0.0;
       previous_damping_force_ = damping_force_;
     } else {
-      rate = params_.force_reference.derivative_at(in.time);
+      // The regulator's tracking coordinates (SrparRigRegulatorModel: z_j = u_{k-j} - u_r,{k-j},
+      // the plant sees u_{k-D}) cancel dF_d/dt at k only if u_r,{k-D} is its feedforward: the
+      // profile, known ahead, is fed forward D samples early, dF_d/dt(t + D T_s) / a. Fed at t,
+      // the step's rate reached the spring D samples late and the PI row made it up, overshooting.
+      const double profile_rate =
+          params_.force_reference.derivative_at(in.time + feedforward_preview_);
+      rate = profile_rate;
       if (b < 1.0) {
         rate = b_rate * (params_.force_reference.value_at(in.time) - pose_force_) + b * rate;
       }
       rate += wall_rate;
       // d(s F_d)/dt = s dF_d/dt + F_d ds/dt (the impedance path differences s F_d itself).
       if (releasing) rate = release_scale_ * rate + release_rate_ * unscaled_reference;
+      // F_d as this step composes it (blend, release), one sample before the command lands.
+      double f_ahead = params_.force_reference.value_at(in.time + feedforward_preview_ - ts_);
+      if (b < 1.0) f_ahead = (1.0 - b) * pose_force_ + b * f_ahead;
+      if (releasing) f_ahead *= release_scale_;
+      if (load_reference_) {
+        // The load's share of the rate where the command lands (LoadReferenceModel), counted
+        // from the force measured at the start.
+        if (first_step_) load_reference_origin_ = e.spring_force;
+        load_reference_->step(f_ahead - load_reference_origin_, out_.mode);
+        load_rate_now = load_reference_->load_rate_now();
+        load_rate_ahead = load_reference_->load_rate_ahead();
+        rate -= load_rate_ahead;
+      }
+      // The part known in advance: the profile's rate (scaled by the blend and the release) less
+      // the load's. The wall's rate follows the measured velocity and the blend's own rate is
+      // slow: neither is differenced below, nor left out of the limit-cycle watchdog.
+      const double a = params_.gain_table.rig.velocity_source_gain;
+      const double known =
+          (b < 1.0 ? b : 1.0) * (releasing ? release_scale_ : 1.0) * profile_rate - load_rate_ahead;
+      if (velocity_loop_inverse_) {
+        // Through the drive's velocity loop without its ramp overshoot (velocity_loop_inverse.h).
+        drive_correction = a * velocity_loop_inverse_->step(known / a, f_ahead / motor_to_nut_);
+        rate += drive_correction;
+      }
+      out_.command_feedforward = (known + drive_correction) / a;
     }
     previous_reference_ = out_.force_reference;
     first_step_ = false;
     const SrparRigMeasurement y{e.spring_force, e.motor_angle, in.motor_current};
-    out_.command = rrdmjls_rig_->step(out_.force_reference, rate, y, out_.mode);
+    out_.command = rrdmjls_rig_->step(out_.force_reference, rate, y, out_.mode, load_rate_now);
     out_.command_limited = rrdmjls_rig_->output_limited();
   } else if (rrdmjls_) {
     const SrparForceMeasurement y{e.spring_force, e.spring_force_rate, e.load_spring_rate,

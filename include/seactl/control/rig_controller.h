@@ -50,7 +50,12 @@ struct RigReadings {
 /// What one cycle decided, for the drive, the supervisor and telemetry. The rig-neutral names
 /// read as the SRPAR's quantities; the rotary joint's are given beside them.
 struct RigControlOutput {
-  double command = 0.0;           ///< to the drive: motor velocity [rad/s] or torque [N m]
+  double command = 0.0;  ///< to the drive: motor velocity [rad/s] or torque [N m]
+  /// The part of `command` fed forward from a reference known in advance (a force profile's
+  /// rate through the velocity source): commanded motion, not feedback, so the supervisor's
+  /// limit-cycle watchdog does not count it (a 5 N chirp to 100 Hz is not a buzz). 0 where the
+  /// reference depends on the measurement (the impedance law) or the law has no feedforward.
+  double command_feedforward = 0.0;
   double force_reference = 0.0;   ///< SRPAR F_d [N]; rotary: spring-torque reference [N m]
   double spring_force = 0.0;      ///< measured F_s [N]; rotary: spring torque [N m]
   double angle = 0.0;             ///< ankle phi_l / link q [rad], what the limits apply to

@@ -38,9 +38,12 @@ class RrDmjlsRigForceController {
   explicit RrDmjlsRigForceController(const RrDmjlsRigForceControllerParams& params);
 
   void reset();
-  /// One sample: F_d and dF_d/dt, measurement, mode. Returns the motor velocity command [rad/s].
+  /// One sample: F_d, the rate to feed forward (dF_d/dt at the instant the command reaches the
+  /// plant, less the load's part of it there: LoadReferenceModel), measurement, mode, and the
+  /// load's reference motion now, s_l,r (the regulator's s_l row acts on s_l - s_l,r; 0: on
+  /// s_l, the one-degree-of-freedom law). Returns the motor velocity command [rad/s].
   double step(double force_reference, double force_reference_rate, const SrparRigMeasurement& y,
-              OperationMode mode);
+              OperationMode mode, double load_rate_reference = 0.0);
 
   bool output_limited() const { return limited_; }
   bool integral_held() const { return held_; }
@@ -50,7 +53,7 @@ class RrDmjlsRigForceController {
   const Eigen::Vector4d& estimate() const { return x_post_; }
 
  private:
-  double feedback(const RrDmjlsRigRows::Mode& m, double e_f) const;
+  double feedback(const RrDmjlsRigRows::Mode& m, double e_f, double s_l) const;
 
   RrDmjlsRigForceControllerParams p_;
   Eigen::Vector4d x_prior_ = Eigen::Vector4d::Zero();

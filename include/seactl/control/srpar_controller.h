@@ -6,11 +6,13 @@
 #include "seactl/control/discrete_filter.h"
 #include "seactl/control/impedance_law.h"
 #include "seactl/control/impedance_mode_detector.h"
+#include "seactl/control/load_reference_model.h"
 #include "seactl/control/mode_detector.h"
 #include "seactl/control/rig_controller.h"
 #include "seactl/control/rrdmjls_force_controller.h"
 #include "seactl/control/rrdmjls_gain_table.h"
 #include "seactl/control/rrdmjls_rig_force_controller.h"
+#include "seactl/control/velocity_loop_inverse.h"
 #include "seactl/control/virtual_wall.h"
 #include "seactl/estimation/ankle_impedance_estimator.h"
 #include "seactl/estimation/patient_torque_observer.h"
@@ -58,6 +60,9 @@ struct SrparControllerParams {
   ImpedanceModeDetectorParams impedance_detector;
   std::array<double, kNumOperationModes> patient_inertia{};  ///< J_h per mode, for the observer
   std::array<double, kNumOperationModes> patient_damping{};  ///< C_h per mode, for the observer
+  /// K_h per mode: with J_h and C_h, the nominal ankle of the rig law's load reference
+  /// (LoadReferenceModel) for a force profile.
+  std::array<double, kNumOperationModes> patient_stiffness{};
   /// The fastest the patient's own torque ramps in each mode [N m/s]: with the estimate's
   /// drift_sensitivity it bounds how much of K_h-hat a drifting push can be; with K_h-hat's
   /// standard error added, the published uncertainty.
@@ -121,6 +126,14 @@ class SrparController final : public RigController {
   std::optional<RrDmjlsRigForceController> rrdmjls_rig_;
   double ts_;
   double previous_reference_ = 0.0;
+  /// D T_s [s]: how far ahead a force profile's rate is fed forward (see step()).
+  double feedforward_preview_ = 0.0;
+  /// The rig law's load reference for a force profile (the patient file's nominal ankle), and
+  /// the measured force it counts from (the load at rest there when the run starts).
+  std::optional<LoadReferenceModel> load_reference_;
+  double load_reference_origin_ = 0.0;
+  std::optional<VelocityLoopInverse> velocity_loop_inverse_;
+  double motor_to_nut_ = 0.0;                                  ///< rho N_p [rad/m]
   double damping_force_ = 0.0, previous_damping_force_ = 0.0;  // F_d's B_v term [N]
   double release_scale_ = 1.0, release_rate_ = 0.0;            // the compliant stop's s, ds/dt
   bool first_step_ = true;
