@@ -61,27 +61,44 @@ void chirp_text_header(const char* what, const std::string& controller,
 }
 
 // The run, and how near it came to the limits: a frequency response counts only where none
-// bound (the drive's I2t well below its fold-back, no sample at the current limit).
-void print_run_line(const run::RunSummary& s) {
+// bound (experiments::small_signal_check); where one did, no figure is printed.
+void print_run_line(const run::RunSummary& s, const experiments::SmallSignalCheck& c) {
   std::printf("    run: %llu cycles, %s%s%s\n", static_cast<unsigned long long>(s.cycles),
               std::string(to_string(s.outcome)).c_str(), s.stop_reason.empty() ? "" : ": ",
               s.stop_reason.c_str());
-  std::printf("    current RMS over %.3g s at most %.2f A (watchdog %.2f A), I2t peak %.3f",
-              s.watchdog_limits.current_window, s.watchdog_peaks.current_rms,
-              s.watchdog_limits.current_rms_limit, s.watchdog_peaks.i2t_load);
+  std::printf(
+      "    limits: peak current %.2f A, current RMS over %.3g s at most %.2f A (watchdog "
+      "%.2f A), I2t peak %.3f; samples at M_u %llu, at the outer law's limit %llu",
+      c.peak_current, s.watchdog_limits.current_window, s.watchdog_peaks.current_rms,
+      s.watchdog_limits.current_rms_limit, c.peak_i2t,
+      static_cast<unsigned long long>(c.law_limited),
+      static_cast<unsigned long long>(c.reference_limited));
   if (s.figures.has_ground_truth) {
-    std::printf(", %llu cycles at the current limit (ground truth)",
-                static_cast<unsigned long long>(s.figures.current_limited_cycles));
+    std::printf(
+        "; ground truth: at the current limit %llu, voltage at the supply %llu, set-point "
+        "rate-limited %llu",
+        static_cast<unsigned long long>(c.current_limited),
+        static_cast<unsigned long long>(c.voltage_limited),
+        static_cast<unsigned long long>(c.setpoint_rate_limited));
   }
   std::printf("\n");
-  // Issue 21's small-signal test: no sample at the current limit, I2t below 0.3.
-  const bool bound = (s.figures.has_ground_truth && s.figures.current_limited_cycles > 0) ||
-                     s.watchdog_peaks.i2t_load >= 0.3 || s.outcome != run::RunOutcome::kCompleted;
-  if (bound) {
+  if (!c.ok) {
     std::printf(
-        "    a limit bound (or the run stopped): not the loop's small-signal response; a smaller "
-        "--amplitude measures it\n");
+        "    no figures: a limit bound (%s); not the loop's small-signal response, a "
+        "smaller --amplitude measures it\n",
+        c.why.c_str());
   }
+}
+
+void limits_json(JsonWriter& j, const experiments::SmallSignalCheck& c) {
+  j.key("small_signal").value(c.ok).key("limits_bound").value(c.why);
+  j.key("peak_current_a").value(c.peak_current).key("peak_i2t").value(c.peak_i2t);
+  j.key("law_limited_samples").value(static_cast<long long>(c.law_limited));
+  j.key("reference_limited_samples").value(static_cast<long long>(c.reference_limited));
+  j.key("drive_limited_samples").value(static_cast<long long>(c.drive_limited));
+  j.key("current_limited_samples").value(static_cast<long long>(c.current_limited));
+  j.key("voltage_limited_samples").value(static_cast<long long>(c.voltage_limited));
+  j.key("setpoint_rate_limited_samples").value(static_cast<long long>(c.setpoint_rate_limited));
 }
 
 }  // namespace
@@ -131,15 +148,16 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
         j.key("peak_frequency_hz").value(f.peak_frequency);
         j.key("bandwidth_hz").value(f.bandwidth);
         j.key("phase_at_cutoff_deg").value(f.phase_at_cutoff_deg);
-        j.key("current_limited_samples").value(static_cast<long long>(r.trace.current_limited));
-        j.key("command_limited_samples").value(static_cast<long long>(r.trace.command_limited));
+        limits_json(j, r.limits);
         curve_json(j, r.response);
         j.key("run").object();
         write_summary_json(j, r.run);
         j.end_object().key("completed").value(r.completed()).end_object();
       } else {
-        if (std::isnan(f.peak_magnitude_db)) {
+        if (!r.completed()) {
           std::printf("  %-9s not measured: the run was stopped\n", name.c_str());
+        } else if (!r.limits.ok) {
+          std::printf("  %-9s no bandwidth: a limit bound during the sweep\n", name.c_str());
         } else if (std::isfinite(f.bandwidth)) {
           std::printf(
               "  %-9s |G|max %6.2f dB at %.2f Hz, -3 dB bandwidth %6.3f Hz, phase there "
@@ -150,7 +168,7 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
           std::printf("  %-9s |G|max %6.2f dB at %.2f Hz, -3 dB bandwidth beyond %.3g Hz\n",
                       name.c_str(), f.peak_magnitude_db, f.peak_frequency, o.f_end);
         }
-        print_run_line(r.run);
+        print_run_line(r.run, r.limits);
       }
     } else {
       const experiments::ImpedanceChirpReport r =
@@ -161,6 +179,7 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
         j.key("stiffness_low_nm_rad").value(r.stiffness_low);
         j.key("flat_until_hz").value(r.flat_until);
         j.key("force_error_at_1hz_percent").value(r.force_error_at_1hz);
+        limits_json(j, r.limits);
         j.key("impedance").object();
         curve_json(j, r.impedance);
         j.end_object().key("force").object();
@@ -169,9 +188,12 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
         j.key("run").object();
         write_summary_json(j, r.run);
         j.end_object().key("completed").value(r.completed()).end_object();
-      } else if (std::isnan(r.stiffness_low)) {
+      } else if (!r.completed()) {
         std::printf("  %-9s not measured: the run was stopped\n", name.c_str());
-        print_run_line(r.run);
+        print_run_line(r.run, r.limits);
+      } else if (!r.limits.ok) {
+        std::printf("  %-9s no impedance figures: a limit bound during the sweep\n", name.c_str());
+        print_run_line(r.run, r.limits);
       } else {
         std::printf("  %-9s |Z| %.2f N m/rad at %.2f Hz (K_v %.1f), within 10 %% of K_v up to ",
                     name.c_str(), r.stiffness_low, o.f_lo, r.kv);
@@ -181,7 +203,7 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
           std::printf("%.3g Hz (all)", o.f_end);
         }
         std::printf(", |F_s/F_d - 1| at 1 Hz %.1f %%\n", r.force_error_at_1hz);
-        print_run_line(r.run);
+        print_run_line(r.run, r.limits);
       }
     }
   }

@@ -17,6 +17,9 @@ SignalProfile chirp(const ChirpOptions& o) {
   s.f_end = o.f_end;
   s.sweep_time = o.sweep();
   s.end_after_sweep = true;
+  // Two periods of the top frequency fade the sweep out (SignalProfile::taper_time): its end is
+  // a zero crossing of the value, but its rate would step there.
+  s.taper_time = 2.0 / o.f_end;
   return s;
 }
 
@@ -61,6 +64,15 @@ config::RunConfig force_chirp_config(config::RunConfig rc, OperationMode mode,
   return rc;
 }
 
+SmallSignalLimits chirp_limits(const config::RunConfig& rc) {
+  SmallSignalLimits l;
+  // At the limit is bound; below it the current loop still follows its set-point.
+  l.current_limit = rc.srpar ? rc.srpar->platform.drive.current_limit : 0.0;
+  l.current_fraction = 1.0;
+  l.i2t_fraction = 1.0;  // the fold-back: below it the drive's current limit is its peak
+  return l;
+}
+
 ForceChirpReport experiment_force_chirp(const config::RunConfig& base, OperationMode mode,
                                         const ChirpOptions& o, const run::RunHooks& hooks) {
   const config::RunConfig rc = force_chirp_config(base, mode, o);
@@ -70,10 +82,11 @@ ForceChirpReport experiment_force_chirp(const config::RunConfig& base, Operation
   r.options = o;
   // A stopped run has no frequency response: every figure NaN (printed "not measured").
   r.figures = {kNaN, kNaN, kNaN, kNaN};
+  r.limits = small_signal_check(r.trace, r.run, chirp_limits(rc));
   if (!r.completed() || r.trace.size() < 2) return r;
   r.response = estimate_frequency_response(r.trace.force_reference, r.trace.force, rc.sample_time(),
                                            evaluated(o));
-  r.figures = closed_loop_figures(r.response);
+  if (r.limits.ok) r.figures = closed_loop_figures(r.response);
   return r;
 }
 
@@ -102,6 +115,7 @@ ImpedanceChirpReport experiment_impedance_chirp(const config::RunConfig& base, O
   r.stiffness_low = r.flat_until = r.force_error_at_1hz = kNaN;
   const SrparTrace& tr = r.trace;
   const std::size_t n = tr.size();
+  r.limits = small_signal_check(tr, r.run, chirp_limits(rc));
   if (!r.completed() || n < 2) return r;
   const double jac = rc.srpar->platform.jacobian;
   std::vector<double> phi_e(n), torque(n);
@@ -112,6 +126,7 @@ ImpedanceChirpReport experiment_impedance_chirp(const config::RunConfig& base, O
   const std::vector<double> f = evaluated(o);
   r.impedance = estimate_frequency_response(phi_e, torque, rc.sample_time(), f);
   r.force = estimate_frequency_response(tr.force_reference, tr.force, rc.sample_time(), f);
+  if (!r.limits.ok) return r;
   r.stiffness_low = std::abs(r.impedance.response.front());
   for (std::size_t i = 0; i < r.impedance.size(); ++i) {
     if (std::abs(std::abs(r.impedance.response[i]) / r.kv - 1.0) > 0.1) {

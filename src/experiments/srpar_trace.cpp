@@ -1,5 +1,7 @@
 #include "seactl/experiments/srpar_trace.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace seactl::experiments {
@@ -37,7 +39,15 @@ void SrparTraceRecorder::on_cycle(const loop::CycleRecord& r) noexcept {
   tr.controller_mode.push_back(static_cast<int>(c.mode));
   tr.command_limited += c.command_limited ? 1 : 0;
   tr.reference_limited += c.reference_limited ? 1 : 0;
-  tr.current_limited += (r.truth && r.truth->current_limited) ? 1 : 0;
+  tr.drive_limited += r.drive.command_limited ? 1 : 0;
+  tr.max_abs_current = std::max(tr.max_abs_current, std::abs(r.drive.current));
+  if (r.truth) {
+    tr.has_ground_truth = true;
+    tr.current_limited += r.truth->current_limited ? 1 : 0;
+    tr.voltage_limited += r.truth->voltage_limited ? 1 : 0;
+    tr.setpoint_rate_limited += r.truth->setpoint_rate_limited ? 1 : 0;
+    tr.max_i2t_load = std::max(tr.max_i2t_load, r.truth->i2t_load);
+  }
 }
 
 }  // namespace seactl::experiments

@@ -100,7 +100,7 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   const bool reads_ok =
       o.encoder_status == hal::HalStatus::kOk && o.potentiometer_status == hal::HalStatus::kOk &&
       o.link_encoder_status == hal::HalStatus::kOk && o.drive_status == hal::HalStatus::kOk;
-  double proposed = 0.0;
+  double proposed = 0.0, feedforward = 0.0;
   if (reads_ok) {
     const RigReadings in{static_cast<double>(t.cycle) * ts_,
                          enc.angle,
@@ -119,6 +119,7 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
     controller_.set_force_release(release.scale, release.scale_rate);
     const RigControlOutput& c = controller_.step(in);
     proposed = c.command;
+    feedforward = c.command_feedforward;
     o.angle = c.angle;
     o.velocity = c.velocity;
     o.spring_force = c.spring_force;
@@ -131,7 +132,7 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
   }
   // Supervise, then act: the drive never gets anything but the supervisor's command.
   supervisor_.observe(t.cycle, o);
-  const SupervisorAction a = supervisor_.act(proposed, drive_.velocity);
+  const SupervisorAction a = supervisor_.act(proposed, drive_.velocity, feedforward);
   // The controller's command is what reaches the drive this cycle (not a stop's zero).
   const bool controlled = supervisor_.running();
 

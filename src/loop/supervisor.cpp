@@ -250,18 +250,20 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
   stop_requested_ = false;
 }
 
-std::uint32_t Supervisor::check_command(double proposed) {
+std::uint32_t Supervisor::check_command(double proposed, double feedforward) {
   if (!std::isfinite(proposed)) return kFaultNonFiniteCommand;
   if (std::abs(proposed) > limits_.command) return kFaultCommandLimit;
-  const std::uint32_t dog = watchdogs_.observe_command(proposed);
+  // The watchdog looks for a limit cycle: feedback. A non-finite feedforward counts whole.
+  const double feedback = std::isfinite(feedforward) ? proposed - feedforward : proposed;
+  const std::uint32_t dog = watchdogs_.observe_command(feedback);
   if (state_ == telemetry::SupervisorState::kRunning) watchdogs_.record_trip(dog, cycle_);
   return limits_.watchdogs.stop ? dog : 0u;
 }
 
-SupervisorAction Supervisor::act(double proposed, double measured_velocity) {
+SupervisorAction Supervisor::act(double proposed, double measured_velocity, double feedforward) {
   SupervisorAction a;
   if (state_ == telemetry::SupervisorState::kRunning) {
-    if (const std::uint32_t bad = check_command(proposed)) {
+    if (const std::uint32_t bad = check_command(proposed, feedforward)) {
       latch(bad);
     } else {
       a.command = proposed;
@@ -271,7 +273,7 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity) {
   if (state_ == telemetry::SupervisorState::kReleasing) {
     // The compliant stop: the law's command (its reference scaled by force_release()) goes on
     // through every check of a running loop; a check that fails turns it into the quick stop.
-    if (const std::uint32_t bad = check_command(proposed)) {
+    if (const std::uint32_t bad = check_command(proposed, feedforward)) {
       latch(bad);
     } else {
       ++stop_cycles_;

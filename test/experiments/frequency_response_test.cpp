@@ -238,7 +238,49 @@ TEST(ForceChirp, AgreesWithSteadySineTestsOnTheSimulatedRig) {
   EXPECT_NEAR(r.response.magnitude_db(0), 0.0, 0.2);
   EXPECT_LT(r.response.phase_deg()[0], 0.0);
   EXPECT_GT(r.response.phase_deg()[0], -10.0);
-  EXPECT_TRUE(std::isfinite(r.figures.bandwidth));
+  // Issue 21 item 4: the paper's design on its idealized drive holds the current at the limit
+  // for most of the sweep (measured: about 90 % of the samples): the curve is measured, for the
+  // comparison above, but no figure is given, and the check names the limit.
+  EXPECT_FALSE(r.limits.ok);
+  EXPECT_GT(r.limits.current_limited, r.trace.size() / 2);
+  EXPECT_NE(r.limits.why.find("at the current limit"), std::string::npos) << r.limits.why;
+  EXPECT_TRUE(std::isnan(r.figures.bandwidth));
+  EXPECT_TRUE(std::isnan(r.figures.peak_magnitude_db));
+}
+
+// The product's design at 5 N to 40 Hz (the rig drive, its current and velocity loops, the
+// CANopen delay): no limit binds, so the figures are given; at 20 N the I2t watchdog stops the
+// run below 40 Hz (measured: 0.8 of fold-back near 30 Hz) and there are none.
+TEST(ForceChirp, GivesFiguresOnlyWhereNoLimitBound) {
+  config::RunConfig base =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  base.telemetry.enabled = false;
+  ChirpOptions o;
+  o.f_end = 40.0;
+  o.amplitude = 5.0;
+  o.points = 80;
+  const ForceChirpReport small = experiment_force_chirp(base, OperationMode::kFixed, o);
+  ASSERT_TRUE(small.completed()) << small.run.stop_reason;
+  std::printf(
+      "[ measured ] rig design fixed, 5 N to 40 Hz: peak %.2f dB at %.2f Hz, bandwidth "
+      "%.2f Hz, peak current %.2f A, I2t %.3f\n",
+      small.figures.peak_magnitude_db, small.figures.peak_frequency, small.figures.bandwidth,
+      small.limits.peak_current, small.limits.peak_i2t);
+  EXPECT_TRUE(small.limits.ok) << small.limits.why;
+  EXPECT_EQ(small.limits.current_limited + small.limits.voltage_limited +
+                small.limits.setpoint_rate_limited + small.limits.law_limited,
+            0u);
+  EXPECT_TRUE(std::isfinite(small.figures.peak_magnitude_db));
+  // With the profile's rate fed forward D samples early the loop follows to 40 Hz: no -3 dB
+  // point (NaN) and a peak below +3 dB (measured: +1.7 dB at 15.6 Hz).
+  EXPECT_TRUE(std::isnan(small.figures.bandwidth));
+  EXPECT_LT(small.figures.peak_magnitude_db, 3.0);
+  o.amplitude = 20.0;
+  const ForceChirpReport large = experiment_force_chirp(base, OperationMode::kFixed, o);
+  EXPECT_FALSE(large.completed());
+  EXPECT_FALSE(large.limits.ok);
+  EXPECT_NE(large.limits.why.find("I2t"), std::string::npos) << large.limits.why;
+  EXPECT_TRUE(std::isnan(large.figures.peak_magnitude_db));
 }
 
 TEST(ForceChirp, IsBitIdenticalForTheSameSeed) {
@@ -260,19 +302,32 @@ TEST(ImpedanceChirp, RendersTheVirtualStiffnessAtLowFrequency) {
   // K_v = 15 N m/rad, B_v = 0 (Fig. 12): far below the force loop's bandwidth the platform
   // renders J F_s = K_v phi_e; 10 % at 0.05 Hz is the impedance experiment's tolerance
   // (closed_loop_test: K_r within 1.5 of 15 at 0.25 Hz).
+  // On the product's design at 0.05 rad, where no limit binds (the paper preset at 0.2 rad holds
+  // the current at its limit: no figures there).
   ChirpOptions o;
-  o.amplitude = 0.2;
+  o.amplitude = 0.05;
   o.f_end = 4.0;
   o.points = 40;
+  config::RunConfig base =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  base.telemetry.enabled = false;
   const ImpedanceChirpReport r =
-      experiment_impedance_chirp(paper(), OperationMode::kResistive, 0.0, o);
+      experiment_impedance_chirp(base, OperationMode::kResistive, 0.0, o);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] impedance chirp resistive: |Z| %.2f N m/rad at %.2f Hz, within 10 %% "
       "up to %.2f Hz, force error at 1 Hz %.1f %%\n",
       r.stiffness_low, o.f_lo, r.flat_until, r.force_error_at_1hz);
+  EXPECT_TRUE(r.limits.ok) << r.limits.why;
   EXPECT_NEAR(r.stiffness_low, r.kv, 0.1 * r.kv);
   EXPECT_TRUE(std::isfinite(r.force_error_at_1hz));
+  // And the same sweep at 0.2 rad on the paper preset: the current limit binds, no figures.
+  o.amplitude = 0.2;
+  const ImpedanceChirpReport p =
+      experiment_impedance_chirp(paper(), OperationMode::kResistive, 0.0, o);
+  EXPECT_FALSE(p.limits.ok);
+  EXPECT_GT(p.limits.current_limited, 0u);
+  EXPECT_TRUE(std::isnan(p.stiffness_low));
 }
 
 TEST(NyquistCurves, EachCurvesMsIsItsDistanceToMinusOne) {

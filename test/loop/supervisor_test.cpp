@@ -8,10 +8,12 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "../support/config_sandbox.h"
 #include "../support/fault_injection.h"
+#include "../support/supervisor_fixture.h"
 #include "seactl/hal/backends.h"
 #include "seactl/hal/sim/rotary_sim_backend.h"
 #include "seactl/hal/sim/srpar_sim_backend.h"
@@ -327,6 +329,36 @@ TEST(SupervisorUnit, CommandGuard) {
   EXPECT_EQ(a.command, 0.0);
   EXPECT_TRUE(a.quick_stop);
   EXPECT_TRUE(s.faults() & kFaultNonFiniteCommand);
+}
+
+// Issue 21 item 4: the limit-cycle watchdog watches feedback. An 80 Hz command that is all
+// feedforward from a known reference (a chirp's top) is commanded motion and passes; the same
+// command as feedback is a buzz and trips within the watchdog's window (0.2 s) plus its time.
+TEST(SupervisorUnit, TheLimitCycleWatchdogLeavesTheFeedforwardOut) {
+  SupervisorLimits l = test::unit_limits();
+  l.watchdogs.stop = true;
+  l.watchdogs.oscillation_cutoff = 50.0;
+  l.watchdogs.oscillation_window = 0.2;
+  l.watchdogs.oscillation_share = 0.2;
+  l.watchdogs.oscillation_floor = 1.0;
+  for (const bool as_feedforward : {true, false}) {
+    Supervisor s(l);
+    std::uint64_t tripped_at = 0;
+    for (std::uint64_t k = 0; k < 2000 && tripped_at == 0; ++k) {
+      s.observe(k, test::fresh_observation(k));
+      const double u = 20.0 * std::sin(2.0 * std::numbers::pi * 80.0 * 1e-3 * k);
+      s.act(u, 0.0, as_feedforward ? u : 0.0);
+      if (!s.running()) tripped_at = k;
+    }
+    if (as_feedforward) {
+      EXPECT_EQ(tripped_at, 0u) << fault_name(s.faults());
+      EXPECT_TRUE(s.running());
+    } else {
+      EXPECT_GT(tripped_at, 200u);
+      EXPECT_LT(tripped_at, 1000u);
+      EXPECT_TRUE(s.faults() & kFaultOscillation) << fault_name(s.faults());
+    }
+  }
 }
 
 // Issue 24: every limit on a signed quantity, on both sides and with both signs, on an

@@ -28,13 +28,14 @@ EposDriveModel::EposDriveModel(const SrparPlatform& p)
 void EposDriveModel::reset() {
   xi_i_ = xi_v_ = i_ref_ = w_filtered_ = i2t_ = w_profiled_ = 0.0;
   have_counts_ = current_limited_ = voltage_limited_ = folded_back_ = false;
+  setpoint_rate_limited_ = false;
 }
 
 void EposDriveModel::off(double current, std::int64_t counts) {
   xi_i_ = xi_v_ = i_ref_ = w_filtered_ = w_profiled_ = 0.0;
   last_counts_ = counts;
   have_counts_ = true;
-  current_limited_ = voltage_limited_ = false;
+  current_limited_ = voltage_limited_ = setpoint_rate_limited_ = false;
   i2t_ += (current * current - i2t_) * (h_ / tau_th_);
 }
 
@@ -53,6 +54,7 @@ double EposDriveModel::tick(double w_set, double current, std::int64_t counts, b
     have_counts_ = true;
     w_filtered_ += alpha_v_ * (raw - w_filtered_);
     // PVM: the set-point moves toward the target by at most the profile acceleration.
+    setpoint_rate_limited_ = std::abs(w_set - w_profiled_) > dw_profile_;
     w_profiled_ += std::clamp(w_set - w_profiled_, -dw_profile_, dw_profile_);
     const double e = w_profiled_ - w_filtered_;
     const double limit = folded_back_ ? i_rated_ : i_peak_;

@@ -61,6 +61,7 @@ void SrparRigPlant::step(double w_set, double tau_h, PowerStage stage) {
   Eigen::Matrix<double, 2, 1> u;
   max_abs_current_ = 0.0;
   int limited = 0;
+  voltage_limited_ = setpoint_rate_limited_ = false;
   const int ticks = drive_.ticks_per_sample();
   for (int k = 0; k < ticks; ++k) {
     if (stage == PowerStage::kOff) {
@@ -70,6 +71,8 @@ void SrparRigPlant::step(double w_set, double tau_h, PowerStage stage) {
     } else {
       voltage_ = drive_.tick(w_set, x_(4), counts(), k % drive_.velocity_divider() == 0);
       limited += drive_.current_limited() ? 1 : 0;
+      voltage_limited_ = voltage_limited_ || drive_.voltage_limited();
+      setpoint_rate_limited_ = setpoint_rate_limited_ || drive_.setpoint_rate_limited();
     }
     u << voltage_, tau_h;
     for (int s = 0; s < substeps_; ++s) {

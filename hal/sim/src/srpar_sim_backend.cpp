@@ -114,6 +114,8 @@ void SrparSimBackend::measure() {
   truth_.current_limited = plant_->current_limited();
   truth_.current_limited_fraction = plant_->current_limited_fraction();
   truth_.i2t_load = plant_->i2t_load();
+  truth_.voltage_limited = plant_->voltage_limited();
+  truth_.setpoint_rate_limited = plant_->setpoint_rate_limited();
   truth_.patient_mode = static_cast<std::uint8_t>(plant_->mode());
   truth_.disturbance_torque = tau_h_;
   truth_.patient_stiffness = ankle_[mode_index(plant_->mode())].stiffness;

@@ -3,6 +3,7 @@
 #include <cstddef>
 
 #include "seactl/experiments/frequency_response.h"
+#include "seactl/experiments/small_signal_check.h"
 #include "seactl/experiments/srpar_experiments.h"
 
 namespace seactl::experiments {
@@ -10,7 +11,8 @@ namespace seactl::experiments {
 /// The chirp of a frequency-response experiment: from 0 Hz linearly to `f_end` over
 /// `sweep_time`, then at rest for `rest` seconds so the closed loop's response decays inside the
 /// record (frequency_response.h). The sweep is lengthened to a whole number of 1 / f_end so it
-/// ends at a zero crossing (its phase there is pi f_end T): the reference stops without a step.
+/// ends at a zero crossing (its phase there is pi f_end T), and its amplitude fades out over the
+/// last two periods of f_end: the reference stops with neither its value nor its rate stepping.
 struct ChirpOptions {
   double f_end = 8.0;        ///< [Hz] (Sec. 4.1 and 4.2: 0-8 Hz)
   double amplitude = 0.0;    ///< [N] of the force chirp (100 N), [rad] of the angle chirp (0.2)
@@ -22,14 +24,20 @@ struct ChirpOptions {
   double sweep() const;
 };
 
+/// A chirp's limits: the drive's peak current, the small-signal margins of SmallSignalCheck.
+SmallSignalLimits chirp_limits(const config::RunConfig& rc);
+
 /// Fig. 9: the closed-loop force response F_s / F_d of the force law of the base run file
 /// (RR-DMJLS or H-infinity) to a force chirp, the simulated user held in one mode and the
-/// controller told that mode (no detector: each mode's own response).
+/// controller told that mode (no detector: each mode's own response). A sweep during which a
+/// limit bound (`limits`) has no figures (NaN): the response is the limit's, not the loop's
+/// (the curve is still measured, for a plot that says so).
 struct ForceChirpReport : SrparRun {
   OperationMode mode = OperationMode::kPassive;
   ChirpOptions options;
   FrequencyResponse response;  ///< measured F_s / F_d
   ClosedLoopFigures figures;
+  SmallSignalCheck limits;
 };
 config::RunConfig force_chirp_config(config::RunConfig base, OperationMode mode,
                                      const ChirpOptions& options);
@@ -46,6 +54,7 @@ struct ImpedanceChirpReport : SrparRun {
   double kv = 0.0, bv = 0.0;
   FrequencyResponse impedance;  ///< J F_s / phi_e [N m/rad]
   FrequencyResponse force;      ///< F_s / F_d
+  SmallSignalCheck limits;      ///< as for the force chirp: figures NaN where a limit bound
   double stiffness_low = 0.0;   ///< |Z| at the lowest evaluated frequency [N m/rad]
   /// The first frequency at which |Z| leaves K_v +- 10 % [Hz] (NaN: never, up to f_end).
   double flat_until = 0.0;

@@ -13,10 +13,16 @@ struct SrparTrace {
   std::vector<double> t, force_reference, force, true_force, ankle_angle, ankle_velocity,
       desired_angle, desired_velocity, command;
   std::vector<int> plant_mode, controller_mode;
-  std::uint64_t command_limited = 0;    ///< the force law at M_u
-  std::uint64_t reference_limited = 0;  ///< the outer law at its torque limit
-  std::uint64_t current_limited = 0;    ///< ground truth: the drive at its current limit
-  std::uint64_t dropped = 0;            ///< samples beyond the capacity (none if sized right)
+  std::uint64_t command_limited = 0;        ///< the force law at M_u
+  std::uint64_t reference_limited = 0;      ///< the outer law at its torque limit
+  std::uint64_t current_limited = 0;        ///< ground truth: the drive at its current limit
+  std::uint64_t voltage_limited = 0;        ///< ground truth: the drive's voltage at the supply
+  std::uint64_t setpoint_rate_limited = 0;  ///< ground truth: the profile acceleration bound
+  double max_i2t_load = 0.0;                ///< ground truth: the drive's I2t state at its highest
+  bool has_ground_truth = false;            ///< the counts above mean something (a simulator)
+  std::uint64_t drive_limited = 0;          ///< the drive reported the command beyond its own limit
+  double max_abs_current = 0.0;             ///< as the drive reported it [A]
+  std::uint64_t dropped = 0;                ///< samples beyond the capacity (none if sized right)
 
   std::size_t size() const { return t.size(); }
 };

@@ -166,7 +166,10 @@ class Supervisor {
   /// Start of cycle `cycle`, before the control law.
   void observe(std::uint64_t cycle, const SupervisorObservation& o);
   /// After the control law: the proposed command becomes the action for the drive.
-  SupervisorAction act(double proposed_command, double measured_motor_velocity);
+  /// `feedforward`: the part of the command fed forward from a known reference
+  /// (RigControlOutput::command_feedforward), left out of the limit-cycle watchdog.
+  SupervisorAction act(double proposed_command, double measured_motor_velocity,
+                       double feedforward = 0.0);
   /// A stop that is not a fault (signal, operator, end of run); latched at the next observe().
   void request_stop() { stop_requested_ = true; }
   /// A fault found outside the supervisor's own checks (e.g. the executor's overrun policy).
@@ -212,7 +215,7 @@ class Supervisor {
   void begin_quick_stop();
   /// The checks of a command the law proposes (finite, within the limit, not buzzing): the
   /// fault to latch, or 0. A running loop's watchdog trips are recorded even in report mode.
-  std::uint32_t check_command(double proposed);
+  std::uint32_t check_command(double proposed, double feedforward);
   void watch(std::uint64_t cycle, std::uint64_t sample, std::uint64_t& last_sample,
              std::uint64_t& last_advance, std::uint32_t flag);
 

@@ -17,11 +17,13 @@ struct GroundTruth {
   double max_abs_current = 0.0;  ///< max |i| over the sub-steps of the last sample [A]
   bool current_limited = false;  ///< the drive held its current limit in the last sample
   double current_limited_fraction = 0.0;  ///< share of the last sample at the current limit
-  double i2t_load = 0.0;          ///< the drive I2t state, share of its fold-back level (rig drive)
-  std::uint8_t patient_mode = 0;  ///< SRPAR: the simulated patient's mode (1..3); 0: none
-  double disturbance_torque = 0.0;  ///< tau_h (SRPAR) or external link torque [N m]
-  double patient_stiffness = 0.0;   ///< SRPAR: K_h of the patient's current mode [N m/rad]
-  double patient_damping = 0.0;     ///< SRPAR: C_h of the patient's current mode [N m s/rad]
+  double i2t_load = 0.0;         ///< the drive I2t state, share of its fold-back level (rig drive)
+  bool voltage_limited = false;  ///< the drive's winding voltage at the supply (rig drive)
+  bool setpoint_rate_limited = false;  ///< the profile acceleration held the set-point back
+  std::uint8_t patient_mode = 0;       ///< SRPAR: the simulated patient's mode (1..3); 0: none
+  double disturbance_torque = 0.0;     ///< tau_h (SRPAR) or external link torque [N m]
+  double patient_stiffness = 0.0;      ///< SRPAR: K_h of the patient's current mode [N m/rad]
+  double patient_damping = 0.0;        ///< SRPAR: C_h of the patient's current mode [N m s/rad]
 };
 
 }  // namespace seactl::hal

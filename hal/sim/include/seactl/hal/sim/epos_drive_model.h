@@ -36,6 +36,8 @@ class EposDriveModel {
   double profiled_setpoint() const { return w_profiled_; }  ///< after PVM's ramp [rad/s]
   bool current_limited() const { return current_limited_; }
   bool voltage_limited() const { return voltage_limited_; }
+  /// PVM's profile acceleration held the set-point back at the last velocity tick.
+  bool setpoint_rate_limited() const { return setpoint_rate_limited_; }
   double i2t_load() const { return i2t_ / (i_rated_ * i_rated_); }
   bool folded_back() const { return folded_back_; }
 
@@ -47,7 +49,7 @@ class EposDriveModel {
   double w_profiled_ = 0.0;
   std::int64_t last_counts_ = 0;
   bool have_counts_ = false, current_limited_ = false, voltage_limited_ = false;
-  bool folded_back_ = false;
+  bool folded_back_ = false, setpoint_rate_limited_ = false;
 };
 
 }  // namespace seactl::hal::sim

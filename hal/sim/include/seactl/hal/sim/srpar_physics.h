@@ -42,6 +42,10 @@ class SrparPhysics {
   /// The drive's I2t state: the winding's mean-square current over its thermal time constant,
   /// as a share of the rated current squared (1: at the fold-back level). 0 for the paper model.
   virtual double i2t_load() const { return 0.0; }
+  /// The drive's other limits in the last step (the rig model; the paper model has neither):
+  /// the winding voltage at the supply, the set-point held back by the profile acceleration.
+  virtual bool voltage_limited() const { return false; }
+  virtual bool setpoint_rate_limited() const { return false; }
   /// The motor velocity as the drive measures it (from encoder counts in the rig model).
   virtual double drive_measured_velocity() const { return motor_velocity(); }
 

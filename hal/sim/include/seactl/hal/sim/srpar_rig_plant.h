@@ -49,6 +49,8 @@ class SrparRigPlant final : public SrparPhysics {
   double max_abs_current() const override { return max_abs_current_; }
   double current_limited_fraction() const override { return limited_fraction_; }
   double i2t_load() const override { return drive_.i2t_load(); }
+  bool voltage_limited() const override { return voltage_limited_; }
+  bool setpoint_rate_limited() const override { return setpoint_rate_limited_; }
   double drive_measured_velocity() const override { return drive_.measured_velocity(); }
   double voltage() const { return voltage_; }  ///< of the last tick [V]
   const EposDriveModel& drive() const { return drive_; }
@@ -75,6 +77,7 @@ class SrparRigPlant final : public SrparPhysics {
   OperationMode mode_ = OperationMode::kPassive;
   State x_ = State::Zero();
   double max_abs_current_ = 0.0, limited_fraction_ = 0.0, voltage_ = 0.0;
+  bool voltage_limited_ = false, setpoint_rate_limited_ = false;  ///< in any tick of the step
 };
 
 }  // namespace seactl::hal::sim
