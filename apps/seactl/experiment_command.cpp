@@ -104,7 +104,11 @@ int experiment(const Args& args) {
     return r.completed() ? kExitOk : kExitFault;
   };
   if (which == "force-steps") {
-    if (!expect_options(args, {"controller", "mode"})) return kExitBadInput;
+    if (!expect_options(args, {"controller", "mode", "transition"})) return kExitBadInput;
+    const std::optional<double> transition =
+        number_option(args, "transition", config::kReferenceStepTransition, 0.0, 1.0, "s");
+    if (!transition) return kExitBadInput;
+    const experiments::ForceStepOptions options{*transition};
     const std::string* m = args.option("mode");
     const bool switched = m && *m == "resistive-passive";
     const auto mode =
@@ -115,22 +119,33 @@ int experiment(const Args& args) {
     }
     if (const int e = load(rc)) return e;
     controller_key();
-    const experiments::ForceStepReport r = switched
-                                               ? experiments::experiment_force_steps_switch(rc)
-                                               : experiments::experiment_force_steps(rc, *mode);
+    const experiments::ForceStepReport r =
+        switched ? experiments::experiment_force_steps_switch(rc, options)
+                 : experiments::experiment_force_steps(rc, *mode, options);
     const std::string mode_text = switched ? "resistive-passive" : std::string(mode_name(*mode));
     if (args.json) {
       j.key("mode").value(mode_text).key("e_qc_percent").value(r.e_qc);
+      j.key("transition_time_s").value(r.transition_time);
       rise_json(j, r.rise_times);
+      j.key("overshoots_percent").array();
+      for (double v : r.overshoots) j.value(v);
+      j.end_array();
       j.key("max_abs_force_n").value(r.max_abs_force);
       j.key("command_limited_samples").value(static_cast<long long>(r.trace.command_limited));
       j.key("current_limited_samples").value(static_cast<long long>(r.trace.current_limited));
     } else {
-      std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode%s:\n", controller_name.c_str(),
-                  mode_text.c_str(), switched ? " (at 4 s, detector in the loop)" : "");
+      char shape[64] = "sharp (the paper's)";
+      if (r.transition_time > 0.0) {
+        std::snprintf(shape, sizeof shape, "each blended over %.4g ms", 1e3 * r.transition_time);
+      }
+      std::printf("force steps 100/0/-100 N over 8 s, %s, %s mode%s, %s:\n",
+                  controller_name.c_str(), mode_text.c_str(),
+                  switched ? " (at 4 s, detector in the loop)" : "", shape);
       std::printf("  e_qc (Eq. 55)        %8.2f %%\n", r.e_qc);
       std::printf("  rise times 10-90 %%   %8.3f %8.3f %8.3f s\n", r.rise_times[0], r.rise_times[1],
                   r.rise_times[2]);
+      std::printf("  overshoots           %8.2f %8.2f %8.2f %%\n", r.overshoots[0], r.overshoots[1],
+                  r.overshoots[2]);
       std::printf("  max |F_s|            %8.1f N\n", r.max_abs_force);
       std::printf("  command at M_u       %8llu samples\n",
                   static_cast<unsigned long long>(r.trace.command_limited));

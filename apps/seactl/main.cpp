@@ -40,7 +40,8 @@ usage:
       margin and Ms of both loops, continuous and at 1 kHz with one sample of delay, and Ms
       over the rules' box; --out writes that report (the --json document) to a file
   seactl experiment force-steps --controller rrdmjls|hinf
-                               --mode fixed|resistive|passive|resistive-passive [--json]
+                               --mode fixed|resistive|passive|resistive-passive
+                               [--transition 0.05] [--json]
   seactl experiment markov-switch --controller rrdmjls|hinf [--json]
   seactl experiment random-switching --controller rrdmjls|hinf [--period 1.0] [--seed 1] [--json]
   seactl experiment impedance --controller rrdmjls|hinf [--bv 0|5] [--json]

@@ -86,7 +86,8 @@ double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until) {
   // The step is at the first change of the reference at or after `at`.
   while (at > 0 && at < until && tr.force_reference[at] == tr.force_reference[at - 1]) ++at;
   if (at == 0 || at >= until) return kNaN;
-  const double from = tr.force_reference[at - 1], to = tr.force_reference[at];
+  const double from = tr.force_reference[at - 1], to = tr.force_reference[until - 1];
+  if (to == from) return kNaN;
   const double lo = from + 0.1 * (to - from), hi = from + 0.9 * (to - from);
   const double sign = to > from ? 1.0 : -1.0;
   double t10 = kNaN;
@@ -97,7 +98,22 @@ double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until) {
   return kNaN;
 }
 
-config::RunConfig force_steps_config(config::RunConfig rc, OperationMode mode) {
+double overshoot(const SrparTrace& tr, std::size_t at, std::size_t until) {
+  until = std::min(until, tr.t.size());
+  if (at == 0 || at >= until) return kNaN;
+  const double from = tr.force_reference[at - 1], to = tr.force_reference[until - 1];
+  const double height = to - from;
+  if (height == 0.0) return kNaN;
+  // The spring's true force where the plant is simulated: the potentiometer's quantization
+  // (0.9 N steps near 100 N) and noise are not an overshoot of the loop.
+  const std::vector<double>& f = std::isfinite(tr.true_force[at]) ? tr.true_force : tr.force;
+  double beyond = 0.0;
+  for (std::size_t i = at; i < until; ++i) beyond = std::max(beyond, (f[i] - to) / height);
+  return 100.0 * beyond;
+}
+
+config::RunConfig force_steps_config(config::RunConfig rc, OperationMode mode,
+                                     const ForceStepOptions& options) {
   prepare_experiment(rc, "force_steps");
   // 100, 0, -100 N over 8 s (Sec. 4.1), in thirds. The first sample holds 0 so the step at
   // t = 1 ms has a defined start.
@@ -106,6 +122,7 @@ config::RunConfig force_steps_config(config::RunConfig rc, OperationMode mode) {
   SrparControllerParams& p = rc.controller.srpar;
   p.reference = ReferenceType::kForce;
   p.force_reference = steps({0.0, 0.001, third, 2.0 * third}, {0.0, 100.0, 0.0, -100.0});
+  p.force_reference.transition_time = options.transition_time;
   p.mode_source = ModeSource::kConstant;
   p.initial_mode = mode;
   schedule(rc, {0.0}, {mode});
@@ -124,6 +141,9 @@ ForceStepReport force_step_figures(const config::RunConfig& rc, const run::RunHo
   const std::size_t s1 = 1, s2 = sample_at(rc, third), s3 = sample_at(rc, 2.0 * third);
   r.rise_times = {rise_time(r.trace, s1, s2), rise_time(r.trace, s2, s3),
                   rise_time(r.trace, s3, n)};
+  r.overshoots = {overshoot(r.trace, s1, s2), overshoot(r.trace, s2, s3),
+                  overshoot(r.trace, s3, n)};
+  r.transition_time = rc.controller.srpar.force_reference.transition_time;
   for (double f : r.trace.force) r.max_abs_force = std::max(r.max_abs_force, std::abs(f));
   return r;
 }
@@ -131,14 +151,16 @@ ForceStepReport force_step_figures(const config::RunConfig& rc, const run::RunHo
 }  // namespace
 
 ForceStepReport experiment_force_steps(const config::RunConfig& base, OperationMode mode,
+                                       const ForceStepOptions& options,
                                        const run::RunHooks& hooks) {
-  ForceStepReport r = force_step_figures(force_steps_config(base, mode), hooks);
+  ForceStepReport r = force_step_figures(force_steps_config(base, mode, options), hooks);
   r.mode = mode;
   return r;
 }
 
-config::RunConfig force_steps_switch_config(config::RunConfig base) {
-  config::RunConfig rc = force_steps_config(std::move(base), OperationMode::kResistive);
+config::RunConfig force_steps_switch_config(config::RunConfig base,
+                                            const ForceStepOptions& options) {
+  config::RunConfig rc = force_steps_config(std::move(base), OperationMode::kResistive, options);
   prepare_experiment(rc, "force_steps_switch");
   // Fig. 6C: the Markov chain moves between modes 2 and 3; here the user turns passive half
   // way (in the 0 N third, so the jump is not hidden in a step) and the detector follows.
@@ -148,8 +170,9 @@ config::RunConfig force_steps_switch_config(config::RunConfig base) {
 }
 
 ForceStepReport experiment_force_steps_switch(const config::RunConfig& base,
+                                              const ForceStepOptions& options,
                                               const run::RunHooks& hooks) {
-  ForceStepReport r = force_step_figures(force_steps_switch_config(base), hooks);
+  ForceStepReport r = force_step_figures(force_steps_switch_config(base, options), hooks);
   r.mode = OperationMode::kPassive;
   r.switched = true;
   return r;

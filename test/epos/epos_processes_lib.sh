@@ -119,6 +119,7 @@ quiet_stop_and_restart() {
   # The SIGKILL: the consumer fires, the drive quick-stops and stays in quick stop active.
   "$SEACTL" run --config "$2" >"$WORK/run_c3.out" 2>&1 & RUNPID=$!; pids+=($RUNPID)
   sleep 1.5
+  kill -0 "$RUNPID" 2>/dev/null || fail "run 3 ended before its SIGKILL: $(grep -E 'result|seactl:' "$WORK/run_c3.out")"
   kill -KILL "$RUNPID"; wait "$RUNPID" 2>/dev/null || true
   sleep 0.5
   grep -q "heartbeat of node 127 lost" "$WORK/ve_c.err" || fail "the SIGKILL did not fire the consumer"

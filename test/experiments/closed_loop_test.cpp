@@ -18,6 +18,9 @@
 namespace seactl::experiments {
 namespace {
 
+// The paper's force steps are sharp (Sec. 4.1); the product's are blended (ForceStepOptions).
+const ForceStepOptions kPaperSteps{0.0};
+
 config::RunConfig base(const std::string& file) {
   return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/" + file);
 }
@@ -30,7 +33,7 @@ double mean(const std::vector<double>& v, std::size_t b, std::size_t e) {
 class ForceSteps : public ::testing::TestWithParam<OperationMode> {};
 
 TEST_P(ForceSteps, RrDmjlsSettlesOnEveryLevel) {
-  const ForceStepReport r = experiment_force_steps(base("run_paper.yaml"), GetParam());
+  const ForceStepReport r = experiment_force_steps(base("run_paper.yaml"), GetParam(), kPaperSteps);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf("[ measured ] RR-DMJLS %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
               std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
@@ -135,7 +138,7 @@ TEST_P(ForceSteps, SynthesizedHinfIsStableAndConverges) {
   // 500 samples, the 12-bit log-taper potentiometer steps about 1 N (the noise dithers it, so
   // its mean bias is below half a step), and the current limit, which the linear loop lacks,
   // is met only during the steps' first milliseconds (measured: the two agree within 0.04 N).
-  const ForceStepReport r = experiment_force_steps(rc, mode);
+  const ForceStepReport r = experiment_force_steps(rc, mode, kPaperSteps);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf("[ measured ] H-inf (synthesized) %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
               std::string(mode_name(mode)).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
@@ -269,7 +272,8 @@ TEST(ClosedLoop, RunsAreBitIdenticalForTheSameSeed) {
 TEST(ClosedLoop, ExperimentsRunTheSupervisedLoop) {
   // An experiment's run is a run session like `seactl run`'s: the supervisor ends it with the
   // stop requested at the end of its duration, on the simulated clock, with its timing figures.
-  const ForceStepReport r = experiment_force_steps(base("run_paper.yaml"), OperationMode::kPassive);
+  const ForceStepReport r =
+      experiment_force_steps(base("run_paper.yaml"), OperationMode::kPassive, kPaperSteps);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   EXPECT_EQ(r.run.supervisor, "stop requested");
   EXPECT_EQ(r.run.clock, config::ClockKind::kSimulated);
@@ -291,7 +295,8 @@ TEST(ClosedLoop, AFaultDuringAnExperimentEndsInTheSafeStop) {
     faulty->active_from = 2000;
     return *faulty;
   };
-  const ForceStepReport r = experiment_force_steps(base_rc, OperationMode::kResistive, hooks);
+  const ForceStepReport r =
+      experiment_force_steps(base_rc, OperationMode::kResistive, kPaperSteps, hooks);
   EXPECT_FALSE(r.completed());
   EXPECT_EQ(r.run.outcome, run::RunOutcome::kFault);
   EXPECT_EQ(r.run.supervisor, "potentiometer stale");

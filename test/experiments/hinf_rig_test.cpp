@@ -19,6 +19,9 @@
 namespace seactl::experiments {
 namespace {
 
+// The paper's force steps are sharp (Sec. 4.1); the product's are blended (ForceStepOptions).
+const ForceStepOptions kPaperSteps{0.0};
+
 config::RunConfig base(const std::string& file) {
   return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/" + file);
 }
@@ -109,7 +112,7 @@ class HinfRigForceSteps : public ::testing::TestWithParam<OperationMode> {};
 TEST_P(HinfRigForceSteps, MeetTheHardwareFiguresAndSettle) {
   config::RunConfig rc = base("run_hinf_rig.yaml");
   expect_harsh_plant(rc);
-  const ForceStepReport r = experiment_force_steps(rc, GetParam());
+  const ForceStepReport r = experiment_force_steps(rc, GetParam(), kPaperSteps);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   const loop::RunFigures& f = r.run.figures;
   std::printf(
@@ -201,7 +204,7 @@ TEST(HinfRig, EveryModeHasMaxOverMinEqcWithinOneAndAHalf) {
   double lo = INFINITY, hi = 0.0;
   for (OperationMode m :
        {OperationMode::kFixed, OperationMode::kResistive, OperationMode::kPassive}) {
-    const double e = experiment_force_steps(base("run_hinf_rig.yaml"), m).e_qc;
+    const double e = experiment_force_steps(base("run_hinf_rig.yaml"), m, kPaperSteps).e_qc;
     lo = std::min(lo, e);
     hi = std::max(hi, e);
   }

@@ -50,6 +50,7 @@ class RigForceSteps : public ::testing::TestWithParam<OperationMode> {};
 TEST_P(RigForceSteps, EqcIsWithinThePaperHardwareFigure) {
   const ForceStepReport r = experiment_force_steps(default_run(), GetParam());
   ASSERT_TRUE(r.completed());
+  ASSERT_EQ(r.transition_time, config::kReferenceStepTransition);
   std::printf("[ measured ] rig design %s: e_qc %.2f %%, rise %.3f %.3f %.3f s\n",
               std::string(mode_name(GetParam())).c_str(), r.e_qc, r.rise_times[0], r.rise_times[1],
               r.rise_times[2]);
@@ -59,6 +60,44 @@ TEST_P(RigForceSteps, EqcIsWithinThePaperHardwareFigure) {
                                                                  : 11.9;
   EXPECT_LE(r.e_qc, paper);
   for (double t : r.rise_times) EXPECT_LT(t, 0.1);  // a 10 Hz loop rises in ~35 ms
+}
+
+// Issue 21 item 5: the product's steps, blended over kReferenceStepTransition (50 ms) with their
+// rate fed forward D samples early, less the load's motion (LoadReferenceModel) and through the
+// drive's velocity loop (VelocityLoopInverse), overshoot (true force) at most 3 % and rise
+// (10-90 %, from the step time, the blend included) in at most 40 ms, in each mode and at each
+// of the three steps; e_qc no worse than the sharp steps'. Measured: overshoot 0.49-0.74 %,
+// rise 26-29 ms, e_qc 0.41-0.46 % against the sharp steps' 10.8-14.7 %, 19-31 ms, 1.35-1.41 %
+// (and before this issue's feedforward, 10.6-16.8 %, e_qc 1.37-1.82 %). Figures only where no
+// limit bound: no sample at the command limit M_u or at the drive's current limit (peak
+// 7.6-12.3 A of 25 A), I2t below fold-back.
+TEST_P(RigForceSteps, BlendedStepsDoNotOvershoot) {
+  const ForceStepReport sharp = experiment_force_steps(default_run(), GetParam(), {0.0});
+  const ForceStepReport r = experiment_force_steps(default_run(), GetParam());
+  ASSERT_TRUE(sharp.completed() && r.completed());
+  const char* m = mode_name(GetParam()).data();
+  std::printf(
+      "[ measured ] %s sharp: e_qc %.3f %%, overshoot %.2f %.2f %.2f %%, rise %.1f %.1f "
+      "%.1f ms\n",
+      m, sharp.e_qc, sharp.overshoots[0], sharp.overshoots[1], sharp.overshoots[2],
+      1e3 * sharp.rise_times[0], 1e3 * sharp.rise_times[1], 1e3 * sharp.rise_times[2]);
+  std::printf(
+      "[ measured ] %s blended %.0f ms: e_qc %.3f %%, overshoot %.2f %.2f %.2f %%, rise "
+      "%.1f %.1f %.1f ms, peak current %.2f A, I2t %.3f\n",
+      m, 1e3 * r.transition_time, r.e_qc, r.overshoots[0], r.overshoots[1], r.overshoots[2],
+      1e3 * r.rise_times[0], 1e3 * r.rise_times[1], 1e3 * r.rise_times[2],
+      r.run.figures.max_abs_drive_current, r.run.figures.max_i2t_load);
+  EXPECT_EQ(r.trace.command_limited, 0u);
+  EXPECT_EQ(r.trace.current_limited, 0u);
+  EXPECT_LT(r.run.figures.max_i2t_load, 1.0);
+  double sharp_worst = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_LE(r.overshoots[k], 3.0) << "step " << k;
+    EXPECT_LE(r.rise_times[k], 0.040) << "step " << k;
+    sharp_worst = std::max(sharp_worst, sharp.overshoots[k]);
+  }
+  EXPECT_GT(sharp_worst, 5.0);  // what the blend is for
+  EXPECT_LE(r.e_qc, sharp.e_qc);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModes, RigForceSteps,

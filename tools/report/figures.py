@@ -169,6 +169,12 @@ def _bode(ax_mag, ax_ph, run: dict, modes=MODES):
             continue
         c = MODE_COLOURS[m["mode"]]
         bw = m.get("bandwidth_hz")
+        if m.get("small_signal") is False:
+            # Issue 21: measured while a limit bound: the limit's response, drawn dashed.
+            lab = f"{m['mode']} (a limit bound: no figure)"
+            ax_mag.semilogx(m["frequency_hz"], m["magnitude_db"], color=c, ls="--", label=lab)
+            ax_ph.semilogx(m["frequency_hz"], m["phase_deg"], color=c, ls="--", label=m["mode"])
+            continue
         lab = f"{m['mode']} (BW {bw:.2f} Hz)" if bw else f"{m['mode']} (BW > sweep)"
         ax_mag.semilogx(m["frequency_hz"], m["magnitude_db"], color=c, label=lab)
         ax_ph.semilogx(m["frequency_hz"], m["phase_deg"], color=c, label=m["mode"])

@@ -87,8 +87,10 @@ def jobs() -> list[dict]:
 
     for preset, cfg in (("paper_rrdmjls", rr), ("paper_hinf", hinf), ("paper_hinf53", hinf53),
                         ("product", product)):
+        # The paper's steps are sharp (Sec. 4.1); the product's are blended (issue 21).
+        shape = () if preset == "product" else ("--transition", "0")
         for m in MODES + ("resistive-passive",):
-            add(f"steps_{preset}_{m}", "force-steps", "--config", cfg, "--mode", m)
+            add(f"steps_{preset}_{m}", "force-steps", "--config", cfg, "--mode", m, *shape)
     for preset, cfg in (("paper_rrdmjls", rr), ("paper_hinf", hinf), ("product", product)):
         add(f"markov_{preset}", "markov-switch", "--config", cfg)
         # The paper's chirps (100 N, 0.2 rad) on the paper's idealized drive; the product's on

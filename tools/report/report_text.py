@@ -46,6 +46,28 @@ def small_signal_text(results, rid):
     return "; ".join(parts) + "."
 
 
+def bound(m):
+    """A chirp mode during which a limit bound (issue 21: then it has no figures)."""
+    return bool(m) and m.get("small_signal") is False
+
+
+def limit_cell(m, what="figure"):
+    n = m.get("current_limited_samples") or 0
+    cycles = get(m, "run", "cycles") or 0
+    share = f", {100.0 * n / cycles:.0f} % of the samples at the current limit" if cycles and n else ""
+    return f"no {what}: a limit bound{share}"
+
+
+def bw_text(m, f_end):
+    """-3 dB bandwidth of a small-signal chirp mode, or beyond the sweep, or why none."""
+    if not m:
+        return "n/a"
+    if bound(m):
+        return "limit bound"
+    b = m.get("bandwidth_hz")
+    return f"{b:.3f} Hz" if b is not None else f"beyond {f_end:g} Hz"
+
+
 def ctl_name(results, rid):
     c = get(results, rid, "controller")
     return {"rrdmjls": "RR-DMJLS", "hinf": "H-infinity"}.get(c, c or "n/a")
@@ -155,7 +177,9 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
                                            ("peak_magnitude_db", "bandwidth_hz",
                                             "phase_at_cutoff_deg")}
             why = []
-            if (ours.get("peak_magnitude_db") or 0) < 0.1 < pk:
+            if bound(ours):
+                why.append(limit_cell(ours) + " (" + (ours.get("limits_bound") or "") + ")")
+            elif (ours.get("peak_magnitude_db") or 0) < 0.1 < pk:
                 why.append("no resonant peak here: the simulated loop is overdamped, the "
                            "rig's peak comes from dynamics the model leaves out")
             if ours.get("bandwidth_hz") is not None:
@@ -167,33 +191,43 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
             if ours.get("phase_at_cutoff_deg") is not None and ph < ours["phase_at_cutoff_deg"] - 20:
                 why.append("less lag at cut-off: no drive delay or sensor filter in the "
                            "reproduction preset")
-            w(f"| {ctl_name(results, rid)} | {m} | {num(pk)} / {num(ours.get('peak_magnitude_db'))}"
-              f" | {num(bw)} / {num(ours.get('bandwidth_hz'), 3)} | {num(ph, 0)} / "
-              f"{num(ours.get('phase_at_cutoff_deg'), 1)} | {num(prod.get('peak_magnitude_db'))}, "
-              f"{num(prod.get('bandwidth_hz'), 3)} Hz, {num(prod.get('phase_at_cutoff_deg'), 1)} | "
+            ours_pk = "limit bound" if bound(ours) else num(ours.get('peak_magnitude_db'))
+            ours_ph = "limit bound" if bound(ours) else num(ours.get('phase_at_cutoff_deg'), 1)
+            w(f"| {ctl_name(results, rid)} | {m} | {num(pk)} / {ours_pk}"
+              f" | {num(bw)} / {bw_text(ours, 8).replace(' Hz', '')} | {num(ph, 0)} / {ours_ph} | "
+              f"{'limit bound' if bound(prod) else num(prod.get('peak_magnitude_db'))}, "
+              f"{bw_text(prod, 8)}, {num(prod.get('phase_at_cutoff_deg'), 1)} | "
               f"{'; '.join(why) or '-'} |")
     numbers["force_chirp"] = chirp_numbers
     w("")
     sat = []
-    for rid in ("chirp_paper_rrdmjls", "chirp_paper_hinf", "chirp_product"):
+    for rid in ("chirp_paper_rrdmjls", "chirp_paper_hinf", "chirp_paper_hinf53"):
         for m in get(results, rid, "modes") or []:
             cycles = get(m, "run", "cycles")
             if cycles:
-                sat.append(100.0 * m["current_limited_samples"] / cycles)
+                sat.append(100.0 * (m.get("current_limited_samples") or 0) / cycles)
     if sat:
-        w(f"In {min(sat):.0f}-{max(sat):.0f} % of these runs' cycles the simulated drive touches "
-          "its current limit for part of a millisecond (ground truth), mostly the potentiometer "
-          "noise through the force gain; the swept response still agrees with steady sines "
-          "(the estimator's test), so the saturation is too brief to bend it.\n")
+        w(f"On the reproduction preset the simulated drive is at its current limit in "
+          f"{min(sat):.0f}-{max(sat):.0f} % of the chirps' samples (ground truth): Table 2's gains "
+          "put the potentiometer's noise through the force gain onto a drive with no current to "
+          "spare (see [force-design.md](../docs/force-design.md)). A response measured while a "
+          "limit binds describes the limit, not the loop (issue 21), so none of these runs has "
+          "a figure; their curves in the plot are drawn as measured, under the limit. (The same "
+          "sweeps once gave 0.3-6.4 Hz here; the swept response still agrees with steady sines "
+          "at the same amplitude, the estimator's test, but both are the saturated loop's.)\n")
     fixed = chirp_mode(results, "chirp_paper_rrdmjls", "fixed")
     hf = chirp_mode(results, "chirp_paper_hinf53", "passive")
-    w(f"Not in the paper: the fixed mode, RR-DMJLS {num(fixed.get('bandwidth_hz'), 3)} Hz; "
-      f"Eq. 53's H-infinity in the passive mode "
-      f"{num(hf.get('bandwidth_hz'), 3) if hf.get('bandwidth_hz') else 'beyond the 8 Hz sweep'}"
+    rr_p = chirp_mode(results, "chirp_paper_rrdmjls", "passive")
+    hi_p = chirp_mode(results, "chirp_paper_hinf", "passive")
+    if bound(rr_p) or bound(hi_p):
+        order = "cannot be judged on the reproduction preset: a limit bound in its runs"
+    else:
+        order = ("holds" if (rr_p.get("bandwidth_hz") or 0) > (hi_p.get("bandwidth_hz") or 0)
+                 else "does not hold") + " on the reproduction preset"
+    w(f"Not in the paper: the fixed mode, RR-DMJLS {bw_text(fixed, 8)}; "
+      f"Eq. 53's H-infinity in the passive mode {bw_text(hf, 8)}"
       f" (`seactl experiment force-chirp --f-end 40` sweeps further). The paper's ordering "
-      f"(RR-DMJLS wider than H-infinity in the passive mode) "
-      f"{'holds' if (chirp_mode(results, 'chirp_paper_rrdmjls', 'passive').get('bandwidth_hz') or 0) > (chirp_mode(results, 'chirp_paper_hinf', 'passive').get('bandwidth_hz') or 0) else 'does not hold'}"
-      f" on the reproduction preset.\n")
+      f"(RR-DMJLS wider than H-infinity in the passive mode) {order}.\n")
     w("The product's column is measured on the rig drive at 30 N, where no limit binds: "
       + small_signal_text(results, "chirp_product") + " At the paper's 100 N the passive "
       "mode drives the drive's I2t to the supervisor's fold-back watchdog (0.8) and the run is "
@@ -251,6 +285,9 @@ def render(results: dict, drawn: dict) -> tuple[str, dict]:
             c = chirp_mode(results, rid, m)
             imp[f"{rid}_{m}"] = {k: c.get(k) for k in ("stiffness_low_nm_rad", "flat_until_hz")}
             f = c.get("flat_until_hz")
+            if bound(c):
+                cells.append(limit_cell(c, "figures"))
+                continue
             cells.append(f"{num(c.get('stiffness_low_nm_rad'))} N m/rad, flat to "
                          f"{num(f) + ' Hz' if f else 'the sweep end'}")
         who = "product, " if "product" in rid else ""

@@ -33,23 +33,40 @@ void prepare_experiment(config::RunConfig& rc, const std::string& name);
 double normalized_mean_error(const SrparTrace& tr, std::size_t begin, std::size_t end);
 
 /// 10-90 % rise time of the measured force after a reference step at sample `at` [s]; NaN if
-/// it never gets there before sample `until`.
+/// it never gets there before sample `until`. The step is from the reference before `at` to its
+/// value at `until - 1` (a blended step's end), starting at its first change at or after `at`.
 double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until);
+/// How far the force goes beyond that step's final value, in % of its height, over [at, until)
+/// (0 if it never does): the true force where the trace has it (a simulated plant), else the
+/// measured one.
+double overshoot(const SrparTrace& tr, std::size_t at, std::size_t until);
 
 /// The paper's force-step test (Sec. 4.1): 100, 0, -100 N over 8 s in one mode, or (Fig. 6C)
 /// with the user resistive for 4 s, then passive, the detector choosing the gain row.
+struct ForceStepOptions {
+  /// Each step blended over this time (SignalProfile::transition_time) [s]: the product's
+  /// reference by default; 0 for the paper's sharp steps.
+  double transition_time = config::kReferenceStepTransition;
+};
 struct ForceStepReport : SrparRun {
   OperationMode mode = OperationMode::kFixed;
   bool switched = false;               ///< resistive -> passive at 4 s (mode: kPassive)
+  double transition_time = 0.0;        ///< [s], the steps' blend
   double e_qc = 0.0;                   ///< [%], Eq. 55
   std::array<double, 3> rise_times{};  ///< [s], at the 0->100, 100->0, 0->-100 steps
+  /// [%] of each step's height: how far F_s goes beyond the step's final value (0 if never).
+  std::array<double, 3> overshoots{};
   double max_abs_force = 0.0;
 };
-config::RunConfig force_steps_config(config::RunConfig base, OperationMode mode);
+config::RunConfig force_steps_config(config::RunConfig base, OperationMode mode,
+                                     const ForceStepOptions& options = {});
 ForceStepReport experiment_force_steps(const config::RunConfig& base, OperationMode mode,
+                                       const ForceStepOptions& options = {},
                                        const run::RunHooks& hooks = {});
-config::RunConfig force_steps_switch_config(config::RunConfig base);
+config::RunConfig force_steps_switch_config(config::RunConfig base,
+                                            const ForceStepOptions& options = {});
 ForceStepReport experiment_force_steps_switch(const config::RunConfig& base,
+                                              const ForceStepOptions& options = {},
                                               const run::RunHooks& hooks = {});
 
 /// Resistive for 15 s, then passive (Fig. 7), under a 50 N 0.2 Hz sinusoidal force reference,
