@@ -297,13 +297,19 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity, doub
   }
   a.command = 0.0;  // stopping or stopped: never anything but zero
   if (state_ == telemetry::SupervisorState::kStopping) {
-    if (!quick_stop_sent_) {
+    // The quick stop reaches the drive on its own: a drive that is told "quick stop" and
+    // "disable voltage" in the same cycle sees only the last (the controlword of that SYNC) and
+    // leaves operation enabled for switch on disabled, its motor let go at once. So even from
+    // rest the drive passes through quick stop active, and the disable comes a cycle later at
+    // the earliest (a drive that is dead is disabled at once).
+    const bool first_stop_cycle = !quick_stop_sent_;
+    if (first_stop_cycle) {
       a.quick_stop = true;
       quick_stop_sent_ = true;
     }
     ++stop_cycles_;
     const bool drive_dead = stop_kind_ == StopKind::kDisable;
-    const bool at_rest = std::isfinite(measured_velocity) &&
+    const bool at_rest = !first_stop_cycle && std::isfinite(measured_velocity) &&
                          std::abs(measured_velocity) < limits_.standstill_velocity;
     if (drive_dead || at_rest ||
         stop_cycles_ > static_cast<std::uint64_t>(limits_.stop_timeout_cycles)) {

@@ -141,7 +141,10 @@ TEST(PrescriptionLimits, ResetWaitsForTheAnkleBackInsideTheRange) {
   Supervisor s(l);
   std::uint64_t k = 0;
   s.observe(k, seen(k, 0.21, 0.0, 0.0));
-  s.act(0.0, 0.0);  // quick stop, at rest: stopped
+  EXPECT_TRUE(s.act(0.0, 0.0).quick_stop);  // the quick stop, on its own cycle
+  ++k;
+  s.observe(k, seen(k, 0.21, 0.0, 0.0));
+  EXPECT_TRUE(s.act(0.0, 0.0).disable);  // at rest: disabled the cycle after
   ASSERT_TRUE(s.stopped());
   ++k;
   s.observe(k, seen(k, 0.21, 0.0, 0.0));

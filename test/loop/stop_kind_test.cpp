@@ -127,12 +127,19 @@ TEST(CompliantStop, RampsTheReferenceOnAHalfCosineThenRestsThenDisables) {
   ++k;
   s.observe(k, seen(k, 2.0));
   EXPECT_EQ(s.act(0.5, 3.0).command, 0.5);
-  // At rest at zero force: the quick stop (from rest) and disable, in the same cycle.
+  // At rest at zero force: the quick stop (from rest) on its own cycle, so that the drive passes
+  // through quick stop active, and the disable in the next.
   ++k;
   s.observe(k, seen(k, 2.0));
   a = s.act(0.5, 0.2);
   EXPECT_EQ(a.command, 0.0);
   EXPECT_TRUE(a.quick_stop);
+  EXPECT_FALSE(a.disable);
+  EXPECT_FALSE(s.stopped());
+  s.observe(k + 1, seen(k + 1, 2.0));
+  a = s.act(0.5, 0.2);
+  EXPECT_EQ(a.command, 0.0);
+  EXPECT_FALSE(a.quick_stop);
   EXPECT_TRUE(a.disable);
   EXPECT_TRUE(s.stopped());
   EXPECT_FALSE(s.compliant_timed_out());
