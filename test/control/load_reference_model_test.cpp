@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace seactl {
 namespace {
@@ -65,23 +67,20 @@ TEST(LoadReferenceModel, ThePreviewIsTheSameTrajectoryDSamplesEarlier) {
 }
 
 TEST(LoadReferenceModel, ALockedAnkleBarelyMoves) {
-  LoadReferenceModel m(params(3));
-  m.reset();
-  double fixed_peak = 0.0;
-  for (int k = 0; k < 500; ++k) {
-    m.step(100.0, OperationMode::kFixed);
-    fixed_peak = std::max(fixed_peak, std::abs(m.load_rate_ahead()));
-  }
-  LoadReferenceModel n(params(3));
-  n.reset();
-  double passive_peak = 0.0;
-  for (int k = 0; k < 500; ++k) {
-    n.step(100.0, OperationMode::kPassive);
-    passive_peak = std::max(passive_peak, std::abs(n.load_rate_ahead()));
-  }
+  // The largest load rate of 0.5 s of 100 N in one mode.
+  const auto peak_load_rate = [](OperationMode mode) {
+    LoadReferenceModel m(params(3));
+    m.reset();
+    double peak = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      m.step(100.0, mode);
+      peak = std::max(peak, std::abs(m.load_rate_ahead()));
+    }
+    return peak;
+  };
   // Table 1's fixed mode (K_h = 4e5, C_h = 1e5) against its passive one (20, 0.5): the fixed
   // ankle's load rate is a thousandth of the passive one's.
-  EXPECT_LT(fixed_peak, 1e-3 * passive_peak);
+  EXPECT_LT(peak_load_rate(OperationMode::kFixed), 1e-3 * peak_load_rate(OperationMode::kPassive));
 }
 
 TEST(LoadReferenceModel, RefusesWhatItCannotModel) {

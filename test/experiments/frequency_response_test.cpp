@@ -180,6 +180,14 @@ config::RunConfig paper() {
   return config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_paper.yaml");
 }
 
+/// The product's run file (the rig design on the rig drive), without its telemetry log.
+config::RunConfig product() {
+  config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  rc.telemetry.enabled = false;
+  return rc;
+}
+
 /// A lock-in reading of the force loop at one frequency: a 100 N sine for `cycles` whole
 /// periods after 4 s of settling, F_s against F_d by their Fourier coefficients.
 C sine_response(const config::RunConfig& base, OperationMode mode, double f, int cycles) {
@@ -252,9 +260,7 @@ TEST(ForceChirp, AgreesWithSteadySineTestsOnTheSimulatedRig) {
 // CANopen delay): no limit binds, so the figures are given; at 20 N the I2t watchdog stops the
 // run below 40 Hz (measured: 0.8 of fold-back near 30 Hz) and there are none.
 TEST(ForceChirp, GivesFiguresOnlyWhereNoLimitBound) {
-  config::RunConfig base =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
-  base.telemetry.enabled = false;
+  const config::RunConfig base = product();
   ChirpOptions o;
   o.f_end = 40.0;
   o.amplitude = 5.0;
@@ -308,11 +314,8 @@ TEST(ImpedanceChirp, RendersTheVirtualStiffnessAtLowFrequency) {
   o.amplitude = 0.05;
   o.f_end = 4.0;
   o.points = 40;
-  config::RunConfig base =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
-  base.telemetry.enabled = false;
   const ImpedanceChirpReport r =
-      experiment_impedance_chirp(base, OperationMode::kResistive, 0.0, o);
+      experiment_impedance_chirp(product(), OperationMode::kResistive, 0.0, o);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   std::printf(
       "[ measured ] impedance chirp resistive: |Z| %.2f N m/rad at %.2f Hz, within 10 %% "
