@@ -162,6 +162,13 @@ void Supervisor::begin_quick_stop() {
 }
 
 ForceRelease Supervisor::force_release() const {
+  // Once the quick stop has begun nothing is asked of the law: its reference, which telemetry
+  // publishes, is scaled to zero like its command (a compliant release's scale came back to 1
+  // here and the log showed the impedance law's full F_d, -85 N, in the stop's last cycles).
+  if (state_ == telemetry::SupervisorState::kStopping ||
+      state_ == telemetry::SupervisorState::kStopped) {
+    return {0.0, 0.0};
+  }
   if (state_ != telemetry::SupervisorState::kReleasing) return {};
   const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;
   const double T = limits_.compliant.ramp_time;

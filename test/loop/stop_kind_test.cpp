@@ -142,6 +142,9 @@ TEST(CompliantStop, RampsTheReferenceOnAHalfCosineThenRestsThenDisables) {
   EXPECT_FALSE(a.quick_stop);
   EXPECT_TRUE(a.disable);
   EXPECT_TRUE(s.stopped());
+  // Stopped, the law's reference stays released (what telemetry shows is what is asked: 0).
+  EXPECT_EQ(s.force_release().scale, 0.0);
+  EXPECT_EQ(s.force_release().scale_rate, 0.0);
   EXPECT_FALSE(s.compliant_timed_out());
   EXPECT_NEAR(s.compliant_release_time(), 0.502, 1e-12);
   EXPECT_EQ(s.quick_stop_cycle(), k);

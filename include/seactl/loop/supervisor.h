@@ -193,7 +193,8 @@ class Supervisor {
   bool compliant_timed_out() const { return compliant_timed_out_; }
   /// The compliant stop's time from the fault to rest at zero force [s] (0 unless it got there).
   double compliant_release_time() const { return release_time_; }
-  /// What the controller's force reference is scaled by this cycle (1 unless releasing).
+  /// What the controller's force reference is scaled by this cycle: 1 running, the ramp while
+  /// releasing, 0 stopping or stopped (nothing is asked of the law).
   ForceRelease force_release() const;
   /// The most cycles any watched sample went without advancing while the loop was watching
   /// (what limits_.stale_cycles bounds): how close the run came to a staleness stop.
