@@ -135,6 +135,18 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     out_.force_reference = params_.force_reference.value_at(in.time);
     if (b < 1.0) out_.force_reference = (1.0 - b) * pose_force_ + b * out_.force_reference;
   }
+  // The compliant stop: the outer law's F_d (and its damping term) scaled by s, 1 -> 0. The
+  // wall is not: it is added after, so a release near an edge of the range of motion (its own
+  // fault's stop) still pushes the ankle back inside instead of letting a patient who keeps
+  // pushing carry it on to the device's limit; the release is at rest only once the ankle is out
+  // of the wall's margin (the supervisor waits for |F_s| below its rest force), or its timeout
+  // brings the quick stop, with the ankle held where the wall has it.
+  const bool releasing = release_scale_ < 1.0 || release_rate_ != 0.0;
+  const double unscaled_reference = out_.force_reference;
+  if (releasing) {
+    out_.force_reference *= release_scale_;
+    damping_force_ *= release_scale_;
+  }
   // The prescription's virtual wall (virtual_wall.h): tau_w / J joins F_d, within the outer law's
   // effort limit (the prescribed interaction torque). For a force profile its rate,
   // -k_w(phi_l) w_l / J, joins the profile's (the impedance path differences F_d itself).
@@ -149,13 +161,6 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     }
     out_.force_reference = f;
     wall_rate = -wall_.stiffness_at(e.ankle_angle) * e.ankle_velocity * inv_jacobian_;
-  }
-  // The compliant stop: the outer law's F_d (and its damping term) scaled by s, 1 -> 0.
-  const bool releasing = release_scale_ < 1.0 || release_rate_ != 0.0;
-  const double unscaled_reference = out_.force_reference;
-  if (releasing) {
-    out_.force_reference *= release_scale_;
-    damping_force_ *= release_scale_;
   }
   // Force law.
   if (rrdmjls_rig_) {
@@ -186,9 +191,10 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
       if (b < 1.0) {
         rate = b_rate * (params_.force_reference.value_at(in.time) - pose_force_) + b * rate;
       }
-      rate += wall_rate;
-      // d(s F_d)/dt = s dF_d/dt + F_d ds/dt (the impedance path differences s F_d itself).
+      // d(s F_d)/dt = s dF_d/dt + F_d ds/dt (the impedance path differences s F_d itself); the
+      // wall's rate is not scaled (nor is the wall).
       if (releasing) rate = release_scale_ * rate + release_rate_ * unscaled_reference;
+      rate += wall_rate;
       // F_d as this step composes it (blend, release), one sample before the command lands.
       double f_ahead = params_.force_reference.value_at(in.time + feedforward_preview_ - ts_);
       if (b < 1.0) f_ahead = (1.0 - b) * pose_force_ + b * f_ahead;

@@ -211,6 +211,83 @@ TEST(VirtualWallOnTheRig, APushHarderThanTheWallReachesTheEdgeAndTheCompliantSto
   EXPECT_LT(p.angle_min, -0.29);
 }
 
+/// The true ankle angle over every cycle, the release and the stop included (SrparTrace keeps
+/// only the cycles the law commanded while running).
+class TrueAngle final : public loop::LoopObserver {
+ public:
+  void on_cycle(const loop::CycleRecord& r) noexcept override {
+    if (r.truth == nullptr) return;
+    min = std::min(min, r.truth->angle);
+    max = std::max(max, r.truth->angle);
+  }
+  double min = 0.0, max = 0.0;
+};
+
+TEST(VirtualWallOnTheRig, TheReleaseKeepsTheWallAndTheAnkleInsideTheDevice) {
+  // The range-of-motion fault's compliant stop releases the impedance law, not the wall: a
+  // patient who keeps pushing is held by the wall and the limp ankle (K_h = 20) short of the
+  // URDF's 0.35 rad, and the release ends at rest once the push lets go. K_v = 5 here, so
+  // the law's share at the edge (1.5 N m) is small beside what the wall adds past it: the edge
+  // is reached at (5 + 20) 0.30 + 3.2 = 10.7 N m; a push of 12 N m is then held where
+  // 20 phi + 3.2 + 80 (phi - 0.30) = 12, phi = 0.328 rad (statics, below). Without the wall
+  // (margin 0) the same push meets the edge at 7.5 N m and, the law released, nothing but the
+  // patient's own 20 N m/rad holds it: past the URDF's limit (12 / 20 = 0.6 rad), the quick stop.
+  // The push rises from 0.5 s to 1.5 s, holds, and lets go from 2.2 s to 3.2 s (minimum-jerk
+  // blends): the release is at rest after it, within the compliant stop's 3 s timeout.
+  const double push = 12.0;
+  auto run = [&](bool wall, TrueAngle& angle) {
+    config::RunConfig rc = push_run(push, wall);
+    rc.controller.srpar.impedance.gains.stiffness = 5.0;
+    SignalProfile tau;
+    tau.type = SignalProfile::Type::kSteps;
+    tau.num_steps = 3;
+    tau.step_times = {0.0, 0.5, 2.2};
+    tau.step_values = {0.0, push, 0.0};
+    tau.transition_time = 1.0;
+    rc.sim.disturbance_torque = tau;
+    run::RunHooks hooks;
+    hooks.observers.push_back(&angle);
+    return std::make_pair(rc, record_srpar_run(rc, hooks));
+  };
+  TrueAngle kept;
+  const auto [rc, r] = run(true, kept);
+  const double urdf = rc.srpar->ankle.upper;
+  const VirtualWall w(rc.controller.srpar.wall);
+  const double k_h = rc.srpar->patient.mode(OperationMode::kPassive).stiffness;
+  double lo = 0.0, hi = 1.0;  // k_h phi - tau_w(phi) = push, the law released
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (k_h * mid - w.torque(mid) > push ? hi : lo) = mid;
+  }
+  const double held = 0.5 * (lo + hi);
+  std::printf(
+      "[ measured ] push %.0f N m, K_v 5, the wall kept in the release: true angle [%.4f, %.4f] "
+      "rad (static %.4f, URDF %.2f); %s at %.3f s, first stop %s, done %s, at rest %.3f s after "
+      "it%s\n",
+      push, kept.min, kept.max, held, urdf, r.run.supervisor.c_str(),
+      static_cast<double>(r.run.fault_cycle) * rc.sample_time(),
+      std::string(loop::to_string(r.run.first_stop_kind)).c_str(),
+      std::string(loop::to_string(r.run.stop_kind)).c_str(), r.run.compliant_release_time,
+      r.run.compliant_timed_out ? " (timed out)" : "");
+  EXPECT_NE(r.run.fault_flags & loop::kFaultRangeOfMotion, 0u) << r.run.supervisor;
+  EXPECT_EQ(r.run.first_stop_kind, loop::StopKind::kCompliant);
+  EXPECT_EQ(r.run.fault_flags & loop::kFaultAnkleAngle, 0u) << r.run.supervisor;
+  EXPECT_EQ(r.run.stop_kind, loop::StopKind::kCompliant) << "the release ended at rest";
+  EXPECT_FALSE(r.run.compliant_timed_out);
+  EXPECT_LT(kept.min, -rc.srpar->prescription.angle_upper);  // it did pass the prescribed edge
+  EXPECT_GT(kept.min, -urdf);
+  // Where the statics hold it, within 10 mrad (the push still rises while the law fades).
+  EXPECT_NEAR(kept.min, -held, 0.01);
+
+  TrueAngle bare;
+  const auto [rc2, r2] = run(false, bare);
+  std::printf("[ measured ] the same without a wall: true angle min %.4f rad; %s, done %s\n",
+              bare.min, r2.run.supervisor.c_str(),
+              std::string(loop::to_string(r2.run.stop_kind)).c_str());
+  EXPECT_NE(r2.run.fault_flags & loop::kFaultAnkleAngle, 0u) << r2.run.supervisor;
+  EXPECT_EQ(r2.run.stop_kind, loop::StopKind::kQuick);
+}
+
 TEST(VirtualWallOnTheRig, TheStiffnessBoundKeepsTheLoopQuiet) {
   // The loader's bound, K_v + K_w <= K_s J^2 / 3 (96 N m/rad), held 5 mrad inside the edge on
   // the limpest patient: no watchdog trips, the command's power above 50 Hz stays under the
