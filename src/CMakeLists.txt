@@ -55,6 +55,7 @@ add_library(seactl_core
   model/srpar_rig_design_model.cpp
   model/state_space.cpp
   model/rotary_joint_transfer_function.cpp
+  model/braking_profile.cpp
   model/trapezoid_trajectory.cpp
 )
 target_include_directories(seactl_core PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -16,6 +16,7 @@ seactl_test(seactl_config_output_tests SOURCES config/telemetry_inputs_test.cpp 
 seactl_test(seactl_config_fuzz_tests SOURCES config/config_fuzz_test.cpp LIBS seactl_backends)
 seactl_test(seactl_model_tests
   SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp model/state_space_test.cpp
+          model/braking_profile_test.cpp
   LIBS seactl_core)
 seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp

@@ -74,13 +74,17 @@ void print_supervisor_limits(const config::RunConfig& rc) {
   row("  oscillation window", w.oscillation_window, "s");
   row("  tracking bound", w.tracking_bound, error);
   row("  tracking time", w.tracking_time, "s");
-  if (l.compliant.available) {
+  if (l.compliant.available && l.compliant.braking) {
+    std::printf("    braking stop\n");
+    row("  timeout (then the quick stop)", l.compliant.timeout, "s");
+    row("  at rest below (link)", l.compliant.rest_velocity, "rad/s");
+  } else if (l.compliant.available) {
     std::printf("    compliant stop\n");
     row("  force ramp", l.compliant.ramp_time, "s");
     row("  timeout (then the quick stop)", l.compliant.timeout, "s");
     row("  at rest below", l.compliant.rest_force, "N");
   } else {
-    std::printf("    compliant stop: not available (every stop is the quick stop or disable)\n");
+    std::printf("    controlled stop: not available (every stop is the quick stop or disable)\n");
   }
   const loop::PrescriptionLimits& p = l.prescription;
   if (std::isfinite(p.angle_lower) || std::isfinite(p.spring_force)) {

@@ -40,7 +40,7 @@ void parse_compliant_stop(const Node& sup, RunConfig& rc) {
   if (rc.rig != RigKind::kSrpar) {
     n->fail_expected(
         "no compliant_stop section: the rotary joint's position cascade holds its payload, so "
-        "every stop of it is the quick stop (docs/safety.md)");
+        "its controlled stop is the braking stop (supervisor.braking_stop, docs/safety.md)");
   }
   n->expect_keys({"ramp_time", "timeout", "rest_force"});
   // Long enough that the ramp's rate (pi F_d / 2 T) asks nothing sudden of the drive, short
@@ -54,6 +54,27 @@ void parse_compliant_stop(const Node& sup, RunConfig& rc) {
       n->number_or("rest_force", c.rest_force,
                    Range{0.0, 0.5 * force_limit, false, true,
                          "N, above 0 and at most half the spring-force limit (URDF effort / J)"});
+}
+
+/// supervisor.braking_stop (every key optional), after the rig is known: the rotary joint's.
+void parse_braking_stop(const Node& sup, RunConfig& rc) {
+  BrakingStopSpec& b = rc.supervisor.braking_stop;
+  const std::optional<Node> n = sup.find("braking_stop");
+  if (!n) return;
+  if (rc.rig != RigKind::kRotaryJoint) {
+    n->fail_expected(
+        "no braking_stop section: the SRPAR's controlled stop is the compliant stop "
+        "(supervisor.compliant_stop, docs/safety.md)");
+  }
+  n->expect_keys({"timeout", "rest_velocity"});
+  // Long enough for the brake from the URDF velocity on the trajectory's deceleration, short
+  // enough that a stop is a stop.
+  b.timeout = n->number_or("timeout", b.timeout,
+                           Range{0.0, 30.0, false, true, "s, above 0 and at most 30"});
+  const double v = rc.rotary->urdf_joint.velocity;
+  b.rest_velocity = n->number_or(
+      "rest_velocity", b.rest_velocity,
+      Range{0.0, 0.5 * v, false, true, "rad/s, above 0 and at most half the URDF velocity limit"});
 }
 
 /// supervisor.watchdogs (every key optional), after the rig is known: the bounds are the rig's.
@@ -923,8 +944,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   rc.loop.overrun_fault_after = static_cast<int>(ov.integer("fault_after", 1, 1000000));
 
   const Node sup = root.at("supervisor");
-  sup.expect_keys(
-      {"stale_cycles", "stop_timeout", "standstill_velocity", "watchdogs", "compliant_stop"});
+  sup.expect_keys({"stale_cycles", "stop_timeout", "standstill_velocity", "watchdogs",
+                   "compliant_stop", "braking_stop"});
   rc.supervisor.stale_cycles = static_cast<int>(sup.integer("stale_cycles", 1, 1000));
   rc.supervisor.stop_timeout = sup.number("stop_timeout", Range::closed(0.001, 10.0, "s"));
 
@@ -1051,6 +1072,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   }
   parse_watchdogs(sup, rc);
   parse_compliant_stop(sup, rc);
+  parse_braking_stop(sup, rc);
 
   rc.controller = parse_controller(root.at("controller"), rc,
                                    patient_file ? &*patient_file : nullptr, platform_ts);

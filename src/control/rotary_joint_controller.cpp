@@ -66,6 +66,8 @@ void RotaryJointController::reset() {
     jl_ = params_.cascade.link_inertia;
     gain_jl_ = params_.cascade.gain_link_inertia;
   }
+  braking_ = brake_started_ = false;
+  last_reference_ = TrajectorySample{};
 }
 
 const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
@@ -97,7 +99,16 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
   const LinkInertiaEstimate& est =
       inertia_.update(in.motor_angle, in.link_angle, in.motor_angle_new && in.link_angle_new);
   if (c.inertia_estimate.enabled && c.gains == GainSchedule::kScheduled) follow_estimate(est);
-  const TrajectorySample r = trajectory_.sample(in.time);
+  // The braking stop starts from the reference where it was (the cascade's errors carry on
+  // unchanged: no bump) and stops it on the planner's own acceleration bound, the one the run's
+  // moves use (at most the drive's torque over the bare link's inertia, checked at load).
+  if (braking_ && !brake_started_) {
+    brake_ = BrakingProfile(in.time, last_reference_.position, last_reference_.velocity,
+                            c.trajectory.max_acceleration);
+    brake_started_ = true;
+  }
+  const TrajectorySample r = brake_started_ ? brake_.sample(in.time) : trajectory_.sample(in.time);
+  last_reference_ = r;
   const SeaCascadeOutput& u = law_->step({r.position, r.velocity, e.link_angle, e.motor_velocity});
   out_.command = u.torque;
   out_.command_limited = u.saturated;

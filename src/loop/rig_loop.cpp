@@ -117,6 +117,7 @@ CycleVerdict RigLoop::cycle(const CycleTiming& t) {
     // A compliant stop under way scales the force reference (1 otherwise).
     const ForceRelease release = supervisor_.force_release();
     controller_.set_force_release(release.scale, release.scale_rate);
+    controller_.set_braking(supervisor_.braking());
     const RigControlOutput& c = controller_.step(in);
     proposed = c.command;
     feedforward = c.command_feedforward;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace seactl::loop {
@@ -40,6 +41,8 @@ std::string_view to_string(StopKind k) {
       return "none";
     case StopKind::kCompliant:
       return "compliant stop";
+    case StopKind::kBraking:
+      return "braking stop";
     case StopKind::kQuick:
       return "quick stop";
     case StopKind::kDisable:
@@ -56,75 +59,109 @@ namespace {
 constexpr FaultStopRule kFaultStops[] = {
     {kStopRequested, StopKind::kCompliant,
      "an operator's stop, a signal or the end of the run: nothing is wrong, so the ankle is "
-     "released first instead of held by a loaded spring"},
+     "released first instead of held by a loaded spring",
+     StopKind::kBraking,
+     "the rotary joint: nothing is wrong, so its cascade brings the payload to rest on the "
+     "trajectory's deceleration before the torque goes off (the torque drive's own quick stop only "
+     "removes the torque, and the joint coasts on)"},
     {kFaultSpringForce, StopKind::kCompliant,
      "an interaction force above its limit with the force sensing healthy (a spasm, a push): "
      "releasing the spring lowers it, a quick stop would hold the spring loaded against the "
-     "ankle"},
+     "ankle",
+     StopKind::kQuick,
+     "the rotary joint: a spring torque above its limit is the link pushed on (a collision, a "
+     "payload caught): the torque goes off, so that the spring unwinds instead of the cascade "
+     "pushing on toward its reference"},
     {kFaultRangeOfMotion, StopKind::kCompliant,
      "the ankle past the prescribed range of motion, inside the device's travel, with the force "
      "sensing healthy: releasing the spring lets the ankle back without a loaded spring holding "
-     "it at its edge; the URDF limits beyond stay guarded by the quick stop"},
+     "it at its edge; the URDF limits beyond stay guarded by the quick stop",
+     StopKind::kBraking,
+     "the rotary joint: the link past its prescribed range, inside the device's, with its sensing "
+     "healthy: braked to rest on the cascade before the device's edge, where torque off would let "
+     "it coast on"},
     {kFaultInteractionTorque, StopKind::kCompliant,
      "the interaction torque J F_s above the prescribed maximum with the force sensing healthy: "
      "releasing the spring lowers it, a quick stop would hold the spring loaded against the "
-     "ankle"},
+     "ankle",
+     StopKind::kQuick,
+     "the rotary joint: the spring torque above the prescribed maximum is the link pushed on: the "
+     "torque goes off, so that the spring unwinds"},
     {kFaultAnkleSpeed, StopKind::kCompliant,
      "the ankle faster than prescribed with the force sensing healthy: the force law is what "
      "drives the plate, so releasing it takes away what accelerates the ankle; a quick stop "
-     "would stop the motor against a moving ankle and load the spring with its momentum"},
+     "would stop the motor against a moving ankle and load the spring with its momentum",
+     StopKind::kBraking,
+     "the rotary joint: the link faster than prescribed with its sensing healthy: braked on the "
+     "cascade, where torque off would let it coast on at that speed"},
     {kFaultAnkleAngle, StopKind::kQuick,
      "the platform beyond its travel (the URDF limits): yielding to the ankle would let it run "
-     "on into the end stop"},
-    {kFaultMotorSpeed, StopKind::kQuick, "a motor running away: stopped on the drive's ramp"},
-    {kFaultStaleEncoder, StopKind::kQuick, "the motor position is not measured: no law can run"},
+     "on into the end stop",
+     StopKind::kQuick, ""},
+    {kFaultMotorSpeed, StopKind::kQuick, "a motor running away: stopped on the drive's ramp",
+     StopKind::kQuick, ""},
+    {kFaultStaleEncoder, StopKind::kQuick, "the motor position is not measured: no law can run",
+     StopKind::kQuick, ""},
     {kFaultStalePotentiometer, StopKind::kQuick,
-     "the spring force is not measured: no force law can run"},
-    {kFaultStaleLinkEncoder, StopKind::kQuick, "the link position is not measured: no law can run"},
+     "the spring force is not measured: no force law can run", StopKind::kQuick, ""},
+    {kFaultStaleLinkEncoder, StopKind::kQuick, "the link position is not measured: no law can run",
+     StopKind::kQuick, ""},
     {kFaultStaleDrive, StopKind::kQuick,
-     "the drive's status is not fresh: its velocity and current are unknown"},
+     "the drive's status is not fresh: its velocity and current are unknown", StopKind::kQuick, ""},
     {kFaultSensorRange, StopKind::kQuick,
-     "a sensor at its rail: what it reads is not the quantity any more"},
-    {kFaultNonFiniteMeasurement, StopKind::kQuick, "a measurement is not a number"},
+     "a sensor at its rail: what it reads is not the quantity any more", StopKind::kQuick, ""},
+    {kFaultNonFiniteMeasurement, StopKind::kQuick, "a measurement is not a number",
+     StopKind::kQuick, ""},
     {kFaultNonFiniteCommand, StopKind::kQuick,
-     "the law's output is not a number: the law cannot be trusted"},
+     "the law's output is not a number: the law cannot be trusted", StopKind::kQuick, ""},
     {kFaultCommandLimit, StopKind::kQuick,
-     "the law asked for more than the drive may do: the law cannot be trusted"},
+     "the law asked for more than the drive may do: the law cannot be trusted", StopKind::kQuick,
+     ""},
     {kFaultOverrun, StopKind::kQuick,
-     "the loop lost its timing: a law on late samples cannot be trusted"},
+     "the loop lost its timing: a law on late samples cannot be trusted", StopKind::kQuick, ""},
     {kFaultCurrentRms, StopKind::kQuick,
-     "the loop draws too much current: running the law on would go on doing so"},
+     "the loop draws too much current: running the law on would go on doing so", StopKind::kQuick,
+     ""},
     {kFaultI2t, StopKind::kQuick,
-     "the winding near the drive's thermal fold-back: the law must stop loading it"},
+     "the winding near the drive's thermal fold-back: the law must stop loading it",
+     StopKind::kQuick, ""},
     {kFaultOscillation, StopKind::kQuick,
-     "the command in a limit cycle: the law itself buzzes, releasing through it would too"},
+     "the command in a limit cycle: the law itself buzzes, releasing through it would too",
+     StopKind::kQuick, ""},
     {kFaultTracking, StopKind::kQuick,
-     "the law lost its reference: it cannot be trusted to release the force either"},
+     "the law lost its reference: it cannot be trusted to release the force either",
+     StopKind::kQuick, ""},
     {kFaultEmergencyStop, StopKind::kQuick,
      "the operator's switch (or its circuit broken): the stop a person asks for by hand is the "
-     "drive's, at once, whatever the law or the patient is doing"},
+     "drive's, at once, whatever the law or the patient is doing",
+     StopKind::kQuick, ""},
     {kFaultStaleEmergencyStop, StopKind::kQuick,
-     "the emergency-stop switch is not read any more: a press would go unseen"},
+     "the emergency-stop switch is not read any more: a press would go unseen", StopKind::kQuick,
+     ""},
     {kFaultDrive, StopKind::kDisable,
-     "the drive reports a fault: it stops on its own fault reaction, and is disabled at once"},
+     "the drive reports a fault: it stops on its own fault reaction, and is disabled at once",
+     StopKind::kDisable, ""},
     {kFaultHal, StopKind::kDisable,
      "a read or write to the hardware failed: the drive may not hear a quick stop, so it is "
-     "disabled at once (and its heartbeat consumer stops it if it hears nothing)"},
+     "disabled at once (and its heartbeat consumer stops it if it hears nothing)",
+     StopKind::kDisable, ""},
 };
 
 }  // namespace
 
 std::span<const FaultStopRule> fault_stop_table() { return kFaultStops; }
 
-StopKind stop_for(std::uint32_t flags, bool compliant_available) {
+StopKind stop_for(std::uint32_t flags, bool controlled_stop_available, bool braking) {
   StopKind k = StopKind::kNone;
   std::uint32_t known = 0;
   for (const FaultStopRule& r : kFaultStops) {
     known |= r.flag;
-    if (flags & r.flag) k = std::max(k, r.stop);
+    if (flags & r.flag) k = std::max(k, braking ? r.braking_stop : r.stop);
   }
   if (flags & ~known) k = std::max(k, StopKind::kQuick);  // a flag with no rule: the quick stop
-  if (k == StopKind::kCompliant && !compliant_available) k = StopKind::kQuick;
+  if ((k == StopKind::kCompliant || k == StopKind::kBraking) && !controlled_stop_available) {
+    k = StopKind::kQuick;
+  }
   return k;
 }
 
@@ -136,7 +173,7 @@ Supervisor::Supervisor(const SupervisorLimits& limits)
 void Supervisor::latch(std::uint32_t flags) {
   if (flags == 0) return;
   faults_ |= flags;
-  const StopKind wanted = stop_for(flags, limits_.compliant.available);
+  const StopKind wanted = stop_for(flags, limits_.compliant.available, limits_.compliant.braking);
   if (state_ == telemetry::SupervisorState::kRunning) {
     first_faults_ = flags;
     fault_cycle_ = cycle_;
@@ -144,9 +181,10 @@ void Supervisor::latch(std::uint32_t flags) {
     stop_cycles_ = 0;
     quick_stop_sent_ = false;
     quick_stop_cycle_ = cycle_;
-    state_ = wanted == StopKind::kCompliant ? telemetry::SupervisorState::kReleasing
-                                            : telemetry::SupervisorState::kStopping;
-  } else if (state_ == telemetry::SupervisorState::kReleasing && wanted > StopKind::kCompliant) {
+    state_ = wanted == StopKind::kCompliant || wanted == StopKind::kBraking
+                 ? telemetry::SupervisorState::kReleasing
+                 : telemetry::SupervisorState::kStopping;
+  } else if (state_ == telemetry::SupervisorState::kReleasing && wanted > stop_kind_) {
     stop_kind_ = wanted;  // a harder fault during the release: its stop, from now
     begin_quick_stop();
   } else if (state_ == telemetry::SupervisorState::kStopping && wanted > stop_kind_) {
@@ -169,7 +207,9 @@ ForceRelease Supervisor::force_release() const {
       state_ == telemetry::SupervisorState::kStopped) {
     return {0.0, 0.0};
   }
-  if (state_ != telemetry::SupervisorState::kReleasing) return {};
+  if (state_ != telemetry::SupervisorState::kReleasing || stop_kind_ == StopKind::kBraking) {
+    return {};
+  }
   const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;
   const double T = limits_.compliant.ramp_time;
   if (t >= T) return {0.0, 0.0};
@@ -249,6 +289,7 @@ void Supervisor::observe(std::uint64_t cycle, const SupervisorObservation& o) {
                            ? o.position_error
                            : 0.0;
   spring_force_ = o.spring_force;
+  velocity_ = std::isfinite(o.velocity) ? o.velocity : std::numeric_limits<double>::infinity();
   std::uint32_t dog = watchdogs_.observe(o.drive.current, error);
   if (state_ != telemetry::SupervisorState::kRunning) dog &= ~kFaultTracking;
   if (state_ == telemetry::SupervisorState::kRunning) watchdogs_.record_trip(dog, cycle);
@@ -280,15 +321,21 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity, doub
   if (state_ == telemetry::SupervisorState::kReleasing) {
     // The compliant stop: the law's command (its reference scaled by force_release()) goes on
     // through every check of a running loop; a check that fails turns it into the quick stop.
+    // The braking stop likewise: the cascade's command on its braking reference. At rest: the
+    // link's velocity below rest_velocity and the motor's below standstill (whatever torque the
+    // spring then holds, the quick stop's torque off lets it unwind from rest).
     if (const std::uint32_t bad = check_command(proposed, feedforward)) {
       latch(bad);
     } else {
       ++stop_cycles_;
       const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;
-      const bool released = t >= limits_.compliant.ramp_time &&
-                            std::abs(spring_force_) < limits_.compliant.rest_force &&
-                            std::isfinite(measured_velocity) &&
-                            std::abs(measured_velocity) < limits_.standstill_velocity;
+      const bool motor_at_rest = std::isfinite(measured_velocity) &&
+                                 std::abs(measured_velocity) < limits_.standstill_velocity;
+      const bool released =
+          stop_kind_ == StopKind::kBraking
+              ? motor_at_rest && std::abs(velocity_) < limits_.compliant.rest_velocity
+              : t >= limits_.compliant.ramp_time &&
+                    std::abs(spring_force_) < limits_.compliant.rest_force && motor_at_rest;
       if (released) {
         release_time_ = t;
         begin_quick_stop();  // from rest at zero force: the drive's stop, then disable

@@ -204,7 +204,7 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   // Everything that allocates or may fail happens here, before anything moves.
   const std::unique_ptr<RigController> controller = make_rig_controller(rc);
   loop::SupervisorLimits limits = supervisor_limits(rc);
-  limits.compliant.available = limits.compliant.available && controller->can_release_force();
+  fit_controlled_stop(limits, *controller);
   loop::Supervisor supervisor(limits);
   std::array<char, 32> hash{};
   std::snprintf(hash.data(), hash.size(), "%s", rc.config_hash.c_str());
@@ -237,8 +237,8 @@ RunSummary run_session(const config::RunConfig& rc, hal::HardwareBackend& backen
   ec.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.loop.rate_hz));
   ec.policy = rc.loop.overrun_policy;
   ec.fault_after = rc.loop.overrun_fault_after;
-  // The supervisor's stop may take its timeout, plus a cycle to disable; a compliant stop
-  // first its own timeout.
+  // The supervisor's stop may take its timeout, plus a cycle to disable; a controlled
+  // (compliant or braking) stop first its own timeout.
   const double compliant_time = limits.compliant.available ? limits.compliant.timeout : 0.0;
   const auto stop_cycles = static_cast<std::uint64_t>(std::llround(
                                (compliant_time + rc.supervisor.stop_timeout) * rc.loop.rate_hz)) +

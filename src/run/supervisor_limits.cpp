@@ -76,15 +76,23 @@ loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
   l.stop_timeout_cycles =
       static_cast<int>(std::lround(rc.supervisor.stop_timeout * rc.loop.rate_hz));
   l.standstill_velocity = rc.supervisor.standstill_velocity;
-  // The compliant stop: available where the controller can release the force (run_session
-  // asks the controller; an SRPAR force law can).
+  // The controlled stop: the SRPAR's compliant stop where the controller can release the force,
+  // the rotary joint's braking stop where its cascade can brake (run_session asks the
+  // controller; an SRPAR force law and the cascade can, open loop cannot).
   const config::CompliantStopSpec& c = rc.supervisor.compliant_stop;
-  l.compliant.available =
-      rc.rig == config::RigKind::kSrpar && rc.controller_type() != ControllerType::kOpenLoop;
+  l.compliant.available = rc.controller_type() != ControllerType::kOpenLoop;
+  l.compliant.braking = rc.rig == config::RigKind::kRotaryJoint;
   l.compliant.ramp_time = c.ramp_time;
-  l.compliant.timeout = c.timeout;
+  l.compliant.timeout = l.compliant.braking ? rc.supervisor.braking_stop.timeout : c.timeout;
   l.compliant.rest_force = c.rest_force;
+  l.compliant.rest_velocity = rc.supervisor.braking_stop.rest_velocity;
   return l;
+}
+
+void fit_controlled_stop(loop::SupervisorLimits& limits, const RigController& controller) {
+  limits.compliant.available =
+      limits.compliant.available &&
+      (limits.compliant.braking ? controller.can_brake() : controller.can_release_force());
 }
 
 }  // namespace seactl::run

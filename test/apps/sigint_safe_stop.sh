@@ -20,10 +20,10 @@ grep -q '^  clock: realtime' "$work/config/$run_file" || { echo "no loop.clock i
 duration=$(sed -n 's/^  duration: *\([0-9.]*\).*/\1/p' "$work/config/$run_file")
 full=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 1000 }')
 # The stop a signal gets (docs/safety.md): the SRPAR's force law releases the ankle first; the
-# rotary joint's cascade holds its payload with the quick stop.
+# rotary joint's cascade brakes its payload to rest before the torque goes off.
 case "$run_file" in
   srpar/*) stop="compliant stop" ;;
-  *) stop="quick stop" ;;
+  *) stop="braking stop" ;;
 esac
 for sig in "$@"; do
   out="$work/out.json"

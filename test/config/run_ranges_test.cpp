@@ -148,6 +148,22 @@ const OutOfRange kCases[] = {
     {"compliant stop unknown key", kDefault, "standstill_velocity: 1.0",
      "standstill_velocity: 1.0\n  compliant_stop:\n    ramp: 0.5", "supervisor.compliant_stop.ramp",
      "ramp_time, timeout, rest_force"},
+    // The braking stop (supervisor.braking_stop): the rotary joint's only, two-sided.
+    {"braking stop on the SRPAR", kDefault, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  braking_stop:\n    timeout: 2", "supervisor.braking_stop",
+     "the SRPAR's controlled stop is the compliant stop"},
+    {"braking stop timeout zero", kRotary, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  braking_stop:\n    timeout: 0", "supervisor.braking_stop.timeout",
+     "above 0 and at most 30"},
+    {"braking stop rest velocity zero", kRotary, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  braking_stop:\n    rest_velocity: 0",
+     "supervisor.braking_stop.rest_velocity", "at most half the URDF velocity limit"},
+    {"braking stop rest velocity beyond the joint's speed", kRotary, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  braking_stop:\n    rest_velocity: 100",
+     "supervisor.braking_stop.rest_velocity", "at most half the URDF velocity limit"},
+    {"braking stop unknown key", kRotary, "standstill_velocity: 1.0",
+     "standstill_velocity: 1.0\n  braking_stop:\n    deceleration: 2",
+     "supervisor.braking_stop.deceleration", "timeout, rest_velocity"},
     // The emergency-stop input (sim.emergency_stop, epos.emergency_stop_input).
     {"emergency stop pressed after the run's end", kDefault, "  sensors:\n    quantize: true",
      "  emergency_stop:\n    press_at: 100\n  sensors:\n    quantize: true",
@@ -224,6 +240,16 @@ TEST(RunFileSettings, TheCompliantStopsKeysReachTheRunConfig) {
   EXPECT_EQ(rc.supervisor.compliant_stop.rest_force, 6.0);
 }
 
+TEST(RunFileSettings, TheBrakingStopsKeysReachTheRunConfig) {
+  test::ConfigSandbox box;
+  box.replace(
+      kRotary, "standstill_velocity: 1.0",
+      "standstill_velocity: 1.0\n  braking_stop:\n    timeout: 1.5\n    rest_velocity: 0.02");
+  const RunConfig rc = load_run_config(box.path(kRotary));
+  EXPECT_EQ(rc.supervisor.braking_stop.timeout, 1.5);
+  EXPECT_EQ(rc.supervisor.braking_stop.rest_velocity, 0.02);
+}
+
 TEST(RunFileSettings, TheSimulatedSwitchOfAnEposRunNeedsTheDrivesInput) {
   // On backend epos the sim section is the virtual drive's plant: its switch reaches the master
   // only through the drive's input, so a sim.emergency_stop without epos.emergency_stop_input
@@ -256,9 +282,9 @@ TEST(RunFileSettings, AFileTelemetryLogIsRelativeToTheRunFile) {
   test::ConfigSandbox box;
   const RunConfig rc = load_run_config(box.path(kDefault));
   const std::filesystem::path dir = std::filesystem::absolute(box.path(kDefault)).parent_path();
-  EXPECT_EQ(rc.telemetry.url,
-            "file://" + (dir / "../../build/seactl_run.lcmlog").lexically_normal().string() +
-                "?mode=w");
+  EXPECT_EQ(
+      rc.telemetry.url,
+      "file://" + (dir / "../../build/seactl_run.lcmlog").lexically_normal().string() + "?mode=w");
   box.replace(kDefault, "\"file://../../build/seactl_run.lcmlog?mode=w\"",
               "\"file:///tmp/seactl_abs.lcmlog?mode=w\"");
   EXPECT_EQ(load_run_config(box.path(kDefault)).telemetry.url,

@@ -108,15 +108,17 @@ TEST_P(EposLostSample, ARepeatedReadingIsNotDifferencedAsANewSample) {
       "%.4g %%)\n",
       c.name, static_cast<unsigned long long>(lossy.stats.missing_cycles), du, du_clean, dv,
       dv_clean, 100.0 * hf, 100.0 * hf_clean);
-  // A lost sample is one more sample of measurement delay for one cycle: its effect on the
-  // command is of the order of the command's own change from cycle to cycle, so the largest
-  // step stays near the clean run's. Measured: rotary 2.106 vs 2.129 N m, SRPAR 3.641 vs 3.632
-  // rad/s; velocity steps 0.072 vs 0.080, 0.075 vs 0.070 rad/s; above 50 Hz 0.218 vs 0.208 %,
-  // 3.97 vs 3.98 %. Differenced naively (the repeat taken for a new sample) the rotary joint
-  // gives 20.4 N m, 0.29 rad/s and 4.3 %: caught by each bound with a margin of 5 or more.
-  // (The SRPAR's ankle moves too slowly in this run for the naive kick to stand out of the
-  // encoder's quantization: its estimator's rates are checked in SampledRate*/SrparEstimator*.)
-  EXPECT_LE(du, 1.10 * du_clean);
+  // A lost sample is one more sample of measurement delay for one cycle, and the next new one
+  // brings two periods' change at once: the command's step in that cycle is at most about its
+  // change over two cycles, twice its largest one-cycle step. Measured: rotary 1.273 vs 0.892
+  // N m (its quick stop at the run's end, a 2.1 N m step to zero torque, had hidden this before
+  // the braking stop ended the run at rest), SRPAR 3.641 vs 3.632 rad/s; velocity steps 0.017 vs
+  // 0.018, 0.075 vs 0.070 rad/s; above 50 Hz 0.218 vs 0.208 %, 3.97 vs 3.98 %. Differenced
+  // naively (the repeat taken for a new sample) the rotary joint gives 20.4 N m, 0.29 rad/s and
+  // 4.3 %: caught by each bound with a margin of 5 or more. (The SRPAR's ankle moves too slowly
+  // in this run for the naive kick to stand out of the encoder's quantization: its estimator's
+  // rates are checked in SampledRate*/SrparEstimator*.)
+  EXPECT_LE(du, 2.0 * du_clean);
   EXPECT_LE(dv, 1.25 * dv_clean);
   EXPECT_LE(hf, 1.25 * hf_clean + 5e-4);
 }

@@ -36,6 +36,15 @@ TEST(FaultStops, EveryFaultFlagHasExactlyOneRuleWithItsReason) {
         ++rules;
         EXPECT_GT(r.reason.size(), 20u) << fault_name(flag);
         EXPECT_NE(r.stop, StopKind::kNone) << fault_name(flag);
+        EXPECT_NE(r.stop, StopKind::kBraking) << fault_name(flag);  // the SRPAR cannot brake
+        // The braking rig: no compliant stop; where it stops otherwise, it says why.
+        EXPECT_NE(r.braking_stop, StopKind::kNone) << fault_name(flag);
+        EXPECT_NE(r.braking_stop, StopKind::kCompliant) << fault_name(flag);
+        if (r.braking_reason.empty()) {
+          EXPECT_EQ(r.braking_stop, r.stop) << fault_name(flag);
+        } else {
+          EXPECT_GT(r.braking_reason.size(), 20u) << fault_name(flag);
+        }
       }
     }
     EXPECT_EQ(rules, 1) << fault_name(flag);
@@ -56,8 +65,10 @@ TEST(FaultStops, TheDocsTableIsTheCodes) {
   std::stringstream text;
   text << in.rdbuf();
   for (const FaultStopRule& r : fault_stop_table()) {
-    const std::string row = "| " + std::string(fault_name(r.flag)) + " | " +
-                            std::string(to_string(r.stop)) + " | " + std::string(r.reason) + " |\n";
+    const std::string row =
+        "| " + std::string(fault_name(r.flag)) + " | " + std::string(to_string(r.stop)) + " | " +
+        std::string(r.reason) + " | " + std::string(to_string(r.braking_stop)) + " | " +
+        std::string(r.braking_reason.empty() ? "as for the SRPAR" : r.braking_reason) + " |\n";
     EXPECT_NE(text.str().find(row), std::string::npos) << path << " lacks the row\n" << row;
   }
 }
@@ -290,7 +301,8 @@ struct SimRig {
   static SupervisorLimits make_limits(const config::RunConfig& c, bool compliant, double force,
                                       const RigController& ctl) {
     SupervisorLimits l = run::supervisor_limits(c);
-    l.compliant.available = compliant && ctl.can_release_force();
+    l.compliant.available = compliant;
+    run::fit_controlled_stop(l, ctl);
     if (force > 0.0) l.spring_force = force;
     return l;
   }
@@ -382,17 +394,54 @@ TEST(CompliantStopOnTheRig, TheSrparsSensorFaultIsTheQuickStop) {
   EXPECT_EQ(r.supervisor.quick_stop_cycle(), r.supervisor.fault_cycle());
 }
 
-TEST(CompliantStopOnTheRig, TheRotaryJointsStopRequestIsTheQuickStop) {
-  // Its cascade holds a payload: releasing it would drop it. The same request: the quick stop.
-  SimRig r("/fourbythree/run_default.yaml", true);
-  EXPECT_FALSE(r.controller->can_release_force());
-  for (int k = 0; k < 1000; ++k) r.step();
-  r.loop.request_stop();
-  r.step();
-  EXPECT_EQ(r.supervisor.first_stop_kind(), StopKind::kQuick);
-  EXPECT_EQ(r.supervisor.quick_stop_cycle(), r.supervisor.fault_cycle());
-  r.run_to_the_end();
-  EXPECT_TRUE(r.supervisor.stopped());
+TEST(BrakingStopOnTheRig, TheRotaryJointsStopRequestBrakesItToRestWhereTheQuickStopCoasts) {
+  // Its cascade holds a payload: releasing it would drop it. The same request mid-move (1 s
+  // into the first move, cruising at 1 rad/s) brakes it on the trajectory's 2 rad/s^2 to rest
+  // (half-cosine: pi / 2 x 1 / 2 = 0.785 s), then the torque goes off; with the braking stop
+  // not available the quick stop takes the torque off at once and the joint coasts on its
+  // friction. Measured with the simulator's true link velocity.
+  auto run = [](bool braking, double& peak, double& at_stop, double& coast_angle) {
+    SimRig r("/fourbythree/run_default.yaml", braking);
+    EXPECT_TRUE(r.controller->can_brake());
+    for (int k = 0; k < 1500; ++k) r.step();
+    r.loop.request_stop();
+    r.step();
+    const double angle_at_request = r.sim->ground_truth()->angle;
+    peak = 0.0;
+    at_stop = -1.0;
+    while (!r.supervisor.stopped() && r.cycle < 8000) {
+      r.step();
+      peak = std::max(peak, std::abs(r.sim->ground_truth()->velocity));
+      if (at_stop < 0.0 && r.supervisor.state() == telemetry::SupervisorState::kStopping) {
+        at_stop = std::abs(r.sim->ground_truth()->velocity);
+      }
+    }
+    coast_angle = r.sim->ground_truth()->angle - angle_at_request;
+    return std::make_pair(
+        r.supervisor.first_stop_kind(),
+        static_cast<double>(r.supervisor.quick_stop_cycle() - r.supervisor.fault_cycle()) *
+            r.rc.sample_time());
+  };
+  double peak = 0.0, at_quick = 0.0, travel = 0.0;
+  const auto [kind, brake_time] = run(true, peak, at_quick, travel);
+  std::printf(
+      "[ measured ] rotary stop request, braking: %s, %.3f s to rest (link at %.4f rad/s then, "
+      "peak %.3f), %.4f rad travelled after the request\n",
+      std::string(to_string(kind)).c_str(), brake_time, at_quick, peak, travel);
+  EXPECT_EQ(kind, StopKind::kBraking);
+  EXPECT_NEAR(brake_time, 0.5 * std::numbers::pi / 2.0, 0.15);  // T, and the cascade's lag
+  EXPECT_LT(at_quick, 0.05 + 0.01);  // rest_velocity, and the estimate's lag
+  EXPECT_LT(peak, 1.05);             // never faster than the 1 rad/s cruise
+  // Half the stop's duration at the cruise speed: v0 T / 2 = 0.39 rad.
+  EXPECT_NEAR(travel, 0.5 * 1.0 * 0.5 * std::numbers::pi / 2.0, 0.05);
+
+  double coast_peak = 0.0, coast_at = 0.0, coast_travel = 0.0;
+  const auto [quick_kind, quick_time] = run(false, coast_peak, coast_at, coast_travel);
+  std::printf(
+      "[ measured ] the same with the quick stop: %s after %.3f s, link still at %.3f rad/s "
+      "when the drive is disabled, %.4f rad travelled after the request\n",
+      std::string(to_string(quick_kind)).c_str(), quick_time, coast_at, coast_travel);
+  EXPECT_EQ(quick_kind, StopKind::kQuick);
 }
 
 TEST(CompliantStopOnTheRig, TheRunFilesSettingsReachTheStopAndTheSummary) {
@@ -411,6 +460,44 @@ TEST(CompliantStopOnTheRig, TheRunFilesSettingsReachTheStopAndTheSummary) {
   EXPECT_LT(s.compliant_release_time, rc.supervisor.compliant_stop.timeout);
   // The run's own cycles, then the release (counted in the run's cycles, not in its figures).
   EXPECT_GE(s.cycles, 3000u);
+}
+
+TEST(BrakingStopOnTheRig, TheRunFilesSettingsReachTheStopAndTheSummary) {
+  // The rotary joint's default file cut at 1.5 s (cruising): the end of the run brakes it, and
+  // a rest velocity above the cruise speed ends the braking stop at once, with its settings.
+  config::RunConfig rc = SimRig::load("/fourbythree/run_default.yaml");
+  rc.loop.duration = 1.5;
+  rc.telemetry.enabled = false;
+  const SupervisorLimits l = run::supervisor_limits(rc);
+  EXPECT_TRUE(l.compliant.available && l.compliant.braking);
+  EXPECT_EQ(l.compliant.timeout, rc.supervisor.braking_stop.timeout);
+  EXPECT_EQ(l.compliant.rest_velocity, rc.supervisor.braking_stop.rest_velocity);
+  const auto run = [](const config::RunConfig& c) {
+    const std::unique_ptr<hal::HardwareBackend> hw = hal::make_backend(c);
+    return run::run_session(c, *hw);
+  };
+  const run::RunSummary s = run(rc);
+  std::printf("[ measured ] rotary run cut at 1.5 s: %s, at rest %.3f s after the end\n",
+              std::string(to_string(s.stop_kind)).c_str(), s.compliant_release_time);
+  EXPECT_EQ(s.outcome, run::RunOutcome::kCompleted) << s.stop_reason;
+  EXPECT_EQ(s.first_stop_kind, StopKind::kBraking);
+  EXPECT_EQ(s.stop_kind, StopKind::kBraking);
+  EXPECT_FALSE(s.compliant_timed_out);
+  EXPECT_GT(s.compliant_release_time, 0.5);  // from ~1 rad/s on 2 rad/s^2
+  EXPECT_LT(s.compliant_release_time, rc.supervisor.braking_stop.timeout);
+  // "At rest" already at the cruise speed (link and motor):
+  rc.supervisor.braking_stop.rest_velocity = 1.5;
+  rc.supervisor.standstill_velocity = 1.5;
+  const run::RunSummary at_once = run(rc);
+  EXPECT_EQ(at_once.stop_kind, StopKind::kBraking);
+  EXPECT_LT(at_once.compliant_release_time, 0.005);
+  rc.supervisor.braking_stop.rest_velocity = 0.05;
+  rc.supervisor.standstill_velocity = 1.0;
+  rc.supervisor.braking_stop.timeout = 0.2;  // shorter than the brake: the quick stop follows
+  const run::RunSummary timed_out = run(rc);
+  EXPECT_EQ(timed_out.first_stop_kind, StopKind::kBraking);
+  EXPECT_EQ(timed_out.stop_kind, StopKind::kQuick);
+  EXPECT_TRUE(timed_out.compliant_timed_out);
 }
 
 }  // namespace

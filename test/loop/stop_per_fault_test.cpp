@@ -51,7 +51,7 @@ StopFigures run_case(const StopCase& c, SupervisorLimits* out_limits, double* ra
   const std::unique_ptr<hal::HardwareBackend> sim = hal::make_backend(rc);
   test::FaultInjectingBackend hw(*sim);
   const std::unique_ptr<RigController> controller = run::make_rig_controller(rc);
-  limits.compliant.available = limits.compliant.available && controller->can_release_force();
+  run::fit_controlled_stop(limits, *controller);
   Supervisor supervisor(limits);
   RigLoop loop(hw, *controller, supervisor, nullptr, {}, rc.sample_time());
   EXPECT_EQ(hw.configure_all(), hal::HalStatus::kOk);
@@ -108,7 +108,7 @@ TEST_P(StopPerFault, GetsItsStopAndEndsAtRest) {
   const StopFigures f = run_case(c, &l, &ramp);
   ASSERT_TRUE(f.stopped) << c.name;
   EXPECT_TRUE(f.faults & c.flag) << c.name << ": " << fault_name(f.faults);
-  const StopKind want = stop_for(c.flag, l.compliant.available);
+  const StopKind want = stop_for(c.flag, l.compliant.available, l.compliant.braking);
   EXPECT_EQ(f.first, want) << c.name;
   const double timeout = l.stop_timeout_cycles * l.watchdogs.sample_time + 1e-9;
   if (want == StopKind::kCompliant) {
@@ -118,6 +118,15 @@ TEST_P(StopPerFault, GetsItsStopAndEndsAtRest) {
     EXPECT_EQ(f.kind, StopKind::kCompliant) << c.name;
     EXPECT_LT(f.force_end, l.compliant.rest_force + 2.0) << c.name;
     EXPECT_LT(f.time, l.compliant.timeout) << c.name;
+  } else if (want == StopKind::kBraking) {
+    // At rest within its timeout, never faster than at the fault (it brakes, within the
+    // measured velocity's noise of the first cycles: 0.05 rad/s), and the link's rest is a
+    // motor at rest (the true motor velocity below the link's rest velocity, with the same
+    // noise allowance).
+    EXPECT_EQ(f.kind, StopKind::kBraking) << c.name;
+    EXPECT_LT(f.time, l.compliant.timeout) << c.name;
+    EXPECT_LE(f.velocity_peak, f.velocity_at + 0.05) << c.name;
+    EXPECT_LT(f.velocity_end, l.compliant.rest_velocity + 0.05) << c.name;
   } else if (want == StopKind::kQuick) {
     EXPECT_LE(f.time, timeout) << c.name;
     if (ramp > 0.0) {

@@ -87,7 +87,7 @@ struct Rig {
   }
   /// After a fault: the stop completes, the drive is disabled, and nothing bad was written.
   void expect_safe_stop() {
-    // A compliant stop takes at most its timeout before the quick stop's own.
+    // A compliant (braking) stop takes at most its timeout before the quick stop's own.
     for (int k = 0; k < 5000 && step() == CycleVerdict::kContinue; ++k) {
     }
     EXPECT_TRUE(supervisor.stopped());
@@ -99,10 +99,12 @@ struct Rig {
       ASSERT_TRUE(std::isfinite(c));
       ASSERT_LE(std::abs(c), limits.command);
     }
-    // From the quick stop on (the fault's cycle, or a compliant stop's end), only zeros.
+    // From the quick stop on (the fault's cycle, or a compliant or braking stop's end), only
+    // zeros.
     const auto quick = static_cast<std::size_t>(supervisor.quick_stop_cycle());
     EXPECT_GE(quick, supervisor.fault_cycle());
-    if (supervisor.first_stop_kind() != StopKind::kCompliant) {
+    if (supervisor.first_stop_kind() != StopKind::kCompliant &&
+        supervisor.first_stop_kind() != StopKind::kBraking) {
       EXPECT_EQ(quick, supervisor.fault_cycle());
     }
     for (std::size_t i = quick; i < hw.written.size(); ++i) ASSERT_EQ(hw.written[i], 0.0) << i;

@@ -106,6 +106,12 @@ struct CompliantStopSpec {
   double rest_force = 10.0;  ///< |F_s| below which the spring has let go [N]
 };
 
+/// The braking stop (supervisor.braking_stop, rotary joint only; every key optional).
+struct BrakingStopSpec {
+  double timeout = 2.0;         ///< from the fault to the quick stop if not at rest by then [s]
+  double rest_velocity = 0.05;  ///< |link velocity| below which the link is at rest [rad/s]
+};
+
 /// The supervisor's own settings; its limits come from the URDF and the platform.
 struct SupervisorSpec {
   int stale_cycles = 0;
@@ -113,6 +119,7 @@ struct SupervisorSpec {
   double standstill_velocity = 0.0;  ///< [rad/s]
   WatchdogSpec watchdogs;
   CompliantStopSpec compliant_stop;
+  BrakingStopSpec braking_stop;
 };
 
 /// Telemetry over LCM.

@@ -112,6 +112,12 @@ class RigController {
     (void)scale;
     (void)scale_rate;
   }
+  /// The braking stop (Supervisor, StopKind::kBraking): whether this controller can bring its
+  /// rig to rest on its own loop (the rotary joint's cascade), and, each cycle, whether to: from
+  /// the first step() told so, the reference leaves its profile for a stop from the measured
+  /// state on a bounded deceleration, held at rest once there.
+  virtual bool can_brake() const { return false; }
+  virtual void set_braking(bool braking) { (void)braking; }
   virtual const RigControlOutput& step(const RigReadings& in) = 0;
   virtual const RigControlOutput& output() const = 0;
   virtual ControllerType type() const = 0;

@@ -10,6 +10,7 @@
 #include "seactl/control/sea_tuning_rules.h"
 #include "seactl/estimation/link_inertia_estimator.h"
 #include "seactl/estimation/rotary_joint_estimator.h"
+#include "seactl/model/braking_profile.h"
 #include "seactl/model/rotary_joint.h"
 #include "seactl/model/signal_profile.h"
 #include "seactl/model/trapezoid_trajectory.h"
@@ -74,6 +75,10 @@ class RotaryJointController final : public RigController {
   RotaryJointController(const RotaryJoint& joint, const RotaryJointControllerParams& params);
 
   void reset() override;
+  /// The cascade brakes (the braking stop): from the reference where it was, on the
+  /// trajectory's max_acceleration (BrakingProfile), then held at rest. Open loop cannot.
+  bool can_brake() const override { return law_.has_value(); }
+  void set_braking(bool braking) override { braking_ = braking; }
   const RigControlOutput& step(const RigReadings& in) override;
   const RigControlOutput& output() const override { return out_; }
   ControllerType type() const override { return params_.type; }
@@ -101,6 +106,9 @@ class RotaryJointController final : public RigController {
   LinkInertiaEstimator inertia_;
   bool following_ = false;
   TrapezoidTrajectory trajectory_;
+  bool braking_ = false, brake_started_ = false;
+  BrakingProfile brake_;
+  TrajectorySample last_reference_;
   CascadeGains initial_gains_;
   std::size_t next_change_ = 0;
   double jl_ = 0.0, gain_jl_ = 0.0;

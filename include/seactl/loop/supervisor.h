@@ -53,35 +53,52 @@ enum class StopKind : std::uint8_t {
   /// spring lets go of the ankle and the platform follows it; at rest at zero force the quick
   /// stop (from rest) and disable follow; past its timeout the quick stop follows anyway.
   kCompliant = 1,
-  /// The drive's quick stop: zero motor velocity on its ramp, then disable. The spring holds the
-  /// ankle where the fault found it.
-  kQuick = 2,
+  /// The rotary joint's controlled stop: its cascade brings the link to rest on a bounded
+  /// deceleration (the trajectory's), then the quick stop (torque off) and disable follow; past
+  /// its timeout the quick stop follows anyway. A torque drive's own quick stop only removes
+  /// the torque, and the joint coasts on from the speed it had.
+  kBraking = 2,
+  /// The drive's quick stop: zero motor velocity on its ramp (a torque drive: zero torque), then
+  /// disable. The spring holds the ankle where the fault found it.
+  kQuick = 3,
   /// Disable at once (the drive is faulted or unreachable: a quick stop cannot be relied on).
-  kDisable = 3,
+  kDisable = 4,
 };
 std::string_view to_string(StopKind k);
 
 /// The stop each fault gets, and why (docs/safety.md prints this table): the fault's flag, the
-/// stop on a rig whose controller can release the force (the SRPAR's force laws), and the reason.
+/// stop on a rig whose controller can release the force (the SRPAR's force laws), the stop on a
+/// rig whose controller brakes (the rotary joint's cascade), and the reasons.
 struct FaultStopRule {
   std::uint32_t flag;
   StopKind stop;
   std::string_view reason;
+  StopKind braking_stop;
+  /// Why the braking rig stops otherwise; empty where `reason` says it for both.
+  std::string_view braking_reason;
 };
 /// Every FaultFlag with its stop. Faults that leave the force sensing and the force law
-/// trustworthy get the compliant stop; a sensor, a law or a timing that cannot be trusted gets
-/// the quick stop; a drive that cannot take commands is disabled.
+/// trustworthy get the compliant stop (a braking rig: the braking stop where nothing pushes on
+/// the link, else the quick stop); a sensor, a law or a timing that cannot be trusted gets the
+/// quick stop; a drive that cannot take commands is disabled.
 std::span<const FaultStopRule> fault_stop_table();
-/// The hardest stop any of `flags` asks for; a rig whose controller cannot release the force
-/// (the rotary joint's position cascade, open loop) turns kCompliant into kQuick.
-StopKind stop_for(std::uint32_t flags, bool compliant_available);
+/// The hardest stop any of `flags` asks for: the table's `stop`, or its `braking_stop` on a rig
+/// whose controlled stop is braking. A rig with no controlled stop (open loop, a controller
+/// that can neither release nor brake) turns kCompliant and kBraking into kQuick.
+StopKind stop_for(std::uint32_t flags, bool controlled_stop_available, bool braking = false);
 
-/// The compliant stop's settings (supervisor.compliant_stop).
+/// The controlled stop's settings: the SRPAR's compliant stop (supervisor.compliant_stop) or
+/// the rotary joint's braking stop (supervisor.braking_stop).
 struct CompliantStopLimits {
-  bool available = false;    ///< the controller can release the force (SrparController)
-  double ramp_time = 0.5;    ///< the force reference's ramp from the law's value to zero [s]
+  /// The controller can do the rig's controlled stop: release the force (SrparController) or
+  /// brake (RotaryJointController's cascade, `braking`).
+  bool available = false;
+  bool braking = false;      ///< the controlled stop is the braking stop (rotary joint)
+  double ramp_time = 0.5;    ///< compliant: the force reference's ramp to zero [s]
   double timeout = 3.0;      ///< from the fault to the quick stop if not at rest by then [s]
-  double rest_force = 10.0;  ///< |F_s| [N] below which the spring has let go
+  double rest_force = 10.0;  ///< compliant: |F_s| [N] below which the spring has let go
+  /// braking: |link velocity| [rad/s] (the estimator's) below which the link is at rest
+  double rest_velocity = 0.05;
 };
 
 /// The therapist's limits for the patient strapped in (the run's prescription file), checked
@@ -189,13 +206,19 @@ class Supervisor {
   StopKind first_stop_kind() const { return first_stop_kind_; }
   /// The cycle the quick stop (or disable) began: the fault's, or a compliant stop's end.
   std::uint64_t quick_stop_cycle() const { return quick_stop_cycle_; }
-  /// True if a compliant stop ended in the quick stop because its timeout passed.
+  /// True if a controlled (compliant or braking) stop ended in the quick stop because its
+  /// timeout passed.
   bool compliant_timed_out() const { return compliant_timed_out_; }
-  /// The compliant stop's time from the fault to rest at zero force [s] (0 unless it got there).
+  /// The controlled stop's time from the fault to rest (at zero force: compliant) [s] (0 unless
+  /// it got there).
   double compliant_release_time() const { return release_time_; }
   /// What the controller's force reference is scaled by this cycle: 1 running, the ramp while
   /// releasing, 0 stopping or stopped (nothing is asked of the law).
   ForceRelease force_release() const;
+  /// Whether the controller is to brake this cycle (the braking stop under way).
+  bool braking() const {
+    return state_ == telemetry::SupervisorState::kReleasing && stop_kind_ == StopKind::kBraking;
+  }
   /// The most cycles any watched sample went without advancing while the loop was watching
   /// (what limits_.stale_cycles bounds): how close the run came to a staleness stop.
   std::uint64_t longest_stale() const { return longest_stale_; }
@@ -232,6 +255,7 @@ class Supervisor {
   bool compliant_timed_out_ = false;
   double release_time_ = 0.0;
   double spring_force_ = 0.0;  ///< the last observation's, for the compliant stop's rest test
+  double velocity_ = 0.0;      ///< the last observation's link velocity, the braking stop's
   std::uint64_t enc_sample_ = 0, enc_advance_ = 0, pot_sample_ = 0, pot_advance_ = 0,
                 link_sample_ = 0, link_advance_ = 0, drv_sample_ = 0, drv_advance_ = 0,
                 estop_sample_ = 0, estop_advance_ = 0;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "seactl/config/run_config.h"
+#include "seactl/control/rig_controller.h"
 #include "seactl/loop/supervisor.h"
 
 namespace seactl::run {
@@ -12,5 +13,8 @@ namespace seactl::run {
 /// torque), the drive's torque limit for the command.
 /// Both: the run file's supervisor settings.
 loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc);
+/// The controlled stop only where `controller` can do it: release the force (the compliant
+/// stop) or brake (the braking stop); otherwise every controlled stop becomes the quick stop.
+void fit_controlled_stop(loop::SupervisorLimits& limits, const RigController& controller);
 
 }  // namespace seactl::run
