@@ -7,6 +7,7 @@ add_library(seactl_core
   config/srpar_platform.cpp
   config/patient.cpp
   config/prescription.cpp
+  config/rotary_prescription.cpp
   config/rotary_joint.cpp
   config/urdf_model.cpp
   config/run_config.cpp
@@ -56,6 +57,7 @@ add_library(seactl_core
   model/state_space.cpp
   model/rotary_joint_transfer_function.cpp
   model/braking_profile.cpp
+  model/minimum_jerk_move.cpp
   model/trapezoid_trajectory.cpp
 )
 target_include_directories(seactl_core PUBLIC ${PROJECT_SOURCE_DIR}/include)

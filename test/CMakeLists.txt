@@ -16,7 +16,7 @@ seactl_test(seactl_config_output_tests SOURCES config/telemetry_inputs_test.cpp 
 seactl_test(seactl_config_fuzz_tests SOURCES config/config_fuzz_test.cpp LIBS seactl_backends)
 seactl_test(seactl_model_tests
   SOURCES model/transfer_function_test.cpp model/signal_profile_test.cpp model/state_space_test.cpp
-          model/braking_profile_test.cpp
+          model/braking_profile_test.cpp model/minimum_jerk_move_test.cpp
   LIBS seactl_core)
 seactl_test(seactl_control_tests
   SOURCES control/rrdmjls_test.cpp control/srpar_design_model_test.cpp
@@ -40,6 +40,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/detection_test.cpp
   experiments/watchdog_closed_loop_test.cpp
   experiments/virtual_wall_run_test.cpp
+  experiments/rotary_prescription_run_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp loop/stop_kind_test.cpp

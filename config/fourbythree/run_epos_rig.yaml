@@ -1,9 +1,9 @@
 # The FourByThree joint 1 on its rig: the EPOS4 in CST on can0 (README, rig-PC guide; first
 # power-on checklist first). The PD-PI cascade (run_default.yaml) on the trapezoid of Sec. 4; the
-# payload schedule announces the 2 kg disk at 3 s: mount it then, or remove the schedule.
+# prescription announces the 2 kg disk at 3 s: mount it then, or name a prescription without it.
 rig: fourbythree_joint
 joint: joint1.yaml
-payload: payloads/disk_0.5kg.yaml
+prescription: prescriptions/sec4_disk_change.yaml   # the task: its payloads and limits
 loop:
   rate: 1000.0
   duration: 7.0
@@ -20,6 +20,10 @@ supervisor:             # limits come from the URDF (angle, velocity, effort) an
   stale_cycles: 2       # a sensor that has not advanced for more cycles than this is stale
   stop_timeout: 0.5     # [s] the quick stop may take this long before the drive is disabled
   standstill_velocity: 1.0   # [rad/s] below this the quick stop is complete
+  braking_stop:         # the cascade's controlled stop (docs/safety.md): brake to rest, then torque off
+    deceleration: 4.0   # [rad/s^2] the brake's peak (half cosine): 0.332 rad from the prescribed 1.3 rad/s
+    timeout: 2.0        # [s] not at rest by then: the quick stop
+    rest_velocity: 0.05 # [rad/s] link speed at rest
 
 telemetry:               # on a rig: url "udpm://239.255.76.67:7667?ttl=0" (the LCM default)
   enabled: true
@@ -85,5 +89,3 @@ controller:
       min_acceleration: 0.5  # [rad/s^2] ... while the link is accelerated this much (RMS)
       min_change: 0.05       # relative change of J_l-hat that starts a re-schedule
       rate: 1.0              # [kg m^2/s] fastest change of the gains' J_l
-    payload_schedule:        # announced payload changes (J_l = URDF link + payload)
-      - {time: 3.0, payload: payloads/disk_2kg.yaml}

@@ -2,7 +2,7 @@
 # driven open loop by a motor-torque sinusoid (the closed loop is run_default.yaml).
 rig: fourbythree_joint
 joint: joint1.yaml
-payload: payloads/disk_0.5kg.yaml
+prescription: prescriptions/disk_0.5kg.yaml   # the task: its payloads and limits
 loop:
   rate: 1000.0
   duration: 5.0

@@ -66,7 +66,7 @@ void parse_braking_stop(const Node& sup, RunConfig& rc) {
         "no braking_stop section: the SRPAR's controlled stop is the compliant stop "
         "(supervisor.compliant_stop, docs/safety.md)");
   }
-  n->expect_keys({"timeout", "rest_velocity"});
+  n->expect_keys({"timeout", "rest_velocity", "deceleration"});
   // Long enough for the brake from the URDF velocity on the trajectory's deceleration, short
   // enough that a stop is a stop.
   b.timeout = n->number_or("timeout", b.timeout,
@@ -75,6 +75,15 @@ void parse_braking_stop(const Node& sup, RunConfig& rc) {
   b.rest_velocity = n->number_or(
       "rest_velocity", b.rest_velocity,
       Range{0.0, 0.5 * v, false, true, "rad/s, above 0 and at most half the URDF velocity limit"});
+  // At most what the drive's torque gives the motor and the bare link (the trajectory's bound).
+  if (n->has("deceleration")) {
+    const RotaryRig& r = *rc.rotary;
+    const double a_max =
+        r.joint.max_torque / (r.joint.motor_inertia + r.urdf_joint.child_axis_inertia);
+    b.deceleration = n->number(
+        "deceleration", Range{0.0, a_max, false, true,
+                              "rad/s^2, at most drive.max_torque / (J_m + J_l of the bare link)"});
+  }
 }
 
 /// supervisor.watchdogs (every key optional), after the rig is known: the bounds are the rig's.
@@ -658,9 +667,16 @@ TrapezoidTrajectoryParams parse_trapezoid(const Node& n, const UrdfJoint& urdf,
 
 /// controller.cascade of a rotary run file: the rules' w_dv, the gains' schedule, the trapezoid
 /// and the payload changes, every J_l checked against the tuning rules' box.
-void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double ts) {
-  n.expect_keys({"velocity_crossover", "gains", "bumpless_time_constant", "trajectory",
-                 "payload_schedule", "inertia_estimate"});
+void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double ts,
+                   const Node& prescription) {
+  if (n.has("payload_schedule")) {
+    n.at("payload_schedule")
+        .fail_expected(
+            "no payload_schedule here: the payload changes a task plans are its prescription's "
+            "(the run file's prescription: payload_schedule)");
+  }
+  n.expect_keys(
+      {"velocity_crossover", "gains", "bumpless_time_constant", "trajectory", "inertia_estimate"});
   const RotaryRig& rig = *rc.rotary;
   RotaryCascadeParams& p = c.rotary.cascade;
   p.velocity_crossover =
@@ -678,11 +694,11 @@ void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double
                                    rig.joint.spring_damping};
     const TuningStatus s = validate_tuning_input(m, p.velocity_crossover);
     if (s != TuningStatus::kOk) {
-      throw ConfigError(
-          rc.file.string(), "payload",
-          "payload '" + rig.payload.name + "' gives J_l = " + std::to_string(p.gain_link_inertia) +
-              " kg m^2, J_l-hat = " + std::to_string(reduce_joint(m).link_inertia) + ": " +
-              std::string(to_string(s)) + " (Eqs. 6, 17-18; the rules are not extrapolated)");
+      prescription.at("payload").fail_expected(
+          "a payload within the tuning rules' box: payload '" + rig.payload.name +
+          "' gives J_l = " + std::to_string(p.gain_link_inertia) +
+          " kg m^2, J_l-hat = " + std::to_string(reduce_joint(m).link_inertia) + ": " +
+          std::string(to_string(s)) + " (Eqs. 6, 17-18; the rules are not extrapolated)");
     }
   } else {
     check_tuning_box(rig.joint, p.gain_link_inertia, p.velocity_crossover, n.at("gains"),
@@ -727,34 +743,63 @@ void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double
                       "kg m^2/s, at most the tuning rules' whole J_l range (1.5 J_m) per loop "
                       "period"});
   }
-  if (const std::optional<Node> sched = n.find("payload_schedule")) {
-    sched->expect_sequence();
-    if (sched->size() > RotaryCascadeParams::kMaxPayloadChanges) {
-      sched->fail_expected("at most 8 payload changes");
+  // The payload changes the prescription plans: within the run, each J_l inside the rules' box.
+  const RotaryPrescription& rx = rig.prescription;
+  for (std::size_t i = 0; i < rx.payload_schedule.size(); ++i) {
+    const PlannedPayload& e = rx.payload_schedule[i];
+    const Node en = prescription.at("payload_schedule")[i];
+    if (!(e.time < rc.loop.duration)) {
+      en.at("time").fail_expected("a time within the run's duration (loop.duration " +
+                                  std::to_string(rc.loop.duration) + " s of " + rc.file.string() +
+                                  ")");
     }
-    double last = 0.0;
-    for (std::size_t i = 0; i < sched->size(); ++i) {
-      const Node e = (*sched)[i];
-      e.expect_keys({"time", "payload"});
-      const double t = e.number(
-          "time", Range{0.0, rc.loop.duration, false, false, "s, within the run's duration"});
-      if (i > 0 && !(t > last)) e.at("time").fail_expected("times strictly increasing");
-      last = t;
-      const std::filesystem::path file = e.path("payload");
-      const Payload payload = load_payload(file);
-      const double jl = rig.urdf_joint.child_axis_inertia + payload.axis_inertia;
-      check_tuning_box(rig.joint, jl, p.velocity_crossover, e.at("payload"),
-                       "payload '" + payload.name + "' (" + file.string() + ")");
-      p.payload_schedule[i] = {t, jl};
-      c.payload_changes.push_back({t, jl});
-      c.payload_files.push_back(file);
+    const double jl = rig.urdf_joint.child_axis_inertia + e.payload.axis_inertia;
+    check_tuning_box(rig.joint, jl, p.velocity_crossover, en.at("payload"),
+                     "payload '" + e.payload.name + "' (" + e.file.string() + ")");
+    p.payload_schedule[i] = {e.time, jl};
+    c.payload_changes.push_back({e.time, jl});
+    c.payload_files.push_back(e.file);
+  }
+  p.num_payload_changes = rx.payload_schedule.size();
+  // The task's limits against its motion: the trapezoid inside the range of motion and below
+  // the prescribed speed, and the braking stop from that speed at the range's edge at rest
+  // before the device's: a half-cosine brake from v stops within pi v^2 / (4 a).
+  const Node traj = n.at("trajectory");
+  for (std::size_t i = 0; i < p.trajectory.num_waypoints; ++i) {
+    const double w = p.trajectory.waypoints[i];
+    if (w < rx.angle_lower || w > rx.angle_upper) {
+      traj.at("waypoints")[i].fail_expected(
+          "a position within the prescription's range of motion [" +
+          std::to_string(rx.angle_lower) + ", " + std::to_string(rx.angle_upper) + "] rad");
     }
-    p.num_payload_changes = sched->size();
+  }
+  if (!(p.trajectory.max_velocity < rx.max_link_speed)) {
+    traj.at("max_velocity")
+        .fail_expected("a speed below the prescription's max_link_speed (" +
+                       std::to_string(rx.max_link_speed) + " rad/s)");
+  }
+  p.braking_deceleration =
+      rc.supervisor.braking_stop.deceleration.value_or(p.trajectory.max_acceleration);
+  const double braking_distance =
+      std::numbers::pi * rx.max_link_speed * rx.max_link_speed / (4.0 * p.braking_deceleration);
+  const double room =
+      std::min(rig.urdf_joint.upper - rx.angle_upper, rx.angle_lower - rig.urdf_joint.lower);
+  if (!(braking_distance <= room)) {
+    prescription.at("range_of_motion")
+        .fail_expected(
+            "edges at least the braking distance inside the URDF's [" +
+            std::to_string(rig.urdf_joint.lower) + ", " + std::to_string(rig.urdf_joint.upper) +
+            "] rad: from max_link_speed " + std::to_string(rx.max_link_speed) +
+            " rad/s on the braking stop's deceleration " + std::to_string(p.braking_deceleration) +
+            " rad/s^2 (supervisor.braking_stop.deceleration, else the trajectory's "
+            "max_acceleration) the link needs pi v^2 / (4 a) = " +
+            std::to_string(braking_distance) + " rad, the range leaves " + std::to_string(room) +
+            " rad (a narrower range, a lower speed or a harder brake)");
   }
 }
 
 ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const PatientFile* patient,
-                                double ts) {
+                                double ts, const Node* rotary_prescription) {
   ControllerSpec c;
   const bool srpar = rc.rig == RigKind::kSrpar;
   const ControllerType type =
@@ -784,9 +829,15 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
         ctl.at("command").fail_expected("a torque profile within the drive's max_torque (" +
                                         std::to_string(rc.rotary->joint.max_torque) + " N m)");
       }
+      if (!rc.rotary->prescription.payload_schedule.empty()) {
+        rotary_prescription->at("payload_schedule")
+            .fail_expected(
+                "no payload changes with controller.type open_loop (" + rc.file.string() +
+                "): its torque profile knows no payload (a prescription without payload_schedule)");
+      }
     } else {
       ctl.expect_keys({"type", "estimator", "cascade"});
-      parse_cascade(ctl.at("cascade"), rc, c, ts);
+      parse_cascade(ctl.at("cascade"), rc, c, ts, *rotary_prescription);
     }
     return c;
   }
@@ -915,7 +966,12 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     root.expect_keys({"rig", "platform", "patient", "prescription", "loop", "supervisor",
                       "telemetry", "backend", "sim", "epos", "controller"});
   } else {
-    root.expect_keys({"rig", "joint", "payload", "loop", "supervisor", "telemetry", "backend",
+    if (root.has("payload")) {
+      root.at("payload").fail_expected(
+          "no payload here: the payloads a task mounts are its prescription's (prescription: a "
+          "file with payload and payload_schedule, config/fourbythree/prescriptions/)");
+    }
+    root.expect_keys({"rig", "joint", "prescription", "loop", "supervisor", "telemetry", "backend",
                       "sim", "epos", "controller"});
   }
 
@@ -966,6 +1022,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   double platform_ts = 0.0;
   std::string platform_file;
   std::optional<PatientFile> patient_file;
+  std::optional<Node> rotary_prescription;
   if (srpar) {
     SrparRig r;
     platform_file = root.path("platform").string();
@@ -1000,13 +1057,18 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     platform_file = root.path("joint").string();
     r.joint = load_rotary_joint(root.path("joint"));
     platform_ts = r.joint.sample_time;
-    r.payload = load_payload(root.path("payload"));
     r.urdf_joint = load_urdf_joint(r.joint.urdf_file, r.joint.joint);
     if (r.urdf_joint.child_link != r.joint.link) {
       throw ConfigError(r.joint.urdf_file.string(), "joint[@name='" + r.joint.joint + "']/child",
                         "expected the link '" + r.joint.link + "' named by " + platform_file +
                             ", got '" + r.urdf_joint.child_link + "'");
     }
+    // The task's prescription, checked against the device (the URDF's limits): its payloads and
+    // the supervisor's limits for it.
+    rotary_prescription = Node::load_file(root.path("prescription"));
+    r.prescription = load_rotary_prescription(*rotary_prescription, r.urdf_joint,
+                                              r.joint.urdf_file.string(), r.joint.name);
+    r.payload = r.prescription.payload;
     r.link_inertia = r.urdf_joint.child_axis_inertia + r.payload.axis_inertia;
     if (r.joint.max_torque > r.urdf_joint.effort) {
       throw ConfigError(platform_file, "drive.max_torque",
@@ -1074,8 +1136,9 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   parse_compliant_stop(sup, rc);
   parse_braking_stop(sup, rc);
 
-  rc.controller = parse_controller(root.at("controller"), rc,
-                                   patient_file ? &*patient_file : nullptr, platform_ts);
+  rc.controller =
+      parse_controller(root.at("controller"), rc, patient_file ? &*patient_file : nullptr,
+                       platform_ts, rotary_prescription ? &*rotary_prescription : nullptr);
   if (rc.rotary) {
     rc.rotary->payload_changes = rc.controller.payload_changes;
     rc.rotary->payload_change_files = rc.controller.payload_files;
@@ -1087,7 +1150,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   if (rc.srpar) {
     plant_files = {root.path("platform"), root.path("patient"), rc.srpar->platform.urdf_file};
   } else {
-    plant_files = {root.path("joint"), root.path("payload"), rc.rotary->joint.urdf_file};
+    plant_files = {root.path("joint"), rc.rotary->prescription.payload_file,
+                   rc.rotary->joint.urdf_file};
     for (const auto& f : rc.rotary->payload_change_files) plant_files.push_back(f);
   }
   InputsHash hash, plant;
@@ -1101,7 +1165,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   add_file(file);
   for (const auto& f : plant_files) plant.add(add_file(f));
   if (rc.srpar) plant.add(add_file(rc.sim.simulated_patient_file));  // the simulated person
-  if (rc.srpar) add_file(root.path("prescription"));  // the therapist's: not the plant's
+  add_file(root.path("prescription"));  // the therapist's (the task's): not the plant's
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);
   if (!rc.controller.rrdmjls_design.empty()) inputs.push_back(rc.controller.rrdmjls_design);

@@ -8,6 +8,11 @@
 namespace seactl {
 namespace {
 
+/// Below this distance [rad] from the trajectory's start the link is taken to be there: the
+/// link encoder's counts (4.8e-5 rad) and the backlash's half-width (7.5e-3 rad) are below it
+/// or of its order; the spring's deflection at rest is not in the link angle.
+constexpr double kApproachTolerance = 1e-3;
+
 /// The estimator's settings, completed from the joint (it runs, unused, when not enabled).
 LinkInertiaEstimatorParams estimator_params(const RotaryJoint& j,
                                             const RotaryJointControllerParams& p) {
@@ -67,6 +72,8 @@ void RotaryJointController::reset() {
     gain_jl_ = params_.cascade.gain_link_inertia;
   }
   braking_ = brake_started_ = false;
+  started_ = false;
+  approach_ = MinimumJerkMove{};
   last_reference_ = TrajectorySample{};
 }
 
@@ -100,14 +107,33 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
       inertia_.update(in.motor_angle, in.link_angle, in.motor_angle_new && in.link_angle_new);
   if (c.inertia_estimate.enabled && c.gains == GainSchedule::kScheduled) follow_estimate(est);
   // The braking stop starts from the reference where it was (the cascade's errors carry on
-  // unchanged: no bump) and stops it on the planner's own acceleration bound, the one the run's
-  // moves use (at most the drive's torque over the bare link's inertia, checked at load).
+  // unchanged: no bump) and stops it on the braking deceleration (at most the drive's torque
+  // over the bare link's inertia, checked at load; by default the planner's own bound).
   if (braking_ && !brake_started_) {
-    brake_ = BrakingProfile(in.time, last_reference_.position, last_reference_.velocity,
-                            c.trajectory.max_acceleration);
+    brake_ = BrakingProfile(
+        in.time, last_reference_.position, last_reference_.velocity,
+        c.braking_deceleration > 0.0 ? c.braking_deceleration : c.trajectory.max_acceleration);
     brake_started_ = true;
   }
-  const TrajectorySample r = brake_started_ ? brake_.sample(in.time) : trajectory_.sample(in.time);
+  // The first step: the link may not be where the trajectory starts (a run after a stop that
+  // left it elsewhere: measured, a run started 0.83 rad away pulled it back at the 40 N m torque
+  // limit). The reference approaches the trajectory's pose at this time from the measured one,
+  // at rest to rest within the trajectory's speed and acceleration, and the trajectory follows
+  // from there that much later. (If the trajectory is moving at this time, the approach ends in
+  // its velocity: a run starts its trajectory at rest.) Within a millimetre-radian of it
+  // there is no approach and the trajectory runs on its own time.
+  if (!started_) {
+    started_ = true;
+    const double target = trajectory_.sample(in.time).position;
+    if (std::abs(e.link_angle - target) > kApproachTolerance) {
+      approach_ = MinimumJerkMove(in.time, e.link_angle, target, c.trajectory.max_velocity,
+                                  c.trajectory.max_acceleration);
+    }
+  }
+  const TrajectorySample r = brake_started_ ? brake_.sample(in.time)
+                             : in.time < approach_.end_time()
+                                 ? approach_.sample(in.time)
+                                 : trajectory_.sample(in.time - approach_.duration());
   last_reference_ = r;
   const SeaCascadeOutput& u = law_->step({r.position, r.velocity, e.link_angle, e.motor_velocity});
   out_.command = u.torque;

@@ -28,9 +28,9 @@ std::string_view fault_name(std::uint32_t f) {
   if (f & kFaultI2t) return "motor I2t near the drive's fold-back";
   if (f & kFaultOscillation) return "command oscillating (limit cycle)";
   if (f & kFaultTracking) return "tracking error beyond its bound";
-  if (f & kFaultRangeOfMotion) return "ankle outside the prescribed range of motion";
+  if (f & kFaultRangeOfMotion) return "angle outside the prescribed range of motion";
   if (f & kFaultInteractionTorque) return "interaction torque above the prescribed maximum";
-  if (f & kFaultAnkleSpeed) return "ankle speed above the prescribed maximum";
+  if (f & kFaultAnkleSpeed) return "speed above the prescribed maximum";
   if (f & kStopRequested) return "stop requested";
   return "none";
 }
@@ -179,6 +179,7 @@ void Supervisor::latch(std::uint32_t flags) {
     fault_cycle_ = cycle_;
     first_stop_kind_ = stop_kind_ = wanted;
     stop_cycles_ = 0;
+    rest_cycles_ = 0;
     quick_stop_sent_ = false;
     quick_stop_cycle_ = cycle_;
     state_ = wanted == StopKind::kCompliant || wanted == StopKind::kBraking
@@ -331,9 +332,13 @@ SupervisorAction Supervisor::act(double proposed, double measured_velocity, doub
       const double t = static_cast<double>(stop_cycles_) * limits_.watchdogs.sample_time;
       const bool motor_at_rest = std::isfinite(measured_velocity) &&
                                  std::abs(measured_velocity) < limits_.standstill_velocity;
+      const bool link_at_rest =
+          motor_at_rest && std::abs(velocity_) < limits_.compliant.rest_velocity;
+      rest_cycles_ = link_at_rest ? rest_cycles_ + 1 : 0;
       const bool released =
           stop_kind_ == StopKind::kBraking
-              ? motor_at_rest && std::abs(velocity_) < limits_.compliant.rest_velocity
+              ? link_at_rest && static_cast<double>(rest_cycles_) * limits_.watchdogs.sample_time >=
+                                    limits_.compliant.rest_dwell
               : t >= limits_.compliant.ramp_time &&
                     std::abs(spring_force_) < limits_.compliant.rest_force && motor_at_rest;
       if (released) {

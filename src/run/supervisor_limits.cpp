@@ -1,6 +1,8 @@
 #include "seactl/run/supervisor_limits.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace seactl::run {
 namespace {
@@ -38,6 +40,14 @@ loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
     l.spring_force = r.urdf_joint.effort;
     l.motor_speed = r.urdf_joint.velocity;
     l.command = r.joint.max_torque;
+    // The task's limits (checked at load inside the device's, with the braking distance from
+    // the prescribed speed between the range's edge and the URDF's). The spring torque is the
+    // measured one, k (theta - q): the torque the link is pushed with, as the joint sees it.
+    const config::RotaryPrescription& rx = r.prescription;
+    l.prescription.angle_lower = rx.angle_lower;
+    l.prescription.angle_upper = rx.angle_upper;
+    l.prescription.spring_force = rx.max_spring_torque;
+    l.prescription.ankle_speed = rx.max_link_speed;
   }
   // The watchdogs of a misbehaving loop (loop_watchdogs.h; README, "Supervisor").
   const config::WatchdogSpec& w = rc.supervisor.watchdogs;
@@ -86,6 +96,16 @@ loop::SupervisorLimits supervisor_limits(const config::RunConfig& rc) {
   l.compliant.timeout = l.compliant.braking ? rc.supervisor.braking_stop.timeout : c.timeout;
   l.compliant.rest_force = c.rest_force;
   l.compliant.rest_velocity = rc.supervisor.braking_stop.rest_velocity;
+  if (rc.rotary) {
+    // At rest for a quarter period of the link on its spring, 2 pi sqrt(J_l / k) / 4, with the
+    // heaviest payload the run mounts (0.05 s with the 0.5 kg disk, 0.07 s with the 5 kg one).
+    const config::RotaryRig& r = *rc.rotary;
+    double jl = r.link_inertia;
+    for (const PayloadChange& change : r.payload_changes) {
+      jl = std::max(jl, change.link_inertia);
+    }
+    l.compliant.rest_dwell = 0.5 * std::numbers::pi * std::sqrt(jl / r.joint.spring_stiffness);
+  }
   return l;
 }
 

@@ -50,6 +50,7 @@ constexpr const char* kPlatform = "srpar/platform.yaml";
 constexpr const char* kPatient = "srpar/patients/table1_subject.yaml";
 constexpr const char* kSimPatient = "srpar/simulated/table1_subject.yaml";
 constexpr const char* kRotaryRun = "fourbythree/run_default.yaml";
+constexpr const char* kRotaryRx = "fourbythree/prescriptions/sec4_disk_change.yaml";
 constexpr const char* kEposRun = "srpar/run_epos_virtual.yaml";
 
 const Mistake kMistakes[] = {
@@ -98,11 +99,11 @@ const Mistake kMistakes[] = {
      "in [0, 0.5] [kg m^2, at most mass x (1 m)^2]"},
     // The rotary joint's cascade (controller.cascade): the tuning rules' box, the URDF.
     {"payload beyond the tuning rules' box", "fourbythree/payloads/disk_2kg.yaml",
-     "axis_inertia: 0.274", "axis_inertia: 1.5", kRotaryRun, kRotaryRun,
-     "controller.cascade.payload_schedule[0].payload", "outside the tuning rules' box [0.5, 2]"},
+     "axis_inertia: 0.274", "axis_inertia: 1.5", kRotaryRun, kRotaryRx,
+     "payload_schedule[0].payload", "outside the tuning rules' box [0.5, 2]"},
     {"run payload beyond the box", "fourbythree/payloads/disk_0.5kg.yaml",
      "mass: 0.5              # [kg]\naxis_inertia: 0.09", "mass: 5.0\naxis_inertia: 1.5",
-     kRotaryRun, kRotaryRun, "payload", "J_l-hat = 2.434"},
+     kRotaryRun, kRotaryRx, "payload", "J_l-hat = 2.434"},
     {"waypoint beyond the URDF", kRotaryRun, "waypoints: [0.0, 1.5708, 0.0]",
      "waypoints: [0.0, 2.5, 0.0]", kRotaryRun, kRotaryRun,
      "controller.cascade.trajectory.waypoints[1]", "within the URDF limits [-2.000000, 2.000000]"},
@@ -113,14 +114,48 @@ const Mistake kMistakes[] = {
      kRotaryRun, kRotaryRun, "controller.cascade.velocity_crossover", "an integer in [3, 10]"},
     {"unknown gain schedule", kRotaryRun, "gains: scheduled ", "gains: adaptive ", kRotaryRun,
      kRotaryRun, "controller.cascade.gains", "scheduled, frozen"},
-    {"payload change after the run", kRotaryRun, "time: 3.0,", "time: 9.0,", kRotaryRun, kRotaryRun,
-     "controller.cascade.payload_schedule[0].time", "within the run's duration"},
-    {"payload changes out of order", kRotaryRun,
-     "      - {time: 3.0, payload: payloads/disk_2kg.yaml}",
-     "      - {time: 3.0, payload: payloads/disk_2kg.yaml}\n"
-     "      - {time: 2.0, payload: payloads/disk_1kg.yaml}",
-     kRotaryRun, kRotaryRun, "controller.cascade.payload_schedule[1].time",
-     "times strictly increasing"},
+    {"payload change after the run", kRotaryRx, "time: 3.0,", "time: 9.0,", kRotaryRun, kRotaryRx,
+     "payload_schedule[0].time", "within the run's duration"},
+    {"payload changes out of order", kRotaryRx,
+     "  - {time: 3.0, payload: ../payloads/disk_2kg.yaml}",
+     "  - {time: 3.0, payload: ../payloads/disk_2kg.yaml}\n"
+     "  - {time: 2.0, payload: ../payloads/disk_1kg.yaml}",
+     kRotaryRun, kRotaryRx, "payload_schedule[1].time", "times strictly increasing"},
+    // The task's prescription (fourbythree/prescriptions/): inside the URDF, against the run.
+    {"payload schedule in the run file", kRotaryRun, "    inertia_estimate:",
+     "    payload_schedule:\n      - {time: 3.0, payload: payloads/disk_2kg.yaml}\n"
+     "    inertia_estimate:",
+     kRotaryRun, kRotaryRun, "controller.cascade.payload_schedule", "its prescription's"},
+    {"payload in the run file", kRotaryRun, "joint: joint1.yaml",
+     "joint: joint1.yaml\npayload: payloads/disk_0.5kg.yaml", kRotaryRun, kRotaryRun, "payload",
+     "the payloads a task mounts are its prescription's"},
+    {"range of motion beyond the URDF", kRotaryRx, "  upper: 1.66", "  upper: 2.5", kRotaryRun,
+     kRotaryRx, "range_of_motion.upper", "below the device's, the URDF upper limit 2 rad"},
+    {"range of motion inverted", kRotaryRx, "  lower: -0.25", "  lower: 1.75", kRotaryRun,
+     kRotaryRx, "range_of_motion.upper", "an upper edge above the lower one"},
+    {"spring torque at the URDF effort", kRotaryRx, "max_spring_torque: 20.0",
+     "max_spring_torque: 40.0", kRotaryRun, kRotaryRx, "max_spring_torque",
+     "a torque below the device's, the URDF effort 40 N m"},
+    {"link speed at the URDF velocity", kRotaryRx, "max_link_speed: 1.3", "max_link_speed: 3.0",
+     kRotaryRun, kRotaryRx, "max_link_speed", "a speed below the device's, the URDF velocity 3"},
+    {"prescription for another joint", kRotaryRx, "joint: fourbythree_joint1",
+     "joint: fourbythree_joint2", kRotaryRun, kRotaryRx, "joint",
+     "the run's joint 'fourbythree_joint1'"},
+    {"trapezoid outside the range of motion", kRotaryRx, "  upper: 1.66", "  upper: 1.5",
+     kRotaryRun, kRotaryRun, "controller.cascade.trajectory.waypoints[1]",
+     "within the prescription's range of motion"},
+    {"trapezoid faster than prescribed", kRotaryRx, "max_link_speed: 1.3", "max_link_speed: 0.9",
+     kRotaryRun, kRotaryRun, "controller.cascade.trajectory.max_velocity",
+     "below the prescription's max_link_speed"},
+    {"no room to brake before the URDF", kRotaryRun, "    deceleration: 4.0   #",
+     "    deceleration: 2.0   #", kRotaryRun, kRotaryRx, "range_of_motion",
+     "the link needs pi v^2 / (4 a) = 0.663661 rad, the range leaves 0.340000 rad"},
+    {"payload changes with open loop", "fourbythree/prescriptions/disk_0.5kg.yaml",
+     "payload: ../payloads/disk_0.5kg.yaml",
+     "payload: ../payloads/disk_0.5kg.yaml\npayload_schedule:\n  - {time: 1.0, payload: "
+     "../payloads/disk_2kg.yaml}",
+     "fourbythree/run_open_loop.yaml", "fourbythree/prescriptions/disk_0.5kg.yaml",
+     "payload_schedule", "no payload changes with controller.type open_loop"},
     {"inertia estimate with a zero memory", kRotaryRun, "memory: 0.5 ", "memory: 0.0 ", kRotaryRun,
      kRotaryRun, "controller.cascade.inertia_estimate.memory", "[0.01, 100] [s]"},
     {"SRPAR law on the rotary joint", kRotaryRun, "type: cascade", "type: rrdmjls", kRotaryRun,

@@ -152,18 +152,20 @@ const OutOfRange kCases[] = {
     {"braking stop on the SRPAR", kDefault, "standstill_velocity: 1.0",
      "standstill_velocity: 1.0\n  braking_stop:\n    timeout: 2", "supervisor.braking_stop",
      "the SRPAR's controlled stop is the compliant stop"},
-    {"braking stop timeout zero", kRotary, "standstill_velocity: 1.0",
-     "standstill_velocity: 1.0\n  braking_stop:\n    timeout: 0", "supervisor.braking_stop.timeout",
-     "above 0 and at most 30"},
-    {"braking stop rest velocity zero", kRotary, "standstill_velocity: 1.0",
-     "standstill_velocity: 1.0\n  braking_stop:\n    rest_velocity: 0",
-     "supervisor.braking_stop.rest_velocity", "at most half the URDF velocity limit"},
-    {"braking stop rest velocity beyond the joint's speed", kRotary, "standstill_velocity: 1.0",
-     "standstill_velocity: 1.0\n  braking_stop:\n    rest_velocity: 100",
-     "supervisor.braking_stop.rest_velocity", "at most half the URDF velocity limit"},
-    {"braking stop unknown key", kRotary, "standstill_velocity: 1.0",
-     "standstill_velocity: 1.0\n  braking_stop:\n    deceleration: 2",
-     "supervisor.braking_stop.deceleration", "timeout, rest_velocity"},
+    {"braking stop timeout zero", kRotary, "    timeout: 2.0        #", "    timeout: 0 #",
+     "supervisor.braking_stop.timeout", "above 0 and at most 30"},
+    {"braking stop rest velocity zero", kRotary, "    rest_velocity: 0.05 #",
+     "    rest_velocity: 0 #", "supervisor.braking_stop.rest_velocity",
+     "at most half the URDF velocity limit"},
+    {"braking stop rest velocity beyond the joint's speed", kRotary, "    rest_velocity: 0.05 #",
+     "    rest_velocity: 100 #", "supervisor.braking_stop.rest_velocity",
+     "at most half the URDF velocity limit"},
+    {"braking stop deceleration beyond the drive's", kRotary, "    deceleration: 4.0   #",
+     "    deceleration: 100 #", "supervisor.braking_stop.deceleration",
+     "at most drive.max_torque / (J_m + J_l of the bare link)"},
+    {"braking stop unknown key", kRotary, "    rest_velocity: 0.05 #",
+     "    dwell: 2\n    rest_velocity: 0.05 #", "supervisor.braking_stop.dwell",
+     "timeout, rest_velocity, deceleration"},
     // The emergency-stop input (sim.emergency_stop, epos.emergency_stop_input).
     {"emergency stop pressed after the run's end", kDefault, "  sensors:\n    quantize: true",
      "  emergency_stop:\n    press_at: 100\n  sensors:\n    quantize: true",
@@ -242,12 +244,14 @@ TEST(RunFileSettings, TheCompliantStopsKeysReachTheRunConfig) {
 
 TEST(RunFileSettings, TheBrakingStopsKeysReachTheRunConfig) {
   test::ConfigSandbox box;
-  box.replace(
-      kRotary, "standstill_velocity: 1.0",
-      "standstill_velocity: 1.0\n  braking_stop:\n    timeout: 1.5\n    rest_velocity: 0.02");
+  box.replace(kRotary, "    timeout: 2.0        #", "    timeout: 1.5 #");
+  box.replace(kRotary, "    rest_velocity: 0.05 #", "    rest_velocity: 0.02 #");
+  box.replace(kRotary, "    deceleration: 4.0   #", "    deceleration: 6.0 #");
   const RunConfig rc = load_run_config(box.path(kRotary));
   EXPECT_EQ(rc.supervisor.braking_stop.timeout, 1.5);
   EXPECT_EQ(rc.supervisor.braking_stop.rest_velocity, 0.02);
+  EXPECT_EQ(rc.supervisor.braking_stop.deceleration, 6.0);
+  EXPECT_EQ(rc.controller.rotary.cascade.braking_deceleration, 6.0);
 }
 
 TEST(RunFileSettings, TheSimulatedSwitchOfAnEposRunNeedsTheDrivesInput) {

@@ -3,10 +3,12 @@
 // payload change.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "seactl/control/rotary_joint_controller.h"
 #include "seactl/control/sea_cascade_law.h"
+#include "seactl/model/minimum_jerk_move.h"
 #include "seactl/model/trapezoid_trajectory.h"
 
 namespace seactl {
@@ -114,12 +116,13 @@ TEST(RotaryJointCascade, PayloadChangeReschedulesOnTimeAndWithoutATorqueStep) {
   const CascadeGains g5 = gains_for(1.514);
   // A joint that follows the accelerating reference 2 mrad behind: the errors change smoothly,
   // so the torque's increments do; the switch at 0.3 s (mid-acceleration) must not stand out.
+  // (It starts on the reference: 2 mrad off at the first step would be an approach move.)
   TrapezoidTrajectory ref(cascade_params(GainSchedule::kScheduled).cascade.trajectory);
   RigReadings in;
   double prev = 0.0, max_increment_before = 0.0, switch_increment = 0.0;
   for (int k = 0; k < 400; ++k) {
     in.time = k * 1e-3;
-    in.motor_angle = in.link_angle = ref.sample(in.time).position - 0.002;
+    in.motor_angle = in.link_angle = ref.sample(in.time).position - (k > 0 ? 0.002 : 0.0);
     const double tau = ctl.step(in).command;
     ASSERT_FALSE(ctl.output().command_limited);
     const double d = std::abs(tau - prev);
@@ -176,6 +179,44 @@ TEST(RotaryJointCascade, RefusesGainsOutsideTheBox) {
   RotaryJointControllerParams p = cascade_params(GainSchedule::kScheduled);
   p.cascade.gain_link_inertia = 2.5 * kJm;
   EXPECT_THROW(RotaryJointController(joint1(), p), std::invalid_argument);
+}
+
+TEST(RotaryJointCascade, AStartAwayFromTheTrajectoryApproachesItWithinItsLimits) {
+  // The link 0.83 rad from the trajectory's first waypoint at the first step (where a stop left
+  // it): the reference starts where the link is and reaches the waypoint at rest, within the
+  // trajectory's 1 rad/s and 2 rad/s^2, in the shortest minimum-jerk time, max(1.875 d / v,
+  // sqrt(5.7735 d / a)) = 1.556 s; the trajectory then runs that much late (its start dwell,
+  // then its move). From the waypoint itself there is no approach.
+  RotaryJointControllerParams p = cascade_params(GainSchedule::kScheduled);
+  p.cascade.num_payload_changes = 0;
+  p.cascade.trajectory.start = 0.5;
+  const double q0 = 0.83;
+  const double T = MinimumJerkMove::shortest_duration(q0, 1.0, 2.0);
+  EXPECT_NEAR(T, std::max(1.875 * q0, std::sqrt(5.773502692 * q0 / 2.0)), 1e-9);
+  RotaryJointController away(joint1(), p), at(joint1(), p);
+  const TrapezoidTrajectory plan(p.cascade.trajectory);
+  RigReadings in, home;
+  in.link_angle = in.motor_angle = q0;
+  double vmax = 0.0, amax = 0.0, previous_v = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    in.time = home.time = k * 1e-3;
+    const RigControlOutput& o = away.step(in);
+    if (k == 0) {
+      EXPECT_DOUBLE_EQ(o.desired_angle, q0);
+      EXPECT_EQ(o.desired_velocity, 0.0);
+    }
+    vmax = std::max(vmax, std::abs(o.desired_velocity));
+    if (k > 0) amax = std::max(amax, std::abs(o.desired_velocity - previous_v) / 1e-3);
+    previous_v = o.desired_velocity;
+    if (in.time >= T) {
+      // The trajectory, shifted by the approach.
+      EXPECT_NEAR(o.desired_angle, plan.sample(in.time - T).position, 1e-12) << in.time;
+    }
+    const RigControlOutput& h = at.step(home);
+    EXPECT_EQ(h.desired_angle, plan.sample(home.time).position);
+  }
+  EXPECT_LE(vmax, 1.0 + 1e-9);
+  EXPECT_LE(amax, 2.0 + 1e-2);  // differenced over 1 ms
 }
 
 TEST(TrapezoidTrajectory, PaperTrapezoidReachesAndReturns) {

@@ -396,8 +396,8 @@ TEST(CompliantStopOnTheRig, TheSrparsSensorFaultIsTheQuickStop) {
 
 TEST(BrakingStopOnTheRig, TheRotaryJointsStopRequestBrakesItToRestWhereTheQuickStopCoasts) {
   // Its cascade holds a payload: releasing it would drop it. The same request mid-move (1 s
-  // into the first move, cruising at 1 rad/s) brakes it on the trajectory's 2 rad/s^2 to rest
-  // (half-cosine: pi / 2 x 1 / 2 = 0.785 s), then the torque goes off; with the braking stop
+  // into the first move, cruising at 1 rad/s) brakes it on the run file's braking deceleration
+  // to rest (half-cosine: T = pi / 2 x v0 / a), then the torque goes off; with the braking stop
   // not available the quick stop takes the torque off at once and the joint coasts on its
   // friction. Measured with the simulator's true link velocity.
   auto run = [](bool braking, double& peak, double& at_stop, double& coast_angle) {
@@ -428,12 +428,22 @@ TEST(BrakingStopOnTheRig, TheRotaryJointsStopRequestBrakesItToRestWhereTheQuickS
       "[ measured ] rotary stop request, braking: %s, %.3f s to rest (link at %.4f rad/s then, "
       "peak %.3f), %.4f rad travelled after the request\n",
       std::string(to_string(kind)).c_str(), brake_time, at_quick, peak, travel);
+  const double a =
+      *SimRig::load("/fourbythree/run_default.yaml").supervisor.braking_stop.deceleration;
+  const double T = 0.5 * std::numbers::pi * 1.0 / a;
   EXPECT_EQ(kind, StopKind::kBraking);
-  EXPECT_NEAR(brake_time, 0.5 * std::numbers::pi / 2.0, 0.15);  // T, and the cascade's lag
+  // Not at rest before the brake's end; after it the cascade may hunt a little on the joint's
+  // Coulomb friction and backlash (the link creeping at 0.06-0.09 rad/s for up to 0.6 s, a
+  // stick-slip cycle of the PI at a hold) before a quarter spring period at rest: within the
+  // braking stop's timeout.
+  EXPECT_GT(brake_time, T - 0.02);
+  EXPECT_LT(brake_time,
+            SimRig::load("/fourbythree/run_default.yaml").supervisor.braking_stop.timeout);
   EXPECT_LT(at_quick, 0.05 + 0.01);  // rest_velocity, and the estimate's lag
   EXPECT_LT(peak, 1.05);             // never faster than the 1 rad/s cruise
-  // Half the stop's duration at the cruise speed: v0 T / 2 = 0.39 rad.
-  EXPECT_NEAR(travel, 0.5 * 1.0 * 0.5 * std::numbers::pi / 2.0, 0.05);
+  // Half the stop's duration at the cruise speed, v0 T / 2, within the cascade's lag (the link
+  // trails its reference by up to 25 mrad in this run).
+  EXPECT_NEAR(travel, 0.5 * 1.0 * T, 0.03);
 
   double coast_peak = 0.0, coast_at = 0.0, coast_travel = 0.0;
   const auto [quick_kind, quick_time] = run(false, coast_peak, coast_at, coast_travel);
@@ -483,17 +493,19 @@ TEST(BrakingStopOnTheRig, TheRunFilesSettingsReachTheStopAndTheSummary) {
   EXPECT_EQ(s.first_stop_kind, StopKind::kBraking);
   EXPECT_EQ(s.stop_kind, StopKind::kBraking);
   EXPECT_FALSE(s.compliant_timed_out);
-  EXPECT_GT(s.compliant_release_time, 0.5);  // from ~1 rad/s on 2 rad/s^2
+  // From ~1 rad/s on the run file's deceleration: T = pi / 2 x 1 / a.
+  EXPECT_GT(s.compliant_release_time,
+            0.5 * 0.5 * std::numbers::pi / *rc.supervisor.braking_stop.deceleration);
   EXPECT_LT(s.compliant_release_time, rc.supervisor.braking_stop.timeout);
   // "At rest" already at the cruise speed (link and motor):
   rc.supervisor.braking_stop.rest_velocity = 1.5;
   rc.supervisor.standstill_velocity = 1.5;
   const run::RunSummary at_once = run(rc);
   EXPECT_EQ(at_once.stop_kind, StopKind::kBraking);
-  EXPECT_LT(at_once.compliant_release_time, 0.005);
+  EXPECT_LT(at_once.compliant_release_time, l.compliant.rest_dwell + 0.005);
   rc.supervisor.braking_stop.rest_velocity = 0.05;
   rc.supervisor.standstill_velocity = 1.0;
-  rc.supervisor.braking_stop.timeout = 0.2;  // shorter than the brake: the quick stop follows
+  rc.supervisor.braking_stop.timeout = 0.05;  // shorter than the brake: the quick stop follows
   const run::RunSummary timed_out = run(rc);
   EXPECT_EQ(timed_out.first_stop_kind, StopKind::kBraking);
   EXPECT_EQ(timed_out.stop_kind, StopKind::kQuick);

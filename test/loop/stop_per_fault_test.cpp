@@ -38,6 +38,7 @@ struct StopFigures {
   double time = 0.0;                                         ///< from the fault to stopped [s]
   double force_at = 0.0, force_peak = 0.0, force_end = 0.0;  // true |F_s| [N] / [N m]
   double velocity_at = 0.0, velocity_peak = 0.0, velocity_end = 0.0;  // true |w_m| [rad/s]
+  double angle_at = 0.0, angle_end = 0.0;  // true ankle / link angle [rad]
   bool stopped = false;
 };
 
@@ -80,12 +81,14 @@ StopFigures run_case(const StopCase& c, SupervisorLimits* out_limits, double* ra
       fault_cycle = k;
       f.force_at = force;
       f.velocity_at = velocity;
+      f.angle_at = g.angle;
     }
     if (faulted) {
       f.force_peak = std::max(f.force_peak, force);
       f.velocity_peak = std::max(f.velocity_peak, velocity);
       f.force_end = force;
       f.velocity_end = velocity;
+      f.angle_end = g.angle;
     }
     if (v == CycleVerdict::kStop) {
       f.stopped = true;
@@ -127,6 +130,12 @@ TEST_P(StopPerFault, GetsItsStopAndEndsAtRest) {
     EXPECT_LT(f.time, l.compliant.timeout) << c.name;
     EXPECT_LE(f.velocity_peak, f.velocity_at + 0.05) << c.name;
     EXPECT_LT(f.velocity_end, l.compliant.rest_velocity + 0.05) << c.name;
+    // At rest inside the device's travel (the load check leaves the braking distance from the
+    // prescribed speed between the prescribed edge and the URDF's).
+    EXPECT_GT(f.angle_end, l.angle_lower) << c.name;
+    EXPECT_LT(f.angle_end, l.angle_upper) << c.name;
+    std::printf("[ measured ] %s: braked from %.4f rad to rest at %.4f rad\n", c.name, f.angle_at,
+                f.angle_end);
   } else if (want == StopKind::kQuick) {
     EXPECT_LE(f.time, timeout) << c.name;
     if (ramp > 0.0) {
@@ -185,6 +194,13 @@ const StopCase kCases[] = {
      [](config::RunConfig&, SupervisorLimits& l) { l.angle_upper = 1.0; }, nullptr},
     {"rotary motor speed over 0.8 rad/s", kRotary, kFaultMotorSpeed,
      [](config::RunConfig&, SupervisorLimits& l) { l.motor_speed = 0.8; }, nullptr},
+    // The task's prescription, lowered (the prescribed edge before the URDF's).
+    {"rotary prescribed range over 1.0 rad", kRotary, kFaultRangeOfMotion,
+     [](config::RunConfig&, SupervisorLimits& l) { l.prescription.angle_upper = 1.0; }, nullptr},
+    {"rotary prescribed speed over 0.8 rad/s", kRotary, kFaultAnkleSpeed,
+     [](config::RunConfig&, SupervisorLimits& l) { l.prescription.ankle_speed = 0.8; }, nullptr},
+    {"rotary prescribed spring torque over 8 N m", kRotary, kFaultInteractionTorque,
+     [](config::RunConfig&, SupervisorLimits& l) { l.prescription.spring_force = 8.0; }, nullptr},
     {"rotary motor encoder frozen", kRotary, kFaultStaleEncoder, nullptr, freeze_encoder},
     {"rotary link encoder frozen", kRotary, kFaultStaleLinkEncoder, nullptr,
      [](test::FaultInjectingBackend& b, RigLoop&) { b.link_fault = Fault::kFreeze; }},

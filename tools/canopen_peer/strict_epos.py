@@ -352,10 +352,15 @@ class RotaryPlant:
         self.link_cpr = int(j["sensors"]["link_encoder"]["counts_per_rev"])
         u = j["urdf"]
         self.j_link = urdf_axis_inertia(os.path.join(jdir, u["file"]), u["link"], u["joint"])
-        self.payload = load_yaml(os.path.join(run_dir, run["payload"])) if run.get("payload") else {"axis_inertia": 0.0}
+        # The task's prescription names the payloads: the one at the start and the changes it
+        # plans (paths relative to the prescription file).
+        rx_path = os.path.join(run_dir, run["prescription"])
+        rx = load_yaml(rx_path)
+        rx_dir = os.path.dirname(rx_path)
+        self.payload = load_yaml(os.path.join(rx_dir, rx["payload"]))
         self.j_l = self.j_link + float(self.payload.get("axis_inertia", 0.0))
-        sched = (((run.get("controller") or {}).get("cascade") or {}).get("payload_schedule")) or []
-        self.schedule = sorted((float(e["time"]), float(load_yaml(os.path.join(run_dir, e["payload"])).get("axis_inertia", 0.0)))
+        sched = rx.get("payload_schedule") or []
+        self.schedule = sorted((float(e["time"]), float(load_yaml(os.path.join(rx_dir, e["payload"])).get("axis_inertia", 0.0)))
                                for e in sched)
         self.quantize = bool((sim.get("sensors") or {}).get("quantize", True))
         self.theta = self.w = self.q = self.wq = 0.0

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "seactl/config/prescription.h"
+#include "seactl/config/rotary_prescription.h"
 #include "seactl/model/operation_mode.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/rotary_joint.h"
@@ -30,6 +31,8 @@ struct SrparRig {
 struct RotaryRig {
   RotaryJoint joint;
   UrdfJoint urdf_joint;
+  /// The task's prescription: its payloads (the one at the start is `payload`) and its limits.
+  RotaryPrescription prescription;
   Payload payload;
   double link_inertia = 0.0;  ///< J_l [kg m^2] at t = 0
   /// Payload changes the run announces (controller.cascade.payload_schedule): the simulated

@@ -110,6 +110,8 @@ struct CompliantStopSpec {
 struct BrakingStopSpec {
   double timeout = 2.0;         ///< from the fault to the quick stop if not at rest by then [s]
   double rest_velocity = 0.05;  ///< |link velocity| below which the link is at rest [rad/s]
+  /// The brake's largest deceleration [rad/s^2]; default: the trajectory's max_acceleration.
+  std::optional<double> deceleration;
 };
 
 /// The supervisor's own settings; its limits come from the URDF and the platform.

@@ -11,6 +11,7 @@
 #include "seactl/estimation/link_inertia_estimator.h"
 #include "seactl/estimation/rotary_joint_estimator.h"
 #include "seactl/model/braking_profile.h"
+#include "seactl/model/minimum_jerk_move.h"
 #include "seactl/model/rotary_joint.h"
 #include "seactl/model/signal_profile.h"
 #include "seactl/model/trapezoid_trajectory.h"
@@ -46,6 +47,9 @@ struct RotaryCascadeParams {
   std::array<PayloadChange, kMaxPayloadChanges> payload_schedule{};  ///< times increasing
   std::size_t num_payload_changes = 0;
   TrapezoidTrajectoryParams trajectory;
+  /// The braking stop's largest deceleration [rad/s^2] (supervisor.braking_stop.deceleration);
+  /// 0: the trajectory's max_acceleration.
+  double braking_deceleration = 0.0;
   SeaCascadeParams law;
   InertiaScheduleParams inertia_estimate;
 };
@@ -75,8 +79,8 @@ class RotaryJointController final : public RigController {
   RotaryJointController(const RotaryJoint& joint, const RotaryJointControllerParams& params);
 
   void reset() override;
-  /// The cascade brakes (the braking stop): from the reference where it was, on the
-  /// trajectory's max_acceleration (BrakingProfile), then held at rest. Open loop cannot.
+  /// The cascade brakes (the braking stop): from the reference where it was, on the braking
+  /// deceleration (BrakingProfile), then held at rest. Open loop cannot.
   bool can_brake() const override { return law_.has_value(); }
   void set_braking(bool braking) override { braking_ = braking; }
   const RigControlOutput& step(const RigReadings& in) override;
@@ -106,6 +110,10 @@ class RotaryJointController final : public RigController {
   LinkInertiaEstimator inertia_;
   bool following_ = false;
   TrapezoidTrajectory trajectory_;
+  /// The approach from the link's pose at the first step to the trajectory's (MinimumJerkMove
+  /// within the trajectory's limits); the trajectory runs `approach_.duration()` late after it.
+  bool started_ = false;
+  MinimumJerkMove approach_;
   bool braking_ = false, brake_started_ = false;
   BrakingProfile brake_;
   TrajectorySample last_reference_;

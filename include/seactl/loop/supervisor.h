@@ -38,9 +38,9 @@ enum FaultFlag : std::uint32_t {
   kFaultEmergencyStop = 1u << 19,
   kFaultStaleEmergencyStop = 1u << 20,  ///< the emergency-stop input stopped producing samples
   // The prescription's limits (a therapist's, narrower than the device's: prescription.h).
-  kFaultRangeOfMotion = 1u << 21,      ///< ankle angle outside the prescribed range of motion
-  kFaultInteractionTorque = 1u << 22,  ///< |J F_s| above the prescribed interaction torque
-  kFaultAnkleSpeed = 1u << 23,         ///< |w_l| above the prescribed ankle speed
+  kFaultRangeOfMotion = 1u << 21,      ///< ankle (link) angle outside the prescribed range
+  kFaultInteractionTorque = 1u << 22,  ///< |J F_s| (|tau_s|) above the prescribed torque
+  kFaultAnkleSpeed = 1u << 23,         ///< |w_l| (|dq|) above the prescribed speed
 };
 
 /// Text of the lowest set flag.
@@ -97,19 +97,24 @@ struct CompliantStopLimits {
   double ramp_time = 0.5;    ///< compliant: the force reference's ramp to zero [s]
   double timeout = 3.0;      ///< from the fault to the quick stop if not at rest by then [s]
   double rest_force = 10.0;  ///< compliant: |F_s| [N] below which the spring has let go
-  /// braking: |link velocity| [rad/s] (the estimator's) below which the link is at rest
+  /// braking: |link velocity| [rad/s] (the estimator's) below which the link is at rest ...
   double rest_velocity = 0.05;
+  /// ... for this long [s] without a break: a link that swings on its spring crosses zero
+  /// velocity twice a period, but stays below the rest velocity for a quarter of one only at rest
+  double rest_dwell = 0.0;
 };
 
-/// The therapist's limits for the patient strapped in (the run's prescription file), checked
-/// beside the device's: each only narrows the device's own.
+/// The therapist's limits for the patient strapped in (the run's prescription file; the rotary
+/// joint: the task's prescription), checked beside the device's: each only narrows the
+/// device's own.
 struct PrescriptionLimits {
   double angle_lower = -std::numeric_limits<double>::infinity();  ///< range of motion [rad]
   double angle_upper = std::numeric_limits<double>::infinity();   ///< [rad]
   /// |F_s| [N] above which the interaction torque J F_s exceeds the prescribed torque: the
   /// torque the spring applies to the foot plate, the one interaction torque the rig measures.
+  /// The rotary joint: |tau_s| [N m].
   double spring_force = std::numeric_limits<double>::infinity();
-  double ankle_speed = std::numeric_limits<double>::infinity();  ///< |w_l| [rad/s]
+  double ankle_speed = std::numeric_limits<double>::infinity();  ///< |w_l| (|dq|) [rad/s]
 };
 
 struct SupervisorLimits {
@@ -126,7 +131,7 @@ struct SupervisorLimits {
   enum class Tracking : std::uint8_t { kNone, kForce, kPosition } tracking = Tracking::kNone;
   WatchdogLimits watchdogs;
   CompliantStopLimits compliant;
-  /// The prescription's limits (none unless a prescription is given: a rotary joint, a test).
+  /// The prescription's limits (none unless a prescription is given: a test).
   PrescriptionLimits prescription;
 };
 
@@ -254,8 +259,9 @@ class Supervisor {
   StopKind stop_kind_ = StopKind::kNone, first_stop_kind_ = StopKind::kNone;
   bool compliant_timed_out_ = false;
   double release_time_ = 0.0;
-  double spring_force_ = 0.0;  ///< the last observation's, for the compliant stop's rest test
-  double velocity_ = 0.0;      ///< the last observation's link velocity, the braking stop's
+  double spring_force_ = 0.0;      ///< the last observation's, for the compliant stop's rest test
+  double velocity_ = 0.0;          ///< the last observation's link velocity, the braking stop's
+  std::uint64_t rest_cycles_ = 0;  ///< the braking stop's: cycles at rest without a break
   std::uint64_t enc_sample_ = 0, enc_advance_ = 0, pot_sample_ = 0, pot_advance_ = 0,
                 link_sample_ = 0, link_advance_ = 0, drv_sample_ = 0, drv_advance_ = 0,
                 estop_sample_ = 0, estop_advance_ = 0;
