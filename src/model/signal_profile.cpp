@@ -36,6 +36,40 @@ double taper_rate(const SignalProfile& p, double t) {
          std::sin(std::numbers::pi * (t - from) / p.taper_time);
 }
 
+// The multisine's fade: 0 to 1 over its first taper_time, 1 to 0 over its last, with its rate.
+double fade(const SignalProfile& p, double tau) {
+  if (tau <= 0.0 || tau >= p.sweep_time) return 0.0;
+  if (!(p.taper_time > 0.0)) return 1.0;
+  const double d = std::min(tau, p.sweep_time - tau);
+  if (d >= p.taper_time) return 1.0;
+  return 0.5 * (1.0 - std::cos(std::numbers::pi * d / p.taper_time));
+}
+double fade_rate(const SignalProfile& p, double tau) {
+  if (tau <= 0.0 || tau >= p.sweep_time || !(p.taper_time > 0.0)) return 0.0;
+  const bool rising = tau < p.sweep_time - tau;
+  const double d = rising ? tau : p.sweep_time - tau;
+  if (d >= p.taper_time) return 0.0;
+  const double r =
+      0.5 * std::numbers::pi / p.taper_time * std::sin(std::numbers::pi * d / p.taper_time);
+  return rising ? r : -r;
+}
+// The lines' sum and its rate at tau from the start.
+double lines(const SignalProfile& p, double tau) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < p.num_lines; ++i) {
+    v += std::cos(2.0 * std::numbers::pi * p.harmonics[i] * tau / p.period + p.line_phases[i]);
+  }
+  return p.amplitude * v;
+}
+double lines_rate(const SignalProfile& p, double tau) {
+  double r = 0.0;
+  for (std::size_t i = 0; i < p.num_lines; ++i) {
+    const double w = 2.0 * std::numbers::pi * p.harmonics[i] / p.period;
+    r -= w * std::sin(w * tau + p.line_phases[i]);
+  }
+  return p.amplitude * r;
+}
+
 }  // namespace
 
 double SignalProfile::value_at(double t) const {
@@ -55,6 +89,11 @@ double SignalProfile::value_at(double t) const {
       double ph = 2.0 * std::numbers::pi * (f_start * tt + 0.5 * k * tt * tt);
       if (t > sweep_time) ph += 2.0 * std::numbers::pi * f_end * (t - sweep_time);
       return offset + amplitude * (end_after_sweep ? taper(*this, t) : 1.0) * std::sin(ph);
+    }
+    case Type::kMultisine: {
+      const double tau = t - start_time;
+      const double f = fade(*this, tau);
+      return f > 0.0 ? offset + f * lines(*this, tau) : offset;
     }
     case Type::kSteps: {
       if (transition_time <= 0.0) {
@@ -99,6 +138,11 @@ double SignalProfile::derivative_at(double t) const {
         before = step_values[i];
       }
       return r / transition_time;
+    }
+    case Type::kMultisine: {
+      const double tau = t - start_time;
+      if (tau <= 0.0 || tau >= sweep_time) return 0.0;
+      return fade(*this, tau) * lines_rate(*this, tau) + fade_rate(*this, tau) * lines(*this, tau);
     }
     default:
       return 0.0;
@@ -151,6 +195,15 @@ double SignalProfile::max_rate(double lag) const {
       }
       return kBlendPeakRate * worst / transition_time;
     }
+    case Type::kMultisine: {
+      // Each line's rate at most A w_i; the fade adds at most pi / (2 taper) times the lines'
+      // sum, itself at most N A.
+      double r = 0.0;
+      for (std::size_t i = 0; i < num_lines; ++i) r += kTwoPi * harmonics[i] / period;
+      const double fade_part =
+          taper_time > 0.0 ? 0.5 * kPi / taper_time * static_cast<double>(num_lines) : 0.0;
+      return amplitude * (r + fade_part);
+    }
   }
   return 0.0;
 }
@@ -169,6 +222,9 @@ double SignalProfile::max_abs() const {
       for (std::size_t i = 0; i < num_steps; ++i) m = std::max(m, std::abs(step_values[i]));
       return m;
     }
+    case Type::kMultisine:
+      // The bound of the lines' sum (their crest, for the phases chosen, is lower).
+      return std::abs(offset) + amplitude * static_cast<double>(num_lines);
   }
   return 0.0;
 }

@@ -5,20 +5,23 @@
 
 namespace seactl {
 
-/// A scalar reference or disturbance signal of time: zero, constant, sinusoid, linear chirp, or a
-/// piecewise-constant step sequence. Fixed-size storage, so evaluating it allocates nothing.
+/// A scalar reference or disturbance signal of time: zero, constant, sinusoid, linear chirp, a
+/// piecewise-constant step sequence, or a periodic multisine. Fixed-size storage, so evaluating
+/// it allocates nothing.
 struct SignalProfile {
-  enum class Type { kZero, kConstant, kSine, kChirp, kSteps };
+  enum class Type { kZero, kConstant, kSine, kChirp, kSteps, kMultisine };
   static constexpr std::size_t kMaxSteps = 32;
+  static constexpr std::size_t kMaxLines = 64;
 
   Type type = Type::kZero;
   double offset = 0.0;      ///< constant part (all types but kSteps)
-  double amplitude = 0.0;   ///< kSine, kChirp
+  double amplitude = 0.0;   ///< kSine, kChirp; kMultisine: each line's
   double frequency = 0.0;   ///< kSine [Hz]
   double phase = 0.0;       ///< kSine [rad]
   double f_start = 0.0;     ///< kChirp [Hz]
   double f_end = 0.0;       ///< kChirp [Hz]
   double sweep_time = 0.0;  ///< kChirp: f goes linearly from f_start to f_end over this [s]
+                            ///< kMultisine: how long it lasts from start_time [s]
   /// kChirp: after sweep_time the sweep ends (the value is `offset`) instead of holding f_end.
   /// A frequency-response record needs the input to stop: see experiments/frequency_response.h.
   bool end_after_sweep = false;
@@ -35,6 +38,16 @@ struct SignalProfile {
   /// feedforward. Overlapping transitions add. 0: sharp steps (a scripted mode schedule, a
   /// disturbance).
   double transition_time = 0.0;
+  /// kMultisine: sum_i amplitude cos(2 pi h_i (t - start_time) / period + phi_i) over
+  /// [start_time, start_time + sweep_time], faded in over its first taper_time seconds and out
+  /// over its last by raised cosines (no step in value or rate), `offset` outside. Its lines are
+  /// harmonics h_i of 1 / period: over whole periods each is an exact DFT bin (identification/
+  /// multisine.h designs it).
+  double start_time = 0.0;
+  double period = 0.0;
+  std::size_t num_lines = 0;
+  std::array<int, kMaxLines> harmonics{};
+  std::array<double, kMaxLines> line_phases{};
 
   double value_at(double t) const;
   /// d/dt of value_at (0 for constants and between sharp steps).
