@@ -557,14 +557,14 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
   if (srpar) {
     n.expect_keys({"seed", "substeps", "drive_model", "command_delay", "mode_switching",
                    "patient_torque", "simulated_patient", "voluntary_torque", "sensors",
-                   "emergency_stop"});
+                   "emergency_stop", "platform"});
     s.drive_model = n.choice<SimDriveModel>(
         "drive_model", {{"paper", SimDriveModel::kPaper}, {"rig", SimDriveModel::kRig}});
   } else {
     n.expect_keys({"seed", "substeps", "command_delay", "external_torque", "sensors",
                    "coulomb_friction", "backlash", "emergency_stop"});
   }
-  s.command_delay = static_cast<int>(n.integer("command_delay", 0, 2));
+  s.command_delay = static_cast<int>(n.integer("command_delay", 0, 4));
   s.seed = static_cast<std::uint64_t>(n.integer("seed", 0, (1LL << 62)));
   s.substeps = static_cast<int>(n.integer("substeps", 1, 1000));
   if (srpar) {
@@ -575,6 +575,16 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
         "a person's ankle torque (maximal plantarflexion ~150 N m)", sample_time);
     s.simulated_patient_file = n.path("simulated_patient");
     load_simulated_patient(s.simulated_patient_file, rc.srpar->patient, s);
+    if (n.has("platform")) {
+      // The plant's own platform: the same loop rate as the run's (the models are sampled at it).
+      s.platform_file = n.path("platform");
+      s.platform = load_srpar_platform(s.platform_file);
+      if (s.platform->sample_time != rc.srpar->platform.sample_time) {
+        n.at("platform")
+            .fail_expected("a platform with the run's sample_time (" +
+                           std::to_string(rc.srpar->platform.sample_time) + " s)");
+      }
+    }
     if (n.has("voluntary_torque")) {
       s.patient_voluntary_torque =
           n.choice<bool>("voluntary_torque", {{"patient", true}, {"none", false}});
@@ -1165,6 +1175,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   add_file(file);
   for (const auto& f : plant_files) plant.add(add_file(f));
   if (rc.srpar) plant.add(add_file(rc.sim.simulated_patient_file));  // the simulated person
+  if (rc.srpar && rc.sim.platform) plant.add(add_file(rc.sim.platform_file));  // its mechanics
   add_file(root.path("prescription"));  // the therapist's (the task's): not the plant's
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);

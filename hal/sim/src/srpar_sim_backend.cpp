@@ -9,8 +9,11 @@
 namespace seactl::hal::sim {
 namespace {
 
-std::unique_ptr<SrparPhysics> make_physics(const config::SrparRig& rig,
+std::unique_ptr<SrparPhysics> make_physics(const config::SrparRig& run_rig,
                                            const config::SimOptions& o) {
+  // The plant's own platform where the run gives one (sim.platform), else the run's.
+  config::SrparRig rig = run_rig;
+  if (o.platform) rig.platform = *o.platform;
   if (o.drive_model == config::SimDriveModel::kRig) {
     // The drive's ticks are integrated exactly: sub-steps per sample become sub-steps per tick.
     const int ticks = static_cast<int>(

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "seactl/config/prescription.h"
@@ -86,6 +87,11 @@ struct SimOptions {
   /// patient_torque alone, as the paper's experiments have it.
   bool patient_voluntary_torque = false;
   std::filesystem::path simulated_patient_file;  ///< SRPAR: sim.simulated_patient
+  /// SRPAR: sim.platform, the simulated plant's mechanics and drive loops where they differ from
+  /// what the run (its controller, its design) takes the platform to be: the plant a design has
+  /// never seen, for identification and verification. The sensors' calibrations stay the run's.
+  std::optional<SrparPlatform> platform;
+  std::filesystem::path platform_file;
   std::array<SignalProfile, kNumOperationModes> voluntary_torque{};
   /// The muscles' activation time constant: the voluntary torque follows its profile through a
   /// first-order lag of this much, so it never steps at a mode change [s] (0: no lag).

@@ -55,7 +55,7 @@ class RotarySimBackend final : public HardwareBackend {
   std::uint64_t sample_ = 0;
   double torque_ = 0.0;
   double tau_ext_ = 0.0;
-  std::array<double, 3> commands_{};  ///< the last command_delay + 1 commands written
+  std::array<double, 5> commands_{};  ///< the last command_delay + 1 commands written
   struct Measured {
     double theta, q, velocity, torque;
   };

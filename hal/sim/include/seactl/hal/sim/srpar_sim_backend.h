@@ -75,7 +75,7 @@ class SrparSimBackend final : public HardwareBackend {
   bool voluntary_started_ = false;
   double quick_stop_velocity_ = 0.0;
   DriveState last_state_ = DriveState::kDisabled;
-  std::array<double, 3> commands_{};  ///< the last command_delay + 1 commands written
+  std::array<double, 5> commands_{};  ///< the last command_delay + 1 commands written
 
   // One-sample measurement delay: what the sensors saw at the previous sample.
   struct Measured {
