@@ -85,6 +85,7 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
   out_.velocity = e.link_velocity;
   if (!law_) {
     out_.command = params_.open_loop_command.value_at(in.time);
+    out_.command_feedforward = out_.command;  // known in advance (SrparController's note)
     return out_;
   }
   // Online scheduling: a payload change due now re-evaluates the rules for the new J_l.

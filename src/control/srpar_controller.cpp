@@ -96,7 +96,10 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
   out_.angle = e.ankle_angle;
   out_.velocity = e.ankle_velocity;
   if (params_.type == ControllerType::kOpenLoop) {
+    // All of an open-loop command is known in advance: commanded motion, never a limit cycle
+    // (an identification multisine to 100 Hz is not a buzz).
     out_.command = params_.open_loop_command.value_at(in.time);
+    out_.command_feedforward = out_.command;
     return out_;
   }
   // Markov mode: the detector's decision, or held.
