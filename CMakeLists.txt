@@ -55,6 +55,7 @@ endif()
 #   bin/seactl                            the program
 #   share/seactl/config                   the shipped configuration (the commands' defaults)
 #   share/seactl/tools/telemetry          decode, plot, CSV, live view (python3)
+#   share/seactl/tools/identify           the plot of `seactl identify --out` (python3)
 #   share/seactl/python/seactl_lcm        the telemetry's LCM types for them
 #   lib/systemd/system/seactl.service     the unit; /etc/default/seactl names its run file
 #   share/doc/seactl                      README and docs/
@@ -64,6 +65,8 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seactl/config
   PATTERN build EXCLUDE PATTERN "*.lcmlog" EXCLUDE)
 file(GLOB seactl_telemetry_tools ${PROJECT_SOURCE_DIR}/tools/telemetry/*.py)
 install(PROGRAMS ${seactl_telemetry_tools} DESTINATION ${CMAKE_INSTALL_DATADIR}/seactl/tools/telemetry)
+install(PROGRAMS tools/identify/plot_identification.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/seactl/tools/identify)
 install(DIRECTORY ${SEACTL_LCM_PYTHON_DIR}/seactl_lcm DESTINATION ${CMAKE_INSTALL_DATADIR}/seactl/python)
 install(FILES tools/seactl.service DESTINATION lib/systemd/system)
 # /etc/default, outside the prefix as Debian has it (with DESTDIR for a staged install).

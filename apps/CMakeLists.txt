@@ -14,6 +14,7 @@ add_executable(seactl
   seactl/nyquist_command.cpp
   seactl/detection_command.cpp
   seactl/tune_command.cpp
+  seactl/identify_command.cpp
   seactl/can_command.cpp
 )
 target_link_libraries(seactl PRIVATE seactl_experiments seactl_backends seactl_warnings)

@@ -56,6 +56,10 @@ add_library(seactl_core
   model/srpar_rig_design_model.cpp
   model/state_space.cpp
   model/rotary_joint_transfer_function.cpp
+  identification/multisine.cpp
+  identification/line_response.cpp
+  identification/drive_response_fit.cpp
+  identification/motor_load_fit.cpp
   model/braking_profile.cpp
   model/minimum_jerk_move.cpp
   model/trapezoid_trajectory.cpp
@@ -84,5 +88,6 @@ add_library(seactl_experiments
   experiments/chirp_experiments.cpp
   experiments/small_signal_check.cpp
   experiments/nyquist_curves.cpp
+  experiments/drive_identification.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

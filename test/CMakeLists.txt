@@ -41,6 +41,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/watchdog_closed_loop_test.cpp
   experiments/virtual_wall_run_test.cpp
   experiments/rotary_prescription_run_test.cpp
+  identification/drive_identification_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp loop/stop_kind_test.cpp
@@ -78,6 +79,19 @@ seactl_cli_test(cli.run_default_srpar 0 "\"controller\":\"rrdmjls\",\"cycles\":1
   run --config ${CFG}/srpar/run_default.yaml --json)
 seactl_cli_test(cli.run_default_fourbythree 0 "\"controller\":\"cascade\",\"cycles\":70[0-9][0-9],.*\"completed\":true" json
   run --config ${CFG}/fourbythree/run_default.yaml --json)
+# seactl identify (issue 21, item 1): the shipped rig in real time, its figures and the delay
+# split of the shipped design; the rotary joint not built yet; an output never over an input.
+seactl_cli_test(cli.identify_srpar 0 "\"identify\":\"srpar\",\"limits_bound\":false,.*\"drive_delay_samples\":2,.*\"spring_stiffness_n_m\":\\{\"value\":3[12][0-9][0-9][0-9][0-9]" json
+  identify --config ${CFG}/srpar/run_default.yaml --json)
+set_tests_properties(cli.identify_srpar PROPERTIES TIMEOUT 120)
+add_test(NAME identify.file_and_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/identify_plot.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(identify.file_and_plot PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "identify_plot: PASS")
+seactl_cli_test(cli.identify_rotary_not_yet 2 "the rotary joint's identification is not built yet" text
+  identify --config ${CFG}/fourbythree/run_default.yaml)
+seactl_cli_test(cli.identify_out_over_an_input 2 "platform.yaml" text
+  identify --config ${CFG}/srpar/run_default.yaml --out ${CFG}/srpar/platform.yaml)
 seactl_cli_test(cli.no_config_exits_2 2 "needs --config FILE" text run)
 seactl_cli_test(cli.help 0 "check-config" text --help)
 seactl_cli_test(cli.check_config_ok 0 "ok \\(srpar rig, sim backend, 1000 Hz\\)" text

@@ -69,6 +69,13 @@ usage:
   seactl experiment trapezoid [--payload PAYLOAD.yaml] [--frozen] [--config RUN.yaml] [--json]
       rotary joint, Sec. 4 of Ghidini et al.: the 0 -> 1.5708 -> 0 rad trapezoid with each disk
       of Table 11 (or the one given), gains scheduled or frozen at the no-payload value
+  seactl identify --config RUN.yaml [--out ID.yaml] [--rms 5] [--f-max 200] [--periods 5]
+                  [--json]
+      SRPAR: the rig's drive and the load its motor sees, from its own data: an open-loop
+      multisine on the motor velocity (the platform locked), the supervisor on, refused if a
+      limit bound (current above half its limit, I2t above 0.3); the drive's gain, bandwidth
+      and delay, K_s, the motor's inertia and damping, with 95 % intervals, and the sensors'
+      noise; --out writes them (and the lines beside the model) for `design rrdmjls`
   seactl canhub PATH
       a CAN bus on an AF_UNIX SOCK_SEQPACKET socket at PATH: relays every struct can_frame to
       every other client, as a bus does (the unix: transport of backend: epos), until SIGINT/TERM
@@ -188,6 +195,7 @@ int main_impl(int argc, char** argv) {
     if (cmd == "experiment") allowed = {"--json", "--log", "--frozen"};
     if (cmd == "experiment" && sub == "nyquist") allowed = {"--json", "--out"};
     if (cmd == "check-config") allowed = {"--json", "--print"};
+    if (cmd == "identify") allowed = {"--json", "--out"};
     if (cmd == "canhub") allowed = {};
     const std::pair<bool, std::string_view> flags[] = {
         {args.json, "--json"},     {args.force, "--force"},     {args.c2d, "--c2d"},
@@ -218,6 +226,7 @@ int main_impl(int argc, char** argv) {
     return usage_error("unknown design '" + args.words[1] + "'");
   }
   if (cmd == "experiment") return experiment(args);
+  if (cmd == "identify") return identify(args);
   if (cmd == "canhub") return canhub(args);
   if (cmd == "virtual-epos") return virtual_epos(args);
   return usage_error("unknown command '" + cmd + "'");

@@ -1,0 +1,131 @@
+// seactl identify: the rig's plant measured from its own data (issue 21, item 1). Parsing and
+// printing only: the run, the analysis and the file are experiments/drive_identification.h.
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "json_writer.h"
+#include "output_file.h"
+#include "seactl/config/run_config.h"
+#include "seactl/experiments/drive_identification.h"
+
+namespace seactl::apps {
+namespace {
+
+constexpr OutputKind kIdentificationKind{"kind: seactl_identification", false,
+                                         "an identification written by `seactl identify`"};
+
+void estimate_json(JsonWriter& j, const char* key, const identification::Estimate& e) {
+  j.key(key).object().key("value").value(e.value).key("ci95").value(e.ci95).end_object();
+}
+
+}  // namespace
+
+int identify(const Args& args) {
+  if (args.words.size() != 1) return bad_input("'identify' takes no subcommand");
+  if (!expect_options(args, {"rms", "f-max", "periods"})) return kExitBadInput;
+  if (args.config.empty())
+    return bad_input("identify needs --config RUN.yaml (the rig's run file)");
+  experiments::DriveIdentificationOptions o;
+  const std::optional<double> rms = number_option(args, "rms", 5.0, 0.01, 100.0, "rad/s");
+  const std::optional<double> f_max = number_option(args, "f-max", 200.0, 5.0, 450.0, "Hz");
+  const std::optional<std::uint64_t> periods = integer_option(args, "periods", 5, 2, 50);
+  if (!rms || !f_max || !periods) return kExitBadInput;
+  o.excitation.rms = *rms;
+  o.excitation.f_max = *f_max;
+  o.excitation.periods = static_cast<int>(*periods);
+  config::RunConfig rc;
+  try {
+    rc = config::load_run_config(args.config);
+    print_config_warnings(rc);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  }
+  if (!rc.srpar) {
+    return bad_input(args.config +
+                     ": the rotary joint's identification is not built yet (an SRPAR run file)");
+  }
+  if (const int e = check_output_file(args.out, rc.input_files, kIdentificationKind)) return e;
+  if (!args.json) {
+    std::printf(
+        "seactl identify: %s on the %s backend: a %.2f rad/s rms multisine to %.0f Hz, "
+        "%d periods of %.3f s, the platform locked\n",
+        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
+        o.excitation.rms, o.excitation.f_max, o.excitation.periods, o.excitation.period);
+  }
+  const experiments::SrparIdentification id = experiments::identify_srpar(rc, o);
+  const experiments::DriveIdentificationRecord& r = id.record;
+  const identification::DriveResponseFit& d = id.drive;
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("identify").value(std::string("srpar"));
+    j.key("limits_bound").value(r.limits_bound).key("limits").value(r.limits);
+    j.key("peak_current_a").value(r.peak_current).key("current_limit_a").value(r.current_limit);
+    j.key("i2t").value(r.i2t_peak);
+    if (!r.velocity_response.empty()) {
+      j.key("drive").object();
+      estimate_json(j, "gain", d.gain);
+      estimate_json(j, "delay_s", d.delay);
+      estimate_json(j, "natural_frequency_hz", d.natural_frequency);
+      estimate_json(j, "damping", d.damping);
+      estimate_json(j, "bandwidth_hz", d.bandwidth);
+      estimate_json(j, "equivalent_delay_s", d.equivalent_delay);
+      j.key("equivalent_delay_samples").value(id.equivalent_delay_samples);
+      j.key("transport_samples").value(r.transport_samples);
+      j.key("drive_delay_samples").value(static_cast<long long>(id.drive_delay_samples));
+      j.key("fit_rms_relative_error").value(d.rms_relative_error);
+      j.end_object();
+      j.key("motor_load").object();
+      estimate_json(j, "spring_stiffness_n_m", id.spring_stiffness);
+      estimate_json(j, "inertia_kg_m2", id.load.inertia);
+      estimate_json(j, "damping_n_m_s_rad", id.load.damping);
+      j.end_object();
+      j.key("noise").object();
+      j.key("spring_force_n").value(r.force_noise);
+      j.key("motor_velocity_rad_s").value(r.motor_velocity_noise);
+      j.key("current_a").value(r.current_noise).end_object();
+    }
+    j.end();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf(
+        "  small signal: peak current %.2f A of %.1f (bound %.0f %%), I2t %.3f (bound %.2f)%s\n",
+        r.peak_current, r.current_limit, 100.0 * o.current_share, r.i2t_peak, o.i2t_limit,
+        r.limits_bound ? "" : ": no limit bound");
+  }
+  if (r.limits_bound || r.velocity_response.empty()) {
+    std::fprintf(
+        stderr,
+        "seactl: identification refused: %s (a response measured while a limit binds is "
+        "not the plant's; lower --rms); nothing written\n",
+        r.limits.empty() ? "the run stopped before the excitation ended" : r.limits.c_str());
+    return kExitBadInput;
+  }
+  if (!args.json) {
+    const double ts = rc.sample_time();
+    std::printf(
+        "  drive (w_m / u):  gain %.4f +- %.4f, bandwidth %.1f +- %.1f Hz, equivalent delay "
+        "%.3f +- %.3f ms (%.2f samples: %.0f transport + %d the drive's, rounded)\n",
+        d.gain.value, d.gain.ci95, d.bandwidth.value, d.bandwidth.ci95,
+        1e3 * d.equivalent_delay.value, 1e3 * d.equivalent_delay.ci95,
+        d.equivalent_delay.value / ts, r.transport_samples, id.drive_delay_samples);
+    std::printf(
+        "                    tau %.3f ms, f_n %.1f Hz, zeta %.3f; fit %.1f %% rms (%.1f %% "
+        "worst line)\n",
+        1e3 * d.delay.value, d.natural_frequency.value, d.damping.value,
+        100.0 * d.rms_relative_error, 100.0 * d.max_relative_error);
+    std::printf(
+        "  motor load:       K_s %.0f +- %.0f N/m (the run's platform: %.0f), J %.4g +- "
+        "%.2g kg m^2, c %.4g +- %.2g N m s/rad at the motor\n",
+        id.spring_stiffness.value, id.spring_stiffness.ci95, id.nominal_spring_stiffness,
+        id.load.inertia.value, id.load.inertia.ci95, id.load.damping.value, id.load.damping.ci95);
+    std::printf(
+        "  noise at rest:    spring force %.3f N rms, drive velocity %.3g rad/s rms, "
+        "current %.3g A rms\n",
+        r.force_noise, r.motor_velocity_noise, r.current_noise);
+  }
+  return write_output_file(args.out, experiments::identification_yaml(id, rc, o), args.json,
+                           rc.input_files, kIdentificationKind);
+}
+
+}  // namespace seactl::apps
