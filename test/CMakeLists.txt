@@ -41,6 +41,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/watchdog_closed_loop_test.cpp
   experiments/virtual_wall_run_test.cpp
   experiments/rotary_prescription_run_test.cpp
+  experiments/simulated_plant_test.cpp
   identification/drive_identification_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests

@@ -557,7 +557,7 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
   if (srpar) {
     n.expect_keys({"seed", "substeps", "drive_model", "command_delay", "mode_switching",
                    "patient_torque", "simulated_patient", "voluntary_torque", "sensors",
-                   "emergency_stop", "platform"});
+                   "emergency_stop", "platform", "patient"});
     s.drive_model = n.choice<SimDriveModel>(
         "drive_model", {{"paper", SimDriveModel::kPaper}, {"rig", SimDriveModel::kRig}});
   } else {
@@ -584,6 +584,11 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
             .fail_expected("a platform with the run's sample_time (" +
                            std::to_string(rc.srpar->platform.sample_time) + " s)");
       }
+    }
+    if (n.has("patient")) {
+      // The simulated person's ankle, checked as any patient file is.
+      s.patient_file = n.path("patient");
+      s.patient = load_patient(s.patient_file, sample_time).patient;
     }
     if (n.has("voluntary_torque")) {
       s.patient_voluntary_torque =
@@ -1176,6 +1181,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   for (const auto& f : plant_files) plant.add(add_file(f));
   if (rc.srpar) plant.add(add_file(rc.sim.simulated_patient_file));  // the simulated person
   if (rc.srpar && rc.sim.platform) plant.add(add_file(rc.sim.platform_file));  // its mechanics
+  if (rc.srpar && rc.sim.patient) plant.add(add_file(rc.sim.patient_file));  // its person
   add_file(root.path("prescription"));  // the therapist's (the task's): not the plant's
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);

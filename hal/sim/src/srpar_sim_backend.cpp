@@ -14,6 +14,7 @@ std::unique_ptr<SrparPhysics> make_physics(const config::SrparRig& run_rig,
   // The plant's own platform where the run gives one (sim.platform), else the run's.
   config::SrparRig rig = run_rig;
   if (o.platform) rig.platform = *o.platform;
+  if (o.patient) rig.patient = *o.patient;
   if (o.drive_model == config::SimDriveModel::kRig) {
     // The drive's ticks are integrated exactly: sub-steps per sample become sub-steps per tick.
     const int ticks = static_cast<int>(
@@ -29,7 +30,8 @@ std::unique_ptr<SrparPhysics> make_physics(const config::SrparRig& run_rig,
 SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimOptions& options)
     : options_(options),
       switching_(options.mode_switching),
-      transition_(rig.patient.transition_matrix),
+      transition_(options.patient ? options.patient->transition_matrix
+                                  : rig.patient.transition_matrix),
       plant_(make_physics(rig, options)),
       drive_("epos_velocity_drive", DriveMode::kVelocity, rig.platform.drive.max_speed),
       encoder_("motor_encoder", rig.platform.motor_encoder.counts_per_rev),
@@ -43,7 +45,7 @@ SrparSimBackend::SrparSimBackend(const config::SrparRig& rig, const config::SimO
       voluntary_torque_(options.patient_voluntary_torque
                             ? options.voluntary_torque
                             : std::array<SignalProfile, kNumOperationModes>{}),
-      ankle_(rig.patient.modes) {
+      ankle_(options.patient ? options.patient->modes : rig.patient.modes) {
   if (options.emergency_stop.wired) {
     estop_.emplace("emergency_stop", options.emergency_stop);
     components_[3] = &*estop_;

@@ -92,6 +92,11 @@ struct SimOptions {
   /// never seen, for identification and verification. The sensors' calibrations stay the run's.
   std::optional<SrparPlatform> platform;
   std::filesystem::path platform_file;
+  /// SRPAR: sim.patient, the simulated person's ankle (impedances per mode, Markov chain) where
+  /// it differs from the patient file the run's controller and design take: a patient the
+  /// design has never seen. Their own torque stays sim.simulated_patient's.
+  std::optional<Patient> patient;
+  std::filesystem::path patient_file;
   std::array<SignalProfile, kNumOperationModes> voluntary_torque{};
   /// The muscles' activation time constant: the voluntary torque follows its profile through a
   /// first-order lag of this much, so it never steps at a mode change [s] (0: no lag).
