@@ -98,11 +98,10 @@ DriveIdentificationRecord identify_srpar_drive(const config::RunConfig& base,
   r.true_current_limited =
       rec.recorded > 0 ? static_cast<double>(rec.current_limited) / rec.recorded : 0.0;
   char b[200];
-  const auto bound = [&r, &b](const char* what) {
+  const auto bound = [&r](const char* what) {
     if (!r.limits.empty()) r.limits += "; ";
     r.limits += what;
     r.limits_bound = true;
-    (void)b;
   };
   if (r.peak_current >= o.current_share * r.current_limit) {
     std::snprintf(b, sizeof b, "current peaked at %.2f A, at or above %.0f %% of the %.1f A limit",
