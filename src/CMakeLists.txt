@@ -14,6 +14,7 @@ add_library(seactl_core
   config/epos_homing_config.cpp
   config/telemetry_url.cpp
   config/file_identity.cpp
+  config/identification_file.cpp
   config/rrdmjls_design_config.cpp
   config/rrdmjls_gain_table_file.cpp
   config/discrete_filter_file.cpp

@@ -43,6 +43,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/rotary_prescription_run_test.cpp
   experiments/simulated_plant_test.cpp
   identification/drive_identification_test.cpp
+  identification/design_from_identification_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp loop/stop_kind_test.cpp
@@ -89,6 +90,11 @@ add_test(NAME identify.file_and_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identif
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(identify.file_and_plot PROPERTIES TIMEOUT 120
   PASS_REGULAR_EXPRESSION "identify_plot: PASS")
+add_test(NAME identify.design_from_identification
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/design_from_identification.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(identify.design_from_identification PROPERTIES TIMEOUT 180
+  PASS_REGULAR_EXPRESSION "design_from_identification: PASS")
 seactl_cli_test(cli.identify_rotary_not_yet 2 "the rotary joint's identification is not built yet" text
   identify --config ${CFG}/fourbythree/run_default.yaml)
 seactl_cli_test(cli.identify_out_over_an_input 2 "platform.yaml" text

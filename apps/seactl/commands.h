@@ -12,6 +12,7 @@
 namespace seactl::config {
 struct RunConfig;
 struct ConfigRead;
+class ConfigTrace;
 }  // namespace seactl::config
 
 namespace seactl::apps {
@@ -83,7 +84,7 @@ int virtual_epos(const Args& args);
 /// Prints each plausibility warning of the run file's load on stderr ("seactl: warning: ...").
 void print_config_warnings(const config::RunConfig& rc);
 /// check-config --print: every value read, by file, with its unit; defaults marked.
-void print_effective_configuration(const std::vector<config::ConfigRead>& reads);
+void print_effective_configuration(const config::ConfigTrace& trace);
 /// check-config --print: the supervisor's limits as the run derives them.
 void print_supervisor_limits(const config::RunConfig& rc);
 

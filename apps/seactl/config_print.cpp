@@ -19,7 +19,8 @@ void print_config_warnings(const config::RunConfig& rc) {
   }
 }
 
-void print_effective_configuration(const std::vector<config::ConfigRead>& reads) {
+void print_effective_configuration(const config::ConfigTrace& trace) {
+  const std::vector<config::ConfigRead> reads = trace.reads();
   std::printf(
       "effective configuration: every value the run uses, in the order read, by file\n"
       "  (* not in the file: the loader's default)\n");
@@ -36,8 +37,11 @@ void print_effective_configuration(const std::vector<config::ConfigRead>& reads)
     std::printf("  %s\n", f.c_str());
     for (const config::ConfigRead& r : reads) {
       if (r.file != f) continue;
-      std::printf("  %s %-*s  %s%s%s\n", r.defaulted ? "*" : " ", static_cast<int>(width),
-                  r.key.c_str(), r.value.c_str(), r.unit.empty() ? "" : " ", r.unit.c_str());
+      const std::string instead = trace.superseded(r.file, r.key);
+      std::printf("  %s %-*s  %s%s%s%s%s%s\n", r.defaulted ? "*" : " ", static_cast<int>(width),
+                  r.key.c_str(), r.value.c_str(), r.unit.empty() ? "" : " ", r.unit.c_str(),
+                  instead.empty() ? "" : "  (not used: ", instead.c_str(),
+                  instead.empty() ? "" : ")");
     }
   }
 }

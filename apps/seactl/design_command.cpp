@@ -21,11 +21,17 @@ namespace {
 
 constexpr OutputKind kGainTableKind{"kind: rrdmjls_gain_table", false, "an RR-DMJLS gain table"};
 
+/// The platform the design is for: its file's, with an identification's K_s where it has one.
+SrparPlatform design_platform(const config::RrDmjlsDesign& d) {
+  const SrparPlatform p = config::load_srpar_platform(d.platform_file);
+  return d.identified ? config::identified_platform(p, d.identified->file) : p;
+}
+
 /// The designed rows (u_s + K, zero on the extra delay state) on the model with one more sample
 /// of delay than designed for: the mean-square spectral radius of that MJLS.
 double rig_delay_margin_radius(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol) {
   // The design's platform and patient, reloaded for the longer model.
-  const SrparPlatform plat = config::load_srpar_platform(d.platform_file);
+  const SrparPlatform plat = design_platform(d);
   const Patient patient = config::load_patient(d.patient_file, plat.sample_time).patient;
   const SrparRigModelSpec longer{d.rig.delay() + 1};
   std::vector<Eigen::MatrixXd> f, b, k;
@@ -87,7 +93,7 @@ struct ModePrediction {
 
 std::vector<ModePrediction> predict_modes(const config::RrDmjlsDesign& d,
                                           const RrDmjlsRigRows& rows) {
-  const SrparPlatform plat = config::load_srpar_platform(d.platform_file);
+  const SrparPlatform plat = design_platform(d);
   const Patient patient = config::load_patient(d.patient_file, plat.sample_time).patient;
   std::vector<ModePrediction> out;
   for (OperationMode mode : kAllOperationModes) {
@@ -131,6 +137,45 @@ void print_predictions(const config::RrDmjlsDesign& d, const std::vector<ModePre
         20.0 * std::log10(pr[i].nominal.peak_gain), pr[i].nominal.command_change_rms,
         pr[i].nominal.spectral_radius, pr[i].delayed.spectral_radius);
   }
+}
+
+/// What a design from an identification took from it, beside what the design file said.
+void print_identified(const config::RrDmjlsDesign& d) {
+  const config::RrDmjlsDesign::Identified& i = *d.identified;
+  const config::SrparIdentificationFile& f = i.file;
+  std::printf("  from the identification %s (%s, measured on the %s backend):\n", f.file.c_str(),
+              f.content_hash.c_str(), f.backend.c_str());
+  std::printf(
+      "    K_s              %.0f +- %.0f N/m (the platform file's replaced); range +-%.3f "
+      "(the design file's %.3f)\n",
+      f.spring_stiffness.value, f.spring_stiffness.ci95, d.rig.ranges.spring_stiffness,
+      i.file_spring_range);
+  std::printf(
+      "    delay            %d transport + %d the drive's (equivalent %.3f samples; the design "
+      "file's %d + %d)\n",
+      d.rig.transport_delay, d.rig.drive_delay, f.equivalent_delay.value / f.sample_time,
+      i.file_transport_delay, i.file_drive_delay);
+  std::printf(
+      "    drive gain range +-%.3f: the measured drive against a gain with %d samples of delay "
+      "departs by %.3f up to %.0f Hz, its gain's interval +-%.3f (the design file's %.3f)\n",
+      d.rig.ranges.drive_gain, d.rig.delay(), i.drive_model_error, config::kIdentifiedDriveBandHz,
+      f.drive_gain.ci95, i.file_drive_gain_range);
+  std::printf("    force noise      %.3f N rms (measured %.3f, the design file's %.3f)\n",
+              i.force_noise, f.force_noise, i.file_force_noise);
+}
+
+void identified_json(JsonWriter& j, const config::RrDmjlsDesign& d) {
+  const config::RrDmjlsDesign::Identified& i = *d.identified;
+  j.key("identification").object();
+  j.key("file").value(i.file.file.string()).key("content_hash").value(i.file.content_hash);
+  j.key("spring_stiffness").value(i.file.spring_stiffness.value);
+  j.key("spring_stiffness_range").value(d.rig.ranges.spring_stiffness);
+  j.key("transport_delay").value(static_cast<long long>(d.rig.transport_delay));
+  j.key("drive_delay").value(static_cast<long long>(d.rig.drive_delay));
+  j.key("drive_gain_range").value(d.rig.ranges.drive_gain);
+  j.key("drive_model_error").value(i.drive_model_error);
+  j.key("force_noise").value(i.force_noise);
+  j.end_object();
 }
 
 /// --sweep: the force-error and integral weights scaled together (their ratio, the PI zero, kept)
@@ -194,7 +239,7 @@ int design_rrdmjls_sweep(const config::RrDmjlsDesign& base, bool json) {
 }  // namespace
 
 int design_rrdmjls(const Args& args) {
-  if (!expect_options(args, {})) return kExitBadInput;
+  if (!expect_options(args, {"identified"})) return kExitBadInput;
   if (args.config.empty()) {
     std::fprintf(stderr, "seactl: 'design rrdmjls' needs --config DESIGN.yaml\n");
     return kExitBadInput;
@@ -202,6 +247,13 @@ int design_rrdmjls(const Args& args) {
   config::RrDmjlsDesign design;
   try {
     design = config::load_rrdmjls_design(args.config);
+    if (const std::string* id_file = args.option("identified")) {
+      // The identification is checked against the design's own platform (its sample time),
+      // then the design is made again from it.
+      const config::SrparIdentificationFile id = config::load_srpar_identification(
+          *id_file, config::load_srpar_platform(design.platform_file));
+      design = config::load_rrdmjls_design(args.config, nullptr, nullptr, &id);
+    }
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
@@ -259,6 +311,7 @@ int design_rrdmjls(const Args& args) {
       }
       j.end_object();
     }
+    if (design.identified) identified_json(j, design);
     j.key("inputs_hash").value(config::hash_string(design.inputs_hash));
     j.end();
     std::printf("%s\n", j.str().c_str());
@@ -267,6 +320,7 @@ int design_rrdmjls(const Args& args) {
         "RR-DMJLS design %s: %s after %d iterations (relative change %.3g, tolerance %.3g)\n",
         args.config.c_str(), sol.converged ? "converged" : "NOT converged", sol.iterations,
         sol.final_change, design.problem.tolerance);
+    if (design.identified) print_identified(design);
     for (std::size_t i = 0; i < design.mode_names.size(); ++i) {
       std::printf("  K[%-9s] =", design.mode_names[i].c_str());
       for (Eigen::Index c = 0; c < sol.k[i].size(); ++c) std::printf(" %12.6g", sol.k[i](c));

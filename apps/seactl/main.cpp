@@ -28,9 +28,12 @@ usage:
   seactl check-config --config RUN.yaml [--print] [--json]
       load and validate RUN.yaml and every file it names, then exit; --print lists every value
       the run uses (after defaults) with its unit and the file it comes from
-  seactl design rrdmjls --config DESIGN.yaml [--out GAINS.yaml] [--json] [--force] [--sweep]
+  seactl design rrdmjls --config DESIGN.yaml [--identified ID.yaml] [--out GAINS.yaml] [--json]
+                        [--force] [--sweep]
       RR-DMJLS gain tables by the backward recursion of Eq. 43; refuses to write a table whose
-      closed loop is not mean-square stable unless --force
+      closed loop is not mean-square stable unless --force; --identified takes K_s, the delay,
+      the ranges of K_s and the drive's gain and the force noise from `seactl identify`'s file
+      (the run then names it as its identification:)
   seactl design hinf --c2d --config CONTINUOUS.yaml [--out FILTER.yaml] [--sample-time 0.001]
       exact ZOH discretization (double precision) of a continuous H-infinity controller, as
       tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads

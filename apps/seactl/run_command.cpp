@@ -58,7 +58,10 @@ int run_or_check(const Args& args) {
         j.key("values").array();
         for (const config::ConfigRead& r : trace->reads()) {
           j.object().key("file").value(r.file).key("key").value(r.key).key("value").value(r.value);
-          j.key("unit").value(r.unit).key("default").value(r.defaulted).end_object();
+          j.key("unit").value(r.unit).key("default").value(r.defaulted);
+          const std::string instead = trace->superseded(r.file, r.key);
+          if (!instead.empty()) j.key("not_used").value(instead);
+          j.end_object();
         }
         j.end_array();
       }
@@ -70,7 +73,7 @@ int run_or_check(const Args& args) {
                   std::string(to_string(rc.backend)).c_str(), rc.loop.rate_hz);
       if (!checked.empty()) std::printf("  checked: %s\n", checked.c_str());
       if (args.print) {
-        print_effective_configuration(trace->reads());
+        print_effective_configuration(*trace);
         print_supervisor_limits(rc);
       }
     }

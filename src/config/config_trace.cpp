@@ -26,6 +26,19 @@ void ConfigTrace::record(ConfigRead r) {
   if (t_trace && t_quiet == 0) t_trace->reads_.push_back(std::move(r));
 }
 
+void ConfigTrace::supersede(const std::string& file, const std::string& key,
+                            const std::string& note) {
+  if (!t_trace || !t_trace->superseded(file, key).empty()) return;
+  t_trace->superseded_.push_back({file, key, note});
+}
+
+std::string ConfigTrace::superseded(const std::string& file, const std::string& key) const {
+  for (const Supersession& s : superseded_) {
+    if (s.file == file && s.key == key) return s.note;
+  }
+  return "";
+}
+
 ConfigTrace::Quiet::Quiet() { ++t_quiet; }
 ConfigTrace::Quiet::~Quiet() { --t_quiet; }
 

@@ -1,9 +1,14 @@
 #include "seactl/config/rrdmjls_design_config.h"
 
+#include <cmath>
+#include <complex>
 #include <cstdio>
+#include <numbers>
 
+#include "seactl/config/number_text.h"
 #include "seactl/config/patient.h"
 #include "seactl/config/srpar_platform.h"
+#include "seactl/control/rrdmjls_gain_table.h"
 
 namespace seactl::config {
 namespace {
@@ -87,10 +92,13 @@ struct DesignPlant {
   Patient patient;
 };
 DesignPlant design_plant(const Node& root, RrDmjlsDesign& d, const SrparPlatform* platform,
-                         const Patient* patient) {
+                         const Patient* patient, const SrparIdentificationFile* identification) {
   d.platform_file = root.path("platform");
   d.patient_file = root.path("patient");
   DesignPlant own{load_srpar_platform(d.platform_file), {}};
+  if (identification) {
+    own.platform = identified_platform(own.platform, *identification, d.platform_file.string());
+  }
   own.patient = load_patient(d.patient_file, own.platform.sample_time).patient;
   if (!platform && !patient) return own;
   DesignPlant run{platform ? *platform : own.platform, patient ? *patient : own.patient};
@@ -119,9 +127,25 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   hash_physics(hash, plat, patient);
   const Node dl = root.at("delay");
   dl.expect_keys({"transport", "drive"});
-  d.rig.transport_delay = static_cast<int>(dl.integer("transport", 0, 2));
-  d.rig.drive_delay = static_cast<int>(dl.integer("drive", 0, 4));
+  d.rig.transport_delay = static_cast<int>(dl.integer("transport", 0, 4));
+  d.rig.drive_delay = static_cast<int>(dl.integer("drive", 0, RrDmjlsRigRows::kMaxDelay));
+  if (d.identified) {
+    d.identified->file_transport_delay = d.rig.transport_delay;
+    d.identified->file_drive_delay = d.rig.drive_delay;
+    d.rig.transport_delay = d.identified->file.transport_samples;
+    d.rig.drive_delay = d.identified->file.drive_delay_samples;
+    hash.add(std::string("identified"));
+    hash.add(d.identified->file.content_hash);
+  }
   if (d.rig.delay() < 1) dl.fail_expected("a total delay of at least one sample");
+  if (d.rig.delay() > RrDmjlsRigRows::kMaxDelay) {
+    (d.identified ? dl : dl.at("drive"))
+        .fail_expected("a total delay of at most " + std::to_string(RrDmjlsRigRows::kMaxDelay) +
+                       " samples (the gain table's longest command history)" +
+                       (d.identified ? "; the identification " + d.identified->file.file.string() +
+                                           " measured " + std::to_string(d.rig.delay())
+                                     : std::string()));
+  }
   hash.add(static_cast<double>(d.rig.transport_delay));
   hash.add(static_cast<double>(d.rig.drive_delay));
   const Node rg = root.at("parameter_ranges");
@@ -131,6 +155,27 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   d.rig.ranges.load_inertia = rg.number("load_inertia", half);
   d.rig.ranges.load_damping = rg.number("load_damping", half);
   d.rig.ranges.drive_gain = rg.number("drive_gain", half);
+  if (d.identified) {
+    // From the identification's intervals, not by hand: K_s's relative 95 % half-width; the
+    // drive's gain range covers its measured response against the design's delayed gain.
+    RrDmjlsDesign::Identified& idf = *d.identified;
+    idf.file_spring_range = d.rig.ranges.spring_stiffness;
+    idf.file_drive_gain_range = d.rig.ranges.drive_gain;
+    d.rig.ranges.spring_stiffness =
+        idf.file.spring_stiffness.ci95 / idf.file.spring_stiffness.value;
+    const double drive = identified_drive_gain_range(idf.file, d.rig.delay());
+    idf.drive_model_error = drive - idf.file.drive_gain.ci95;
+    if (!(drive <= half.max)) {
+      rg.at("drive_gain")
+          .fail("is taken from the identification " + idf.file.file.string() +
+                ", whose drive departs from a gain with " + std::to_string(d.rig.delay()) +
+                " samples of delay by " + short_text(drive) + " (relative) up to " +
+                short_text(kIdentifiedDriveBandHz) + " Hz: expected at most " +
+                short_text(half.max) +
+                " (the design's model cannot hold this drive; retune its velocity loop)");
+    }
+    d.rig.ranges.drive_gain = drive;
+  }
   for (double v : {d.rig.ranges.spring_stiffness, d.rig.ranges.load_inertia,
                    d.rig.ranges.load_damping, d.rig.ranges.drive_gain}) {
     hash.add(v);
@@ -149,7 +194,13 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   // costs the force law nothing), or each row its own mode's (per_mode).
   const std::string model = est.choice("model", {"per_mode", "fixed", "resistive", "passive"});
   hash.add(model);
-  const double sf = est.number("force_noise", Range{1e-6, 1e3, true, true, "N rms"});
+  double sf = est.number("force_noise", Range{1e-6, 1e3, true, true, "N rms"});
+  if (d.identified) {
+    // The filter must not trust the potentiometer more than it was measured to deserve.
+    d.identified->file_force_noise = sf;
+    sf = std::max(sf, d.identified->file.force_noise);
+    d.identified->force_noise = sf;
+  }
   const double se = est.number("encoder_noise", Range{1e-9, 1.0, true, true, "rad rms"});
   const double sd = est.number("disturbance_step", Range{1e-9, 1e3, true, true, "N m rms"});
   const double sv = est.number("velocity_noise", Range{1e-9, 1e3, true, true, "rad/s rms"});
@@ -196,7 +247,8 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
 }  // namespace
 
 RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const SrparPlatform* platform,
-                                  const Patient* patient) {
+                                  const Patient* patient,
+                                  const SrparIdentificationFile* identification) {
   const Node root = Node::load_file(file);
   RrDmjlsDesign d;
   d.file = file;
@@ -209,14 +261,24 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   if (d.plant == RrDmjlsDesign::Plant::kSrparRig) {
     root.expect_keys({"plant", "platform", "patient", "delay", "parameter_ranges", "weights",
                       "estimator", "mu", "lambda", "terminal_p", "tolerance", "max_iterations"});
-    const DesignPlant plant = design_plant(root, d, platform, patient);
+    const DesignPlant plant = design_plant(root, d, platform, patient, identification);
     d.input_files.insert(d.input_files.end(),
                          {d.platform_file, d.patient_file, plant.platform.urdf_file});
+    if (identification) {
+      d.identified = RrDmjlsDesign::Identified{};
+      d.identified->file = *identification;
+      d.input_files.push_back(identification->file);
+    }
     load_rig_design(root, d, plant.platform, plant.patient);
   } else if (d.plant == RrDmjlsDesign::Plant::kSrpar) {
     root.expect_keys({"plant", "platform", "patient", "design_model", "mu", "lambda", "terminal_p",
                       "tolerance", "max_iterations", "weights", "uncertainty"});
-    const DesignPlant plant = design_plant(root, d, platform, patient);
+    if (identification) {
+      root.at("plant").fail_expected(
+          "srpar_rig for a design from an identification (the rig design's model has the "
+          "delay and the ranges an identification measures)");
+    }
+    const DesignPlant plant = design_plant(root, d, platform, patient, nullptr);
     d.input_files.insert(d.input_files.end(),
                          {d.platform_file, d.patient_file, plant.platform.urdf_file});
     const SrparPlatform& own_platform = plant.platform;
@@ -268,6 +330,11 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
     pr.transition = own_patient.transition_matrix;
     d.inputs_hash = hash.value();
   } else {
+    if (identification) {
+      root.at("plant").fail_expected(
+          "srpar_rig for a design from an identification (an explicit MJLS has no rig to "
+          "identify)");
+    }
     root.expect_keys(
         {"plant", "transition_matrix", "modes", "mu", "lambda", "tolerance", "max_iterations"});
     const Node modes = root.at("modes");
@@ -302,6 +369,19 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   tail.add(pr.lambda);
   d.inputs_hash = tail.value();
   return d;
+}
+
+double identified_drive_gain_range(const SrparIdentificationFile& id, int delay_samples,
+                                   double band_hz) {
+  // A grid of 0.05 Hz: the error is smooth (a second-order lag and a delay) on this band.
+  double worst = 0.0;
+  const double lag = delay_samples * id.sample_time;
+  for (double f = 0.05; f <= band_hz + 1e-9; f += 0.05) {
+    const double w = 2.0 * std::numbers::pi * f;
+    const std::complex<double> g = id.drive.response(f) * std::polar(1.0, w * lag);
+    worst = std::max(worst, std::abs(g - 1.0));
+  }
+  return worst + id.drive_gain.ci95;
 }
 
 void InputsHash::bytes(const char* p, std::size_t n) {

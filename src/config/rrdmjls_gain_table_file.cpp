@@ -192,6 +192,12 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
      << content_hash(hash_string(d.inputs_hash), "rig", rows, sol.converged, st.reduced_radius)
      << "\"\n";
   os << "inputs_hash: \"" << hash_string(d.inputs_hash) << "\"\n";
+  if (d.identified) {
+    // Not under the content digest: the inputs hash binds the identification's content hash
+    // already; this line is what the runtime's message names.
+    os << "identification: {file: \"" << d.identified->file.file.filename().string()
+       << "\", content_hash: \"" << d.identified->file.content_hash << "\"}\n";
+  }
   os << "delay: " << d.rig.delay() << "   # samples from command to plant\n";
   os << "velocity_source_gain: " << exact_text(d.rig.velocity_source_gain)
      << "   # a = K_s / (rho N_p) [N/rad]\n";
@@ -216,7 +222,7 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
 namespace {
 
 RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash) {
-  root.expect_keys({"kind", "structure", "content_hash", "inputs_hash", "delay",
+  root.expect_keys({"kind", "structure", "content_hash", "inputs_hash", "identification", "delay",
                     "velocity_source_gain", "modes", "convergence", "mean_square_stability"});
   RrDmjlsGainTable t;
   t.structure = RrDmjlsGainTable::Structure::kRig;
@@ -270,9 +276,35 @@ RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash
 }  // namespace
 
 RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
-                                         const std::string& expected_hash) {
+                                         const std::string& expected_hash,
+                                         const SrparIdentificationFile* identification) {
   const Node root = Node::load_file(file);
   root.choice("kind", {"rrdmjls_gain_table"});
+  // Which identification the table is for, before the hash: the message then says what to do.
+  std::string table_id;
+  if (root.has("identification")) {
+    const Node idn = root.at("identification");
+    idn.expect_keys({"file", "content_hash"});
+    table_id = idn.string("content_hash");
+    const std::string name = idn.string("file");
+    if (!identification) {
+      idn.fail("the table was designed from the identification " + name + " (" + table_id +
+               "), and the run names none: expected the run file's identification: to name "
+               "it (its K_s is the rig's), or a table designed without one");
+    }
+    if (table_id != identification->content_hash) {
+      idn.fail("the table was designed from the identification " + name + " (" + table_id +
+               "), the run's is " + identification->file.string() + " (" +
+               identification->content_hash + "): expected a table designed from the run's (" +
+               "seactl design rrdmjls --identified " + identification->file.string() + ")");
+    }
+  } else if (identification) {
+    root.at("kind").fail("the table was designed without an identification, and the run names " +
+                         identification->file.string() +
+                         ": expected a table designed from it (seactl design "
+                         "rrdmjls --config DESIGN.yaml --identified " +
+                         identification->file.string() + " --out GAINS.yaml)");
+  }
   const std::string inputs_hash = root.string("inputs_hash");
   if (inputs_hash != expected_hash) {
     root.at("inputs_hash")

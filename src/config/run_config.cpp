@@ -895,10 +895,13 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     r.expect_keys({"design", "gains"});
     c.rrdmjls_design = r.path("design");
     c.rrdmjls_gains = r.path("gains");
-    // The table must have been made from this run's platform and patient.
+    // The table must have been made from this run's platform and patient, and from its
+    // identification (if it names one).
+    const SrparIdentificationFile* identified =
+        rc.srpar->identification ? &*rc.srpar->identification : nullptr;
     const RrDmjlsDesign d =
-        load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient);
-    p.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash));
+        load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient, identified);
+    p.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash), identified);
     p.current_limit = rc.srpar->platform.drive.current_limit;
   } else {
     const Node h = ctl.at("hinf");
@@ -978,8 +981,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
       "rig", {{"srpar", RigKind::kSrpar}, {"fourbythree_joint", RigKind::kRotaryJoint}});
   const bool srpar = rc.rig == RigKind::kSrpar;
   if (srpar) {
-    root.expect_keys({"rig", "platform", "patient", "prescription", "loop", "supervisor",
-                      "telemetry", "backend", "sim", "epos", "controller"});
+    root.expect_keys({"rig", "platform", "identification", "patient", "prescription", "loop",
+                      "supervisor", "telemetry", "backend", "sim", "epos", "controller"});
   } else {
     if (root.has("payload")) {
       root.at("payload").fail_expected(
@@ -1042,6 +1045,11 @@ RunConfig load_run_config(const std::filesystem::path& file) {
     SrparRig r;
     platform_file = root.path("platform").string();
     r.platform = load_srpar_platform(root.path("platform"));
+    if (root.has("identification")) {
+      // The rig as measured (seactl identify): its K_s replaces the data sheet's.
+      r.identification = load_srpar_identification(root.path("identification"), r.platform);
+      r.platform = identified_platform(r.platform, *r.identification, platform_file);
+    }
     platform_ts = r.platform.sample_time;
     patient_file = load_patient(root.path("patient"), platform_ts);
     r.patient = patient_file->patient;
@@ -1181,7 +1189,7 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   for (const auto& f : plant_files) plant.add(add_file(f));
   if (rc.srpar) plant.add(add_file(rc.sim.simulated_patient_file));  // the simulated person
   if (rc.srpar && rc.sim.platform) plant.add(add_file(rc.sim.platform_file));  // its mechanics
-  if (rc.srpar && rc.sim.patient) plant.add(add_file(rc.sim.patient_file));  // its person
+  if (rc.srpar && rc.sim.patient) plant.add(add_file(rc.sim.patient_file));    // its person
   add_file(root.path("prescription"));  // the therapist's (the task's): not the plant's
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);

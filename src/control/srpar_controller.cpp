@@ -34,6 +34,8 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
           const std::size_t i = mode_index(m);
           lp.ankle[i] = {p.patient_inertia[i], p.patient_damping[i], p.patient_stiffness[i]};
         }
+        static_assert(LoadReferenceModel::kMaxPreview >= RrDmjlsRigRows::kMaxDelay,
+                      "the load model runs ahead by any delay a rig gain table may have");
         lp.preview = p.gain_table.rig.delay;
         load_reference_.emplace(lp);
         // The motor's side as the drive's velocity loop sees it (Eq. 2: M_meq and B_meq at the

@@ -30,6 +30,12 @@ class ConfigTrace {
 
   /// Records a read into the active trace, if any (the loaders' Node does this).
   static void record(ConfigRead r);
+  /// A value read that the run does not use, because another file's replaces it (an
+  /// identification's K_s the platform file's): every read of (`file`, `key`) so far is marked
+  /// with `note`, what replaces it.
+  static void supersede(const std::string& file, const std::string& key, const std::string& note);
+  /// What replaces the value of (`file`, `key`), or "" where the run uses it.
+  std::string superseded(const std::string& file, const std::string& key) const;
   /// While a Quiet is alive the elements of a list being read are not recorded one by one (the
   /// list is recorded whole).
   struct Quiet {
@@ -41,6 +47,10 @@ class ConfigTrace {
 
  private:
   std::vector<ConfigRead> reads_;
+  struct Supersession {
+    std::string file, key, note;
+  };
+  std::vector<Supersession> superseded_;
   ConfigTrace* previous_;
 };
 

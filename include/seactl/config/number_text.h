@@ -12,4 +12,11 @@ inline std::string exact_text(double v) {
   return b;
 }
 
+/// A double as text for a message (%.4g): 1.006, 0.9, 10.
+inline std::string short_text(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
 }  // namespace seactl::config

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "seactl/config/identification_file.h"
 #include "seactl/config/prescription.h"
 #include "seactl/config/rotary_prescription.h"
 #include "seactl/model/operation_mode.h"
@@ -22,7 +23,12 @@ enum class RigKind : std::uint8_t { kSrpar, kRotaryJoint };
 
 /// The SRPAR rig: platform, its URDF ankle joint, and the patient strapped to it.
 struct SrparRig {
+  /// The platform file's, with what `identification` measured in place of the data sheet's
+  /// (identified_platform: K_s).
   SrparPlatform platform;
+  /// The run file's `identification:` (seactl identify --out): the rig as measured. Its gain
+  /// table must have been designed from the same identification (design rrdmjls --identified).
+  std::optional<SrparIdentificationFile> identification;
   UrdfJoint ankle;
   Patient patient;
   Prescription prescription;  ///< the therapist's limits and impedance for this patient

@@ -2,10 +2,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "seactl/config/config_node.h"
+#include "seactl/config/identification_file.h"
 #include "seactl/control/rrdmjls_design.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_design_model.h"
@@ -46,6 +48,18 @@ struct RrDmjlsDesign {
     int delay() const { return transport_delay + drive_delay; }
   };
   Rig rig;
+  /// A design from an identification (`design rrdmjls --identified ID.yaml`, plant: srpar_rig):
+  /// the platform's K_s, the delay split, the ranges of K_s and of the drive's gain and the
+  /// potentiometer's noise are the identification's, in place of the design file's.
+  struct Identified {
+    SrparIdentificationFile file;
+    /// What the design file said, replaced (for the report).
+    int file_transport_delay = 0, file_drive_delay = 0;
+    double file_spring_range = 0.0, file_drive_gain_range = 0.0, file_force_noise = 0.0;
+    double force_noise = 0.0;        ///< the one used: the larger of the file's and the measured
+    double drive_model_error = 0.0;  ///< max |G e^{j w D T_s} / K_nominal - 1| over the band
+  };
+  std::optional<Identified> identified;
   /// Hash of the inputs as written (the physical parameters, the design numbers and choices),
   /// not of derived floating-point results, so that every build agrees on it.
   std::uint64_t inputs_hash = 0;
@@ -55,9 +69,28 @@ struct RrDmjlsDesign {
 /// are the run's (the runtime checks a gain table against its own run's platform and patient
 /// this way); the files the design names are read and checked all the same, and must describe
 /// the same physics. Pass nullptr to use the design's own.
+///
+/// `identification` (plant: srpar_rig only): the rig as measured. The design's platform is
+/// identified_platform() of its own (the run's is given already identified), and the
+/// delay, the K_s and drive-gain ranges and the force noise come from the identification
+/// (design_from_identification() below); its content hash enters the inputs hash, so a gain
+/// table names the identification it was designed from.
 RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
                                   const SrparPlatform* platform = nullptr,
-                                  const Patient* patient = nullptr);
+                                  const Patient* patient = nullptr,
+                                  const SrparIdentificationFile* identification = nullptr);
+
+/// The band over which the drive's measured response is held against the design's model of it
+/// (a gain times D samples of delay): the force specification's bandwidth, 10 Hz
+/// (design_rrdmjls_rig.yaml), where the force feedback acts.
+inline constexpr double kIdentifiedDriveBandHz = 10.0;
+
+/// The relative half-range of the drive's gain that covers the identified drive over the band:
+/// max over f <= band of |G(j 2 pi f) e^{j 2 pi f D T_s} - 1| (the model's complex error,
+/// phase included, as a share of the nominal unit gain; D the design's whole delay), plus the
+/// gain's own 95 % half-width.
+double identified_drive_gain_range(const SrparIdentificationFile& id, int delay_samples,
+                                   double band_hz = kIdentifiedDriveBandHz);
 
 /// FNV-1a 64-bit hash accumulator over numbers (printed with %.17g) and words.
 class InputsHash {

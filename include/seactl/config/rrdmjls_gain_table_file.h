@@ -23,8 +23,11 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& design,
                                         double delayed_radius);
 
 /// Loads a gain table and checks it against `expected_hash` (the hash of the run's own design
-/// inputs): a table made from other inputs is a ConfigError that says to redesign.
+/// inputs): a table made from other inputs is a ConfigError that says to redesign. A rig table
+/// names the identification it was designed from (or none); where that is not the run's
+/// `identification` (nullptr: none), the error says which was which.
 RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
-                                         const std::string& expected_hash);
+                                         const std::string& expected_hash,
+                                         const SrparIdentificationFile* identification = nullptr);
 
 }  // namespace seactl::config

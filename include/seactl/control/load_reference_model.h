@@ -35,7 +35,8 @@ struct LoadReferenceModelParams {
 
 class LoadReferenceModel {
  public:
-  static constexpr int kMaxPreview = 8;
+  /// The rig gain table's longest command delay (RrDmjlsRigRows::kMaxDelay).
+  static constexpr int kMaxPreview = 12;
   explicit LoadReferenceModel(const LoadReferenceModelParams& params);
 
   /// At rest (phi_l = w_l = 0): the load's motion is counted from where the run starts.

@@ -16,7 +16,7 @@ namespace seactl {
 /// of each mode (SrparRigEstimatorModel, steady_state_kalman()), as `seactl design rrdmjls`
 /// wrote them for `plant: srpar_rig`. Fixed-size, so that the runtime allocates nothing.
 struct RrDmjlsRigRows {
-  static constexpr int kMaxDelay = 6;
+  static constexpr int kMaxDelay = 12;
   static constexpr int kMaxStates = 3 + kMaxDelay;
   int delay = 0;  ///< D: the command reaches the plant D samples later
   struct Mode {

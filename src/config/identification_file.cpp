@@ -1,0 +1,107 @@
+#include "seactl/config/identification_file.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "seactl/config/config_node.h"
+#include "seactl/config/config_trace.h"
+#include "seactl/config/input_file.h"
+#include "seactl/config/number_text.h"
+#include "seactl/config/rrdmjls_design_config.h"
+
+namespace seactl::config {
+namespace {
+
+/// A `{value: x, ci95: h}` pair: x in `range`, 0 <= h. Where `away_from_zero`, the interval's
+/// half-width is below |x| (a gain or a stiffness whose interval holds zero measured nothing).
+identification::Estimate estimate(const Node& parent, std::string_view key, const Range& range,
+                                  bool away_from_zero = true) {
+  const Node e = parent.at(key);
+  e.expect_keys({"value", "ci95"});
+  identification::Estimate out;
+  out.value = e.number("value", range);
+  out.ci95 = away_from_zero
+                 ? e.number("ci95", Range{0.0, std::abs(out.value), true, false,
+                                          range.unit + ", below |value| (an interval that holds "
+                                                       "0 measured nothing)"})
+                 : e.number("ci95", Range::non_negative(range.unit));
+  return out;
+}
+
+}  // namespace
+
+SrparIdentificationFile load_srpar_identification(const std::filesystem::path& file,
+                                                  const SrparPlatform& platform) {
+  const std::string text = read_input_file(file, "identification");
+  const Node root = Node::parse(text, file.string());
+  root.choice("kind", {"seactl_identification"});
+  root.expect_keys({"kind", "rig", "run_file", "config_hash", "backend", "sample_time",
+                    "excitation", "small_signal", "drive", "motor_load", "noise",
+                    "velocity_response"});
+  root.choice("rig", {"srpar"});
+  SrparIdentificationFile id;
+  id.file = file;
+  InputsHash h;
+  h.add(text);
+  id.content_hash = hash_string(h.value());
+  id.backend = root.choice("backend", {"sim", "epos"});
+  id.sample_time = root.number("sample_time", Range::positive("s"));
+  if (std::abs(id.sample_time - platform.sample_time) > 1e-12 * platform.sample_time) {
+    root.at("sample_time")
+        .fail_expected(short_text(platform.sample_time) +
+                       " s, the platform's sample time (an identification at another rate "
+                       "counts its delay in other samples)");
+  }
+  const Node d = root.at("drive");
+  d.expect_keys({"gain", "delay", "natural_frequency", "damping", "bandwidth", "peak",
+                 "equivalent_delay", "equivalent_delay_samples", "transport_samples",
+                 "drive_delay_samples", "fit_rms_relative_error", "fit_max_relative_error"});
+  id.drive_gain = estimate(d, "gain", Range{0.1, 10.0, true, true, "-"});
+  const double nyquist = 0.5 / id.sample_time;
+  const identification::Estimate tau = estimate(d, "delay", Range::closed(0.0, 0.1, "s"), false);
+  const identification::Estimate fn =
+      estimate(d, "natural_frequency", Range{0.1, 100.0 * nyquist, true, true, "Hz"});
+  const identification::Estimate zeta = estimate(d, "damping", Range::closed(0.01, 100.0, "-"));
+  id.drive = {id.drive_gain.value, tau.value, fn.value, zeta.value};
+  id.equivalent_delay = estimate(d, "equivalent_delay", Range::closed(0.0, 0.1, "s"));
+  // The file's equivalent delay is the model's tau + 2 zeta / w_n: a file whose numbers do not
+  // hold together was edited by hand.
+  if (std::abs(id.drive.equivalent_delay() - id.equivalent_delay.value) >
+      1e-4 * id.equivalent_delay.value + 1e-9) {
+    d.at("equivalent_delay")
+        .at("value")
+        .fail_expected(short_text(id.drive.equivalent_delay()) +
+                       " s, the fitted model's tau + 2 zeta / w_n (the file's numbers differ: "
+                       "identify the rig again rather than editing the file)");
+  }
+  id.transport_samples = static_cast<int>(d.integer("transport_samples", 0, 4));
+  id.drive_delay_samples = static_cast<int>(d.integer("drive_delay_samples", 0, 20));
+  const long long rounded =
+      std::lround(std::max(0.0, id.equivalent_delay.value / id.sample_time - id.transport_samples));
+  if (rounded != id.drive_delay_samples) {
+    d.at("drive_delay_samples")
+        .fail_expected(std::to_string(rounded) +
+                       ", the equivalent delay in samples less the transport, rounded");
+  }
+  const Node ml = root.at("motor_load");
+  ml.expect_keys({"spring_stiffness", "inertia", "damping", "fit_rms_relative_error"});
+  id.spring_stiffness = estimate(ml, "spring_stiffness", Range::closed(1e3, 1e7, "N/m"));
+  const Node nz = root.at("noise");
+  nz.expect_keys({"spring_force", "motor_velocity", "current"});
+  id.force_noise = nz.number("spring_force", Range::closed(0.0, 1e3, "N rms"));
+  return id;
+}
+
+SrparPlatform identified_platform(const SrparPlatform& platform, const SrparIdentificationFile& id,
+                                  const std::string& platform_file) {
+  SrparPlatform p = platform;
+  p.spring_stiffness = id.spring_stiffness.value;
+  if (!platform_file.empty()) {
+    ConfigTrace::supersede(platform_file, "spring.stiffness",
+                           "the identification " + id.file.string() + " measured " +
+                               std::to_string(std::lround(id.spring_stiffness.value)) + " N/m");
+  }
+  return p;
+}
+
+}  // namespace seactl::config

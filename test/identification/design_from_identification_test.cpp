@@ -1,0 +1,241 @@
+// A design from an identification (issue 21, item 2): what `design rrdmjls --identified` takes
+// from the identification file in place of the design's own files, and the file's checks. The
+// identifications are measured here on simulated plants the run's files do not describe
+// (sim.platform, sim.command_delay). The whole path through the command line, with the
+// runtime's refusals, is test/identification/design_from_identification.sh.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <string>
+
+#include "seactl/config/config_error.h"
+#include "seactl/config/identification_file.h"
+#include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/config/srpar_platform.h"
+#include "seactl/experiments/drive_identification.h"
+
+namespace seactl::experiments {
+namespace {
+
+const std::string kConfig = SEACTL_CONFIG_DIR;
+const std::string kDesign = kConfig + "/srpar/design_rrdmjls_rig.yaml";
+
+config::RunConfig base_run() {
+  config::RunConfig rc = config::load_run_config(kConfig + "/srpar/run_default.yaml");
+  rc.loop.clock = config::ClockKind::kSimulated;
+  rc.telemetry.enabled = false;
+  return rc;
+}
+
+/// A directory of its own for the test's files, removed after it.
+class Scratch {
+ public:
+  Scratch()
+      : dir_(std::filesystem::temp_directory_path() /
+             ("seactl_design_from_id_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    std::filesystem::create_directories(dir_);
+  }
+  ~Scratch() { std::filesystem::remove_all(dir_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const std::filesystem::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+/// The identification file `seactl identify --out` writes for the run.
+std::string identification_text(const config::RunConfig& rc) {
+  const DriveIdentificationOptions o;
+  const SrparIdentification id = identify_srpar(rc, o);
+  EXPECT_FALSE(id.record.limits_bound) << id.record.limits;
+  return identification_yaml(id, rc, o);
+}
+
+config::RunConfig with_plant(double spring, double velocity_loop) {
+  config::RunConfig rc = base_run();
+  SrparPlatform plant = rc.srpar->platform;
+  plant.spring_stiffness *= spring;
+  plant.rig_drive.velocity_kp *= velocity_loop;
+  plant.rig_drive.velocity_ki *= velocity_loop;
+  rc.sim.platform = plant;
+  return rc;
+}
+
+const SrparPlatform& shipped_platform() {
+  static const SrparPlatform p = config::load_srpar_platform(kConfig + "/srpar/platform.yaml");
+  return p;
+}
+
+TEST(DesignFromIdentification, TakesTheMeasuredRigInPlaceOfTheFiles) {
+  // The plant's spring is 1.4 times the platform file's. The design takes the measured K_s
+  // (its velocity-source gain a = K_s / (rho N_p) with it), the measured delay split and the
+  // ranges from the intervals; the design file's hand-typed 10 % on K_s and on the drive's gain
+  // go. Its inputs hash is not the shipped design's: the shipped gain table cannot pass for it.
+  Scratch s;
+  const auto file = s.write("id.yaml", identification_text(with_plant(1.4, 1.0)));
+  const config::SrparIdentificationFile id =
+      config::load_srpar_identification(file, shipped_platform());
+  const config::RrDmjlsDesign shipped = config::load_rrdmjls_design(kDesign);
+  const config::RrDmjlsDesign d = config::load_rrdmjls_design(kDesign, nullptr, nullptr, &id);
+  ASSERT_TRUE(d.identified.has_value());
+  const double rn = shipped_platform().motor_to_nut();
+  std::printf(
+      "[ measured ] K_s %.0f +- %.0f N/m; ranges: K_s +-%.4f, drive gain +-%.4f (model error "
+      "%.4f); delay %d + %d\n",
+      id.spring_stiffness.value, id.spring_stiffness.ci95, d.rig.ranges.spring_stiffness,
+      d.rig.ranges.drive_gain, d.identified->drive_model_error, d.rig.transport_delay,
+      d.rig.drive_delay);
+  EXPECT_NEAR(id.spring_stiffness.value, 448000.0, 0.05 * 448000.0);
+  EXPECT_DOUBLE_EQ(d.rig.velocity_source_gain, id.spring_stiffness.value / rn);
+  EXPECT_DOUBLE_EQ(shipped.rig.velocity_source_gain, 320000.0 / rn);
+  EXPECT_EQ(d.rig.transport_delay, 1);
+  EXPECT_EQ(d.rig.drive_delay, 2);
+  EXPECT_DOUBLE_EQ(d.rig.ranges.spring_stiffness,
+                   id.spring_stiffness.ci95 / id.spring_stiffness.value);
+  EXPECT_DOUBLE_EQ(d.rig.ranges.drive_gain, config::identified_drive_gain_range(id, 3));
+  // The shipped drive against 3 samples of delay, to 10 Hz: its gain 0.986, 0.1 sample more
+  // delay (0.4 degrees at 10 Hz): about 0.02 in all, a fifth of the hand-typed range.
+  EXPECT_GT(d.rig.ranges.drive_gain, 0.01);
+  EXPECT_LT(d.rig.ranges.drive_gain, 0.04);
+  // The patient's ranges are not the identification's business: they stay the design file's.
+  EXPECT_EQ(d.rig.ranges.load_inertia, shipped.rig.ranges.load_inertia);
+  EXPECT_EQ(d.rig.ranges.load_damping, shipped.rig.ranges.load_damping);
+  EXPECT_NE(d.inputs_hash, shipped.inputs_hash);
+  EXPECT_NE(std::find(d.input_files.begin(), d.input_files.end(), file), d.input_files.end())
+      << "--out must not overwrite the identification";
+}
+
+TEST(DesignFromIdentification, TheDelayAndTheDrivesRangeFollowTheMeasuredDrive) {
+  // Two more samples of transport: the design's delay is 5, not the file's 3. A velocity loop
+  // at 0.3 times the gains (21 Hz): 8 samples of the drive's, and the drive's gain range grows
+  // to cover its lag (|G| = 0.88 at 10 Hz), beyond the hand-typed 10 %.
+  Scratch s;
+  config::RunConfig later = base_run();
+  later.sim.command_delay = 3;
+  const auto f_later = s.write("later.yaml", identification_text(later));
+  const auto f_slow = s.write("slow.yaml", identification_text(with_plant(1.0, 0.3)));
+  const config::SrparIdentificationFile id_later =
+      config::load_srpar_identification(f_later, shipped_platform());
+  const config::SrparIdentificationFile id_slow =
+      config::load_srpar_identification(f_slow, shipped_platform());
+  const config::RrDmjlsDesign d_later =
+      config::load_rrdmjls_design(kDesign, nullptr, nullptr, &id_later);
+  const config::RrDmjlsDesign d_slow =
+      config::load_rrdmjls_design(kDesign, nullptr, nullptr, &id_slow);
+  std::printf("[ measured ] +2 samples: delay %d + %d, drive range %.4f; x0.3: %d + %d, %.4f\n",
+              d_later.rig.transport_delay, d_later.rig.drive_delay, d_later.rig.ranges.drive_gain,
+              d_slow.rig.transport_delay, d_slow.rig.drive_delay, d_slow.rig.ranges.drive_gain);
+  EXPECT_EQ(d_later.rig.transport_delay, 3);
+  EXPECT_EQ(d_later.rig.drive_delay, 2);
+  EXPECT_EQ(d_slow.rig.transport_delay, 1);
+  EXPECT_EQ(d_slow.rig.drive_delay, 8);
+  EXPECT_GT(d_slow.rig.ranges.drive_gain, 0.1);
+  EXPECT_LT(d_slow.rig.ranges.drive_gain, 0.2);
+  EXPECT_NE(d_later.inputs_hash, d_slow.inputs_hash);
+}
+
+/// Loads `text` as an identification and returns the ConfigError's message ("" if none).
+std::string refusal(const Scratch& s, const std::string& text) {
+  try {
+    config::load_srpar_identification(s.write("bad.yaml", text), shipped_platform());
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(const std::string& text, const std::string& pattern, const std::string& with) {
+  const std::string out =
+      std::regex_replace(text, std::regex(pattern), with, std::regex_constants::format_first_only);
+  EXPECT_NE(out, text) << pattern;
+  return out;
+}
+
+TEST(IdentificationFile, AFileThatDoesNotHoldTogetherIsRefusedNamingTheField) {
+  Scratch s;
+  const std::string good = identification_text(base_run());
+  EXPECT_EQ(refusal(s, good), "");
+  struct Case {
+    const char* pattern;
+    const char* with;
+    const char* expected;  ///< in the message
+  };
+  for (const Case c : {
+           Case{"kind: seactl_identification", "kind: rrdmjls_gain_table", "key 'kind'"},
+           Case{"rig: srpar", "rig: fourbythree_joint", "key 'rig'"},
+           Case{"sample_time: 0.001", "sample_time: 0.002", "the platform's sample time"},
+           // A hand-edited delay: the model's tau + 2 zeta / w_n no longer gives it.
+           Case{"equivalent_delay: \\{value: [0-9.e-]+", "equivalent_delay: {value: 0.005",
+                "key 'drive.equivalent_delay.value'"},
+           Case{"drive_delay_samples: 2", "drive_delay_samples: 3",
+                "key 'drive.drive_delay_samples'"},
+           Case{"spring_stiffness: \\{value: ([0-9.e+]+), ci95: [0-9.e+]+",
+                "spring_stiffness: {value: $1, ci95: 1e7",
+                "key 'motor_load.spring_stiffness.ci95'"},
+           Case{"spring_stiffness: \\{value: [0-9.e+]+", "spring_stiffness: {value: 50",
+                "key 'motor_load.spring_stiffness.value'"},
+           Case{"  spring_force: [0-9.e-]+", "  spring_force: -1", "key 'noise.spring_force'"},
+           Case{"backend: sim", "backend: sim\nextra: 1", "extra"},
+       }) {
+    const std::string message = refusal(s, replaced(good, c.pattern, c.with));
+    std::printf("[ refused  ] %s\n", message.c_str());
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.pattern << ": " << message;
+  }
+}
+
+TEST(IdentificationFile, TheDigestIsOfEveryByte) {
+  // The first link of the chain to the gain table: the same file gives the same digest, any
+  // edit (a digit of a line) another.
+  Scratch s;
+  const std::string text = identification_text(base_run());
+  const auto a = config::load_srpar_identification(s.write("a.yaml", text), shipped_platform());
+  const auto b = config::load_srpar_identification(s.write("b.yaml", text), shipped_platform());
+  EXPECT_EQ(a.content_hash, b.content_hash);
+  std::string edited = text;
+  const std::string lines = "velocity_response:\n  - [";
+  const std::size_t at = edited.find(lines) + lines.size();
+  ASSERT_LT(at, edited.size());
+  edited[at] = edited[at] == '1' ? '2' : '1';  // the first line's frequency, a digit of it
+  const auto c = config::load_srpar_identification(s.write("c.yaml", edited), shipped_platform());
+  EXPECT_NE(a.content_hash, c.content_hash);
+}
+
+TEST(DesignFromIdentification, RefusesWhatItsModelCannotHold) {
+  Scratch s;
+  const std::string good = identification_text(base_run());
+  const auto file = s.write("id.yaml", good);
+  const config::SrparIdentificationFile id =
+      config::load_srpar_identification(file, shipped_platform());
+  // The paper's design (plant: srpar) has no delay or drive to take.
+  try {
+    config::load_rrdmjls_design(kConfig + "/srpar/design_rrdmjls.yaml", nullptr, nullptr, &id);
+    ADD_FAILURE() << "plant: srpar took an identification";
+  } catch (const config::ConfigError& e) {
+    std::printf("[ refused  ] %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("key 'plant'"), std::string::npos) << e.what();
+  }
+  // A drive whose gain is 2: no gain range of the design's (at most 0.9) holds it.
+  config::SrparIdentificationFile hot = id;
+  hot.drive.gain = 2.0;
+  try {
+    config::load_rrdmjls_design(kDesign, nullptr, nullptr, &hot);
+    ADD_FAILURE() << "a drive of gain 2 was designed for";
+  } catch (const config::ConfigError& e) {
+    std::printf("[ refused  ] %s\n", e.what());
+    EXPECT_NE(std::string(e.what()).find("parameter_ranges.drive_gain"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace seactl::experiments
