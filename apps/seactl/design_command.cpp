@@ -33,7 +33,7 @@ double rig_delay_margin_radius(const config::RrDmjlsDesign& d, const RrDmjlsSolu
   // The design's platform and patient, reloaded for the longer model.
   const SrparPlatform plat = design_platform(d);
   const Patient patient = config::load_patient(d.patient_file, plat.sample_time).patient;
-  const SrparRigModelSpec longer{d.rig.delay() + 1};
+  const SrparRigModelSpec longer{d.rig.delay() + 1, d.rig.drive};
   std::vector<Eigen::MatrixXd> f, b, k;
   std::size_t i = 0;
   for (OperationMode mode : kAllOperationModes) {
@@ -53,7 +53,7 @@ std::vector<Eigen::MatrixXd> rig_kalman_gains(const config::RrDmjlsDesign& d, bo
   converged = true;
   for (const SrparRigEstimatorModel& e : d.rig.estimator) {
     const Eigen::Matrix4d w =
-        d.rig.process_noise + e.b * e.b.transpose() * d.rig.process_noise_velocity;
+        d.rig.process_noise + e.b_noise * e.b_noise.transpose() * d.rig.process_noise_velocity;
     const SteadyStateKalman kf = steady_state_kalman(e.a, e.c, w, d.rig.measurement_noise);
     converged = converged && kf.converged;
     out.push_back(kf.l);
@@ -67,6 +67,11 @@ RrDmjlsRigRows rig_rows(const config::RrDmjlsDesign& d, const RrDmjlsSolution& s
   RrDmjlsRigRows rows;
   rows.delay = d.rig.delay();
   rows.velocity_source_gain = d.rig.velocity_source_gain;
+  if (d.rig.drive) {
+    rows.drive_states = 2;
+    rows.drive_a = d.rig.estimator.front().drive_a;
+    rows.drive_b = d.rig.estimator.front().drive_b;
+  }
   for (std::size_t i = 0; i < d.rig.estimator.size(); ++i) {
     RrDmjlsRigRows::Mode& m = rows.modes[i];
     const Eigen::RowVectorXd k = sol.k[i].row(0) + d.rig.u_s[i];
@@ -74,6 +79,7 @@ RrDmjlsRigRows rig_rows(const config::RrDmjlsDesign& d, const RrDmjlsSolution& s
     m.a = d.rig.estimator[i].a;
     m.b = d.rig.estimator[i].b;
     m.c = d.rig.estimator[i].c;
+    m.a_v = d.rig.estimator[i].a_v;
     m.l = kalman[i];
   }
   return rows;
@@ -98,9 +104,10 @@ std::vector<ModePrediction> predict_modes(const config::RrDmjlsDesign& d,
   std::vector<ModePrediction> out;
   for (OperationMode mode : kAllOperationModes) {
     const AnkleImpedance& ankle = patient.mode(mode);
-    out.push_back(
-        {predict_rig_loop(plat, ankle, rows, mode, d.rig.measurement_noise, rows.delay),
-         predict_rig_loop(plat, ankle, rows, mode, d.rig.measurement_noise, rows.delay + 1)});
+    out.push_back({predict_rig_loop(plat, ankle, rows, mode, d.rig.measurement_noise, rows.delay,
+                                    0.0, d.rig.drive),
+                   predict_rig_loop(plat, ankle, rows, mode, d.rig.measurement_noise,
+                                    rows.delay + 1, 0.0, d.rig.drive)});
   }
   return out;
 }
@@ -124,10 +131,10 @@ void prediction_json(JsonWriter& j, const ModePrediction& p) {
 
 void print_predictions(const config::RrDmjlsDesign& d, const std::vector<ModePrediction>& pr) {
   std::printf(
-      "  predicted small-signal loop (plant with the patient's stiffness, a pure delay of %d "
+      "  predicted small-signal loop (plant with the patient's stiffness, a %s of %d "
       "samples; measurement noise %.3g N and %.3g rad rms):\n",
-      d.rig.delay(), std::sqrt(d.rig.measurement_noise(0, 0)),
-      std::sqrt(d.rig.measurement_noise(1, 1)));
+      d.rig.drive ? "drive lag after a delay" : "pure delay", d.rig.delay(),
+      std::sqrt(d.rig.measurement_noise(0, 0)), std::sqrt(d.rig.measurement_noise(1, 1)));
   for (std::size_t i = 0; i < pr.size(); ++i) {
     std::printf(
         "    %-9s 10 %% tracking error at %5.1f Hz, -3 dB at %s Hz, peak %+5.2f dB, command "
@@ -151,13 +158,15 @@ void print_identified(const config::RrDmjlsDesign& d) {
       f.spring_stiffness.value, f.spring_stiffness.ci95, d.rig.ranges.spring_stiffness,
       i.file_spring_range);
   std::printf(
-      "    delay            %d transport + %d the drive's (equivalent %.3f samples; the design "
-      "file's %d + %d)\n",
-      d.rig.transport_delay, d.rig.drive_delay, f.equivalent_delay.value / f.sample_time,
-      i.file_transport_delay, i.file_drive_delay);
+      "    delay            %d transport + %d the drive's, then the drive's lag f_n %.1f Hz, "
+      "zeta %.3f (equivalent %.3f samples; the design file's %d + %d and no lag)\n",
+      d.rig.transport_delay, d.rig.drive_delay, d.rig.drive->natural_frequency,
+      d.rig.drive->damping, f.equivalent_delay.value / f.sample_time, i.file_transport_delay,
+      i.file_drive_delay);
   std::printf(
-      "    drive gain range +-%.3f: the measured drive against a gain with %d samples of delay "
-      "departs by %.3f up to %.0f Hz, its gain's interval +-%.3f (the design file's %.3f)\n",
+      "    drive gain range +-%.3f: the measured drive against that model (%d samples of "
+      "delay and the lag) departs by %.3f up to %.0f Hz, its gain's interval +-%.3f (the design "
+      "file's %.3f)\n",
       d.rig.ranges.drive_gain, d.rig.delay(), i.drive_model_error, config::kIdentifiedDriveBandHz,
       f.drive_gain.ci95, i.file_drive_gain_range);
   std::printf("    force noise      %.3f N rms (measured %.3f, the design file's %.3f)\n",

@@ -76,12 +76,13 @@ SrparIdentificationFile load_srpar_identification(const std::filesystem::path& f
   }
   id.transport_samples = static_cast<int>(d.integer("transport_samples", 0, 4));
   id.drive_delay_samples = static_cast<int>(d.integer("drive_delay_samples", 0, 20));
-  const long long rounded =
-      std::lround(std::max(0.0, id.equivalent_delay.value / id.sample_time - id.transport_samples));
-  if (rounded != id.drive_delay_samples) {
+  const int split =
+      drive_delay_split(id.equivalent_delay.value / id.sample_time, id.transport_samples);
+  if (split != id.drive_delay_samples) {
     d.at("drive_delay_samples")
-        .fail_expected(std::to_string(rounded) +
-                       ", the equivalent delay in samples less the transport, rounded");
+        .fail_expected(std::to_string(split) +
+                       ", the equivalent delay in samples less a half and the transport, "
+                       "rounded");
   }
   const Node ml = root.at("motor_load");
   ml.expect_keys({"spring_stiffness", "inertia", "damping", "fit_rms_relative_error"});
@@ -89,7 +90,27 @@ SrparIdentificationFile load_srpar_identification(const std::filesystem::path& f
   const Node nz = root.at("noise");
   nz.expect_keys({"spring_force", "motor_velocity", "current"});
   id.force_noise = nz.number("spring_force", Range::closed(0.0, 1e3, "N rms"));
+  // The lines: [f, re, im, se, model re, model im]; the design holds its model against them.
+  const Node vr = root.at("velocity_response");
+  vr.expect_sequence();
+  if (vr.size() < 4) vr.fail_expected("at least 4 measured lines");
+  const Eigen::MatrixXd lines = root.matrix(
+      "velocity_response", static_cast<Eigen::Index>(vr.size()), 6, Range::closed(-1e6, 1e6, "-"));
+  double last = 0.0;
+  for (Eigen::Index i = 0; i < lines.rows(); ++i) {
+    if (!(lines(i, 0) > last) || !(lines(i, 0) < nyquist)) {
+      vr[static_cast<std::size_t>(i)][0].fail_expected(
+          "a frequency above the line before and below the Nyquist frequency, in Hz");
+    }
+    last = lines(i, 0);
+    id.velocity_lines.push_back({lines(i, 0), {lines(i, 1), lines(i, 2)}});
+  }
   return id;
+}
+
+int drive_delay_split(double equivalent_delay_samples, int transport_samples) {
+  const int total = static_cast<int>(std::lround(equivalent_delay_samples - 0.5));
+  return std::max(total, transport_samples) - transport_samples;
 }
 
 SrparPlatform identified_platform(const SrparPlatform& platform, const SrparIdentificationFile& id,

@@ -132,10 +132,17 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   if (d.identified) {
     d.identified->file_transport_delay = d.rig.transport_delay;
     d.identified->file_drive_delay = d.rig.drive_delay;
-    d.rig.transport_delay = d.identified->file.transport_samples;
-    d.rig.drive_delay = d.identified->file.drive_delay_samples;
+    // The drive as measured: its fitted lag (w_n, zeta) after a pure delay D, D the fitted
+    // tau held as the design holds a command (drive_delay_split: D + 1/2 samples), at least
+    // the transport. The lag then carries the rest of the drive's delay.
+    const SrparIdentificationFile& f = d.identified->file;
+    d.rig.drive = SrparDriveLag{f.drive.natural_frequency, f.drive.damping};
+    d.rig.transport_delay = f.transport_samples;
+    d.rig.drive_delay = drive_delay_split(f.drive.delay / f.sample_time, f.transport_samples);
     hash.add(std::string("identified"));
-    hash.add(d.identified->file.content_hash);
+    hash.add(f.content_hash);
+    hash.add(f.drive.natural_frequency);
+    hash.add(f.drive.damping);
   }
   if (d.rig.delay() < 1) dl.fail_expected("a total delay of at least one sample");
   if (d.rig.delay() > RrDmjlsRigRows::kMaxDelay) {
@@ -157,21 +164,21 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   d.rig.ranges.drive_gain = rg.number("drive_gain", half);
   if (d.identified) {
     // From the identification's intervals, not by hand: K_s's relative 95 % half-width; the
-    // drive's gain range covers its measured response against the design's delayed gain.
+    // drive's gain range covers its measured lines against the design's model of the drive.
     RrDmjlsDesign::Identified& idf = *d.identified;
     idf.file_spring_range = d.rig.ranges.spring_stiffness;
     idf.file_drive_gain_range = d.rig.ranges.drive_gain;
     d.rig.ranges.spring_stiffness =
         idf.file.spring_stiffness.ci95 / idf.file.spring_stiffness.value;
-    const double drive = identified_drive_gain_range(idf.file, d.rig.delay());
+    const double drive = identified_drive_gain_range(idf.file, d.rig.delay(), d.rig.drive);
     idf.drive_model_error = drive - idf.file.drive_gain.ci95;
     if (!(drive <= half.max)) {
       rg.at("drive_gain")
           .fail("is taken from the identification " + idf.file.file.string() +
-                ", whose drive departs from a gain with " + std::to_string(d.rig.delay()) +
-                " samples of delay by " + short_text(drive) + " (relative) up to " +
-                short_text(kIdentifiedDriveBandHz) + " Hz: expected at most " +
-                short_text(half.max) +
+                ", whose drive departs from the design's model of it (its lag after " +
+                std::to_string(d.rig.delay()) + " samples of delay) by " + short_text(drive) +
+                " (relative) up to " + short_text(kIdentifiedDriveBandHz) +
+                " Hz: expected at most " + short_text(half.max) +
                 " (the design's model cannot hold this drive; retune its velocity loop)");
     }
     d.rig.ranges.drive_gain = drive;
@@ -207,8 +214,8 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   for (double v : {sf, se, sd, sv}) hash.add(v);
   const double p_n = root.number("terminal_p", kWeight);
   hash.add(p_n);
-  const SrparRigModelSpec spec{d.rig.delay()};
-  const auto n = static_cast<Eigen::Index>(3 + spec.delay_samples);
+  const SrparRigModelSpec spec{d.rig.delay(), d.rig.drive};
+  const auto n = static_cast<Eigen::Index>(3 + spec.delay_samples + spec.drive_states());
   d.rig.velocity_source_gain = plat.spring_stiffness / plat.motor_to_nut();
   d.rig.measurement_noise = Eigen::Vector2d(sf * sf, se * se).asDiagonal();
   for (OperationMode mode : kAllOperationModes) {
@@ -233,7 +240,7 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
     d.rig.u_s.push_back(reg.u_s);
     const AnkleImpedance& filter_ankle =
         model == "per_mode" ? ankle : patient.mode(*mode_from_name(model));
-    d.rig.estimator.push_back(srpar_rig_estimator_model(plat, filter_ankle));
+    d.rig.estimator.push_back(srpar_rig_estimator_model(plat, filter_ankle, d.rig.drive));
   }
   // W: the disturbance d walks by sd per sample; the drive's velocity error sv enters as the
   // input does.
@@ -372,14 +379,20 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
 }
 
 double identified_drive_gain_range(const SrparIdentificationFile& id, int delay_samples,
-                                   double band_hz) {
-  // A grid of 0.05 Hz: the error is smooth (a second-order lag and a delay) on this band.
+                                   const std::optional<SrparDriveLag>& lag, double band_hz) {
+  // The design's model as the identification measures a drive (jw Theta / U of a held
+  // command): D samples of delay and the hold's half sample, then the lag if there is one.
   double worst = 0.0;
-  const double lag = delay_samples * id.sample_time;
-  for (double f = 0.05; f <= band_hz + 1e-9; f += 0.05) {
-    const double w = 2.0 * std::numbers::pi * f;
-    const std::complex<double> g = id.drive.response(f) * std::polar(1.0, w * lag);
-    worst = std::max(worst, std::abs(g - 1.0));
+  const double delay = (delay_samples + 0.5) * id.sample_time;
+  for (const SrparIdentificationFile::Line& l : id.velocity_lines) {
+    if (l.frequency > band_hz) break;
+    const double w = 2.0 * std::numbers::pi * l.frequency;
+    std::complex<double> model = std::polar(1.0, -w * delay);
+    if (lag) {
+      const double wn = 2.0 * std::numbers::pi * lag->natural_frequency;
+      model *= wn * wn / std::complex<double>(wn * wn - w * w, 2.0 * lag->damping * wn * w);
+    }
+    worst = std::max(worst, std::abs(l.response / model - 1.0));
   }
   return worst + id.drive_gain.ci95;
 }

@@ -182,6 +182,16 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
                       std::vector<double>(e.c.data(), e.c.data() + e.c.size()));
     const Eigen::MatrixXd& l = kalman_gains[i];
     rows.emplace_back(d.mode_names[i] + ".l", std::vector<double>(l.data(), l.data() + l.size()));
+    if (d.rig.drive) {
+      rows.emplace_back(d.mode_names[i] + ".a_v",
+                        std::vector<double>(e.a_v.data(), e.a_v.data() + e.a_v.size()));
+    }
+  }
+  if (d.rig.drive) {
+    // Under the digest only where there is a lag: a table without one keeps its digest.
+    const SrparRigEstimatorModel& e = d.rig.estimator.front();
+    rows.emplace_back("drive_a", std::vector<double>(e.drive_a.data(), e.drive_a.data() + 4));
+    rows.emplace_back("drive_b", std::vector<double>(e.drive_b.data(), e.drive_b.data() + 2));
   }
   rows.emplace_back("delay", std::vector<double>{static_cast<double>(d.rig.delay())});
   rows.emplace_back("velocity_source_gain", std::vector<double>{d.rig.velocity_source_gain});
@@ -201,6 +211,16 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
   os << "delay: " << d.rig.delay() << "   # samples from command to plant\n";
   os << "velocity_source_gain: " << exact_text(d.rig.velocity_source_gain)
      << "   # a = K_s / (rho N_p) [N/rad]\n";
+  for (const auto& [name, row] : rows) {
+    if (name != "drive_a" && name != "drive_b") continue;
+    if (name == "drive_a") {
+      os << "drive:   # the drive's lag after the delay: v' = A v + B u_{k-D}, w_m = v_1 (f_n "
+         << d.rig.drive->natural_frequency << " Hz, zeta " << d.rig.drive->damping << ")\n";
+    }
+    os << "  " << name.substr(6) << ": [";
+    for (std::size_t j = 0; j < row.size(); ++j) os << (j ? ", " : "") << exact_text(row[j]);
+    os << "]" << (name == "drive_a" ? "   # column-major 2x2" : "") << "\n";
+  }
   os << "modes:\n";
   for (const auto& [name, row] : rows) {
     const auto dot = name.find('.');
@@ -211,7 +231,7 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
     os << "    " << field << ": [";
     for (std::size_t j = 0; j < row.size(); ++j) os << (j ? ", " : "") << exact_text(row[j]);
     os << "]" << (field == "a" ? "   # column-major 4x4" : "")
-       << (field == "c" || field == "l" ? "   # column-major" : "") << "\n";
+       << (field == "c" || field == "l" || field == "a_v" ? "   # column-major" : "") << "\n";
   }
   write_convergence(os, d, sol, st);
   os << "  delayed_radius: " << exact_text(delayed_radius)
@@ -223,7 +243,8 @@ namespace {
 
 RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash) {
   root.expect_keys({"kind", "structure", "content_hash", "inputs_hash", "identification", "delay",
-                    "velocity_source_gain", "modes", "convergence", "mean_square_stability"});
+                    "velocity_source_gain", "drive", "modes", "convergence",
+                    "mean_square_stability"});
   RrDmjlsGainTable t;
   t.structure = RrDmjlsGainTable::Structure::kRig;
   t.inputs_hash = inputs_hash;
@@ -231,14 +252,33 @@ RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash
   rig.delay = static_cast<int>(root.integer("delay", 1, RrDmjlsRigRows::kMaxDelay));
   rig.velocity_source_gain =
       root.number("velocity_source_gain", Range{1e-3, 1e6, true, true, "N/rad"});
-  const auto n = static_cast<std::size_t>(3 + rig.delay);
+  const Range finite = Range::any("");
+  std::vector<double> drive_a, drive_b;
+  if (root.has("drive")) {
+    const Node dr = root.at("drive");
+    dr.expect_keys({"a", "b"});
+    rig.drive_states = 2;
+    drive_a = dr.numbers("a", 4, finite);
+    drive_b = dr.numbers("b", 2, finite);
+    rig.drive_a = Eigen::Map<const Eigen::Matrix2d>(drive_a.data());
+    rig.drive_b = Eigen::Map<const Eigen::Vector2d>(drive_b.data());
+    // The lag is the drive's closed velocity loop: stable, or the runtime's simulation of it
+    // diverges.
+    if (!(rig.drive_a.eigenvalues().cwiseAbs().maxCoeff() < 1.0)) {
+      dr.at("a").fail_expected("a stable drive lag (eigenvalues inside the unit circle)");
+    }
+  }
+  const auto n = static_cast<std::size_t>(3 + rig.delay + rig.drive_states);
   std::vector<std::pair<std::string, std::vector<double>>> rows;
   const Node modes = root.at("modes");
   modes.expect_keys({"fixed", "resistive", "passive"});
-  const Range finite = Range::any("");
   for (OperationMode m : kAllOperationModes) {
     const Node md = modes.at(mode_name(m));
-    md.expect_keys({"k", "a", "b", "c", "l"});
+    if (rig.drive_states > 0) {
+      md.expect_keys({"k", "a", "b", "c", "l", "a_v"});
+    } else {
+      md.expect_keys({"k", "a", "b", "c", "l"});
+    }
     RrDmjlsRigRows::Mode& out = rig.modes[mode_index(m)];
     const std::string name(mode_name(m));
     const auto k = md.numbers("k", n, finite);
@@ -262,6 +302,15 @@ RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash
     rows.emplace_back(name + ".b", b);
     rows.emplace_back(name + ".c", c);
     rows.emplace_back(name + ".l", l);
+    if (rig.drive_states > 0) {
+      const auto a_v = md.numbers("a_v", 8, finite);
+      out.a_v = Eigen::Map<const Eigen::Matrix<double, 4, 2>>(a_v.data());
+      rows.emplace_back(name + ".a_v", a_v);
+    }
+  }
+  if (rig.drive_states > 0) {
+    rows.emplace_back("drive_a", drive_a);
+    rows.emplace_back("drive_b", drive_b);
   }
   const Radii radii = checked_bookkeeping(root, n, true);
   t.reduced_radius = radii.reduced;

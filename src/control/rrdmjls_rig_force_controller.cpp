@@ -14,6 +14,8 @@ void RrDmjlsRigForceController::reset() {
   x_int_ = 0.0;
   z_.fill(0.0);
   u_.fill(0.0);
+  v_z_.setZero();
+  v_u_.setZero();
   started_ = false;
   limited_ = false;
   held_ = false;
@@ -24,6 +26,9 @@ double RrDmjlsRigForceController::feedback(const RrDmjlsRigRows::Mode& m, double
   double v = m.k[0] * s_l + m.k[1] * e_f;
   for (int j = 0; j < p_.rows.delay; ++j) {
     v += m.k[static_cast<std::size_t>(3 + j)] * z_[static_cast<std::size_t>(j)];
+  }
+  for (int j = 0; j < p_.rows.drive_states; ++j) {
+    v += m.k[static_cast<std::size_t>(3 + p_.rows.delay + j)] * v_z_(j);
   }
   return v;  // without the integral term
 }
@@ -67,7 +72,14 @@ double RrDmjlsRigForceController::step(double f_d, double f_d_rate, const SrparR
   }
   z_[0] = u - u_r;
   u_[0] = u;
-  x_prior_ = m.a * x_post_ + m.b * u_[static_cast<std::size_t>(p_.rows.delay)];
+  const auto d = static_cast<std::size_t>(p_.rows.delay);
+  x_prior_ = m.a * x_post_ + m.b * u_[d];
+  if (p_.rows.drive_states > 0) {
+    // The lag's states at k (before their update) enter the prediction of k + 1.
+    x_prior_ += m.a_v * v_u_;
+    v_u_ = p_.rows.drive_a * v_u_ + p_.rows.drive_b * u_[d];
+    v_z_ = p_.rows.drive_a * v_z_ + p_.rows.drive_b * z_[d];
+  }
   return u;
 }
 

@@ -13,7 +13,8 @@ namespace seactl {
 
 RigLoopPrediction predict_rig_loop(const SrparPlatform& p, const AnkleImpedance& ankle,
                                    const RrDmjlsRigRows& rows, OperationMode mode,
-                                   const Eigen::Matrix2d& v, int plant_delay, double probe_hz) {
+                                   const Eigen::Matrix2d& v, int plant_delay, double probe_hz,
+                                   const std::optional<SrparDriveLag>& plant_drive) {
   const RrDmjlsRigRows::Mode& m = rows.mode(mode);
   if (rows.delay < 1 || plant_delay < 1) return {};
   const int dc = rows.delay;   // the controller's z chain
@@ -23,22 +24,37 @@ RigLoopPrediction predict_rig_loop(const SrparPlatform& p, const AnkleImpedance&
   const double jl = p.platform_inertia + ankle.inertia;
   const double cl = p.platform_damping + ankle.damping;
   const double a = rows.velocity_source_gain;
-  // Plant [s_l, F_s, phi_l], input w_m.
-  Eigen::Matrix3d ac;
-  ac << -cl / jl, -ks * jac * jac / jl, ks * jac * ankle.stiffness / jl, 1.0, 0.0, 0.0,
-      -1.0 / (ks * jac), 0.0, 0.0;
-  const Eigen::Vector3d bc(0.0, ks / rn, 0.0);
+  // Plant [s_l, F_s, phi_l], input w_m; with a drive lag [s_l, F_s, phi_l, v_1, v_2], input
+  // u_{k-dp}, w_m = v_1 (ZOH of the cascade).
+  const int np = plant_drive ? 5 : 3;
+  Eigen::MatrixXd ac = Eigen::MatrixXd::Zero(np, np);
+  Eigen::VectorXd bc = Eigen::VectorXd::Zero(np);
+  ac.topLeftCorner(3, 3) << -cl / jl, -ks * jac * jac / jl, ks * jac * ankle.stiffness / jl, 1.0,
+      0.0, 0.0, -1.0 / (ks * jac), 0.0, 0.0;
+  if (plant_drive) {
+    const double wn = 2.0 * std::numbers::pi * plant_drive->natural_frequency;
+    ac(1, 3) = ks / rn;
+    ac(3, 4) = 1.0;
+    ac(4, 3) = -wn * wn;
+    ac(4, 4) = -2.0 * plant_drive->damping * wn;
+    bc(4) = wn * wn;
+  } else {
+    bc(1) = ks / rn;
+  }
   const DiscreteLinearSystem plant = zoh_discretize(ac, bc, ts);
-  Eigen::Matrix<double, 2, 3> cp;
+  Eigen::MatrixXd cp = Eigen::MatrixXd::Zero(2, np);
   // y = [F_s, phi_m], phi_m = rho N_p (F_s / K_s + J phi_l): the spring's deflection.
-  cp << 0.0, 1.0, 0.0, 0.0, rn / ks, rn * jac;
+  cp.leftCols(3) << 0.0, 1.0, 0.0, 0.0, rn / ks, rn * jac;
 
-  // Closed-loop state: [p (3), h (dp), xhat- (4), x_int, z (dc), F_d,prev]; inputs [r, n_F, n_phi].
+  // Closed-loop state: [p (np), h (dp), xhat- (4), x_int, z (dc), F_d,prev, v_z, v_u] (the
+  // controller's two simulations of its lag, rows.drive_states each); inputs [r, n_F, n_phi].
+  const int nv = rows.drive_states;
   const int nh = std::max(dp, dc);  // the command history both need
-  const int ip = 0, ih = 3, ie = ih + nh, ii = ie + 4, iz = ii + 1, ir = iz + dc, n = ir + 1;
+  const int ip = 0, ih = np, ie = ih + nh, ii = ie + 4, iz = ii + 1, ir = iz + dc;
+  const int ivz = ir + 1, ivu = ivz + nv, n = ivu + nv;
   // x+ = xhat- + L (C_p p + n - C xhat-): as a map of (state, input).
   Eigen::MatrixXd post_x = Eigen::MatrixXd::Zero(4, n), post_w = Eigen::MatrixXd::Zero(4, 3);
-  post_x.block(0, ip, 4, 3) = m.l * cp;
+  post_x.block(0, ip, 4, np) = m.l * cp;
   post_x.block(0, ie, 4, 4) = Eigen::Matrix4d::Identity() - m.l * m.c;
   post_w.block(0, 1, 4, 2) = m.l;
   // u = u_r + k0 s^ + k1 (F^ - r) + k2 x_int + sum k_{3+j} z_j,  u_r = (r - r_prev) / (a T_s).
@@ -46,6 +62,7 @@ RigLoopPrediction predict_rig_loop(const SrparPlatform& p, const AnkleImpedance&
   Eigen::RowVectorXd uw = m.k[0] * post_w.row(0) + m.k[1] * post_w.row(1);
   ux(ii) += m.k[2];
   for (int j = 0; j < dc; ++j) ux(iz + j) += m.k[static_cast<std::size_t>(3 + j)];
+  for (int j = 0; j < nv; ++j) ux(ivz + j) += m.k[static_cast<std::size_t>(3 + dc + j)];
   const double ur_r = 1.0 / (a * ts);
   ux(ir) -= ur_r;
   uw(0) += ur_r - m.k[1];
@@ -54,8 +71,8 @@ RigLoopPrediction predict_rig_loop(const SrparPlatform& p, const AnkleImpedance&
   ew(0) -= 1.0;
   Eigen::MatrixXd ax = Eigen::MatrixXd::Zero(n, n), bw = Eigen::MatrixXd::Zero(n, 3);
   const int last_h = ih + dp - 1;  // u_{k-dp}: what the plant sees in this sample
-  ax.block(ip, ip, 3, 3) = plant.ad;
-  ax.block(ip, last_h, 3, 1) = plant.bd;
+  ax.block(ip, ip, np, np) = plant.ad;
+  ax.block(ip, last_h, np, 1) = plant.bd;
   ax.row(ih) = ux;  // h_1 <- u
   bw.row(ih) = uw;
   for (int j = 1; j < nh; ++j) ax(ih + j, ih + j - 1) = 1.0;
@@ -65,6 +82,14 @@ RigLoopPrediction predict_rig_loop(const SrparPlatform& p, const AnkleImpedance&
   ax.block(ie, 0, 4, n) = m.a * post_x;
   bw.block(ie, 0, 4, 3) = m.a * post_w;
   ax.block(ie, ih + dc - 1, 4, 1) += m.b;
+  if (nv > 0) {
+    // The lag's states at k enter the prediction; both advance on the delayed commands.
+    ax.block(ie, ivu, 4, 2) += m.a_v;
+    ax.block(ivu, ivu, 2, 2) = rows.drive_a;
+    ax.block(ivu, ih + dc - 1, 2, 1) = rows.drive_b;
+    ax.block(ivz, ivz, 2, 2) = rows.drive_a;
+    ax.block(ivz, iz + dc - 1, 2, 1) = rows.drive_b;
+  }
   ax.row(ii) = -ts * ex;
   ax(ii, ii) += 1.0;
   bw.row(ii) = -ts * ew;

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "seactl/config/identification_file.h"
 #include "seactl/hal/backends.h"
 #include "seactl/loop/loop_observer.h"
 
@@ -208,8 +209,8 @@ SrparIdentification identify_srpar(const config::RunConfig& base,
   id.nominal_spring_stiffness = p.spring_stiffness;
   const double ts = base.sample_time();
   id.equivalent_delay_samples = id.drive.equivalent_delay.value / ts;
-  id.drive_delay_samples = static_cast<int>(
-      std::lround(std::max(0.0, id.equivalent_delay_samples - id.record.transport_samples)));
+  id.drive_delay_samples = config::drive_delay_split(id.equivalent_delay_samples,
+                                                     static_cast<int>(id.record.transport_samples));
   return id;
 }
 

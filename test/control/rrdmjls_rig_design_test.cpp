@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "seactl/config/patient.h"
 #include "seactl/config/rrdmjls_design_config.h"
@@ -362,6 +364,164 @@ TEST(RigLoopAnalysis, PredictsTheRuntimeLawsGainInEveryModeToTheDigitsItAchieves
     }
   }
   std::printf("[ measured ] worst relative difference %.2e\n", worst);
+}
+
+}  // namespace
+}  // namespace seactl
+
+namespace seactl {
+namespace {
+
+/// An identification of a drive with a lag (f_n 60 Hz, zeta 1.2: a slow velocity loop), 1
+/// sample of transport: its lines are the model's own.
+config::SrparIdentificationFile lag_identification(const SrparPlatform& p) {
+  config::SrparIdentificationFile id;
+  id.file = "synthetic.yaml";
+  id.content_hash = "fnv1a64:0000000000000001";
+  id.sample_time = p.sample_time;
+  id.drive = {1.0, 1.6e-3, 60.0, 1.2};
+  id.drive_gain = {1.0, 0.005};
+  id.equivalent_delay = {id.drive.equivalent_delay(), 1e-5};
+  id.transport_samples = 1;
+  id.drive_delay_samples = config::drive_delay_split(id.equivalent_delay.value / p.sample_time, 1);
+  id.spring_stiffness = {p.spring_stiffness, 0.01 * p.spring_stiffness};
+  id.force_noise = 0.4;
+  for (double f = 1.0; f < 200.0; f *= 1.2) id.velocity_lines.push_back({f, id.drive.response(f)});
+  return id;
+}
+
+/// The rows `design rrdmjls` writes for a design (its Kalman filters and whole rows).
+RrDmjlsRigRows designed_rows(const config::RrDmjlsDesign& d) {
+  const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
+  EXPECT_TRUE(sol.converged);
+  RrDmjlsRigRows rows;
+  rows.delay = d.rig.delay();
+  rows.velocity_source_gain = d.rig.velocity_source_gain;
+  if (d.rig.drive) {
+    rows.drive_states = 2;
+    rows.drive_a = d.rig.estimator.front().drive_a;
+    rows.drive_b = d.rig.estimator.front().drive_b;
+  }
+  for (std::size_t i = 0; i < d.rig.estimator.size(); ++i) {
+    const SrparRigEstimatorModel& e = d.rig.estimator[i];
+    const Eigen::Matrix4d w =
+        d.rig.process_noise + e.b_noise * e.b_noise.transpose() * d.rig.process_noise_velocity;
+    const SteadyStateKalman kf = steady_state_kalman(e.a, e.c, w, d.rig.measurement_noise);
+    EXPECT_TRUE(kf.converged);
+    RrDmjlsRigRows::Mode& m = rows.modes[i];
+    const Eigen::RowVectorXd k = sol.k[i].row(0) + d.rig.u_s[i];
+    for (Eigen::Index j = 0; j < k.size(); ++j) m.k[static_cast<std::size_t>(j)] = k(j);
+    m.a = e.a;
+    m.b = e.b;
+    m.c = e.c;
+    m.a_v = e.a_v;
+    m.l = kf.l;
+  }
+  return rows;
+}
+
+TEST(RigLoopAnalysis, WithTheDrivesLagPredictsWhatTheRuntimeLawDoes) {
+  // The design from an identified drive lag: the runtime law (its two simulations of the lag)
+  // on a plant that has that lag after its delay, written here from the continuous model
+  // (load and lag, ZOH together), against the analysis. The same agreement as the pure delay
+  // reaches (1e-6 above).
+  Fixture f;
+  const config::SrparIdentificationFile id = lag_identification(f.platform);
+  const config::RrDmjlsDesign d =
+      config::load_rrdmjls_design(kDir + "design_rrdmjls_rig.yaml", nullptr, nullptr, &id);
+  ASSERT_TRUE(d.rig.drive.has_value());
+  EXPECT_EQ(d.rig.delay(), 1);  // tau 1.6 ms, held: round(1.6 - 0.5) samples, the transport
+  const RrDmjlsRigRows rows = designed_rows(d);
+  ASSERT_EQ(rows.drive_states, 2);
+  const Eigen::Matrix2d v = Eigen::Vector2d(0.25, 1e-6).asDiagonal();
+  const double ts = f.platform.sample_time, rn = f.platform.motor_to_nut();
+  const double ks = f.platform.spring_stiffness, jac = f.platform.jacobian;
+  const double wn = 2.0 * std::numbers::pi * 60.0;
+  double worst = 0.0;
+  for (const OperationMode mode : kAllOperationModes) {
+    const AnkleImpedance& ankle = f.patient.mode(mode);
+    const double jl = f.platform.platform_inertia + ankle.inertia;
+    const double cl = f.platform.platform_damping + ankle.damping;
+    Eigen::MatrixXd ac(5, 5);
+    ac << -cl / jl, -ks * jac * jac / jl, ks * jac * ankle.stiffness / jl, 0, 0,  //
+        1, 0, 0, ks / rn, 0,                                                      //
+        -1.0 / (ks * jac), 0, 0, 0, 0,                                            //
+        0, 0, 0, 0, 1,                                                            //
+        0, 0, 0, -wn * wn, -2.0 * 1.2 * wn;
+    Eigen::VectorXd bc = Eigen::VectorXd::Zero(5);
+    bc(4) = wn * wn;
+    const DiscreteLinearSystem plant = zoh_discretize(ac, bc, ts);
+    for (const double fr : {2.0, 5.0, 20.0}) {
+      const RigLoopPrediction pr =
+          predict_rig_loop(f.platform, ankle, rows, mode, v, rows.delay, fr, d.rig.drive);
+      ASSERT_LT(pr.spectral_radius, 1.0);
+      RrDmjlsRigForceController c({rows, ts, 1e9, 1e9, 0.9});
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
+      std::vector<double> hist(static_cast<std::size_t>(rows.delay) + 1, 0.0);
+      std::complex<double> num = 0.0, den = 0.0;
+      double r_prev = 0.0;
+      for (int k = 0; k < 4000; ++k) {
+        const double t = k * ts;
+        const double r = 10.0 * std::sin(2.0 * std::numbers::pi * fr * t);
+        const double phim = rn * (x(1) / ks + jac * x(2));
+        const double u = c.step(r, k ? (r - r_prev) / ts : 0.0, {x(1), phim, 0.0}, mode);
+        r_prev = r;
+        if (k >= 2000) {
+          const std::complex<double> e = std::polar(1.0, -2.0 * std::numbers::pi * fr * t);
+          num += x(1) * e;
+          den += r * e;
+        }
+        for (std::size_t j = hist.size() - 1; j > 0; --j) hist[j] = hist[j - 1];
+        hist[0] = u;
+        x = plant.ad * x + plant.bd * hist[static_cast<std::size_t>(rows.delay)];
+      }
+      const std::complex<double> sim = num / den;
+      const double rel = std::abs(sim - pr.probe_gain) / std::abs(pr.probe_gain);
+      worst = std::max(worst, rel);
+      std::printf(
+          "[ measured ] lag, %s %4.1f Hz: predicted %.6f at %.3f deg, simulated %.6f at %.3f "
+          "deg, relative difference %.2e\n",
+          std::string(mode_name(mode)).c_str(), fr, std::abs(pr.probe_gain),
+          std::arg(pr.probe_gain) * 180.0 / std::numbers::pi, std::abs(sim),
+          std::arg(sim) * 180.0 / std::numbers::pi, rel);
+      EXPECT_LT(rel, 1e-6) << mode_name(mode) << " at " << fr << " Hz";
+    }
+  }
+  std::printf("[ measured ] lag: worst relative difference %.2e\n", worst);
+}
+
+TEST(SrparRigDesignModel, AFastDriveLagIsThePureDelay) {
+  // The lag's model at f_n = 20 kHz (a drive 20 times faster than the sampling): from the
+  // command to the spring force, the regulator's model with the lag is the pure-delay one
+  // delayed by the lag's own 2 zeta / w_n = 11 us. That is a fraction of a sample, which the
+  // discrete model holds only to second order in w T_s: the tolerance on the magnitude is
+  // 1e-3 plus (w T_s)^2 times the fraction (0.4 % at 100 Hz; measured: 0.2 %), on the phase
+  // the lag's own plus 1e-4 rad.
+  Fixture f;
+  const AnkleImpedance& ankle = f.patient.mode(OperationMode::kResistive);
+  const SrparRigRegulatorModel pure = srpar_rig_regulator_model(f.platform, ankle, {3});
+  const SrparRigRegulatorModel lag =
+      srpar_rig_regulator_model(f.platform, ankle, {3, SrparDriveLag{20000.0, 0.7}});
+  ASSERT_EQ(lag.f.rows(), pure.f.rows() + 2);
+  const auto response = [](const SrparRigRegulatorModel& m, double fr) {
+    const Eigen::Index n = m.f.rows();
+    const std::complex<double> z = std::polar(1.0, 2.0 * std::numbers::pi * fr * 1e-3);
+    const Eigen::VectorXcd x =
+        (z * Eigen::MatrixXcd::Identity(n, n) - m.f.cast<std::complex<double>>())
+            .partialPivLu()
+            .solve(m.b.cast<std::complex<double>>());
+    return x(1);  // e_F: the spring force's part
+  };
+  const double lag_s = 2.0 * 0.7 / (2.0 * std::numbers::pi * 20000.0);
+  for (const double fr : {1.0, 10.0, 100.0}) {
+    const std::complex<double> a = response(pure, fr), b = response(lag, fr);
+    const double w = 2.0 * std::numbers::pi * fr, wt = w * 1e-3;
+    std::printf("[ measured ] %5.1f Hz: pure delay %.6f at %.3f deg, 20 kHz lag %.6f at %.3f deg\n",
+                fr, std::abs(a), std::arg(a) * 180.0 / std::numbers::pi, std::abs(b),
+                std::arg(b) * 180.0 / std::numbers::pi);
+    EXPECT_NEAR(std::abs(b), std::abs(a), (1e-3 + wt * wt * lag_s / 1e-3) * std::abs(a)) << fr;
+    EXPECT_NEAR(std::arg(b / a), 0.0, w * lag_s + 1e-4) << fr;
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -98,15 +99,22 @@ TEST(DesignFromIdentification, TakesTheMeasuredRigInPlaceOfTheFiles) {
   EXPECT_NEAR(id.spring_stiffness.value, 448000.0, 0.05 * 448000.0);
   EXPECT_DOUBLE_EQ(d.rig.velocity_source_gain, id.spring_stiffness.value / rn);
   EXPECT_DOUBLE_EQ(shipped.rig.velocity_source_gain, 320000.0 / rn);
+  // The drive as measured: its lag (f_n 112 Hz, zeta 0.70) after the transport's sample (the
+  // fitted tau, 1.10 ms, held: round(1.10 - 0.5) = 1 sample).
   EXPECT_EQ(d.rig.transport_delay, 1);
-  EXPECT_EQ(d.rig.drive_delay, 2);
+  EXPECT_EQ(d.rig.drive_delay, 0);
+  ASSERT_TRUE(d.rig.drive.has_value());
+  EXPECT_EQ(d.rig.drive->natural_frequency, id.drive.natural_frequency);
+  EXPECT_EQ(d.rig.drive->damping, id.drive.damping);
   EXPECT_DOUBLE_EQ(d.rig.ranges.spring_stiffness,
                    id.spring_stiffness.ci95 / id.spring_stiffness.value);
-  EXPECT_DOUBLE_EQ(d.rig.ranges.drive_gain, config::identified_drive_gain_range(id, 3));
-  // The shipped drive against 3 samples of delay, to 10 Hz: its gain 0.986, 0.1 sample more
-  // delay (0.4 degrees at 10 Hz): about 0.02 in all, a fifth of the hand-typed range.
+  EXPECT_DOUBLE_EQ(d.rig.ranges.drive_gain,
+                   config::identified_drive_gain_range(id, d.rig.delay(), d.rig.drive));
+  // The measured lines against that model, to 10 Hz: its gain 0.986 and the phase of a delay
+  // rounded to a whole sample (0.3 ms less than the fit's): about 0.04 in all, less than half
+  // the hand-typed range.
   EXPECT_GT(d.rig.ranges.drive_gain, 0.01);
-  EXPECT_LT(d.rig.ranges.drive_gain, 0.04);
+  EXPECT_LT(d.rig.ranges.drive_gain, 0.06);
   // The patient's ranges are not the identification's business: they stay the design file's.
   EXPECT_EQ(d.rig.ranges.load_inertia, shipped.rig.ranges.load_inertia);
   EXPECT_EQ(d.rig.ranges.load_damping, shipped.rig.ranges.load_damping);
@@ -116,9 +124,10 @@ TEST(DesignFromIdentification, TakesTheMeasuredRigInPlaceOfTheFiles) {
 }
 
 TEST(DesignFromIdentification, TheDelayAndTheDrivesRangeFollowTheMeasuredDrive) {
-  // Two more samples of transport: the design's delay is 5, not the file's 3. A velocity loop
-  // at 0.3 times the gains (21 Hz): 8 samples of the drive's, and the drive's gain range grows
-  // to cover its lag (|G| = 0.88 at 10 Hz), beyond the hand-typed 10 %.
+  // Two more samples of transport: the design's delay is 3 before the lag, not the file's 1. A
+  // velocity loop at 0.3 times the gains (a lag of f_n 69 Hz, zeta 1.8: -3 dB at 21 Hz): the
+  // transport, then the lag, whose model holds the measured lines within 0.06 to 10 Hz (as a
+  // pure delay it took 0.14: the lag is not a delay).
   Scratch s;
   config::RunConfig later = base_run();
   later.sim.command_delay = 3;
@@ -132,15 +141,22 @@ TEST(DesignFromIdentification, TheDelayAndTheDrivesRangeFollowTheMeasuredDrive) 
       config::load_rrdmjls_design(kDesign, nullptr, nullptr, &id_later);
   const config::RrDmjlsDesign d_slow =
       config::load_rrdmjls_design(kDesign, nullptr, nullptr, &id_slow);
-  std::printf("[ measured ] +2 samples: delay %d + %d, drive range %.4f; x0.3: %d + %d, %.4f\n",
-              d_later.rig.transport_delay, d_later.rig.drive_delay, d_later.rig.ranges.drive_gain,
-              d_slow.rig.transport_delay, d_slow.rig.drive_delay, d_slow.rig.ranges.drive_gain);
+  std::printf(
+      "[ measured ] +2 samples: delay %d + %d, drive range %.4f; x0.3: %d + %d, %.4f (9 "
+      "samples of pure delay: %.4f)\n",
+      d_later.rig.transport_delay, d_later.rig.drive_delay, d_later.rig.ranges.drive_gain,
+      d_slow.rig.transport_delay, d_slow.rig.drive_delay, d_slow.rig.ranges.drive_gain,
+      config::identified_drive_gain_range(id_slow, 9, std::nullopt));
   EXPECT_EQ(d_later.rig.transport_delay, 3);
-  EXPECT_EQ(d_later.rig.drive_delay, 2);
+  EXPECT_EQ(d_later.rig.drive_delay, 0);
   EXPECT_EQ(d_slow.rig.transport_delay, 1);
-  EXPECT_EQ(d_slow.rig.drive_delay, 8);
-  EXPECT_GT(d_slow.rig.ranges.drive_gain, 0.1);
-  EXPECT_LT(d_slow.rig.ranges.drive_gain, 0.2);
+  EXPECT_EQ(d_slow.rig.drive_delay, 0);
+  ASSERT_TRUE(d_slow.rig.drive.has_value());
+  EXPECT_NEAR(d_slow.rig.drive->natural_frequency, 69.0, 0.1 * 69.0);
+  EXPECT_GT(d_slow.rig.ranges.drive_gain, 0.02);
+  EXPECT_LT(d_slow.rig.ranges.drive_gain, 0.08);
+  // As a pure delay (the design's model before), the same drive needed 0.14.
+  EXPECT_GT(config::identified_drive_gain_range(id_slow, 9, std::nullopt), 0.1);
   EXPECT_NE(d_later.inputs_hash, d_slow.inputs_hash);
 }
 
@@ -205,7 +221,9 @@ TEST(IdentificationFile, TheDigestIsOfEveryByte) {
   const std::string lines = "velocity_response:\n  - [";
   const std::size_t at = edited.find(lines) + lines.size();
   ASSERT_LT(at, edited.size());
-  edited[at] = edited[at] == '1' ? '2' : '1';  // the first line's frequency, a digit of it
+  const std::size_t end = edited.find(']', at) - 1;  // the first line's last digit
+  ASSERT_TRUE(std::isdigit(static_cast<unsigned char>(edited[end])));
+  edited[end] = edited[end] == '1' ? '2' : '1';
   const auto c = config::load_srpar_identification(s.write("c.yaml", edited), shipped_platform());
   EXPECT_NE(a.content_hash, c.content_hash);
 }
@@ -224,9 +242,9 @@ TEST(DesignFromIdentification, RefusesWhatItsModelCannotHold) {
     std::printf("[ refused  ] %s\n", e.what());
     EXPECT_NE(std::string(e.what()).find("key 'plant'"), std::string::npos) << e.what();
   }
-  // A drive whose gain is 2: no gain range of the design's (at most 0.9) holds it.
+  // A drive whose lines read a gain of 2: no gain range of the design's (at most 0.9) holds it.
   config::SrparIdentificationFile hot = id;
-  hot.drive.gain = 2.0;
+  for (config::SrparIdentificationFile::Line& l : hot.velocity_lines) l.response *= 2.0;
   try {
     config::load_rrdmjls_design(kDesign, nullptr, nullptr, &hot);
     ADD_FAILURE() << "a drive of gain 2 was designed for";

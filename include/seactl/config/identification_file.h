@@ -1,7 +1,9 @@
 #pragma once
 
+#include <complex>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "seactl/identification/drive_response_fit.h"
 #include "seactl/model/srpar_platform.h"
@@ -26,7 +28,19 @@ struct SrparIdentificationFile {
   int drive_delay_samples = 0;                ///< the equivalent delay less the transport
   identification::Estimate spring_stiffness;  ///< K_s [N/m], from i / theta_m
   double force_noise = 0.0;                   ///< the potentiometer's force at rest [N rms]
+  /// The measured lines of w_m / u: frequency [Hz] and response.
+  struct Line {
+    double frequency = 0.0;
+    std::complex<double> response;
+  };
+  std::vector<Line> velocity_lines;
 };
+
+/// The design's delay split of a measured equivalent delay (samples): the force design's model
+/// holds its command D samples and over the next one (ZOH), an equivalent delay of D + 1/2 as
+/// the identification measures it (jw Theta / U of a held command), so D = round(equivalent -
+/// 1/2), at least the transport; the drive's share is D less the transport.
+int drive_delay_split(double equivalent_delay_samples, int transport_samples);
 
 /// Loads and checks an identification of an SRPAR rig for `platform` (its sample time must be
 /// the platform's). Every number it takes is range-checked; a file of another kind, of the

@@ -45,6 +45,9 @@ struct RrDmjlsDesign {
     Eigen::Matrix2d measurement_noise = Eigen::Matrix2d::Zero();  ///< V
     double process_noise_velocity = 0.0;  ///< variance of the drive's velocity error [rad^2/s^2]
     double velocity_source_gain = 0.0;    ///< a = K_s / (rho N_p)
+    /// The drive's lag after the delay (a design from an identification); none: the drive is a
+    /// gain and a pure delay.
+    std::optional<SrparDriveLag> drive;
     int delay() const { return transport_delay + drive_delay; }
   };
   Rig rig;
@@ -86,10 +89,12 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
 inline constexpr double kIdentifiedDriveBandHz = 10.0;
 
 /// The relative half-range of the drive's gain that covers the identified drive over the band:
-/// max over f <= band of |G(j 2 pi f) e^{j 2 pi f D T_s} - 1| (the model's complex error,
-/// phase included, as a share of the nominal unit gain; D the design's whole delay), plus the
-/// gain's own 95 % half-width.
+/// max over the measured lines f <= band of |G(j 2 pi f) / M(j 2 pi f) - 1|, M the design's
+/// model of the drive as the identification measures it (e^{-j w (D + 1/2) T_s}, times the lag
+/// where there is one: unit gain), the complex error, phase included; plus the gain's own 95 %
+/// half-width.
 double identified_drive_gain_range(const SrparIdentificationFile& id, int delay_samples,
+                                   const std::optional<SrparDriveLag>& lag,
                                    double band_hz = kIdentifiedDriveBandHz);
 
 /// FNV-1a 64-bit hash accumulator over numbers (printed with %.17g) and words.

@@ -17,14 +17,24 @@ namespace seactl {
 /// wrote them for `plant: srpar_rig`. Fixed-size, so that the runtime allocates nothing.
 struct RrDmjlsRigRows {
   static constexpr int kMaxDelay = 12;
-  static constexpr int kMaxStates = 3 + kMaxDelay;
-  int delay = 0;  ///< D: the command reaches the plant D samples later
+  static constexpr int kMaxDriveStates = 2;
+  static constexpr int kMaxStates = 3 + kMaxDelay + kMaxDriveStates;
+  int delay = 0;  ///< D: the command reaches the plant (or the drive's lag) D samples later
+  /// The drive's lag after the delay (SrparDriveLag, a design from an identification): 2
+  /// states v' = A_d v + B_d u_{k-D}, w_m = v_1; 0: the drive is a pure delay.
+  int drive_states = 0;
+  Eigen::Matrix2d drive_a = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d drive_b = Eigen::Vector2d::Zero();
   struct Mode {
-    std::array<double, kMaxStates> k{};  ///< u - u_r = k x, x = [s_l, e_F, x_int, z_1..z_D]
+    /// u - u_r = k x, x = [s_l, e_F, x_int, z_1..z_D, v_1..v_drive_states] (v: the lag driven
+    /// by z_D)
+    std::array<double, kMaxStates> k{};
     Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
     Eigen::Vector4d b = Eigen::Vector4d::Zero();
     Eigen::Matrix<double, 2, 4> c = Eigen::Matrix<double, 2, 4>::Zero();
     Eigen::Matrix<double, 4, 2> l = Eigen::Matrix<double, 4, 2>::Zero();
+    /// The filter's prediction takes the lag's states (driven by u_{k-D}) through a_v.
+    Eigen::Matrix<double, 4, 2> a_v = Eigen::Matrix<double, 4, 2>::Zero();
   };
   std::array<Mode, kNumOperationModes> modes{};
   double velocity_source_gain = 0.0;  ///< a = K_s / (rho N_p) [N/rad], of u_r = dF_d/dt / a

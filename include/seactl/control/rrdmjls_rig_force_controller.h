@@ -30,7 +30,8 @@ struct RrDmjlsRigForceControllerParams {
 ///   3. the integral x_int (Eq. 24, on the estimated force) is held while the command is at
 ///      M_u or the drive's current is at its limit and the error would drive it further
 ///      (anti-windup on the limit that binds);
-///   4. the filter predicts with the command the plant sees now, u_{k-D}.
+///   4. the filter predicts with the command the plant sees now, u_{k-D} (through the drive's
+///      lag where the table has one: its states simulated from the command history).
 /// A mode change re-initialises x_int so that the command does not jump (bumpless transfer).
 /// Plain object: step() allocates nothing.
 class RrDmjlsRigForceController {
@@ -61,6 +62,9 @@ class RrDmjlsRigForceController {
   double x_int_ = 0.0;
   /// z_[j] = u_{k-1-j} - u_r,{k-1-j}; u_[j] = u_{k-1-j}, the commands sent.
   std::array<double, RrDmjlsRigRows::kMaxDelay + 1> z_{}, u_{};
+  /// The drive lag's states (rows.drive_states): driven by the feedback z_D (the regulator's
+  /// v) and by the whole command u_{k-D} (the filter's).
+  Eigen::Vector2d v_z_ = Eigen::Vector2d::Zero(), v_u_ = Eigen::Vector2d::Zero();
   OperationMode mode_ = OperationMode::kFixed;
   bool started_ = false;
   bool limited_ = false;

@@ -6,6 +6,7 @@
 #include "seactl/control/rrdmjls_gain_table.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_platform.h"
+#include "seactl/model/srpar_rig_design_model.h"
 
 namespace seactl {
 
@@ -26,9 +27,12 @@ struct RigLoopPrediction {
 
 /// `measurement_noise` is V = diag(sigma_F^2, sigma_phi^2) of the potentiometer's force and the
 /// encoder's angle. `plant_delay` >= 1 may differ from rows.delay (a delay margin check).
+/// `plant_drive`: the plant's drive lag after its delay (SrparDriveLag; none: a pure delay),
+/// which the table's own lag (rows.drive_states) models on the controller's side.
 RigLoopPrediction predict_rig_loop(const SrparPlatform& platform, const AnkleImpedance& ankle,
                                    const RrDmjlsRigRows& rows, OperationMode mode,
                                    const Eigen::Matrix2d& measurement_noise, int plant_delay,
-                                   double probe_hz = 0.0);
+                                   double probe_hz = 0.0,
+                                   const std::optional<SrparDriveLag>& plant_drive = std::nullopt);
 
 }  // namespace seactl

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_platform.h"
@@ -29,8 +30,27 @@ namespace seactl {
 /// Lumping the patient's stiffness into d keeps K_h, which the mode only bounds (Table 1's lower
 /// limit is 0), out of the estimator; d is also the estimate of the patient's torque plus
 /// stiffness, which a mode detector can use.
+///
+/// With a drive lag (a design from an identification: the drive's fitted closed velocity loop)
+/// the plant sees w_m = g v_1 instead of g u_{k-D}, where
+///   dv_1 = v_2,  dv_2 = -w_n^2 v_1 - 2 zeta w_n v_2 + w_n^2 u_{k-D}   (u held over the sample),
+/// D then the pure delay in front of the lag; the regulator's state gains v = [v_1, v_2] driven
+/// by the delayed feedback z_D (x = [s_l, e_F, x_int, z_1 .. z_D, v_1, v_2]), and the estimator
+/// takes the lag driven by the whole command: both are the runtime's own simulations of the
+/// lag (deterministic: the command history), exact under ZOH with the load (discretized
+/// together).
+struct SrparDriveLag {
+  double natural_frequency = 0.0;  ///< w_n / 2 pi [Hz]
+  double damping = 0.0;            ///< zeta [-]
+};
+
 struct SrparRigModelSpec {
-  int delay_samples = 0;  ///< D: transport (CANopen: 1) + the drive's equivalent delay
+  // NOLINTNEXTLINE(google-explicit-constructor): {D} reads as "D samples of delay"
+  SrparRigModelSpec(int delay = 0, std::optional<SrparDriveLag> lag = std::nullopt)
+      : delay_samples(delay), drive(lag) {}
+  int delay_samples = 0;               ///< D: transport (CANopen: 1) + the drive's equivalent delay
+  std::optional<SrparDriveLag> drive;  ///< the drive's lag after the delay; none: a pure delay
+  int drive_states() const { return drive ? 2 : 0; }
 };
 
 /// Discrete regulator model of one mode: x_{k+1} = F x_k + B u_k (u the feedback command).
@@ -41,11 +61,19 @@ struct SrparRigRegulatorModel {
   Eigen::MatrixXd f_closed;  ///< F + B u_s: the model RR-DMJLS designs on
 };
 
-/// Discrete estimator model of one mode: x_{k+1} = A x_k + B w_m,k,  y_k = C x_k.
+/// Discrete estimator model of one mode: x_{k+1} = A x_k + B u_{k-D} + A_v v_k,  y_k = C x_k,
+/// with the drive lag's own states v_{k+1} = A_d v_k + B_d u_{k-D} (SrparDriveLag; without a
+/// lag A_v, A_d and B_d are zero and u_{k-D} is w_m).
 struct SrparRigEstimatorModel {
   Eigen::Matrix4d a;
   Eigen::Vector4d b;
   Eigen::Matrix<double, 2, 4> c;
+  Eigen::Matrix<double, 4, 2> a_v = Eigen::Matrix<double, 4, 2>::Zero();
+  Eigen::Matrix2d drive_a = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d drive_b = Eigen::Vector2d::Zero();
+  /// How a velocity error of the drive (w_m off its model, rad/s over a sample) enters x: the
+  /// process noise's direction (the pure velocity source's B).
+  Eigen::Vector4d b_noise;
 };
 
 /// Multipliers on the physical parameters (1 = nominal), for the uncertainty rows.
@@ -61,8 +89,9 @@ SrparRigRegulatorModel srpar_rig_regulator_model(const SrparPlatform& p,
                                                  const SrparRigModelSpec& spec,
                                                  const SrparRigParameterScale& scale = {});
 
-SrparRigEstimatorModel srpar_rig_estimator_model(const SrparPlatform& p,
-                                                 const AnkleImpedance& ankle);
+SrparRigEstimatorModel srpar_rig_estimator_model(
+    const SrparPlatform& p, const AnkleImpedance& ankle,
+    const std::optional<SrparDriveLag>& drive = std::nullopt);
 
 /// Relative half-ranges of the parameters (e.g. 0.1 = +-10 %).
 struct SrparRigParameterRanges {
