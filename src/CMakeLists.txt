@@ -17,6 +17,7 @@ add_library(seactl_core
   config/identification_file.cpp
   config/rrdmjls_design_config.cpp
   config/rrdmjls_gain_table_file.cpp
+  config/rrdmjls_rig_rows.cpp
   config/discrete_filter_file.cpp
   control/rrdmjls_design.cpp
   control/steady_state_kalman.cpp

@@ -60,6 +60,8 @@ int identify(const Args& args) {
     JsonWriter j;
     j.begin().key("identify").value(std::string("srpar"));
     j.key("limits_bound").value(r.limits_bound).key("limits").value(r.limits);
+    j.key("deflection_share").value(r.deflection_share);
+    j.key("platform_moved").value(r.platform_moved);
     j.key("peak_current_a").value(r.peak_current).key("current_limit_a").value(r.current_limit);
     j.key("i2t").value(r.i2t_peak);
     if (!r.velocity_response.empty()) {
@@ -92,6 +94,16 @@ int identify(const Args& args) {
         "  small signal: peak current %.2f A of %.1f (bound %.0f %%), I2t %.3f (bound %.2f)%s\n",
         r.peak_current, r.current_limit, 100.0 * o.current_share, r.i2t_peak, o.i2t_limit,
         r.limits_bound ? "" : ": no limit bound");
+  }
+  if (r.platform_moved && !r.velocity_response.empty()) {
+    std::fprintf(stderr,
+                 "seactl: identification refused: the platform moved: the spring's deflection "
+                 "is %.1f %% of the nut's travel below 12 Hz, where a locked platform gives "
+                 "100 %% (within %.0f %%); the motor then sees the spring in series with the "
+                 "ankle, not the spring. Lock the foot plate (on the virtual EPOS: its run file's "
+                 "sim.mode_switching in the fixed mode); nothing written\n",
+                 100.0 * r.deflection_share, 100.0 * r.kLockTolerance);
+    return kExitBadInput;
   }
   if (r.limits_bound || r.velocity_response.empty()) {
     std::fprintf(

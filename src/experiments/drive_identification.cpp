@@ -156,6 +156,20 @@ DriveIdentificationRecord identify_srpar_drive(const config::RunConfig& base,
   }
   r.current_response =
       identification::line_responses(r.excitation, rec.motor_angle, rec.current, ts);
+  {
+    const SrparPlatform& p = base.srpar->platform;
+    const std::vector<identification::LineResponse> force =
+        identification::line_responses(r.excitation, rec.motor_angle, rec.force, ts);
+    double sum = 0.0;
+    int n = 0;
+    for (const identification::LineResponse& l : force) {
+      if (l.frequency > 12.0) break;
+      sum += std::abs(l.response) * p.motor_to_nut() / p.spring_stiffness;
+      ++n;
+    }
+    r.deflection_share = n > 0 ? sum / n : 0.0;
+    r.platform_moved = !(std::abs(r.deflection_share - 1.0) <= r.kLockTolerance);
+  }
   // The sensors at rest: the rest before the excitation, its first 0.2 s left to settle.
   const std::size_t from = static_cast<std::size_t>(std::lround(0.2 / ts));
   const std::size_t to = static_cast<std::size_t>(std::lround(o.rest_time / ts));
@@ -252,6 +266,8 @@ std::string identification_yaml(const SrparIdentification& id, const config::Run
     << num(r.current_limit) << " A limit (bound: " << num(o.current_share) << " of it)\n";
   y << "  i2t: " << num(r.i2t_peak) << "   # of fold-back (bound: " << num(o.i2t_limit) << ")\n";
   y << "  current_limited_share: " << num(r.true_current_limited) << "   # simulator's truth\n";
+  y << "  deflection_share: " << num(r.deflection_share)
+    << "   # the spring's deflection per nut travel below 12 Hz: 1 on a locked platform\n";
   y << "drive:                # w_m / u = K e^{-s tau} w_n^2 / (s^2 + 2 zeta w_n s + w_n^2)\n";
   y << "  gain: " << estimate(d.gain) << "\n";
   y << "  delay: " << estimate(d.delay) << "   # tau [s]\n";

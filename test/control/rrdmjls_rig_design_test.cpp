@@ -15,6 +15,7 @@
 #include "seactl/config/patient.h"
 #include "seactl/config/rrdmjls_design_config.h"
 #include "seactl/config/rrdmjls_gain_table_file.h"
+#include "seactl/config/rrdmjls_rig_rows.h"
 #include "seactl/config/srpar_platform.h"
 #include "seactl/control/mjls_stability.h"
 #include "seactl/control/rrdmjls_rig_force_controller.h"
@@ -265,19 +266,21 @@ struct LinearLoop {
 
 /// F_s / F_d of the runtime law on the analysis's linear plant at `fr` Hz, demodulated over 2 s
 /// after a 2 s transient (no noise; for any mode).
-std::complex<double> simulated_gain(const Fixture& f, const RrDmjlsRigRows& rows,
-                                    OperationMode mode, double fr) {
-  const LinearLoop plant(f.platform, f.patient.mode(mode), rows.delay);
-  RrDmjlsRigForceController c({rows, f.platform.sample_time, 1e9, 1e9, 0.9});
-  Eigen::Vector3d x = Eigen::Vector3d::Zero();
-  std::vector<double> hist(static_cast<std::size_t>(plant.delay) + 1, 0.0);
-  const double ts = f.platform.sample_time;
+/// F_s / F_d of the runtime law at `fr` Hz on a discrete plant x' = A x + B u_{k-D} (its states
+/// [s_l, F_s, phi_l, ...]), demodulated over 2 s after a 2 s transient (no noise).
+std::complex<double> simulated_gain_on(const Eigen::MatrixXd& ad, const Eigen::VectorXd& bd,
+                                       const SrparPlatform& p, const RrDmjlsRigRows& rows,
+                                       OperationMode mode, double fr) {
+  RrDmjlsRigForceController c({rows, p.sample_time, 1e9, 1e9, 0.9});
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(ad.rows());
+  std::vector<double> hist(static_cast<std::size_t>(rows.delay) + 1, 0.0);
+  const double ts = p.sample_time, rn = p.motor_to_nut(), ks = p.spring_stiffness;
   std::complex<double> num = 0.0, den = 0.0;
   double r_prev = 0.0;
   for (int k = 0; k < 4000; ++k) {
     const double t = k * ts;
     const double r = 10.0 * std::sin(2.0 * std::numbers::pi * fr * t);
-    const double phim = plant.rn * (x(1) / plant.ks + plant.jac * x(2));
+    const double phim = rn * (x(1) / ks + p.jacobian * x(2));
     const double u = c.step(r, k ? (r - r_prev) / ts : 0.0, {x(1), phim, 0.0}, mode);
     r_prev = r;
     if (k >= 2000) {
@@ -287,9 +290,16 @@ std::complex<double> simulated_gain(const Fixture& f, const RrDmjlsRigRows& rows
     }
     for (std::size_t j = hist.size() - 1; j > 0; --j) hist[j] = hist[j - 1];
     hist[0] = u;
-    x = plant.ad * x + plant.bd * hist[static_cast<std::size_t>(plant.delay)];
+    x = ad * x + bd * hist[static_cast<std::size_t>(rows.delay)];
   }
   return num / den;
+}
+
+/// The same on the analysis's linear plant (for any mode).
+std::complex<double> simulated_gain(const Fixture& f, const RrDmjlsRigRows& rows,
+                                    OperationMode mode, double fr) {
+  const LinearLoop plant(f.platform, f.patient.mode(mode), rows.delay);
+  return simulated_gain_on(plant.ad, plant.bd, f.platform, rows, mode, fr);
 }
 
 TEST(RigLoopAnalysis, PredictsWhatTheRuntimeLawDoesOnTheSamePlant) {
@@ -394,30 +404,10 @@ config::SrparIdentificationFile lag_identification(const SrparPlatform& p) {
 RrDmjlsRigRows designed_rows(const config::RrDmjlsDesign& d) {
   const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
   EXPECT_TRUE(sol.converged);
-  RrDmjlsRigRows rows;
-  rows.delay = d.rig.delay();
-  rows.velocity_source_gain = d.rig.velocity_source_gain;
-  if (d.rig.drive) {
-    rows.drive_states = 2;
-    rows.drive_a = d.rig.estimator.front().drive_a;
-    rows.drive_b = d.rig.estimator.front().drive_b;
-  }
-  for (std::size_t i = 0; i < d.rig.estimator.size(); ++i) {
-    const SrparRigEstimatorModel& e = d.rig.estimator[i];
-    const Eigen::Matrix4d w =
-        d.rig.process_noise + e.b_noise * e.b_noise.transpose() * d.rig.process_noise_velocity;
-    const SteadyStateKalman kf = steady_state_kalman(e.a, e.c, w, d.rig.measurement_noise);
-    EXPECT_TRUE(kf.converged);
-    RrDmjlsRigRows::Mode& m = rows.modes[i];
-    const Eigen::RowVectorXd k = sol.k[i].row(0) + d.rig.u_s[i];
-    for (Eigen::Index j = 0; j < k.size(); ++j) m.k[static_cast<std::size_t>(j)] = k(j);
-    m.a = e.a;
-    m.b = e.b;
-    m.c = e.c;
-    m.a_v = e.a_v;
-    m.l = kf.l;
-  }
-  return rows;
+  bool converged = false;
+  const std::vector<Eigen::MatrixXd> kalman = config::rig_kalman_gains(d, converged);
+  EXPECT_TRUE(converged);
+  return config::rig_rows(d, sol, kalman);
 }
 
 TEST(RigLoopAnalysis, WithTheDrivesLagPredictsWhatTheRuntimeLawDoes) {
@@ -455,27 +445,8 @@ TEST(RigLoopAnalysis, WithTheDrivesLagPredictsWhatTheRuntimeLawDoes) {
       const RigLoopPrediction pr =
           predict_rig_loop(f.platform, ankle, rows, mode, v, rows.delay, fr, d.rig.drive);
       ASSERT_LT(pr.spectral_radius, 1.0);
-      RrDmjlsRigForceController c({rows, ts, 1e9, 1e9, 0.9});
-      Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
-      std::vector<double> hist(static_cast<std::size_t>(rows.delay) + 1, 0.0);
-      std::complex<double> num = 0.0, den = 0.0;
-      double r_prev = 0.0;
-      for (int k = 0; k < 4000; ++k) {
-        const double t = k * ts;
-        const double r = 10.0 * std::sin(2.0 * std::numbers::pi * fr * t);
-        const double phim = rn * (x(1) / ks + jac * x(2));
-        const double u = c.step(r, k ? (r - r_prev) / ts : 0.0, {x(1), phim, 0.0}, mode);
-        r_prev = r;
-        if (k >= 2000) {
-          const std::complex<double> e = std::polar(1.0, -2.0 * std::numbers::pi * fr * t);
-          num += x(1) * e;
-          den += r * e;
-        }
-        for (std::size_t j = hist.size() - 1; j > 0; --j) hist[j] = hist[j - 1];
-        hist[0] = u;
-        x = plant.ad * x + plant.bd * hist[static_cast<std::size_t>(rows.delay)];
-      }
-      const std::complex<double> sim = num / den;
+      const std::complex<double> sim =
+          simulated_gain_on(plant.ad, plant.bd, f.platform, rows, mode, fr);
       const double rel = std::abs(sim - pr.probe_gain) / std::abs(pr.probe_gain);
       worst = std::max(worst, rel);
       std::printf(

@@ -120,6 +120,39 @@ TEST(SrparIdentification, AStifferSpringAndOtherDriveGainsThanTheFilesSay) {
   }
 }
 
+TEST(SrparIdentification, APlatformThatMovesIsRefused) {
+  // The identification measures the drive against the spring alone: the foot plate locked.
+  // Locked (the simulator's fixed mode, K_h = 4e5 N m/rad), the spring's deflection is the
+  // nut's travel to 0.1 %, on the shipped spring and on one 1.4 times stiffer (the
+  // potentiometer measures the deflection, whatever K_s is). A plate held by a soft ankle
+  // (the fixed mode given the passive mode's 20 N m/rad) lets the spring move it: the
+  // deflection is then a small share of the travel, and the measurement is refused.
+  config::RunConfig rc = base_run();
+  const DriveIdentificationRecord locked = identify_srpar_drive(rc, DriveIdentificationOptions{});
+  SrparPlatform stiff = rc.srpar->platform;
+  stiff.spring_stiffness *= 1.4;
+  rc.sim.platform = stiff;
+  const DriveIdentificationRecord stiffer = identify_srpar_drive(rc, DriveIdentificationOptions{});
+  rc = base_run();
+  Patient loose = rc.srpar->patient;
+  loose.modes[mode_index(OperationMode::kFixed)] = loose.mode(OperationMode::kPassive);
+  rc.sim.patient = loose;
+  const DriveIdentificationRecord moved = identify_srpar_drive(rc, DriveIdentificationOptions{});
+  std::printf(
+      "[ measured ] deflection per travel below 12 Hz: locked %.4f, locked on K_s x1.4 %.4f, "
+      "held by 20 N m/rad %.4f\n",
+      locked.deflection_share, stiffer.deflection_share, moved.deflection_share);
+  EXPECT_NEAR(locked.deflection_share, 1.0, 0.005);
+  EXPECT_NEAR(stiffer.deflection_share, 1.0, 0.005);
+  EXPECT_FALSE(locked.platform_moved);
+  EXPECT_FALSE(stiffer.platform_moved);
+  // The spring (288 N m/rad at the ankle) in series with 20 N m/rad: 20 / 308 = 6.5 % at rest;
+  // the ankle's damping and inertia hold it harder above a few Hz (measured: 38 % averaged to
+  // 12 Hz). Far outside the 5 % either way.
+  EXPECT_LT(moved.deflection_share, 0.5);
+  EXPECT_TRUE(moved.platform_moved);
+}
+
 TEST(SrparIdentification, AMeasurementDuringWhichALimitBoundIsRefusedAndMadeSmaller) {
   // Three times the excitation: the current passes half its limit (5.0 A at 5 rad/s rms, so
   // ~15 A at 15). The record of that run says so and by how much; identify then measures again

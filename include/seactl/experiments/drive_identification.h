@@ -42,6 +42,15 @@ struct DriveIdentificationRecord {
   std::uint64_t rate_limited_cycles = 0;     ///< simulator: the profile acceleration bound
   bool limits_bound = false;
   std::string limits;  ///< which bound, in words (empty if none)
+  /// The platform's lock, checked: the spring's deflection (the potentiometer's force over the
+  /// platform file's K_s) per nut travel (the encoder's angle over rho N_p), |.| averaged over
+  /// the lines below 12 Hz. 1 on a locked platform, whatever the spring's true stiffness (the
+  /// potentiometer measures the deflection); below 1 where the foot plate moved. More than
+  /// kLockTolerance off 1 refuses the identification: the motor's load is then the spring in
+  /// series with the ankle, not the spring.
+  double deflection_share = 0.0;
+  bool platform_moved = false;
+  static constexpr double kLockTolerance = 0.05;  ///< the K_s goal's 5 %
   // The sensors at rest (the rest before the excitation).
   double force_noise = 0.0;           ///< spring force, measured [N rms]
   double motor_velocity_noise = 0.0;  ///< the drive's velocity actual [rad/s rms]
