@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <string>
 
 #include "seactl/config/config_error.h"
@@ -170,11 +169,24 @@ std::string refusal(const Scratch& s, const std::string& text) {
   return "";
 }
 
-std::string replaced(const std::string& text, const std::string& pattern, const std::string& with) {
-  const std::string out =
-      std::regex_replace(text, std::regex(pattern), with, std::regex_constants::format_first_only);
-  EXPECT_NE(out, text) << pattern;
-  return out;
+/// `text` with its first `what` replaced by `with` (no std::regex: GCC 12's -O2 with the
+/// sanitizers warns inside it).
+std::string replaced(const std::string& text, const std::string& what, const std::string& with) {
+  const std::size_t at = text.find(what);
+  EXPECT_NE(at, std::string::npos) << what;
+  if (at == std::string::npos) return text;
+  return text.substr(0, at) + with + text.substr(at + what.size());
+}
+
+/// `text` with the number after the first `before` (up to ',', '}' or a blank) set to `value`.
+std::string with_number(const std::string& text, const std::string& before,
+                        const std::string& value) {
+  const std::size_t at = text.find(before);
+  EXPECT_NE(at, std::string::npos) << before;
+  if (at == std::string::npos) return text;
+  const std::size_t from = at + before.size();
+  const std::size_t end = text.find_first_of(",} \n", from);
+  return text.substr(0, from) + value + text.substr(end);
 }
 
 TEST(IdentificationFile, AFileThatDoesNotHoldTogetherIsRefusedNamingTheField) {
@@ -182,30 +194,33 @@ TEST(IdentificationFile, AFileThatDoesNotHoldTogetherIsRefusedNamingTheField) {
   const std::string good = identification_text(base_run());
   EXPECT_EQ(refusal(s, good), "");
   struct Case {
-    const char* pattern;
-    const char* with;
+    std::string text;
     const char* expected;  ///< in the message
   };
-  for (const Case c : {
-           Case{"kind: seactl_identification", "kind: rrdmjls_gain_table", "key 'kind'"},
-           Case{"rig: srpar", "rig: fourbythree_joint", "key 'rig'"},
-           Case{"sample_time: 0.001", "sample_time: 0.002", "the platform's sample time"},
+  const std::string ks = "spring_stiffness: {value: ";
+  for (const Case& c : {
+           Case{replaced(good, "kind: seactl_identification", "kind: rrdmjls_gain_table"),
+                "key 'kind'"},
+           Case{replaced(good, "rig: srpar", "rig: fourbythree_joint"), "key 'rig'"},
+           Case{replaced(good, "sample_time: 0.001", "sample_time: 0.002"),
+                "the platform's sample time"},
            // A hand-edited delay: the model's tau + 2 zeta / w_n no longer gives it.
-           Case{"equivalent_delay: \\{value: [0-9.e-]+", "equivalent_delay: {value: 0.005",
+           Case{with_number(good, "equivalent_delay: {value: ", "0.005"),
                 "key 'drive.equivalent_delay.value'"},
-           Case{"drive_delay_samples: 2", "drive_delay_samples: 3",
+           Case{replaced(good, "drive_delay_samples: 2", "drive_delay_samples: 3"),
                 "key 'drive.drive_delay_samples'"},
-           Case{"spring_stiffness: \\{value: ([0-9.e+]+), ci95: [0-9.e+]+",
-                "spring_stiffness: {value: $1, ci95: 1e7",
+           Case{with_number(good,
+                            good.substr(good.find(ks),
+                                        good.find(", ci95: ", good.find(ks)) - good.find(ks) + 8),
+                            "1e7"),
                 "key 'motor_load.spring_stiffness.ci95'"},
-           Case{"spring_stiffness: \\{value: [0-9.e+]+", "spring_stiffness: {value: 50",
-                "key 'motor_load.spring_stiffness.value'"},
-           Case{"  spring_force: [0-9.e-]+", "  spring_force: -1", "key 'noise.spring_force'"},
-           Case{"backend: sim", "backend: sim\nextra: 1", "extra"},
+           Case{with_number(good, ks, "50"), "key 'motor_load.spring_stiffness.value'"},
+           Case{with_number(good, "  spring_force: ", "-1"), "key 'noise.spring_force'"},
+           Case{replaced(good, "backend: sim", "backend: sim\nextra: 1"), "extra"},
        }) {
-    const std::string message = refusal(s, replaced(good, c.pattern, c.with));
+    const std::string message = refusal(s, c.text);
     std::printf("[ refused  ] %s\n", message.c_str());
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.pattern << ": " << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
   }
 }
 
