@@ -66,7 +66,8 @@ double RrDmjlsRigForceController::step(double f_d, double f_d_rate, const SrparR
   held_ = (limited_ || current_bound) && m.k[2] * dx * u_raw > 0.0;
   if (!held_) x_int_ += dx;
   // Shift the command history; the plant sees u_{k-D} during this sample.
-  for (int j = RrDmjlsRigRows::kMaxDelay; j > 0; --j) {
+  // Only entries 0..D are read: the table's own delay, not the longest a table may have.
+  for (int j = p_.rows.delay; j > 0; --j) {
     z_[static_cast<std::size_t>(j)] = z_[static_cast<std::size_t>(j - 1)];
     u_[static_cast<std::size_t>(j)] = u_[static_cast<std::size_t>(j - 1)];
   }
