@@ -39,6 +39,7 @@ add_library(seactl_hal_canopen
   canopen/src/cia402.cpp
   canopen/src/device_description.cpp
   canopen/src/sdo_plan.cpp
+  canopen/src/sync_answers.cpp
 )
 target_include_directories(seactl_hal_canopen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/canopen/include)
 target_link_libraries(seactl_hal_canopen PUBLIC seactl_hal_can PRIVATE seactl_warnings)

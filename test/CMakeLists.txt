@@ -223,7 +223,7 @@ add_test(NAME can.socketcan_in_vcan_vm
           $<TARGET_FILE:seactl_socketcan_tests>)
 set_tests_properties(can.socketcan_in_vcan_vm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 seactl_test(seactl_canopen_tests SOURCES canopen/canopen_test.cpp canopen/canopen_fuzz_test.cpp
-  canopen/device_description_test.cpp canopen/cia402_table_test.cpp
+  canopen/device_description_test.cpp canopen/cia402_table_test.cpp canopen/sync_answers_test.cpp
   LIBS seactl_hal_canopen)
 seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp epos/epos_homing_test.cpp
   epos/epos_device_description_test.cpp
@@ -240,6 +240,16 @@ add_test(NAME epos.rotary_cst_processes_end_to_end
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/epos_rotary_processes.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/epos_rotary_processes)
 set_tests_properties(epos.rotary_cst_processes_end_to_end PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+# The same three processes held up together, often (test/support/freeze_processes.cpp): the
+# answers still reach the SYNC they answer
+# (hal/canopen/include/seactl/hal/canopen/sync_answers.h). Needs the .venv.
+add_executable(seactl_freeze_processes support/freeze_processes.cpp)
+target_link_libraries(seactl_freeze_processes PRIVATE seactl_warnings)
+add_test(NAME epos.rotary_cst_processes_frozen
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/epos_freezes.sh $<TARGET_FILE:seactl>
+          $<TARGET_FILE:seactl_freeze_processes> ${PROJECT_SOURCE_DIR}/config
+          ${CMAKE_CURRENT_BINARY_DIR}/epos_freezes ${PROJECT_SOURCE_DIR})
+set_tests_properties(epos.rotary_cst_processes_frozen PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 add_test(NAME epos.processes_end_to_end_and_sigkill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/epos/epos_processes.sh $<TARGET_FILE:seactl>
           ${PROJECT_SOURCE_DIR}/config ${CMAKE_CURRENT_BINARY_DIR}/epos_processes)

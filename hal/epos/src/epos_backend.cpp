@@ -380,17 +380,28 @@ void EposBackend::configure_node() {
 }
 
 bool EposBackend::prime() {
-  // SYNC #0 before the loop, so that its first read has the drive's data.
+  // SYNC #0 before the loop, so that its first read has the drive's data. Start-up runs before
+  // the loop's priority: a master descheduled between its clock and the SYNC's write finds the
+  // answer outside the window. A drive that answers no SYNC at all has a PDO mapping problem;
+  // one whose answer was late answers the next: a SYNC every 20 ms, for 500 ms. The drive is
+  // switched on, not enabled: a SYNC moves nothing.
   cycle_ = 0;
-  const can::Frame rpdo = command_frame(controlword_, 0);
-  sync_time_ns_ = realtime_ns();
-  bus_->write(rpdo);
-  bus_->write(canopen::encode_sync());
   heartbeat_cycle_ = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
-  while (std::chrono::steady_clock::now() < deadline && !fresh()) {
-    can::Received r;
-    if (bus_->read(r, 10) == can::BusStatus::kOk) handle(r);
+  answers_.reset();
+  const can::Frame rpdo = command_frame(controlword_, 0);
+  const auto start = std::chrono::steady_clock::now();
+  for (int attempt = 0; attempt < 25 && !fresh(); ++attempt) {
+    answers_.give_up();  // an attempt's 20 ms are its window
+    bus_->write(rpdo);
+    sync_time_ns_ = realtime_ns();
+    if (bus_->write(canopen::encode_sync()) == can::BusStatus::kOk) {
+      answers_.on_sync(sync_time_ns_);
+    }
+    const auto until = start + std::chrono::milliseconds(20 * (attempt + 1));
+    while (std::chrono::steady_clock::now() < until && !fresh()) {
+      can::Received r;
+      if (bus_->read(r, 5) == can::BusStatus::kOk) handle(r);
+    }
   }
   return fresh();
 }
@@ -488,16 +499,20 @@ void EposBackend::handle(const can::Received& r) {
   if (c.node != o_.node_id) return;
   const bool epos4 = o_.device == config::EposDevice::kEpos4;
   const std::int64_t t = r.timestamp_ns != 0 ? r.timestamp_ns : realtime_ns();
-  // A TPDO answers the latest SYNC only if it came after it and within the window (CiA 301
-  // 0x1007); anything else is old or late data, not this cycle's.
-  const bool in_window = t >= sync_time_ns_ && t - sync_time_ns_ <= window_ns_;
+  // A TPDO is this cycle's only if it answers the latest SYNC: the oldest SYNC still waiting
+  // for it, within its window (CiA 301 0x1007), is the latest (SyncAnswers). Anything else is
+  // old or late data.
+  const auto latest = [&](int tpdo) {
+    const canopen::SyncAnswers::Answer a = answers_.attribute(tpdo, t, window_ns_);
+    if (a == canopen::SyncAnswers::Answer::kLatest) return true;
+    ++stats_.late_tpdos;
+    if (a == canopen::SyncAnswers::Answer::kEarlier) ++stats_.earlier_answers;
+    return false;
+  };
   switch (c.function) {
     case canopen::Function::kTpdo1: {
       if (f.len != 8) return;  // a PDO length error: not our mapping
-      if (!in_window) {
-        ++stats_.late_tpdos;
-        return;
-      }
+      if (!latest(1)) return;
       statusword_ = static_cast<std::uint16_t>(canopen::unpack(f.data, 0, 2));
       const auto pos = static_cast<std::int32_t>(canopen::unpack(f.data, 2, 4));
       if (have_position_) {
@@ -516,10 +531,7 @@ void EposBackend::handle(const can::Received& r) {
     }
     case canopen::Function::kTpdo2: {
       if (f.len != (epos4 ? 8 : 6)) return;
-      if (!in_window) {
-        ++stats_.late_tpdos;
-        return;
-      }
+      if (!latest(2)) return;
       if (axis_ == EposAxis::kTorque) {
         decode_torque_tpdo2(f);
         tpdo2_cycle_ = cycle_;
@@ -533,10 +545,7 @@ void EposBackend::handle(const can::Received& r) {
     }
     case canopen::Function::kTpdo3: {
       if (!estop_ || f.len != digital_inputs_entry(o_.device).bits / 8) return;
-      if (!in_window) {
-        ++stats_.late_tpdos;
-        return;
-      }
+      if (!latest(3)) return;
       digital_inputs_ = canopen::unpack(f.data, 0, f.len);
       tpdo3_cycle_ = cycle_;
       return;
@@ -624,8 +633,12 @@ HalStatus EposBackend::sync() {
   HalStatus st = HalStatus::kOk;
   if (bus_->write(rpdo) != can::BusStatus::kOk) st = HalStatus::kCommunicationError;
   sync_time_ns_ = realtime_ns();
-  if (bus_->write(canopen::encode_sync()) != can::BusStatus::kOk)
+  if (bus_->write(canopen::encode_sync()) != can::BusStatus::kOk) {
     st = HalStatus::kCommunicationError;
+  } else {
+    answers_.on_sync(sync_time_ns_);
+    stats_.lost_answers = answers_.realignments();
+  }
   ++cycle_;
   ++stats_.syncs;
   if (cycle_ % heartbeat_every_ == 0) {
@@ -647,6 +660,8 @@ HalStatus EposBackend::sync() {
         break;
       }
     }
+    // The window waited out: what did not answer is lost (SyncAnswers).
+    if (!fresh()) answers_.give_up();
   }
   return st;
 }
@@ -664,28 +679,31 @@ can::Frame EposBackend::command_frame(std::uint16_t word, std::int32_t target) c
 std::string EposBackend::report() const {
   char b[1024];
   const std::string tpdo3 = estop_ ? ", TPDO3 " + std::to_string(pdos_[3].bytes()) + " B" : "";
-  std::snprintf(b, sizeof(b),
-                "    %-34s %s\n    %-34s %s, node %d, master heartbeat %d\n"
-                "    %-34s %d (SYNC, RPDO1 %zu B, TPDO1 %zu B, TPDO2 %zu B%s)\n"
-                "    %-34s %d bits nominal, %d worst-case stuffed\n"
-                "    %-34s %.1f %% nominal, %.1f %% worst case\n"
-                "    %-34s %llu sent, %llu with every TPDO in the window, %llu missing\n"
-                "    %-34s %llu late TPDOs, %llu EMCY (last 0x%04X: %s), %llu tx dropped\n",
-                "drive", stats_.identity.c_str(), "bus", o_.bus.c_str(), o_.node_id,
-                o_.master_node_id, "frames per cycle", stats_.bus_load.frames, pdos_[0].bytes(),
-                pdos_[1].bytes(), pdos_[2].bytes(), tpdo3.c_str(), "bits per cycle",
-                stats_.bus_load.bits_nominal, stats_.bus_load.bits_worst_case,
-                "bus load at 1 Mbit/s", 100.0 * stats_.bus_load.load_nominal,
-                100.0 * stats_.bus_load.load_worst_case, "SYNCs",
-                static_cast<unsigned long long>(stats_.syncs),
-                static_cast<unsigned long long>(stats_.fresh_cycles),
-                static_cast<unsigned long long>(stats_.missing_cycles), "faults seen",
-                static_cast<unsigned long long>(stats_.late_tpdos),
-                static_cast<unsigned long long>(stats_.emcy), stats_.last_emcy_code,
-                std::string(stats_.last_emcy_code ? canopen::emcy_name(stats_.last_emcy_code)
-                                                  : std::string_view("none"))
-                    .c_str(),
-                static_cast<unsigned long long>(stats_.tx_dropped));
+  std::snprintf(
+      b, sizeof(b),
+      "    %-34s %s\n    %-34s %s, node %d, master heartbeat %d\n"
+      "    %-34s %d (SYNC, RPDO1 %zu B, TPDO1 %zu B, TPDO2 %zu B%s)\n"
+      "    %-34s %d bits nominal, %d worst-case stuffed\n"
+      "    %-34s %.1f %% nominal, %.1f %% worst case\n"
+      "    %-34s %llu sent, %llu with every TPDO in the window, %llu missing\n"
+      "    %-34s %llu late TPDOs (%llu answering an earlier SYNC, %llu taken as lost), %llu EMCY "
+      "(last 0x%04X: %s), %llu tx dropped\n",
+      "drive", stats_.identity.c_str(), "bus", o_.bus.c_str(), o_.node_id, o_.master_node_id,
+      "frames per cycle", stats_.bus_load.frames, pdos_[0].bytes(), pdos_[1].bytes(),
+      pdos_[2].bytes(), tpdo3.c_str(), "bits per cycle", stats_.bus_load.bits_nominal,
+      stats_.bus_load.bits_worst_case, "bus load at 1 Mbit/s", 100.0 * stats_.bus_load.load_nominal,
+      100.0 * stats_.bus_load.load_worst_case, "SYNCs",
+      static_cast<unsigned long long>(stats_.syncs),
+      static_cast<unsigned long long>(stats_.fresh_cycles),
+      static_cast<unsigned long long>(stats_.missing_cycles), "faults seen",
+      static_cast<unsigned long long>(stats_.late_tpdos),
+      static_cast<unsigned long long>(stats_.earlier_answers),
+      static_cast<unsigned long long>(stats_.lost_answers),
+      static_cast<unsigned long long>(stats_.emcy), stats_.last_emcy_code,
+      std::string(stats_.last_emcy_code ? canopen::emcy_name(stats_.last_emcy_code)
+                                        : std::string_view("none"))
+          .c_str(),
+      static_cast<unsigned long long>(stats_.tx_dropped));
   std::string r = b;
   if (axis_ == EposAxis::kTorque) {
     std::snprintf(

@@ -155,7 +155,7 @@ void EposBackend::exchange_sync(std::uint16_t word) {
   const auto start = std::chrono::steady_clock::now();
   bus_->write(can::make_frame(canopen::kRpdoBase[0] + static_cast<canid_t>(o_.node_id), d));
   sync_time_ns_ = realtime_ns();
-  bus_->write(canopen::encode_sync());
+  if (bus_->write(canopen::encode_sync()) == can::BusStatus::kOk) answers_.on_sync(sync_time_ns_);
   ++cycle_;
   ++home_.syncs;
   if (cycle_ % heartbeat_every_ == 0) {
@@ -167,6 +167,7 @@ void EposBackend::exchange_sync(std::uint16_t word) {
     can::Received r;
     if (bus_->read(r, 1) == can::BusStatus::kOk) handle(r);
   }
+  if (!fresh()) answers_.give_up();  // the window waited out: lost (SyncAnswers)
   if (boot_seen_) {
     throw std::runtime_error("node " + std::to_string(o_.node_id) +
                              ": the drive rebooted (boot-up message) during homing");

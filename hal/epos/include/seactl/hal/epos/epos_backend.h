@@ -15,6 +15,7 @@
 #include "seactl/hal/canopen/device_description.h"
 #include "seactl/hal/canopen/pdo.h"
 #include "seactl/hal/canopen/sdo_client.h"
+#include "seactl/hal/canopen/sync_answers.h"
 #include "seactl/hal/emergency_stop_input.h"
 #include "seactl/hal/epos/epos_homing.h"
 #include "seactl/hal/epos/epos_startup.h"
@@ -26,8 +27,13 @@ namespace seactl::hal::epos {
 /// What the master counted, for the run report.
 struct EposLinkStats {
   std::uint64_t syncs = 0;
-  std::uint64_t fresh_cycles = 0;    ///< cycles whose TPDOs all came within the SYNC window
-  std::uint64_t late_tpdos = 0;      ///< TPDOs that came outside the window (not used)
+  std::uint64_t fresh_cycles = 0;  ///< cycles whose TPDOs all came within the SYNC window
+  std::uint64_t late_tpdos = 0;    ///< TPDOs that did not answer the latest SYNC (not used)
+  /// Of those, the ones that answered an earlier SYNC inside its window (SyncAnswers): a later
+  /// SYNC was out before they came (the master's late cycles caught up back to back).
+  std::uint64_t earlier_answers = 0;
+  /// Answers taken as lost while the drive answered but stayed a SYNC behind (SyncAnswers).
+  std::uint64_t lost_answers = 0;
   std::uint64_t missing_cycles = 0;  ///< cycles with a TPDO missing at read time
   std::uint64_t emcy = 0;
   std::uint16_t last_emcy_code = 0;
@@ -268,6 +274,7 @@ class EposBackend final : public HardwareBackend {
   std::uint64_t cycle_ = 0;        // SYNCs sent
   std::int64_t sync_time_ns_ = 0;  // CLOCK_REALTIME of the last SYNC (the kernel stamps' clock)
   std::int64_t window_ns_ = 0;
+  canopen::SyncAnswers answers_;  // which SYNC each TPDO answers
   std::uint64_t pumped_cycle_ = ~std::uint64_t{0};
   std::uint64_t tpdo1_cycle_ = 0, tpdo2_cycle_ = 0;    // cycle of the last fresh TPDO
   std::uint64_t tpdo3_cycle_ = 0;                      // (the emergency-stop input's)
