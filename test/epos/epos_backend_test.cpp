@@ -179,25 +179,32 @@ TEST(EposBackend, TheRigDesignMatchesTheSimulatedBackend) {
       static_cast<unsigned long long>(sim_modes.first));
   // What differs is what differs in ForceTrackingMatchesTheSimulatedBackendWithOneSampleOfDelay:
   // the potentiometer in whole mV (0.29 mV rms of rounding on its 0.5 mV of noise, so the
-  // force's noise and the command's rise: tracking 1.470 vs 1.355 N, command change 0.975 vs
-  // 0.904 rad/s, both +8 %), the noise draws one sample apart. The peak motor velocity tells a
-  // missing sample of delay apart: 62.14 vs 62.17 rad/s, and 59.69 without the CANopen sample
-  // (-4 %). Hence 15 % on the two noise-borne figures, 1 % on the peak velocity (a quarter of
-  // the missing sample), 5 % on the peak force (94.6 vs 96.2 N) and the drive current's RMS
-  // (1.377 vs 1.351 A: a unit error of the current is off by orders), the same one gain-row
+  // force's noise and the command's rise: tracking 1.384 vs 1.355 N, command change 0.974 vs
+  // 0.904 rad/s, +2 % and +8 %), the noise draws one sample apart. Hence 15 % on the two
+  // noise-borne figures, 5 % on the peak force (94.6 vs 96.2 N) and the drive current's RMS
+  // (1.375 vs 1.351 A: a unit error of the current is off by orders), the same one gain-row
   // change, each detected within 30 cycles of its own switch (the virtual drive's patient
   // switches at its SYNC 5000, which the loop's cycle counts less the start-up's SYNCs:
   // measured 5 and 11 cycles after).
+  //
+  // The loop's delay is not checked here but on the open loop, which nothing confounds
+  // (EposIdentification.OverCanopenTheDriveAndTheSpringReadAsOnTheSimulator, on this same run
+  // file: 3.078 against the simulator's 3.100 samples). The peak motor velocity this test used
+  // as the delay's signature does not measure it: it passed while the virtual drive counted
+  // the CANopen sample twice (62.17 against 62.18 rad/s), and with the sample counted once it
+  // reads 59.69, the undelayed simulator's figure, where the simulator with its one sample in
+  // the command or in the measurement reads 62.17 and 62.04, and moving the simulator's switch
+  // to the EPOS run's cycle changes neither (62.18, 59.69). What sets it is not established
+  // (docs/identification.md, "Over CANopen").
   config::RunConfig undelayed = base;
   undelayed.sim.command_delay = 0;
   const std::unique_ptr<hal::HardwareBackend> hw0 = hal::make_backend(undelayed);
   const run::RunSummary sim0 = run::run_session(undelayed, *hw0);
+  std::printf("[ measured ] max |w_m|: the simulator undelayed %.2f rad/s\n",
+              sim0.figures.max_abs_motor_velocity);
   EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
               0.15 * b.force_tracking_rms_error);
   EXPECT_NEAR(a.command_change_rms, b.command_change_rms, 0.15 * b.command_change_rms);
-  EXPECT_NEAR(a.max_abs_motor_velocity, b.max_abs_motor_velocity, 0.01 * b.max_abs_motor_velocity);
-  EXPECT_GT(std::abs(sim0.figures.max_abs_motor_velocity - b.max_abs_motor_velocity),
-            4.0 * 0.01 * b.max_abs_motor_velocity);  // the tolerance tells the delay apart
   EXPECT_NEAR(a.max_abs_spring_force, b.max_abs_spring_force, 0.05 * b.max_abs_spring_force);
   EXPECT_NEAR(a.rms_drive_current, b.rms_drive_current, 0.05 * b.rms_drive_current);
   ASSERT_EQ(epos_modes.count, 1);

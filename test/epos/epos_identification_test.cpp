@@ -35,11 +35,12 @@ TEST(EposIdentification, OverCanopenTheDriveAndTheSpringReadAsOnTheSimulator) {
   locked.sim.mode_switching.times = {0.0};
   locked.sim.mode_switching.modes = {OperationMode::kFixed};
   locked.sim.patient_voluntary_torque = false;
-  // As the shipped EPOS run files have it (run_epos_virtual.yaml, run_epos_rig.yaml): the
-  // CANopen exchange makes the command's sample of delay, the virtual drive's plant none. (With
-  // run_default's command_delay 1 left in, the open loop reads 4.078 samples: see
-  // docs/identification.md, "Over CANopen".)
-  locked.sim.command_delay = 0;
+  // run_default's sim.command_delay 1 is left in: it is the simulated backend's stand-in for
+  // the CANopen exchange, which the virtual drive makes for real, so its plant runs none of its
+  // own (it counted the sample twice: the open loop read 4.078 samples, one more than the
+  // simulator's 3.100 on the same file; docs/identification.md, "Over CANopen"). This is the
+  // delay check of the EPOS path on run_default.yaml: the open loop, no switch to confound it.
+  ASSERT_EQ(locked.sim.command_delay, 1);
   VirtualRig rig(locked);
   const experiments::SrparIdentification epos =
       experiments::identify_srpar(test::epos_config(locked, rig.spec()), o);

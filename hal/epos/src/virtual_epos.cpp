@@ -187,9 +187,14 @@ VirtualEpos::VirtualEpos(const config::SrparRig& rig, const config::SimOptions& 
       bus_(bus),
       o_(std::move(options)),
       ts_(rig.platform.sample_time) {
-  // The drive samples its own sensors: no extra measurement delay in the plant (the CANopen
-  // exchange makes the one sample of delay).
+  // The drive samples its sensors at each SYNC and applies the RPDO it had before it: the
+  // CANopen exchange makes the one sample of delay (at SYNC k it sends the state at k, then
+  // steps its plant with the command the master computed from the state at k - 1), so the
+  // plant adds none of its own. The run file's sim.command_delay is the simulated backend's
+  // stand-in for that exchange (run_default.yaml: 1); kept here, it counted the sample twice
+  // (the identification over CANopen read 4.078 samples against the simulator's 3.100).
   sim_options_.measurement_delay = 0;
+  sim_options_.command_delay = 0;
   sim_ = std::make_unique<sim::SrparSimBackend>(rig_, sim_options_);
   sim_->configure_all();
   sim_->activate_all();
