@@ -65,6 +65,10 @@ if(SEACTL_BUILD_BENCHMARKS)
   target_link_libraries(seactl_controller_benchmark PRIVATE seactl_run
     benchmark::benchmark seactl_warnings)
   target_compile_definitions(seactl_controller_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  add_executable(seactl_commissioning_benchmark bench/commissioning_benchmark.cpp)
+  target_link_libraries(seactl_commissioning_benchmark PRIVATE seactl_experiments
+    benchmark::benchmark seactl_warnings)
+  target_compile_definitions(seactl_commissioning_benchmark PRIVATE SEACTL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
 
 # The program itself: exit codes, messages and a figure of each, as a user sees them

@@ -39,5 +39,6 @@ stage "offline H-infinity synthesis checks (tools/hinf)"
 stage "benchmarks (report only)"
 build/release/test/seactl_sim_benchmark --benchmark_min_time=0.2
 build/release/test/seactl_controller_benchmark
+build/release/test/seactl_commissioning_benchmark
 
 stage "all tests passed"
