@@ -15,6 +15,7 @@ add_executable(seactl
   seactl/detection_command.cpp
   seactl/tune_command.cpp
   seactl/identify_command.cpp
+  seactl/verify_command.cpp
   seactl/can_command.cpp
 )
 target_link_libraries(seactl PRIVATE seactl_experiments seactl_backends seactl_warnings)

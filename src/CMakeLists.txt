@@ -88,6 +88,7 @@ add_library(seactl_experiments
   experiments/trapezoid_experiment.cpp
   experiments/frequency_response.cpp
   experiments/chirp_experiments.cpp
+  experiments/closed_loop_verification.cpp
   experiments/small_signal_check.cpp
   experiments/nyquist_curves.cpp
   experiments/drive_identification.cpp

@@ -44,6 +44,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   experiments/simulated_plant_test.cpp
   identification/drive_identification_test.cpp
   identification/design_from_identification_test.cpp
+  identification/closed_loop_verification_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp loop/stop_kind_test.cpp
@@ -94,6 +95,11 @@ add_test(NAME identify.file_and_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identif
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(identify.file_and_plot PROPERTIES TIMEOUT 120
   PASS_REGULAR_EXPRESSION "identify_plot: PASS")
+add_test(NAME identify.verify_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/verify_cli.sh $<TARGET_FILE:seactl>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(identify.verify_cli PROPERTIES TIMEOUT 180
+  PASS_REGULAR_EXPRESSION "verify_cli: PASS")
 add_test(NAME identify.design_from_identification
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/design_from_identification.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})

@@ -78,6 +78,7 @@ int experiment_chirp(const Args& args, const std::string& which, config::RunConf
 int experiment_nyquist(const Args& args);
 int experiment_detection(const Args& args);
 int identify(const Args& args);
+int verify(const Args& args);
 int canhub(const Args& args);
 int virtual_epos(const Args& args);
 

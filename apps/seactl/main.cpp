@@ -79,6 +79,12 @@ usage:
       limit bound (current above half its limit, I2t above 0.3); the drive's gain, bandwidth
       and delay, K_s, the motor's inertia and damping, with 95 % intervals, and the sensors'
       noise; --out writes them (and the lines beside the model) for `design rrdmjls`
+  seactl verify --config RUN.yaml [--out VERIFY.yaml] [--rms 2] [--json]
+      SRPAR, the rig design's RR-DMJLS law: the force loop F_s / F_d measured in closed loop
+      (a multisine on the force reference, 1-60 Hz, the user held in each mode in turn, the
+      supervisor on, refused if a limit bound) against what its design predicts at each line;
+      PASS, or what differs (exit 2): a design that verify fails is not to be used on that rig;
+      --out writes every line beside its prediction (tools/identify/plot_verification.py)
   seactl canhub PATH
       a CAN bus on an AF_UNIX SOCK_SEQPACKET socket at PATH: relays every struct can_frame to
       every other client, as a bus does (the unix: transport of backend: epos), until SIGINT/TERM
@@ -94,12 +100,14 @@ usage:
 options:
   --config FILE  input file, e.g. config/srpar/run_default.yaml
   --out FILE     output file of a design command (design rrdmjls, design hinf, design tune,
-                 experiment nyquist; refused elsewhere); never one of the files the command
-                 reads (compared by device and inode), never an existing file of another kind;
+                 experiment nyquist, identify, verify; refused elsewhere); never one of the
+                 files the command reads (compared by device and inode), never an existing file
+                 of another kind;
                  written to a temporary file and renamed into place, so whole or not at all
   --json         machine-readable result on stdout
 
-exit codes: 0 ok, 2 bad input (usage, configuration, or a design that fails its checks),
+exit codes: 0 ok, 2 bad input (usage, configuration, or a design that fails its checks or
+            its verification),
             3 fault during a run; output that cannot be written to stdout (its reader gone)
             is said on stderr and exits 2 (a run then prints its summary on stderr and keeps
             its exit code)
@@ -199,6 +207,7 @@ int main_impl(int argc, char** argv) {
     if (cmd == "experiment" && sub == "nyquist") allowed = {"--json", "--out"};
     if (cmd == "check-config") allowed = {"--json", "--print"};
     if (cmd == "identify") allowed = {"--json", "--out"};
+    if (cmd == "verify") allowed = {"--json", "--out"};
     if (cmd == "canhub") allowed = {};
     const std::pair<bool, std::string_view> flags[] = {
         {args.json, "--json"},     {args.force, "--force"},     {args.c2d, "--c2d"},
@@ -230,6 +239,7 @@ int main_impl(int argc, char** argv) {
   }
   if (cmd == "experiment") return experiment(args);
   if (cmd == "identify") return identify(args);
+  if (cmd == "verify") return verify(args);
   if (cmd == "canhub") return canhub(args);
   if (cmd == "virtual-epos") return virtual_epos(args);
   return usage_error("unknown command '" + cmd + "'");

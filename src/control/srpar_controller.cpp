@@ -23,7 +23,7 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
       rrdmjls_rig_.emplace(RrDmjlsRigForceControllerParams{p.gain_table.rig, platform.sample_time,
                                                            p.output_limit, p.current_limit, 0.9});
       feedforward_preview_ = p.gain_table.rig.delay * platform.sample_time;
-      if (p.reference == ReferenceType::kForce) {
+      if (p.reference == ReferenceType::kForce && !p.force_reference_online) {
         LoadReferenceModelParams lp;
         lp.sample_time = platform.sample_time;
         lp.jacobian = platform.jacobian;
@@ -185,6 +185,9 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
                                 ts_
                           : 0.0;
       previous_damping_force_ = damping_force_;
+    } else if (params_.force_reference_online) {
+      // As the impedance path: F_d as composed this step (blend, release, wall), differenced.
+      rate = !first_step_ ? (out_.force_reference - previous_reference_) / ts_ : 0.0;
     } else {
       // The regulator's tracking coordinates (SrparRigRegulatorModel: z_j = u_{k-j} - u_r,{k-j},
       // the plant sees u_{k-D}) cancel dF_d/dt at k only if u_r,{k-D} is its feedforward: the

@@ -73,7 +73,13 @@ struct SrparControllerParams {
   double stiffness_tolerance = 0.15;
   ReferenceType reference = ReferenceType::kForce;
   SignalProfile force_reference;  ///< kForce: F_d(t) [N]
-  ImpedanceLawParams impedance;   ///< kImpedance
+  /// kForce with the rig design's law: take the profile as a signal that arrives as it goes
+  /// (as the impedance law's F_d does: its rate differenced, nothing fed forward early, no
+  /// load model, no inverse of the drive's loop), not as one known ahead. The loop then runs as
+  /// its design predicts it (predict_rig_loop): what `seactl verify` measures. No run file
+  /// sets it.
+  bool force_reference_online = false;
+  ImpedanceLawParams impedance;  ///< kImpedance
   /// The prescription's virtual wall, added to F_d of either reference (margin 0: none).
   VirtualWallParams wall;
 };

@@ -1,0 +1,118 @@
+// seactl verify: the rig's force loop against its design's prediction (issue 21, item 3).
+// Parsing and printing only: the runs and the comparison are
+// experiments/closed_loop_verification.h.
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "commands.h"
+#include "json_writer.h"
+#include "output_file.h"
+#include "seactl/config/run_config.h"
+#include "seactl/experiments/closed_loop_verification.h"
+
+namespace seactl::apps {
+namespace {
+
+constexpr OutputKind kVerificationKind{"kind: seactl_verification", false,
+                                       "a verification written by `seactl verify`"};
+
+std::string band_text(double hz, double up_to) {
+  char b[64];
+  if (hz > 0.0) {
+    std::snprintf(b, sizeof b, "%.1f Hz", hz);
+  } else {
+    std::snprintf(b, sizeof b, "none to %.0f Hz", up_to);
+  }
+  return b;
+}
+
+}  // namespace
+
+int verify(const Args& args) {
+  if (args.words.size() != 1) return bad_input("'verify' takes no subcommand");
+  if (!expect_options(args, {"rms"})) return kExitBadInput;
+  if (args.config.empty()) return bad_input("verify needs --config RUN.yaml (the rig's run file)");
+  experiments::VerificationOptions o;
+  const std::optional<double> rms = number_option(args, "rms", o.excitation.rms, 0.1, 20.0, "N");
+  if (!rms) return kExitBadInput;
+  o.excitation.rms = *rms;
+  config::RunConfig rc;
+  try {
+    rc = config::load_run_config(args.config);
+    print_config_warnings(rc);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  }
+  if (!rc.srpar) {
+    return bad_input(args.config +
+                     ": the rotary joint's verification is not built yet (an SRPAR run file)");
+  }
+  if (const int e = check_output_file(args.out, rc.input_files, kVerificationKind)) return e;
+  if (!args.json) {
+    std::printf(
+        "seactl verify: %s on the %s backend: a %.1f N rms multisine on the force reference, "
+        "%.0f-%.0f Hz, %d periods of %.3f s, the user held in each mode\n",
+        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
+        o.excitation.rms, o.excitation.f_min, o.excitation.f_max, o.excitation.periods,
+        o.excitation.period);
+  }
+  experiments::VerificationReport r;
+  try {
+    r = experiments::verify_srpar(rc, o);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  } catch (const std::invalid_argument& e) {
+    return bad_input(args.config + ": " + e.what());
+  }
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("verify").value(std::string("srpar")).key("pass").value(r.pass);
+    j.key("design").value(r.design_file).key("delay").value(static_cast<long long>(r.delay));
+    j.key("modes").object();
+    for (const experiments::ModeVerification& m : r.modes) {
+      j.key(std::string(mode_name(m.mode))).object();
+      j.key("pass").value(m.pass).key("why").value(m.why);
+      j.key("measured_bandwidth_hz").value(m.measured_bandwidth_hz);
+      j.key("predicted_bandwidth_hz").value(m.predicted_bandwidth_hz);
+      j.key("measured_peak_db").value(m.measured_peak_db);
+      j.key("predicted_peak_db").value(m.predicted_peak_db);
+      j.key("worst_gain_error_db").value(experiments::worst_gain_error_db(m));
+      j.key("worst_phase_error_deg").value(experiments::worst_phase_error_deg(m));
+      j.key("tracking_noise_n").value(m.tracking_noise);
+      j.key("peak_current_a").value(m.limits.peak_current).key("i2t").value(m.limits.peak_i2t);
+      j.end_object();
+    }
+    j.end_object();
+    j.end();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf("  against %s (its prediction: delay %d samples, the design's plant)\n",
+                r.design_file.c_str(), r.delay);
+    for (const experiments::ModeVerification& m : r.modes) {
+      const double last = m.lines.empty() ? o.excitation.f_max : m.lines.back().measured.frequency;
+      std::printf(
+          "  %-9s %s: peak %+.2f dB at %.1f Hz (predicted %+.2f), -3 dB at %s (predicted %s); "
+          "worst line %.2f dB, %.1f deg off the prediction (allowed %.1f dB, %.0f deg, and 3 "
+          "standard errors); tracking noise %.3f N; current %.2f A, I2t %.3f\n",
+          std::string(mode_name(m.mode)).c_str(), m.pass ? "PASS" : "FAIL", m.measured_peak_db,
+          m.peak_frequency_hz, m.predicted_peak_db,
+          band_text(m.measured_bandwidth_hz, last).c_str(),
+          band_text(m.predicted_bandwidth_hz, 250.0).c_str(), experiments::worst_gain_error_db(m),
+          experiments::worst_phase_error_deg(m), o.gain_tolerance_db, o.phase_tolerance_deg,
+          m.tracking_noise, m.limits.peak_current, m.limits.peak_i2t);
+      if (!m.pass) std::printf("            %s\n", m.why.c_str());
+    }
+    std::printf(r.pass ? "PASS: the loop is the one its design predicts in every mode\n"
+                       : "FAIL: the loop is not the one its design predicts. Do not use this "
+                         "design on this rig: identify the rig (seactl identify), design from "
+                         "the identification (design rrdmjls --identified) and verify again\n");
+  }
+  if (const int e = write_output_file(args.out, experiments::verification_yaml(r, rc, o), args.json,
+                                      rc.input_files, kVerificationKind)) {
+    return e;
+  }
+  return r.pass ? kExitOk : kExitBadInput;
+}
+
+}  // namespace seactl::apps

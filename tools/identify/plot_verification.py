@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Plot a verification (`seactl verify --out VERIFY.yaml`): per mode, the force loop F_s/F_d
+measured at each line of the multisine, with its 95 % band, beside the design's prediction,
+magnitude and phase, and the verdict.
+
+usage: plot_verification.py VERIFY.yaml --out VERIFY.png
+"""
+import argparse
+import math
+import sys
+
+import yaml
+
+
+def unwrap(ph):
+    out, off = [], 0.0
+    for i, p in enumerate(ph):
+        if i and p + off - out[-1] > math.pi:
+            off -= 2 * math.pi
+        elif i and p + off - out[-1] < -math.pi:
+            off += 2 * math.pi
+        out.append(p + off)
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("verification")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args(argv)
+    with open(a.verification) as f:
+        doc = yaml.safe_load(f)
+    if not isinstance(doc, dict) or doc.get("kind") != "seactl_verification":
+        sys.exit(f"{a.verification}: not a verification written by `seactl verify`")
+    modes = doc["modes"]
+    if not modes or any(not m.get("lines") for m in modes.values()):
+        sys.exit(f"{a.verification}: a mode has no measured lines (its run stopped or a limit "
+                 "bound): nothing to plot")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, len(modes), sharex=True, figsize=(4.6 * len(modes), 6.5),
+                             squeeze=False)
+    tol = doc["tolerance"]
+    for c, (name, m) in enumerate(modes.items()):
+        rows = m["lines"]
+        f = [r[0] for r in rows]
+        g = [complex(r[1], r[2]) for r in rows]
+        se = [r[3] for r in rows]
+        p = [complex(r[4], r[5]) for r in rows]
+        ax1, ax2 = axes[0][c], axes[1][c]
+        lo = [max(abs(x) - 1.96 * s, 1e-6) for x, s in zip(g, se)]
+        hi = [abs(x) + 1.96 * s for x, s in zip(g, se)]
+        ax1.fill_between(f, [20 * math.log10(v) for v in lo], [20 * math.log10(v) for v in hi],
+                         color="C0", alpha=0.25, label="measured, 95 %")
+        ax1.semilogx(f, [20 * math.log10(abs(x)) for x in g], "o", ms=3, color="C0",
+                     label="measured")
+        ax1.semilogx(f, [20 * math.log10(abs(x)) for x in p], "-", color="C1",
+                     label="design's prediction")
+        band = [20 * math.log10(abs(x)) for x in p]
+        ax1.fill_between(f, [b - tol["gain_db"] for b in band], [b + tol["gain_db"] for b in band],
+                         color="C1", alpha=0.12, label=f"+-{tol['gain_db']} dB")
+        ax1.axvline(tol["to_hz"], color="0.6", ls=":")
+        ax1.set_title(f"{name}: {'PASS' if m['pass'] else 'FAIL'}",
+                      color="C2" if m["pass"] else "C3")
+        ax1.grid(True, which="both", alpha=0.3)
+        ax2.semilogx(f, [math.degrees(v) for v in unwrap([math.atan2(x.imag, x.real) for x in g])],
+                     "o", ms=3, color="C0", label="measured")
+        ph = [math.degrees(v) for v in unwrap([math.atan2(x.imag, x.real) for x in p])]
+        ax2.semilogx(f, ph, "-", color="C1", label="design's prediction")
+        ax2.fill_between(f, [v - tol["phase_deg"] for v in ph], [v + tol["phase_deg"] for v in ph],
+                         color="C1", alpha=0.12, label=f"+-{tol['phase_deg']} deg")
+        ax2.axvline(tol["to_hz"], color="0.6", ls=":")
+        ax2.set_xlabel("frequency [Hz]")
+        ax2.grid(True, which="both", alpha=0.3)
+        if c == 0:
+            ax1.set_ylabel("|F_s / F_d| [dB]")
+            ax2.set_ylabel("phase [deg]")
+            ax1.legend(fontsize=7)
+            ax2.legend(fontsize=7)
+    fig.suptitle(f"seactl verify: {doc['run_file']} ({doc['backend']}) against {doc['design']}: "
+                 f"{'PASS' if doc['pass'] else 'FAIL'}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=110)
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
