@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.h"
+#include "commissioning_run.h"
 #include "json_writer.h"
 #include "output_file.h"
 #include "seactl/config/run_config.h"
@@ -35,17 +36,8 @@ int identify(const Args& args) {
   o.excitation.f_max = *f_max;
   o.excitation.periods = static_cast<int>(*periods);
   config::RunConfig rc;
-  try {
-    rc = config::load_run_config(args.config);
-    print_config_warnings(rc);
-  } catch (const config::ConfigError& e) {
-    return report_config_error(e, e.file(), e.key_path(), args.json);
-  }
-  if (!rc.srpar) {
-    return bad_input(args.config +
-                     ": the rotary joint's identification is not built yet (an SRPAR run file)");
-  }
-  if (const int e = check_output_file(args.out, rc.input_files, kIdentificationKind)) return e;
+  if (const int e = load_srpar_commissioning_run(args, "identification", kIdentificationKind, rc))
+    return e;
   if (!args.json) {
     std::printf(
         "seactl identify: %s on the %s backend: a %.2f rad/s rms multisine to %.0f Hz, "

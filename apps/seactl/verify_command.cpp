@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "commissioning_run.h"
 #include "json_writer.h"
 #include "output_file.h"
 #include "seactl/config/run_config.h"
@@ -38,17 +39,8 @@ int verify(const Args& args) {
   if (!rms) return kExitBadInput;
   o.excitation.rms = *rms;
   config::RunConfig rc;
-  try {
-    rc = config::load_run_config(args.config);
-    print_config_warnings(rc);
-  } catch (const config::ConfigError& e) {
-    return report_config_error(e, e.file(), e.key_path(), args.json);
-  }
-  if (!rc.srpar) {
-    return bad_input(args.config +
-                     ": the rotary joint's verification is not built yet (an SRPAR run file)");
-  }
-  if (const int e = check_output_file(args.out, rc.input_files, kVerificationKind)) return e;
+  if (const int e = load_srpar_commissioning_run(args, "verification", kVerificationKind, rc))
+    return e;
   if (!args.json) {
     std::printf(
         "seactl verify: %s on the %s backend: a %.1f N rms multisine on the force reference, "

@@ -12,6 +12,18 @@ import sys
 import yaml
 
 
+def unwrap(ph):
+    """Phases [rad] made continuous: a step of more than pi is a wrap (plot_verification too)."""
+    out, off = [], 0.0
+    for i, p in enumerate(ph):
+        if i and p + off - out[-1] > math.pi:
+            off -= 2 * math.pi
+        elif i and p + off - out[-1] < -math.pi:
+            off += 2 * math.pi
+        out.append(p + off)
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("identification")
@@ -33,16 +45,6 @@ def main(argv=None):
     m = [complex(r[4], r[5]) for r in rows]
     d = doc["drive"]
     tau_eq = d["equivalent_delay"]["value"]
-
-    def unwrap(ph):
-        out, off = [], 0.0
-        for i, p in enumerate(ph):
-            if i and p + off - out[-1] > math.pi:
-                off -= 2 * math.pi
-            elif i and p + off - out[-1] < -math.pi:
-                off += 2 * math.pi
-            out.append(p + off)
-        return out
 
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(8, 7))
     mag = [abs(x) for x in g]

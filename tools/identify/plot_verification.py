@@ -11,16 +11,7 @@ import sys
 
 import yaml
 
-
-def unwrap(ph):
-    out, off = [], 0.0
-    for i, p in enumerate(ph):
-        if i and p + off - out[-1] > math.pi:
-            off -= 2 * math.pi
-        elif i and p + off - out[-1] < -math.pi:
-            off += 2 * math.pi
-        out.append(p + off)
-    return out
+from plot_identification import unwrap  # this script's directory is on sys.path
 
 
 def main(argv=None):
