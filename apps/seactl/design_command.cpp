@@ -22,17 +22,11 @@ namespace {
 
 constexpr OutputKind kGainTableKind{"kind: rrdmjls_gain_table", false, "an RR-DMJLS gain table"};
 
-/// The platform the design is for: its file's, with an identification's K_s where it has one.
-SrparPlatform design_platform(const config::RrDmjlsDesign& d) {
-  const SrparPlatform p = config::load_srpar_platform(d.platform_file);
-  return d.identified ? config::identified_platform(p, d.identified->file) : p;
-}
-
 /// The designed rows (u_s + K, zero on the extra delay state) on the model with one more sample
 /// of delay than designed for: the mean-square spectral radius of that MJLS.
 double rig_delay_margin_radius(const config::RrDmjlsDesign& d, const RrDmjlsSolution& sol) {
   // The design's platform and patient, reloaded for the longer model.
-  const SrparPlatform plat = design_platform(d);
+  const SrparPlatform plat = config::design_platform(d);
   const Patient patient = config::load_patient(d.patient_file, plat.sample_time).patient;
   const SrparRigModelSpec longer{d.rig.delay() + 1, d.rig.drive};
   std::vector<Eigen::MatrixXd> f, b, k;
@@ -66,7 +60,7 @@ struct ModePrediction {
 
 std::vector<ModePrediction> predict_modes(const config::RrDmjlsDesign& d,
                                           const RrDmjlsRigRows& rows) {
-  const SrparPlatform plat = design_platform(d);
+  const SrparPlatform plat = config::design_platform(d);
   const Patient patient = config::load_patient(d.patient_file, plat.sample_time).patient;
   std::vector<ModePrediction> out;
   for (OperationMode mode : kAllOperationModes) {

@@ -429,4 +429,9 @@ std::string hash_string(std::uint64_t h) {
   return buf;
 }
 
+SrparPlatform design_platform(const RrDmjlsDesign& d) {
+  const SrparPlatform p = load_srpar_platform(d.platform_file);
+  return d.identified ? identified_platform(p, d.identified->file) : p;
+}
+
 }  // namespace seactl::config

@@ -7,10 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "seactl/config/identification_file.h"
 #include "seactl/config/patient.h"
 #include "seactl/config/rrdmjls_design_config.h"
-#include "seactl/config/srpar_platform.h"
 #include "seactl/experiments/srpar_experiments.h"
 
 namespace seactl::experiments {
@@ -52,8 +50,7 @@ DesignBasis design_basis(const config::RunConfig& rc) {
                                 " is not a rig design (plant: srpar_rig): it predicts no rig loop");
   }
   DesignBasis b;
-  const SrparPlatform p = config::load_srpar_platform(d.platform_file);
-  b.platform = d.identified ? config::identified_platform(p, d.identified->file) : p;
+  b.platform = config::design_platform(d);
   b.patient = config::load_patient(d.patient_file, b.platform.sample_time).patient;
   b.measurement_noise = d.rig.measurement_noise;
   b.drive = d.rig.drive;

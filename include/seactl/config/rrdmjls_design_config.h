@@ -83,6 +83,10 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
                                   const Patient* patient = nullptr,
                                   const SrparIdentificationFile* identification = nullptr);
 
+/// The platform a design was made for: its platform file's, with what its identification
+/// measured in place of the data sheet's (identified_platform) where it has one.
+SrparPlatform design_platform(const RrDmjlsDesign& design);
+
 /// The band over which the drive's measured response is held against the design's model of it
 /// (a gain times D samples of delay): the force specification's bandwidth, 10 Hz
 /// (design_rrdmjls_rig.yaml), where the force feedback acts.
