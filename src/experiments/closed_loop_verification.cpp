@@ -146,6 +146,10 @@ VerificationReport verify_srpar(const config::RunConfig& base, const Verificatio
       m.tracking_noise = identification::unexcited_rms(excitation, y, ts);
       m.worst_gain_excess_db = m.worst_phase_excess_deg = -1e300;
       m.measured_peak_db = -1e300;
+      int bad = 0, compared = 0;
+      // The worst lines' indices (none yet: past the end).
+      std::size_t worst_gain = measured.size();
+      std::size_t worst_phase = worst_gain;
       for (const identification::LineResponse& l : measured) {
         VerifiedLine v;
         v.measured = l;
@@ -168,34 +172,25 @@ VerificationReport verify_srpar(const config::RunConfig& base, const Verificatio
         if (v.compared) {
           const double ge = std::abs(v.gain_error_db) - v.allowed_gain_db;
           const double pe = std::abs(v.phase_error_deg) - v.allowed_phase_deg;
+          ++compared;
+          if (ge > 0.0 || pe > 0.0) ++bad;
           if (ge > m.worst_gain_excess_db) {
             m.worst_gain_excess_db = ge;
             m.worst_gain_hz = l.frequency;
+            worst_gain = m.lines.size();
           }
           if (pe > m.worst_phase_excess_deg) {
             m.worst_phase_excess_deg = pe;
             m.worst_phase_hz = l.frequency;
+            worst_phase = m.lines.size();
           }
         }
         m.lines.push_back(v);
       }
       m.measured_bandwidth_hz = bandwidth_of(m.lines);
-      int bad = 0, compared = 0;
-      for (const VerifiedLine& v : m.lines) {
-        if (!v.compared) continue;
-        ++compared;
-        if (std::abs(v.gain_error_db) > v.allowed_gain_db ||
-            std::abs(v.phase_error_deg) > v.allowed_phase_deg) {
-          ++bad;
-        }
-      }
       if (bad > 0) {
-        const VerifiedLine* wg = nullptr;
-        const VerifiedLine* wp = nullptr;
-        for (const VerifiedLine& v : m.lines) {
-          if (v.measured.frequency == m.worst_gain_hz) wg = &v;
-          if (v.measured.frequency == m.worst_phase_hz) wp = &v;
-        }
+        const VerifiedLine* wg = worst_gain < m.lines.size() ? &m.lines[worst_gain] : nullptr;
+        const VerifiedLine* wp = worst_phase < m.lines.size() ? &m.lines[worst_phase] : nullptr;
         std::snprintf(b, sizeof b,
                       "%d of %d lines up to %.0f Hz differ from the design's prediction", bad,
                       compared, o.compare_to_hz);
