@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace seactl {
 
@@ -22,7 +24,24 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
       // its set-point by a few per cent at the limit, and a held integral loses nothing.
       rrdmjls_rig_.emplace(RrDmjlsRigForceControllerParams{p.gain_table.rig, platform.sample_time,
                                                            p.output_limit, p.current_limit, 0.9});
-      feedforward_preview_ = p.gain_table.rig.delay * platform.sample_time;
+      // A profile known ahead is fed forward as far ahead as the drive is late: the D samples
+      // of its delay and, for a design on the drive's lag, the lag's own delay (2 zeta / w_n,
+      // rounded to a sample). The regulator's tracking coordinates take the feedforward to
+      // reach the spring on time (SrparRigRegulatorModel's lag is driven by z_D, the command
+      // less its feedforward); fed only D samples ahead, a step's rate came the lag's 1.9 ms
+      // late on the shipped drive and the PI row made it up: 4.6-5.3 % overshoot in the fixed
+      // mode against 0.5-0.7 % for the shipped (pure-delay, D = 3) design (issue 21).
+      const RrDmjlsRigRows& rows = p.gain_table.rig;
+      const int preview = rows.delay + static_cast<int>(std::lround(rows.lag_delay_samples()));
+      if (p.reference == ReferenceType::kForce && !p.force_reference_online &&
+          preview > LoadReferenceModel::kMaxPreview) {
+        throw std::invalid_argument("SrparController: the gain table's delay (" +
+                                    std::to_string(rows.delay) + " samples) and its drive lag's (" +
+                                    std::to_string(rows.lag_delay_samples()) + ") exceed the " +
+                                    std::to_string(LoadReferenceModel::kMaxPreview) +
+                                    " samples a force profile can be fed forward");
+      }
+      feedforward_preview_ = preview * platform.sample_time;
       if (p.reference == ReferenceType::kForce && !p.force_reference_online) {
         LoadReferenceModelParams lp;
         lp.sample_time = platform.sample_time;
@@ -34,9 +53,10 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
           const std::size_t i = mode_index(m);
           lp.ankle[i] = {p.patient_inertia[i], p.patient_damping[i], p.patient_stiffness[i]};
         }
-        static_assert(LoadReferenceModel::kMaxPreview >= RrDmjlsRigRows::kMaxDelay,
-                      "the load model runs ahead by any delay a rig gain table may have");
-        lp.preview = p.gain_table.rig.delay;
+        static_assert(LoadReferenceModel::kMaxPreview >= 2 * RrDmjlsRigRows::kMaxDelay,
+                      "the load model runs ahead by any delay a rig gain table may have, and "
+                      "as many samples more of its drive lag's");
+        lp.preview = preview;
         load_reference_.emplace(lp);
         // The motor's side as the drive's velocity loop sees it (Eq. 2: M_meq and B_meq at the
         // nut, over (rho N_p)^2 at the motor); the spring's force reaches it through the screw.

@@ -495,5 +495,30 @@ TEST(SrparRigDesignModel, AFastDriveLagIsThePureDelay) {
   }
 }
 
+TEST(RrDmjlsRigRows, TheLagsDelayIsTwoZetaOverOmega) {
+  // What the force law adds to a profile's preview for a design on the drive's lag: the
+  // discrete lag's low-frequency delay, a sample's mean against u_{k-D}, is the continuous
+  // lag's 2 zeta / w_n (the lags the identification fitted on the shipped drive and on the
+  // velocity loops x0.3 and x3). The exact ZOH matches it to the discretization's rounding:
+  // 1e-3 sample. Without a lag: 0.
+  Fixture f;
+  const AnkleImpedance& ankle = f.patient.mode(OperationMode::kFixed);
+  for (const SrparDriveLag lag :
+       {SrparDriveLag{115.5, 0.70}, SrparDriveLag{68.8, 1.78}, SrparDriveLag{162.7, 0.13}}) {
+    const SrparRigEstimatorModel m = srpar_rig_estimator_model(f.platform, ankle, lag);
+    RrDmjlsRigRows rows;
+    rows.delay = 1;
+    rows.drive_states = 2;
+    rows.drive_a = m.drive_a;
+    rows.drive_b = m.drive_b;
+    const double expected =
+        2.0 * lag.damping / (2.0 * std::numbers::pi * lag.natural_frequency) / 1e-3;
+    std::printf("[ measured ] lag %.1f Hz, zeta %.2f: %.4f samples (2 zeta / w_n: %.4f)\n",
+                lag.natural_frequency, lag.damping, rows.lag_delay_samples(), expected);
+    EXPECT_NEAR(rows.lag_delay_samples(), expected, 1e-3) << lag.natural_frequency;
+  }
+  EXPECT_EQ(RrDmjlsRigRows{}.lag_delay_samples(), 0.0);
+}
+
 }  // namespace
 }  // namespace seactl

@@ -30,13 +30,14 @@ struct LoadReferenceModelParams {
   double platform_inertia = 0.0;                           ///< J_plat [kg m^2]
   double platform_damping = 0.0;                           ///< C_plat [N m s/rad]
   std::array<AnkleImpedance, kNumOperationModes> ankle{};  ///< the nominal patient per mode
-  int preview = 0;  ///< D: samples the model runs ahead (the design's command delay)
+  int preview = 0;  ///< samples the model runs ahead (the design's delay D and its lag's)
 };
 
 class LoadReferenceModel {
  public:
-  /// The rig gain table's longest command delay (RrDmjlsRigRows::kMaxDelay).
-  static constexpr int kMaxPreview = 12;
+  /// The rig gain table's longest command delay (RrDmjlsRigRows::kMaxDelay) and as much again
+  /// of its drive lag's delay (RrDmjlsRigRows::lag_delay_samples()).
+  static constexpr int kMaxPreview = 24;
   explicit LoadReferenceModel(const LoadReferenceModelParams& params);
 
   /// At rest (phi_l = w_l = 0): the load's motion is counted from where the run starts.

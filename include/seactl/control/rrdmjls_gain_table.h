@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <array>
 #include <string>
 
@@ -40,6 +41,19 @@ struct RrDmjlsRigRows {
   double velocity_source_gain = 0.0;  ///< a = K_s / (rho N_p) [N/rad], of u_r = dF_d/dt / a
   double delayed_radius = 0.0;        ///< mean-square radius with one more sample of delay
   const Mode& mode(OperationMode m) const { return modes[mode_index(m)]; }
+  /// The drive lag's low-frequency delay [samples]: how much later than u_{k-D} its output,
+  /// averaged over a sample as the spring integrates it, follows a slow command (0 without a
+  /// lag). For the continuous lag w_n^2 / (s^2 + 2 zeta w_n s + w_n^2) it is 2 zeta / w_n: the
+  /// discrete one's group delay at z = 1, T_s C (I - A_d)^-2 B_d / C (I - A_d)^-1 B_d with
+  /// C = [1 0], less the half sample by which a sample's mean of v_1 leads v_1 at its end.
+  /// The force law feeds a known profile this much earlier than the D samples of the delay.
+  double lag_delay_samples() const {
+    if (drive_states == 0) return 0.0;
+    const Eigen::Matrix2d m = Eigen::Matrix2d::Identity() - drive_a;
+    const Eigen::Vector2d g1 = m.partialPivLu().solve(drive_b);
+    const Eigen::Vector2d g2 = m.partialPivLu().solve(g1);
+    return g2(0) / g1(0) - 0.5;
+  }
 };
 
 struct RrDmjlsGainTable {

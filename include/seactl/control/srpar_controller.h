@@ -132,7 +132,8 @@ class SrparController final : public RigController {
   std::optional<RrDmjlsRigForceController> rrdmjls_rig_;
   double ts_;
   double previous_reference_ = 0.0;
-  /// D T_s [s]: how far ahead a force profile's rate is fed forward (see step()).
+  /// (D + the drive lag's delay) T_s [s]: how far ahead a force profile's rate is fed forward
+  /// (see step() and the constructor).
   double feedforward_preview_ = 0.0;
   /// The rig law's load reference for a force profile (the patient file's nominal ankle), and
   /// the measured force it counts from (the load at rest there when the run starts).
