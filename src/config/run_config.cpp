@@ -171,7 +171,7 @@ void load_simulated_patient(const std::filesystem::path& file, const Patient& pa
   root.string("name");
   const std::string of = root.string("patient");
   if (of != patient.name) {
-    root.at("patient").fail_expected("the run's patient '" + patient.name + "', got '" + of + "'");
+    root.at("patient").fail_expected("the run's patient '" + patient.name + "'");
   }
   const Node vt = root.at("voluntary_torque");
   vt.expect_keys({"activation_time_constant", "fixed", "resistive", "passive"});
