@@ -100,6 +100,13 @@ add_test(NAME identify.verify_cli
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(identify.verify_cli PROPERTIES TIMEOUT 180
   PASS_REGULAR_EXPRESSION "verify_cli: PASS")
+# Issue 21's goal table: seven plants the shipped design has not seen, identify, design, run,
+# verify, force steps (tools/identify/commissioning_goals.sh; the goals still open are listed).
+add_test(NAME identify.commissioning_goals
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/identify/commissioning_goals.sh $<TARGET_FILE:seactl>
+          ${CMAKE_CURRENT_BINARY_DIR}/commissioning_goals --check)
+set_tests_properties(identify.commissioning_goals PROPERTIES TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "commissioning_goals: PASS")
 add_test(NAME identify.design_from_identification
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/design_from_identification.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
