@@ -247,8 +247,9 @@ seactl_test(seactl_epos_tests SOURCES epos/epos_backend_test.cpp epos/epos_homin
   epos/epos_restart_test.cpp epos/epos_emergency_stop_test.cpp
   epos/epos_lost_sample_test.cpp
   LIBS seactl_backends)
-# seactl identify over CANopen against the virtual EPOS4.
+# seactl identify and seactl verify over CANopen against the virtual EPOS4.
 seactl_test(seactl_epos_identification_tests SOURCES epos/epos_identification_test.cpp
+  epos/epos_verification_test.cpp
   LIBS seactl_backends seactl_experiments)
 # The rotary joint's EPOS4 in CST (mode 10): in-process and as processes.
 seactl_test(seactl_epos_torque_tests SOURCES epos/epos_torque_axis_test.cpp

@@ -1,0 +1,104 @@
+// seactl verify over CANopen (issue 21): the run's EPOS backend against the virtual EPOS4 (its
+// maxon dictionary, the unix: hub), in lock-step, one virtual drive per mode with its user held
+// in that mode (as the simulated backend's verification holds its own). The shipped design on
+// the plant it was made for passes in every mode, as on the simulated backend; on a drive whose
+// velocity loop is 0.3 times the modelled one it is flagged, as there.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "../support/virtual_rig.h"
+#include "seactl/experiments/closed_loop_verification.h"
+
+namespace seactl {
+namespace {
+
+using experiments::ModeVerification;
+using experiments::VerificationOptions;
+using experiments::VerificationReport;
+using test::VirtualRig;
+
+/// The verification of `base` over CANopen: each mode against a virtual drive whose plant holds
+/// the user in that mode (verification_config, which the simulated backend's run takes too).
+VerificationReport verify_over_canopen(const config::RunConfig& base) {
+  VerificationReport all;
+  all.pass = true;
+  for (OperationMode mode : kAllOperationModes) {
+    VerificationOptions o;
+    o.modes = {mode};
+    VirtualRig rig(experiments::verification_config(base, mode, o));
+    const VerificationReport r = experiments::verify_srpar(test::epos_config(base, rig.spec()), o);
+    EXPECT_EQ(r.modes.size(), 1u);
+    if (r.modes.empty()) continue;
+    all.modes.push_back(r.modes[0]);
+    all.pass = all.pass && r.pass;
+    all.delay = r.delay;
+  }
+  return all;
+}
+
+void print(const char* what, const VerificationReport& r) {
+  std::printf("[ measured ] %s: %s\n", what, r.pass ? "PASS" : "FAIL");
+  for (const ModeVerification& m : r.modes) {
+    std::printf(
+        "  %-9s bandwidth %.1f (predicted %.1f) Hz, peak %+.2f dB (predicted %+.2f), worst "
+        "%.2f dB, %.1f deg, noise %.3f N, current %.2f A, I2t %.3f%s%s\n",
+        std::string(mode_name(m.mode)).c_str(), m.measured_bandwidth_hz, m.predicted_bandwidth_hz,
+        m.measured_peak_db, m.predicted_peak_db, experiments::worst_gain_error_db(m),
+        experiments::worst_phase_error_deg(m), m.tracking_noise, m.limits.peak_current,
+        m.limits.peak_i2t, m.pass ? "" : ": ", m.why.c_str());
+  }
+}
+
+TEST(EposVerification, OverCanopenTheDesignsRigPassesAsOnTheSimulator) {
+  const config::RunConfig base = test::lockstep_run_config("srpar/run_default.yaml", 1.0);
+  const VerificationReport sim = experiments::verify_srpar(base, VerificationOptions{});
+  print("sim backend", sim);
+  const VerificationReport epos = verify_over_canopen(base);
+  print("EPOS backend", epos);
+  ASSERT_TRUE(sim.pass);
+  EXPECT_TRUE(epos.pass);
+  ASSERT_EQ(epos.modes.size(), sim.modes.size());
+  for (std::size_t i = 0; i < epos.modes.size(); ++i) {
+    const ModeVerification &e = epos.modes[i], &s = sim.modes[i];
+    EXPECT_TRUE(e.limits.ok) << e.limits.why;
+    EXPECT_EQ(e.lines.size(), s.lines.size());
+    // The same loop: each line within the verdict's own tolerance of the simulator's (1.5 dB,
+    // 15 deg); the potentiometer in whole mV over CANopen and the noise drawn one sample apart
+    // are what differ.
+    for (std::size_t k = 0; k < e.lines.size() && k < s.lines.size(); ++k) {
+      const double fr = e.lines[k].measured.frequency;
+      if (fr > 50.0) continue;
+      const double gain_db = 20.0 * std::log10(std::abs(e.lines[k].measured.response) /
+                                               std::abs(s.lines[k].measured.response));
+      const double phase_deg =
+          std::arg(e.lines[k].measured.response / s.lines[k].measured.response) * 180.0 /
+          3.14159265358979;
+      EXPECT_LT(std::abs(gain_db), 1.5) << mode_name(e.mode) << " at " << fr << " Hz";
+      EXPECT_LT(std::abs(phase_deg), 15.0) << mode_name(e.mode) << " at " << fr << " Hz";
+    }
+  }
+}
+
+TEST(EposVerification, OverCanopenASlowDriveIsFlagged) {
+  // The drive's velocity loop at 0.3 times the modelled gains (21 Hz against 117 Hz): the
+  // shipped gains left in place. The simulated backend fails it by 9.1-9.3 dB at 48.3 Hz.
+  config::RunConfig base = test::lockstep_run_config("srpar/run_default.yaml", 1.0);
+  SrparPlatform plant = base.srpar->platform;
+  plant.rig_drive.velocity_kp *= 0.3;
+  plant.rig_drive.velocity_ki *= 0.3;
+  base.sim.platform = plant;
+  const VerificationReport epos = verify_over_canopen(base);
+  print("EPOS backend, velocity loop x0.3", epos);
+  EXPECT_FALSE(epos.pass);
+  for (const ModeVerification& m : epos.modes) {
+    EXPECT_TRUE(m.limits.ok) << m.limits.why;  // failed on the loop, not on a limit
+    EXPECT_FALSE(m.pass) << mode_name(m.mode);
+    EXPECT_GT(experiments::worst_gain_error_db(m), 3.0) << mode_name(m.mode);
+  }
+}
+
+}  // namespace
+}  // namespace seactl
