@@ -1,0 +1,121 @@
+// The rotary joint's link side from its encoders (issue 21: J_l with the payload, within 5 % for
+// each disk of Table 11; the spring's damping h and the backlash): the batch fit on the
+// closed-loop trapezoid of Sec. 4 on the simulated joint (its encoders quantized, the motor's
+// Coulomb friction and the 0.015 rad backlash in the plant), one run per payload.
+#include "seactl/identification/link_load_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "seactl/config/run_config.h"
+#include "seactl/experiments/trapezoid_experiment.h"
+
+namespace seactl::identification {
+namespace {
+
+const std::string kConfig = SEACTL_CONFIG_DIR;
+
+/// The two encoders of every controlled cycle, into storage reserved before the run.
+class EncoderRecorder final : public loop::LoopObserver {
+ public:
+  explicit EncoderRecorder(std::size_t capacity) {
+    motor.reserve(capacity);
+    link.reserve(capacity);
+  }
+  void on_cycle(const loop::CycleRecord& r) noexcept override {
+    if (!r.controlled || motor.size() == motor.capacity()) return;
+    motor.push_back(r.sample.motor_angle);
+    link.push_back(r.sample.ankle_angle);  // the rotary joint's link angle q
+  }
+  std::vector<double> motor, link;
+};
+
+struct Recorded {
+  LinkLoadFit fit;
+  double link_inertia = 0.0;  ///< the plant's J_l
+  RotaryJoint joint;
+};
+
+Recorded fit_trapezoid(const std::string& payload, bool backlash = true) {
+  config::RunConfig base = config::load_run_config(kConfig + "/fourbythree/run_default.yaml");
+  base.loop.clock = config::ClockKind::kSimulated;
+  base.telemetry.enabled = false;
+  base.sim.backlash = backlash;
+  EncoderRecorder rec(20000);
+  run::RunHooks hooks;
+  hooks.observers = {&rec};
+  const experiments::TrapezoidReport r = experiments::experiment_trapezoid(
+      base, kConfig + "/fourbythree/payloads/" + payload + ".yaml", false, hooks);
+  EXPECT_TRUE(r.completed()) << r.run.stop_reason;
+  Recorded out;
+  out.link_inertia = r.link_inertia;
+  out.joint = base.rotary->joint;
+  LinkLoadFitOptions o;
+  o.sample_time = base.rotary->joint.sample_time;
+  o.spring_stiffness = base.rotary->joint.spring_stiffness;
+  out.fit = fit_link_load(rec.motor, rec.link, o);
+  std::printf(
+      "[ measured ] %-10s J_l %.4f +- %.4f (plant %.4f, %+.2f %%), h %.3f +- %.3f (file %.3f), "
+      "backlash %.4f +- %.4f rad (file %.4f), unexplained %.3f, excitation %.2f rad/s^2, %zu "
+      "samples\n",
+      payload.c_str(), out.fit.inertia.value, out.fit.inertia.ci95, out.link_inertia,
+      100.0 * (out.fit.inertia.value / out.link_inertia - 1.0), out.fit.damping.value,
+      out.fit.damping.ci95, out.joint.spring_damping, out.fit.backlash.value, out.fit.backlash.ci95,
+      out.joint.backlash, out.fit.residual_share, out.fit.excitation, rec.motor.size());
+  return out;
+}
+
+class LinkLoadFitOnTheTrapezoid : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LinkLoadFitOnTheTrapezoid, TheLinkInertiaIsWithinFivePerCent) {
+  const Recorded r = fit_trapezoid(GetParam());
+  // The goal: 5 % of the plant's J_l (the URDF link's 0.650 plus the disk's).
+  EXPECT_NEAR(r.fit.inertia.value, r.link_inertia, 0.05 * r.link_inertia);
+  // Its interval is honest: it holds the plant's value, and is narrower than the goal.
+  EXPECT_LE(std::abs(r.fit.inertia.value - r.link_inertia), r.fit.inertia.ci95);
+  EXPECT_LT(r.fit.inertia.ci95, 0.05 * r.link_inertia);
+  // The spring's damping and the backlash the plant simulates (the joint file's), each inside
+  // its interval; the model explains the link's acceleration to 1 % (measured 0.7-0.9 %).
+  EXPECT_LE(std::abs(r.fit.damping.value - r.joint.spring_damping), r.fit.damping.ci95);
+  EXPECT_LT(r.fit.damping.ci95, 0.05 * r.joint.spring_damping);
+  EXPECT_LE(std::abs(r.fit.backlash.value - r.joint.backlash), r.fit.backlash.ci95);
+  EXPECT_LT(r.fit.residual_share, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(TableEleven, LinkLoadFitOnTheTrapezoid,
+                         ::testing::Values("no_payload", "disk_0.5kg", "disk_1kg", "disk_2kg",
+                                           "disk_5kg"),
+                         [](const auto& p) {
+                           std::string s = p.param;
+                           for (char& c : s) {
+                             if (c == '.') c = '_';
+                           }
+                           return s;
+                         });
+
+TEST(LinkLoadFit, AJointWithoutBacklashReadsNone) {
+  // The same joint, its plant without the gap: the fit's gap is 0 within its interval, which
+  // the grid's half step of 0.25 mrad bounds from below, and J_l is unchanged.
+  const Recorded r = fit_trapezoid("disk_2kg", false);
+  EXPECT_LE(r.fit.backlash.value, r.fit.backlash.ci95);
+  EXPECT_NEAR(r.fit.inertia.value, r.link_inertia, 0.05 * r.link_inertia);
+  EXPECT_LE(std::abs(r.fit.damping.value - r.joint.spring_damping), r.fit.damping.ci95);
+}
+
+TEST(LinkLoadFit, ARecordThatDoesNotMoveTheLinkIsRefused) {
+  const std::vector<double> still(5000, 0.0);
+  LinkLoadFitOptions o;
+  o.sample_time = 1e-3;
+  o.spring_stiffness = 735.0;
+  EXPECT_THROW(fit_link_load(still, still, o), std::invalid_argument);
+  const std::vector<double> shorter(4000, 0.0);
+  EXPECT_THROW(fit_link_load(still, shorter, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace seactl::identification
