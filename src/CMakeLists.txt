@@ -93,5 +93,6 @@ add_library(seactl_experiments
   experiments/small_signal_check.cpp
   experiments/nyquist_curves.cpp
   experiments/drive_identification.cpp
+  experiments/rotary_identification.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

@@ -101,6 +101,11 @@ add_test(NAME identify.verify_cli
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(identify.verify_cli PROPERTIES TIMEOUT 180
   PASS_REGULAR_EXPRESSION "verify_cli: PASS")
+add_test(NAME identify.rotary_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/identify_rotary.sh $<TARGET_FILE:seactl>
+          ${PROJECT_SOURCE_DIR}/config)
+set_tests_properties(identify.rotary_cli PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "identify_rotary: PASS")
 # Issue 21's goal table: seven plants the shipped design has not seen, identify, design, run,
 # verify, force steps (tools/identify/commissioning_goals.sh; the goals still open are listed).
 add_test(NAME identify.commissioning_goals
@@ -113,8 +118,8 @@ add_test(NAME identify.design_from_identification
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(identify.design_from_identification PROPERTIES TIMEOUT 180
   PASS_REGULAR_EXPRESSION "design_from_identification: PASS")
-seactl_cli_test(cli.identify_rotary_not_yet 2 "the rotary joint's identification is not built yet" text
-  identify --config ${CFG}/fourbythree/run_default.yaml)
+seactl_cli_test(cli.verify_rotary_not_yet 2 "the rotary joint's verification is not built yet" text
+  verify --config ${CFG}/fourbythree/run_default.yaml)
 seactl_cli_test(cli.identify_out_over_an_input 2 "platform.yaml" text
   identify --config ${CFG}/srpar/run_default.yaml --out ${CFG}/srpar/platform.yaml)
 seactl_cli_test(cli.no_config_exits_2 2 "needs --config FILE" text run)

@@ -1,6 +1,7 @@
 // seactl identify: the rig's plant measured from its own data (issue 21, item 1). Parsing and
 // printing only: the run, the analysis and the file are experiments/drive_identification.h.
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 #include "commands.h"
@@ -9,6 +10,7 @@
 #include "output_file.h"
 #include "seactl/config/run_config.h"
 #include "seactl/experiments/drive_identification.h"
+#include "seactl/experiments/rotary_identification.h"
 
 namespace seactl::apps {
 namespace {
@@ -18,6 +20,82 @@ constexpr OutputKind kIdentificationKind{"kind: seactl_identification", false,
 
 void estimate_json(JsonWriter& j, const char* key, const identification::Estimate& e) {
   j.key(key).object().key("value").value(e.value).key("ci95").value(e.ci95).end_object();
+}
+
+/// The rotary joint's identification: the trapezoid of its run file, the link side fitted.
+int identify_rotary(const Args& args, const config::RunConfig& rc) {
+  if (args.option("rms") || args.option("f-max") || args.option("periods")) {
+    return bad_input(
+        "--rms, --f-max and --periods are the SRPAR's multisine; the rotary joint's "
+        "identification runs its run file's trapezoid");
+  }
+  const experiments::RotaryIdentificationOptions o;
+  if (!args.json) {
+    std::printf(
+        "seactl identify: %s on the %s backend: Sec. 4's trapezoid with the payload %s, the "
+        "cascade's gains, both encoders recorded\n",
+        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
+        rc.rotary->payload.name.c_str());
+  }
+  experiments::RotaryIdentification id;
+  try {
+    id = experiments::identify_rotary(rc, o);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "seactl: identification refused: %s; nothing written\n", e.what());
+    return kExitBadInput;
+  }
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("identify").value(std::string("fourbythree_joint"));
+    j.key("completed").value(id.completed()).key("stop_reason").value(id.run.stop_reason);
+    j.key("limits_bound").value(id.limits_bound).key("limits").value(id.limits);
+    j.key("peak_torque_n_m").value(id.peak_torque).key("torque_limit_n_m").value(id.torque_limit);
+    j.key("i2t").value(id.i2t_peak).key("samples").value(static_cast<long long>(id.samples));
+    j.key("payload").value(id.payload).key("file_link_inertia_kg_m2").value(id.file_inertia);
+    if (id.completed()) {
+      j.key("link").object();
+      estimate_json(j, "inertia_kg_m2", id.link.inertia);
+      estimate_json(j, "spring_damping_n_m_s_rad", id.link.damping);
+      estimate_json(j, "backlash_rad", id.link.backlash);
+      j.key("residual_share").value(id.link.residual_share);
+      j.key("acceleration_rms_rad_s2").value(id.link.excitation);
+      j.end_object();
+    }
+    j.end();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf(
+        "  small signal: peak torque %.2f N m of %.1f (bound %.0f %%), I2t %.3f (bound "
+        "%.2f)%s\n",
+        id.peak_torque, id.torque_limit, 100.0 * o.torque_share, id.i2t_peak, o.i2t_limit,
+        id.limits_bound ? "" : ": no limit bound");
+  }
+  if (!id.completed()) {
+    std::fprintf(stderr,
+                 "seactl: identification refused: the run ended early: %s; nothing "
+                 "written\n",
+                 id.run.stop_reason.c_str());
+    return kExitFault;
+  }
+  if (id.limits_bound) {
+    std::fprintf(stderr,
+                 "seactl: identification refused: %s (a motion at the joint's limits measures "
+                 "the limits); nothing written\n",
+                 id.limits.c_str());
+    return kExitBadInput;
+  }
+  if (!args.json) {
+    const RotaryJoint& jt = rc.rotary->joint;
+    std::printf(
+        "  link:             J_l %.4f +- %.4f kg m^2 (the payload file's %s: %.4f), h %.3f +- "
+        "%.3f N m s/rad (the joint file's %.3f), backlash %.4f +- %.4f rad (the joint file's "
+        "%.4f); %.1f %% of the link's acceleration unexplained, %zu samples\n",
+        id.link.inertia.value, id.link.inertia.ci95, id.payload.c_str(), id.file_inertia,
+        id.link.damping.value, id.link.damping.ci95, jt.spring_damping, id.link.backlash.value,
+        id.link.backlash.ci95, jt.backlash, 100.0 * id.link.residual_share, id.samples);
+  }
+  return write_output_file(args.out, experiments::rotary_identification_yaml(id, rc, o), args.json,
+                           rc.input_files, kIdentificationKind);
 }
 
 }  // namespace
@@ -36,8 +114,10 @@ int identify(const Args& args) {
   o.excitation.f_max = *f_max;
   o.excitation.periods = static_cast<int>(*periods);
   config::RunConfig rc;
-  if (const int e = load_srpar_commissioning_run(args, "identification", kIdentificationKind, rc))
+  if (const int e =
+          load_srpar_commissioning_run(args, "identification", kIdentificationKind, rc, true))
     return e;
+  if (rc.rotary) return identify_rotary(args, rc);
   if (!args.json) {
     std::printf(
         "seactl identify: %s on the %s backend: a %.2f rad/s rms multisine to %.0f Hz, "

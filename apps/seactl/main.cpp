@@ -78,7 +78,10 @@ usage:
       multisine on the motor velocity (the platform locked), the supervisor on, refused if a
       limit bound (current above half its limit, I2t above 0.3); the drive's gain, bandwidth
       and delay, K_s, the motor's inertia and damping, with 95 % intervals, and the sensors'
-      noise; --out writes them (and the lines beside the model) for `design rrdmjls`
+      noise; --out writes them (and the lines beside the model) for `design rrdmjls`.
+      Rotary joint: the run file's trapezoid in closed loop (refused if |tau| passed half the
+      joint's max_torque or I2t 0.3), J_l with the payload, the spring's damping h and the
+      backlash from the two encoders, with 95 % intervals
   seactl verify --config RUN.yaml [--out VERIFY.yaml] [--rms 2] [--json]
       SRPAR, the rig design's RR-DMJLS law: the force loop F_s / F_d measured in closed loop
       (a multisine on the force reference, 1-60 Hz, the user held in each mode in turn, the

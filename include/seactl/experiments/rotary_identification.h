@@ -1,0 +1,47 @@
+#pragma once
+
+#include <string>
+
+#include "seactl/config/run_config.h"
+#include "seactl/identification/link_load_fit.h"
+#include "seactl/run/run_session.h"
+
+namespace seactl::experiments {
+
+/// The rotary joint's identification (issue 21, item 1): Sec. 4's trapezoid of the run file
+/// (its payload, its gains, its backend, clock and supervisor), the two encoders recorded over
+/// the cycles the cascade controlled, and the link side fitted from them
+/// (identification::fit_link_load): J_l with the payload, the spring's damping h, the
+/// backlash. The run's torque and I2t are held against bounds: a run where either came near
+/// its limit measured the limit, and is refused.
+struct RotaryIdentificationOptions {
+  double torque_share = 0.5;  ///< |tau| at most this share of the joint's max_torque
+  double i2t_limit = 0.3;     ///< the I2t watchdog's load at most this
+};
+
+struct RotaryIdentification {
+  run::RunSummary run;
+  identification::LinkLoadFit link;
+  std::string payload;        ///< the run file's payload (its name)
+  double file_inertia = 0.0;  ///< J_l that payload file and the URDF give [kg m^2]
+  double peak_torque = 0.0;   ///< max |tau| commanded [N m]
+  double torque_limit = 0.0;  ///< the joint's max_torque [N m]
+  double i2t_peak = 0.0;
+  std::size_t samples = 0;    ///< encoder samples fitted
+  bool limits_bound = false;  ///< a bound passed: the fit is not to be used
+  std::string limits;         ///< which, in words (empty if none)
+  bool completed() const { return run.outcome == run::RunOutcome::kCompleted; }
+};
+
+/// Throws std::invalid_argument if `base` is not a rotary cascade run, or the record does not
+/// excite the link enough to fit (fit_link_load's refusal); config::ConfigError for its files.
+RotaryIdentification identify_rotary(const config::RunConfig& base,
+                                     const RotaryIdentificationOptions& o = {},
+                                     const run::RunHooks& hooks = {});
+
+/// The identification as a file (`kind: seactl_identification`, `rig: fourbythree_joint`).
+std::string rotary_identification_yaml(const RotaryIdentification& id,
+                                       const config::RunConfig& base,
+                                       const RotaryIdentificationOptions& o);
+
+}  // namespace seactl::experiments

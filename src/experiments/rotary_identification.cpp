@@ -1,0 +1,127 @@
+#include "seactl/experiments/rotary_identification.h"
+
+#include <cstdio>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "seactl/experiments/trapezoid_experiment.h"
+#include "seactl/hal/backends.h"
+#include "seactl/loop/loop_observer.h"
+
+namespace seactl::experiments {
+namespace {
+
+/// The two encoders of every controlled cycle, into storage reserved before the run (on_cycle
+/// runs in the loop's thread: it appends within the capacity, never allocating).
+class EncoderRecorder final : public loop::LoopObserver {
+ public:
+  explicit EncoderRecorder(std::size_t capacity) {
+    motor.reserve(capacity);
+    link.reserve(capacity);
+  }
+  void on_cycle(const loop::CycleRecord& r) noexcept override {
+    if (!r.controlled || motor.size() == motor.capacity()) return;
+    motor.push_back(r.sample.motor_angle);
+    link.push_back(r.sample.ankle_angle);  // the rotary joint's link angle q, its encoder's
+  }
+  std::vector<double> motor, link;
+};
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+std::string estimate(const identification::Estimate& e) {
+  return "{value: " + num(e.value) + ", ci95: " + num(e.ci95) + "}";
+}
+
+}  // namespace
+
+RotaryIdentification identify_rotary(const config::RunConfig& base,
+                                     const RotaryIdentificationOptions& o,
+                                     const run::RunHooks& hooks) {
+  // The run file's own payload and gains (trapezoid_config throws for a run that is not the
+  // rotary cascade's): the identification is of the joint as the lab has it mounted.
+  const config::RunConfig rc = trapezoid_config(base, std::nullopt, false);
+  const std::size_t cycles = static_cast<std::size_t>(rc.cycles()) + 1;
+  EncoderRecorder rec(cycles);
+  TrapezoidMetrics metrics;
+  run::RunHooks h = hooks;
+  h.observers.insert(h.observers.begin(), &rec);
+  h.observers.insert(h.observers.begin(), &metrics);
+  RotaryIdentification id;
+  id.run = hal::run_rig(rc, h);
+  const TrapezoidFigures f = metrics.figures();
+  id.payload = rc.rotary->payload.name;
+  id.file_inertia = rc.rotary->link_inertia;
+  id.peak_torque = f.max_abs_torque;
+  id.torque_limit = rc.rotary->joint.max_torque;
+  id.i2t_peak = id.run.watchdog_peaks.i2t_load;
+  id.samples = rec.motor.size();
+  char b[200];
+  if (id.peak_torque > o.torque_share * id.torque_limit) {
+    std::snprintf(b, sizeof b, "the torque reached %.2f N m, above %.0f %% of the joint's %.1f",
+                  id.peak_torque, 100.0 * o.torque_share, id.torque_limit);
+    id.limits = b;
+  }
+  if (id.i2t_peak > o.i2t_limit) {
+    std::snprintf(b, sizeof b, "%sI2t reached %.3f, above %.2f", id.limits.empty() ? "" : "; ",
+                  id.i2t_peak, o.i2t_limit);
+    id.limits += b;
+  }
+  if (f.torque_limit_fraction > 0.0) {
+    std::snprintf(b, sizeof b, "%sthe PI sat at its torque limit %.1f %% of the cycles",
+                  id.limits.empty() ? "" : "; ", 100.0 * f.torque_limit_fraction);
+    id.limits += b;
+  }
+  id.limits_bound = !id.limits.empty();
+  if (!id.completed()) return id;  // the caller reports the stop; nothing to fit
+  identification::LinkLoadFitOptions fo;
+  fo.sample_time = rc.rotary->joint.sample_time;
+  fo.spring_stiffness = rc.rotary->joint.spring_stiffness;
+  id.link = identification::fit_link_load(rec.motor, rec.link, fo);
+  return id;
+}
+
+std::string rotary_identification_yaml(const RotaryIdentification& id,
+                                       const config::RunConfig& base,
+                                       const RotaryIdentificationOptions& o) {
+  const RotaryJoint& j = base.rotary->joint;
+  std::ostringstream y;
+  y << "# seactl identify: the rotary joint's link side, measured on the joint of the run file\n"
+       "# below over Sec. 4's trapezoid (its payload, its gains), no limit bound. Intervals are\n"
+       "# 95 % (delete-one-segment jackknife over 8 parts of the record).\n";
+  y << "kind: seactl_identification\n";
+  y << "rig: fourbythree_joint\n";
+  y << "run_file: " << base.file.string() << "\n";
+  y << "config_hash: " << base.config_hash << "\n";
+  y << "backend: " << (base.backend == config::BackendKind::kEpos ? "epos" : "sim") << "\n";
+  y << "sample_time: " << num(j.sample_time) << "\n";
+  y << "excitation:\n";
+  y << "  type: trapezoid      # Sec. 4, the cascade in closed loop\n";
+  y << "  samples: " << id.samples << "\n";
+  y << "  acceleration_rms: " << num(id.link.excitation)
+    << "   # [rad/s^2], the link's, through the fit's 5 Hz filter\n";
+  y << "small_signal:         # each below its bound, or the identification is refused\n";
+  y << "  peak_torque: " << num(id.peak_torque) << "   # [N m] of the joint's "
+    << num(id.torque_limit) << " (bound: " << num(o.torque_share) << " of it)\n";
+  y << "  i2t: " << num(id.i2t_peak) << "   # of fold-back (bound: " << num(o.i2t_limit) << ")\n";
+  y << "payload:\n";
+  y << "  name: " << id.payload << "\n";
+  y << "  file_link_inertia: " << num(id.file_inertia)
+    << "   # [kg m^2]: the URDF link's and the payload file's\n";
+  y << "link:                 # J_l q'' = k dz_b(theta - q) + h (theta - q)', k the joint file's "
+    << num(j.spring_stiffness) << " N m/rad\n";
+  y << "  inertia: " << estimate(id.link.inertia) << "   # J_l [kg m^2], with the payload\n";
+  y << "  spring_damping: " << estimate(id.link.damping) << "   # h [N m s/rad] (the joint file's "
+    << num(j.spring_damping) << ")\n";
+  y << "  backlash: " << estimate(id.link.backlash) << "   # [rad], total width (the joint file's "
+    << num(j.backlash) << ")\n";
+  y << "  residual_share: " << num(id.link.residual_share)
+    << "   # of the link's acceleration the model leaves unexplained\n";
+  return y.str();
+}
+
+}  // namespace seactl::experiments

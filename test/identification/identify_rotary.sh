@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# seactl identify on the rotary joint (issue 21, item 1): the run file's trapezoid, the link's
+# J_l (with its payload), h and backlash written to the file; the SRPAR's multisine options are
+# refused, and so is an --out that is one of the run's own files.
+# usage: identify_rotary.sh SEACTL CONFIG_DIR
+set -u
+seactl=$1
+cfg=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$seactl" identify --config "$cfg/fourbythree/run_default.yaml" --out "$work/id.yaml" \
+  > "$work/out.txt" 2>&1 || { cat "$work/out.txt"; fail "identify exited $?"; }
+cat "$work/out.txt"
+grep -q "^rig: fourbythree_joint" "$work/id.yaml" || fail "the file names no rotary joint"
+# The run file's payload is the 0.5 kg disk: J_l 0.740 kg m^2 (Table 11). The goal: 5 %.
+python3 - "$work/id.yaml" <<'PY' || fail "the identification's figures"
+import re, sys
+text = open(sys.argv[1]).read()
+def value(key):
+    m = re.search(r"^  " + key + r": \{value: ([-0-9.e+]+), ci95: ([-0-9.e+]+)\}", text, re.M)
+    if not m:
+        sys.exit(f"no {key} in the file")
+    return float(m.group(1)), float(m.group(2))
+jl, jl_ci = value("inertia")
+h, h_ci = value("spring_damping")
+b, b_ci = value("backlash")
+print(f"J_l {jl} +- {jl_ci}, h {h} +- {h_ci}, backlash {b} +- {b_ci}")
+ok = abs(jl / 0.740 - 1) <= 0.05 and abs(jl - 0.740) <= jl_ci + 1e-4
+ok = ok and abs(h / 7.8928 - 1) <= 0.05 and abs(b - 0.015) <= b_ci
+sys.exit(0 if ok else 1)
+PY
+"$seactl" identify --config "$cfg/fourbythree/run_default.yaml" --rms 2 > "$work/e1.txt" 2>&1
+[[ $? -eq 2 ]] && grep -q "trapezoid" "$work/e1.txt" || { cat "$work/e1.txt"; fail "--rms on the rotary joint was not refused"; }
+"$seactl" identify --config "$cfg/fourbythree/run_default.yaml" \
+  --out "$cfg/fourbythree/joint1.yaml" > "$work/e2.txt" 2>&1
+[[ $? -eq 2 ]] || { cat "$work/e2.txt"; fail "an --out that is the run's joint file was not refused"; }
+echo "identify_rotary: PASS"
