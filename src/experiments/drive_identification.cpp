@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "seactl/config/identification_file.h"
+#include "seactl/experiments/identification_text.h"
 #include "seactl/hal/backends.h"
 #include "seactl/loop/loop_observer.h"
 
@@ -229,14 +230,8 @@ SrparIdentification identify_srpar(const config::RunConfig& base,
 }
 
 namespace {
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-std::string estimate(const identification::Estimate& e) {
-  return "{value: " + num(e.value) + ", ci95: " + num(e.ci95) + "}";
-}
+const auto& num = config::measured_text;
+const auto& estimate = identification_estimate;
 }  // namespace
 
 std::string identification_yaml(const SrparIdentification& id, const config::RunConfig& base,

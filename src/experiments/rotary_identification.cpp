@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "seactl/experiments/identification_text.h"
 #include "seactl/experiments/trapezoid_experiment.h"
 #include "seactl/hal/backends.h"
 #include "seactl/loop/loop_observer.h"
@@ -28,23 +29,17 @@ class EncoderRecorder final : public loop::LoopObserver {
   std::vector<double> motor, link;
 };
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-std::string estimate(const identification::Estimate& e) {
-  return "{value: " + num(e.value) + ", ci95: " + num(e.ci95) + "}";
-}
+const auto& num = config::measured_text;
+const auto& estimate = identification_estimate;
 
 }  // namespace
 
 RotaryIdentification identify_rotary(const config::RunConfig& base,
                                      const RotaryIdentificationOptions& o,
                                      const run::RunHooks& hooks) {
-  // The run file's own payload and gains (trapezoid_config throws for a run that is not the
-  // rotary cascade's): the identification is of the joint as the lab has it mounted.
-  const config::RunConfig rc = trapezoid_config(base, std::nullopt, false);
+  // The run file's own payload (or the one given) and gains scheduled for it (trapezoid_config
+  // throws for a run that is not the rotary cascade's): the joint as the lab has it mounted.
+  const config::RunConfig rc = trapezoid_config(base, o.payload, false);
   const std::size_t cycles = static_cast<std::size_t>(rc.cycles()) + 1;
   EncoderRecorder rec(cycles);
   TrapezoidMetrics metrics;

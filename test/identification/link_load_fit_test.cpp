@@ -1,7 +1,7 @@
 // The rotary joint's link side from its encoders (issue 21: J_l with the payload, within 5 % for
-// each disk of Table 11; the spring's damping h and the backlash): the batch fit on the
-// closed-loop trapezoid of Sec. 4 on the simulated joint (its encoders quantized, the motor's
-// Coulomb friction and the 0.015 rad backlash in the plant), one run per payload.
+// each disk of Table 11; the spring's damping h and the backlash): identify_rotary, the batch
+// fit on the closed-loop trapezoid of Sec. 4 on the simulated joint (its encoders quantized,
+// the motor's Coulomb friction and the 0.015 rad backlash in the plant), one run per payload.
 #include "seactl/identification/link_load_fit.h"
 
 #include <gtest/gtest.h>
@@ -13,27 +13,12 @@
 #include <vector>
 
 #include "seactl/config/run_config.h"
-#include "seactl/experiments/trapezoid_experiment.h"
+#include "seactl/experiments/rotary_identification.h"
 
 namespace seactl::identification {
 namespace {
 
 const std::string kConfig = SEACTL_CONFIG_DIR;
-
-/// The two encoders of every controlled cycle, into storage reserved before the run.
-class EncoderRecorder final : public loop::LoopObserver {
- public:
-  explicit EncoderRecorder(std::size_t capacity) {
-    motor.reserve(capacity);
-    link.reserve(capacity);
-  }
-  void on_cycle(const loop::CycleRecord& r) noexcept override {
-    if (!r.controlled || motor.size() == motor.capacity()) return;
-    motor.push_back(r.sample.motor_angle);
-    link.push_back(r.sample.ankle_angle);  // the rotary joint's link angle q
-  }
-  std::vector<double> motor, link;
-};
 
 struct Recorded {
   LinkLoadFit fit;
@@ -46,19 +31,16 @@ Recorded fit_trapezoid(const std::string& payload, bool backlash = true) {
   base.loop.clock = config::ClockKind::kSimulated;
   base.telemetry.enabled = false;
   base.sim.backlash = backlash;
-  EncoderRecorder rec(20000);
-  run::RunHooks hooks;
-  hooks.observers = {&rec};
-  const experiments::TrapezoidReport r = experiments::experiment_trapezoid(
-      base, kConfig + "/fourbythree/payloads/" + payload + ".yaml", false, hooks);
-  EXPECT_TRUE(r.completed()) << r.run.stop_reason;
+  experiments::RotaryIdentificationOptions o;
+  o.payload = kConfig + "/fourbythree/payloads/" + payload + ".yaml";
+  const experiments::RotaryIdentification id = experiments::identify_rotary(base, o);
+  EXPECT_TRUE(id.completed()) << id.run.stop_reason;
+  EXPECT_FALSE(id.limits_bound) << id.limits;
   Recorded out;
-  out.link_inertia = r.link_inertia;
+  out.fit = id.link;
+  out.link_inertia = id.file_inertia;  // the simulator mounts the payload file's disk
   out.joint = base.rotary->joint;
-  LinkLoadFitOptions o;
-  o.sample_time = base.rotary->joint.sample_time;
-  o.spring_stiffness = base.rotary->joint.spring_stiffness;
-  out.fit = fit_link_load(rec.motor, rec.link, o);
+  const std::size_t samples = id.samples;
   std::printf(
       "[ measured ] %-10s J_l %.4f +- %.4f (plant %.4f, %+.2f %%), h %.3f +- %.3f (file %.3f), "
       "backlash %.4f +- %.4f rad (file %.4f), unexplained %.3f, excitation %.2f rad/s^2, %zu "
@@ -66,7 +48,7 @@ Recorded fit_trapezoid(const std::string& payload, bool backlash = true) {
       payload.c_str(), out.fit.inertia.value, out.fit.inertia.ci95, out.link_inertia,
       100.0 * (out.fit.inertia.value / out.link_inertia - 1.0), out.fit.damping.value,
       out.fit.damping.ci95, out.joint.spring_damping, out.fit.backlash.value, out.fit.backlash.ci95,
-      out.joint.backlash, out.fit.residual_share, out.fit.excitation, rec.motor.size());
+      out.joint.backlash, out.fit.residual_share, out.fit.excitation, samples);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "seactl/config/run_config.h"
@@ -17,6 +19,8 @@ namespace seactl::experiments {
 struct RotaryIdentificationOptions {
   double torque_share = 0.5;  ///< |tau| at most this share of the joint's max_torque
   double i2t_limit = 0.3;     ///< the I2t watchdog's load at most this
+  /// A payload file in place of the run file's (the joint and its gains then as for it).
+  std::optional<std::filesystem::path> payload;
 };
 
 struct RotaryIdentification {
