@@ -37,11 +37,12 @@ usage:
   seactl design hinf --c2d --config CONTINUOUS.yaml [--out FILTER.yaml] [--sample-time 0.001]
       exact ZOH discretization (double precision) of a continuous H-infinity controller, as
       tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads
-  seactl design tune [--config RUN.yaml] [--payload PAYLOAD.yaml] [--box 5] [--json]
-                     [--out REPORT.json]
+  seactl design tune [--config RUN.yaml] [--payload PAYLOAD.yaml | --identified ID.yaml]
+                     [--box 5] [--json] [--out REPORT.json]
       the rotary joint's cascade gains by the tuning rules (Eqs. 17-18), crossovers, phase
       margin and Ms of both loops, continuous and at 1 kHz with one sample of delay, and Ms
-      over the rules' box; --out writes that report (the --json document) to a file
+      over the rules' box; --out writes that report (the --json document) to a file;
+      --identified takes J_l and h from the rotary joint's `seactl identify` file
   seactl experiment force-steps --controller rrdmjls|hinf
                                --mode fixed|resistive|passive|resistive-passive
                                [--transition 0.05] [--json]

@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "json_writer.h"
 #include "output_file.h"
+#include "seactl/config/rotary_identification_file.h"
 #include "seactl/config/rotary_joint.h"
 #include "seactl/config/run_config.h"
 #include "seactl/control/sea_loop_analysis.h"
@@ -44,16 +45,24 @@ void margins_text(const char* label, const LoopMargins& m) {
 }  // namespace
 
 int design_tune(const Args& args) {
-  if (!expect_options(args, {"payload", "box"})) return kExitBadInput;
+  if (!expect_options(args, {"payload", "box", "identified"})) return kExitBadInput;
   if (const std::string* p = args.option("payload"); p && p->empty()) {
     return bad_input("--payload needs a file");
+  }
+  if (const std::string* p = args.option("identified"); p && p->empty()) {
+    return bad_input("--identified needs the file `seactl identify --out` wrote");
+  }
+  if (args.option("payload") && args.option("identified")) {
+    return bad_input(
+        "--payload and --identified both give J_l: the identification measured the payload "
+        "mounted, so it takes the payload file's place");
   }
   const std::optional<std::uint64_t> box = integer_option(args, "box", 5, 2, 21);
   if (!box) return kExitBadInput;
   const std::string file =
       !args.config.empty() ? args.config : shipped_config_dir() + "/fourbythree/run_default.yaml";
   config::RunConfig rc;
-  double jl = 0.0;
+  double jl = 0.0, spring_damping = 0.0;
   std::string payload_name;
   try {
     rc = config::load_run_config(file);
@@ -64,21 +73,39 @@ int design_tune(const Args& args) {
     }
     say_run_file(args, file, "cascade");
     jl = rc.rotary->link_inertia;
+    spring_damping = rc.rotary->joint.spring_damping;
     payload_name = rc.rotary->payload.name;
     if (const std::string* p = args.option("payload")) {
       const Payload pl = config::load_payload(*p);
       jl = rc.rotary->urdf_joint.child_axis_inertia + pl.axis_inertia;
       payload_name = pl.name;
     }
+    if (const std::string* p = args.option("identified")) {
+      // The link as measured, its payload mounted: J_l and the spring's damping h in place of
+      // the payload file's and the joint file's (issue 21, item 2).
+      const config::RotaryIdentificationFile id =
+          config::load_rotary_identification(*p, rc.rotary->joint);
+      jl = id.link_inertia.value;
+      spring_damping = id.spring_damping.value;
+      payload_name = id.payload + " (identified)";
+      if (!args.json) {
+        std::printf(
+            "from the identification %s: J_l %.4f +- %.4f kg m^2 (the run file's %.4f), h %.3f "
+            "+- %.3f N m s/rad (the joint file's %.3f)\n",
+            p->c_str(), id.link_inertia.value, id.link_inertia.ci95, rc.rotary->link_inertia,
+            id.spring_damping.value, id.spring_damping.ci95, rc.rotary->joint.spring_damping);
+      }
+    }
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
   }
   std::vector<std::filesystem::path> inputs = rc.input_files;
   if (const std::string* p = args.option("payload")) inputs.emplace_back(*p);
+  if (const std::string* p = args.option("identified")) inputs.emplace_back(*p);
   if (const int e = check_output_file(args.out, inputs, kTuneKind)) return e;
   const RotaryJoint& jt = rc.rotary->joint;
   const RotaryJointLinearModel m{jt.motor_inertia, jl, jt.motor_viscous, jt.spring_stiffness,
-                                 jt.spring_damping};
+                                 spring_damping};
   const int wdv = rc.controller.rotary.cascade.velocity_crossover;
   LoopSampling sampling;
   sampling.sampled = true;

@@ -7,6 +7,7 @@
 #include "seactl/config/config_trace.h"
 #include "seactl/config/input_file.h"
 #include "seactl/config/number_text.h"
+#include "seactl/config/rotary_identification_file.h"
 #include "seactl/config/rrdmjls_design_config.h"
 
 namespace seactl::config {
@@ -123,6 +124,35 @@ SrparPlatform identified_platform(const SrparPlatform& platform, const SrparIden
                                std::to_string(std::lround(id.spring_stiffness.value)) + " N/m");
   }
   return p;
+}
+
+RotaryIdentificationFile load_rotary_identification(const std::filesystem::path& file,
+                                                    const RotaryJoint& joint) {
+  const std::string text = read_input_file(file, "identification");
+  const Node root = Node::parse(text, file.string());
+  root.choice("kind", {"seactl_identification"});
+  root.expect_keys({"kind", "rig", "run_file", "config_hash", "backend", "sample_time",
+                    "excitation", "small_signal", "payload", "link"});
+  root.choice("rig", {"fourbythree_joint"});
+  root.choice("backend", {"sim", "epos"});
+  const double ts = root.number("sample_time", Range::positive("s"));
+  if (std::abs(ts - joint.sample_time) > 1e-12 * joint.sample_time) {
+    root.at("sample_time")
+        .fail_expected(short_text(joint.sample_time) + " s, the joint's sample time");
+  }
+  RotaryIdentificationFile id;
+  id.file = file;
+  const Node p = root.at("payload");
+  p.expect_keys({"name", "file_link_inertia"});
+  id.payload = p.string("name");
+  const Node l = root.at("link");
+  l.expect_keys({"inertia", "spring_damping", "backlash", "residual_share"});
+  // The tuning rules' box of Ghidini et al. spans J_l 0.65-1.5 kg m^2; a link of 0.01-100 is
+  // what a joint of this kind can carry at all (the rules' own check comes after).
+  id.link_inertia = estimate(l, "inertia", Range::closed(0.01, 100.0, "kg m^2"));
+  id.spring_damping = estimate(l, "spring_damping", Range::closed(0.0, 1e4, "N m s/rad"), false);
+  id.backlash = estimate(l, "backlash", Range::closed(0.0, 0.5, "rad"), false);
+  return id;
 }
 
 }  // namespace seactl::config

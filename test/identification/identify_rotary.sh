@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # seactl identify on the rotary joint (issue 21, item 1): the run file's trapezoid, the link's
 # J_l (with its payload), h and backlash written to the file; the SRPAR's multisine options are
-# refused, and so is an --out that is one of the run's own files.
+# refused, and so is an --out that is one of the run's own files. Then design tune
+# --identified (item 2): the tuning rules on the measured link.
 # usage: identify_rotary.sh SEACTL CONFIG_DIR
 set -u
 seactl=$1
@@ -36,4 +37,26 @@ PY
 "$seactl" identify --config "$cfg/fourbythree/run_default.yaml" \
   --out "$cfg/fourbythree/joint1.yaml" > "$work/e2.txt" 2>&1
 [[ $? -eq 2 ]] || { cat "$work/e2.txt"; fail "an --out that is the run's joint file was not refused"; }
+# design tune from the identification: the tuning rules on the measured J_l and h. The joint
+# mounts the run file's payload, so the gains are the payload file's within the fit's 0.01 %.
+"$seactl" design tune --identified "$work/id.yaml" --json > "$work/tune_id.json" 2> "$work/tune_id.err" \
+  || { cat "$work/tune_id.err"; fail "design tune --identified exited $?"; }
+"$seactl" design tune --json > "$work/tune_file.json" || fail "design tune exited $?"
+python3 - "$work/tune_id.json" "$work/tune_file.json" <<'PY' || fail "the identified gains"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("identified: J_l %.4f, K_p,v %.3f; payload file: J_l %.4f, K_p,v %.3f" % (
+    a["link_inertia_kg_m2"], a["gains"]["kp_v_nm_s_rad"], b["link_inertia_kg_m2"],
+    b["gains"]["kp_v_nm_s_rad"]))
+ok = "identified" in a["payload"] and abs(a["link_inertia_kg_m2"] / b["link_inertia_kg_m2"] - 1) < 0.01
+ok = ok and abs(a["gains"]["kp_v_nm_s_rad"] / b["gains"]["kp_v_nm_s_rad"] - 1) < 0.01
+sys.exit(0 if ok else 1)
+PY
+# An SRPAR's identification is refused, naming the field; so is a payload file beside it.
+printf 'kind: seactl_identification\nrig: srpar\n' > "$work/srpar_id.yaml"
+"$seactl" design tune --identified "$work/srpar_id.yaml" > "$work/e3.txt" 2>&1
+[[ $? -eq 2 ]] && grep -q "rig" "$work/e3.txt" || { cat "$work/e3.txt"; fail "an SRPAR identification was not refused"; }
+"$seactl" design tune --identified "$work/id.yaml" \
+  --payload "$cfg/fourbythree/payloads/disk_1kg.yaml" > "$work/e4.txt" 2>&1
+[[ $? -eq 2 ]] || { cat "$work/e4.txt"; fail "--payload beside --identified was not refused"; }
 echo "identify_rotary: PASS"
