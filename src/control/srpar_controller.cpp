@@ -31,18 +31,17 @@ SrparController::SrparController(const SrparPlatform& platform, const SrparContr
       // less its feedforward); fed only D samples ahead, a step's rate came the lag's 1.9 ms
       // late on the shipped drive and the PI row made it up: 4.6-5.3 % overshoot in the fixed
       // mode against 0.5-0.7 % for the shipped (pure-delay, D = 3) design (issue 21).
-      const RrDmjlsRigRows& rows = p.gain_table.rig;
-      const int preview = rows.delay + static_cast<int>(std::lround(rows.lag_delay_samples()));
-      if (p.reference == ReferenceType::kForce && !p.force_reference_online &&
-          preview > LoadReferenceModel::kMaxPreview) {
-        throw std::invalid_argument("SrparController: the gain table's delay (" +
-                                    std::to_string(rows.delay) + " samples) and its drive lag's (" +
-                                    std::to_string(rows.lag_delay_samples()) + ") exceed the " +
-                                    std::to_string(LoadReferenceModel::kMaxPreview) +
-                                    " samples a force profile can be fed forward");
-      }
-      feedforward_preview_ = preview * platform.sample_time;
       if (p.reference == ReferenceType::kForce && !p.force_reference_online) {
+        const RrDmjlsRigRows& rows = p.gain_table.rig;
+        const int preview = rows.delay + static_cast<int>(std::lround(rows.lag_delay_samples()));
+        if (preview > LoadReferenceModel::kMaxPreview) {
+          throw std::invalid_argument(
+              "SrparController: the gain table's delay (" + std::to_string(rows.delay) +
+              " samples) and its drive lag's (" + std::to_string(rows.lag_delay_samples()) +
+              ") exceed the " + std::to_string(LoadReferenceModel::kMaxPreview) +
+              " samples a force profile can be fed forward");
+        }
+        feedforward_preview_ = preview * platform.sample_time;
         LoadReferenceModelParams lp;
         lp.sample_time = platform.sample_time;
         lp.jacobian = platform.jacobian;

@@ -7,7 +7,6 @@
 
 #include "seactl/experiments/identification_text.h"
 #include "seactl/experiments/trapezoid_experiment.h"
-#include "seactl/hal/backends.h"
 #include "seactl/loop/loop_observer.h"
 
 namespace seactl::experiments {
@@ -37,22 +36,21 @@ const auto& estimate = identification_estimate;
 RotaryIdentification identify_rotary(const config::RunConfig& base,
                                      const RotaryIdentificationOptions& o,
                                      const run::RunHooks& hooks) {
-  // The run file's own payload (or the one given) and gains scheduled for it (trapezoid_config
-  // throws for a run that is not the rotary cascade's): the joint as the lab has it mounted.
-  const config::RunConfig rc = trapezoid_config(base, o.payload, false);
-  const std::size_t cycles = static_cast<std::size_t>(rc.cycles()) + 1;
-  EncoderRecorder rec(cycles);
-  TrapezoidMetrics metrics;
+  // Sec. 4's trapezoid with the run file's own payload (or the one given) and the gains
+  // scheduled for it (experiment_trapezoid throws for a run that is not the rotary cascade's):
+  // the joint as the lab has it mounted. The recorder's storage is reserved for every cycle.
+  EncoderRecorder rec(static_cast<std::size_t>(trapezoid_config(base, o.payload, false).cycles()) +
+                      1);
   run::RunHooks h = hooks;
   h.observers.insert(h.observers.begin(), &rec);
-  h.observers.insert(h.observers.begin(), &metrics);
+  const TrapezoidReport t = experiment_trapezoid(base, o.payload, false, h);
+  const TrapezoidFigures& f = t.figures;
   RotaryIdentification id;
-  id.run = hal::run_rig(rc, h);
-  const TrapezoidFigures f = metrics.figures();
-  id.payload = rc.rotary->payload.name;
-  id.file_inertia = rc.rotary->link_inertia;
+  id.run = t.run;
+  id.payload = t.payload;
+  id.file_inertia = t.link_inertia;
   id.peak_torque = f.max_abs_torque;
-  id.torque_limit = rc.rotary->joint.max_torque;
+  id.torque_limit = base.rotary->joint.max_torque;
   id.i2t_peak = id.run.watchdog_peaks.i2t_load;
   id.samples = rec.motor.size();
   char b[200];
@@ -74,8 +72,8 @@ RotaryIdentification identify_rotary(const config::RunConfig& base,
   id.limits_bound = !id.limits.empty();
   if (!id.completed()) return id;  // the caller reports the stop; nothing to fit
   identification::LinkLoadFitOptions fo;
-  fo.sample_time = rc.rotary->joint.sample_time;
-  fo.spring_stiffness = rc.rotary->joint.spring_stiffness;
+  fo.sample_time = base.rotary->joint.sample_time;
+  fo.spring_stiffness = base.rotary->joint.spring_stiffness;
   id.link = identification::fit_link_load(rec.motor, rec.link, fo);
   return id;
 }
