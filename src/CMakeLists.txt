@@ -61,6 +61,7 @@ add_library(seactl_core
   identification/multisine.cpp
   identification/line_response.cpp
   identification/drive_response_fit.cpp
+  identification/impedance_fit.cpp
   identification/motor_load_fit.cpp
   identification/link_load_fit.cpp
   model/braking_profile.cpp
@@ -93,6 +94,7 @@ add_library(seactl_experiments
   experiments/small_signal_check.cpp
   experiments/nyquist_curves.cpp
   experiments/drive_identification.cpp
+  experiments/patient_identification.cpp
   experiments/rotary_identification.cpp
 )
 target_link_libraries(seactl_experiments PUBLIC seactl_run seactl_backends PRIVATE seactl_warnings)

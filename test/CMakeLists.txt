@@ -46,6 +46,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   identification/design_from_identification_test.cpp
   identification/closed_loop_verification_test.cpp
   identification/link_load_fit_test.cpp
+  identification/patient_identification_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
   SOURCES loop/executor_test.cpp loop/supervisor_test.cpp loop/watchdog_test.cpp loop/stop_kind_test.cpp

@@ -1051,7 +1051,8 @@ RunConfig load_run_config(const std::filesystem::path& file) {
       r.platform = identified_platform(r.platform, *r.identification, platform_file);
     }
     platform_ts = r.platform.sample_time;
-    patient_file = load_patient(root.path("patient"), platform_ts);
+    r.patient_file = root.path("patient");
+    patient_file = load_patient(r.patient_file, platform_ts);
     r.patient = patient_file->patient;
     r.ankle = load_urdf_joint(r.platform.urdf_file, r.platform.ankle_joint);
     if (r.ankle.child_link != r.platform.foot_link) {

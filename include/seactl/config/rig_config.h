@@ -31,7 +31,8 @@ struct SrparRig {
   std::optional<SrparIdentificationFile> identification;
   UrdfJoint ankle;
   Patient patient;
-  Prescription prescription;  ///< the therapist's limits and impedance for this patient
+  std::filesystem::path patient_file;  ///< the run file's `patient:`
+  Prescription prescription;           ///< the therapist's limits and impedance for this patient
 };
 
 /// The FourByThree joint with its payload; link_inertia = URDF link axis inertia + payload.
