@@ -131,6 +131,7 @@ int experiment(const Args& args) {
       for (double v : r.overshoots) j.value(v);
       j.end_array();
       j.key("max_abs_force_n").value(r.max_abs_force);
+      j.key("max_abs_wall_torque_n_m").value(r.max_abs_wall_torque);
       j.key("command_limited_samples").value(static_cast<long long>(r.trace.command_limited));
       j.key("current_limited_samples").value(static_cast<long long>(r.trace.current_limited));
     } else {
@@ -147,6 +148,12 @@ int experiment(const Args& args) {
       std::printf("  overshoots           %8.2f %8.2f %8.2f %%\n", r.overshoots[0], r.overshoots[1],
                   r.overshoots[2]);
       std::printf("  max |F_s|            %8.1f N\n", r.max_abs_force);
+      if (r.max_abs_wall_torque > 0.0) {
+        std::printf(
+            "  virtual wall         %8.2f N m at most: the ankle passed the wall's edge, which "
+            "took force off the reference\n",
+            r.max_abs_wall_torque);
+      }
       std::printf("  command at M_u       %8llu samples\n",
                   static_cast<unsigned long long>(r.trace.command_limited));
       std::printf("  current limited      %8llu samples (ground truth)\n",

@@ -81,12 +81,17 @@ double normalized_mean_error(const SrparTrace& tr, std::size_t b, std::size_t e)
   return 100.0 * sum / (static_cast<double>(e - b) * fmax);
 }
 
-double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until) {
+// The step's own values (from, to: what the experiment asked for), not the reference at the
+// window's end: where the ankle reaches the prescription's virtual wall, the wall takes force
+// off the reference (a soft passive ankle, 10 N m/rad, moves 0.25 rad under 100 N and the
+// reference settles at 84 N), and a figure against that end value counted the wall's work as
+// the loop's overshoot (20 %, issue 21: F_s reached 100.7 N, then followed the wall's 84).
+// The wall is reported beside the figures.
+double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until, double from, double to) {
   until = std::min(until, tr.t.size());
   // The step is at the first change of the reference at or after `at`.
   while (at > 0 && at < until && tr.force_reference[at] == tr.force_reference[at - 1]) ++at;
   if (at == 0 || at >= until) return kNaN;
-  const double from = tr.force_reference[at - 1], to = tr.force_reference[until - 1];
   if (to == from) return kNaN;
   const double lo = from + 0.1 * (to - from), hi = from + 0.9 * (to - from);
   const double sign = to > from ? 1.0 : -1.0;
@@ -98,17 +103,23 @@ double rise_time(const SrparTrace& tr, std::size_t at, std::size_t until) {
   return kNaN;
 }
 
-double overshoot(const SrparTrace& tr, std::size_t at, std::size_t until) {
+// Beyond the step's value, or where the wall acts beyond the value plus the wall's share of
+// the reference, tau_w / J (what the loop was asked for then: the step's 0 less the wall's
+// push as the ankle leaves it, -4 N, is not an overshoot of the loop either).
+double overshoot(const SrparTrace& tr, std::size_t at, std::size_t until, double from, double to,
+                 double jacobian) {
   until = std::min(until, tr.t.size());
   if (at == 0 || at >= until) return kNaN;
-  const double from = tr.force_reference[at - 1], to = tr.force_reference[until - 1];
   const double height = to - from;
   if (height == 0.0) return kNaN;
   // The spring's true force where the plant is simulated: the potentiometer's quantization
   // (0.9 N steps near 100 N) and noise are not an overshoot of the loop.
   const std::vector<double>& f = std::isfinite(tr.true_force[at]) ? tr.true_force : tr.force;
   double beyond = 0.0;
-  for (std::size_t i = at; i < until; ++i) beyond = std::max(beyond, (f[i] - to) / height);
+  for (std::size_t i = at; i < until; ++i) {
+    const double target = to + tr.wall_torque[i] / jacobian;
+    beyond = std::max(beyond, (f[i] - target) / height);
+  }
   return 100.0 * beyond;
 }
 
@@ -139,10 +150,14 @@ ForceStepReport force_step_figures(const config::RunConfig& rc, const run::RunHo
   const double third = 8.0 / 3.0;
   r.e_qc = normalized_mean_error(r.trace, 0, n);
   const std::size_t s1 = 1, s2 = sample_at(rc, third), s3 = sample_at(rc, 2.0 * third);
-  r.rise_times = {rise_time(r.trace, s1, s2), rise_time(r.trace, s2, s3),
-                  rise_time(r.trace, s3, n)};
-  r.overshoots = {overshoot(r.trace, s1, s2), overshoot(r.trace, s2, s3),
-                  overshoot(r.trace, s3, n)};
+  // The steps of force_steps_config: 0 -> 100 -> 0 -> -100 N.
+  r.rise_times = {rise_time(r.trace, s1, s2, 0.0, 100.0), rise_time(r.trace, s2, s3, 100.0, 0.0),
+                  rise_time(r.trace, s3, n, 0.0, -100.0)};
+  const double jac = rc.srpar->platform.jacobian;
+  r.overshoots = {overshoot(r.trace, s1, s2, 0.0, 100.0, jac),
+                  overshoot(r.trace, s2, s3, 100.0, 0.0, jac),
+                  overshoot(r.trace, s3, n, 0.0, -100.0, jac)};
+  r.max_abs_wall_torque = r.trace.max_abs_wall_torque;
   r.transition_time = rc.controller.srpar.force_reference.transition_time;
   for (double f : r.trace.force) r.max_abs_force = std::max(r.max_abs_force, std::abs(f));
   return r;

@@ -9,8 +9,9 @@ namespace seactl::experiments {
 SrparTraceRecorder::SrparTraceRecorder(std::size_t capacity, double sample_time)
     : capacity_(capacity), ts_(sample_time) {
   SrparTrace& tr = trace_;
-  for (auto* v : {&tr.t, &tr.force_reference, &tr.force, &tr.true_force, &tr.ankle_angle,
-                  &tr.ankle_velocity, &tr.desired_angle, &tr.desired_velocity, &tr.command}) {
+  for (auto* v :
+       {&tr.t, &tr.force_reference, &tr.force, &tr.true_force, &tr.ankle_angle, &tr.ankle_velocity,
+        &tr.desired_angle, &tr.desired_velocity, &tr.command, &tr.wall_torque}) {
     v->reserve(capacity);
   }
   tr.plant_mode.reserve(capacity);
@@ -35,12 +36,14 @@ void SrparTraceRecorder::on_cycle(const loop::CycleRecord& r) noexcept {
   tr.desired_angle.push_back(c.desired_angle);
   tr.desired_velocity.push_back(c.desired_velocity);
   tr.command.push_back(r.sample.command);
+  tr.wall_torque.push_back(c.wall_torque);
   tr.plant_mode.push_back(r.truth ? r.truth->patient_mode : 0);
   tr.controller_mode.push_back(static_cast<int>(c.mode));
   tr.command_limited += c.command_limited ? 1 : 0;
   tr.reference_limited += c.reference_limited ? 1 : 0;
   tr.drive_limited += r.drive.command_limited ? 1 : 0;
   tr.max_abs_current = std::max(tr.max_abs_current, std::abs(r.drive.current));
+  tr.max_abs_wall_torque = std::max(tr.max_abs_wall_torque, std::abs(c.wall_torque));
   if (r.truth) {
     tr.has_ground_truth = true;
     tr.current_limited += r.truth->current_limited ? 1 : 0;

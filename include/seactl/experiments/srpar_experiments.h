@@ -54,9 +54,14 @@ struct ForceStepReport : SrparRun {
   double transition_time = 0.0;        ///< [s], the steps' blend
   double e_qc = 0.0;                   ///< [%], Eq. 55
   std::array<double, 3> rise_times{};  ///< [s], at the 0->100, 100->0, 0->-100 steps
-  /// [%] of each step's height: how far F_s goes beyond the step's final value (0 if never).
+  /// [%] of each step's height: how far F_s goes beyond the step's own value (100, 0, -100 N;
+  /// 0 if never).
   std::array<double, 3> overshoots{};
   double max_abs_force = 0.0;
+  /// The prescription's virtual wall at its largest [N m]: where it is not 0, the ankle went
+  /// past the wall's edge and the wall took force off the reference (the steps' end values
+  /// are then the wall's, not the steps').
+  double max_abs_wall_torque = 0.0;
 };
 config::RunConfig force_steps_config(config::RunConfig base, OperationMode mode,
                                      const ForceStepOptions& options = {});

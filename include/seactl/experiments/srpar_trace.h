@@ -11,7 +11,7 @@ namespace seactl::experiments {
 /// A closed-loop SRPAR run, sample by sample: every cycle whose command was the controller's.
 struct SrparTrace {
   std::vector<double> t, force_reference, force, true_force, ankle_angle, ankle_velocity,
-      desired_angle, desired_velocity, command;
+      desired_angle, desired_velocity, command, wall_torque;
   std::vector<int> plant_mode, controller_mode;
   std::uint64_t command_limited = 0;        ///< the force law at M_u
   std::uint64_t reference_limited = 0;      ///< the outer law at its torque limit
@@ -22,6 +22,7 @@ struct SrparTrace {
   bool has_ground_truth = false;            ///< the counts above mean something (a simulator)
   std::uint64_t drive_limited = 0;          ///< the drive reported the command beyond its own limit
   double max_abs_current = 0.0;             ///< as the drive reported it [A]
+  double max_abs_wall_torque = 0.0;         ///< the prescription's virtual wall [N m]
   std::uint64_t dropped = 0;                ///< samples beyond the capacity (none if sized right)
 
   std::size_t size() const { return t.size(); }
