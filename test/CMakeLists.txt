@@ -114,6 +114,11 @@ add_test(NAME identify.commissioning_goals
           ${CMAKE_CURRENT_BINARY_DIR}/commissioning_goals --check)
 set_tests_properties(identify.commissioning_goals PROPERTIES TIMEOUT 600
   PASS_REGULAR_EXPRESSION "commissioning_goals: PASS")
+add_test(NAME identify.patient_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/identify_patient.sh $<TARGET_FILE:seactl>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(identify.patient_cli PROPERTIES TIMEOUT 180
+  PASS_REGULAR_EXPRESSION "identify_patient: PASS")
 add_test(NAME identify.design_from_identification
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/design_from_identification.sh
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})

@@ -209,20 +209,25 @@ int design_rrdmjls_sweep(const config::RrDmjlsDesign& base, bool json) {
 }  // namespace
 
 int design_rrdmjls(const Args& args) {
-  if (!expect_options(args, {"identified"})) return kExitBadInput;
+  if (!expect_options(args, {"identified", "patient"})) return kExitBadInput;
   if (args.config.empty()) {
     std::fprintf(stderr, "seactl: 'design rrdmjls' needs --config DESIGN.yaml\n");
     return kExitBadInput;
   }
   config::RrDmjlsDesign design;
   try {
-    design = config::load_rrdmjls_design(args.config);
+    // --patient: the patient the design is for, in place of the design file's (a patient file
+    // measured by `seactl identify patient`); the gain table then names it.
+    const std::string* patient = args.option("patient");
+    const std::filesystem::path patient_file = patient ? *patient : std::string();
+    const std::filesystem::path* given = patient ? &patient_file : nullptr;
+    design = config::load_rrdmjls_design(args.config, nullptr, nullptr, nullptr, given);
     if (const std::string* id_file = args.option("identified")) {
       // The identification is checked against the design's own platform (its sample time),
       // then the design is made again from it.
       const config::SrparIdentificationFile id = config::load_srpar_identification(
           *id_file, config::load_srpar_platform(design.platform_file));
-      design = config::load_rrdmjls_design(args.config, nullptr, nullptr, &id);
+      design = config::load_rrdmjls_design(args.config, nullptr, nullptr, &id, given);
     }
   } catch (const config::ConfigError& e) {
     return report_config_error(e, e.file(), e.key_path(), args.json);
@@ -283,6 +288,7 @@ int design_rrdmjls(const Args& args) {
     }
     if (design.identified) identified_json(j, design);
     j.key("inputs_hash").value(config::hash_string(design.inputs_hash));
+    j.key("patient_file").value(design.patient_file.string());
     j.end();
     std::printf("%s\n", j.str().c_str());
   } else {
@@ -291,6 +297,11 @@ int design_rrdmjls(const Args& args) {
         args.config.c_str(), sol.converged ? "converged" : "NOT converged", sol.iterations,
         sol.final_change, design.problem.tolerance);
     if (design.identified) print_identified(design);
+    if (design.patient_given) {
+      std::printf("  for the patient %s ('%s'), in place of the design file's %s\n",
+                  design.patient_file.c_str(), design.patient_name.c_str(),
+                  design.design_file_patient.c_str());
+    }
     for (std::size_t i = 0; i < design.mode_names.size(); ++i) {
       std::printf("  K[%-9s] =", design.mode_names[i].c_str());
       for (Eigen::Index c = 0; c < sol.k[i].size(); ++c) std::printf(" %12.6g", sol.k[i](c));

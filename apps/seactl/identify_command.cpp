@@ -10,6 +10,7 @@
 #include "output_file.h"
 #include "seactl/config/run_config.h"
 #include "seactl/experiments/drive_identification.h"
+#include "seactl/experiments/patient_identification.h"
 #include "seactl/experiments/rotary_identification.h"
 
 namespace seactl::apps {
@@ -98,10 +99,115 @@ int identify_rotary(const Args& args, const config::RunConfig& rc) {
                            rc.input_files, kIdentificationKind);
 }
 
+constexpr OutputKind kPatientKind{experiments::kPatientIdentificationMarker, false,
+                                  "a patient file written by `seactl identify patient`"};
+
+/// seactl identify patient: the patient's ankle per mode, written as their patient file.
+int identify_patient(const Args& args) {
+  if (!expect_options(args, {"rms", "periods", "name"})) return kExitBadInput;
+  if (args.config.empty()) {
+    return bad_input(
+        "identify patient needs --config RUN.yaml (the run file of the patient on "
+        "the rig)");
+  }
+  experiments::PatientIdentificationOptions o;
+  const std::optional<double> rms = number_option(args, "rms", o.excitation.rms, 0.5, 20.0, "N");
+  const std::optional<std::uint64_t> periods = integer_option(args, "periods", 4, 2, 50);
+  if (!rms || !periods) return kExitBadInput;
+  o.excitation.rms = *rms;
+  o.excitation.periods = static_cast<int>(*periods);
+  // --name: the written file's patient `name` (a new person's; their prescription names it).
+  std::string name;
+  if (const std::string* n = args.option("name")) {
+    name = *n;
+    const bool plain = !name.empty() && name.size() <= 64 &&
+                       name.find_first_not_of(
+                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                           "0123456789_-") == std::string::npos;
+    if (!plain) {
+      return bad_input("--name '" + name +
+                       "': expected a patient name of 1 to 64 letters, digits, '_' or '-'");
+    }
+  }
+  config::RunConfig rc;
+  if (const int e = load_srpar_commissioning_run(args, "patient identification", kPatientKind, rc))
+    return e;
+  if (!args.json) {
+    std::printf(
+        "seactl identify patient: %s on the %s backend, patient %s: a %.2f N rms multisine on "
+        "the force reference, %.2f-%.0f Hz, %d periods of %.3f s, per mode (ask the patient to "
+        "hold the platform for resistive, to let it lead for passive)\n",
+        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
+        rc.srpar->patient.name.c_str(), o.excitation.rms, o.excitation.f_min, o.excitation.f_max,
+        o.excitation.periods, o.excitation.period);
+  }
+  experiments::PatientIdentification id;
+  try {
+    id = experiments::identify_srpar_patient(rc, o);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "seactl: patient identification refused: %s; nothing written\n", e.what());
+    return kExitBadInput;
+  }
+  if (!name.empty()) id.measured.name = name;
+  const Patient& was = rc.srpar->patient;
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("identify").value(std::string("patient"));
+    j.key("patient").value(id.measured.name).key("ok").value(id.ok);
+    j.key("modes").object();
+    for (const experiments::AnkleModeIdentification& m : id.modes) {
+      j.key(std::string(mode_name(m.mode))).object();
+      j.key("ok").value(m.ok).key("why").value(m.why);
+      j.key("completed").value(m.run.outcome == run::RunOutcome::kCompleted);
+      j.key("peak_current_a").value(m.limits.peak_current).key("i2t").value(m.limits.peak_i2t);
+      if (!m.impedance.empty()) {
+        estimate_json(j, "inertia_kg_m2", m.inertia);
+        estimate_json(j, "damping_n_m_s_rad", m.damping);
+        estimate_json(j, "stiffness_n_m_rad", m.stiffness);
+        j.key("fit_rms_relative_error").value(m.load.rms_relative_error);
+        j.key("angle_rms_rad").value(m.angle_rms);
+      }
+      const AnkleImpedance& f = was.mode(m.mode);
+      j.key("file").object().key("inertia_kg_m2").value(f.inertia);
+      j.key("damping_n_m_s_rad").value(f.damping).key("stiffness_n_m_rad").value(f.stiffness);
+      j.end_object().end_object();
+    }
+    j.end_object().end();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    for (const experiments::AnkleModeIdentification& m : id.modes) {
+      const AnkleImpedance& f = was.mode(m.mode);
+      std::printf("  %-9s small signal: peak current %.2f A, I2t %.3f\n",
+                  std::string(mode_name(m.mode)).c_str(), m.limits.peak_current, m.limits.peak_i2t);
+      if (!m.impedance.empty()) {
+        std::printf(
+            "            K_h %.4g +- %.2g N m/rad, J_h %.4g +- %.2g kg m^2, C_h %.4g +- %.2g N m "
+            "s/rad (the patient file's: %.4g, %.4g, %.4g); the fit misses the lines by %.1f %% "
+            "rms, motion %.2g rad rms\n",
+            m.stiffness.value, m.stiffness.ci95, m.inertia.value, m.inertia.ci95, m.damping.value,
+            m.damping.ci95, f.stiffness, f.inertia, f.damping, 100.0 * m.load.rms_relative_error,
+            m.angle_rms);
+      }
+    }
+  }
+  if (!id.ok) {
+    for (const experiments::AnkleModeIdentification& m : id.modes) {
+      if (m.ok) continue;
+      std::fprintf(stderr, "seactl: patient identification refused in the %s mode: %s\n",
+                   std::string(mode_name(m.mode)).c_str(), m.why.c_str());
+    }
+    std::fprintf(stderr, "seactl: nothing written\n");
+    return kExitBadInput;
+  }
+  return write_output_file(args.out, experiments::patient_identification_yaml(id, rc, o), args.json,
+                           rc.input_files, kPatientKind);
+}
+
 }  // namespace
 
 int identify(const Args& args) {
-  if (args.words.size() != 1) return bad_input("'identify' takes no subcommand");
+  if (args.words.size() == 2 && args.words[1] == "patient") return identify_patient(args);
+  if (args.words.size() != 1) return bad_input("'identify' takes one subcommand: patient");
   if (!expect_options(args, {"rms", "f-max", "periods"})) return kExitBadInput;
   if (args.config.empty())
     return bad_input("identify needs --config RUN.yaml (the rig's run file)");

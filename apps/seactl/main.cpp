@@ -28,12 +28,14 @@ usage:
   seactl check-config --config RUN.yaml [--print] [--json]
       load and validate RUN.yaml and every file it names, then exit; --print lists every value
       the run uses (after defaults) with its unit and the file it comes from
-  seactl design rrdmjls --config DESIGN.yaml [--identified ID.yaml] [--out GAINS.yaml] [--json]
-                        [--force] [--sweep]
+  seactl design rrdmjls --config DESIGN.yaml [--identified ID.yaml] [--patient PATIENT.yaml]
+                        [--out GAINS.yaml] [--json] [--force] [--sweep]
       RR-DMJLS gain tables by the backward recursion of Eq. 43; refuses to write a table whose
       closed loop is not mean-square stable unless --force; --identified takes K_s, the delay,
       the ranges of K_s and the drive's gain and the force noise from `seactl identify`'s file
-      (the run then names it as its identification:)
+      (the run then names it as its identification:); --patient designs for that patient
+      file (`seactl identify patient`'s) in place of the design file's (the run names it as
+      its patient:)
   seactl design hinf --c2d --config CONTINUOUS.yaml [--out FILTER.yaml] [--sample-time 0.001]
       exact ZOH discretization (double precision) of a continuous H-infinity controller, as
       tools/hinf/hinf_synthesis.py writes it, into the discrete filter the runtime loads
@@ -83,6 +85,13 @@ usage:
       Rotary joint: the run file's trapezoid in closed loop (refused if |tau| passed half the
       joint's max_torque or I2t 0.3), J_l with the payload, the spring's damping h and the
       backlash from the two encoders, with 95 % intervals
+  seactl identify patient --config RUN.yaml [--out PATIENT.yaml] [--name NAME] [--rms 5]
+                          [--periods 4] [--json]
+      SRPAR: the ankle of the patient on the platform, per mode (resistive: the patient holds
+      the platform; passive: lets it lead): a multisine on the force reference under the run's
+      force law, 0.25-30 Hz, the supervisor on, refused if a limit bound; J_h, C_h and K_h with
+      95 % intervals from J F_s / phi_l; --out writes the patient's file (named NAME, else the
+      run's patient's), the rest of it the run's patient file's
   seactl verify --config RUN.yaml [--out VERIFY.yaml] [--rms 2] [--json]
       SRPAR, the rig design's RR-DMJLS law: the force loop F_s / F_d measured in closed loop
       (a multisine on the force reference, 1-60 Hz, the user held in each mode in turn, the

@@ -92,14 +92,23 @@ struct DesignPlant {
   Patient patient;
 };
 DesignPlant design_plant(const Node& root, RrDmjlsDesign& d, const SrparPlatform* platform,
-                         const Patient* patient, const SrparIdentificationFile* identification) {
+                         const Patient* patient, const SrparIdentificationFile* identification,
+                         const std::filesystem::path* patient_file) {
   d.platform_file = root.path("platform");
   d.patient_file = root.path("patient");
+  d.design_file_patient = d.patient_file;
+  if (patient_file) {
+    // The design file's own patient is read and checked all the same (a valid patient file).
+    (void)load_patient(d.patient_file, load_srpar_platform(d.platform_file).sample_time);
+    d.patient_file = *patient_file;
+    d.patient_given = true;
+  }
   DesignPlant own{load_srpar_platform(d.platform_file), {}};
   if (identification) {
     own.platform = identified_platform(own.platform, *identification, d.platform_file.string());
   }
   own.patient = load_patient(d.patient_file, own.platform.sample_time).patient;
+  d.patient_name = own.patient.name;
   if (!platform && !patient) return own;
   DesignPlant run{platform ? *platform : own.platform, patient ? *patient : own.patient};
   const std::uint64_t want = physics_hash(run.platform, run.patient);
@@ -110,10 +119,18 @@ DesignPlant design_plant(const Node& root, RrDmjlsDesign& d, const SrparPlatform
               "'): expected the platform the run uses (the design's gains are for its platform)");
   }
   if (physics_hash(run.platform, own.patient) != want) {
+    if (d.patient_given) {
+      // Only a run's own patient file is given at run time: it is that file.
+      root.at("patient").fail("the patient " + d.patient_file.string() +
+                              " has other modes or transition matrix than the run's ('" +
+                              run.patient.name + "'): expected the patient the run uses");
+    }
     root.at("patient").fail(
         "names " + d.patient_file.string() + " ('" + own.patient.name +
         "'), whose modes or transition matrix differ from the run's patient ('" + run.patient.name +
-        "'): expected the patient the run uses (the design's gains are for its modes)");
+        "'): expected the patient the run uses (the design's gains are for its modes), or gains "
+        "designed for the run's patient file (seactl design rrdmjls --config DESIGN.yaml "
+        "--patient PATIENT.yaml)");
   }
   return run;
 }
@@ -255,7 +272,8 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
 
 RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const SrparPlatform* platform,
                                   const Patient* patient,
-                                  const SrparIdentificationFile* identification) {
+                                  const SrparIdentificationFile* identification,
+                                  const std::filesystem::path* patient_file) {
   const Node root = Node::load_file(file);
   RrDmjlsDesign d;
   d.file = file;
@@ -268,9 +286,11 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   if (d.plant == RrDmjlsDesign::Plant::kSrparRig) {
     root.expect_keys({"plant", "platform", "patient", "delay", "parameter_ranges", "weights",
                       "estimator", "mu", "lambda", "terminal_p", "tolerance", "max_iterations"});
-    const DesignPlant plant = design_plant(root, d, platform, patient, identification);
+    const DesignPlant plant =
+        design_plant(root, d, platform, patient, identification, patient_file);
     d.input_files.insert(d.input_files.end(),
                          {d.platform_file, d.patient_file, plant.platform.urdf_file});
+    if (d.patient_given) d.input_files.push_back(d.design_file_patient);
     if (identification) {
       d.identified = RrDmjlsDesign::Identified{};
       d.identified->file = *identification;
@@ -285,7 +305,12 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
           "srpar_rig for a design from an identification (the rig design's model has the "
           "delay and the ranges an identification measures)");
     }
-    const DesignPlant plant = design_plant(root, d, platform, patient, nullptr);
+    if (patient_file) {
+      root.at("plant").fail_expected(
+          "srpar_rig for a design for another patient than the design file's (the gain table "
+          "of the rig design names the patient it is for)");
+    }
+    const DesignPlant plant = design_plant(root, d, platform, patient, nullptr, nullptr);
     d.input_files.insert(d.input_files.end(),
                          {d.platform_file, d.patient_file, plant.platform.urdf_file});
     const SrparPlatform& own_platform = plant.platform;

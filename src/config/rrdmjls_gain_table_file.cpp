@@ -208,6 +208,12 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
     os << "identification: {file: \"" << d.identified->file.file.filename().string()
        << "\", content_hash: \"" << d.identified->file.content_hash << "\"}\n";
   }
+  if (d.patient_given) {
+    // Not under the content digest either: the inputs hash binds the patient's physics; this
+    // line tells the runtime to take the run's own patient in place of the design file's.
+    os << "patient: {file: \"" << d.patient_file.filename().string() << "\", name: \""
+       << d.patient_name << "\"}   # designed for this patient, not the design file's\n";
+  }
   os << "delay: " << d.rig.delay() << "   # samples from command to plant\n";
   os << "velocity_source_gain: " << exact_text(d.rig.velocity_source_gain)
      << "   # a = K_s / (rho N_p) [N/rad]\n";
@@ -242,8 +248,8 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
 namespace {
 
 RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash) {
-  root.expect_keys({"kind", "structure", "content_hash", "inputs_hash", "identification", "delay",
-                    "velocity_source_gain", "drive", "modes", "convergence",
+  root.expect_keys({"kind", "structure", "content_hash", "inputs_hash", "identification", "patient",
+                    "delay", "velocity_source_gain", "drive", "modes", "convergence",
                     "mean_square_stability"});
   RrDmjlsGainTable t;
   t.structure = RrDmjlsGainTable::Structure::kRig;
@@ -356,10 +362,17 @@ RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
   }
   const std::string inputs_hash = root.string("inputs_hash");
   if (inputs_hash != expected_hash) {
+    std::string patient;
+    if (root.has("patient")) {
+      const Node pn = root.at("patient");
+      pn.expect_keys({"file", "name"});
+      patient = " (it was designed for the patient file " + pn.string("file") +
+                ": is the run's patient that file?)";
+    }
     root.at("inputs_hash")
         .fail("the table was made from other design inputs (" + inputs_hash +
               ") than this configuration's (" + expected_hash +
-              "): run `seactl design rrdmjls` again for this platform and patient");
+              "): run `seactl design rrdmjls` again for this platform and patient" + patient);
   }
   if (root.has("structure")) {
     root.choice("structure", {"rig"});
@@ -391,6 +404,16 @@ RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
   check_digest(root,
                content_hash(t.inputs_hash, reading_word(t.reading), rows, true, t.reduced_radius));
   return t;
+}
+
+std::optional<std::string> rrdmjls_gain_table_patient(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+  const Node root = Node::load_file(file);
+  if (!root.has("patient")) return std::nullopt;
+  const Node pn = root.at("patient");
+  pn.expect_keys({"file", "name"});
+  return pn.string("name");
 }
 
 }  // namespace seactl::config

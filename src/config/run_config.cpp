@@ -899,8 +899,18 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
     // identification (if it names one).
     const SrparIdentificationFile* identified =
         rc.srpar->identification ? &*rc.srpar->identification : nullptr;
+    // A table designed for the patient of this run (design rrdmjls --patient) says so: the
+    // design is then the run's own patient file's, not the one its design file names.
+    const std::optional<std::string> table_patient = rrdmjls_gain_table_patient(c.rrdmjls_gains);
+    if (table_patient && *table_patient != rc.srpar->patient.name) {
+      r.at("gains").fail("is a table designed for the patient '" + *table_patient +
+                         "', expected one for the run's patient '" + rc.srpar->patient.name +
+                         "' (seactl design rrdmjls --patient " + rc.srpar->patient_file.string() +
+                         ")");
+    }
     const RrDmjlsDesign d =
-        load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient, identified);
+        load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient, identified,
+                            table_patient ? &rc.srpar->patient_file : nullptr);
     p.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash), identified);
     p.current_limit = rc.srpar->platform.drive.current_limit;
   } else {

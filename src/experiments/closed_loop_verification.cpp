@@ -9,6 +9,7 @@
 
 #include "seactl/config/patient.h"
 #include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/experiments/srpar_experiments.h"
 
 namespace seactl::experiments {
@@ -41,9 +42,13 @@ struct DesignBasis {
 };
 
 DesignBasis design_basis(const config::RunConfig& rc) {
+  // The patient the table was designed for: the run's own where the table says so.
+  const bool run_patient =
+      config::rrdmjls_gain_table_patient(rc.controller.rrdmjls_gains).has_value();
   const config::RrDmjlsDesign d =
       config::load_rrdmjls_design(rc.controller.rrdmjls_design, nullptr, nullptr,
-                                  rc.srpar->identification ? &*rc.srpar->identification : nullptr);
+                                  rc.srpar->identification ? &*rc.srpar->identification : nullptr,
+                                  run_patient ? &rc.srpar->patient_file : nullptr);
   if (d.plant != config::RrDmjlsDesign::Plant::kSrparRig) {
     throw std::invalid_argument("verify: the run's design " +
                                 rc.controller.rrdmjls_design.string() +

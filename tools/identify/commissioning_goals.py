@@ -6,9 +6,9 @@ usage: commissioning_goals.py OUTDIR CASE... [--check]
 Prints one row per plant. With --check, exits 1 if a goal that is met today is missed (each
 named); the goals still open (issue 21) are printed as OPEN and not counted:
   - the default run's tracking (1.5 N) on the redesign for two more samples of delay and for
-    the drive's velocity loop x0.3 (the switch from resistive to passive, docs/identification.md),
-  - the passive mode's force steps on a patient whose ankle is half as stiff as the run's
-    patient file says (the load model is the file's patient).
+    the drive's velocity loop x0.3 (the switch from resistive to passive, docs/identification.md).
+The new patient's case also checks `seactl identify patient`: the ankle's stiffness per mode
+within 5 % of the simulated person's, inside its interval.
 """
 import json
 import sys
@@ -37,8 +37,10 @@ SHIPPED_OFF = {"delay_plus_2", "vel_loop_x0.3", "vel_loop_x3"}
 OPEN = {
     ("delay_plus_2", "tracking"),
     ("vel_loop_x0.3", "tracking"),
-    ("half_stiffness_patient", "steps passive"),
 }
+# The simulated person's ankle stiffness per mode [N m/rad] where the case measures the patient
+# (config/srpar/simulated/table1_subject_half_stiffness.yaml).
+PATIENT = {"half_stiffness_patient": {"resistive": 100.0, "passive": 10.0}}
 
 
 def load(p):
@@ -99,6 +101,19 @@ def main(argv):
              verdict(vs) + (" (the shipped gains are off here)" if c in SHIPPED_OFF else ""))
         goal(c, "verify (redesign)", vi is not None and vi["pass"], verdict(vi))
 
+        patient_text = ""
+        if c in PATIENT:
+            pj = load(d / "patient.json")
+            goal(c, "identify patient", pj is not None and pj["ok"],
+                 "no result" if pj is None else "refused")
+            for mode, truth in PATIENT[c].items():
+                if pj is None or mode not in pj["modes"]:
+                    continue
+                k = pj["modes"][mode]["stiffness_n_m_rad"]
+                goal(c, f"patient K_h {mode}",
+                     abs(k["value"] / truth - 1.0) <= 0.05 and abs(k["value"] - truth) <= k["ci95"],
+                     f"{k['value']:.3f} +- {k['ci95']:.3f} N m/rad for {truth}")
+                patient_text += f" {mode} K_h {k['value']:.2f} +- {k['ci95']:.2f} ({truth:g})"
         m, g = run["measured"], run["ground_truth"]
         track = m["force_tracking_rms_error_n"]
         goal(c, "run completed", run["completed"], run.get("stop_reason", ""))
@@ -119,11 +134,14 @@ def main(argv):
             goal(c, f"steps {mode}",
                  os_ <= OVERSHOOT_GOAL and rise <= RISE_GOAL_S and bound == 0 and s["completed"],
                  f"overshoot {os_:.2f} %, rise {1e3 * rise:.0f} ms, {bound} samples at a limit")
-            step_text.append(f"{os_:.1f} % {1e3 * rise:.0f} ms")
+            wall = " wall" if s.get("max_abs_wall_torque_n_m", 0.0) > 0.0 else ""
+            step_text.append(f"{os_:.1f} % {1e3 * rise:.0f} ms{wall}")
         print(f"{c:24} | {delay:6.3f} smp, {ks:6.0f} N/m, {dr['bandwidth_hz']['value']:5.1f} Hz | "
               f"{verdict(vs):26} | {track:.3f} N, {m['rms_drive_current_a']:.3f}/"
               f"{m['max_abs_drive_current_a']:5.2f} A, {g['current_limited_cycles']} cyc, "
               f"I2t {g['max_i2t_load']:.3f} | {verdict(vi):26} | " + " / ".join(step_text))
+        if patient_text:
+            print(f"{'':24} | identify patient:{patient_text} N m/rad")
     for t in open_:
         print("OPEN (issue 21):", t)
     for t in failures:

@@ -5,6 +5,9 @@
 # plant itself:
 #   1. seactl verify with the shipped gains (it should flag the plants that are off),
 #   2. seactl identify, then seactl design rrdmjls --identified,
+#   2b. the new patient (half_stiffness_patient): seactl identify patient under that design,
+#      then seactl design rrdmjls --identified --patient, and the run names the measured
+#      patient file,
 #   3. seactl run (the default run's goals) and seactl verify with the identified design,
 #   4. seactl experiment force-steps in each mode with the identified design.
 # Writes every file into OUTDIR (kept) and prints the goal table (commissioning_goals.py);
@@ -30,10 +33,10 @@ plant() {
 }
 # A run: run_default on the simulated clock, no telemetry, files by absolute path.
 # $1: plant platform file, $2: command delay, $3: simulated patient line (or ""),
-# $4: identification line (or ""), $5: gain table.
+# $4: identification line (or ""), $5: gain table, $6: patient file (default: Table 1's).
 make_run() {
   sed -e "s#^platform: platform.yaml#platform: $cfg/platform.yaml$4#" \
-      -e "s#^patient: patients/#patient: $cfg/patients/#" \
+      -e "s#^patient: patients/table1_subject.yaml#patient: ${6:-$cfg/patients/table1_subject.yaml}#" \
       -e "s#^prescription: prescriptions/#prescription: $cfg/prescriptions/#" \
       -e "s#simulated_patient: simulated/#simulated_patient: $cfg/simulated/#" \
       -e "s#design: design_rrdmjls_rig.yaml#design: $cfg/design_rrdmjls_rig.yaml#" \
@@ -75,6 +78,17 @@ for c in "${cases[@]}"; do
     2> "$d/id.err" || { echo "$c: identify failed"; cat "$d/id.err"; continue; }
   "$seactl" design rrdmjls --config "$cfg/design_rrdmjls_rig.yaml" --identified "$d/id.yaml" \
     --out "$d/gains.yaml" > "$d/design.txt" 2>&1 || { echo "$c: design failed"; tail -3 "$d/design.txt"; continue; }
+  if [[ $c == half_stiffness_patient ]]; then
+    # A new patient: measured under the rig's identified design, then designed for.
+    "$seactl" identify patient --config "$d/run_id.yaml" --out "$d/patient.yaml" --json \
+      > "$d/patient.json" 2> "$d/patient.err" \
+      || { echo "$c: identify patient failed"; cat "$d/patient.err"; continue; }
+    "$seactl" design rrdmjls --config "$cfg/design_rrdmjls_rig.yaml" --identified "$d/id.yaml" \
+      --patient "$d/patient.yaml" --out "$d/gains_patient.yaml" > "$d/design_patient.txt" 2>&1 \
+      || { echo "$c: design for the patient failed"; tail -3 "$d/design_patient.txt"; continue; }
+    make_run "$d/plant.yaml" $delay "$patient" "\nidentification: $d/id.yaml" \
+      "$d/gains_patient.yaml" "$d/patient.yaml" > "$d/run_id.yaml"
+  fi
   "$seactl" run --config "$d/run_id.yaml" --json > "$d/run.json" 2> "$d/run.err" \
     || { echo "$c: run failed"; tail -3 "$d/run.err"; }
   "$seactl" verify --config "$d/run_id.yaml" --out "$d/verify_id.yaml" --json \

@@ -31,7 +31,13 @@ struct RrDmjlsDesign {
   RrDmjlsProblem problem;
   // plant: srpar only
   std::filesystem::path platform_file;
+  /// The patient the design is for: the design file's `patient:`, or the one given in its place
+  /// (patient_given: `design rrdmjls --patient`, or at run time the run's own patient file when
+  /// its gain table says it was designed so).
   std::filesystem::path patient_file;
+  std::filesystem::path design_file_patient;  ///< the design file's `patient:`
+  std::string patient_name;                   ///< the patient file's `name`
+  bool patient_given = false;
   SrparDesignReading reading = SrparDesignReading::kVelocitySource;
   SrparDiscretization discretization = SrparDiscretization::kExactZohJoint;
   /// plant: srpar_rig only: the rig design model (SrparRigRegulatorModel) and its estimator.
@@ -78,10 +84,16 @@ struct RrDmjlsDesign {
 /// delay, the K_s and drive-gain ranges and the force noise come from the identification
 /// (design_from_identification() below); its content hash enters the inputs hash, so a gain
 /// table names the identification it was designed from.
+///
+/// `patient_file` (plant: srpar_rig only): the patient the design is for, in place of the
+/// design file's own `patient:` (which is read and checked all the same): a design for a
+/// patient measured by `seactl identify patient`. Its gain table names it
+/// (rrdmjls_gain_table_patient()); the run then gives its own patient file here.
 RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file,
                                   const SrparPlatform* platform = nullptr,
                                   const Patient* patient = nullptr,
-                                  const SrparIdentificationFile* identification = nullptr);
+                                  const SrparIdentificationFile* identification = nullptr,
+                                  const std::filesystem::path* patient_file = nullptr);
 
 /// The platform a design was made for: its platform file's, with what its identification
 /// measured in place of the data sheet's (identified_platform) where it has one.

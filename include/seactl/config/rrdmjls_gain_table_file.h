@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "seactl/config/rrdmjls_design_config.h"
@@ -29,5 +30,11 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& design,
 RrDmjlsGainTable load_rrdmjls_gain_table(const std::filesystem::path& file,
                                          const std::string& expected_hash,
                                          const SrparIdentificationFile* identification = nullptr);
+
+/// A rig table designed for another patient than its design file's (design rrdmjls --patient)
+/// names that patient: `patient: {file: NAME, name: PATIENT}`. The patient's name it records,
+/// or nullopt if it names none (the design file's patient). Reads only that key (the table is
+/// checked whole by load_rrdmjls_gain_table); a table without it, or no table, is nullopt.
+std::optional<std::string> rrdmjls_gain_table_patient(const std::filesystem::path& file);
 
 }  // namespace seactl::config
