@@ -64,6 +64,7 @@ add_library(seactl_core
   identification/impedance_fit.cpp
   identification/motor_load_fit.cpp
   identification/link_load_fit.cpp
+  identification/motor_friction_fit.cpp
   model/braking_profile.cpp
   model/minimum_jerk_move.cpp
   model/trapezoid_trajectory.cpp

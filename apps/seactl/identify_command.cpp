@@ -61,6 +61,13 @@ int identify_rotary(const Args& args, const config::RunConfig& rc) {
       j.key("residual_share").value(id.link.residual_share);
       j.key("acceleration_rms_rad_s2").value(id.link.excitation);
       j.end_object();
+      j.key("motor").object();
+      estimate_json(j, "inertia_kg_m2", id.motor.inertia);
+      estimate_json(j, "viscous_friction_n_m_s_rad", id.motor.viscous);
+      estimate_json(j, "coulomb_friction_n_m", id.motor.coulomb);
+      j.key("residual_share").value(id.motor.residual_share);
+      j.key("rows").value(static_cast<long long>(id.motor.rows));
+      j.end_object();
     }
     j.end();
     std::printf("%s\n", j.str().c_str());
@@ -94,6 +101,13 @@ int identify_rotary(const Args& args, const config::RunConfig& rc) {
         id.link.inertia.value, id.link.inertia.ci95, id.payload.c_str(), id.file_inertia,
         id.link.damping.value, id.link.damping.ci95, jt.spring_damping, id.link.backlash.value,
         id.link.backlash.ci95, jt.backlash, 100.0 * id.link.residual_share, id.samples);
+    std::printf(
+        "  motor:            J_m %.4f +- %.4f kg m^2 (the joint file's %.4f), f_m %.3f +- %.3f "
+        "N m s/rad (%.3f), C_m %.3f +- %.3f N m (%.3f); %.1f %% of its torque unexplained, %zu "
+        "samples moving\n",
+        id.motor.inertia.value, id.motor.inertia.ci95, jt.motor_inertia, id.motor.viscous.value,
+        id.motor.viscous.ci95, jt.motor_viscous, id.motor.coulomb.value, id.motor.coulomb.ci95,
+        jt.motor_coulomb, 100.0 * id.motor.residual_share, id.motor.rows);
   }
   return write_output_file(args.out, experiments::rotary_identification_yaml(id, rc, o), args.json,
                            rc.input_files, kIdentificationKind);

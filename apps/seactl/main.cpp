@@ -84,7 +84,8 @@ usage:
       noise; --out writes them (and the lines beside the model) for `design rrdmjls`.
       Rotary joint: the run file's trapezoid in closed loop (refused if |tau| passed half the
       joint's max_torque or I2t 0.3), J_l with the payload, the spring's damping h and the
-      backlash from the two encoders, with 95 % intervals
+      backlash from the two encoders, and from the drive's torque the motor's J_m, viscous f_m
+      and Coulomb C_m, with 95 % intervals
   seactl identify patient --config RUN.yaml [--out PATIENT.yaml] [--name NAME] [--rms 5]
                           [--periods 4] [--json]
       SRPAR: the ankle of the patient on the platform, per mode (resistive: the patient holds

@@ -62,7 +62,7 @@ int design_tune(const Args& args) {
   const std::string file =
       !args.config.empty() ? args.config : shipped_config_dir() + "/fourbythree/run_default.yaml";
   config::RunConfig rc;
-  double jl = 0.0, spring_damping = 0.0;
+  double jl = 0.0, spring_damping = 0.0, jm = 0.0, fm = 0.0;
   std::string payload_name;
   try {
     rc = config::load_run_config(file);
@@ -74,6 +74,8 @@ int design_tune(const Args& args) {
     say_run_file(args, file, "cascade");
     jl = rc.rotary->link_inertia;
     spring_damping = rc.rotary->joint.spring_damping;
+    jm = rc.rotary->joint.motor_inertia;
+    fm = rc.rotary->joint.motor_viscous;
     payload_name = rc.rotary->payload.name;
     if (const std::string* p = args.option("payload")) {
       const Payload pl = config::load_payload(*p);
@@ -88,12 +90,26 @@ int design_tune(const Args& args) {
       jl = id.link_inertia.value;
       spring_damping = id.spring_damping.value;
       payload_name = id.payload + " (identified)";
+      if (id.has_motor) {
+        // The motor's inertia and viscous friction as measured too (the rules' J_l / J_m,
+        // f_m / k w_n, w_n = sqrt(k / J_m)); its Coulomb friction is no term of the rules.
+        jm = id.motor_inertia.value;
+        fm = id.motor_viscous.value;
+      }
       if (!args.json) {
         std::printf(
             "from the identification %s: J_l %.4f +- %.4f kg m^2 (the run file's %.4f), h %.3f "
             "+- %.3f N m s/rad (the joint file's %.3f)\n",
             p->c_str(), id.link_inertia.value, id.link_inertia.ci95, rc.rotary->link_inertia,
             id.spring_damping.value, id.spring_damping.ci95, rc.rotary->joint.spring_damping);
+        if (id.has_motor) {
+          std::printf(
+              "  and the motor: J_m %.4f +- %.4f kg m^2 (the joint file's %.4f), f_m %.3f +- %.3f "
+              "N m s/rad (%.3f); C_m %.3f +- %.3f N m is no term of the rules\n",
+              id.motor_inertia.value, id.motor_inertia.ci95, rc.rotary->joint.motor_inertia,
+              id.motor_viscous.value, id.motor_viscous.ci95, rc.rotary->joint.motor_viscous,
+              id.motor_coulomb.value, id.motor_coulomb.ci95);
+        }
       }
     }
   } catch (const config::ConfigError& e) {
@@ -104,8 +120,7 @@ int design_tune(const Args& args) {
   if (const std::string* p = args.option("identified")) inputs.emplace_back(*p);
   if (const int e = check_output_file(args.out, inputs, kTuneKind)) return e;
   const RotaryJoint& jt = rc.rotary->joint;
-  const RotaryJointLinearModel m{jt.motor_inertia, jl, jt.motor_viscous, jt.spring_stiffness,
-                                 spring_damping};
+  const RotaryJointLinearModel m{jm, jl, fm, jt.spring_stiffness, spring_damping};
   const int wdv = rc.controller.rotary.cascade.velocity_crossover;
   LoopSampling sampling;
   sampling.sampled = true;

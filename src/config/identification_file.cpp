@@ -132,7 +132,7 @@ RotaryIdentificationFile load_rotary_identification(const std::filesystem::path&
   const Node root = Node::parse(text, file.string());
   root.choice("kind", {"seactl_identification"});
   root.expect_keys({"kind", "rig", "run_file", "config_hash", "backend", "sample_time",
-                    "excitation", "small_signal", "payload", "link"});
+                    "excitation", "small_signal", "payload", "link", "motor"});
   root.choice("rig", {"fourbythree_joint"});
   root.choice("backend", {"sim", "epos"});
   const double ts = root.number("sample_time", Range::positive("s"));
@@ -152,6 +152,16 @@ RotaryIdentificationFile load_rotary_identification(const std::filesystem::path&
   id.link_inertia = estimate(l, "inertia", Range::closed(0.01, 100.0, "kg m^2"));
   id.spring_damping = estimate(l, "spring_damping", Range::closed(0.0, 1e4, "N m s/rad"), false);
   id.backlash = estimate(l, "backlash", Range::closed(0.0, 0.5, "rad"), false);
+  if (root.has("motor")) {
+    const Node mo = root.at("motor");
+    mo.expect_keys({"inertia", "viscous_friction", "coulomb_friction", "residual_share"});
+    // The motor's side at the link: the joint file's ranges (rotary_joint.cpp).
+    id.motor_inertia = estimate(mo, "inertia", Range::closed(1e-3, 100.0, "kg m^2"));
+    id.motor_viscous =
+        estimate(mo, "viscous_friction", Range::closed(0.0, 500.0, "N m s/rad"), false);
+    id.motor_coulomb = estimate(mo, "coulomb_friction", Range::closed(0.0, 500.0, "N m"), false);
+    id.has_motor = true;
+  }
   return id;
 }
 

@@ -17,15 +17,16 @@ namespace {
 class EncoderRecorder final : public loop::LoopObserver {
  public:
   explicit EncoderRecorder(std::size_t capacity) {
-    motor.reserve(capacity);
-    link.reserve(capacity);
+    for (auto* v : {&motor, &link, &torque, &velocity}) v->reserve(capacity);
   }
   void on_cycle(const loop::CycleRecord& r) noexcept override {
     if (!r.controlled || motor.size() == motor.capacity()) return;
     motor.push_back(r.sample.motor_angle);
     link.push_back(r.sample.ankle_angle);  // the rotary joint's link angle q, its encoder's
+    torque.push_back(r.drive.torque);      // the drive's torque actual (CST: 0x6077)
+    velocity.push_back(r.drive.velocity);
   }
-  std::vector<double> motor, link;
+  std::vector<double> motor, link, torque, velocity;
 };
 
 const auto& num = config::measured_text;
@@ -75,6 +76,11 @@ RotaryIdentification identify_rotary(const config::RunConfig& base,
   fo.sample_time = base.rotary->joint.sample_time;
   fo.spring_stiffness = base.rotary->joint.spring_stiffness;
   id.link = identification::fit_link_load(rec.motor, rec.link, fo);
+  // The motor's side on the link's J_l: its inertia and friction, from the drive's torque.
+  identification::MotorFrictionFitOptions mo;
+  mo.sample_time = fo.sample_time;
+  mo.link_inertia = id.link.inertia.value;
+  id.motor = identification::fit_motor_friction(rec.torque, rec.velocity, rec.motor, rec.link, mo);
   return id;
 }
 
@@ -114,6 +120,17 @@ std::string rotary_identification_yaml(const RotaryIdentification& id,
     << num(j.backlash) << ")\n";
   y << "  residual_share: " << num(id.link.residual_share)
     << "   # of the link's acceleration the model leaves unexplained\n";
+  y << "motor:                # J_m theta'' + f_m theta' + C_m sgn(theta') = tau - J_l q'', tau "
+       "the "
+       "drive's\n";
+  y << "  inertia: " << estimate(id.motor.inertia) << "   # J_m [kg m^2] (the joint file's "
+    << num(j.motor_inertia) << ")\n";
+  y << "  viscous_friction: " << estimate(id.motor.viscous)
+    << "   # f_m [N m s/rad] (the joint file's " << num(j.motor_viscous) << ")\n";
+  y << "  coulomb_friction: " << estimate(id.motor.coulomb) << "   # C_m [N m] (the joint file's "
+    << num(j.motor_coulomb) << ")\n";
+  y << "  residual_share: " << num(id.motor.residual_share)
+    << "   # of the motor's torque the model leaves unexplained\n";
   return y.str();
 }
 

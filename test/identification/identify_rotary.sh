@@ -30,6 +30,18 @@ b, b_ci = value("backlash")
 print(f"J_l {jl} +- {jl_ci}, h {h} +- {h_ci}, backlash {b} +- {b_ci}")
 ok = abs(jl / 0.740 - 1) <= 0.05 and abs(jl - 0.740) <= jl_ci + 1e-4
 ok = ok and abs(h / 7.8928 - 1) <= 0.05 and abs(b - 0.015) <= b_ci
+# The motor's side (the joint file's J_m, f_m and Sec. 4's C_m), after the link in the file.
+motor = text[text.index("\nmotor:"):]
+def motor_value(key):
+    m = re.search(r"^  " + key + r": \{value: ([-0-9.e+]+), ci95: ([-0-9.e+]+)\}", motor, re.M)
+    if not m:
+        sys.exit(f"no motor {key} in the file")
+    return float(m.group(1)), float(m.group(2))
+for key, truth in (("inertia", 0.883024), ("viscous_friction", 6.966257),
+                   ("coulomb_friction", 2.3)):
+    v, ci = motor_value(key)
+    print(f"motor {key} {v} +- {ci} (the joint file's {truth})")
+    ok = ok and abs(v - truth) <= ci + 1e-6 and abs(v / truth - 1) <= 0.05
 sys.exit(0 if ok else 1)
 PY
 "$seactl" identify --config "$cfg/fourbythree/run_default.yaml" --rms 2 > "$work/e1.txt" 2>&1

@@ -22,6 +22,7 @@ const std::string kConfig = SEACTL_CONFIG_DIR;
 
 struct Recorded {
   LinkLoadFit fit;
+  MotorFrictionFit motor;
   double link_inertia = 0.0;  ///< the plant's J_l
   RotaryJoint joint;
 };
@@ -38,6 +39,7 @@ Recorded fit_trapezoid(const std::string& payload, bool backlash = true) {
   EXPECT_FALSE(id.limits_bound) << id.limits;
   Recorded out;
   out.fit = id.link;
+  out.motor = id.motor;
   out.link_inertia = id.file_inertia;  // the simulator mounts the payload file's disk
   out.joint = base.rotary->joint;
   const std::size_t samples = id.samples;
@@ -49,6 +51,13 @@ Recorded fit_trapezoid(const std::string& payload, bool backlash = true) {
       100.0 * (out.fit.inertia.value / out.link_inertia - 1.0), out.fit.damping.value,
       out.fit.damping.ci95, out.joint.spring_damping, out.fit.backlash.value, out.fit.backlash.ci95,
       out.joint.backlash, out.fit.residual_share, out.fit.excitation, samples);
+  std::printf(
+      "[ measured ] %-10s J_m %.4f +- %.4f (file %.4f), f_m %.3f +- %.3f (file %.3f), C_m %.3f "
+      "+- %.3f (file %.3f), unexplained %.3f, %zu samples moving\n",
+      payload.c_str(), out.motor.inertia.value, out.motor.inertia.ci95, out.joint.motor_inertia,
+      out.motor.viscous.value, out.motor.viscous.ci95, out.joint.motor_viscous,
+      out.motor.coulomb.value, out.motor.coulomb.ci95, out.joint.motor_coulomb,
+      out.motor.residual_share, out.motor.rows);
   return out;
 }
 
@@ -69,6 +78,21 @@ TEST_P(LinkLoadFitOnTheTrapezoid, TheLinkInertiaIsWithinFivePerCent) {
   EXPECT_LT(r.fit.residual_share, 0.02);
 }
 
+// The motor's side from the drive's torque on the link's J_l: the plant simulates the joint
+// file's J_m, f_m and Sec. 4's Coulomb friction C_m; each inside its interval, the interval
+// within 5 % (J_m, f_m) and 10 % (C_m, which only the speed's sign carries).
+TEST_P(LinkLoadFitOnTheTrapezoid, TheMotorsInertiaAndFrictionAreTheJointFiles) {
+  const Recorded r = fit_trapezoid(GetParam());
+  const MotorFrictionFit& m = r.motor;
+  EXPECT_LE(std::abs(m.inertia.value - r.joint.motor_inertia), m.inertia.ci95);
+  EXPECT_LT(m.inertia.ci95, 0.05 * r.joint.motor_inertia);
+  EXPECT_LE(std::abs(m.viscous.value - r.joint.motor_viscous), m.viscous.ci95);
+  EXPECT_LT(m.viscous.ci95, 0.05 * r.joint.motor_viscous);
+  EXPECT_LE(std::abs(m.coulomb.value - r.joint.motor_coulomb), m.coulomb.ci95);
+  EXPECT_LT(m.coulomb.ci95, 0.10 * r.joint.motor_coulomb);
+  EXPECT_LT(m.residual_share, 0.05);
+}
+
 INSTANTIATE_TEST_SUITE_P(TableEleven, LinkLoadFitOnTheTrapezoid,
                          ::testing::Values("no_payload", "disk_0.5kg", "disk_1kg", "disk_2kg",
                                            "disk_5kg"),
@@ -87,6 +111,35 @@ TEST(LinkLoadFit, AJointWithoutBacklashReadsNone) {
   EXPECT_LE(r.fit.backlash.value, r.fit.backlash.ci95);
   EXPECT_NEAR(r.fit.inertia.value, r.link_inertia, 0.05 * r.link_inertia);
   EXPECT_LE(std::abs(r.fit.damping.value - r.joint.spring_damping), r.fit.damping.ci95);
+}
+
+TEST(MotorFrictionFit, AJointWithoutCoulombFrictionReadsNone) {
+  config::RunConfig base = config::load_run_config(kConfig + "/fourbythree/run_default.yaml");
+  base.loop.clock = config::ClockKind::kSimulated;
+  base.telemetry.enabled = false;
+  base.sim.coulomb_friction = false;
+  const experiments::RotaryIdentification id = experiments::identify_rotary(base);
+  ASSERT_TRUE(id.completed());
+  std::printf("[ measured ] no Coulomb: J_m %.4f +- %.4f, f_m %.3f +- %.3f, C_m %.3f +- %.3f\n",
+              id.motor.inertia.value, id.motor.inertia.ci95, id.motor.viscous.value,
+              id.motor.viscous.ci95, id.motor.coulomb.value, id.motor.coulomb.ci95);
+  EXPECT_LE(std::abs(id.motor.coulomb.value), id.motor.coulomb.ci95);
+  EXPECT_LE(std::abs(id.motor.viscous.value - base.rotary->joint.motor_viscous),
+            id.motor.viscous.ci95);
+}
+
+TEST(MotorFrictionFit, ARecordWithoutMotionIsRefused) {
+  const std::vector<double> still(5000, 0.0);
+  MotorFrictionFitOptions o;
+  o.sample_time = 1e-3;
+  o.link_inertia = 0.74;
+  EXPECT_THROW(fit_motor_friction(still, still, still, still, o), std::invalid_argument);
+  // One speed only: viscous and Coulomb friction cannot be told apart.
+  std::vector<double> v(5000, 1.0), theta(5000), tau(5000, 9.0);
+  for (std::size_t k = 0; k < theta.size(); ++k) theta[k] = 1e-3 * static_cast<double>(k);
+  EXPECT_THROW(fit_motor_friction(tau, v, theta, theta, o), std::invalid_argument);
+  const std::vector<double> shorter(4000, 0.0);
+  EXPECT_THROW(fit_motor_friction(still, still, still, shorter, o), std::invalid_argument);
 }
 
 TEST(LinkLoadFit, ARecordThatDoesNotMoveTheLinkIsRefused) {

@@ -17,6 +17,12 @@ struct RotaryIdentificationFile {
   identification::Estimate link_inertia;    ///< J_l [kg m^2]
   identification::Estimate spring_damping;  ///< h [N m s/rad]
   identification::Estimate backlash;        ///< total width [rad]
+  /// The motor's side, where the file has it (`motor:`, written since the motor fit):
+  /// J_m, f_m and C_m.
+  bool has_motor = false;
+  identification::Estimate motor_inertia;  ///< J_m [kg m^2]
+  identification::Estimate motor_viscous;  ///< f_m [N m s/rad]
+  identification::Estimate motor_coulomb;  ///< C_m [N m]
 };
 
 /// Loads and checks a rotary joint's identification for `joint` (its sample time must be the

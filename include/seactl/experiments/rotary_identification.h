@@ -6,6 +6,7 @@
 
 #include "seactl/config/run_config.h"
 #include "seactl/identification/link_load_fit.h"
+#include "seactl/identification/motor_friction_fit.h"
 #include "seactl/run/run_session.h"
 
 namespace seactl::experiments {
@@ -14,8 +15,9 @@ namespace seactl::experiments {
 /// (its payload, its gains, its backend, clock and supervisor), the two encoders recorded over
 /// the cycles the cascade controlled, and the link side fitted from them
 /// (identification::fit_link_load): J_l with the payload, the spring's damping h, the
-/// backlash. The run's torque and I2t are held against bounds: a run where either came near
-/// its limit measured the limit, and is refused.
+/// backlash; then, with the drive's torque, the motor's side (fit_motor_friction): J_m and its
+/// viscous and Coulomb friction. The run's torque and I2t are held against bounds: a run where
+/// either came near its limit measured the limit, and is refused.
 struct RotaryIdentificationOptions {
   double torque_share = 0.5;  ///< |tau| at most this share of the joint's max_torque
   double i2t_limit = 0.3;     ///< the I2t watchdog's load at most this
@@ -26,6 +28,8 @@ struct RotaryIdentificationOptions {
 struct RotaryIdentification {
   run::RunSummary run;
   identification::LinkLoadFit link;
+  /// The motor's side on the link's J_l (identification::fit_motor_friction): J_m, f_m, C_m.
+  identification::MotorFrictionFit motor;
   std::string payload;        ///< the run file's payload (its name)
   double file_inertia = 0.0;  ///< J_l that payload file and the URDF give [kg m^2]
   double peak_torque = 0.0;   ///< max |tau| commanded [N m]
