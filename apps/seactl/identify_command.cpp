@@ -53,6 +53,7 @@ int identify_rotary(const Args& args, const config::RunConfig& rc) {
     j.key("peak_torque_n_m").value(id.peak_torque).key("torque_limit_n_m").value(id.torque_limit);
     j.key("i2t").value(id.i2t_peak).key("samples").value(static_cast<long long>(id.samples));
     j.key("payload").value(id.payload).key("file_link_inertia_kg_m2").value(id.file_inertia);
+    j.key("payload_differs").value(id.payload_differs);
     if (id.completed()) {
       j.key("link").object();
       estimate_json(j, "inertia_kg_m2", id.link.inertia);
@@ -108,6 +109,14 @@ int identify_rotary(const Args& args, const config::RunConfig& rc) {
         id.motor.inertia.value, id.motor.inertia.ci95, jt.motor_inertia, id.motor.viscous.value,
         id.motor.viscous.ci95, jt.motor_viscous, id.motor.coulomb.value, id.motor.coulomb.ci95,
         jt.motor_coulomb, 100.0 * id.motor.residual_share, id.motor.rows);
+  }
+  if (id.payload_differs) {
+    std::fprintf(stderr,
+                 "seactl: warning: the link measures J_l %.4f +- %.4f kg m^2, the URDF's link and "
+                 "the payload file %s give %.4f (%+.1f %%): is the payload mounted the file's? "
+                 "design tune --identified takes the measured J_l\n",
+                 id.link.inertia.value, id.link.inertia.ci95, id.payload.c_str(), id.file_inertia,
+                 100.0 * (id.link.inertia.value / id.file_inertia - 1.0));
   }
   return write_output_file(args.out, experiments::rotary_identification_yaml(id, rc, o), args.json,
                            rc.input_files, kIdentificationKind);

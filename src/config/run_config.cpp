@@ -562,7 +562,7 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
         "drive_model", {{"paper", SimDriveModel::kPaper}, {"rig", SimDriveModel::kRig}});
   } else {
     n.expect_keys({"seed", "substeps", "command_delay", "external_torque", "sensors",
-                   "coulomb_friction", "backlash", "emergency_stop"});
+                   "coulomb_friction", "backlash", "emergency_stop", "payload"});
   }
   s.command_delay = static_cast<int>(n.integer("command_delay", 0, 4));
   s.seed = static_cast<std::uint64_t>(n.integer("seed", 0, (1LL << 62)));
@@ -603,6 +603,11 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
         sample_time);
     s.coulomb_friction = n.boolean("coulomb_friction");
     s.backlash = n.boolean("backlash");
+    if (n.has("payload")) {
+      // The payload the simulated joint carries, checked as any payload file is.
+      s.payload_file = n.path("payload");
+      s.link_inertia = u.child_axis_inertia + load_payload(s.payload_file).axis_inertia;
+    }
   }
   const Node sensors = n.at("sensors");
   if (srpar) {
@@ -1199,8 +1204,9 @@ RunConfig load_run_config(const std::filesystem::path& file) {
   add_file(file);
   for (const auto& f : plant_files) plant.add(add_file(f));
   if (rc.srpar) plant.add(add_file(rc.sim.simulated_patient_file));  // the simulated person
-  if (rc.srpar && rc.sim.platform) plant.add(add_file(rc.sim.platform_file));  // its mechanics
-  if (rc.srpar && rc.sim.patient) plant.add(add_file(rc.sim.patient_file));    // its person
+  if (rc.srpar && rc.sim.platform) plant.add(add_file(rc.sim.platform_file));      // its mechanics
+  if (rc.srpar && rc.sim.patient) plant.add(add_file(rc.sim.patient_file));        // its person
+  if (rc.rotary && rc.sim.link_inertia) plant.add(add_file(rc.sim.payload_file));  // its load
   add_file(root.path("prescription"));  // the therapist's (the task's): not the plant's
   if (!rc.controller.rrdmjls_gains.empty()) add_file(rc.controller.rrdmjls_gains);
   if (!rc.controller.hinf_filter.empty()) add_file(rc.controller.hinf_filter);

@@ -1,5 +1,6 @@
 #include "seactl/experiments/rotary_identification.h"
 
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <sstream>
@@ -76,6 +77,8 @@ RotaryIdentification identify_rotary(const config::RunConfig& base,
   fo.sample_time = base.rotary->joint.sample_time;
   fo.spring_stiffness = base.rotary->joint.spring_stiffness;
   id.link = identification::fit_link_load(rec.motor, rec.link, fo);
+  id.payload_differs = std::abs(id.link.inertia.value - id.file_inertia) >
+                       RotaryIdentification::kPayloadTolerance * id.file_inertia;
   // The motor's side on the link's J_l: its inertia and friction, from the drive's torque.
   identification::MotorFrictionFitOptions mo;
   mo.sample_time = fo.sample_time;

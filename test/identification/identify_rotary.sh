@@ -71,4 +71,28 @@ printf 'kind: seactl_identification\nrig: srpar\n' > "$work/srpar_id.yaml"
 "$seactl" design tune --identified "$work/id.yaml" \
   --payload "$cfg/fourbythree/payloads/disk_1kg.yaml" > "$work/e4.txt" 2>&1
 [[ $? -eq 2 ]] || { cat "$work/e4.txt"; fail "--payload beside --identified was not refused"; }
+# A joint whose mounted payload is not the run file's (sim.payload: the 2 kg disk, J_l 0.924,
+# where the file says the 0.5 kg disk, 0.740): identify reads the mounted one and says the file
+# is off; design tune --identified then gives the 2 kg disk's gains.
+sed -e "s#^joint: joint1.yaml#joint: $cfg/fourbythree/joint1.yaml#" \
+    -e "s#^prescription: prescriptions/#prescription: $cfg/fourbythree/prescriptions/#" \
+    -e "s#^  enabled: true#  enabled: false#" \
+    -e "s#^  backlash: true#  backlash: true\n  payload: $cfg/fourbythree/payloads/disk_2kg.yaml#" \
+    "$cfg/fourbythree/run_default.yaml" > "$work/run_2kg_mounted.yaml"
+grep -q "^  payload: .*disk_2kg" "$work/run_2kg_mounted.yaml" || fail "run file"
+"$seactl" identify --config "$work/run_2kg_mounted.yaml" --out "$work/id_2kg.yaml" \
+  > "$work/out_2kg.txt" 2> "$work/err_2kg.txt" || { cat "$work/out_2kg.txt" "$work/err_2kg.txt"; fail "identify on the 2 kg disk"; }
+grep "payload mounted" "$work/err_2kg.txt" || { cat "$work/err_2kg.txt"; fail "the wrong payload file was not said"; }
+"$seactl" design tune --identified "$work/id_2kg.yaml" --json > "$work/tune_2kg.json" || fail "design tune"
+"$seactl" design tune --payload "$cfg/fourbythree/payloads/disk_2kg.yaml" --json > "$work/tune_2kg_file.json" || fail "design tune"
+python3 - "$work/tune_2kg.json" "$work/tune_2kg_file.json" <<'PY' || fail "the gains for the mounted payload"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+print("mounted 2 kg, identified: J_l %.4f, K_p,v %.3f; the 2 kg disk's file: J_l %.4f, K_p,v %.3f" % (
+    a["link_inertia_kg_m2"], a["gains"]["kp_v_nm_s_rad"], b["link_inertia_kg_m2"],
+    b["gains"]["kp_v_nm_s_rad"]))
+ok = abs(a["link_inertia_kg_m2"] / b["link_inertia_kg_m2"] - 1) < 0.01
+ok = ok and abs(a["gains"]["kp_v_nm_s_rad"] / b["gains"]["kp_v_nm_s_rad"] - 1) < 0.01
+sys.exit(0 if ok else 1)
+PY
 echo "identify_rotary: PASS"

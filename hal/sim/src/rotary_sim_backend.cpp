@@ -6,8 +6,8 @@ namespace seactl::hal::sim {
 
 RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig, const config::SimOptions& options)
     : options_(options),
-      plant_(rig.joint, rig.link_inertia, options.substeps, options.coulomb_friction,
-             options.backlash),
+      plant_(rig.joint, options.link_inertia.value_or(rig.link_inertia), options.substeps,
+             options.coulomb_friction, options.backlash),
       drive_("joint_torque_drive", DriveMode::kTorque, rig.joint.max_torque),
       motor_encoder_("motor_encoder", rig.joint.motor_encoder.counts_per_rev),
       link_encoder_("link_encoder", rig.joint.link_encoder.counts_per_rev),

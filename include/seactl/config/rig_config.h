@@ -104,6 +104,12 @@ struct SimOptions {
   /// design has never seen. Their own torque stays sim.simulated_patient's.
   std::optional<Patient> patient;
   std::filesystem::path patient_file;
+  /// Rotary joint: sim.payload, the payload the simulated joint carries from the start where it
+  /// differs from the run file's (a lab's payload file that is not what is mounted): its link
+  /// inertia J_l (the URDF link's and the payload's). Later payload changes the run announces
+  /// are mounted as announced.
+  std::optional<double> link_inertia;
+  std::filesystem::path payload_file;
   std::array<SignalProfile, kNumOperationModes> voluntary_torque{};
   /// The muscles' activation time constant: the voluntary torque follows its profile through a
   /// first-order lag of this much, so it never steps at a mode change [s] (0: no lag).

@@ -32,8 +32,13 @@ struct RotaryIdentification {
   identification::MotorFrictionFit motor;
   std::string payload;        ///< the run file's payload (its name)
   double file_inertia = 0.0;  ///< J_l that payload file and the URDF give [kg m^2]
-  double peak_torque = 0.0;   ///< max |tau| commanded [N m]
-  double torque_limit = 0.0;  ///< the joint's max_torque [N m]
+  /// The measured J_l is more than kPayloadTolerance off the file's: the payload mounted is
+  /// not the run file's (or the URDF's link is not the joint's). Said, not refused: design tune
+  /// --identified takes the measured one.
+  bool payload_differs = false;
+  static constexpr double kPayloadTolerance = 0.05;  ///< the goal's 5 %
+  double peak_torque = 0.0;                          ///< max |tau| commanded [N m]
+  double torque_limit = 0.0;                         ///< the joint's max_torque [N m]
   double i2t_peak = 0.0;
   std::size_t samples = 0;    ///< encoder samples fitted
   bool limits_bound = false;  ///< a bound passed: the fit is not to be used
