@@ -10,6 +10,7 @@
 
 #include "seactl/config/identification_file.h"
 #include "seactl/experiments/identification_text.h"
+#include "seactl/experiments/record_statistics.h"
 #include "seactl/hal/backends.h"
 #include "seactl/loop/loop_observer.h"
 
@@ -45,15 +46,6 @@ class IdentificationRecorder final : public loop::LoopObserver {
   std::uint64_t current_limited = 0, voltage_limited = 0, rate_limited = 0;
   std::size_t recorded = 0;
 };
-
-double rms_about_mean(const std::vector<double>& x, std::size_t from, std::size_t to) {
-  double mean = 0.0;
-  for (std::size_t k = from; k < to; ++k) mean += x[k];
-  mean /= static_cast<double>(to - from);
-  double ss = 0.0;
-  for (std::size_t k = from; k < to; ++k) ss += (x[k] - mean) * (x[k] - mean);
-  return std::sqrt(ss / static_cast<double>(to - from));
-}
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include "seactl/config/patient.h"
 #include "seactl/experiments/closed_loop_verification.h"
 #include "seactl/experiments/identification_text.h"
+#include "seactl/experiments/record_statistics.h"
 #include "seactl/experiments/srpar_experiments.h"
 
 namespace seactl::experiments {
@@ -33,15 +34,6 @@ std::vector<identification::LineResponse> ratio_of(
     l.output_amplitude = scale * y[i].output_amplitude;
   }
   return r;
-}
-
-double rms_over(const std::vector<double>& x, std::size_t from, std::size_t to) {
-  double mean = 0.0;
-  for (std::size_t k = from; k < to; ++k) mean += x[k];
-  mean /= static_cast<double>(to - from);
-  double ss = 0.0;
-  for (std::size_t k = from; k < to; ++k) ss += (x[k] - mean) * (x[k] - mean);
-  return std::sqrt(ss / static_cast<double>(to - from));
 }
 
 /// A 4th-order Butterworth high-pass at `cutoff` (two RBJ biquads, bilinear with pre-warping,
@@ -160,7 +152,7 @@ PatientIdentification identify_srpar_patient(const config::RunConfig& base,
           static_cast<std::size_t>(std::llround(identification::measured_start(excitation) / ts));
       const auto to =
           static_cast<std::size_t>(std::llround(identification::measured_end(excitation) / ts));
-      m.angle_rms = rms_over(angle, from, std::min(to, n));
+      m.angle_rms = rms_about_mean(angle, from, std::min(to, n));
       m.load = identification::fit_impedance(m.impedance, 0.0, o.excitation.f_max);
       m.inertia = {m.load.inertia.value - p.platform_inertia, m.load.inertia.ci95};
       m.damping = {m.load.damping.value - p.platform_damping, m.load.damping.ci95};
@@ -174,22 +166,22 @@ PatientIdentification identify_srpar_patient(const config::RunConfig& base,
         refuse(b);
       }
       const AnkleImpedance& low = file_patient.lower_limits;
-      if (!(m.inertia.value >= low.inertia)) {
+      // The platform's own share is taken off the measured total: an ankle left below the
+      // patient file's lower limit says the platform file's share is not the platform's.
+      const auto left_below = [&](const char* what, const char* unit, const char* symbol,
+                                  double total, double left, double platform, double limit) {
+        if (left >= limit) return;
         std::snprintf(b, sizeof b,
-                      "the platform and the ankle measure %.4g kg m^2, which leaves %.4g for the "
-                      "ankle once the platform file's J_plat (%.4g) is taken off, below the "
-                      "patient file's lower limit %.4g: is the platform's inertia its file's?",
-                      m.load.inertia.value, m.inertia.value, p.platform_inertia, low.inertia);
+                      "the platform and the ankle measure %.4g %s, which leaves %.4g for the "
+                      "ankle once the platform file's %s (%.4g) is taken off, below the patient "
+                      "file's lower limit %.4g: is the platform's %s its file's?",
+                      total, unit, left, symbol, platform, limit, what);
         refuse(b);
-      }
-      if (!(m.damping.value >= low.damping)) {
-        std::snprintf(b, sizeof b,
-                      "the platform and the ankle measure %.4g N m s/rad, which leaves %.4g for "
-                      "the ankle once the platform file's C_plat (%.4g) is taken off, below the "
-                      "patient file's lower limit %.4g: is the platform's damping its file's?",
-                      m.load.damping.value, m.damping.value, p.platform_damping, low.damping);
-        refuse(b);
-      }
+      };
+      left_below("inertia", "kg m^2", "J_plat", m.load.inertia.value, m.inertia.value,
+                 p.platform_inertia, low.inertia);
+      left_below("damping", "N m s/rad", "C_plat", m.load.damping.value, m.damping.value,
+                 p.platform_damping, low.damping);
       if (!(m.stiffness.value >= low.stiffness)) {
         std::snprintf(b, sizeof b,
                       "the ankle's stiffness measures %.4g +- %.2g N m/rad, below the patient "

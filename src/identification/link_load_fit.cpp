@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "seactl/identification/normal_equations.h"
 #include "seactl/identification/state_variable_filter.h"
 
 namespace seactl::identification {
@@ -23,19 +24,7 @@ constexpr double kSettle = 0.3;  ///< [s] of filter start-up left out (six of F'
 /// The error is taken on the link's acceleration, the side that does not depend on the gap:
 /// taken on the torque side, a gap wider than any deflection made the torque zero and fitted it
 /// exactly with J_l = 0.
-struct Stats {
-  Eigen::Matrix2d xx = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
-  double yy = 0.0;
-  double n = 0.0;
-  Stats& operator+=(const Stats& o) {
-    xx += o.xx;
-    xy += o.xy;
-    yy += o.yy;
-    n += o.n;
-    return *this;
-  }
-};
+using Stats = NormalEquations<2>;
 
 struct Solution {
   double inertia = 0.0, damping = 0.0, residual = std::numeric_limits<double>::infinity();
@@ -50,7 +39,7 @@ Solution solve(const Stats& s) {
   r.inertia = 1.0 / p(0);
   r.damping = p(1) / p(0);
   // The residual's sum of squares: y'y - 2 p'X'y + p'X'X p.
-  r.residual = std::max(0.0, s.yy - 2.0 * p.dot(s.xy) + p.dot(s.xx * p));
+  r.residual = s.residual(p);
   r.yy = s.yy;
   r.n = s.n;
   return r;
@@ -124,10 +113,7 @@ LinkLoadFit fit_link_load(std::span<const double> theta, std::span<const double>
       if (k < settle) continue;
       Stats& s = stats[static_cast<std::size_t>(ib)][segment_of(k)];
       const Eigen::Vector2d x(o.spring_stiffness * fz.y_at, fz.dy_at);
-      s.xx += x * x.transpose();
-      s.xy += x * phi1[k];
-      s.yy += phi1[k] * phi1[k];
-      s.n += 1.0;
+      s.add(x, phi1[k]);
     }
   }
   // The best gap over the segments in `use`, and its fit.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "seactl/identification/normal_equations.h"
 #include "seactl/identification/state_variable_filter.h"
 
 namespace seactl::identification {
@@ -14,19 +15,7 @@ namespace {
 
 constexpr double kSettle = 0.3;  ///< [s]: F's start-up, and its memory of a standstill
 
-struct Stats {
-  Eigen::Matrix3d xx = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d xy = Eigen::Vector3d::Zero();
-  double yy = 0.0;
-  double n = 0.0;
-  Stats& operator+=(const Stats& o) {
-    xx += o.xx;
-    xy += o.xy;
-    yy += o.yy;
-    n += o.n;
-    return *this;
-  }
-};
+using Stats = NormalEquations<3>;
 
 /// The least squares of `s`; false if it cannot tell the three apart.
 bool solve(const Stats& s, Eigen::Vector3d& p, double& residual) {
@@ -34,7 +23,7 @@ bool solve(const Stats& s, Eigen::Vector3d& p, double& residual) {
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(s.xx);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
   p = ldlt.solve(s.xy);
-  residual = std::max(0.0, s.yy - 2.0 * p.dot(s.xy) + p.dot(s.xx * p));
+  residual = s.residual(p);
   return true;
 }
 
@@ -76,10 +65,7 @@ MotorFrictionFit fit_motor_friction(std::span<const double> tau, std::span<const
     const double y = ft.y_at - o.link_inertia * fl.ddy;
     const Eigen::Vector3d x(fm.ddy, fm.dy_at, fs.y_at);
     Stats& s = stats[std::min(m - 1, k / per_segment)];
-    s.xx += x * x.transpose();
-    s.xy += x * y;
-    s.yy += y * y;
-    s.n += 1.0;
+    s.add(x, y);
     ++rows;
   }
   if (static_cast<double>(rows) * ts < 1.0) {
