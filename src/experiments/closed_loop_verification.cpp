@@ -139,13 +139,8 @@ VerificationReport verify_srpar(const config::RunConfig& base, const Verificatio
     } else {
       // The trace holds the controlled cycles; the line analysis wants sample n at n T_s.
       const std::size_t n = static_cast<std::size_t>(rc.cycles()) + 1;
-      std::vector<double> u(n, 0.0), y(n, 0.0);
-      for (std::size_t i = 0; i < run.trace.size(); ++i) {
-        const auto k = static_cast<std::size_t>(std::llround(run.trace.t[i] / ts));
-        if (k >= n) break;
-        u[k] = run.trace.force_reference[i];
-        y[k] = run.trace.force[i];
-      }
+      const std::vector<double> u = at_cycles(run.trace, run.trace.force_reference, n, ts);
+      const std::vector<double> y = at_cycles(run.trace, run.trace.force, n, ts);
       const std::vector<identification::LineResponse> measured =
           identification::line_responses(excitation, u, y, ts);
       m.tracking_noise = identification::unexcited_rms(excitation, y, ts);

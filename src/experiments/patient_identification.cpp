@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 #include "seactl/config/patient.h"
+#include "seactl/control/butterworth_high_pass.h"
 #include "seactl/experiments/closed_loop_verification.h"
 #include "seactl/experiments/identification_text.h"
 #include "seactl/experiments/record_statistics.h"
@@ -36,33 +36,15 @@ std::vector<identification::LineResponse> ratio_of(
   return r;
 }
 
-/// A 4th-order Butterworth high-pass at `cutoff` (two RBJ biquads, bilinear with pre-warping,
-/// Q = 1 / (2 cos(pi/8)) and 1 / (2 cos(3 pi/8))), from rest at the record's first value.
-/// Applied to F_s and phi_l alike it leaves their ratio at every line as it is, and takes out
-/// of both what the patient does far below the lowest line (Table 1's simulated resistive
-/// subject pushes 1 N m at 0.05 Hz, 5 mrad on a 200 N m/rad ankle against the multisine's
-/// 0.6 mrad rms): not periodic in the multisine's period, it leaks into every low line.
+/// The record through ButterworthHighPass4 at `cutoff`, from rest at its first value. Applied
+/// to F_s and phi_l alike it leaves their ratio at every line as it is, and takes out of both
+/// what the patient does far below the lowest line (Table 1's simulated resistive subject
+/// pushes 1 N m at 0.05 Hz, 5 mrad on a 200 N m/rad ankle against the multisine's 0.6 mrad
+/// rms): not periodic in the multisine's period, it leaks into every low line.
 std::vector<double> high_passed(const std::vector<double>& x, double cutoff, double ts) {
   std::vector<double> y(x.size());
-  if (x.empty()) return y;
-  const double x0 = x.front();
-  for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[i] - x0;
-  const double w0 = 2.0 * std::numbers::pi * cutoff * ts;
-  for (const double q : {0.5411961001461970, 1.3065629648763766}) {
-    const double alpha = std::sin(w0) / (2.0 * q);
-    const double c = std::cos(w0);
-    const double a0 = 1.0 + alpha;
-    const double b0 = 0.5 * (1.0 + c) / a0, b1 = -(1.0 + c) / a0, b2 = b0;
-    const double a1 = -2.0 * c / a0, a2 = (1.0 - alpha) / a0;
-    double s1 = 0.0, s2 = 0.0;  // transposed direct form II
-    for (double& v : y) {
-      const double in = v;
-      const double out = b0 * in + s1;
-      s1 = b1 * in - a1 * out + s2;
-      s2 = b2 * in - a2 * out;
-      v = out;
-    }
-  }
+  ButterworthHighPass4 f(cutoff, ts);
+  for (std::size_t i = 0; i < x.size(); ++i) y[i] = f.step(x[i] - x.front());
   return y;
 }
 
@@ -132,14 +114,9 @@ PatientIdentification identify_srpar_patient(const config::RunConfig& base,
       refuse("a limit bound, so the motion is the limit's, not the ankle's: " + m.limits.why);
     } else {
       const std::size_t n = static_cast<std::size_t>(rc.cycles()) + 1;
-      std::vector<double> u(n, 0.0), force(n, 0.0), angle(n, 0.0);
-      for (std::size_t i = 0; i < run.trace.size(); ++i) {
-        const auto k = static_cast<std::size_t>(std::llround(run.trace.t[i] / ts));
-        if (k >= n) break;
-        u[k] = run.trace.force_reference[i];
-        force[k] = run.trace.force[i];
-        angle[k] = run.trace.ankle_angle[i];
-      }
+      const std::vector<double> u = at_cycles(run.trace, run.trace.force_reference, n, ts);
+      const std::vector<double> force = at_cycles(run.trace, run.trace.force, n, ts);
+      const std::vector<double> angle = at_cycles(run.trace, run.trace.ankle_angle, n, ts);
       // Half the lowest line: its gain there is 0.997 (and the same on both, which the ratio
       // takes out).
       const double cutoff = 0.5 * o.excitation.f_min;

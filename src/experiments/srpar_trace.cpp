@@ -53,4 +53,15 @@ void SrparTraceRecorder::on_cycle(const loop::CycleRecord& r) noexcept {
   }
 }
 
+std::vector<double> at_cycles(const SrparTrace& tr, const std::vector<double>& field, std::size_t n,
+                              double ts) {
+  std::vector<double> out(n, 0.0);
+  for (std::size_t i = 0; i < tr.size() && i < field.size(); ++i) {
+    const auto k = static_cast<std::size_t>(std::llround(tr.t[i] / ts));
+    if (k >= n) break;
+    out[k] = field[i];
+  }
+  return out;
+}
+
 }  // namespace seactl::experiments

@@ -20,34 +20,12 @@ LoopWatchdogs::LoopWatchdogs(const WatchdogLimits& limits, const Flags& flags)
       i2t_alpha_(window_alpha(limits.sample_time, limits.thermal_time_constant)),
       oscillation_alpha_(window_alpha(limits.sample_time, limits.oscillation_window)) {
   if (l_.current_rms_limit <= 0.0) l_.current_rms_limit = l_.rated_current;
-  // The fourth-order Butterworth high-pass, as two sections s^2 / (s^2 + (w_c / Q) s + w_c^2)
-  // with Q = 1 / (2 cos(pi/8)) and 1 / (2 cos(3 pi/8)), by the bilinear transform, w_c
-  // prewarped: K = tan(pi f_c T_s) (the loader keeps f_c below the Nyquist frequency). Fourth
-  // order, not second: a force chirp to 40 Hz (README: `experiment force-chirp --f-end 40`)
-  // kept 21 % of its power through a second-order 50 Hz high-pass at 36 Hz and tripped the
-  // watchdog; through the fourth order it keeps at most 14 % below 40 Hz, while a 56 Hz limit
-  // cycle keeps 71 %.
-  const double k = std::tan(std::numbers::pi * l_.oscillation_cutoff * l_.sample_time);
-  const double q[2] = {0.5 / std::cos(std::numbers::pi / 8.0),
-                       0.5 / std::cos(3.0 * std::numbers::pi / 8.0)};
-  for (int i = 0; i < 2; ++i) {
-    Biquad& f = high_pass_[i];
-    const double n = 1.0 / (1.0 + k / q[i] + k * k);
-    f.b0 = n;
-    f.b1 = -2.0 * n;
-    f.b2 = n;
-    f.a1 = 2.0 * (k * k - 1.0) * n;
-    f.a2 = (1.0 - k / q[i] + k * k) * n;
-  }
-}
-
-double LoopWatchdogs::Biquad::step(double u) {
-  const double y = b0 * u + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
-  x2 = x1;
-  x1 = u;
-  y2 = y1;
-  y1 = y;
-  return y;
+  // The fourth-order Butterworth high-pass (ButterworthHighPass4). Fourth order, not second:
+  // a force chirp to 40 Hz (README: `experiment force-chirp --f-end 40`) kept 21 % of its power
+  // through a second-order 50 Hz high-pass at 36 Hz and tripped the watchdog; through the
+  // fourth order it keeps at most 14 % below 40 Hz, while a 56 Hz limit cycle keeps 71 %. (The
+  // loader keeps f_c below the Nyquist frequency.)
+  high_pass_ = ButterworthHighPass4(l_.oscillation_cutoff, l_.sample_time);
 }
 
 double LoopWatchdogs::current_rms() const { return std::sqrt(current_ms_); }
@@ -86,7 +64,7 @@ std::uint32_t LoopWatchdogs::observe(double current, double tracking_error) {
 
 std::uint32_t LoopWatchdogs::observe_command(double u) {
   if (!(l_.oscillation_share > 0.0) || oscillation_alpha_ <= 0.0 || !std::isfinite(u)) return 0;
-  const double y = high_pass_[1].step(high_pass_[0].step(u));
+  const double y = high_pass_.step(u);
   high_ms_ += (y * y - high_ms_) * oscillation_alpha_;
   total_ms_ += (u * u - total_ms_) * oscillation_alpha_;
   const double high_rms = std::sqrt(high_ms_);
@@ -110,7 +88,7 @@ void LoopWatchdogs::record_trip(std::uint32_t flags, std::uint64_t cycle) {
 }
 
 void LoopWatchdogs::restart() {
-  for (Biquad& f : high_pass_) f.x1 = f.x2 = f.y1 = f.y2 = 0.0;
+  high_pass_.reset();
   high_ms_ = total_ms_ = 0.0;
   over_cycles_ = oscillating_cycles_ = 0;
 }

@@ -28,6 +28,13 @@ struct SrparTrace {
   std::size_t size() const { return t.size(); }
 };
 
+/// One of the trace's signals (`field`, one of its vectors) placed at its cycle: sample k of
+/// the result is the value recorded at t = k T_s, for k < n; 0 where no controlled cycle was
+/// recorded (before the first). The line analysis wants sample k at k T_s; the trace holds the
+/// controlled cycles only. Not for the loop's thread (it allocates).
+std::vector<double> at_cycles(const SrparTrace& trace, const std::vector<double>& field,
+                              std::size_t n, double sample_time);
+
 /// Records an SrparTrace from the loop's cycles. The vectors are reserved for `capacity`
 /// samples at construction and never grow, so on_cycle() allocates nothing; samples beyond it
 /// are counted in `dropped`. The true force and the patient's mode come from the backend's

@@ -3,6 +3,8 @@
 #include <array>
 #include <cstdint>
 
+#include "seactl/control/butterworth_high_pass.h"
+
 namespace seactl::loop {
 
 /// What the watchdogs of a misbehaving loop watch for, with the physical reason of each default
@@ -82,13 +84,7 @@ class LoopWatchdogs {
   Flags flags_;
   double current_alpha_, i2t_alpha_, oscillation_alpha_;
   double current_ms_ = 0.0, i2t_ = 0.0;
-  // Fourth-order Butterworth high-pass: two second-order sections, direct form I.
-  struct Biquad {
-    double b0 = 0.0, b1 = 0.0, b2 = 0.0, a1 = 0.0, a2 = 0.0;
-    double x1 = 0.0, x2 = 0.0, y1 = 0.0, y2 = 0.0;
-    double step(double u);
-  };
-  std::array<Biquad, 2> high_pass_;
+  ButterworthHighPass4 high_pass_;  ///< of the tracking error, at oscillation_cutoff
   double high_ms_ = 0.0, total_ms_ = 0.0;
   std::uint64_t over_cycles_ = 0, oscillating_cycles_ = 0;
   WatchdogPeaks peaks_;
