@@ -36,10 +36,11 @@ SrparIdentificationFile load_srpar_identification(const std::filesystem::path& f
   const std::string text = read_input_file(file, "identification");
   const Node root = Node::parse(text, file.string());
   root.choice("kind", {"seactl_identification"});
+  // The rig before the keys: the other rig's file is refused for its rig, not for a key.
+  root.choice("rig", {"srpar"});
   root.expect_keys({"kind", "rig", "run_file", "config_hash", "backend", "sample_time",
                     "excitation", "small_signal", "drive", "motor_load", "noise",
                     "velocity_response"});
-  root.choice("rig", {"srpar"});
   SrparIdentificationFile id;
   id.file = file;
   InputsHash h;
@@ -131,9 +132,9 @@ RotaryIdentificationFile load_rotary_identification(const std::filesystem::path&
   const std::string text = read_input_file(file, "identification");
   const Node root = Node::parse(text, file.string());
   root.choice("kind", {"seactl_identification"});
+  root.choice("rig", {"fourbythree_joint"});  // before the keys, as the SRPAR's
   root.expect_keys({"kind", "rig", "run_file", "config_hash", "backend", "sample_time",
                     "excitation", "small_signal", "payload", "link", "motor"});
-  root.choice("rig", {"fourbythree_joint"});
   root.choice("backend", {"sim", "epos"});
   const double ts = root.number("sample_time", Range::positive("s"));
   if (std::abs(ts - joint.sample_time) > 1e-12 * joint.sample_time) {

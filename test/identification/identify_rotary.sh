@@ -68,6 +68,13 @@ PY
 printf 'kind: seactl_identification\nrig: srpar\n' > "$work/srpar_id.yaml"
 "$seactl" design tune --identified "$work/srpar_id.yaml" > "$work/e3.txt" 2>&1
 [[ $? -eq 2 ]] && grep -q "rig" "$work/e3.txt" || { cat "$work/e3.txt"; fail "an SRPAR identification was not refused"; }
+# A whole SRPAR identification, as `seactl identify` writes it: refused for its rig too (not
+# for a key the rotary joint's file has not).
+"$seactl" identify --config "$cfg/srpar/run_default.yaml" --out "$work/srpar_full.yaml" > /dev/null \
+  || fail "the SRPAR identification"
+"$seactl" design tune --identified "$work/srpar_full.yaml" > "$work/e5.txt" 2>&1
+[[ $? -eq 2 ]] && grep -q "rig.*fourbythree_joint" "$work/e5.txt" \
+  || { cat "$work/e5.txt"; fail "a whole SRPAR identification was not refused for its rig"; }
 "$seactl" design tune --identified "$work/id.yaml" \
   --payload "$cfg/fourbythree/payloads/disk_1kg.yaml" > "$work/e4.txt" 2>&1
 [[ $? -eq 2 ]] || { cat "$work/e4.txt"; fail "--payload beside --identified was not refused"; }
