@@ -92,6 +92,8 @@ add_library(seactl_experiments
   experiments/frequency_response.cpp
   experiments/chirp_experiments.cpp
   experiments/closed_loop_verification.cpp
+  experiments/rotary_verification.cpp
+  experiments/verified_line.cpp
   experiments/small_signal_check.cpp
   experiments/nyquist_curves.cpp
   experiments/drive_identification.cpp

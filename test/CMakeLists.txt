@@ -46,6 +46,7 @@ seactl_test(seactl_experiment_tests SOURCES experiments/closed_loop_test.cpp exp
   identification/design_from_identification_test.cpp
   identification/closed_loop_verification_test.cpp
   identification/link_load_fit_test.cpp
+  identification/rotary_verification_test.cpp
   identification/patient_identification_test.cpp
   LIBS seactl_experiments)
 seactl_test(seactl_loop_tests
@@ -124,8 +125,10 @@ add_test(NAME identify.design_from_identification
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(identify.design_from_identification PROPERTIES TIMEOUT 180
   PASS_REGULAR_EXPRESSION "design_from_identification: PASS")
-seactl_cli_test(cli.verify_rotary_not_yet 2 "the rotary joint's verification is not built yet" text
+seactl_cli_test(cli.verify_rotary 0 "PASS: the joint's loop is the one its gains predict" text
   verify --config ${CFG}/fourbythree/run_default.yaml)
+seactl_cli_test(cli.verify_rotary_rms 2 "--rms is the SRPAR's force multisine" text
+  verify --config ${CFG}/fourbythree/run_default.yaml --rms 5)
 seactl_cli_test(cli.identify_out_over_an_input 2 "platform.yaml" text
   identify --config ${CFG}/srpar/run_default.yaml --out ${CFG}/srpar/platform.yaml)
 seactl_cli_test(cli.no_config_exits_2 2 "needs --config FILE" text run)

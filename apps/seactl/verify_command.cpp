@@ -11,6 +11,7 @@
 #include "output_file.h"
 #include "seactl/config/run_config.h"
 #include "seactl/experiments/closed_loop_verification.h"
+#include "seactl/experiments/rotary_verification.h"
 
 namespace seactl::apps {
 namespace {
@@ -28,6 +29,82 @@ std::string band_text(double hz, double up_to) {
   return b;
 }
 
+/// The rotary joint's verification: the cascade's tracking against the rules' prediction.
+int verify_rotary(const Args& args, const config::RunConfig& rc) {
+  if (args.option("rms")) {
+    return bad_input(
+        "--rms is the SRPAR's force multisine [N]; the rotary joint's is a position multisine "
+        "of 0.05 rad rms");
+  }
+  const experiments::RotaryVerificationOptions o;
+  if (!args.json) {
+    std::printf(
+        "seactl verify: %s on the %s backend: a %.3f rad rms multisine on the link's position "
+        "reference, %.2f-%.0f Hz (each line the same speed), %d periods of %.3f s, payload %s\n",
+        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
+        o.excitation.rms, o.excitation.f_min, o.excitation.f_max, o.excitation.periods,
+        o.excitation.period, rc.rotary->payload.name.c_str());
+  }
+  experiments::RotaryVerificationReport r;
+  try {
+    r = experiments::verify_rotary(rc, o);
+  } catch (const config::ConfigError& e) {
+    return report_config_error(e, e.file(), e.key_path(), args.json);
+  } catch (const std::invalid_argument& e) {
+    return bad_input(args.config + ": " + e.what());
+  }
+  const double gain_error = experiments::worst_gain_error_db(r.lines);
+  const double phase_error = experiments::worst_phase_error_deg(r.lines);
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("verify").value(std::string("fourbythree_joint")).key("pass").value(r.pass);
+    j.key("why").value(r.why).key("payload").value(r.payload);
+    j.key("link_inertia").value(r.link_inertia);
+    j.key("delay").value(static_cast<long long>(r.sampling.delay_samples));
+    j.key("measured_peak_db").value(r.measured_peak_db);
+    j.key("predicted_peak_db").value(r.predicted_peak_db);
+    j.key("peak_frequency_hz").value(r.peak_frequency_hz);
+    j.key("worst_gain_error_db").value(gain_error);
+    j.key("worst_phase_error_deg").value(phase_error);
+    j.key("tracking_noise_rad").value(r.tracking_noise);
+    j.key("linear_gain_error_db").value(r.linear_gain_error_db);
+    j.key("linear_phase_error_deg").value(r.linear_phase_error_deg);
+    j.key("peak_torque_nm").value(r.peak_torque).key("i2t").value(r.i2t_peak);
+    j.end();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf(
+        "  against the tuning rules' gains for J_l %.4f kg m^2 (K_p,v %.3f, K_p,p %.4f), the "
+        "loops closed at %.0f Hz with %d sample%s of delay\n",
+        r.link_inertia, r.gains.kp_v, r.gains.kp_p, 1.0 / r.sampling.sample_time,
+        r.sampling.delay_samples, r.sampling.delay_samples == 1 ? "" : "s");
+    std::printf(
+        "  %s: peak %+.2f dB at %.2f Hz (predicted %+.2f); worst line %.2f dB, %.1f deg off the "
+        "prediction (allowed %.1f dB, %.0f deg, and 3 standard errors); tracking noise %.2e "
+        "rad; torque %.2f N m of %.1f, I2t %.3f\n",
+        r.pass ? "PASS" : "FAIL", r.measured_peak_db, r.peak_frequency_hz, r.predicted_peak_db,
+        gain_error, phase_error, o.gain_tolerance_db, o.phase_tolerance_deg, r.tracking_noise,
+        r.peak_torque, r.torque_limit, r.i2t_peak);
+    if (!r.pass) std::printf("    %s\n", r.why.c_str());
+    if (!r.linear.empty()) {
+      std::printf(
+          "  the prediction is the joint file's model simulated (backlash %.4f rad, Coulomb "
+          "friction %.2f N m); the tuning rules' linear model is %.2f dB, %.1f deg off the "
+          "measured loop at its worst line\n",
+          r.backlash, r.coulomb_friction, r.linear_gain_error_db, r.linear_phase_error_deg);
+    }
+    std::printf(r.pass ? "PASS: the joint's loop is the one its gains predict\n"
+                       : "FAIL: the joint's loop is not the one its gains predict. Do not use "
+                         "these gains on this joint: identify it (seactl identify), tune from "
+                         "the identification (design tune --identified) and verify again\n");
+  }
+  if (const int e = write_output_file(args.out, experiments::rotary_verification_yaml(r, rc, o),
+                                      args.json, rc.input_files, kVerificationKind)) {
+    return e;
+  }
+  return r.pass ? kExitOk : kExitBadInput;
+}
+
 }  // namespace
 
 int verify(const Args& args) {
@@ -39,8 +116,9 @@ int verify(const Args& args) {
   if (!rms) return kExitBadInput;
   o.excitation.rms = *rms;
   config::RunConfig rc;
-  if (const int e = load_srpar_commissioning_run(args, "verification", kVerificationKind, rc))
+  if (const int e = load_srpar_commissioning_run(args, "verification", kVerificationKind, rc, true))
     return e;
+  if (rc.rotary) return verify_rotary(args, rc);
   if (!args.json) {
     std::printf(
         "seactl verify: %s on the %s backend: a %.1f N rms multisine on the force reference, "

@@ -27,6 +27,15 @@ LinkInertiaEstimatorParams estimator_params(const RotaryJoint& j,
   return e;
 }
 
+/// A position profile as a trajectory sample: its value, its rate, and its acceleration by the
+/// central difference of the rate over +-0.1 ms (the profile's rate is analytic; what the
+/// acceleration feeds is the reported spring-torque reference J_l q_d'', not the command).
+TrajectorySample profile_sample(const SignalProfile& p, double t) {
+  constexpr double kH = 1e-4;
+  return {p.value_at(t), p.derivative_at(t),
+          (p.derivative_at(t + kH) - p.derivative_at(t - kH)) / (2.0 * kH)};
+}
+
 }  // namespace
 
 RotaryJointController::RotaryJointController(const RotaryJoint& joint,
@@ -123,18 +132,21 @@ const RigControlOutput& RotaryJointController::step(const RigReadings& in) {
   // from there that much later. (If the trajectory is moving at this time, the approach ends in
   // its velocity: a run starts its trajectory at rest.) Within a millimetre-radian of it
   // there is no approach and the trajectory runs on its own time.
+  const bool profile = c.position_reference.type != SignalProfile::Type::kZero;
   if (!started_) {
     started_ = true;
-    const double target = trajectory_.sample(in.time).position;
+    const double target =
+        profile ? c.position_reference.value_at(in.time) : trajectory_.sample(in.time).position;
     if (std::abs(e.link_angle - target) > kApproachTolerance) {
       approach_ = MinimumJerkMove(in.time, e.link_angle, target, c.trajectory.max_velocity,
                                   c.trajectory.max_acceleration);
     }
   }
-  const TrajectorySample r = brake_started_ ? brake_.sample(in.time)
-                             : in.time < approach_.end_time()
-                                 ? approach_.sample(in.time)
-                                 : trajectory_.sample(in.time - approach_.duration());
+  const TrajectorySample r =
+      brake_started_                   ? brake_.sample(in.time)
+      : in.time < approach_.end_time() ? approach_.sample(in.time)
+      : profile ? profile_sample(c.position_reference, in.time - approach_.duration())
+                : trajectory_.sample(in.time - approach_.duration());
   last_reference_ = r;
   const SeaCascadeOutput& u = law_->step({r.position, r.velocity, e.link_angle, e.motor_velocity});
   out_.command = u.torque;

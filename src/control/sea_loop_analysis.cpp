@@ -65,6 +65,26 @@ C position_loop(const RotaryJointLinearModel& m, const CascadeGains& g, double w
   return pd * inner * link;
 }
 
+C position_tracking(const RotaryJointLinearModel& m, const CascadeGains& g, double w,
+                    const LoopSampling& s) {
+  const C jw(0.0, w);
+  if (!s.sampled) {
+    const C pd = g.kp_p + g.kd_p * jw / (g.tf_p * jw + 1.0);
+    const C pi = g.kp_v + g.ki_v / jw;
+    const C gq = rotary_link_position_per_torque(m).eval(jw);
+    const C gv = rotary_motor_velocity_per_torque(m).eval(jw);
+    return gq * pi * (pd + jw) / (1.0 + pi * (pd * gq + gv));
+  }
+  const double ts = s.sample_time;
+  const C z = std::exp(C(0.0, w * ts));
+  const C pi = g.kp_v + g.ki_v * ts / (z - 1.0);  // forward-Euler integrator
+  const C pd = g.kp_p + g.kd_p * (1.0 - 1.0 / z) / ((1.0 - 1.0 / z) * g.tf_p + ts);  // backward
+  const C delayed_pi = pi * std::pow(z, -s.delay_samples);
+  const C gq = rotary_link_position_per_torque(m).zoh_response_by_residues(w, ts);
+  const C gv = sampled_velocity_plant(m, w, s);
+  return gq * delayed_pi * (pd + jw) / (1.0 + delayed_pi * (pd * gq + gv));
+}
+
 LoopMargins sweep_loop(const std::function<C(double)>& loop, double w_lo, double w_hi, int points) {
   LoopMargins r;
   r.phase_margin_deg = 180.0;

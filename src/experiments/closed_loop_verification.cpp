@@ -131,7 +131,6 @@ VerificationReport verify_srpar(const config::RunConfig& base, const Verificatio
       if (!why.empty()) why += "; ";
       why += s;
     };
-    char b[320];
     if (!run.completed()) {
       differs("the run did not complete: " + run.run.stop_reason);
     } else if (!m.limits.ok) {
@@ -144,75 +143,24 @@ VerificationReport verify_srpar(const config::RunConfig& base, const Verificatio
       const std::vector<identification::LineResponse> measured =
           identification::line_responses(excitation, u, y, ts);
       m.tracking_noise = identification::unexcited_rms(excitation, y, ts);
-      m.worst_gain_excess_db = m.worst_phase_excess_deg = -1e300;
-      m.measured_peak_db = -1e300;
-      int bad = 0, compared = 0;
-      // The worst lines' indices (none yet: past the end).
-      std::size_t worst_gain = measured.size();
-      std::size_t worst_phase = worst_gain;
       for (const identification::LineResponse& l : measured) {
-        VerifiedLine v;
-        v.measured = l;
-        v.predicted = predict_rig_loop(basis.platform, ankle, rows, mode, basis.measurement_noise,
-                                       basis.delay, l.frequency, basis.drive)
-                          .probe_gain;
-        const std::complex<double> ratio = l.response / v.predicted;
-        v.gain_error_db = db(std::abs(ratio));
-        v.phase_error_deg = std::arg(ratio) * 180.0 / std::numbers::pi;
-        // Three standard errors of the measured line, as dB and degrees of its magnitude.
-        const double rel = std::min(0.9, 3.0 * l.standard_error / std::abs(l.response));
-        v.allowed_gain_db = o.gain_tolerance_db - db(1.0 - rel);
-        v.allowed_phase_deg = o.phase_tolerance_deg + std::asin(rel) * 180.0 / std::numbers::pi;
-        v.compared = l.frequency <= o.compare_to_hz;
-        const double g = db(std::abs(l.response));
-        if (g > m.measured_peak_db) {
-          m.measured_peak_db = g;
-          m.peak_frequency_hz = l.frequency;
-        }
-        if (v.compared) {
-          const double ge = std::abs(v.gain_error_db) - v.allowed_gain_db;
-          const double pe = std::abs(v.phase_error_deg) - v.allowed_phase_deg;
-          ++compared;
-          if (ge > 0.0 || pe > 0.0) ++bad;
-          if (ge > m.worst_gain_excess_db) {
-            m.worst_gain_excess_db = ge;
-            m.worst_gain_hz = l.frequency;
-            worst_gain = m.lines.size();
-          }
-          if (pe > m.worst_phase_excess_deg) {
-            m.worst_phase_excess_deg = pe;
-            m.worst_phase_hz = l.frequency;
-            worst_phase = m.lines.size();
-          }
-        }
-        m.lines.push_back(v);
+        m.lines.push_back(
+            verify_line(l,
+                        predict_rig_loop(basis.platform, ankle, rows, mode, basis.measurement_noise,
+                                         basis.delay, l.frequency, basis.drive)
+                            .probe_gain,
+                        o.tolerance()));
       }
+      const LinesVerdict v = judge_lines(m.lines);
       m.measured_bandwidth_hz = bandwidth_of(m.lines);
-      if (bad > 0) {
-        const VerifiedLine* wg = worst_gain < m.lines.size() ? &m.lines[worst_gain] : nullptr;
-        const VerifiedLine* wp = worst_phase < m.lines.size() ? &m.lines[worst_phase] : nullptr;
-        std::snprintf(b, sizeof b,
-                      "%d of %d lines up to %.0f Hz differ from the design's prediction", bad,
-                      compared, o.compare_to_hz);
-        differs(b);
-        if (wg != nullptr && m.worst_gain_excess_db > 0.0) {
-          std::snprintf(b, sizeof b,
-                        "at %.1f Hz the force follows its reference with %+.1f dB where the "
-                        "design predicts %+.1f dB (%+.1f dB; allowed +-%.1f)",
-                        wg->measured.frequency, db(std::abs(wg->measured.response)),
-                        db(std::abs(wg->predicted)), wg->gain_error_db, wg->allowed_gain_db);
-          differs(b);
-        }
-        if (wp != nullptr && m.worst_phase_excess_deg > 0.0) {
-          const double lag_ms = -wp->phase_error_deg / 360.0 / wp->measured.frequency * 1e3;
-          std::snprintf(b, sizeof b,
-                        "at %.1f Hz its phase is %+.0f deg off the prediction (allowed +-%.0f): "
-                        "%.2f ms %s than the design's loop",
-                        wp->measured.frequency, wp->phase_error_deg, wp->allowed_phase_deg,
-                        std::fabs(lag_ms), lag_ms > 0.0 ? "later" : "earlier");
-          differs(b);
-        }
-      }
+      m.measured_peak_db = v.measured_peak_db;
+      m.peak_frequency_hz = v.peak_frequency_hz;
+      m.worst_gain_excess_db = v.worst_gain_excess_db;
+      m.worst_phase_excess_deg = v.worst_phase_excess_deg;
+      m.worst_gain_hz = v.worst_gain_hz;
+      m.worst_phase_hz = v.worst_phase_hz;
+      const std::string lines_why = lines_verdict_text(m.lines, v, o.tolerance(), "the force");
+      if (!lines_why.empty()) differs(lines_why);
     }
     m.pass = why.empty();
     m.why = why;
@@ -222,21 +170,9 @@ VerificationReport verify_srpar(const config::RunConfig& base, const Verificatio
   return report;
 }
 
-double worst_gain_error_db(const ModeVerification& m) {
-  double w = 0.0;
-  for (const VerifiedLine& v : m.lines) {
-    if (v.compared) w = std::max(w, std::abs(v.gain_error_db));
-  }
-  return w;
-}
+double worst_gain_error_db(const ModeVerification& m) { return worst_gain_error_db(m.lines); }
 
-double worst_phase_error_deg(const ModeVerification& m) {
-  double w = 0.0;
-  for (const VerifiedLine& v : m.lines) {
-    if (v.compared) w = std::max(w, std::abs(v.phase_error_deg));
-  }
-  return w;
-}
+double worst_phase_error_deg(const ModeVerification& m) { return worst_phase_error_deg(m.lines); }
 
 std::string verification_yaml(const VerificationReport& r, const config::RunConfig& base,
                               const VerificationOptions& o) {

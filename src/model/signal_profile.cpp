@@ -57,7 +57,8 @@ double fade_rate(const SignalProfile& p, double tau) {
 double lines(const SignalProfile& p, double tau) {
   double v = 0.0;
   for (std::size_t i = 0; i < p.num_lines; ++i) {
-    v += std::cos(2.0 * std::numbers::pi * p.harmonics[i] * tau / p.period + p.line_phases[i]);
+    v += p.line_scales[i] *
+         std::cos(2.0 * std::numbers::pi * p.harmonics[i] * tau / p.period + p.line_phases[i]);
   }
   return p.amplitude * v;
 }
@@ -65,7 +66,7 @@ double lines_rate(const SignalProfile& p, double tau) {
   double r = 0.0;
   for (std::size_t i = 0; i < p.num_lines; ++i) {
     const double w = 2.0 * std::numbers::pi * p.harmonics[i] / p.period;
-    r -= w * std::sin(w * tau + p.line_phases[i]);
+    r -= p.line_scales[i] * w * std::sin(w * tau + p.line_phases[i]);
   }
   return p.amplitude * r;
 }
@@ -196,12 +197,14 @@ double SignalProfile::max_rate(double lag) const {
       return kBlendPeakRate * worst / transition_time;
     }
     case Type::kMultisine: {
-      // Each line's rate at most A w_i; the fade adds at most pi / (2 taper) times the lines'
-      // sum, itself at most N A.
-      double r = 0.0;
-      for (std::size_t i = 0; i < num_lines; ++i) r += kTwoPi * harmonics[i] / period;
-      const double fade_part =
-          taper_time > 0.0 ? 0.5 * kPi / taper_time * static_cast<double>(num_lines) : 0.0;
+      // Each line's rate at most A s_i w_i; the fade adds at most pi / (2 taper) times the
+      // lines' sum, itself at most A sum s_i.
+      double r = 0.0, sum = 0.0;
+      for (std::size_t i = 0; i < num_lines; ++i) {
+        r += line_scales[i] * kTwoPi * harmonics[i] / period;
+        sum += line_scales[i];
+      }
+      const double fade_part = taper_time > 0.0 ? 0.5 * kPi / taper_time * sum : 0.0;
       return amplitude * (r + fade_part);
     }
   }
@@ -222,9 +225,12 @@ double SignalProfile::max_abs() const {
       for (std::size_t i = 0; i < num_steps; ++i) m = std::max(m, std::abs(step_values[i]));
       return m;
     }
-    case Type::kMultisine:
+    case Type::kMultisine: {
       // The bound of the lines' sum (their crest, for the phases chosen, is lower).
-      return std::abs(offset) + amplitude * static_cast<double>(num_lines);
+      double sum = 0.0;
+      for (std::size_t i = 0; i < num_lines; ++i) sum += line_scales[i];
+      return std::abs(offset) + amplitude * sum;
+    }
   }
   return 0.0;
 }

@@ -9,6 +9,7 @@
 #include "seactl/control/rotary_joint_controller.h"
 #include "seactl/control/srpar_controller.h"
 #include "seactl/experiments/chirp_experiments.h"
+#include "seactl/experiments/rotary_verification.h"
 #include "seactl/experiments/srpar_trace.h"
 #include "seactl/hal/backends.h"
 
@@ -203,6 +204,15 @@ TEST(RealTimePath, RotaryRunWithTheInertiaEstimateDrivingTheGainsAllocatesNothin
   config::RunConfig rc = load("/fourbythree/run_default.yaml");
   rc.controller.rotary.cascade.num_payload_changes = 0;  // the simulator still mounts the disk
   rc.controller.rotary.cascade.inertia_estimate.enabled = true;
+  EXPECT_EQ(loop_thread_allocations(rc, false, 5.0), 0);
+}
+
+TEST(RealTimePath, RotaryVerificationAllocatesNothingInTheLoop) {
+  // seactl verify's multisine on the position reference (the cascade's profile branch), from
+  // the rest before it into its fade-in and measured periods, inside the counted 5 s.
+  const config::RunConfig rc =
+      experiments::rotary_verification_config(load("/fourbythree/run_default.yaml"), {});
+  ASSERT_NE(rc.controller.rotary.cascade.position_reference.type, SignalProfile::Type::kZero);
   EXPECT_EQ(loop_thread_allocations(rc, false, 5.0), 0);
 }
 

@@ -185,6 +185,39 @@ TEST(SrparIdentification, TheFileHoldsWhatTheDesignReads) {
   }
 }
 
+// A shaped multisine (amplitude_exponent 1: each line the same rate): line i's amplitude times
+// its frequency is the same at every line, the signal's rms over a whole period is the design's,
+// and line_responses reads each line's amplitude back (a DFT bin, exact to rounding).
+TEST(Multisine, AShapedSpectrumKeepsItsRmsAndGivesEachLineTheSameRate) {
+  const double ts = 1e-3;
+  identification::MultisineDesign d{4.096, 0.25, 20.0, 24, 0.015, 2, 5, 1.0};
+  const SignalProfile m = identification::make_multisine(d, 0.0, ts);
+  ASSERT_GE(m.num_lines, 15u);
+  const double rate0 = m.amplitude * m.line_scales[0] * m.harmonics[0];
+  for (std::size_t i = 1; i < m.num_lines; ++i) {
+    EXPECT_NEAR(m.amplitude * m.line_scales[i] * m.harmonics[i], rate0, 1e-12 * rate0) << i;
+  }
+  // One measured period (the second), sampled: its mean square.
+  const auto per = static_cast<std::size_t>(std::lround(m.period / ts));
+  double sum = 0.0;
+  for (std::size_t k = 0; k < per; ++k) {
+    const double v = m.value_at(m.period + static_cast<double>(k) * ts);
+    sum += v * v;
+  }
+  EXPECT_NEAR(std::sqrt(sum / static_cast<double>(per)), d.rms, 1e-9);
+  const auto n = static_cast<std::size_t>(std::lround((m.sweep_time + 0.1) / ts));
+  std::vector<double> u(n);
+  for (std::size_t k = 0; k < n; ++k) u[k] = m.value_at(static_cast<double>(k) * ts);
+  const auto lines = identification::line_responses(m, u, u, ts);
+  ASSERT_EQ(lines.size(), m.num_lines);
+  for (std::size_t i = 0; i < m.num_lines; ++i) {
+    EXPECT_NEAR(lines[i].input_amplitude, m.amplitude * m.line_scales[i], 1e-9) << i;
+  }
+  // Out of its range, the exponent is refused.
+  d.amplitude_exponent = -1.0;
+  EXPECT_THROW(identification::make_multisine(d, 0.0, ts), std::invalid_argument);
+}
+
 TEST(DriveResponseFit, RecoversAKnownLinearDriveWithinItsIntervals) {
   // What the method reads off a plant that is linear and known: the model's own response,
   // simulated exactly (its impulse response convolved with the multisine, sampled at 1 kHz)

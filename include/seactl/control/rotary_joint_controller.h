@@ -47,6 +47,9 @@ struct RotaryCascadeParams {
   std::array<PayloadChange, kMaxPayloadChanges> payload_schedule{};  ///< times increasing
   std::size_t num_payload_changes = 0;
   TrapezoidTrajectoryParams trajectory;
+  /// In place of the trajectory when not kZero: q_d(t) is this profile and d q_d its derivative,
+  /// the velocity feedforward (seactl verify's multisine about the trajectory's first waypoint).
+  SignalProfile position_reference;
   /// The braking stop's largest deceleration [rad/s^2] (supervisor.braking_stop.deceleration);
   /// 0: the trajectory's max_acceleration.
   double braking_deceleration = 0.0;

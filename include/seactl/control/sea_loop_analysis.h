@@ -28,6 +28,17 @@ std::complex<double> velocity_loop(const RotaryJointLinearModel& m, const Cascad
 std::complex<double> position_loop(const RotaryJointLinearModel& m, const CascadeGains& g, double w,
                                    const LoopSampling& s = {});
 
+/// The whole cascade's tracking (Fig. 2), q / q_d at w [rad/s]: the PD on e_q plus the planner's
+/// velocity feedforward d q_d (its analytic rate, jw q_d at a line), the PI on the measured motor
+/// velocity, both loops closed. Sampled (`s.sampled`), it is the rig's exactly, for the linear
+/// plant: torque held over each sample (ZOH of Eq. 2 and Eq. 3), q and theta read at the samples,
+/// the velocity measured as velocity_loop() has it, the command `delay_samples` late:
+///   tau = PI z^-d (PD (q_d - G_q tau) + jw q_d - G_v tau)
+///   =>  q / q_d = G_q PI z^-d (PD + jw) / (1 + PI z^-d (PD G_q + G_v)).
+/// What `seactl verify` on the rotary joint holds the measured loop against.
+std::complex<double> position_tracking(const RotaryJointLinearModel& m, const CascadeGains& g,
+                                       double w, const LoopSampling& s = {});
+
 /// What a frequency sweep of a loop transfer function L(jw) says about it.
 struct LoopMargins {
   std::vector<double> crossovers;  ///< every w where |L| crosses 1 [rad/s], increasing

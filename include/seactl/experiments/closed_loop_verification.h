@@ -7,6 +7,7 @@
 #include "seactl/config/run_config.h"
 #include "seactl/control/rrdmjls_rig_loop_analysis.h"
 #include "seactl/experiments/small_signal_check.h"
+#include "seactl/experiments/verified_line.h"
 #include "seactl/identification/line_response.h"
 #include "seactl/identification/multisine.h"
 #include "seactl/model/operation_mode.h"
@@ -38,16 +39,9 @@ struct VerificationOptions {
   double i2t_limit = 0.3;
   std::vector<OperationMode> modes{OperationMode::kFixed, OperationMode::kResistive,
                                    OperationMode::kPassive};
-};
-
-struct VerifiedLine {
-  identification::LineResponse measured;
-  std::complex<double> predicted;
-  double gain_error_db = 0.0;    ///< 20 log10 |measured / predicted|
-  double phase_error_deg = 0.0;  ///< arg(measured / predicted), in (-180, 180]
-  double allowed_gain_db = 0.0;  ///< the tolerance plus three standard errors
-  double allowed_phase_deg = 0.0;
-  bool compared = false;  ///< at or below compare_to_hz
+  LineTolerance tolerance() const {
+    return {gain_tolerance_db, phase_tolerance_deg, compare_to_hz};
+  }
 };
 
 struct ModeVerification {

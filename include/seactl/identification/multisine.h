@@ -8,9 +8,10 @@ namespace seactl::identification {
 
 /// A periodic multisine for identification (Pintelon and Schoukens, "System Identification: A
 /// Frequency Domain Approach", ch. 2): `lines` harmonics of 1 / period, spread logarithmically
-/// over [f_min, f_max], each of the same amplitude with a random phase (a fixed seed: the same
-/// signal every run). Over whole periods each line is an exact DFT bin, so the response at it is
-/// read without leakage, and the periods' spread gives its standard error.
+/// over [f_min, f_max], each with a random phase (a fixed seed: the same signal every run) and
+/// the same amplitude, or one falling as f^-amplitude_exponent. Over whole periods each line is an
+/// exact DFT bin, so the response at it is read without leakage, and the periods' spread gives its
+/// standard error.
 struct MultisineDesign {
   double period = 4.096;  ///< [s]: its frequency resolution is 1 / period
   double f_min = 1.0;     ///< [Hz]
@@ -19,6 +20,10 @@ struct MultisineDesign {
   double rms = 5.0;  ///< [the command unit] of the whole signal (each line sqrt(2 / lines) of it)
   int periods = 5;   ///< measured periods (the spread needs 2 at least)
   std::uint32_t seed = 1;  ///< of the phases
+  /// Line i's amplitude in proportion to (f_i / f_1)^-amplitude_exponent: 0, all the same; 1,
+  /// the same rate at each line (a position reference whose every line asks the same speed, so
+  /// that the high lines do not ask the drive for a torque the low ones never need).
+  double amplitude_exponent = 0.0;
 };
 
 /// The design's signal as a SignalProfile starting at `start_time`: a fade-in period (a raised

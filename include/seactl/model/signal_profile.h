@@ -15,7 +15,7 @@ struct SignalProfile {
 
   Type type = Type::kZero;
   double offset = 0.0;      ///< constant part (all types but kSteps)
-  double amplitude = 0.0;   ///< kSine, kChirp; kMultisine: each line's
+  double amplitude = 0.0;   ///< kSine, kChirp; kMultisine: each line's, times its line_scales
   double frequency = 0.0;   ///< kSine [Hz]
   double phase = 0.0;       ///< kSine [rad]
   double f_start = 0.0;     ///< kChirp [Hz]
@@ -48,6 +48,9 @@ struct SignalProfile {
   std::size_t num_lines = 0;
   std::array<int, kMaxLines> harmonics{};
   std::array<double, kMaxLines> line_phases{};
+  /// kMultisine: line i's amplitude is amplitude * line_scales[i] (1 unless the design shapes
+  /// its spectrum: identification::MultisineDesign::amplitude_exponent).
+  std::array<double, kMaxLines> line_scales = unit_scales();
 
   double value_at(double t) const;
   /// d/dt of value_at (0 for constants and between sharp steps).
@@ -57,6 +60,13 @@ struct SignalProfile {
   /// Largest |d/dt| of the profile seen through a first-order lag of time constant `lag` [s]
   /// (a step of height h then rises at h / lag at most; with lag 0 a step's rate is infinite).
   double max_rate(double lag) const;
+
+ private:
+  static constexpr std::array<double, kMaxLines> unit_scales() {
+    std::array<double, kMaxLines> a{};
+    for (double& x : a) x = 1.0;
+    return a;
+  }
 };
 
 }  // namespace seactl

@@ -1,0 +1,245 @@
+#include "seactl/experiments/rotary_verification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "seactl/experiments/srpar_trace.h"
+#include "seactl/experiments/trapezoid_experiment.h"
+#include "seactl/hal/backends.h"
+
+namespace seactl::experiments {
+namespace {
+
+double db(double x) { return 20.0 * std::log10(x); }
+
+RotaryJointLinearModel file_model(const config::RunConfig& rc, double link_inertia) {
+  const RotaryJoint& j = rc.rotary->joint;
+  return {j.motor_inertia, link_inertia, j.motor_viscous, j.spring_stiffness, j.spring_damping};
+}
+
+}  // namespace
+
+config::RunConfig rotary_verification_config(const config::RunConfig& base,
+                                             const RotaryVerificationOptions& o) {
+  // The run file's payload, gains scheduled for it, no payload change (trapezoid_config checks
+  // that it is a rotary cascade run and that the rules take its J_l).
+  config::RunConfig rc = trapezoid_config(base, std::nullopt, false);
+  // The run file's clock (on a rig, real time) and its telemetry log, if it writes one to a
+  // file, as build/verify_fourbythree.lcmlog.
+  rc.loop.clock = base.loop.clock;
+  rc.telemetry.url = base.telemetry.url;
+  if (rc.telemetry.enabled && rc.telemetry.url.starts_with("file://")) {
+    rc.telemetry.url = "file://build/verify_fourbythree.lcmlog?mode=w";
+  }
+  RotaryCascadeParams& c = rc.controller.rotary.cascade;
+  SignalProfile p = identification::make_multisine(o.excitation, o.rest_time, rc.sample_time());
+  p.offset = c.trajectory.waypoints[0];  // about the pose the run starts at
+  c.position_reference = p;
+  rc.loop.duration = o.rest_time + p.sweep_time + 0.2;
+  return rc;
+}
+
+LoopSampling rotary_loop_sampling(const config::RunConfig& rc) {
+  LoopSampling s;
+  s.sampled = true;
+  s.sample_time = rc.sample_time();
+  s.velocity_cutoff = rc.controller.rotary.velocity_cutoff;
+  s.delay_samples = rc.backend == config::BackendKind::kEpos
+                        ? 1
+                        : rc.sim.command_delay + rc.sim.measurement_delay;
+  return s;
+}
+
+namespace {
+
+/// A tracking run recorded: q_d and the link encoder's q at every controlled cycle, as lines.
+struct TrackingRecord {
+  run::RunSummary run;
+  TrapezoidFigures figures;
+  std::vector<identification::LineResponse> lines;
+  double noise = 0.0;  ///< q's rms at the bins no line excites [rad]
+};
+
+TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks& hooks) {
+  const double ts = rc.sample_time();
+  SrparTraceRecorder recorder(static_cast<std::size_t>(rc.cycles()) + 1, ts);
+  TrapezoidMetrics metrics;
+  run::RunHooks h = hooks;
+  h.observers.insert(h.observers.begin(), &recorder);
+  h.observers.insert(h.observers.begin(), &metrics);
+  TrackingRecord t;
+  t.run = hal::run_rig(rc, h);
+  t.figures = metrics.figures();
+  if (t.run.outcome != run::RunOutcome::kCompleted) return t;
+  const SrparTrace& tr = recorder.trace();
+  const std::size_t n = static_cast<std::size_t>(rc.cycles()) + 1;
+  const std::vector<double> u = at_cycles(tr, tr.desired_angle, n, ts);
+  const std::vector<double> y = at_cycles(tr, tr.ankle_angle, n, ts);  // the link's q
+  const SignalProfile& excitation = rc.controller.rotary.cascade.position_reference;
+  t.lines = identification::line_responses(excitation, u, y, ts);
+  t.noise = identification::unexcited_rms(excitation, y, ts);
+  return t;
+}
+
+}  // namespace
+
+config::RunConfig rotary_model_config(const config::RunConfig& rc) {
+  config::RunConfig m = rc;
+  const RotaryJoint& j = m.rotary->joint;
+  m.backend = config::BackendKind::kSim;
+  m.loop.clock = config::ClockKind::kSimulated;
+  m.telemetry.enabled = false;
+  config::SimOptions& s = m.sim;
+  s.link_inertia.reset();  // the payload the run file names
+  s.payload_file.clear();
+  s.backlash = j.backlash > 0.0;
+  s.coulomb_friction = j.motor_coulomb > 0.0;
+  s.command_delay = rotary_loop_sampling(rc).delay_samples;
+  s.measurement_delay = 0;
+  s.disturbance_torque = SignalProfile{};
+  s.emergency_stop = config::SimEmergencyStopOptions{};
+  s.substeps = std::max(s.substeps, 10);
+  s.quantize = true;  // the encoders' counts are the joint file's
+  return m;
+}
+
+RotaryVerificationReport verify_rotary(const config::RunConfig& base,
+                                       const RotaryVerificationOptions& o,
+                                       const run::RunHooks& hooks) {
+  const config::RunConfig rc = rotary_verification_config(base, o);
+  const RotaryCascadeParams& c = rc.controller.rotary.cascade;
+  RotaryVerificationReport r;
+  r.payload = rc.rotary->payload.name;
+  r.link_inertia = c.link_inertia;
+  r.sampling = rotary_loop_sampling(rc);
+  r.backlash = rc.rotary->joint.backlash;
+  r.coulomb_friction = rc.rotary->joint.motor_coulomb;
+  const RotaryJointLinearModel model = file_model(rc, c.link_inertia);
+  if (tune_cascade(file_model(rc, c.gain_link_inertia), c.velocity_crossover, r.gains) !=
+      TuningStatus::kOk) {
+    throw std::invalid_argument("verify: the tuning rules refuse the run's J_l");  // checked above
+  }
+  const TrackingRecord measured = record_tracking(rc, hooks);
+  r.run = measured.run;
+  const TrapezoidFigures& f = measured.figures;
+  r.peak_torque = f.max_abs_torque;
+  r.torque_limit = rc.rotary->joint.max_torque;
+  r.i2t_peak = r.run.watchdog_peaks.i2t_load;
+  r.torque_limit_fraction = f.torque_limit_fraction;
+  std::string why;
+  const auto differs = [&why](const std::string& s) {
+    if (!why.empty()) why += "; ";
+    why += s;
+  };
+  char b[200];
+  if (r.peak_torque > o.torque_share * r.torque_limit) {
+    std::snprintf(b, sizeof b, "the torque reached %.2f N m, above %.0f %% of the joint's %.1f",
+                  r.peak_torque, 100.0 * o.torque_share, r.torque_limit);
+    differs(b);
+  }
+  if (r.i2t_peak > o.i2t_limit) {
+    std::snprintf(b, sizeof b, "I2t reached %.3f, above %.2f", r.i2t_peak, o.i2t_limit);
+    differs(b);
+  }
+  if (r.torque_limit_fraction > 0.0) {
+    std::snprintf(b, sizeof b, "the PI sat at its torque limit %.1f %% of the cycles",
+                  100.0 * r.torque_limit_fraction);
+    differs(b);
+  }
+  if (!r.completed()) {
+    differs("the run did not complete: " + r.run.stop_reason);
+  } else if (!why.empty()) {
+    why = "a limit bound, so the response is the limit's, not the loop's: " + why;
+  } else {
+    // The prediction: the same run on the joint the run file describes (its payload, its
+    // backlash and Coulomb friction), simulated, the command as late as the backend's.
+    const TrackingRecord predicted = record_tracking(rotary_model_config(rc), {});
+    if (predicted.run.outcome != run::RunOutcome::kCompleted ||
+        predicted.lines.size() != measured.lines.size()) {
+      throw std::logic_error("verify: the joint file's model did not complete the run: " +
+                             predicted.run.stop_reason);
+    }
+    const LineTolerance tol{o.gain_tolerance_db, o.phase_tolerance_deg, o.compare_to_hz};
+    r.predicted_peak_db = -1e300;
+    for (std::size_t i = 0; i < measured.lines.size(); ++i) {
+      const identification::LineResponse& l = measured.lines[i];
+      const std::complex<double> p = predicted.lines[i].response;
+      r.predicted_peak_db = std::max(r.predicted_peak_db, db(std::abs(p)));
+      r.lines.push_back(verify_line(l, p, tol, predicted.lines[i].standard_error));
+      r.linear.push_back(
+          position_tracking(model, r.gains, 2.0 * std::numbers::pi * l.frequency, r.sampling));
+    }
+    r.tracking_noise = measured.noise;
+    const LinesVerdict v = judge_lines(r.lines);
+    r.measured_peak_db = v.measured_peak_db;
+    r.peak_frequency_hz = v.peak_frequency_hz;
+    r.worst_gain_excess_db = v.worst_gain_excess_db;
+    r.worst_phase_excess_deg = v.worst_phase_excess_deg;
+    r.worst_gain_hz = v.worst_gain_hz;
+    r.worst_phase_hz = v.worst_phase_hz;
+    const std::string lines_why = lines_verdict_text(r.lines, v, tol, "the link");
+    if (!lines_why.empty()) differs(lines_why);
+    for (std::size_t i = 0; i < r.lines.size(); ++i) {
+      if (!r.lines[i].compared) continue;
+      const std::complex<double> ratio = r.lines[i].measured.response / r.linear[i];
+      r.linear_gain_error_db = std::max(r.linear_gain_error_db, std::abs(db(std::abs(ratio))));
+      r.linear_phase_error_deg =
+          std::max(r.linear_phase_error_deg, std::abs(std::arg(ratio)) * 180.0 / std::numbers::pi);
+    }
+  }
+  r.pass = why.empty();
+  r.why = why;
+  return r;
+}
+
+std::string rotary_verification_yaml(const RotaryVerificationReport& r,
+                                     const config::RunConfig& base,
+                                     const RotaryVerificationOptions& o) {
+  std::ostringstream y;
+  y.precision(10);
+  y << "# seactl verify: the rotary joint's tracking q / q_d measured in closed loop (a multisine "
+       "on the\n# position reference) beside the cascade's prediction for the run file's joint "
+       "and payload.\n";
+  y << "kind: seactl_verification\n";
+  y << "rig: fourbythree_joint\n";
+  y << "run_file: " << base.file.string() << "\n";
+  y << "config_hash: " << base.config_hash << "\n";
+  y << "backend: " << (base.backend == config::BackendKind::kEpos ? "epos" : "sim") << "\n";
+  y << "payload: " << r.payload << "\n";
+  y << "link_inertia: " << r.link_inertia << "   # [kg m^2], the prediction's\n";
+  y << "delay: " << r.sampling.delay_samples << "   # samples, the prediction's\n";
+  y << "excitation: {rms: " << o.excitation.rms << ", f_min: " << o.excitation.f_min
+    << ", f_max: " << o.excitation.f_max << ", lines: " << o.excitation.lines
+    << ", period: " << o.excitation.period << ", periods: " << o.excitation.periods
+    << ", amplitude_exponent: " << o.excitation.amplitude_exponent << "}\n";
+  y << "tolerance: {gain_db: " << o.gain_tolerance_db << ", phase_deg: " << o.phase_tolerance_deg
+    << ", to_hz: " << o.compare_to_hz << ", plus: 3 standard errors}\n";
+  y << "pass: " << (r.pass ? "true" : "false") << "\n";
+  std::string why = r.why;
+  for (char& ch : why) {
+    if (ch == '"') ch = '\'';
+  }
+  y << "why: \"" << why << "\"\n";
+  y << "peak_torque_nm: " << r.peak_torque << "\n";
+  y << "i2t: " << r.i2t_peak << "\n";
+  y << "tracking_noise_rad: " << r.tracking_noise << "\n";
+  y << "# [f Hz, measured re, im, standard error, predicted re, im, compared, linear re, im]:\n"
+       "# predicted by the joint file's model simulated (its backlash and Coulomb friction), "
+       "linear\n"
+       "# the tuning rules' model (position_tracking)\n";
+  y << "lines:\n";
+  for (std::size_t i = 0; i < r.lines.size(); ++i) {
+    const VerifiedLine& v = r.lines[i];
+    y << "  - [" << v.measured.frequency << ", " << v.measured.response.real() << ", "
+      << v.measured.response.imag() << ", " << v.measured.standard_error << ", "
+      << v.predicted.real() << ", " << v.predicted.imag() << ", " << (v.compared ? "true" : "false")
+      << ", " << r.linear[i].real() << ", " << r.linear[i].imag() << "]\n";
+  }
+  return y.str();
+}
+
+}  // namespace seactl::experiments

@@ -1,0 +1,94 @@
+// seactl verify on the rotary joint (issue 21, item 3): the cascade's tracking q / q_d measured
+// with a position multisine, against the joint file's model simulated and against the tuning
+// rules' linear model (position_tracking()).
+#include "seactl/experiments/rotary_verification.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "seactl/config/rotary_joint.h"
+#include "seactl/config/run_config.h"
+
+namespace seactl::experiments {
+namespace {
+
+const std::string kConfig = SEACTL_CONFIG_DIR;
+
+config::RunConfig shipped_run() {
+  config::RunConfig base = config::load_run_config(kConfig + "/fourbythree/run_default.yaml");
+  base.telemetry.enabled = false;
+  return base;
+}
+
+/// The simulated joint carrying another payload than the run file's 0.5 kg disk.
+config::RunConfig mounted(const std::string& payload) {
+  config::RunConfig base = shipped_run();
+  base.sim.link_inertia =
+      base.rotary->urdf_joint.child_axis_inertia +
+      config::load_payload(kConfig + "/fourbythree/payloads/" + payload + ".yaml").axis_inertia;
+  return base;
+}
+
+// On a joint without backlash and Coulomb friction, the measured loop is position_tracking()'s
+// (sampled: ZOH torque, the estimator's velocity filter, the PD's and the PI's discretizations,
+// the velocity feedforward). Measured: 0.07 dB and 0.4 deg at the worst line; what is left is
+// the encoders' counts (4.8e-5 rad beside lines of 2e-4 to 0.017 rad) and the plant's 10
+// sub-steps. A wrong discretization or a sample of delay is degrees at 20 Hz (7.2 deg a sample).
+TEST(RotaryVerification, TheLinearJointsLoopIsTheTuningRulesPrediction) {
+  config::RunConfig base = shipped_run();
+  base.sim.backlash = false;
+  base.sim.coulomb_friction = false;
+  const RotaryVerificationReport r = verify_rotary(base);
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
+  ASSERT_EQ(r.lines.size(), r.linear.size());
+  ASSERT_GE(r.lines.size(), 15u);
+  EXPECT_LT(r.linear_gain_error_db, 0.2);
+  EXPECT_LT(r.linear_phase_error_deg, 1.0);
+  // The prediction is the joint file's, which has 0.015 rad of backlash: this joint has none,
+  // and the loop is not the file's model's.
+  EXPECT_FALSE(r.pass);
+  EXPECT_NE(r.why.find("differ from the design's prediction"), std::string::npos) << r.why;
+}
+
+// The joint its file describes passes, with its backlash and friction: and so does it read
+// without the encoders' quantization (a record that is not the prediction's to the bit).
+TEST(RotaryVerification, TheFilesJointPasses) {
+  for (bool quantize : {true, false}) {
+    config::RunConfig base = shipped_run();
+    base.sim.quantize = quantize;
+    const RotaryVerificationReport r = verify_rotary(base);
+    ASSERT_TRUE(r.completed()) << r.run.stop_reason;
+    EXPECT_TRUE(r.pass) << "quantize " << quantize << ": " << r.why;
+    EXPECT_LE(r.peak_torque, 0.5 * r.torque_limit);
+    EXPECT_LE(r.i2t_peak, 0.3);
+    // The backlash is what the small signal meets first: the rules' linear model is far off.
+    EXPECT_GT(r.linear_gain_error_db, 6.0);
+  }
+}
+
+// A payload that is not the run file's: the 0.5 kg disk's file on the bare link (-12 % J_l),
+// the 1, 2 and 5 kg disks. verify fails each, naming the lines.
+TEST(RotaryVerification, AnotherPayloadThanTheFilesFails) {
+  for (const char* p : {"no_payload", "disk_1kg", "disk_2kg", "disk_5kg"}) {
+    const RotaryVerificationReport r = verify_rotary(mounted(p));
+    ASSERT_TRUE(r.completed()) << p << ": " << r.run.stop_reason;
+    EXPECT_FALSE(r.pass) << p;
+    EXPECT_NE(r.why.find("lines up to 20 Hz differ"), std::string::npos) << p << ": " << r.why;
+  }
+}
+
+// Too large an excitation is refused for the limit it met, not read as the loop.
+TEST(RotaryVerification, ARunAtTheTorqueBoundIsRefused) {
+  RotaryVerificationOptions o;
+  o.excitation.rms = 0.05;
+  const RotaryVerificationReport r = verify_rotary(shipped_run(), o);
+  EXPECT_FALSE(r.pass);
+  EXPECT_TRUE(r.lines.empty());
+  EXPECT_NE(r.why.find("a limit bound"), std::string::npos) << r.why;
+  EXPECT_NE(r.why.find("the torque reached"), std::string::npos) << r.why;
+}
+
+}  // namespace
+}  // namespace seactl::experiments
