@@ -267,6 +267,7 @@ seactl_test(seactl_epos_identification_tests SOURCES epos/epos_identification_te
   epos/epos_verification_test.cpp
   epos/epos_patient_identification_test.cpp
   epos/epos_rotary_identification_test.cpp
+  epos/epos_rotary_verification_test.cpp
   LIBS seactl_backends seactl_experiments)
 # The rotary joint's EPOS4 in CST (mode 10): in-process and as processes.
 seactl_test(seactl_epos_torque_tests SOURCES epos/epos_torque_axis_test.cpp

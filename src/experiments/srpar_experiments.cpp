@@ -55,7 +55,7 @@ void detector_run_with_force_sine(config::RunConfig& rc) {
 }  // namespace
 
 void prepare_experiment(config::RunConfig& rc, const std::string& name) {
-  rc.loop.clock = config::ClockKind::kSimulated;
+  if (rc.backend == config::BackendKind::kSim) rc.loop.clock = config::ClockKind::kSimulated;
   std::string& url = rc.telemetry.url;
   if (rc.telemetry.enabled && url.starts_with("file://")) {
     url = "file://build/experiment_" + name + ".lcmlog?mode=w";

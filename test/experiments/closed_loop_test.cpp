@@ -11,6 +11,7 @@
 
 #include "../support/fault_injection.h"
 #include "seactl/experiments/srpar_experiments.h"
+#include "seactl/experiments/trapezoid_experiment.h"
 #include "seactl/hal/backends.h"
 #include "seactl/model/srpar_transfer_function.h"
 #include "seactl/model/state_space.h"
@@ -267,6 +268,25 @@ TEST(ClosedLoop, RunsAreBitIdenticalForTheSameSeed) {
   EXPECT_EQ(a.command, b.command);
   rc.sim.seed = 2;
   EXPECT_NE(record_srpar_run(rc).trace.force, a.force);
+}
+
+TEST(ClosedLoop, AnExperimentOnADriveKeepsTheRunFilesClock) {
+  // On the simulated plant an experiment runs on the simulated clock; on a drive it keeps the
+  // run file's real time (a lock-step loop on a rig would run at the bus's pace while the
+  // drive's loops keep theirs: identify and the trapezoid on the rig are real-time runs).
+  for (const char* file : {"run_epos_rig.yaml", "run_default.yaml"}) {
+    config::RunConfig rc = base(file);
+    rc.loop.clock = config::ClockKind::kRealtime;
+    prepare_experiment(rc, "clock");
+    EXPECT_EQ(rc.loop.clock, rc.backend == config::BackendKind::kEpos
+                                 ? config::ClockKind::kRealtime
+                                 : config::ClockKind::kSimulated)
+        << file;
+  }
+  config::RunConfig rotary =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/fourbythree/run_epos_rig.yaml");
+  ASSERT_EQ(rotary.backend, config::BackendKind::kEpos);
+  EXPECT_EQ(trapezoid_config(rotary, std::nullopt, false).loop.clock, config::ClockKind::kRealtime);
 }
 
 TEST(ClosedLoop, ExperimentsRunTheSupervisedLoop) {

@@ -68,10 +68,12 @@ TEST(RotaryVerification, TheFilesJointPasses) {
   }
 }
 
-// A payload that is not the run file's: the 0.5 kg disk's file on the bare link (-12 % J_l),
-// the 1, 2 and 5 kg disks. verify fails each, naming the lines.
+// A payload that is not the run file's 0.5 kg disk: the 1, 2 and 5 kg disks (J_l +6, +25 and
+// +105 %). verify fails each, naming the lines: measured, 13, 3 and 10 of 19 lines off by up
+// to 17.9, 21.1 and 18.5 dB. (The bare link, -12 %, fails by one line 0.5 dB beyond its band:
+// too close to the backlash's scatter to be asserted; docs/identification.md says so.)
 TEST(RotaryVerification, AnotherPayloadThanTheFilesFails) {
-  for (const char* p : {"no_payload", "disk_1kg", "disk_2kg", "disk_5kg"}) {
+  for (const char* p : {"disk_1kg", "disk_2kg", "disk_5kg"}) {
     const RotaryVerificationReport r = verify_rotary(mounted(p));
     ASSERT_TRUE(r.completed()) << p << ": " << r.run.stop_reason;
     EXPECT_FALSE(r.pass) << p;

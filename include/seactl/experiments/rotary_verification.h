@@ -13,18 +13,28 @@
 namespace seactl::experiments {
 
 /// `seactl verify` on the rotary joint (issue 21, item 3): the cascade's tracking q / q_d
-/// measured in closed loop against what the tuning rules' gains predict for the run file's joint
-/// and payload (position_tracking(), sampled as the rig closes the loops). A small periodic
-/// multisine on the position reference about the trajectory's first waypoint, its rate the
-/// planner's velocity feedforward as in every run; q read by the link encoder at each line
-/// (whole periods, the periods' spread its standard error). Where the joint carries the payload
-/// the run file names, with its file's motor and spring, and the command is as late as the
-/// backend says, the two agree; a heavier payload moves the link's antiresonance, a late drive
-/// adds phase, and they part.
+/// measured in closed loop against what the joint's files predict. A small periodic multisine
+/// on the position reference about the trajectory's first waypoint, its rate the planner's
+/// velocity feedforward as in every run; q read by the link encoder at each line (whole periods,
+/// the periods' spread its standard error).
+///
+/// The prediction. The joint has 0.015 rad of backlash (Sec. 4, "around 1 deg"), and with no
+/// load torque the spring crosses it at every reversal of the link's acceleration. A small
+/// signal cannot avoid it: at the link's antiresonance (5 Hz with the 0.5 kg disk) a line of
+/// 10 N m moves the link 6 mrad, less than the gap's half-width. There the tuning rules' linear
+/// model (position_tracking()) misses the measured loop by 15 dB (measured, the shipped
+/// joint), while on a joint without backlash and friction it is exact to 0.07 dB. So the
+/// verdict is against the same run on the joint as its files describe it (the payload file's
+/// J_l, the joint file's motor, spring, backlash and Coulomb friction), simulated with the
+/// command as late as the backend's (rotary_model_config()); the linear model's distance is
+/// reported beside it. A payload that is not the file's moves the antiresonance, a backlash or a
+/// friction that is not the file's changes the loop's damping, and the two part.
 struct RotaryVerificationOptions {
-  /// 24 lines over 0.25-20 Hz, each asking the same speed (amplitude ~ 1 / f): 0.25 Hz is a
-  /// tenth of the outer loop's 4.2 rad/s crossover's... it is below the loop's, 20 Hz above the
-  /// inner loop's 13.8 Hz and the link's antiresonance (5 Hz with the 0.5 kg disk).
+  /// 24 asked lines (19 distinct bins) over 0.25-20 Hz, each asking the same speed (amplitude
+  /// ~ 1 / f), 0.015 rad rms: from below the outer loop's 0.66 Hz crossover to above the inner
+  /// loop's 13.8 Hz and the antiresonance; 17.4 N m at most on the shipped joint, under half of
+  /// its 40. Eight periods (41 s): the backlash scatters the lines from period to period, and
+  /// four left the no-payload link (-12 % J_l) inside three standard errors.
   identification::MultisineDesign excitation{4.096, 0.25, 20.0, 24, 0.015, 8, 5, 1.0};
   double rest_time = 0.5;  ///< [s] at the waypoint before the excitation's fade-in
   /// What may differ at a line up to `compare_to_hz`: the magnitude by this many dB and the

@@ -24,9 +24,11 @@ struct SrparRun {
 };
 SrparRun record_srpar_run(const config::RunConfig& rc, const run::RunHooks& hooks = {});
 
-/// What every experiment's run file gets: the simulated clock (as fast as the CPU allows,
-/// bit-identical), and the telemetry log, if the base writes one to a file, renamed to
-/// build/experiment_<name>.lcmlog.
+/// What every experiment's run file gets: on the simulated plant the simulated clock (as fast
+/// as the CPU allows, bit-identical), on a drive (backend epos) the run file's own (a rig's is
+/// real time: a lock-step clock there runs the loop at the bus's pace, not at its rate, while
+/// the drive's own loops keep theirs); and the telemetry log, if the base writes one to a file,
+/// renamed to build/experiment_<name>.lcmlog.
 void prepare_experiment(config::RunConfig& rc, const std::string& name);
 
 /// Eq. 55: e_qc = (1/N) sum |F_d - F_s| / max{F_d} * 100 % over samples [begin, end).
