@@ -189,19 +189,32 @@ TEST(EposBackend, TheRigDesignMatchesTheSimulatedBackend) {
   //
   // The loop's delay is not checked here but on the open loop, which nothing confounds
   // (EposIdentification.OverCanopenTheDriveAndTheSpringReadAsOnTheSimulator, on this same run
-  // file: 3.078 against the simulator's 3.100 samples). The peak motor velocity this test used
-  // as the delay's signature does not measure it: it passed while the virtual drive counted
-  // the CANopen sample twice (62.17 against 62.18 rad/s), and with the sample counted once it
-  // reads 59.69, the undelayed simulator's figure, where the simulator with its one sample in
-  // the command or in the measurement reads 62.17 and 62.04, and moving the simulator's switch
-  // to the EPOS run's cycle changes neither (62.18, 59.69). What sets it is not established
-  // (docs/identification.md, "Over CANopen").
+  // file: 3.078 against the simulator's 3.100 samples). The peak motor velocity cannot tell it:
+  // the drive measures the velocity from 2000 counts/rev differenced at its 1 kHz velocity loop
+  // (one count a sample is 3.14 rad/s) through its 250 Hz low-pass, whose first step passes
+  // a = 1 - exp(-2 pi 250 / 1000) = 0.792 of it: 2.49 rad/s. At the resistive-to-passive switch
+  // the command peaks at 59.7-60.4 rad/s; the motor's true peak is 60.40 rad/s with the
+  // simulator's sample of delay and 59.53 without it (0.87 apart, a third of a count), and the
+  // measured peaks, 62.17 and 59.69 (EPOS: 59.69), are 2.49 apart: whether one more count fell
+  // in one velocity sample. Hence the peak within one such step of the simulator's, plus 5 % of
+  // its true peak: a velocity notation or unit off would be off by a factor of ten.
   config::RunConfig undelayed = base;
   undelayed.sim.command_delay = 0;
   const std::unique_ptr<hal::HardwareBackend> hw0 = hal::make_backend(undelayed);
   const run::RunSummary sim0 = run::run_session(undelayed, *hw0);
-  std::printf("[ measured ] max |w_m|: the simulator undelayed %.2f rad/s\n",
-              sim0.figures.max_abs_motor_velocity);
+  std::printf(
+      "[ measured ] max |w_m|: the simulator undelayed %.2f rad/s (true %.2f; delayed %.2f)\n",
+      sim0.figures.max_abs_motor_velocity, sim0.figures.true_max_abs_motor_velocity,
+      b.true_max_abs_motor_velocity);
+  const SrparPlatform& platform = base.srpar->platform;
+  const double velocity_sample = 1.0 / platform.rig_drive.velocity_loop_rate;
+  const double one_count =
+      2.0 * std::numbers::pi / static_cast<double>(platform.motor_encoder.counts_per_rev) /
+      velocity_sample *
+      (1.0 -
+       std::exp(-2.0 * std::numbers::pi * platform.rig_drive.velocity_filter * velocity_sample));
+  EXPECT_LE(std::abs(a.max_abs_motor_velocity - b.max_abs_motor_velocity),
+            one_count + 0.05 * b.true_max_abs_motor_velocity);
   EXPECT_NEAR(a.force_tracking_rms_error, b.force_tracking_rms_error,
               0.15 * b.force_tracking_rms_error);
   EXPECT_NEAR(a.command_change_rms, b.command_change_rms, 0.15 * b.command_change_rms);
