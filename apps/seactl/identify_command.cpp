@@ -226,11 +226,98 @@ int identify_patient(const Args& args) {
                            rc.input_files, kPatientKind);
 }
 
+constexpr OutputKind kPayloadKind{experiments::kPayloadIdentificationMarker, false,
+                                  "a payload file written by `seactl identify payload`"};
+
+/// seactl identify payload: the rotary joint's mounted payload, written as its payload file.
+int identify_payload(const Args& args) {
+  if (!expect_options(args, {"mass", "name"})) return kExitBadInput;
+  if (args.config.empty()) {
+    return bad_input(
+        "identify payload needs --config RUN.yaml (the run file of the joint carrying it)");
+  }
+  if (!args.option("mass")) {
+    return bad_input(
+        "identify payload needs --mass KG, the payload's weighed mass: the joint measures its "
+        "inertia, not its mass");
+  }
+  const std::optional<double> mass = number_option(args, "mass", 0.0, 0.0, 20.0, "kg");
+  if (!mass) return kExitBadInput;
+  std::string name = "identified_payload";
+  if (const std::string* n = args.option("name")) {
+    name = *n;
+    const bool plain = !name.empty() && name.size() <= 64 &&
+                       name.find_first_not_of(
+                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                           "0123456789_-.") == std::string::npos;
+    if (!plain) {
+      return bad_input("--name '" + name +
+                       "': expected a payload name of 1 to 64 letters, digits, '_', '-' or '.'");
+    }
+  }
+  config::RunConfig rc;
+  if (const int e =
+          load_srpar_commissioning_run(args, "payload identification", kPayloadKind, rc, true))
+    return e;
+  if (!rc.rotary) {
+    return bad_input(args.config +
+                     ": identify payload is the rotary joint's (a run file with rig: "
+                     "fourbythree_joint); the SRPAR's patient is `identify patient`");
+  }
+  if (!args.json) {
+    std::printf(
+        "seactl identify payload: %s on the %s backend: Sec. 4's trapezoid with the payload "
+        "mounted (the run file's gains, for %s), both encoders recorded\n",
+        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
+        rc.rotary->payload.name.c_str());
+  }
+  experiments::RotaryIdentification id;
+  try {
+    id = experiments::identify_rotary(rc, {});
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "seactl: payload identification refused: %s; nothing written\n", e.what());
+    return kExitBadInput;
+  }
+  const experiments::IdentifiedPayload p = experiments::identified_payload(id, rc, *mass, name);
+  if (args.json) {
+    JsonWriter j;
+    j.begin().key("identify").value(std::string("payload")).key("ok").value(p.ok);
+    j.key("why").value(p.why).key("name").value(p.payload.name);
+    j.key("mass_kg").value(p.payload.mass).key("axis_inertia_kg_m2").value(p.payload.axis_inertia);
+    estimate_json(j, "link_inertia_kg_m2", id.link.inertia);
+    j.key("urdf_link_inertia_kg_m2").value(p.urdf_link_inertia);
+    j.key("peak_torque_n_m").value(id.peak_torque).key("i2t").value(id.i2t_peak);
+    j.end();
+    std::printf("%s\n", j.str().c_str());
+  } else if (p.ok) {
+    std::printf(
+        "  the link: J_l %.4f +- %.4f kg m^2, of which the URDF's link %.4f: the payload %s adds "
+        "%.4f kg m^2 about the axis (mass %.3g kg, as given); peak torque %.2f N m, I2t %.3f\n",
+        p.link_inertia, p.link_inertia_ci95, p.urdf_link_inertia, p.payload.name.c_str(),
+        p.payload.axis_inertia, p.payload.mass, id.peak_torque, id.i2t_peak);
+  }
+  if (!p.ok) {
+    std::fprintf(stderr, "seactl: payload identification refused: %s; nothing written\n",
+                 p.why.c_str());
+    return kExitBadInput;
+  }
+  if (p.within_interval_of_none) {
+    std::fprintf(stderr,
+                 "seactl: note: the link measures below the URDF's link alone, within its "
+                 "interval: the payload is written as adding no inertia\n");
+  }
+  return write_output_file(args.out, experiments::identified_payload_yaml(p, id, rc), args.json,
+                           rc.input_files, kPayloadKind);
+}
+
 }  // namespace
 
 int identify(const Args& args) {
   if (args.words.size() == 2 && args.words[1] == "patient") return identify_patient(args);
-  if (args.words.size() != 1) return bad_input("'identify' takes one subcommand: patient");
+  if (args.words.size() == 2 && args.words[1] == "payload") return identify_payload(args);
+  if (args.words.size() != 1) {
+    return bad_input("'identify' takes one subcommand: patient (SRPAR) or payload (rotary joint)");
+  }
   if (!expect_options(args, {"rms", "f-max", "periods"})) return kExitBadInput;
   if (args.config.empty())
     return bad_input("identify needs --config RUN.yaml (the rig's run file)");

@@ -1,6 +1,7 @@
 // seactl verify: the rig's force loop against its design's prediction (issue 21, item 3).
 // Parsing and printing only: the runs and the comparison are
 // experiments/closed_loop_verification.h.
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,15 @@ int verify_rotary(const Args& args, const config::RunConfig& rc) {
         gain_error, phase_error, o.gain_tolerance_db, o.phase_tolerance_deg, r.tracking_noise,
         r.peak_torque, r.torque_limit, r.i2t_peak);
     if (!r.pass) std::printf("    %s\n", r.why.c_str());
+    if (!r.lines.empty()) {
+      // The backlash scatters some lines from period to period: their bands are wide, so the
+      // worst line's error says less than how near any line came to its band.
+      std::printf(
+          "  the line nearest its band: %.2f dB (at %.2f Hz) and %.1f deg (at %.2f Hz) %s it\n",
+          std::fabs(r.worst_gain_excess_db), r.worst_gain_hz, std::fabs(r.worst_phase_excess_deg),
+          r.worst_phase_hz,
+          r.worst_gain_excess_db <= 0.0 && r.worst_phase_excess_deg <= 0.0 ? "inside" : "beyond");
+    }
     if (!r.linear.empty()) {
       std::printf(
           "  the prediction is the joint file's model simulated (backlash %.4f rad, Coulomb "

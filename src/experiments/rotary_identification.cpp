@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "seactl/control/sea_tuning_rules.h"
 #include "seactl/experiments/identification_text.h"
 #include "seactl/experiments/trapezoid_experiment.h"
 #include "seactl/loop/loop_observer.h"
@@ -85,6 +86,87 @@ RotaryIdentification identify_rotary(const config::RunConfig& base,
   mo.link_inertia = id.link.inertia.value;
   id.motor = identification::fit_motor_friction(rec.torque, rec.velocity, rec.motor, rec.link, mo);
   return id;
+}
+
+IdentifiedPayload identified_payload(const RotaryIdentification& id, const config::RunConfig& base,
+                                     double mass, const std::string& name) {
+  IdentifiedPayload p;
+  p.payload.name = name;
+  p.payload.mass = mass;
+  p.link_inertia = id.link.inertia.value;
+  p.link_inertia_ci95 = id.link.inertia.ci95;
+  p.urdf_link_inertia = base.rotary->urdf_joint.child_axis_inertia;
+  char b[400];
+  if (!id.completed()) {
+    p.why = "the identification's run did not complete: " + id.run.stop_reason;
+    return p;
+  }
+  if (id.limits_bound) {
+    p.why = "a limit bound during the identification (" + id.limits + ")";
+    return p;
+  }
+  const double added = p.link_inertia - p.urdf_link_inertia;
+  if (added < -p.link_inertia_ci95) {
+    std::snprintf(b, sizeof b,
+                  "the link measures J_l %.4f +- %.4f kg m^2, less than the URDF's link %s alone "
+                  "(%.4f): is the URDF's link this joint's?",
+                  p.link_inertia, p.link_inertia_ci95, base.rotary->urdf_joint.child_link.c_str(),
+                  p.urdf_link_inertia);
+    p.why = b;
+    return p;
+  }
+  p.within_interval_of_none = added < 0.0;
+  p.payload.axis_inertia = added < 0.0 ? 0.0 : added;
+  // The payload file's own ranges (config/rotary_joint.cpp parse_payload).
+  if (!(mass >= 0.0 && mass <= 20.0)) {
+    std::snprintf(b, sizeof b, "--mass %.6g: expected the payload's mass, 0 to 20 kg", mass);
+    p.why = b;
+    return p;
+  }
+  if (p.payload.axis_inertia > mass * 1.0 * 1.0) {
+    std::snprintf(b, sizeof b,
+                  "--mass %.6g kg cannot carry the measured %.4f kg m^2 about the axis (at most "
+                  "mass x (1 m)^2): is the mass the payload's?",
+                  mass, p.payload.axis_inertia);
+    p.why = b;
+    return p;
+  }
+  const RotaryJoint& j = base.rotary->joint;
+  const RotaryJointLinearModel m{j.motor_inertia, p.link_inertia, j.motor_viscous,
+                                 j.spring_stiffness, j.spring_damping};
+  if (const TuningStatus s =
+          validate_tuning_input(m, base.controller.rotary.cascade.velocity_crossover);
+      s != TuningStatus::kOk) {
+    std::snprintf(b, sizeof b, "the tuning rules refuse J_l %.4f kg m^2: %s", p.link_inertia,
+                  std::string(to_string(s)).c_str());
+    p.why = b;
+    return p;
+  }
+  p.ok = true;
+  return p;
+}
+
+std::string identified_payload_yaml(const IdentifiedPayload& p, const RotaryIdentification& id,
+                                    const config::RunConfig& base) {
+  std::ostringstream y;
+  y << kPayloadIdentificationMarker << " the payload mounted on the joint of the run file\n"
+    << "# " << base.file.string() << " (config_hash " << base.config_hash << ", "
+    << (base.backend == config::BackendKind::kEpos ? "epos" : "sim")
+    << " backend), measured over Sec. 4's trapezoid\n"
+    << "# (" << id.samples << " samples, peak torque " << num(id.peak_torque) << " N m, I2t "
+    << num(id.i2t_peak) << "): the link's J_l " << estimate(id.link.inertia) << " kg m^2 (95 %),\n"
+    << "# the URDF link's own " << num(p.urdf_link_inertia)
+    << " of it. The mass is the one given (--mass): inertia does not give it.\n";
+  if (p.within_interval_of_none) {
+    y << "# The link measured below the URDF link's own, within its interval: no inertia "
+         "added.\n";
+  }
+  y << "name: " << p.payload.name << "\n";
+  y << "mass: " << num(p.payload.mass) << "              # [kg], weighed\n";
+  y << "axis_inertia: " << num(p.payload.axis_inertia) << "   # [kg m^2] = J_l "
+    << num(p.link_inertia) << " - " << num(p.urdf_link_inertia) << ", +- "
+    << num(p.link_inertia_ci95) << "\n";
+  return y.str();
 }
 
 std::string rotary_identification_yaml(const RotaryIdentification& id,

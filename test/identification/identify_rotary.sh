@@ -102,4 +102,39 @@ ok = abs(a["link_inertia_kg_m2"] / b["link_inertia_kg_m2"] - 1) < 0.01
 ok = ok and abs(a["gains"]["kp_v_nm_s_rad"] / b["gains"]["kp_v_nm_s_rad"] - 1) < 0.01
 sys.exit(0 if ok else 1)
 PY
+# A new payload, one command: identify payload writes the mounted 2 kg disk's payload file (the
+# mass as weighed); a prescription carrying it makes a run that check-config reads and that
+# verify passes, where the 0.5 kg disk's file fails it.
+"$seactl" identify payload --config "$work/run_2kg_mounted.yaml" --mass 2 --name disk_2kg_measured \
+  --out "$work/payload_measured.yaml" > "$work/out_p.txt" 2>&1 || { cat "$work/out_p.txt"; fail "identify payload exited $?"; }
+cat "$work/out_p.txt"
+head -1 "$work/payload_measured.yaml" | grep -q "^# seactl identify payload:" || fail "the payload file's marker"
+python3 - "$work/payload_measured.yaml" <<'PY' || fail "the measured payload"
+import re, sys
+text = open(sys.argv[1]).read()
+ai = float(re.search(r"^axis_inertia: ([-0-9.e+]+)", text, re.M).group(1))
+print(f"axis_inertia {ai} (Table 11's 2 kg disk: 0.274)")
+sys.exit(0 if abs(ai / 0.274 - 1) < 0.005 else 1)
+PY
+sed -e "s#^payload: .*#payload: $work/payload_measured.yaml#" -e "/^payload_schedule/d" \
+    -e "/^  - {time: .*, payload:/d" \
+    "$cfg/fourbythree/prescriptions/sec4_disk_change.yaml" > "$work/prescription_measured.yaml"
+sed -e "s#^prescription: .*#prescription: $work/prescription_measured.yaml#" \
+    "$work/run_2kg_mounted.yaml" > "$work/run_measured.yaml"
+"$seactl" check-config --config "$work/run_measured.yaml" || fail "check-config on the measured payload"
+"$seactl" verify --config "$work/run_2kg_mounted.yaml" > "$work/v_file.txt" 2>&1
+[[ $? -eq 2 ]] || { cat "$work/v_file.txt"; fail "verify passed the 0.5 kg disk's file on the 2 kg disk"; }
+"$seactl" verify --config "$work/run_measured.yaml" > "$work/v_measured.txt" 2>&1 \
+  || { cat "$work/v_measured.txt"; fail "verify failed the measured payload's file"; }
+grep "PASS" "$work/v_measured.txt"
+# Refused: no --mass, an --out over the run's own file, and an SRPAR run.
+"$seactl" identify payload --config "$work/run_2kg_mounted.yaml" > "$work/e6.txt" 2>&1
+[[ $? -eq 2 ]] && grep -q -- "--mass" "$work/e6.txt" || { cat "$work/e6.txt"; fail "no --mass was not refused"; }
+"$seactl" identify payload --config "$work/run_2kg_mounted.yaml" --mass 2 \
+  --out "$work/payload_measured.yaml.not" > /dev/null 2>&1 || fail "a new --out path was refused"
+"$seactl" identify payload --config "$work/run_2kg_mounted.yaml" --mass 2 \
+  --out "$cfg/fourbythree/payloads/disk_2kg.yaml" > "$work/e7.txt" 2>&1
+[[ $? -eq 2 ]] || { cat "$work/e7.txt"; fail "an --out over a payload file it did not write was not refused"; }
+"$seactl" identify payload --config "$cfg/srpar/run_default.yaml" --mass 2 > "$work/e8.txt" 2>&1
+[[ $? -eq 2 ]] && grep -q "rotary joint" "$work/e8.txt" || { cat "$work/e8.txt"; fail "an SRPAR run was not refused"; }
 echo "identify_rotary: PASS"

@@ -10,6 +10,7 @@
 
 #include "seactl/config/rotary_joint.h"
 #include "seactl/config/run_config.h"
+#include "seactl/experiments/rotary_identification.h"
 
 namespace seactl::experiments {
 namespace {
@@ -79,6 +80,44 @@ TEST(RotaryVerification, AnotherPayloadThanTheFilesFails) {
     EXPECT_FALSE(r.pass) << p;
     EXPECT_NE(r.why.find("lines up to 20 Hz differ"), std::string::npos) << p << ": " << r.why;
   }
+}
+
+// A new payload, one command (issue 21, item 2): the 2 kg disk mounted on the 0.5 kg disk's run
+// file; identify payload writes the mounted payload's file from the measured J_l (0.924018 +-
+// 0.0003 against the plant's 0.924: axis_inertia 0.27402 for Table 11's 0.274), and the run
+// carrying that file passes verify, where the 0.5 kg disk's file fails it (above).
+TEST(RotaryVerification, AMeasuredPayloadFilePasses) {
+  const config::RunConfig base = mounted("disk_2kg");
+  const RotaryIdentification id = identify_rotary(base);
+  const IdentifiedPayload p = identified_payload(id, base, 2.0, "disk_2kg_measured");
+  ASSERT_TRUE(p.ok) << p.why;
+  EXPECT_FALSE(p.within_interval_of_none);
+  EXPECT_NEAR(p.payload.axis_inertia, 0.274, 3.0 * p.link_inertia_ci95);
+  EXPECT_LT(p.link_inertia_ci95, 0.005 * 0.274);
+  EXPECT_EQ(identified_payload_yaml(p, id, base).rfind(kPayloadIdentificationMarker, 0), 0u);
+  config::RunConfig measured = base;
+  measured.rotary->payload = p.payload;
+  measured.rotary->link_inertia =
+      measured.rotary->urdf_joint.child_axis_inertia + p.payload.axis_inertia;
+  const RotaryVerificationReport r = verify_rotary(measured);
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
+  EXPECT_TRUE(r.pass) << r.why;
+}
+
+// What identify payload refuses, each in words: a mass that cannot carry the inertia measured,
+// a link lighter than the URDF's link alone (the URDF is not this joint's).
+TEST(RotaryVerification, APayloadTheMeasurementCannotBeIsRefused) {
+  const config::RunConfig base = mounted("disk_2kg");
+  const RotaryIdentification id = identify_rotary(base);
+  const IdentifiedPayload light = identified_payload(id, base, 0.1, "p");
+  EXPECT_FALSE(light.ok);
+  EXPECT_NE(light.why.find("--mass 0.1 kg cannot carry"), std::string::npos) << light.why;
+  config::RunConfig lighter = shipped_run();
+  lighter.sim.link_inertia = 0.55;  // below the URDF link's 0.650
+  const RotaryIdentification id2 = identify_rotary(lighter);
+  const IdentifiedPayload none = identified_payload(id2, lighter, 1.0, "p");
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.why.find("less than the URDF's link"), std::string::npos) << none.why;
 }
 
 // Too large an excitation is refused for the limit it met, not read as the loop.

@@ -52,6 +52,33 @@ RotaryIdentification identify_rotary(const config::RunConfig& base,
                                      const RotaryIdentificationOptions& o = {},
                                      const run::RunHooks& hooks = {});
 
+/// `seactl identify payload` (issue 21, item 2: a new payload is one command that writes what
+/// the run needs): the payload mounted, as a payload file, from an identification of the joint
+/// carrying it. Its axis_inertia is the measured J_l less the URDF link's own inertia; its mass
+/// is the one the lab weighed (inertia does not give it: the file checks axis_inertia <=
+/// mass x (1 m)^2). Refused, in words, where the identification bound a limit or did not
+/// complete, where the link measures less than the URDF's link alone beyond its interval (the
+/// URDF is not this joint's), where the mass cannot carry the inertia, and where the tuning
+/// rules' box refuses the J_l (the run would refuse the file).
+struct IdentifiedPayload {
+  bool ok = false;
+  std::string why;  ///< empty if ok
+  Payload payload;
+  double link_inertia = 0.0, link_inertia_ci95 = 0.0;  ///< measured J_l [kg m^2]
+  double urdf_link_inertia = 0.0;                      ///< the URDF link's own [kg m^2]
+  /// The measured J_l is below the URDF link's, within its interval: written as no inertia
+  /// added (0), and said so.
+  bool within_interval_of_none = false;
+};
+IdentifiedPayload identified_payload(const RotaryIdentification& id, const config::RunConfig& base,
+                                     double mass, const std::string& name);
+
+/// The payload file's first line: `--out` replaces only a file that began with it.
+inline constexpr const char* kPayloadIdentificationMarker = "# seactl identify payload:";
+/// The payload as a file `config::load_payload` reads, with the measurement in its comments.
+std::string identified_payload_yaml(const IdentifiedPayload& p, const RotaryIdentification& id,
+                                    const config::RunConfig& base);
+
 /// The identification as a file (`kind: seactl_identification`, `rig: fourbythree_joint`).
 std::string rotary_identification_yaml(const RotaryIdentification& id,
                                        const config::RunConfig& base,
