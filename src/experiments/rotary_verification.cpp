@@ -227,7 +227,8 @@ std::string rotary_verification_yaml(const RotaryVerificationReport& r,
   y << "peak_torque_nm: " << r.peak_torque << "\n";
   y << "i2t: " << r.i2t_peak << "\n";
   y << "tracking_noise_rad: " << r.tracking_noise << "\n";
-  y << "# [f Hz, measured re, im, standard error, predicted re, im, compared, linear re, im]:\n"
+  y << "# [f Hz, measured re, im, standard error, predicted re, im, compared, linear re, im,\n"
+       "#  predicted standard error]:\n"
        "# predicted by the joint file's model simulated (its backlash and Coulomb friction), "
        "linear\n"
        "# the tuning rules' model (position_tracking)\n";
@@ -237,7 +238,8 @@ std::string rotary_verification_yaml(const RotaryVerificationReport& r,
     y << "  - [" << v.measured.frequency << ", " << v.measured.response.real() << ", "
       << v.measured.response.imag() << ", " << v.measured.standard_error << ", "
       << v.predicted.real() << ", " << v.predicted.imag() << ", " << (v.compared ? "true" : "false")
-      << ", " << r.linear[i].real() << ", " << r.linear[i].imag() << "]\n";
+      << ", " << r.linear[i].real() << ", " << r.linear[i].imag() << ", "
+      << v.predicted_standard_error << "]\n";
   }
   return y.str();
 }

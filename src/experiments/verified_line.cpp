@@ -17,6 +17,7 @@ VerifiedLine verify_line(const identification::LineResponse& l, std::complex<dou
   VerifiedLine v;
   v.measured = l;
   v.predicted = predicted;
+  v.predicted_standard_error = predicted_standard_error;
   const std::complex<double> ratio = l.response / predicted;
   v.gain_error_db = db(std::abs(ratio));
   v.phase_error_deg = std::arg(ratio) * 180.0 / std::numbers::pi;

@@ -3,7 +3,8 @@
 # passes in every mode, exit 0, and writes its file, which plot_verification.py draws; the same
 # run on a plant with two more samples of delay than the design's, the shipped gains left in
 # place, fails naming the phase and the time it lags by, exit 2, and still writes its file
-# (pass: false); a run whose force law is not a rig design's is refused, naming why.
+# (pass: false); a run whose force law is not a rig design's is refused, naming why. The rotary
+# joint's verify writes its file, which the same script draws.
 # usage: verify_cli.sh SEACTL REPO
 set -u
 seactl=$(realpath "$1")
@@ -48,4 +49,15 @@ grep -q "^pass: false" "$work/late.yaml" || fail "late.yaml does not say pass: f
 rc=$?
 [[ $rc -eq 2 ]] || fail "the paper's design: exit $rc, expected 2"
 grep -q "rig design's gain table" "$work/paper.out" || fail "the refusal does not say why: $(cat "$work/paper.out")"
+# The rotary joint: its tracking against its files' joint; the file, which the same script
+# draws (one column, with the rules' linear loop beside the simulated prediction).
+rot=$work/config/fourbythree
+sed -i -e 's#^  enabled: true#  enabled: false#' "$rot/run_default.yaml"
+"$seactl" verify --config "$rot/run_default.yaml" --out "$work/rotary.yaml" > "$work/rotary.out" 2>&1 ||
+  { cat "$work/rotary.out"; fail "the rotary joint's default run: exit $?"; }
+grep -q "^rig: fourbythree_joint" "$work/rotary.yaml" || fail "rotary.yaml names no rotary joint"
+grep -q "^pass: true" "$work/rotary.yaml" || fail "rotary.yaml does not say pass: true"
+env -u PYTHONPATH "$python" "$repo/tools/identify/plot_verification.py" "$work/rotary.yaml" \
+  --out "$work/rotary.png" || fail "plot_verification.py on the rotary joint's file"
+[[ $(stat -c %s "$work/rotary.png") -gt 20000 ]] || fail "the rotary PNG is too small to hold the plots"
 echo "verify_cli: PASS"

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Plot a verification (`seactl verify --out VERIFY.yaml`): per mode, the force loop F_s/F_d
 measured at each line of the multisine, with its 95 % band, beside the design's prediction,
-magnitude and phase, and the verdict.
+magnitude and phase, and the verdict. The rotary joint's (rig: fourbythree_joint): its tracking
+q/q_d, beside the joint file's model simulated and the tuning rules' linear loop.
 
 usage: plot_verification.py VERIFY.yaml --out VERIFY.png
 """
@@ -23,7 +24,13 @@ def main(argv=None):
         doc = yaml.safe_load(f)
     if not isinstance(doc, dict) or doc.get("kind") != "seactl_verification":
         sys.exit(f"{a.verification}: not a verification written by `seactl verify`")
-    modes = doc["modes"]
+    rotary = doc.get("rig") == "fourbythree_joint"
+    if rotary:
+        # One column: the tracking, its prediction the joint file's model simulated (its own
+        # standard error added to the band), the rules' linear loop beside it.
+        modes = {"q / q_d": {"lines": doc.get("lines") or [], "pass": doc["pass"]}}
+    else:
+        modes = doc["modes"]
     if not modes or any(not m.get("lines") for m in modes.values()):
         sys.exit(f"{a.verification}: a mode has no measured lines (its run stopped or a limit "
                  "bound): nothing to plot")
@@ -32,7 +39,7 @@ def main(argv=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, len(modes), sharex=True, figsize=(4.6 * len(modes), 6.5),
+    fig, axes = plt.subplots(2, len(modes), sharex=True, figsize=(max(4.6 * len(modes), 8.0), 6.5),
                              squeeze=False)
     tol = doc["tolerance"]
     for c, (name, m) in enumerate(modes.items()):
@@ -49,7 +56,11 @@ def main(argv=None):
         ax1.semilogx(f, [20 * math.log10(abs(x)) for x in g], "o", ms=3, color="C0",
                      label="measured")
         ax1.semilogx(f, [20 * math.log10(abs(x)) for x in p], "-", color="C1",
-                     label="design's prediction")
+                     label="the files' joint, simulated" if rotary else "design's prediction")
+        if rotary:
+            lin = [complex(r[7], r[8]) for r in rows]
+            ax1.semilogx(f, [20 * math.log10(abs(x)) for x in lin], "--", color="0.4",
+                         label="tuning rules' linear loop")
         band = [20 * math.log10(abs(x)) for x in p]
         ax1.fill_between(f, [b - tol["gain_db"] for b in band], [b + tol["gain_db"] for b in band],
                          color="C1", alpha=0.12, label=f"+-{tol['gain_db']} dB")
@@ -60,18 +71,24 @@ def main(argv=None):
         ax2.semilogx(f, [math.degrees(v) for v in unwrap([math.atan2(x.imag, x.real) for x in g])],
                      "o", ms=3, color="C0", label="measured")
         ph = [math.degrees(v) for v in unwrap([math.atan2(x.imag, x.real) for x in p])]
-        ax2.semilogx(f, ph, "-", color="C1", label="design's prediction")
+        ax2.semilogx(f, ph, "-", color="C1",
+                     label="the files' joint, simulated" if rotary else "design's prediction")
+        if rotary:
+            ax2.semilogx(f, [math.degrees(v) for v in
+                             unwrap([math.atan2(x.imag, x.real) for x in lin])], "--",
+                         color="0.4", label="tuning rules' linear loop")
         ax2.fill_between(f, [v - tol["phase_deg"] for v in ph], [v + tol["phase_deg"] for v in ph],
                          color="C1", alpha=0.12, label=f"+-{tol['phase_deg']} deg")
         ax2.axvline(tol["to_hz"], color="0.6", ls=":")
         ax2.set_xlabel("frequency [Hz]")
         ax2.grid(True, which="both", alpha=0.3)
         if c == 0:
-            ax1.set_ylabel("|F_s / F_d| [dB]")
+            ax1.set_ylabel("|q / q_d| [dB]" if rotary else "|F_s / F_d| [dB]")
             ax2.set_ylabel("phase [deg]")
             ax1.legend(fontsize=7)
             ax2.legend(fontsize=7)
-    fig.suptitle(f"seactl verify: {doc['run_file']} ({doc['backend']}) against {doc['design']}: "
+    against = f"its files' joint ({doc['payload']})" if rotary else doc["design"]
+    fig.suptitle(f"seactl verify: {doc['run_file']} ({doc['backend']}) against {against}: "
                  f"{'PASS' if doc['pass'] else 'FAIL'}", fontsize=10)
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)

@@ -14,6 +14,7 @@ namespace seactl::experiments {
 struct VerifiedLine {
   identification::LineResponse measured;
   std::complex<double> predicted;
+  double predicted_standard_error = 0.0;  ///< a simulated prediction's own (0: analytic)
   double gain_error_db = 0.0;    ///< 20 log10 |measured / predicted|
   double phase_error_deg = 0.0;  ///< arg(measured / predicted), in (-180, 180]
   double allowed_gain_db = 0.0;  ///< the tolerance plus three standard errors
