@@ -125,6 +125,24 @@ int identify_rotary(const Args& args, const config::RunConfig& rc) {
 constexpr OutputKind kPatientKind{experiments::kPatientIdentificationMarker, false,
                                   "a patient file written by `seactl identify patient`"};
 
+/// --name: the name a written file gives what it describes (`what`: "patient", "payload"), 1 to
+/// 64 letters, digits, '_' or '-'; `fallback` without it; nullopt (said) for another.
+std::optional<std::string> name_option(const Args& args, const char* what,
+                                       const std::string& fallback) {
+  const std::string* n = args.option("name");
+  if (n == nullptr) return fallback;
+  const bool plain = !n->empty() && n->size() <= 64 &&
+                     n->find_first_not_of(
+                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                         "0123456789_-") == std::string::npos;
+  if (!plain) {
+    bad_input("--name '" + *n + "': expected a " + what +
+              " name of 1 to 64 letters, digits, '_' or '-'");
+    return std::nullopt;
+  }
+  return *n;
+}
+
 /// seactl identify patient: the patient's ankle per mode, written as their patient file.
 int identify_patient(const Args& args) {
   if (!expect_options(args, {"rms", "periods", "name"})) return kExitBadInput;
@@ -140,18 +158,8 @@ int identify_patient(const Args& args) {
   o.excitation.rms = *rms;
   o.excitation.periods = static_cast<int>(*periods);
   // --name: the written file's patient `name` (a new person's; their prescription names it).
-  std::string name;
-  if (const std::string* n = args.option("name")) {
-    name = *n;
-    const bool plain = !name.empty() && name.size() <= 64 &&
-                       name.find_first_not_of(
-                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                           "0123456789_-") == std::string::npos;
-    if (!plain) {
-      return bad_input("--name '" + name +
-                       "': expected a patient name of 1 to 64 letters, digits, '_' or '-'");
-    }
-  }
+  const std::optional<std::string> name = name_option(args, "patient", "");
+  if (!name) return kExitBadInput;
   config::RunConfig rc;
   if (const int e = load_srpar_commissioning_run(args, "patient identification", kPatientKind, rc))
     return e;
@@ -171,7 +179,7 @@ int identify_patient(const Args& args) {
     std::fprintf(stderr, "seactl: patient identification refused: %s; nothing written\n", e.what());
     return kExitBadInput;
   }
-  if (!name.empty()) id.measured.name = name;
+  if (!name->empty()) id.measured.name = *name;
   const Patient& was = rc.srpar->patient;
   if (args.json) {
     JsonWriter j;
@@ -243,18 +251,8 @@ int identify_payload(const Args& args) {
   }
   const std::optional<double> mass = number_option(args, "mass", 0.0, 0.0, 20.0, "kg");
   if (!mass) return kExitBadInput;
-  std::string name = "identified_payload";
-  if (const std::string* n = args.option("name")) {
-    name = *n;
-    const bool plain = !name.empty() && name.size() <= 64 &&
-                       name.find_first_not_of(
-                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                           "0123456789_-.") == std::string::npos;
-    if (!plain) {
-      return bad_input("--name '" + name +
-                       "': expected a payload name of 1 to 64 letters, digits, '_', '-' or '.'");
-    }
-  }
+  const std::optional<std::string> name = name_option(args, "payload", "identified_payload");
+  if (!name) return kExitBadInput;
   config::RunConfig rc;
   if (const int e =
           load_srpar_commissioning_run(args, "payload identification", kPayloadKind, rc, true))
@@ -278,7 +276,7 @@ int identify_payload(const Args& args) {
     std::fprintf(stderr, "seactl: payload identification refused: %s; nothing written\n", e.what());
     return kExitBadInput;
   }
-  const experiments::IdentifiedPayload p = experiments::identified_payload(id, rc, *mass, name);
+  const experiments::IdentifiedPayload p = experiments::identified_payload(id, rc, *mass, *name);
   if (args.json) {
     JsonWriter j;
     j.begin().key("identify").value(std::string("payload")).key("ok").value(p.ok);
