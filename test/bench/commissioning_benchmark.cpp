@@ -3,7 +3,10 @@
 // allows; on a rig it takes its run's real time, the counter rig_s: the experiment, not the
 // computation), then the design from its file: the identification file read and checked,
 // the RR-DMJLS recursion (Eqs. 41-46), the modes' Kalman filters, the rows the runtime holds,
-// the closed loop's mean-square stability. A report, not a test: these machines are noisy.
+// the closed loop's mean-square stability. The rotary joint's too: its identification over the
+// trapezoid, the tuning rules on the measured link (with both loops' margins, as design tune
+// prints them), and its verify (the run and the files' joint simulated). A report, not a test:
+// these machines are noisy.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -18,7 +21,10 @@
 #include "seactl/config/srpar_platform.h"
 #include "seactl/control/mjls_stability.h"
 #include "seactl/control/rrdmjls_design.h"
+#include "seactl/control/sea_loop_analysis.h"
 #include "seactl/experiments/drive_identification.h"
+#include "seactl/experiments/rotary_identification.h"
+#include "seactl/experiments/rotary_verification.h"
 
 namespace {
 
@@ -95,6 +101,49 @@ void BM_IdentifyAndDesignOneRig(benchmark::State& state) {
   std::filesystem::remove(f);
 }
 BENCHMARK(BM_IdentifyAndDesignOneRig)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+config::RunConfig rotary_run() {
+  config::RunConfig rc = config::load_run_config(kConfig + "/fourbythree/run_default.yaml");
+  rc.loop.clock = config::ClockKind::kSimulated;
+  rc.telemetry.enabled = false;
+  return rc;
+}
+
+/// The rotary joint as a lab commissions it: identify, then the rules' gains and margins for the
+/// measured J_l, J_m, f_m and h (design tune --identified).
+void BM_IdentifyAndTuneRotaryJoint(benchmark::State& state) {
+  const config::RunConfig rc = rotary_run();
+  double rig_s = 0.0;
+  for (auto _ : state) {
+    const experiments::RotaryIdentification id = experiments::identify_rotary(rc);
+    const RotaryJointLinearModel m{id.motor.inertia.value, id.link.inertia.value,
+                                   id.motor.viscous.value, rc.rotary->joint.spring_stiffness,
+                                   id.link.damping.value};
+    LoopSampling s;
+    s.sampled = true;
+    s.sample_time = rc.sample_time();
+    s.delay_samples = 1;
+    s.velocity_cutoff = rc.controller.rotary.velocity_cutoff;
+    const CascadeRobustness r =
+        analyse_cascade(m, rc.controller.rotary.cascade.velocity_crossover, s);
+    benchmark::DoNotOptimize(r.gains.kp_v);
+    rig_s = id.run.simulated_time;
+  }
+  state.counters["rig_s"] = rig_s;
+}
+BENCHMARK(BM_IdentifyAndTuneRotaryJoint)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_VerifyRotaryJoint(benchmark::State& state) {
+  const config::RunConfig rc = rotary_run();
+  double rig_s = 0.0;
+  for (auto _ : state) {
+    const experiments::RotaryVerificationReport r = experiments::verify_rotary(rc);
+    benchmark::DoNotOptimize(r.pass);
+    rig_s = r.run.simulated_time;
+  }
+  state.counters["rig_s"] = rig_s;
+}
+BENCHMARK(BM_VerifyRotaryJoint)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
