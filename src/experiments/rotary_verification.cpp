@@ -16,6 +16,10 @@ namespace {
 
 double db(double x) { return 20.0 * std::log10(x); }
 
+/// The controller's approach tolerance (rotary_joint_controller.cpp): a link farther than this
+/// from the first waypoint at the first cycle is moved there first.
+constexpr double kAtTheWaypoint = 1e-3;
+
 RotaryJointLinearModel file_model(const config::RunConfig& rc, double link_inertia) {
   const RotaryJoint& j = rc.rotary->joint;
   return {j.motor_inertia, link_inertia, j.motor_viscous, j.spring_stiffness, j.spring_damping};
@@ -62,6 +66,9 @@ struct TrackingRecord {
   TrapezoidFigures figures;
   std::vector<identification::LineResponse> lines;
   double noise = 0.0;  ///< q's rms at the bins no line excites [rad]
+  /// q_d at the first controlled cycle: the waypoint, or the link's pose where the controller
+  /// first approached the waypoint (which delays the excitation by the approach's duration).
+  double start_reference = 0.0;
 };
 
 TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks& hooks) {
@@ -76,6 +83,10 @@ TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks&
   t.figures = metrics.figures();
   if (t.run.outcome != run::RunOutcome::kCompleted) return t;
   const SrparTrace& tr = recorder.trace();
+  if (tr.desired_angle.empty()) return t;
+  t.start_reference = tr.desired_angle.front();
+  const double waypoint = rc.controller.rotary.cascade.position_reference.offset;
+  if (std::abs(t.start_reference - waypoint) > kAtTheWaypoint) return t;  // the caller refuses
   const std::size_t n = static_cast<std::size_t>(rc.cycles()) + 1;
   const std::vector<double> u = at_cycles(tr, tr.desired_angle, n, ts);
   const std::vector<double> y = at_cycles(tr, tr.ankle_angle, n, ts);  // the link's q
@@ -135,7 +146,7 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
     if (!why.empty()) why += "; ";
     why += s;
   };
-  char b[200];
+  char b[320];
   if (r.peak_torque > o.torque_share * r.torque_limit) {
     std::snprintf(b, sizeof b, "the torque reached %.2f N m, above %.0f %% of the joint's %.1f",
                   r.peak_torque, 100.0 * o.torque_share, r.torque_limit);
@@ -150,8 +161,17 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
                   100.0 * r.torque_limit_fraction);
     differs(b);
   }
+  const double waypoint = c.position_reference.offset;
   if (!r.completed()) {
     differs("the run did not complete: " + r.run.stop_reason);
+  } else if (std::abs(measured.start_reference - waypoint) > kAtTheWaypoint) {
+    std::snprintf(b, sizeof b,
+                  "the link started at %.4f rad, %.4f rad from the trajectory's first waypoint "
+                  "(%.4f): the approach to it delayed the excitation, and its periods are not "
+                  "where they are read. Bring the link to the waypoint (a run of the run file "
+                  "ends there) and verify again",
+                  measured.start_reference, measured.start_reference - waypoint, waypoint);
+    differs(b);
   } else if (!why.empty()) {
     why = "a limit bound, so the response is the limit's, not the loop's: " + why;
   } else {

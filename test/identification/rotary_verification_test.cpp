@@ -120,6 +120,17 @@ TEST(RotaryVerification, APayloadTheMeasurementCannotBeIsRefused) {
   EXPECT_NE(none.why.find("less than the URDF's link"), std::string::npos) << none.why;
 }
 
+// A link that is not at the trajectory's first waypoint when verify starts (0.3 rad from it
+// here) is moved there first, which delays the excitation: refused, saying where it was.
+TEST(RotaryVerification, ALinkAwayFromTheWaypointIsRefused) {
+  config::RunConfig base = shipped_run();
+  base.controller.rotary.cascade.trajectory.waypoints[0] = 0.3;  // the simulated link is at 0
+  const RotaryVerificationReport r = verify_rotary(base);
+  EXPECT_FALSE(r.pass);
+  EXPECT_TRUE(r.lines.empty());
+  EXPECT_NE(r.why.find("the link started at 0.0000 rad"), std::string::npos) << r.why;
+}
+
 // Too large an excitation is refused for the limit it met, not read as the loop.
 TEST(RotaryVerification, ARunAtTheTorqueBoundIsRefused) {
   RotaryVerificationOptions o;
