@@ -301,7 +301,7 @@ int identify_payload(const Args& args) {
   }
   if (p.within_interval_of_none) {
     std::fprintf(stderr,
-                 "seactl: note: the link measures below the URDF's link alone, within its "
+                 "seactl: note: the link measures the URDF's link alone, within its "
                  "interval: the payload is written as adding no inertia\n");
   }
   return write_output_file(args.out, experiments::identified_payload_yaml(p, id, rc), args.json,

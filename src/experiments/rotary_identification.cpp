@@ -115,8 +115,10 @@ IdentifiedPayload identified_payload(const RotaryIdentification& id, const confi
     p.why = b;
     return p;
   }
-  p.within_interval_of_none = added < 0.0;
-  p.payload.axis_inertia = added < 0.0 ? 0.0 : added;
+  // Within its interval of none, it is none (the payload file's check: no inertia without
+  // mass, so the bare link's 0 kg reads as it is); said in the file and by the command.
+  p.within_interval_of_none = std::abs(added) <= p.link_inertia_ci95;
+  p.payload.axis_inertia = p.within_interval_of_none ? 0.0 : added;
   // The payload file's own ranges (config/rotary_joint.cpp parse_payload).
   if (!(mass >= 0.0 && mass <= 20.0)) {
     std::snprintf(b, sizeof b, "--mass %.6g: expected the payload's mass, 0 to 20 kg", mass);
@@ -158,8 +160,7 @@ std::string identified_payload_yaml(const IdentifiedPayload& p, const RotaryIden
     << "# the URDF link's own " << num(p.urdf_link_inertia)
     << " of it. The mass is the one given (--mass): inertia does not give it.\n";
   if (p.within_interval_of_none) {
-    y << "# The link measured below the URDF link's own, within its interval: no inertia "
-         "added.\n";
+    y << "# The link measured the URDF link's own, within its interval: no inertia added.\n";
   }
   y << "name: " << p.payload.name << "\n";
   y << "mass: " << num(p.payload.mass) << "              # [kg], weighed\n";

@@ -82,18 +82,24 @@ TEST(RotaryVerification, AnotherPayloadThanTheFilesFails) {
   }
 }
 
-// A new payload, one command (issue 21, item 2): the 2 kg disk mounted on the 0.5 kg disk's run
-// file; identify payload writes the mounted payload's file from the measured J_l (0.924018 +-
-// 0.0003 against the plant's 0.924: axis_inertia 0.27402 for Table 11's 0.274), and the run
-// carrying that file passes verify, where the 0.5 kg disk's file fails it (above).
-TEST(RotaryVerification, AMeasuredPayloadFilePasses) {
-  const config::RunConfig base = mounted("disk_2kg");
+// A new payload, one command (issue 21, item 2), for every disk of Table 11 and the bare link:
+// mounted on the 0.5 kg disk's run file, identify payload writes the mounted payload's file from
+// the measured J_l (the 2 kg disk: 0.924018 +- 0.0003 against the plant's 0.924, axis_inertia
+// 0.27402 for Table 11's 0.274), and the run carrying that file passes verify, where the 0.5 kg
+// disk's file fails it (above). The bare link's payload reads as none within its interval.
+class MeasuredPayload : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MeasuredPayload, ItsFilePassesVerify) {
+  const config::RunConfig base = mounted(GetParam());
+  const Payload file =
+      config::load_payload(kConfig + "/fourbythree/payloads/" + GetParam() + ".yaml");
+  const double added = file.axis_inertia;
   const RotaryIdentification id = identify_rotary(base);
-  const IdentifiedPayload p = identified_payload(id, base, 2.0, "disk_2kg_measured");
+  const IdentifiedPayload p = identified_payload(id, base, file.mass, "measured");
   ASSERT_TRUE(p.ok) << p.why;
-  EXPECT_FALSE(p.within_interval_of_none);
-  EXPECT_NEAR(p.payload.axis_inertia, 0.274, 3.0 * p.link_inertia_ci95);
-  EXPECT_LT(p.link_inertia_ci95, 0.005 * 0.274);
+  EXPECT_EQ(p.within_interval_of_none, added == 0.0);  // the bare link: none, within its interval
+  EXPECT_NEAR(p.payload.axis_inertia, added, 3.0 * p.link_inertia_ci95);
+  EXPECT_LT(p.link_inertia_ci95, 0.005 * p.link_inertia);
   EXPECT_EQ(identified_payload_yaml(p, id, base).rfind(kPayloadIdentificationMarker, 0), 0u);
   config::RunConfig measured = base;
   measured.rotary->payload = p.payload;
@@ -101,8 +107,11 @@ TEST(RotaryVerification, AMeasuredPayloadFilePasses) {
       measured.rotary->urdf_joint.child_axis_inertia + p.payload.axis_inertia;
   const RotaryVerificationReport r = verify_rotary(measured);
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
-  EXPECT_TRUE(r.pass) << r.why;
+  EXPECT_TRUE(r.pass) << GetParam() << ": " << r.why;
 }
+
+INSTANTIATE_TEST_SUITE_P(TableEleven, MeasuredPayload,
+                         ::testing::Values("no_payload", "disk_1kg", "disk_2kg", "disk_5kg"));
 
 // What identify payload refuses, each in words: a mass that cannot carry the inertia measured,
 // a link lighter than the URDF's link alone (the URDF is not this joint's).

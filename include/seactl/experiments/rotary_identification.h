@@ -66,8 +66,8 @@ struct IdentifiedPayload {
   Payload payload;
   double link_inertia = 0.0, link_inertia_ci95 = 0.0;  ///< measured J_l [kg m^2]
   double urdf_link_inertia = 0.0;                      ///< the URDF link's own [kg m^2]
-  /// The measured J_l is below the URDF link's, within its interval: written as no inertia
-  /// added (0), and said so.
+  /// The measured J_l is the URDF link's within its interval: written as no inertia added (0),
+  /// and said so.
   bool within_interval_of_none = false;
 };
 IdentifiedPayload identified_payload(const RotaryIdentification& id, const config::RunConfig& base,
