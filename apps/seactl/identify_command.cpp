@@ -23,6 +23,27 @@ void estimate_json(JsonWriter& j, const char* key, const identification::Estimat
   j.key(key).object().key("value").value(e.value).key("ci95").value(e.ci95).end_object();
 }
 
+/// The rotary joint's identification as `command` ("identify", "identify payload") runs it:
+/// says what it runs, then runs it into `id`; false (said: nothing written) if refused.
+bool run_rotary_identification(const Args& args, const config::RunConfig& rc, const char* command,
+                               const experiments::RotaryIdentificationOptions& o,
+                               experiments::RotaryIdentification& id) {
+  if (!args.json) {
+    std::printf(
+        "seactl %s: %s on the %s backend: Sec. 4's trapezoid with the payload mounted (the run "
+        "file's gains, for %s), both encoders recorded\n",
+        command, args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
+        rc.rotary->payload.name.c_str());
+  }
+  try {
+    id = experiments::identify_rotary(rc, o);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "seactl: %s refused: %s; nothing written\n", command, e.what());
+    return false;
+  }
+  return true;
+}
+
 /// The rotary joint's identification: the trapezoid of its run file, the link side fitted.
 int identify_rotary(const Args& args, const config::RunConfig& rc) {
   if (args.option("rms") || args.option("f-max") || args.option("periods")) {
@@ -31,20 +52,8 @@ int identify_rotary(const Args& args, const config::RunConfig& rc) {
         "identification runs its run file's trapezoid");
   }
   const experiments::RotaryIdentificationOptions o;
-  if (!args.json) {
-    std::printf(
-        "seactl identify: %s on the %s backend: Sec. 4's trapezoid with the payload %s, the "
-        "cascade's gains, both encoders recorded\n",
-        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
-        rc.rotary->payload.name.c_str());
-  }
   experiments::RotaryIdentification id;
-  try {
-    id = experiments::identify_rotary(rc, o);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "seactl: identification refused: %s; nothing written\n", e.what());
-    return kExitBadInput;
-  }
+  if (!run_rotary_identification(args, rc, "identify", o, id)) return kExitBadInput;
   if (args.json) {
     JsonWriter j;
     j.begin().key("identify").value(std::string("fourbythree_joint"));
@@ -262,20 +271,8 @@ int identify_payload(const Args& args) {
                      ": identify payload is the rotary joint's (a run file with rig: "
                      "fourbythree_joint); the SRPAR's patient is `identify patient`");
   }
-  if (!args.json) {
-    std::printf(
-        "seactl identify payload: %s on the %s backend: Sec. 4's trapezoid with the payload "
-        "mounted (the run file's gains, for %s), both encoders recorded\n",
-        args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
-        rc.rotary->payload.name.c_str());
-  }
   experiments::RotaryIdentification id;
-  try {
-    id = experiments::identify_rotary(rc, {});
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "seactl: payload identification refused: %s; nothing written\n", e.what());
-    return kExitBadInput;
-  }
+  if (!run_rotary_identification(args, rc, "identify payload", {}, id)) return kExitBadInput;
   const experiments::IdentifiedPayload p = experiments::identified_payload(id, rc, *mass, *name);
   if (args.json) {
     JsonWriter j;

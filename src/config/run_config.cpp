@@ -641,8 +641,7 @@ SimOptions parse_sim(const Node& n, const RunConfig& rc, double sample_time) {
 /// The tuning rules' box, checked where J_l enters: a payload outside it is refused at load.
 void check_tuning_box(const RotaryJoint& j, double link_inertia, int velocity_crossover,
                       const Node& at, const std::string& what) {
-  const RotaryJointLinearModel m{j.motor_inertia, link_inertia, j.motor_viscous, j.spring_stiffness,
-                                 j.spring_damping};
+  const RotaryJointLinearModel m = linear_model(j, link_inertia);
   const TuningStatus s = validate_tuning_input(m, velocity_crossover);
   if (s == TuningStatus::kOk) return;
   const ReducedJoint r = reduce_joint(m);
@@ -709,9 +708,7 @@ void parse_cascade(const Node& n, const RunConfig& rc, ControllerSpec& c, double
   // Frozen gains are the no-payload ones: J_l of the URDF link alone.
   p.gain_link_inertia = scheduled ? rig.link_inertia : rig.urdf_joint.child_axis_inertia;
   if (scheduled) {
-    const RotaryJointLinearModel m{rig.joint.motor_inertia, p.gain_link_inertia,
-                                   rig.joint.motor_viscous, rig.joint.spring_stiffness,
-                                   rig.joint.spring_damping};
+    const RotaryJointLinearModel m = linear_model(rig.joint, p.gain_link_inertia);
     const TuningStatus s = validate_tuning_input(m, p.velocity_crossover);
     if (s != TuningStatus::kOk) {
       prescription.at("payload").fail_expected(

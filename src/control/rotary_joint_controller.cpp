@@ -63,8 +63,7 @@ RotaryJointController::RotaryJointController(const RotaryJoint& joint,
 }
 
 RotaryJointLinearModel RotaryJointController::model(double link_inertia) const {
-  return {joint_.motor_inertia, link_inertia, joint_.motor_viscous, joint_.spring_stiffness,
-          joint_.spring_damping};
+  return linear_model(joint_, link_inertia);
 }
 
 void RotaryJointController::reset() {

@@ -56,22 +56,7 @@ RotaryIdentification identify_rotary(const config::RunConfig& base,
   id.torque_limit = base.rotary->joint.max_torque;
   id.i2t_peak = id.run.watchdog_peaks.i2t_load;
   id.samples = rec.motor.size();
-  char b[200];
-  if (id.peak_torque > o.torque_share * id.torque_limit) {
-    std::snprintf(b, sizeof b, "the torque reached %.2f N m, above %.0f %% of the joint's %.1f",
-                  id.peak_torque, 100.0 * o.torque_share, id.torque_limit);
-    id.limits = b;
-  }
-  if (id.i2t_peak > o.i2t_limit) {
-    std::snprintf(b, sizeof b, "%sI2t reached %.3f, above %.2f", id.limits.empty() ? "" : "; ",
-                  id.i2t_peak, o.i2t_limit);
-    id.limits += b;
-  }
-  if (f.torque_limit_fraction > 0.0) {
-    std::snprintf(b, sizeof b, "%sthe PI sat at its torque limit %.1f %% of the cycles",
-                  id.limits.empty() ? "" : "; ", 100.0 * f.torque_limit_fraction);
-    id.limits += b;
-  }
+  id.limits = rotary_limits_bound(f, id.i2t_peak, id.torque_limit, o.torque_share, o.i2t_limit);
   id.limits_bound = !id.limits.empty();
   if (!id.completed()) return id;  // the caller reports the stop; nothing to fit
   identification::LinkLoadFitOptions fo;
@@ -134,8 +119,7 @@ IdentifiedPayload identified_payload(const RotaryIdentification& id, const confi
     return p;
   }
   const RotaryJoint& j = base.rotary->joint;
-  const RotaryJointLinearModel m{j.motor_inertia, p.link_inertia, j.motor_viscous,
-                                 j.spring_stiffness, j.spring_damping};
+  const RotaryJointLinearModel m = linear_model(j, p.link_inertia);
   if (const TuningStatus s =
           validate_tuning_input(m, base.controller.rotary.cascade.velocity_crossover);
       s != TuningStatus::kOk) {

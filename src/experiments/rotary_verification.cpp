@@ -20,11 +20,6 @@ double db(double x) { return 20.0 * std::log10(x); }
 /// from the first waypoint at the first cycle is moved there first.
 constexpr double kAtTheWaypoint = 1e-3;
 
-RotaryJointLinearModel file_model(const config::RunConfig& rc, double link_inertia) {
-  const RotaryJoint& j = rc.rotary->joint;
-  return {j.motor_inertia, link_inertia, j.motor_viscous, j.spring_stiffness, j.spring_damping};
-}
-
 }  // namespace
 
 config::RunConfig rotary_verification_config(const config::RunConfig& base,
@@ -129,9 +124,9 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
   r.sampling = rotary_loop_sampling(rc);
   r.backlash = rc.rotary->joint.backlash;
   r.coulomb_friction = rc.rotary->joint.motor_coulomb;
-  const RotaryJointLinearModel model = file_model(rc, c.link_inertia);
-  if (tune_cascade(file_model(rc, c.gain_link_inertia), c.velocity_crossover, r.gains) !=
-      TuningStatus::kOk) {
+  const RotaryJointLinearModel model = linear_model(rc.rotary->joint, c.link_inertia);
+  if (tune_cascade(linear_model(rc.rotary->joint, c.gain_link_inertia), c.velocity_crossover,
+                   r.gains) != TuningStatus::kOk) {
     throw std::invalid_argument("verify: the tuning rules refuse the run's J_l");  // checked above
   }
   const TrackingRecord measured = record_tracking(rc, hooks);
@@ -141,26 +136,12 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
   r.torque_limit = rc.rotary->joint.max_torque;
   r.i2t_peak = r.run.watchdog_peaks.i2t_load;
   r.torque_limit_fraction = f.torque_limit_fraction;
-  std::string why;
+  std::string why = rotary_limits_bound(f, r.i2t_peak, r.torque_limit, o.torque_share, o.i2t_limit);
   const auto differs = [&why](const std::string& s) {
     if (!why.empty()) why += "; ";
     why += s;
   };
   char b[320];
-  if (r.peak_torque > o.torque_share * r.torque_limit) {
-    std::snprintf(b, sizeof b, "the torque reached %.2f N m, above %.0f %% of the joint's %.1f",
-                  r.peak_torque, 100.0 * o.torque_share, r.torque_limit);
-    differs(b);
-  }
-  if (r.i2t_peak > o.i2t_limit) {
-    std::snprintf(b, sizeof b, "I2t reached %.3f, above %.2f", r.i2t_peak, o.i2t_limit);
-    differs(b);
-  }
-  if (r.torque_limit_fraction > 0.0) {
-    std::snprintf(b, sizeof b, "the PI sat at its torque limit %.1f %% of the cycles",
-                  100.0 * r.torque_limit_fraction);
-    differs(b);
-  }
   const double waypoint = c.position_reference.offset;
   if (!r.completed()) {
     differs("the run did not complete: " + r.run.stop_reason);
@@ -183,7 +164,7 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
       throw std::logic_error("verify: the joint file's model did not complete the run: " +
                              predicted.run.stop_reason);
     }
-    const LineTolerance tol{o.gain_tolerance_db, o.phase_tolerance_deg, o.compare_to_hz};
+    const LineTolerance tol = o.tolerance();
     r.predicted_peak_db = -1e300;
     for (std::size_t i = 0; i < measured.lines.size(); ++i) {
       const identification::LineResponse& l = measured.lines[i];
@@ -203,13 +184,13 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
     r.worst_phase_hz = v.worst_phase_hz;
     const std::string lines_why = lines_verdict_text(r.lines, v, tol, "the link");
     if (!lines_why.empty()) differs(lines_why);
+    // The rules' linear loop's distance: the same comparison, against it.
+    std::vector<VerifiedLine> against_linear;
     for (std::size_t i = 0; i < r.lines.size(); ++i) {
-      if (!r.lines[i].compared) continue;
-      const std::complex<double> ratio = r.lines[i].measured.response / r.linear[i];
-      r.linear_gain_error_db = std::max(r.linear_gain_error_db, std::abs(db(std::abs(ratio))));
-      r.linear_phase_error_deg =
-          std::max(r.linear_phase_error_deg, std::abs(std::arg(ratio)) * 180.0 / std::numbers::pi);
+      against_linear.push_back(verify_line(r.lines[i].measured, r.linear[i], tol));
     }
+    r.linear_gain_error_db = worst_gain_error_db(against_linear);
+    r.linear_phase_error_deg = worst_phase_error_deg(against_linear);
   }
   r.pass = why.empty();
   r.why = why;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "seactl/config/rotary_joint.h"
@@ -46,6 +47,31 @@ TrapezoidFigures TrapezoidMetrics::figures() const {
   return f;
 }
 
+std::string rotary_limits_bound(const TrapezoidFigures& f, double i2t, double max_torque,
+                                double torque_share, double i2t_limit) {
+  std::string why;
+  char b[200];
+  const auto add = [&why](const char* s) {
+    if (!why.empty()) why += "; ";
+    why += s;
+  };
+  if (f.max_abs_torque > torque_share * max_torque) {
+    std::snprintf(b, sizeof b, "the torque reached %.2f N m, above %.0f %% of the joint's %.1f",
+                  f.max_abs_torque, 100.0 * torque_share, max_torque);
+    add(b);
+  }
+  if (i2t > i2t_limit) {
+    std::snprintf(b, sizeof b, "I2t reached %.3f, above %.2f", i2t, i2t_limit);
+    add(b);
+  }
+  if (f.torque_limit_fraction > 0.0) {
+    std::snprintf(b, sizeof b, "the PI sat at its torque limit %.1f %% of the cycles",
+                  100.0 * f.torque_limit_fraction);
+    add(b);
+  }
+  return why;
+}
+
 config::RunConfig trapezoid_config(config::RunConfig rc,
                                    const std::optional<std::filesystem::path>& payload,
                                    bool frozen) {
@@ -68,8 +94,7 @@ config::RunConfig trapezoid_config(config::RunConfig rc,
   c.link_inertia = rig.link_inertia;
   c.gain_link_inertia = frozen ? rig.urdf_joint.child_axis_inertia : rig.link_inertia;
   const RotaryJoint& j = rig.joint;
-  const RotaryJointLinearModel m{j.motor_inertia, c.gain_link_inertia, j.motor_viscous,
-                                 j.spring_stiffness, j.spring_damping};
+  const RotaryJointLinearModel m = linear_model(j, c.gain_link_inertia);
   const TuningStatus s = validate_tuning_input(m, c.velocity_crossover);
   if (s != TuningStatus::kOk) {
     throw config::ConfigError(

@@ -46,6 +46,9 @@ struct RotaryVerificationOptions {
   /// the I2t watchdog's load below i2t_limit, the PI never at its torque limit.
   double torque_share = 0.5;
   double i2t_limit = 0.3;
+  LineTolerance tolerance() const {
+    return {gain_tolerance_db, phase_tolerance_deg, compare_to_hz};
+  }
 };
 
 struct RotaryVerificationReport {

@@ -38,6 +38,12 @@ class TrapezoidMetrics final : public loop::LoopObserver {
   bool have_last_ = false;
 };
 
+/// What bound in a rotary run that must stay small (identify, verify), in words joined by "; ":
+/// |tau| above `torque_share` of the joint's `max_torque`, the I2t watchdog's load above
+/// `i2t_limit`, the PI at its torque limit. Empty if none did.
+std::string rotary_limits_bound(const TrapezoidFigures& f, double i2t, double max_torque,
+                                double torque_share, double i2t_limit);
+
 /// Sec. 4's experiment: the trapezoid 0 -> 1.5708 -> 0 rad on the simulated joint with one disk
 /// payload of Table 11, the gains scheduled for it or frozen at the no-payload value.
 struct TrapezoidReport {

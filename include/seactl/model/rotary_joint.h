@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 
+#include "seactl/model/rotary_joint_transfer_function.h"
 #include "seactl/model/srpar_platform.h"  // EncoderSpec
 
 namespace seactl {
@@ -30,6 +31,12 @@ struct RotaryJoint {
   std::string joint;  ///< the URDF joint whose child is the link
   std::string link;   ///< the URDF link whose axis inertia is J_l without payload
 };
+
+/// Eq. 1's linear parameters of the joint carrying a link of inertia J_l (its motor, its
+/// spring): what the tuning rules and the loop analyses take.
+inline RotaryJointLinearModel linear_model(const RotaryJoint& j, double link_inertia) {
+  return {j.motor_inertia, link_inertia, j.motor_viscous, j.spring_stiffness, j.spring_damping};
+}
 
 /// A payload change a run announces: from `time` on, the link inertia is `link_inertia`.
 struct PayloadChange {
