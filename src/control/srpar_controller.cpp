@@ -226,6 +226,14 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
       double f_ahead = params_.force_reference.value_at(in.time + feedforward_preview_ - ts_);
       if (b < 1.0) f_ahead = (1.0 - b) * pose_force_ + b * f_ahead;
       if (releasing) f_ahead *= release_scale_;
+      // The load's force is the one the platform applies: the wall's share with it, held at its
+      // value now over the preview (the wall follows the measured angle, not the profile).
+      // Without it the model's ankle stayed in the wall while the real one was pushed out of it,
+      // and the regulator held the measured load motion to the model's: 100 N steps on a soft
+      // passive ankle (10 N m/rad) that swings past the wall overshot 1.1 / 1.9 / 1.3 %, where
+      // the force law then follows the wall; with it, 0.5 / 0.7 / 0.6 % (issue 21). The load
+      // torque the drive's velocity loop meets (velocity_loop_inverse.h) is the same force.
+      f_ahead += out_.wall_torque * inv_jacobian_;
       if (load_reference_) {
         // The load's share of the rate where the command lands (LoadReferenceModel), counted
         // from the force measured at the start.

@@ -63,5 +63,27 @@ TEST(SimulatedPlant, APatientTheRunsFilesDoNotDescribeIsThePlants) {
   EXPECT_NEAR(a.run.figures.final_ankle_stiffness, 20.0, 2.0);
 }
 
+// The force law's load model (LoadReferenceModel) is driven by the force the platform applies,
+// the prescription's virtual wall included. On the half-stiff patient (passive: 10 N m/rad)
+// 100 N steps swing the ankle past the wall's edge (0.22 rad), and the wall pushes it back out
+// as the step is released. A load model fed the profile alone kept its ankle in the wall: the
+// regulator held the measured load motion to the model's, and the steps overshot 1.46 / 0.61 /
+// 1.62 % against what the loop was asked (the step plus the wall's share); with the wall's
+// share, 0.97 / 0.82 / 1.03 %. The bound, 1.2 %, sits between the two worst steps.
+TEST(SimulatedPlant, TheLoadModelFeelsTheVirtualWall) {
+  test::ConfigSandbox box;
+  const config::RunConfig half = with_patient(box, true);
+  const ForceStepReport r = experiment_force_steps(half, OperationMode::kPassive);
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
+  std::printf(
+      "[ measured ] half-stiff passive ankle, 100 N steps: overshoot %.2f %.2f %.2f %%, "
+      "wall up to %.2f N m\n",
+      r.overshoots[0], r.overshoots[1], r.overshoots[2], r.max_abs_wall_torque);
+  EXPECT_GT(r.max_abs_wall_torque, 0.3);  // the ankle did reach into the wall
+  EXPECT_EQ(r.trace.command_limited, 0u);
+  EXPECT_EQ(r.trace.current_limited, 0u);
+  for (double o : r.overshoots) EXPECT_LE(o, 1.2);
+}
+
 }  // namespace
 }  // namespace seactl::experiments
