@@ -18,7 +18,10 @@ LoopWatchdogs::LoopWatchdogs(const WatchdogLimits& limits, const Flags& flags)
       flags_(flags),
       current_alpha_(window_alpha(limits.sample_time, limits.current_window)),
       i2t_alpha_(window_alpha(limits.sample_time, limits.thermal_time_constant)),
-      oscillation_alpha_(window_alpha(limits.sample_time, limits.oscillation_window)) {
+      oscillation_alpha_(window_alpha(limits.sample_time, limits.oscillation_window)),
+      oscillation_now_alpha_(limits.oscillation_cutoff > 0.0
+                                 ? window_alpha(limits.sample_time, 1.0 / limits.oscillation_cutoff)
+                                 : 0.0) {
   if (l_.current_rms_limit <= 0.0) l_.current_rms_limit = l_.rated_current;
   // The fourth-order Butterworth high-pass (ButterworthHighPass4). Fourth order, not second:
   // a force chirp to 40 Hz (README: `experiment force-chirp --f-end 40`) kept 21 % of its power
@@ -67,9 +70,13 @@ std::uint32_t LoopWatchdogs::observe_command(double u) {
   const double y = high_pass_.step(u);
   high_ms_ += (y * y - high_ms_) * oscillation_alpha_;
   total_ms_ += (u * u - total_ms_) * oscillation_alpha_;
+  high_now_ms_ += (y * y - high_now_ms_) * oscillation_now_alpha_;
   const double high_rms = std::sqrt(high_ms_);
   peaks_.oscillation_rms = std::max(peaks_.oscillation_rms, high_rms);
-  if (high_rms <= l_.oscillation_floor || !(total_ms_ > 0.0)) {
+  // Above the floor over the share's window and now: the window alone remembers a transient
+  // (loop_watchdogs.h), "now" alone passes a quiet loop's bursts.
+  if (high_rms <= l_.oscillation_floor || std::sqrt(high_now_ms_) <= l_.oscillation_floor ||
+      !(total_ms_ > 0.0)) {
     oscillating_cycles_ = 0;
     return 0;
   }
@@ -89,7 +96,7 @@ void LoopWatchdogs::record_trip(std::uint32_t flags, std::uint64_t cycle) {
 
 void LoopWatchdogs::restart() {
   high_pass_.reset();
-  high_ms_ = total_ms_ = 0.0;
+  high_ms_ = total_ms_ = high_now_ms_ = 0.0;
   over_cycles_ = oscillating_cycles_ = 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "seactl/loop/loop_watchdogs.h"
 #include "seactl/loop/supervisor.h"
@@ -104,6 +105,22 @@ TEST(Watchdogs, ABuzzTripsAStepOrASlowSineDoesNot) {
   EXPECT_EQ(oscillation_trip(
                 l, [](double t) { return t > 0.1 ? -200.0 : 0.0; }, 3000),
             -1);
+  // A pulse from rest, 150 rad/s decaying in 5 ms or 300 rad/s in 10 ms, on 1 rad/s of
+  // jitter: a sharp force step's feedback (its rest is the feedforward's). Over the share's
+  // window its energy held the RMS above the floor for ~0.4 s after it had gone, with its own
+  // share frozen in the two windows' ratio, and it tripped after 0.3 / 0.63 s; the floor now
+  // reads the RMS over one period of the cut-off.
+  for (const auto& [amplitude, tau] : {std::pair{150.0, 0.005}, std::pair{300.0, 0.01}}) {
+    EXPECT_EQ(oscillation_trip(
+                  l,
+                  [&, a = amplitude, tc = tau](double t) {
+                    const double pulse = t > 0.1 ? a * std::exp(-(t - 0.1) / tc) : 0.0;
+                    return pulse + std::sin(2.0 * std::numbers::pi * 123.0 * t);
+                  },
+                  3000),
+              -1)
+        << amplitude << " rad/s, " << tau << " s";
+  }
   // A 5 Hz sine of 300 rad/s: its power is below the cut-off.
   EXPECT_EQ(
       oscillation_trip(

@@ -26,9 +26,13 @@ struct WatchdogLimits {
   /// A limit cycle: the share of the command's mean square above `oscillation_cutoff` (a
   /// fourth-order Butterworth high-pass), both over an exponential window, above
   /// `oscillation_share` while the RMS above the cut-off is above `oscillation_floor` (the
-  /// command's unit: below it the share is quantization and sensor noise, not a buzz), for
-  /// longer than the window: a step's transient passes (its high-pass energy is gone in a few
-  /// milliseconds, while the windows fill), a buzz stays.
+  /// command's unit: below it the share is quantization and sensor noise, not a buzz) both over
+  /// that window and now, for longer than the window: a step's transient passes (its high-pass
+  /// energy is gone in a few milliseconds, while the windows fill), a buzz stays. "Now" is a
+  /// window of one period of the cut-off: over the share's window alone a transient's energy
+  /// held the RMS above the floor for ~0.4 s after it had gone, and a pulse from rest (the
+  /// feedback's part of a sharp step, whose rest the feedforward carries) kept its own share
+  /// there as long, and tripped.
   double oscillation_cutoff = 50.0;  ///< [Hz], below T_s's Nyquist frequency
   double oscillation_window = 0.2;   ///< [s]
   double oscillation_share = 0.0;    ///< [-] (the run file's default is 0.2)
@@ -82,10 +86,11 @@ class LoopWatchdogs {
  private:
   WatchdogLimits l_;
   Flags flags_;
-  double current_alpha_, i2t_alpha_, oscillation_alpha_;
+  double current_alpha_, i2t_alpha_, oscillation_alpha_, oscillation_now_alpha_;
   double current_ms_ = 0.0, i2t_ = 0.0;
-  ButterworthHighPass4 high_pass_;  ///< of the tracking error, at oscillation_cutoff
+  ButterworthHighPass4 high_pass_;  ///< of the command's feedback, at oscillation_cutoff
   double high_ms_ = 0.0, total_ms_ = 0.0;
+  double high_now_ms_ = 0.0;  ///< the high-passed mean square over one period of the cut-off
   std::uint64_t over_cycles_ = 0, oscillating_cycles_ = 0;
   WatchdogPeaks peaks_;
 };
