@@ -47,14 +47,25 @@ estimator:
   # J_l = 50 kg m^2), and over 20 seeds of Markov switching that made the force tracking
   # +49 % worse on average (+202 % worst) than the same runs given the true mode. One model for
   # all: +0.9 % (+2.8 % worst), for 1.19 N instead of 1.07 N in the default run. The encoder
-  # carries the force either way; the mode then only changes the gain row.
+  # carries the force either way; the mode then only changes the gain row. (The passive load,
+  # J_l 0.021 and C_l 4.0 against 0.081 and 8.5, in the passive and resistive rows tracked
+  # better at the switch only because the same disturbance rate moves a lighter load faster:
+  # with the rate scaled by J_l^2 to the same filter speed it tracked as this one, 1.17 N.)
   model: resistive
   force_noise: 0.49        # [N rms] potentiometer: 0.4 N of ADC noise and a ~1 N quantum
   encoder_noise: 0.00091   # [rad rms] one count of 2000 per revolution / sqrt(12)
-  # [N m rms per sample] how fast tau_h + K_h phi_l may change: 30 N m/s rms, the order of a
-  # resistive-to-passive switch (K_h drops by 180 N m/rad at |phi_l| ~ 0.1 rad within ~0.5 s);
-  # 0.01 doubles the default run's tracking error at the switch, 0.1 doubles the command noise.
-  disturbance_step: 0.03
+  # [N m rms per sample] how fast tau_h + K_h phi_l may change: 50 N m/s rms. A switch from
+  # resistive to passive drops K_h by 180 N m/rad in the simulated person's one sample; the
+  # filter learns it at this rate, the faster the louder. Measured (the default run; issue 21's
+  # slowest plants redesigned from their identification; 100 N blended passive steps):
+  #   rate  tracking  +2 samples  drive x0.3  command change  above 50 Hz  steps' change
+  #   0.03  1.177 N   1.557 N     2.171 N     0.900 rad/s     0.34 %       0.61 rad/s
+  #   0.05  1.075     1.459       2.094       0.906           0.45         0.78
+  #   0.10  0.997     1.380       2.016       1.029           0.81         1.15
+  # 0.05 meets the 1.5 N goal on a drive two samples later at 1 % more command change. (With
+  # the oscillation watchdog's floor over the share's window alone, a sharp step from rest in
+  # passive mode tripped it from 0.04 up: loop_watchdogs.h.)
+  disturbance_step: 0.05
   velocity_noise: 1.0      # [rad/s rms] the drive's velocity error against its set-point
 
 mu: 1.0e6

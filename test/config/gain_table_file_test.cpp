@@ -142,9 +142,9 @@ TEST(DesignPlant, ACopyOfTheRunsPlatformIsAccepted) {
 TEST(RigGainTable, AnUnstableKalmanFilterIsRefusedNamingTheModesL) {
   test::ConfigSandbox box;
   std::string t = box.read(kRigTable);
-  const std::size_t l = t.find("    l: [36.033183563608517,", t.find("  fixed:"));
+  const std::size_t l = t.find("    l: [53.94069638665389,", t.find("  fixed:"));
   ASSERT_NE(l, std::string::npos);
-  t.replace(l, 27, "    l: [3603.3183563608517,");
+  t.replace(l, 26, "    l: [5394.069638665389,");
   box.write(kRigTable, t);
   try {
     load_run_config(box.path(kDefault));

@@ -53,7 +53,7 @@ TEST(SimulatedPlant, APatientTheRunsFilesDoNotDescribeIsThePlants) {
               b.run.figures.final_ankle_stiffness, b.run.figures.final_ankle_stiffness_uncertainty,
               a.run.figures.final_ankle_stiffness);
   // The estimator reads the plant's person: half, within 10 %. Resistive: its mean while
-  // confident; passive (the run ends in it): the estimate at the end. (The passive mean, 44.7,
+  // confident; passive (the run ends in it): the estimate at the end. (The passive mean, 44.6,
   // still holds the first second after the switch from resistive, where the estimate settles
   // from 100 down: on the file's patient the same switch, 200 to 20, is not counted confident.
   // Why the two differ is not found yet.)

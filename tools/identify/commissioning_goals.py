@@ -35,7 +35,6 @@ PLANT = {
 # design's ranges).
 SHIPPED_OFF = {"delay_plus_2", "vel_loop_x0.3", "vel_loop_x3"}
 OPEN = {
-    ("delay_plus_2", "tracking"),
     ("vel_loop_x0.3", "tracking"),
 }
 # The simulated person's ankle stiffness per mode [N m/rad] where the case measures the patient
