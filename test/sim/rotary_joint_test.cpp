@@ -242,6 +242,30 @@ TEST(RotaryJoint, BacklashTransmitsNothingInsideTheGap) {
   EXPECT_EQ(plant.link_velocity(), 0.0);
 }
 
+// A weight hung on the link (a constant torque from outside): at rest under it the spring
+// carries it beyond the gap, and a motor holding the spring's torque keeps the joint at rest.
+// The simulator starts a run whose external torque is on from t = 0 so (the link does not fall
+// through the gap and strike the spring), either way round.
+TEST(RotaryJoint, AtRestUnderAWeightTheSpringCarriesIt) {
+  Joint j;
+  const double half = 0.5 * j.joint().backlash, k = j.joint().spring_stiffness;
+  RotaryJointPlant plant(j.joint(), j.jl(), 10, true, true);
+  plant.rest_under(5.0);
+  EXPECT_NEAR(plant.link_angle() - plant.motor_angle(), 5.0 / k + half, 1e-15);
+  EXPECT_NEAR(plant.spring_torque(), 5.0, 1e-12);
+  for (int n = 0; n < 1000; ++n) plant.step(-5.0, 5.0);
+  EXPECT_NEAR(plant.link_angle(), 0.0, 1e-12);
+  EXPECT_NEAR(plant.motor_velocity(), 0.0, 1e-12);
+  for (const double tau : {5.0, -5.0}) {
+    config::RunConfig rc = test::rotary_default();
+    rc.sim.disturbance_torque.type = SignalProfile::Type::kConstant;
+    rc.sim.disturbance_torque.offset = tau;
+    const RotarySimBackend hw(*rc.rotary, rc.sim);
+    EXPECT_NEAR(hw.plant().spring_torque(), tau, 1e-12) << tau;
+    EXPECT_EQ(hw.plant().link_angle(), 0.0) << tau;
+  }
+}
+
 TEST(RotaryJoint, UndampedJointConservesEnergy) {
   Joint j;
   RotaryJoint jj = j.joint();

@@ -26,6 +26,15 @@ void RotaryJointPlant::reset() {
   stuck_ = false;
 }
 
+void RotaryJointPlant::rest_under(double external_torque) {
+  // Link at rest: J_l q'' = -tau_s + tau_ext = 0, tau_s = k (delta -+ b / 2), delta = q - theta.
+  double delta = external_torque / k_;
+  if (external_torque > 0.0) delta += half_gap_;
+  if (external_torque < 0.0) delta -= half_gap_;
+  x_ << x_(2) - delta, 0.0, x_(2), 0.0;
+  stuck_ = false;
+}
+
 void RotaryJointPlant::set_link_inertia(double link_inertia) {
   if (!(link_inertia > 0.0)) throw std::invalid_argument("RotaryJointPlant: link inertia > 0");
   x_(3) *= jl_ / link_inertia;

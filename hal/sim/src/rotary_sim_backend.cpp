@@ -18,6 +18,11 @@ RotarySimBackend::RotarySimBackend(const config::RotaryRig& rig, const config::S
     estop_.emplace("emergency_stop", options.emergency_stop);
     components_[3] = &*estop_;
   }
+  // A torque on the link from the start (a weight hung on it: a preload) finds the joint at
+  // rest with the spring carrying it, as a rig is whose link was held while the weight was hung;
+  // from a spring at rest the link would fall through the gap and strike the spring.
+  tau_ext_ = options_.disturbance_torque.value_at(0.0);
+  if (tau_ext_ != 0.0) plant_.rest_under(tau_ext_);
   measure();
 }
 

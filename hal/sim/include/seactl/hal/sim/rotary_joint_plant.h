@@ -31,6 +31,10 @@ class RotaryJointPlant {
     stuck_ = false;
   }
   const State& state() const { return x_; }
+  /// At rest with the link where it is and the spring carrying `external_torque`: the motor
+  /// where the deflection q - theta balances it (tau_ext / k beyond the gap's half-width), as a
+  /// joint is whose link was held while a weight was hung on it.
+  void rest_under(double external_torque);
 
   void step(double motor_torque, double external_torque);
   /// A payload mounted (or removed) at this instant: the link inertia becomes `link_inertia`
