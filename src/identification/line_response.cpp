@@ -1,6 +1,8 @@
 #include "seactl/identification/line_response.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <stdexcept>
 
@@ -95,6 +97,38 @@ double unexcited_rms(const SignalProfile& m, const std::vector<double>& y, doubl
     }
   }
   return count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+}
+
+namespace {
+
+/// The sum over bins 1..top of each one's mean over the measured periods, differentiated.
+std::vector<double> waveform(const Window& w, const SignalProfile& m, const std::vector<double>& y,
+                             int derivative_order, int top) {
+  std::vector<double> out(w.length, 0.0);
+  for (int h = 1; h <= top; ++h) {
+    std::complex<double> mean{};
+    for (std::size_t p = 0; p < w.periods; ++p) mean += bin(y, w.first + p * w.length, w.length, h);
+    mean /= static_cast<double>(w.periods);
+    // d/dt of Re(Y e^{j omega t}) is Re(j omega Y e^{j omega t}).
+    const std::complex<double> jw(0.0, 2.0 * std::numbers::pi * h / m.period);
+    for (int d = 0; d < derivative_order; ++d) mean *= jw;
+    const double step = 2.0 * std::numbers::pi * h / static_cast<double>(w.length);
+    for (std::size_t k = 0; k < w.length; ++k) {
+      out[k] += (mean * std::polar(1.0, step * static_cast<double>(k))).real();
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> periodic_waveform(const SignalProfile& m, const std::vector<double>& y,
+                                      double ts, int derivative_order, double f_max) {
+  const Window w = window(m, y.size(), ts);
+  // Up to f_max and below the Nyquist bin (N / 2).
+  const int top = std::min(static_cast<int>(std::floor(f_max * m.period + 1e-9)),
+                           static_cast<int>(w.length / 2) - 1);
+  return waveform(w, m, y, derivative_order, top);
 }
 
 }  // namespace seactl::identification

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -216,6 +217,45 @@ TEST(Multisine, AShapedSpectrumKeepsItsRmsAndGivesEachLineTheSameRate) {
   // Out of its range, the exponent is refused.
   d.amplitude_exponent = -1.0;
   EXPECT_THROW(identification::make_multisine(d, 0.0, ts), std::invalid_argument);
+}
+
+// periodic_waveform() gives back a multisine's period and its derivatives from a record with
+// noise: order 0 the signal less its offset, order 1 derivative_at(), order 2 derivative_at()'s
+// central difference (its own error ~h^2 f^3, below 1e-6 here). The noise (white, 1e-5 rad rms,
+// about the link encoder's counts) averages down over the 8 periods, but not to nothing:
+// measured, at most 2.1e-6 rad, 1.7e-4 rad/s and 0.016 rad/s^2 off; the bounds are about six
+// times that, beside peaks of 0.29 rad/s and 12.6 rad/s^2 (the rotary verify's excitation).
+// The record differenced twice would be ~1e-5 / T_s^2 = 10 rad/s^2 of noise a sample.
+TEST(Multisine, ThePeriodicWaveformIsTheSignalAndItsDerivatives) {
+  const double ts = 1e-3;
+  const identification::MultisineDesign d{4.096, 0.25, 20.0, 24, 0.015, 8, 5, 1.0};
+  SignalProfile m = identification::make_multisine(d, 0.5, ts);
+  m.offset = 0.2;
+  const auto n = static_cast<std::size_t>(std::lround((m.start_time + m.sweep_time + 0.1) / ts));
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1e-5);
+  std::vector<double> y(n);
+  for (std::size_t k = 0; k < n; ++k) y[k] = m.value_at(static_cast<double>(k) * ts) + noise(rng);
+  const double t0 = identification::measured_start(m);
+  const double top = m.harmonics[m.num_lines - 1] / m.period;  // 20.02 Hz, the top line
+  const auto w0 = identification::periodic_waveform(m, y, ts, 0, top);
+  const auto w1 = identification::periodic_waveform(m, y, ts, 1, top);
+  const auto w2 = identification::periodic_waveform(m, y, ts, 2, top);
+  ASSERT_EQ(w0.size(), static_cast<std::size_t>(std::lround(m.period / ts)));
+  double peak1 = 0.0, peak2 = 0.0;
+  for (std::size_t k = 0; k < w0.size(); k += 7) {
+    const double t = t0 + static_cast<double>(k) * ts;
+    const double h = 1e-5;
+    const double a = (m.derivative_at(t + h) - m.derivative_at(t - h)) / (2.0 * h);
+    EXPECT_NEAR(w0[k], m.value_at(t) - m.offset, 1.2e-5) << k;
+    EXPECT_NEAR(w1[k], m.derivative_at(t), 1e-3) << k;
+    EXPECT_NEAR(w2[k], a, 0.1) << k;
+    peak1 = std::max(peak1, std::abs(w1[k]));
+    peak2 = std::max(peak2, std::abs(a));
+  }
+  // The bounds are small beside what they bound.
+  EXPECT_GT(peak1, 0.2);
+  EXPECT_GT(peak2, 10.0);
 }
 
 TEST(DriveResponseFit, RecoversAKnownLinearDriveWithinItsIntervals) {

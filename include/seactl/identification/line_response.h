@@ -33,4 +33,14 @@ std::vector<LineResponse> line_responses(const SignalProfile& excitation,
 double unexcited_rms(const SignalProfile& excitation, const std::vector<double>& y,
                      double sample_time);
 
+/// The periodic part of y up to `f_max`, differentiated `derivative_order` times, over one
+/// period: y's one-sided amplitude at every harmonic of 1 / period up to f_max (the lines, and
+/// the distortion between them that repeats each period), averaged over the measured periods
+/// so that what does not repeat (noise) averages down, summed back into the period's N samples
+/// (sample m at m T_s from a measured period's start). Of a position with order 2: the
+/// acceleration over a period, its extremes without the encoder's counts differenced twice.
+/// Throws as line_responses() does.
+std::vector<double> periodic_waveform(const SignalProfile& excitation, const std::vector<double>& y,
+                                      double sample_time, int derivative_order, double f_max);
+
 }  // namespace seactl::identification
