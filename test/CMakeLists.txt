@@ -127,8 +127,10 @@ set_tests_properties(identify.design_from_identification PROPERTIES TIMEOUT 180
   PASS_REGULAR_EXPRESSION "design_from_identification: PASS")
 seactl_cli_test(cli.verify_rotary 0 "PASS: the joint's loop is the one its gains predict" text
   verify --config ${CFG}/fourbythree/run_default.yaml)
-seactl_cli_test(cli.verify_rotary_rms 2 "--rms is the SRPAR's force multisine" text
+seactl_cli_test(cli.verify_rotary_rms 2 "--rms: expected a number in \\[0.0025, 0.05\\] rad \\(the link's multisine\\), got '5'" text
   verify --config ${CFG}/fourbythree/run_default.yaml --rms 5)
+seactl_cli_test(cli.verify_srpar_preload 2 "--preload is the rotary joint's" text
+  verify --config ${CFG}/srpar/run_default.yaml --preload 5)
 seactl_cli_test(cli.identify_out_over_an_input 2 "platform.yaml" text
   identify --config ${CFG}/srpar/run_default.yaml --out ${CFG}/srpar/platform.yaml)
 seactl_cli_test(cli.no_config_exits_2 2 "needs --config FILE" text run)

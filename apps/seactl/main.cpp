@@ -99,16 +99,19 @@ usage:
       (--mass; inertia does not give it); refused if a limit bound, if the link measures less
       than the URDF's link alone, or if the tuning rules refuse the J_l. Name the file in the
       task's prescription (payload:) for the run to carry it
-  seactl verify --config RUN.yaml [--out VERIFY.yaml] [--rms 2] [--json]
+  seactl verify --config RUN.yaml [--out VERIFY.yaml] [--rms 2] [--preload N_M] [--json]
       SRPAR, the rig design's RR-DMJLS law: the force loop F_s / F_d measured in closed loop
       (a multisine on the force reference, 1-60 Hz, the user held in each mode in turn, the
       supervisor on, refused if a limit bound) against what its design predicts at each line;
       PASS, or what differs (exit 2): a design that verify fails is not to be used on that rig;
       --out writes every line beside its prediction (tools/identify/plot_verification.py).
       Rotary joint: the cascade's tracking q / q_d (a position multisine, 0.25-20 Hz, each line
-      the same speed, 8 periods; refused if |tau| passed half of max_torque) against the same
+      the same speed, 8 periods, --rms in rad, 0.015 unless given; refused if |tau| passed half
+      of max_torque) against the same
       run on the joint as its files describe it, simulated (the payload, the backlash and the
-      friction), and the tuning rules' linear loop beside it
+      friction), and the tuning rules' linear loop beside it; --preload: the constant torque
+      [N m] that a weight hung on the link applies (the prediction carries it), which keeps the
+      spring on one side of the backlash's gap; verify says whether the gap was crossed
   seactl canhub PATH
       a CAN bus on an AF_UNIX SOCK_SEQPACKET socket at PATH: relays every struct can_frame to
       every other client, as a bus does (the unix: transport of backend: epos), until SIGINT/TERM

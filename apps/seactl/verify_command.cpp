@@ -32,19 +32,26 @@ std::string band_text(double hz, double up_to) {
 
 /// The rotary joint's verification: the cascade's tracking against the rules' prediction.
 int verify_rotary(const Args& args, const config::RunConfig& rc) {
-  if (args.option("rms")) {
-    return bad_input(
-        "--rms is the SRPAR's force multisine [N]; the rotary joint's is a position multisine "
-        "of 0.05 rad rms");
-  }
-  const experiments::RotaryVerificationOptions o;
+  experiments::RotaryVerificationOptions o;
+  // The position multisine's rms [rad]: from where the encoders' counts (4.8e-5 rad) are a
+  // fiftieth of it to where the shipped joint's torque passes half its limit (0.05 rad).
+  const std::optional<double> rms =
+      number_option(args, "rms", o.excitation.rms, 0.0025, 0.05, "rad (the link's multisine)");
+  if (!rms) return kExitBadInput;
+  o.excitation.rms = *rms;
+  const double max_torque = rc.rotary->joint.max_torque;
+  const std::optional<double> preload =
+      number_option(args, "preload", 0.0, -max_torque, max_torque, "N m (the link's preload)");
+  if (!preload) return kExitBadInput;
+  o.preload = *preload;
   if (!args.json) {
     std::printf(
         "seactl verify: %s on the %s backend: a %.3f rad rms multisine on the link's position "
-        "reference, %.2f-%.0f Hz (each line the same speed), %d periods of %.3f s, payload %s\n",
+        "reference, %.2f-%.0f Hz (each line the same speed), %d periods of %.3f s, payload %s, "
+        "preload %.2f N m\n",
         args.config.c_str(), rc.backend == config::BackendKind::kEpos ? "epos" : "sim",
         o.excitation.rms, o.excitation.f_min, o.excitation.f_max, o.excitation.periods,
-        o.excitation.period, rc.rotary->payload.name.c_str());
+        o.excitation.period, rc.rotary->payload.name.c_str(), o.preload);
   }
   experiments::RotaryVerificationReport r;
   try {
@@ -70,7 +77,16 @@ int verify_rotary(const Args& args, const config::RunConfig& rc) {
     j.key("tracking_noise_rad").value(r.tracking_noise);
     j.key("linear_gain_error_db").value(r.linear_gain_error_db);
     j.key("linear_phase_error_deg").value(r.linear_phase_error_deg);
+    j.key("motor_speed_rms").value(r.motor_speed_rms);
+    j.key("equivalent_friction").value(r.equivalent_friction);
+    j.key("equivalent_gain_error_db").value(r.equivalent_gain_error_db);
+    j.key("equivalent_phase_error_deg").value(r.equivalent_phase_error_deg);
     j.key("peak_torque_nm").value(r.peak_torque).key("i2t").value(r.i2t_peak);
+    j.key("preload_nm").value(r.preload);
+    j.key("measured_preload_nm").value(r.measured_preload);
+    j.key("spring_torque_min_nm").value(r.spring_torque_min);
+    j.key("spring_torque_max_nm").value(r.spring_torque_max);
+    j.key("crosses_gap").value(r.crosses_gap());
     j.end();
     std::printf("%s\n", j.str().c_str());
   } else {
@@ -96,12 +112,36 @@ int verify_rotary(const Args& args, const config::RunConfig& rc) {
           r.worst_phase_hz,
           r.worst_gain_excess_db <= 0.0 && r.worst_phase_excess_deg <= 0.0 ? "inside" : "beyond");
     }
+    if (!r.lines.empty()) {
+      // Where the spring's torque changes sign the link crosses the backlash's gap, and the
+      // small signal is the backlash's as much as the loop's.
+      if (r.crosses_gap()) {
+        std::printf(
+            "  the spring's torque went from %+.2f to %+.2f N m over a period (the preload the "
+            "drive held, %.2f N m, less J_l q''): it crossed the backlash's gap%s\n",
+            r.spring_torque_min, r.spring_torque_max, r.measured_preload,
+            r.backlash > 0.0 ? "; a preload beyond the excitation's J_l q'' keeps it on one side"
+                             : "");
+      } else {
+        std::printf(
+            "  the spring's torque stayed between %+.2f and %+.2f N m over a period (the preload "
+            "the drive held, %.2f N m, less J_l q''): on one side of the backlash's gap\n",
+            r.spring_torque_min, r.spring_torque_max, r.measured_preload);
+      }
+    }
     if (!r.linear.empty()) {
       std::printf(
           "  the prediction is the joint file's model simulated (backlash %.4f rad, Coulomb "
           "friction %.2f N m); the tuning rules' linear model is %.2f dB, %.1f deg off the "
           "measured loop at its worst line\n",
           r.backlash, r.coulomb_friction, r.linear_gain_error_db, r.linear_phase_error_deg);
+      if (r.coulomb_friction > 0.0) {
+        std::printf(
+            "  with the Coulomb friction as the viscous friction it is at the motor's %.3f rad/s "
+            "rms (f_m + C_m sqrt(2/pi) / sigma = %.1f N m s/rad), %.2f dB, %.1f deg\n",
+            r.motor_speed_rms, r.equivalent_friction, r.equivalent_gain_error_db,
+            r.equivalent_phase_error_deg);
+      }
     }
     std::printf(r.pass ? "PASS: the joint's loop is the one its gains predict\n"
                        : "FAIL: the joint's loop is not the one its gains predict. Do not use "
@@ -119,16 +159,21 @@ int verify_rotary(const Args& args, const config::RunConfig& rc) {
 
 int verify(const Args& args) {
   if (args.words.size() != 1) return bad_input("'verify' takes no subcommand");
-  if (!expect_options(args, {"rms"})) return kExitBadInput;
+  if (!expect_options(args, {"rms", "preload"})) return kExitBadInput;
   if (args.config.empty()) return bad_input("verify needs --config RUN.yaml (the rig's run file)");
-  experiments::VerificationOptions o;
-  const std::optional<double> rms = number_option(args, "rms", o.excitation.rms, 0.1, 20.0, "N");
-  if (!rms) return kExitBadInput;
-  o.excitation.rms = *rms;
   config::RunConfig rc;
   if (const int e = load_srpar_commissioning_run(args, "verification", kVerificationKind, rc, true))
     return e;
   if (rc.rotary) return verify_rotary(args, rc);
+  experiments::VerificationOptions o;
+  const std::optional<double> rms = number_option(args, "rms", o.excitation.rms, 0.1, 20.0, "N");
+  if (!rms) return kExitBadInput;
+  o.excitation.rms = *rms;
+  if (args.option("preload")) {
+    return bad_input(
+        "--preload is the rotary joint's (a weight on its link); the SRPAR's platform carries "
+        "the patient");
+  }
   if (!args.json) {
     std::printf(
         "seactl verify: %s on the %s backend: a %.1f N rms multisine on the force reference, "

@@ -55,12 +55,41 @@ LoopSampling rotary_loop_sampling(const config::RunConfig& rc) {
 
 namespace {
 
+/// Over a window of the run (the measured periods): the motor's speed rms (the drive's), where
+/// the Coulomb friction's equivalent viscous friction is taken, and the drive's mean torque,
+/// what holds the preload (over whole periods the inertia's, the viscous friction's and, for a
+/// motion symmetric about its mean, the Coulomb friction's torques average out).
+class MeasuredPeriodsStats final : public loop::LoopObserver {
+ public:
+  MeasuredPeriodsStats(double from, double to, double ts) : from_(from), to_(to), ts_(ts) {}
+  void on_cycle(const loop::CycleRecord& r) noexcept override {
+    const double t = static_cast<double>(r.timing.cycle) * ts_;
+    if (!r.controlled || t < from_ || t >= to_) return;
+    speed_squares_ += r.sample.motor_velocity * r.sample.motor_velocity;
+    torque_ += r.sample.command;
+    ++n_;
+  }
+  double motor_speed_rms() const { return n_ > 0 ? std::sqrt(speed_squares_ / count()) : 0.0; }
+  double mean_torque() const { return n_ > 0 ? torque_ / count() : 0.0; }
+
+ private:
+  double count() const { return static_cast<double>(n_); }
+  double from_, to_, ts_, speed_squares_ = 0.0, torque_ = 0.0;
+  std::uint64_t n_ = 0;
+};
+
+/// The highest line of a multisine [Hz].
+double excitation_top_hz(const SignalProfile& m) { return m.harmonics[m.num_lines - 1] / m.period; }
+
 /// A tracking run recorded: q_d and the link encoder's q at every controlled cycle, as lines.
 struct TrackingRecord {
   run::RunSummary run;
   TrapezoidFigures figures;
   std::vector<identification::LineResponse> lines;
   double noise = 0.0;  ///< q's rms at the bins no line excites [rad]
+  double acceleration_min = 0.0, acceleration_max = 0.0;  ///< q'' over a period [rad/s^2]
+  double motor_speed_rms = 0.0;                           ///< over the measured periods [rad/s]
+  double mean_torque = 0.0;  ///< the drive's, over the measured periods [N m]
   /// q_d at the first controlled cycle: the waypoint, or the link's pose where the controller
   /// first approached the waypoint (which delays the excitation by the approach's duration).
   double start_reference = 0.0;
@@ -70,9 +99,13 @@ TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks&
   const double ts = rc.sample_time();
   SrparTraceRecorder recorder(static_cast<std::size_t>(rc.cycles()) + 1, ts);
   TrapezoidMetrics metrics;
+  const SignalProfile& ex = rc.controller.rotary.cascade.position_reference;
+  MeasuredPeriodsStats stats(identification::measured_start(ex), identification::measured_end(ex),
+                             ts);
   run::RunHooks h = hooks;
   h.observers.insert(h.observers.begin(), &recorder);
   h.observers.insert(h.observers.begin(), &metrics);
+  h.observers.insert(h.observers.begin(), &stats);
   TrackingRecord t;
   t.run = hal::run_rig(rc, h);
   t.figures = metrics.figures();
@@ -88,12 +121,23 @@ TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks&
   const SignalProfile& excitation = rc.controller.rotary.cascade.position_reference;
   t.lines = identification::line_responses(excitation, u, y, ts);
   t.noise = identification::unexcited_rms(excitation, y, ts);
+  // The link's acceleration over a period: its lines and their distortion to twice the top
+  // line (the friction's, the backlash's), the encoder's counts averaged over the periods.
+  // Measured on the shipped joint preloaded with 5 N m: the spring's torque from it 0.42 to
+  // 9.55 N m, the plant's own 0.45 to 9.54 (the lines alone gave 1.01 to 9.03).
+  const std::vector<double> a =
+      identification::periodic_waveform(excitation, y, ts, 2, 2.0 * excitation_top_hz(excitation));
+  const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+  t.acceleration_min = *lo;
+  t.acceleration_max = *hi;
+  t.motor_speed_rms = stats.motor_speed_rms();
+  t.mean_torque = stats.mean_torque();
   return t;
 }
 
 }  // namespace
 
-config::RunConfig rotary_model_config(const config::RunConfig& rc) {
+config::RunConfig rotary_model_config(const config::RunConfig& rc, double preload) {
   config::RunConfig m = rc;
   const RotaryJoint& j = m.rotary->joint;
   m.backend = config::BackendKind::kSim;
@@ -107,6 +151,10 @@ config::RunConfig rotary_model_config(const config::RunConfig& rc) {
   s.command_delay = rotary_loop_sampling(rc).delay_samples;
   s.measurement_delay = 0;
   s.disturbance_torque = SignalProfile{};
+  if (preload != 0.0) {
+    s.disturbance_torque.type = SignalProfile::Type::kConstant;
+    s.disturbance_torque.offset = preload;
+  }
   s.emergency_stop = config::SimEmergencyStopOptions{};
   s.substeps = std::max(s.substeps, 10);
   s.quantize = true;  // the encoders' counts are the joint file's
@@ -118,7 +166,17 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
                                        const run::RunHooks& hooks) {
   const config::RunConfig rc = rotary_verification_config(base, o);
   const RotaryCascadeParams& c = rc.controller.rotary.cascade;
+  const double preload_limit = o.torque_share * rc.rotary->joint.max_torque;
+  if (!std::isfinite(o.preload) || std::abs(o.preload) >= preload_limit) {
+    char m[200];
+    std::snprintf(m, sizeof m,
+                  "verify: a preload of %g N m: expected a magnitude below %g N m (%g of the "
+                  "joint's max_torque %g N m; the excitation's torque adds to it)",
+                  o.preload, preload_limit, o.torque_share, rc.rotary->joint.max_torque);
+    throw std::invalid_argument(m);
+  }
   RotaryVerificationReport r;
+  r.preload = o.preload;
   r.payload = rc.rotary->payload.name;
   r.link_inertia = c.link_inertia;
   r.sampling = rotary_loop_sampling(rc);
@@ -158,7 +216,26 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
   } else {
     // The prediction: the same run on the joint the run file describes (its payload, its
     // backlash and Coulomb friction), simulated, the command as late as the backend's.
-    const TrackingRecord predicted = record_tracking(rotary_model_config(rc), {});
+    // The torque across the spring over a period (tau_s = preload - J_l q''): with a preload
+    // larger than the excitation's J_l q'' it never changes sign, and the gap is not crossed.
+    // The preload the drive held: over whole periods the motor's mean torque is minus the
+    // spring's (J_m theta'' = tau_s + tau - f_m theta' - C_m sgn theta', the inertia's and
+    // the viscous friction's means 0 over whole periods, the Coulomb friction's near 0 for a
+    // motion symmetric about its mean), and the spring's the link's load (J_l q'' = tau_ext -
+    // tau_s). Measured on the simulated joint: 4.88-4.98 N m for 5 (the Coulomb friction's
+    // bias, at 0.010 and 0.015 rad rms, every disk), -0.10 with none.
+    r.measured_preload = -measured.mean_torque;
+    if (std::abs(r.measured_preload - o.preload) > o.preload_tolerance) {
+      std::snprintf(b, sizeof b,
+                    "the drive held the link with %.2f N m on average over the measured periods, "
+                    "where the prediction has a preload of %.2f N m (allowed +-%.2f): is the "
+                    "weight on the link the one declared (--preload, its mass and lever)?",
+                    r.measured_preload, o.preload, o.preload_tolerance);
+      differs(b);
+    }
+    r.spring_torque_min = r.measured_preload - c.link_inertia * measured.acceleration_max;
+    r.spring_torque_max = r.measured_preload - c.link_inertia * measured.acceleration_min;
+    const TrackingRecord predicted = record_tracking(rotary_model_config(rc, o.preload), {});
     if (predicted.run.outcome != run::RunOutcome::kCompleted ||
         predicted.lines.size() != measured.lines.size()) {
       throw std::logic_error("verify: the joint file's model did not complete the run: " +
@@ -191,6 +268,24 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
     }
     r.linear_gain_error_db = worst_gain_error_db(against_linear);
     r.linear_phase_error_deg = worst_phase_error_deg(against_linear);
+    // The Coulomb friction as a viscous one: for a speed that is a sum of many lines of random
+    // phases (near Gaussian, rms sigma) a relay C_m sgn(v) passes C_m sqrt(2 / pi) / sigma of it
+    // (Booton's random-input describing function, E[v C_m sgn v] / sigma^2), so the linear model
+    // with f_m + that in place of f_m says how much of its distance the friction is.
+    r.motor_speed_rms = measured.motor_speed_rms;
+    RotaryJointLinearModel equivalent = model;
+    if (r.coulomb_friction > 0.0 && r.motor_speed_rms > 0.0) {
+      equivalent.fm += r.coulomb_friction * std::sqrt(2.0 / std::numbers::pi) / r.motor_speed_rms;
+    }
+    r.equivalent_friction = equivalent.fm;
+    std::vector<VerifiedLine> against_equivalent;
+    for (const VerifiedLine& l : r.lines) {
+      const double w = 2.0 * std::numbers::pi * l.measured.frequency;
+      against_equivalent.push_back(
+          verify_line(l.measured, position_tracking(equivalent, r.gains, w, r.sampling), tol));
+    }
+    r.equivalent_gain_error_db = worst_gain_error_db(against_equivalent);
+    r.equivalent_phase_error_deg = worst_phase_error_deg(against_equivalent);
   }
   r.pass = why.empty();
   r.why = why;
@@ -228,6 +323,11 @@ std::string rotary_verification_yaml(const RotaryVerificationReport& r,
   y << "peak_torque_nm: " << r.peak_torque << "\n";
   y << "i2t: " << r.i2t_peak << "\n";
   y << "tracking_noise_rad: " << r.tracking_noise << "\n";
+  y << "preload_nm: " << r.preload << "\n";
+  y << "measured_preload_nm: " << r.measured_preload << "   # minus the drive's mean torque\n";
+  y << "spring_torque_nm: [" << r.spring_torque_min << ", " << r.spring_torque_max
+    << "]   # over a period: tau_s = preload - J_l q''\n";
+  y << "crosses_gap: " << (r.crosses_gap() ? "true" : "false") << "\n";
   y << "# [f Hz, measured re, im, standard error, predicted re, im, compared, linear re, im,\n"
        "#  predicted standard error]:\n"
        "# predicted by the joint file's model simulated (its backlash and Coulomb friction), "

@@ -23,9 +23,10 @@ void print(const char* what, const experiments::RotaryVerificationReport& r) {
       r.predicted_peak_db, r.peak_torque, r.sampling.delay_samples);
 }
 
-experiments::RotaryVerificationReport verify_over_canopen(const config::RunConfig& base) {
-  test::VirtualRig rig(experiments::rotary_verification_config(base, {}));
-  return experiments::verify_rotary(test::epos_config(base, rig.spec()));
+experiments::RotaryVerificationReport verify_over_canopen(
+    const config::RunConfig& base, const experiments::RotaryVerificationOptions& o = {}) {
+  test::VirtualRig rig(experiments::rotary_verification_config(base, o));
+  return experiments::verify_rotary(test::epos_config(base, rig.spec()), o);
 }
 
 TEST(EposRotaryVerification, OverCanopenTheFilesJointPasses) {
@@ -48,6 +49,26 @@ TEST(EposRotaryVerification, OverCanopenTheTwoKilogramDiskOnTheHalfKilogramsFile
   ASSERT_TRUE(r.completed()) << r.run.stop_reason;
   EXPECT_FALSE(r.pass);
   EXPECT_NE(r.why.find("lines up to 20 Hz differ"), std::string::npos) << r.why;
+}
+
+// A weight on the link (5 N m, the virtual EPOS4's joint carrying it from the start) over
+// CANopen: the drive holds it (its mean torque, in per mille of the rated torque), the spring
+// stays on one side of the gap, and the joint passes against its file's model with the preload.
+TEST(EposRotaryVerification, OverCanopenAPreloadedJointStaysOnOneSideOfTheGapAndPasses) {
+  config::RunConfig base = test::lockstep_run_config("fourbythree/run_default.yaml", 7.0);
+  base.sim.disturbance_torque.type = SignalProfile::Type::kConstant;
+  base.sim.disturbance_torque.offset = 5.0;
+  experiments::RotaryVerificationOptions o;
+  o.preload = 5.0;
+  o.excitation.rms = 0.010;  // as the simulator's test: J_l q'' +-3 N m, the torque 16 N m
+  const experiments::RotaryVerificationReport r = verify_over_canopen(base, o);
+  print("EPOS backend, the file's joint with 5 N m on its link", r);
+  std::printf("[ measured ] held %.3f N m, spring torque %.2f to %.2f N m\n", r.measured_preload,
+              r.spring_torque_min, r.spring_torque_max);
+  ASSERT_TRUE(r.completed()) << r.run.stop_reason;
+  EXPECT_TRUE(r.pass) << r.why;
+  EXPECT_FALSE(r.crosses_gap());
+  EXPECT_NEAR(r.measured_preload, 5.0, 0.1);
 }
 
 }  // namespace

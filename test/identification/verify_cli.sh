@@ -4,7 +4,8 @@
 # run on a plant with two more samples of delay than the design's, the shipped gains left in
 # place, fails naming the phase and the time it lags by, exit 2, and still writes its file
 # (pass: false); a run whose force law is not a rig design's is refused, naming why. The rotary
-# joint's verify writes its file, which the same script draws.
+# joint's verify writes its file, which the same script draws; with a weight on the link it says
+# the spring stayed on one side of the backlash's gap, and names a weight declared but absent.
 # usage: verify_cli.sh SEACTL REPO
 set -u
 seactl=$(realpath "$1")
@@ -60,4 +61,23 @@ grep -q "^pass: true" "$work/rotary.yaml" || fail "rotary.yaml does not say pass
 env -u PYTHONPATH "$python" "$repo/tools/identify/plot_verification.py" "$work/rotary.yaml" \
   --out "$work/rotary.png" || fail "plot_verification.py on the rotary joint's file"
 [[ $(stat -c %s "$work/rotary.png") -gt 20000 ]] || fail "the rotary PNG is too small to hold the plots"
+grep -q "^crosses_gap: true" "$work/rotary.yaml" || fail "without a preload the spring crosses the gap"
+# The joint with a weight on its link (5 N m, constant: a cord on a drum), declared: the spring
+# stays on one side of the backlash's gap, and verify says so; declared on the joint without
+# the weight, it names the preload the drive held instead.
+sed -e 's#^    type: zero#    type: constant\n    value: 5.0#' "$rot/run_default.yaml" > "$rot/run_weight.yaml"
+grep -q "^    value: 5.0" "$rot/run_weight.yaml" || fail "could not hang the weight"
+"$seactl" verify --config "$rot/run_weight.yaml" --preload 5 --rms 0.01 --out "$work/weight.yaml" \
+  > "$work/weight.out" 2>&1 || { cat "$work/weight.out"; fail "the preloaded joint: exit $?"; }
+cat "$work/weight.out"
+grep -q "over a period (the preload the drive held, 4.9[0-9] N m, less J_l q''): on one side of the backlash's gap" \
+  "$work/weight.out" || fail "the preloaded run does not say the spring stayed on one side"
+grep -q "^crosses_gap: false" "$work/weight.yaml" || fail "weight.yaml: the gap crossed"
+env -u PYTHONPATH "$python" "$repo/tools/identify/plot_verification.py" "$work/weight.yaml" \
+  --out "$work/weight.png" || fail "plot_verification.py on the preloaded joint's file"
+"$seactl" verify --config "$rot/run_default.yaml" --preload 5 --rms 0.01 > "$work/noweight.out" 2>&1
+rc=$?
+[[ $rc -eq 2 ]] || fail "a preload declared on the joint without it: exit $rc, expected 2"
+grep -q "where the prediction has a preload of 5.00 N m (allowed +-0.50): is the weight on the link the one declared" \
+  "$work/noweight.out" || fail "the missing weight is not named: $(cat "$work/noweight.out")"
 echo "verify_cli: PASS"

@@ -88,8 +88,14 @@ def main(argv=None):
             ax1.legend(fontsize=7)
             ax2.legend(fontsize=7)
     against = f"its files' joint ({doc['payload']})" if rotary else doc["design"]
-    fig.suptitle(f"seactl verify: {doc['run_file']} ({doc['backend']}) against {against}: "
-                 f"{'PASS' if doc['pass'] else 'FAIL'}", fontsize=10)
+    title = (f"seactl verify: {doc['run_file']} ({doc['backend']}) against {against}: "
+             f"{'PASS' if doc['pass'] else 'FAIL'}")
+    if rotary and "crosses_gap" in doc:
+        # Whether the spring's torque changed sign over a period: the backlash's or the loop's.
+        lo, hi = doc["spring_torque_nm"]
+        title += (f"\nspring torque {lo:+.2f} to {hi:+.2f} N m (preload {doc['preload_nm']:g} "
+                  f"N m): {'crosses' if doc['crosses_gap'] else 'one side of'} the backlash's gap")
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print(f"wrote {a.out}")

@@ -19,8 +19,9 @@ namespace seactl::experiments {
 /// the periods' spread its standard error).
 ///
 /// The prediction. The joint has 0.015 rad of backlash (Sec. 4, "around 1 deg"), and with no
-/// load torque the spring crosses it at every reversal of the link's acceleration. A small
-/// signal cannot avoid it: at the link's antiresonance (5 Hz with the 0.5 kg disk) a line of
+/// load torque the spring crosses it at every reversal of the link's acceleration (a weight on
+/// the link, `preload`, holds it shut: the report's spring torque says whether it did). A small
+/// signal alone cannot avoid it: at the link's antiresonance (5 Hz with the 0.5 kg disk) a line of
 /// 10 N m moves the link 6 mrad, less than the gap's half-width. There the tuning rules' linear
 /// model (position_tracking()) misses the measured loop by 15 dB (measured, the shipped
 /// joint), while on a joint without backlash and friction it is exact to 0.07 dB. So the
@@ -46,6 +47,16 @@ struct RotaryVerificationOptions {
   /// the I2t watchdog's load below i2t_limit, the PI never at its torque limit.
   double torque_share = 0.5;
   double i2t_limit = 0.3;
+  /// [N m] The constant torque that the rig's preload applies to the link (a weight on a cord
+  /// wound on a drum on the link: m g r), positive in the direction of q; 0: none. The spring
+  /// then carries it on one side of the backlash's gap, and a small signal whose J_l q'' stays
+  /// below it never crosses the gap. The prediction carries it too. Its magnitude below the
+  /// torque_share of max_torque (the excitation's torque adds to it).
+  double preload = 0.0;
+  /// [N m] How far the preload the drive holds (minus its mean torque over the measured
+  /// periods) may be from `preload`: 4 times the largest Coulomb-friction bias measured on the
+  /// simulated joint (0.12 N m), a tenth of the 5 N m the joint's excitation needs.
+  double preload_tolerance = 0.5;
   LineTolerance tolerance() const {
     return {gain_tolerance_db, phase_tolerance_deg, compare_to_hz};
   }
@@ -65,8 +76,22 @@ struct RotaryVerificationReport {
   /// measured lines from it, as figures (no verdict).
   std::vector<std::complex<double>> linear;
   double linear_gain_error_db = 0.0, linear_phase_error_deg = 0.0;
+  /// The same with the motor's Coulomb friction as the viscous friction it is equivalent to at
+  /// the measured speed (f_m + C_m sqrt(2 / pi) / sigma, sigma the motor speed's rms over the
+  /// measured periods: Booton's random-input gain of a relay): how much of the linear model's
+  /// distance is the friction. [rad/s], [N m s/rad], [dB], [deg].
+  double motor_speed_rms = 0.0, equivalent_friction = 0.0;
+  double equivalent_gain_error_db = 0.0, equivalent_phase_error_deg = 0.0;
   double backlash = 0.0, coulomb_friction = 0.0;  ///< the joint file's [rad], [N m]
   double peak_torque = 0.0, torque_limit = 0.0, i2t_peak = 0.0;
+  /// The torque across the spring over a measured period, from the link's equation (Eq. 1 with
+  /// a load: J_l q'' = tau_ext - tau_s): tau_s = the measured preload - J_l q'', q'' the excited
+  /// lines of the link encoder's q (excited_waveform()), J_l the prediction's [N m]. Where its
+  /// range holds 0, the spring's torque changes sign and the link crosses the backlash's gap.
+  /// The measured preload is minus the drive's mean torque over the measured periods.
+  double preload = 0.0, measured_preload = 0.0;
+  double spring_torque_min = 0.0, spring_torque_max = 0.0;
+  bool crosses_gap() const { return spring_torque_min <= 0.0 && spring_torque_max >= 0.0; }
   double torque_limit_fraction = 0.0;  ///< share of cycles with the PI at its torque limit
   /// The link's rms at the bins no line excites: the loop's noise and distortion (the
   /// backlash's and the friction's) [rad].
@@ -93,9 +118,9 @@ LoopSampling rotary_loop_sampling(const config::RunConfig& rc);
 
 /// The run `rc` on the joint its run file describes: the simulator with the file's payload,
 /// the joint file's backlash and Coulomb friction (on where the file gives them), the encoders'
-/// counts, no external torque, the command rotary_loop_sampling()'s samples late, on the
-/// simulated clock without telemetry. What verify_rotary() predicts the loop from.
-config::RunConfig rotary_model_config(const config::RunConfig& rc);
+/// counts, the preload as its only external torque, the command rotary_loop_sampling()'s samples
+/// late, on the simulated clock without telemetry. What verify_rotary() predicts the loop from.
+config::RunConfig rotary_model_config(const config::RunConfig& rc, double preload = 0.0);
 
 RotaryVerificationReport verify_rotary(const config::RunConfig& base,
                                        const RotaryVerificationOptions& o = {},
