@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "seactl/experiments/srpar_trace.h"
 #include "seactl/experiments/trapezoid_experiment.h"
@@ -99,9 +100,9 @@ TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks&
   const double ts = rc.sample_time();
   SrparTraceRecorder recorder(static_cast<std::size_t>(rc.cycles()) + 1, ts);
   TrapezoidMetrics metrics;
-  const SignalProfile& ex = rc.controller.rotary.cascade.position_reference;
-  MeasuredPeriodsStats stats(identification::measured_start(ex), identification::measured_end(ex),
-                             ts);
+  const SignalProfile& excitation = rc.controller.rotary.cascade.position_reference;
+  MeasuredPeriodsStats stats(identification::measured_start(excitation),
+                             identification::measured_end(excitation), ts);
   run::RunHooks h = hooks;
   h.observers.insert(h.observers.begin(), &recorder);
   h.observers.insert(h.observers.begin(), &metrics);
@@ -113,12 +114,10 @@ TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks&
   const SrparTrace& tr = recorder.trace();
   if (tr.desired_angle.empty()) return t;
   t.start_reference = tr.desired_angle.front();
-  const double waypoint = rc.controller.rotary.cascade.position_reference.offset;
-  if (std::abs(t.start_reference - waypoint) > kAtTheWaypoint) return t;  // the caller refuses
+  if (std::abs(t.start_reference - excitation.offset) > kAtTheWaypoint) return t;  // refused
   const std::size_t n = static_cast<std::size_t>(rc.cycles()) + 1;
   const std::vector<double> u = at_cycles(tr, tr.desired_angle, n, ts);
   const std::vector<double> y = at_cycles(tr, tr.ankle_angle, n, ts);  // the link's q
-  const SignalProfile& excitation = rc.controller.rotary.cascade.position_reference;
   t.lines = identification::line_responses(excitation, u, y, ts);
   t.noise = identification::unexcited_rms(excitation, y, ts);
   // The link's acceleration over a period: its lines and their distortion to twice the top
@@ -133,6 +132,28 @@ TrackingRecord record_tracking(const config::RunConfig& rc, const run::RunHooks&
   t.motor_speed_rms = stats.motor_speed_rms();
   t.mean_torque = stats.mean_torque();
   return t;
+}
+
+/// The measured lines against a linear model of the joint under the cascade (position_tracking(),
+/// sampled as the rig closes the loops): its prediction at each line and the worst errors.
+struct LinearDistance {
+  std::vector<std::complex<double>> predicted;
+  double gain_db = 0.0, phase_deg = 0.0;
+};
+
+LinearDistance linear_distance(const std::vector<VerifiedLine>& lines,
+                               const RotaryJointLinearModel& m, const CascadeGains& g,
+                               const LoopSampling& sampling, const LineTolerance& tol) {
+  LinearDistance d;
+  std::vector<VerifiedLine> against;
+  for (const VerifiedLine& l : lines) {
+    const double w = 2.0 * std::numbers::pi * l.measured.frequency;
+    d.predicted.push_back(position_tracking(m, g, w, sampling));
+    against.push_back(verify_line(l.measured, d.predicted.back(), tol));
+  }
+  d.gain_db = worst_gain_error_db(against);
+  d.phase_deg = worst_phase_error_deg(against);
+  return d;
 }
 
 }  // namespace
@@ -248,8 +269,6 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
       const std::complex<double> p = predicted.lines[i].response;
       r.predicted_peak_db = std::max(r.predicted_peak_db, db(std::abs(p)));
       r.lines.push_back(verify_line(l, p, tol, predicted.lines[i].standard_error));
-      r.linear.push_back(
-          position_tracking(model, r.gains, 2.0 * std::numbers::pi * l.frequency, r.sampling));
     }
     r.tracking_noise = measured.noise;
     const LinesVerdict v = judge_lines(r.lines);
@@ -262,12 +281,10 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
     const std::string lines_why = lines_verdict_text(r.lines, v, tol, "the link");
     if (!lines_why.empty()) differs(lines_why);
     // The rules' linear loop's distance: the same comparison, against it.
-    std::vector<VerifiedLine> against_linear;
-    for (std::size_t i = 0; i < r.lines.size(); ++i) {
-      against_linear.push_back(verify_line(r.lines[i].measured, r.linear[i], tol));
-    }
-    r.linear_gain_error_db = worst_gain_error_db(against_linear);
-    r.linear_phase_error_deg = worst_phase_error_deg(against_linear);
+    LinearDistance linear = linear_distance(r.lines, model, r.gains, r.sampling, tol);
+    r.linear = std::move(linear.predicted);
+    r.linear_gain_error_db = linear.gain_db;
+    r.linear_phase_error_deg = linear.phase_deg;
     // The Coulomb friction as a viscous one: for a speed that is a sum of many lines of random
     // phases (near Gaussian, rms sigma) a relay C_m sgn(v) passes C_m sqrt(2 / pi) / sigma of it
     // (Booton's random-input describing function, E[v C_m sgn v] / sigma^2), so the linear model
@@ -278,14 +295,9 @@ RotaryVerificationReport verify_rotary(const config::RunConfig& base,
       equivalent.fm += r.coulomb_friction * std::sqrt(2.0 / std::numbers::pi) / r.motor_speed_rms;
     }
     r.equivalent_friction = equivalent.fm;
-    std::vector<VerifiedLine> against_equivalent;
-    for (const VerifiedLine& l : r.lines) {
-      const double w = 2.0 * std::numbers::pi * l.measured.frequency;
-      against_equivalent.push_back(
-          verify_line(l.measured, position_tracking(equivalent, r.gains, w, r.sampling), tol));
-    }
-    r.equivalent_gain_error_db = worst_gain_error_db(against_equivalent);
-    r.equivalent_phase_error_deg = worst_phase_error_deg(against_equivalent);
+    const LinearDistance eq = linear_distance(r.lines, equivalent, r.gains, r.sampling, tol);
+    r.equivalent_gain_error_db = eq.gain_db;
+    r.equivalent_phase_error_deg = eq.phase_deg;
   }
   r.pass = why.empty();
   r.why = why;

@@ -99,11 +99,12 @@ double unexcited_rms(const SignalProfile& m, const std::vector<double>& y, doubl
   return count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
 }
 
-namespace {
-
-/// The sum over bins 1..top of each one's mean over the measured periods, differentiated.
-std::vector<double> waveform(const Window& w, const SignalProfile& m, const std::vector<double>& y,
-                             int derivative_order, int top) {
+std::vector<double> periodic_waveform(const SignalProfile& m, const std::vector<double>& y,
+                                      double ts, int derivative_order, double f_max) {
+  const Window w = window(m, y.size(), ts);
+  // Up to f_max and below the Nyquist bin (N / 2).
+  const int top = std::min(static_cast<int>(std::floor(f_max * m.period + 1e-9)),
+                           static_cast<int>(w.length / 2) - 1);
   std::vector<double> out(w.length, 0.0);
   for (int h = 1; h <= top; ++h) {
     std::complex<double> mean{};
@@ -118,17 +119,6 @@ std::vector<double> waveform(const Window& w, const SignalProfile& m, const std:
     }
   }
   return out;
-}
-
-}  // namespace
-
-std::vector<double> periodic_waveform(const SignalProfile& m, const std::vector<double>& y,
-                                      double ts, int derivative_order, double f_max) {
-  const Window w = window(m, y.size(), ts);
-  // Up to f_max and below the Nyquist bin (N / 2).
-  const int top = std::min(static_cast<int>(std::floor(f_max * m.period + 1e-9)),
-                           static_cast<int>(w.length / 2) - 1);
-  return waveform(w, m, y, derivative_order, top);
 }
 
 }  // namespace seactl::identification
