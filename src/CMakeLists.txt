@@ -24,6 +24,7 @@ add_library(seactl_core
   control/mjls_stability.cpp
   control/rrdmjls_force_controller.cpp
   control/load_reference_model.cpp
+  control/drive_lag_compensator.cpp
   control/velocity_loop_inverse.cpp
   control/rrdmjls_rig_force_controller.cpp
   control/rrdmjls_rig_loop_analysis.cpp

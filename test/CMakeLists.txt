@@ -26,6 +26,7 @@ seactl_test(seactl_control_tests
           control/sea_tuning_rules_test.cpp control/sea_cascade_test.cpp
           control/rrdmjls_rig_design_test.cpp control/srpar_resume_test.cpp
           control/load_reference_model_test.cpp control/velocity_loop_inverse_test.cpp
+          control/drive_lag_compensator_test.cpp
   LIBS seactl_core)
 # Its own binary: it replaces the global operator new.
 seactl_test(seactl_allocation_tests SOURCES control/allocation_test.cpp support/counting_allocator.cpp
