@@ -126,6 +126,13 @@ add_test(NAME identify.design_from_identification
   $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
 set_tests_properties(identify.design_from_identification PROPERTIES TIMEOUT 180
   PASS_REGULAR_EXPRESSION "design_from_identification: PASS")
+# A slow drive (the velocity loop x0.3) compensated to the design's drive: identify, design,
+# run, verify, and the table's digest over the compensation.
+add_test(NAME identify.drive_compensation
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identification/drive_compensation.sh
+  $<TARGET_FILE:seactl> ${PROJECT_SOURCE_DIR})
+set_tests_properties(identify.drive_compensation PROPERTIES TIMEOUT 180
+  PASS_REGULAR_EXPRESSION "drive_compensation: PASS")
 seactl_cli_test(cli.verify_rotary 0 "PASS: the joint's loop is the one its gains predict" text
   verify --config ${CFG}/fourbythree/run_default.yaml)
 seactl_cli_test(cli.verify_rotary_rms 2 "--rms: expected a number in \\[0.0025, 0.05\\] rad \\(the link's multisine\\), got '5'" text

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "commands.h"
 #include "json_writer.h"
@@ -11,6 +12,7 @@
 #include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/config/rrdmjls_rig_rows.h"
 #include "seactl/config/srpar_platform.h"
+#include "seactl/control/drive_lag_compensator.h"
 #include "seactl/control/mjls_stability.h"
 #include "seactl/control/rrdmjls_rig_loop_analysis.h"
 #include "seactl/control/steady_state_kalman.h"
@@ -118,12 +120,37 @@ void print_identified(const config::RrDmjlsDesign& d) {
       "(the design file's %.3f)\n",
       f.spring_stiffness.value, f.spring_stiffness.ci95, d.rig.ranges.spring_stiffness,
       i.file_spring_range);
-  std::printf(
-      "    delay            %d transport + %d the drive's, then the drive's lag f_n %.1f Hz, "
-      "zeta %.3f (equivalent %.3f samples; the design file's %d + %d and no lag)\n",
-      d.rig.transport_delay, d.rig.drive_delay, d.rig.drive->natural_frequency,
-      d.rig.drive->damping, f.equivalent_delay.value / f.sample_time, i.file_transport_delay,
-      i.file_drive_delay);
+  if (const auto& c = d.rig.compensation) {
+    const DriveLagCompensator comp(c->measured, c->target, f.sample_time);
+    double peak = 0.0, at = 0.0;
+    for (double hz = 1.0; hz < 0.5 / f.sample_time; hz += 1.0) {
+      const double g = std::abs(comp.frequency_response(hz));
+      if (g > peak) peak = g, at = hz;
+    }
+    const double gain_1hz = std::abs(comp.frequency_response(1.0));
+    const auto lag_delay = [](const DriveLagModel& m) {
+      return 2.0 * m.damping / (2.0 * std::numbers::pi * m.natural_frequency);
+    };
+    const double excess = (lag_delay(c->measured) - lag_delay(c->target)) / f.sample_time;
+    std::printf(
+        "    delay            %d transport + %d the drive's, then the drive's lag f_n %.1f Hz, "
+        "zeta %.3f (equivalent %.3f samples; the design file's %d + %d and no lag)\n"
+        "    drive compensated: its lag delays a slow command by %.2f samples more than the "
+        "design file's drive_compensation target (f_n %.1f Hz, zeta %.3f); the command goes "
+        "through C(z) = G_target / G_measured (gain %.3f at 1 Hz, %.2f at %.0f Hz; the sampling "
+        "zero %.3f) and the design is for the target\n",
+        d.rig.transport_delay, d.rig.drive_delay, c->measured.natural_frequency,
+        c->measured.damping, f.equivalent_delay.value / f.sample_time, i.file_transport_delay,
+        i.file_drive_delay, excess, c->target.natural_frequency, c->target.damping, gain_1hz, peak,
+        at, comp.sampling_zero());
+  } else {
+    std::printf(
+        "    delay            %d transport + %d the drive's, then the drive's lag f_n %.1f Hz, "
+        "zeta %.3f (equivalent %.3f samples; the design file's %d + %d and no lag)\n",
+        d.rig.transport_delay, d.rig.drive_delay, d.rig.drive->natural_frequency,
+        d.rig.drive->damping, f.equivalent_delay.value / f.sample_time, i.file_transport_delay,
+        i.file_drive_delay);
+  }
   std::printf(
       "    drive gain range +-%.3f: the measured drive against that model (%d samples of "
       "delay and the lag) departs by %.3f up to %.0f Hz, its gain's interval +-%.3f (the design "
@@ -145,6 +172,7 @@ void identified_json(JsonWriter& j, const config::RrDmjlsDesign& d) {
   j.key("drive_gain_range").value(d.rig.ranges.drive_gain);
   j.key("drive_model_error").value(i.drive_model_error);
   j.key("force_noise").value(i.force_noise);
+  j.key("drive_compensated").value(d.rig.compensation.has_value());
   j.end_object();
 }
 

@@ -16,6 +16,18 @@ delay:
   # 40 Hz, i.e. 3.2 ms of delay, of which 1 ms is the transport: 2 samples.
   drive: 2
 
+# With `design rrdmjls --identified`: the drive the delay above stands for, as `seactl identify`
+# measured it on the modelled EPOS (tools/identify/commissioning_goals.sh, the shipped case:
+# 115.5 Hz, zeta 0.70, -3 dB at 117 Hz). A rig whose drive lags more than this one (2 zeta / w_n
+# longer by more than half a sample) gets its command through a prefilter that makes its drive
+# answer as this one (DriveLagCompensator, in the gain table), and the design is made for this
+# one: designed for the slow lag itself the regulator backs its feedback off. The velocity loop
+# x 0.3 (21 Hz): 2.094 N tracking designed for its lag, 1.003 N compensated (verify PASS, 0.51 dB;
+# docs/identification.md, "A slow drive compensated to the modelled one").
+# A drive as fast or faster is designed for as measured.
+drive_compensation:
+  target: {natural_frequency: 115.5, damping: 0.70}
+
 parameter_ranges:        # relative half-ranges the gains must hold for
   spring_stiffness: 0.1  # K_s: spring tolerance and preload
   load_inertia: 0.5      # J_l: the patient's foot and shoe differ from Table 1's

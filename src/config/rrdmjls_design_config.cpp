@@ -4,6 +4,8 @@
 #include <complex>
 #include <cstdio>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 
 #include "seactl/config/number_text.h"
 #include "seactl/config/patient.h"
@@ -146,6 +148,18 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
   dl.expect_keys({"transport", "drive"});
   d.rig.transport_delay = static_cast<int>(dl.integer("transport", 0, 4));
   d.rig.drive_delay = static_cast<int>(dl.integer("drive", 0, RrDmjlsRigRows::kMaxDelay));
+  // The drive the design file's delay stands for, as `seactl identify` measures a drive: the
+  // target of a drive compensation (used only with an identification).
+  std::optional<DriveLagModel> compensation_target;
+  if (root.has("drive_compensation")) {
+    const Node dc = root.at("drive_compensation");
+    dc.expect_keys({"target"});
+    const Node tg = dc.at("target");
+    tg.expect_keys({"natural_frequency", "damping"});
+    compensation_target =
+        DriveLagModel{1.0, tg.number("natural_frequency", Range{1.0, 1e4, true, true, "Hz"}),
+                      tg.number("damping", Range{0.05, 10.0, true, true, ""})};
+  }
   if (d.identified) {
     d.identified->file_transport_delay = d.rig.transport_delay;
     d.identified->file_drive_delay = d.rig.drive_delay;
@@ -160,6 +174,36 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
     hash.add(f.content_hash);
     hash.add(f.drive.natural_frequency);
     hash.add(f.drive.damping);
+    if (compensation_target) {
+      // A drive slower than the one the design file stands for is made to answer as that one
+      // (DriveLagCompensator), and the design is made for it: a design for the slow lag itself
+      // must back its feedback off (issue 21: the velocity loop x 0.3 tracked 2.09 N so, 1.04 N
+      // with the shipped gains through the compensator).
+      const DriveLagModel& target = *compensation_target;
+      hash.add(std::string("drive_compensation"));
+      hash.add(target.natural_frequency);
+      hash.add(target.damping);
+      const auto lag_delay = [](double f_n, double zeta) {
+        return 2.0 * zeta / (2.0 * std::numbers::pi * f_n);
+      };
+      const double excess = (lag_delay(f.drive.natural_frequency, f.drive.damping) -
+                             lag_delay(target.natural_frequency, target.damping)) /
+                            f.sample_time;
+      if (excess > kCompensatedLagExcess) {
+        const DriveCompensation c{{f.drive.gain, f.drive.natural_frequency, f.drive.damping},
+                                  target};
+        try {
+          (void)DriveLagCompensator(c.measured, c.target, f.sample_time);
+        } catch (const std::invalid_argument& e) {
+          root.at("drive_compensation")
+              .at("target")
+              .fail(std::string("cannot be reached from the drive the identification ") +
+                    f.file.string() + " measured: " + e.what());
+        }
+        d.rig.compensation = c;
+        d.rig.drive = SrparDriveLag{target.natural_frequency, target.damping};
+      }
+    }
   }
   if (d.rig.delay() < 1) dl.fail_expected("a total delay of at least one sample");
   if (d.rig.delay() > RrDmjlsRigRows::kMaxDelay) {
@@ -187,7 +231,8 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
     idf.file_drive_gain_range = d.rig.ranges.drive_gain;
     d.rig.ranges.spring_stiffness =
         idf.file.spring_stiffness.ci95 / idf.file.spring_stiffness.value;
-    const double drive = identified_drive_gain_range(idf.file, d.rig.delay(), d.rig.drive);
+    const double drive =
+        identified_drive_gain_range(idf.file, d.rig.delay(), d.rig.drive, d.rig.compensation);
     idf.drive_model_error = drive - idf.file.drive_gain.ci95;
     if (!(drive <= half.max)) {
       rg.at("drive_gain")
@@ -285,7 +330,8 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
   RrDmjlsProblem& pr = d.problem;
   if (d.plant == RrDmjlsDesign::Plant::kSrparRig) {
     root.expect_keys({"plant", "platform", "patient", "delay", "parameter_ranges", "weights",
-                      "estimator", "mu", "lambda", "terminal_p", "tolerance", "max_iterations"});
+                      "estimator", "mu", "lambda", "terminal_p", "tolerance", "max_iterations",
+                      "drive_compensation"});
     const DesignPlant plant =
         design_plant(root, d, platform, patient, identification, patient_file);
     d.input_files.insert(d.input_files.end(),
@@ -404,7 +450,11 @@ RrDmjlsDesign load_rrdmjls_design(const std::filesystem::path& file, const Srpar
 }
 
 double identified_drive_gain_range(const SrparIdentificationFile& id, int delay_samples,
-                                   const std::optional<SrparDriveLag>& lag, double band_hz) {
+                                   const std::optional<SrparDriveLag>& lag,
+                                   const std::optional<DriveCompensation>& compensation,
+                                   double band_hz) {
+  std::optional<DriveLagCompensator> c;
+  if (compensation) c.emplace(compensation->measured, compensation->target, id.sample_time);
   // The design's model as the identification measures a drive (jw Theta / U of a held
   // command): D samples of delay and the hold's half sample, then the lag if there is one.
   double worst = 0.0;
@@ -417,7 +467,8 @@ double identified_drive_gain_range(const SrparIdentificationFile& id, int delay_
       const double wn = 2.0 * std::numbers::pi * lag->natural_frequency;
       model *= wn * wn / std::complex<double>(wn * wn - w * w, 2.0 * lag->damping * wn * w);
     }
-    worst = std::max(worst, std::abs(l.response / model - 1.0));
+    const std::complex<double> g = c ? l.response * c->frequency_response(l.frequency) : l.response;
+    worst = std::max(worst, std::abs(g / model - 1.0));
   }
   return worst + id.drive_gain.ci95;
 }

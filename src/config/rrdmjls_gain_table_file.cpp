@@ -12,6 +12,11 @@
 namespace seactl::config {
 namespace {
 
+std::vector<double> compensation_row(const DriveCompensation& c) {
+  return {c.measured.gain, c.measured.natural_frequency, c.measured.damping,
+          c.target.gain,   c.target.natural_frequency,   c.target.damping};
+}
+
 /// The digest of what the runtime takes from a gain table: every number and word it reads, in
 /// file order, bound to its key. Any edit, a swapped row or a changed reading changes it.
 std::string content_hash(const std::string& inputs_hash, const std::string& reading,
@@ -193,6 +198,10 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
     rows.emplace_back("drive_a", std::vector<double>(e.drive_a.data(), e.drive_a.data() + 4));
     rows.emplace_back("drive_b", std::vector<double>(e.drive_b.data(), e.drive_b.data() + 2));
   }
+  if (d.rig.compensation) {
+    // Under the digest only where there is one, as the lag.
+    rows.emplace_back("drive_compensation", compensation_row(*d.rig.compensation));
+  }
   rows.emplace_back("delay", std::vector<double>{static_cast<double>(d.rig.delay())});
   rows.emplace_back("velocity_source_gain", std::vector<double>{d.rig.velocity_source_gain});
   rows.emplace_back("delayed_radius", std::vector<double>{delayed_radius});
@@ -227,6 +236,17 @@ std::string rrdmjls_rig_gain_table_yaml(const RrDmjlsDesign& d, const RrDmjlsSol
     for (std::size_t j = 0; j < row.size(); ++j) os << (j ? ", " : "") << exact_text(row[j]);
     os << "]" << (name == "drive_a" ? "   # column-major 2x2" : "") << "\n";
   }
+  if (d.rig.compensation) {
+    const auto model = [&](const char* which, const DriveLagModel& m) {
+      os << "  " << which << ": {gain: " << exact_text(m.gain)
+         << ", natural_frequency: " << exact_text(m.natural_frequency)
+         << ", damping: " << exact_text(m.damping) << "}\n";
+    };
+    os << "drive_compensation:   # the command through C(z) = G_target(z) / G_measured(z) "
+          "(DriveLagCompensator), the drive's lag above being the target's\n";
+    model("measured", d.rig.compensation->measured);
+    model("target", d.rig.compensation->target);
+  }
   os << "modes:\n";
   for (const auto& [name, row] : rows) {
     const auto dot = name.find('.');
@@ -249,8 +269,8 @@ namespace {
 
 RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash) {
   root.expect_keys({"kind", "structure", "content_hash", "inputs_hash", "identification", "patient",
-                    "delay", "velocity_source_gain", "drive", "modes", "convergence",
-                    "mean_square_stability"});
+                    "delay", "velocity_source_gain", "drive", "drive_compensation", "modes",
+                    "convergence", "mean_square_stability"});
   RrDmjlsGainTable t;
   t.structure = RrDmjlsGainTable::Structure::kRig;
   t.inputs_hash = inputs_hash;
@@ -273,6 +293,23 @@ RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash
     if (!(rig.drive_a.eigenvalues().cwiseAbs().maxCoeff() < 1.0)) {
       dr.at("a").fail_expected("a stable drive lag (eigenvalues inside the unit circle)");
     }
+  }
+  if (root.has("drive_compensation")) {
+    const Node dc = root.at("drive_compensation");
+    dc.expect_keys({"measured", "target"});
+    if (rig.drive_states == 0) {
+      dc.fail_expected("no drive compensation in a table without the drive's lag (drive:)");
+    }
+    const auto model = [&](const char* which) {
+      const Node m = dc.at(which);
+      m.expect_keys({"gain", "natural_frequency", "damping"});
+      return DriveLagModel{m.number("gain", Range{1e-3, 1e3, true, true, ""}),
+                           m.number("natural_frequency", Range{1e-3, 1e5, true, true, "Hz"}),
+                           m.number("damping", Range{1e-3, 1e2, true, true, ""})};
+    };
+    // Whether the measured drive can be inverted at the run's sample time is the run's check
+    // (run_config: the platform's sample time).
+    rig.compensation = DriveCompensation{model("measured"), model("target")};
   }
   const auto n = static_cast<std::size_t>(3 + rig.delay + rig.drive_states);
   std::vector<std::pair<std::string, std::vector<double>>> rows;
@@ -318,6 +355,8 @@ RrDmjlsGainTable load_rig_table(const Node& root, const std::string& inputs_hash
     rows.emplace_back("drive_a", drive_a);
     rows.emplace_back("drive_b", drive_b);
   }
+  if (rig.compensation)
+    rows.emplace_back("drive_compensation", compensation_row(*rig.compensation));
   const Radii radii = checked_bookkeeping(root, n, true);
   t.reduced_radius = radii.reduced;
   rig.delayed_radius = radii.delayed;

@@ -27,6 +27,7 @@ RrDmjlsRigRows rig_rows(const RrDmjlsDesign& d, const RrDmjlsSolution& sol,
     rows.drive_a = d.rig.estimator.front().drive_a;
     rows.drive_b = d.rig.estimator.front().drive_b;
   }
+  rows.compensation = d.rig.compensation;
   for (std::size_t i = 0; i < d.rig.estimator.size(); ++i) {
     RrDmjlsRigRows::Mode& m = rows.modes[i];
     const Eigen::RowVectorXd k = sol.k[i].row(0) + d.rig.u_s[i];

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "seactl/config/discrete_filter_file.h"
 #include "seactl/config/epos_homing_config.h"
@@ -914,6 +915,14 @@ ControllerSpec parse_controller(const Node& ctl, const RunConfig& rc, const Pati
         load_rrdmjls_design(c.rrdmjls_design, &rc.srpar->platform, &rc.srpar->patient, identified,
                             table_patient ? &rc.srpar->patient_file : nullptr);
     p.gain_table = load_rrdmjls_gain_table(c.rrdmjls_gains, hash_string(d.inputs_hash), identified);
+    if (const auto& comp = p.gain_table.rig.compensation) {
+      try {
+        (void)DriveLagCompensator(comp->measured, comp->target, ts);
+      } catch (const std::invalid_argument& e) {
+        r.at("gains").fail("has a drive_compensation the run cannot apply at its sample time: " +
+                           std::string(e.what()));
+      }
+    }
     p.current_limit = rc.srpar->platform.drive.current_limit;
   } else {
     const Node h = ctl.at("hinf");

@@ -6,7 +6,12 @@
 namespace seactl {
 
 RrDmjlsRigForceController::RrDmjlsRigForceController(const RrDmjlsRigForceControllerParams& p)
-    : p_(p) {}
+    : p_(p) {
+  if (p_.rows.compensation) {
+    compensator_.emplace(p_.rows.compensation->measured, p_.rows.compensation->target,
+                         p_.sample_time);
+  }
+}
 
 void RrDmjlsRigForceController::reset() {
   x_prior_.setZero();
@@ -16,6 +21,8 @@ void RrDmjlsRigForceController::reset() {
   u_.fill(0.0);
   v_z_.setZero();
   v_u_.setZero();
+  if (compensator_) compensator_->reset(0.0);
+  compensation_ = 0.0;
   started_ = false;
   limited_ = false;
   held_ = false;
@@ -59,6 +66,13 @@ double RrDmjlsRigForceController::step(double f_d, double f_d_rate, const SrparR
   const double u_raw = u_r + feedback(m, e_f, s_l) + m.k[2] * x_int_;
   const double u = std::clamp(u_raw, -p_.output_limit, p_.output_limit);
   limited_ = u != u_raw;
+  double sent = u;
+  if (compensator_) {
+    const double compensated = compensator_->step(u);
+    sent = std::clamp(compensated, -p_.output_limit, p_.output_limit);
+    limited_ = limited_ || sent != compensated;
+  }
+  compensation_ = sent - u;
   // Anti-windup: hold the integral while a limit binds and the error would push further.
   const double dx = -p_.sample_time * e_f;
   const bool current_bound =
@@ -81,7 +95,7 @@ double RrDmjlsRigForceController::step(double f_d, double f_d_rate, const SrparR
     v_u_ = p_.rows.drive_a * v_u_ + p_.rows.drive_b * u_[d];
     v_z_ = p_.rows.drive_a * v_z_ + p_.rows.drive_b * z_[d];
   }
-  return u;
+  return sent;
 }
 
 }  // namespace seactl

@@ -261,6 +261,10 @@ const RigControlOutput& SrparController::step(const RigReadings& in) {
     const SrparRigMeasurement y{e.spring_force, e.motor_angle, in.motor_current};
     out_.command = rrdmjls_rig_->step(out_.force_reference, rate, y, out_.mode, load_rate_now);
     out_.command_limited = rrdmjls_rig_->output_limited();
+    // A compensated drive moves as the design's drive under the command before the compensator:
+    // a limit cycle of the loop is in that command; the compensator's share (up to 4.7 times
+    // the command at 130 Hz for the velocity loop x 0.3) is the drive's own, not a buzz.
+    out_.command_feedforward += rrdmjls_rig_->compensation();
   } else if (rrdmjls_) {
     const SrparForceMeasurement y{e.spring_force, e.spring_force_rate, e.load_spring_rate,
                                   e.motor_angle, e.ankle_angle};

@@ -55,6 +55,12 @@ TEST(RealTimePath, SrparControllerStepAllocatesNothing) {
   rc.controller.srpar.force_reference.frequency = 1.0;
   rc.controller.srpar.mode_source = ModeSource::kConstant;
   expect_no_allocation(rc);
+  // A drive compensation (DriveLagCompensator: the velocity loop x0.3 made to answer as the
+  // modelled drive) on the command.
+  config::RunConfig compensated = load("/srpar/run_default.yaml");
+  compensated.controller.srpar.gain_table.rig.compensation =
+      DriveCompensation{{0.960199, 68.8083, 1.77479}, {1.0, 115.5, 0.70}};
+  expect_no_allocation(compensated);
   expect_no_allocation(load("/srpar/run_hinf.yaml"));      // the H-infinity filter
   expect_no_allocation(load("/srpar/run_hinf_rig.yaml"));  // the rig's, of order 7
 }
@@ -90,6 +96,15 @@ long loop_thread_allocations(config::RunConfig rc, bool record, double duration 
 TEST(RealTimePath, SrparRunSessionLoopAllocatesNothing) {
   EXPECT_EQ(loop_thread_allocations(load("/srpar/run_default.yaml"), true), 0);
   EXPECT_EQ(loop_thread_allocations(load("/srpar/run_hinf.yaml"), true), 0);
+  // On the plant it is for: the drive's velocity loop at 0.3 times the modelled gains.
+  config::RunConfig compensated = load("/srpar/run_default.yaml");
+  compensated.controller.srpar.gain_table.rig.compensation =
+      DriveCompensation{{0.960199, 68.8083, 1.77479}, {1.0, 115.5, 0.70}};
+  SrparPlatform slow = compensated.srpar->platform;
+  slow.rig_drive.velocity_kp *= 0.3;
+  slow.rig_drive.velocity_ki *= 0.3;
+  compensated.sim.platform = slow;
+  EXPECT_EQ(loop_thread_allocations(compensated, true), 0);
 }
 
 TEST(RealTimePath, ChirpExperimentsAllocateNothingInTheLoop) {

@@ -2,14 +2,19 @@
 // Kalman filter against the scalar closed form, and the design's sensitivity to its weights
 // (the paper's rows were pinned by Eq. 45; these must not be).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "seactl/config/patient.h"
@@ -17,6 +22,7 @@
 #include "seactl/config/rrdmjls_gain_table_file.h"
 #include "seactl/config/rrdmjls_rig_rows.h"
 #include "seactl/config/srpar_platform.h"
+#include "seactl/control/drive_lag_compensator.h"
 #include "seactl/control/mjls_stability.h"
 #include "seactl/control/rrdmjls_rig_force_controller.h"
 #include "seactl/control/rrdmjls_rig_loop_analysis.h"
@@ -410,19 +416,30 @@ RrDmjlsRigRows designed_rows(const config::RrDmjlsDesign& d) {
   return config::rig_rows(d, sol, kalman);
 }
 
-TEST(RigLoopAnalysis, WithTheDrivesLagPredictsWhatTheRuntimeLawDoes) {
-  // The design from an identified drive lag: the runtime law (its two simulations of the lag)
-  // on a plant that has that lag after its delay, written here from the continuous model
-  // (load and lag, ZOH together), against the analysis. The same agreement as the pure delay
-  // reaches (1e-6 above).
-  Fixture f;
-  const config::SrparIdentificationFile id = lag_identification(f.platform);
-  const config::RrDmjlsDesign d =
-      config::load_rrdmjls_design(kDir + "design_rrdmjls_rig.yaml", nullptr, nullptr, &id);
-  ASSERT_TRUE(d.rig.drive.has_value());
-  EXPECT_EQ(d.rig.delay(), 1);  // tau 1.6 ms, held: round(1.6 - 0.5) samples, the transport
+/// The shipped rig design file without its drive_compensation (its files by absolute path),
+/// written to a temporary file: a lag designed for as measured.
+std::filesystem::path design_without_compensation() {
+  std::ifstream in(kDir + "design_rrdmjls_rig.yaml");
+  std::string t((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t a = t.find("drive_compensation:"), b = t.find("parameter_ranges:");
+  EXPECT_LT(a, b);
+  t.erase(a, b - a);
+  t.replace(t.find("platform: platform.yaml"), 23, "platform: " + kDir + "platform.yaml");
+  t.replace(t.find("patient: patients/"), 18, "patient: " + kDir + "patients/");
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() /
+      ("seactl_design_no_compensation_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(p) << t;
+  return p;
+}
+
+/// The runtime law on a plant with the identification's lag (60 Hz, zeta 1.2) after its delay,
+/// written here from the continuous model (load and lag, ZOH together), against the analysis
+/// of design `d`: the worst relative difference of F_s / F_d over the modes at 2, 5, 20 Hz.
+double lag_plant_against_prediction(const Fixture& f, const config::RrDmjlsDesign& d,
+                                    const char* what) {
   const RrDmjlsRigRows rows = designed_rows(d);
-  ASSERT_EQ(rows.drive_states, 2);
+  EXPECT_EQ(rows.drive_states, 2);
   const Eigen::Matrix2d v = Eigen::Vector2d(0.25, 1e-6).asDiagonal();
   const double ts = f.platform.sample_time, rn = f.platform.motor_to_nut();
   const double ks = f.platform.spring_stiffness, jac = f.platform.jacobian;
@@ -444,21 +461,57 @@ TEST(RigLoopAnalysis, WithTheDrivesLagPredictsWhatTheRuntimeLawDoes) {
     for (const double fr : {2.0, 5.0, 20.0}) {
       const RigLoopPrediction pr =
           predict_rig_loop(f.platform, ankle, rows, mode, v, rows.delay, fr, d.rig.drive);
-      ASSERT_LT(pr.spectral_radius, 1.0);
+      EXPECT_LT(pr.spectral_radius, 1.0);
       const std::complex<double> sim =
           simulated_gain_on(plant.ad, plant.bd, f.platform, rows, mode, fr);
       const double rel = std::abs(sim - pr.probe_gain) / std::abs(pr.probe_gain);
       worst = std::max(worst, rel);
       std::printf(
-          "[ measured ] lag, %s %4.1f Hz: predicted %.6f at %.3f deg, simulated %.6f at %.3f "
+          "[ measured ] %s, %s %4.1f Hz: predicted %.6f at %.3f deg, simulated %.6f at %.3f "
           "deg, relative difference %.2e\n",
-          std::string(mode_name(mode)).c_str(), fr, std::abs(pr.probe_gain),
+          what, std::string(mode_name(mode)).c_str(), fr, std::abs(pr.probe_gain),
           std::arg(pr.probe_gain) * 180.0 / std::numbers::pi, std::abs(sim),
           std::arg(sim) * 180.0 / std::numbers::pi, rel);
-      EXPECT_LT(rel, 1e-6) << mode_name(mode) << " at " << fr << " Hz";
     }
   }
-  std::printf("[ measured ] lag: worst relative difference %.2e\n", worst);
+  std::printf("[ measured ] %s: worst relative difference %.2e\n", what, worst);
+  return worst;
+}
+
+TEST(RigLoopAnalysis, WithTheDrivesLagPredictsWhatTheRuntimeLawDoes) {
+  // The design from an identified drive lag, designed for as measured (a design file without
+  // drive_compensation): the runtime law (its two simulations of the lag) on a plant that has
+  // that lag after its delay, against the analysis. The same agreement as the pure delay
+  // reaches (1e-6 above).
+  Fixture f;
+  const config::SrparIdentificationFile id = lag_identification(f.platform);
+  const std::filesystem::path plain = design_without_compensation();
+  const config::RrDmjlsDesign d = config::load_rrdmjls_design(plain, nullptr, nullptr, &id);
+  std::filesystem::remove(plain);
+  ASSERT_TRUE(d.rig.drive.has_value());
+  ASSERT_FALSE(d.rig.compensation.has_value());
+  EXPECT_EQ(d.rig.drive->natural_frequency, 60.0);
+  EXPECT_EQ(d.rig.delay(), 1);  // tau 1.6 ms, held: round(1.6 - 0.5) samples, the transport
+  EXPECT_LT(lag_plant_against_prediction(f, d, "lag"), 1e-6);
+}
+
+TEST(RigLoopAnalysis, ACompensatedLagIsTheTargetsAtTheSamples) {
+  // The same lag with the shipped design file: 2 zeta / w_n is 6.4 ms against the target's 1.9,
+  // so it is compensated to the target (115.5 Hz, zeta 0.70) and the design is for the target.
+  // The runtime law through its compensator on the plant with the measured lag, against the
+  // analysis of the target: the compensator makes the drive's velocity the target's at every
+  // sample, but the spring integrates the velocity between the samples too, where the two lags
+  // differ. Measured: 1.1e-6 at 2 Hz to 9.6e-5 at 20 Hz (against 3e-9 at worst for the lag
+  // designed as measured); the tolerance is twice the worst.
+  Fixture f;
+  const config::SrparIdentificationFile id = lag_identification(f.platform);
+  const config::RrDmjlsDesign d =
+      config::load_rrdmjls_design(kDir + "design_rrdmjls_rig.yaml", nullptr, nullptr, &id);
+  ASSERT_TRUE(d.rig.compensation.has_value());
+  ASSERT_TRUE(d.rig.drive.has_value());
+  EXPECT_EQ(d.rig.drive->natural_frequency, 115.5);
+  EXPECT_EQ(d.rig.compensation->measured.natural_frequency, 60.0);
+  EXPECT_LT(lag_plant_against_prediction(f, d, "compensated lag"), 2e-4);
 }
 
 TEST(SrparRigDesignModel, AFastDriveLagIsThePureDelay) {
@@ -518,6 +571,45 @@ TEST(RrDmjlsRigRows, TheLagsDelayIsTwoZetaOverOmega) {
     EXPECT_NEAR(rows.lag_delay_samples(), expected, 1e-3) << lag.natural_frequency;
   }
   EXPECT_EQ(RrDmjlsRigRows{}.lag_delay_samples(), 0.0);
+}
+
+TEST(RrDmjlsRigForceController, ACompensatedDriveGetsTheCommandThroughTheCompensator) {
+  // The same rows with and without a drive compensation, fed the same measurements: the
+  // regulator, its filter and its command history run on the command before the compensator
+  // (the one the design's drive answers to), so the uncompensated law's command is exactly that
+  // command, and the compensated law sends it through DriveLagCompensator.
+  RrDmjlsRigRows plain = shipped_rows();
+  RrDmjlsRigRows comp = plain;
+  const DriveCompensation dc{{0.960199, 68.8083, 1.77479}, {1.0, 115.5, 0.70}};
+  comp.compensation = dc;
+  RrDmjlsRigForceController a({plain, 0.001, 500.0, 25.0, 0.9});
+  RrDmjlsRigForceController b({comp, 0.001, 500.0, 25.0, 0.9});
+  DriveLagCompensator reference(dc.measured, dc.target, 0.001);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  double worst = 0.0, largest_share = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 0.001;
+    const double f_d = 40.0 * std::sin(2.0 * std::numbers::pi * 3.0 * t);
+    const double rate =
+        40.0 * 2.0 * std::numbers::pi * 3.0 * std::cos(2.0 * std::numbers::pi * 3.0 * t);
+    const SrparRigMeasurement y{f_d + noise(rng), 0.01 * std::sin(7.0 * t), 0.0};
+    const OperationMode mode = k < 1000 ? OperationMode::kResistive : OperationMode::kPassive;
+    const double u = a.step(f_d, rate, y, mode);
+    const double sent = b.step(f_d, rate, y, mode);
+    EXPECT_FALSE(b.output_limited());
+    worst = std::max(worst, std::abs(sent - reference.step(u)));
+    EXPECT_NEAR(b.compensation(), sent - u, 1e-12);
+    largest_share = std::max(largest_share, std::abs(b.compensation()));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(largest_share, 1.0);  // the compensator did act: the test can fail
+  // reset(): the compensator starts from rest again, as the law does.
+  a.reset();
+  b.reset();
+  reference.reset(0.0);
+  const double u = a.step(5.0, 0.0, {0.0, 0.0, 0.0}, OperationMode::kFixed);
+  EXPECT_NEAR(b.step(5.0, 0.0, {0.0, 0.0, 0.0}, OperationMode::kFixed), reference.step(u), 1e-12);
 }
 
 }  // namespace

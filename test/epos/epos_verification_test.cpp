@@ -2,15 +2,24 @@
 // maxon dictionary, the unix: hub), in lock-step, one virtual drive per mode with its user held
 // in that mode (as the simulated backend's verification holds its own). The shipped design on
 // the plant it was made for passes in every mode, as on the simulated backend; on a drive whose
-// velocity loop is 0.3 times the modelled one it is flagged, as there.
+// velocity loop is 0.3 times the modelled one it is flagged, as there; identified over CANopen and
+// designed for with its drive compensated, it passes.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "../support/virtual_rig.h"
+#include "seactl/config/identification_file.h"
+#include "seactl/config/rrdmjls_design_config.h"
+#include "seactl/config/rrdmjls_rig_rows.h"
+#include "seactl/control/rrdmjls_design.h"
 #include "seactl/experiments/closed_loop_verification.h"
+#include "seactl/experiments/drive_identification.h"
 
 namespace seactl {
 namespace {
@@ -97,6 +106,60 @@ TEST(EposVerification, OverCanopenASlowDriveIsFlagged) {
     EXPECT_TRUE(m.limits.ok) << m.limits.why;  // failed on the loop, not on a limit
     EXPECT_FALSE(m.pass) << mode_name(m.mode);
     EXPECT_GT(experiments::worst_gain_error_db(m), 3.0) << mode_name(m.mode);
+  }
+}
+
+TEST(EposVerification, OverCanopenASlowDriveIdentifiedAndCompensatedPasses) {
+  // The commissioning path over CANopen on that drive: identified against the virtual EPOS4
+  // (its plate locked), designed from the identification (which compensates the slow drive to
+  // the design file's drive_compensation target), then verified over CANopen against the
+  // design's prediction.
+  config::RunConfig base = test::lockstep_run_config("srpar/run_default.yaml", 1.0);
+  SrparPlatform plant = base.srpar->platform;
+  plant.rig_drive.velocity_kp *= 0.3;
+  plant.rig_drive.velocity_ki *= 0.3;
+  base.sim.platform = plant;
+  config::RunConfig locked = base;
+  locked.sim.mode_switching.times = {0.0};
+  locked.sim.mode_switching.modes = {OperationMode::kFixed};
+  locked.sim.patient_voluntary_torque = false;
+  const experiments::DriveIdentificationOptions o;
+  std::string text;
+  {
+    VirtualRig rig(locked);
+    const experiments::SrparIdentification id =
+        experiments::identify_srpar(test::epos_config(locked, rig.spec()), o);
+    ASSERT_FALSE(id.record.limits_bound) << id.record.limits;
+    text = experiments::identification_yaml(id, locked, o);
+  }
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("seactl_epos_slow_id_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << text;
+  const config::SrparIdentificationFile idf =
+      config::load_srpar_identification(file, base.srpar->platform);
+  std::filesystem::remove(file);
+  const config::RrDmjlsDesign d =
+      config::load_rrdmjls_design(base.controller.rrdmjls_design, nullptr, nullptr, &idf);
+  ASSERT_TRUE(d.rig.compensation.has_value());
+  std::printf("[ measured ] over CANopen: lag %.1f Hz, zeta %.3f, compensated to %.1f Hz\n",
+              d.rig.compensation->measured.natural_frequency, d.rig.compensation->measured.damping,
+              d.rig.compensation->target.natural_frequency);
+  const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
+  bool converged = false;
+  const std::vector<Eigen::MatrixXd> kalman = config::rig_kalman_gains(d, converged);
+  ASSERT_TRUE(converged);
+  base.controller.srpar.gain_table.rig = config::rig_rows(d, sol, kalman);
+  base.srpar->identification = idf;
+  base.srpar->platform = config::identified_platform(base.srpar->platform, idf);
+  const VerificationReport epos = verify_over_canopen(base);
+  print("EPOS backend, velocity loop x0.3 compensated", epos);
+  EXPECT_TRUE(epos.pass);
+  ASSERT_EQ(epos.modes.size(), 3u);
+  for (const ModeVerification& m : epos.modes) {
+    EXPECT_TRUE(m.limits.ok) << m.limits.why;
+    EXPECT_LT(experiments::worst_gain_error_db(m), 1.5) << mode_name(m.mode);
+    EXPECT_LT(std::abs(experiments::worst_phase_error_deg(m)), 15.0) << mode_name(m.mode);
   }
 }
 

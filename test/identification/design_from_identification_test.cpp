@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
 
 #include "seactl/config/config_error.h"
@@ -105,6 +106,9 @@ TEST(DesignFromIdentification, TakesTheMeasuredRigInPlaceOfTheFiles) {
   ASSERT_TRUE(d.rig.drive.has_value());
   EXPECT_EQ(d.rig.drive->natural_frequency, id.drive.natural_frequency);
   EXPECT_EQ(d.rig.drive->damping, id.drive.damping);
+  // Its lag is the modelled drive's within 0.1 sample (2 zeta / w_n): designed for as measured,
+  // not compensated.
+  EXPECT_FALSE(d.rig.compensation.has_value());
   EXPECT_DOUBLE_EQ(d.rig.ranges.spring_stiffness,
                    id.spring_stiffness.ci95 / id.spring_stiffness.value);
   EXPECT_DOUBLE_EQ(d.rig.ranges.drive_gain,
@@ -126,7 +130,9 @@ TEST(DesignFromIdentification, TheDelayAndTheDrivesRangeFollowTheMeasuredDrive) 
   // Two more samples of transport: the design's delay is 3 before the lag, not the file's 1. A
   // velocity loop at 0.3 times the gains (a lag of f_n 69 Hz, zeta 1.8: -3 dB at 21 Hz): the
   // transport, then the lag, whose model holds the measured lines within 0.06 to 10 Hz (as a
-  // pure delay it took 0.14: the lag is not a delay).
+  // pure delay it took 0.14: the lag is not a delay). That lag delays a slow command by 6.3
+  // samples more than the design file's drive_compensation target: it is compensated to the
+  // target, and the design is for the target.
   Scratch s;
   config::RunConfig later = base_run();
   later.sim.command_delay = 3;
@@ -150,10 +156,32 @@ TEST(DesignFromIdentification, TheDelayAndTheDrivesRangeFollowTheMeasuredDrive) 
   EXPECT_EQ(d_later.rig.drive_delay, 0);
   EXPECT_EQ(d_slow.rig.transport_delay, 1);
   EXPECT_EQ(d_slow.rig.drive_delay, 0);
+  EXPECT_FALSE(d_later.rig.compensation.has_value());
+  ASSERT_TRUE(d_slow.rig.compensation.has_value());
+  const DriveCompensation& c = *d_slow.rig.compensation;
+  EXPECT_EQ(c.measured.gain, id_slow.drive.gain);
+  EXPECT_EQ(c.measured.natural_frequency, id_slow.drive.natural_frequency);
+  EXPECT_EQ(c.measured.damping, id_slow.drive.damping);
+  EXPECT_NEAR(c.measured.natural_frequency, 69.0, 0.1 * 69.0);
+  // The design file's target (the shipped drive as identified) with unit gain.
+  EXPECT_EQ(c.target.gain, 1.0);
+  EXPECT_EQ(c.target.natural_frequency, 115.5);
+  EXPECT_EQ(c.target.damping, 0.70);
   ASSERT_TRUE(d_slow.rig.drive.has_value());
-  EXPECT_NEAR(d_slow.rig.drive->natural_frequency, 69.0, 0.1 * 69.0);
-  EXPECT_GT(d_slow.rig.ranges.drive_gain, 0.02);
-  EXPECT_LT(d_slow.rig.ranges.drive_gain, 0.08);
+  EXPECT_EQ(d_slow.rig.drive->natural_frequency, 115.5);
+  EXPECT_EQ(d_slow.rig.drive->damping, 0.70);
+  // The drive's range: its measured lines through the compensator against the target's lag,
+  // tighter than the same lines against the fitted lag itself (its gain 0.96 is compensated).
+  const double own_lag = config::identified_drive_gain_range(
+      id_slow, 1, SrparDriveLag{id_slow.drive.natural_frequency, id_slow.drive.damping});
+  std::printf("[ measured ] x0.3 compensated: drive range %.4f; against its own lag %.4f\n",
+              d_slow.rig.ranges.drive_gain, own_lag);
+  EXPECT_DOUBLE_EQ(d_slow.rig.ranges.drive_gain,
+                   config::identified_drive_gain_range(id_slow, 1, d_slow.rig.drive, c));
+  EXPECT_GT(d_slow.rig.ranges.drive_gain, 0.01);
+  EXPECT_LT(d_slow.rig.ranges.drive_gain, own_lag);
+  EXPECT_GT(own_lag, 0.02);
+  EXPECT_LT(own_lag, 0.08);
   // As a pure delay (the design's model before), the same drive needed 0.14.
   EXPECT_GT(config::identified_drive_gain_range(id_slow, 9, std::nullopt), 0.1);
   EXPECT_NE(d_later.inputs_hash, d_slow.inputs_hash);
@@ -268,6 +296,74 @@ TEST(DesignFromIdentification, RefusesWhatItsModelCannotHold) {
     EXPECT_NE(std::string(e.what()).find("parameter_ranges.drive_gain"), std::string::npos)
         << e.what();
   }
+}
+
+/// The shipped rig design file as text, its files named by absolute path, `edit` applied.
+std::string design_text(const std::function<std::string(std::string)>& edit) {
+  std::ifstream in(kDesign);
+  std::string t((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto swap = [&](const std::string& what, const std::string& with) {
+    const std::size_t at = t.find(what);
+    EXPECT_NE(at, std::string::npos) << what;
+    if (at != std::string::npos) t.replace(at, what.size(), with);
+  };
+  swap("platform: platform.yaml", "platform: " + kConfig + "/srpar/platform.yaml");
+  swap("patient: patients/", "patient: " + kConfig + "/srpar/patients/");
+  return edit(t);
+}
+
+TEST(DesignFromIdentification, ASlowDriveIsDesignedForAsMeasuredWhereNoTargetIsGiven) {
+  // The design file without its drive_compensation: the x 0.3 loop's lag is designed for
+  // itself (the robust design that backs its feedback off: 2.09 N in the default run).
+  Scratch s;
+  const auto f_slow = s.write("slow.yaml", identification_text(with_plant(1.0, 0.3)));
+  const config::SrparIdentificationFile id =
+      config::load_srpar_identification(f_slow, shipped_platform());
+  const auto plain = s.write("design.yaml", design_text([](std::string t) {
+                               const std::size_t a = t.find("drive_compensation:");
+                               const std::size_t b = t.find("parameter_ranges:");
+                               EXPECT_LT(a, b);
+                               return t.erase(a, b - a);
+                             }));
+  const config::RrDmjlsDesign d = config::load_rrdmjls_design(plain, nullptr, nullptr, &id);
+  EXPECT_FALSE(d.rig.compensation.has_value());
+  ASSERT_TRUE(d.rig.drive.has_value());
+  EXPECT_EQ(d.rig.drive->natural_frequency, id.drive.natural_frequency);
+  EXPECT_EQ(d.rig.drive->damping, id.drive.damping);
+  // With the target the inputs differ: the two gain tables cannot pass for each other.
+  const config::RrDmjlsDesign c = config::load_rrdmjls_design(kDesign, nullptr, nullptr, &id);
+  ASSERT_TRUE(c.rig.compensation.has_value());
+  EXPECT_NE(c.inputs_hash, d.inputs_hash);
+}
+
+TEST(DesignFromIdentification, ADriveTheCompensationCannotInvertOrABadTargetIsRefused) {
+  Scratch s;
+  const auto file = s.write("id.yaml", identification_text(base_run()));
+  config::SrparIdentificationFile id = config::load_srpar_identification(file, shipped_platform());
+  const auto message = [](const std::filesystem::path& design,
+                          const config::SrparIdentificationFile& i) {
+    try {
+      config::load_rrdmjls_design(design, nullptr, nullptr, &i);
+    } catch (const config::ConfigError& e) {
+      std::printf("[ refused  ] %s\n", e.what());
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // A 5 Hz drive at 1 kHz: its sampling zero is at -0.97, inverted it would ring.
+  config::SrparIdentificationFile slow = id;
+  slow.drive.natural_frequency = 5.0;
+  slow.drive.damping = 0.7;
+  const std::string m = message(kDesign, slow);
+  EXPECT_NE(m.find("drive_compensation.target"), std::string::npos) << m;
+  EXPECT_NE(m.find("sampling zero"), std::string::npos) << m;
+  // A target that is no drive.
+  const auto bad = s.write("bad.yaml", design_text([](std::string t) {
+                             const std::string what = "damping: 0.70}";
+                             return t.replace(t.find(what), what.size(), "damping: 0.0}");
+                           }));
+  const std::string b = message(bad, id);
+  EXPECT_NE(b.find("drive_compensation.target.damping"), std::string::npos) << b;
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 usage: commissioning_goals.py OUTDIR CASE... [--check]
 
 Prints one row per plant. With --check, exits 1 if a goal that is met today is missed (each
-named); the goals still open (issue 21) are printed as OPEN and not counted:
-  - the default run's tracking (1.5 N) on the redesign for two more samples of delay and for
-    the drive's velocity loop x0.3 (the switch from resistive to passive, docs/identification.md).
+named); a goal listed in OPEN (none today) is printed as OPEN and not counted. The drive's
+velocity loop x0.3, the last that was open, meets its goals through the drive compensation
+(design_rrdmjls_rig.yaml, drive_compensation; docs/identification.md).
 The new patient's case also checks `seactl identify patient`: the ankle's stiffness per mode
 within 5 % of the simulated person's, inside its interval.
 """
@@ -34,9 +34,7 @@ PLANT = {
 # sensor cannot see, is the identification's business; a softer patient is inside the
 # design's ranges).
 SHIPPED_OFF = {"delay_plus_2", "vel_loop_x0.3", "vel_loop_x3"}
-OPEN = {
-    ("vel_loop_x0.3", "tracking"),
-}
+OPEN: set = set()
 # The simulated person's ankle stiffness per mode [N m/rad] where the case measures the patient
 # (config/srpar/simulated/table1_subject_half_stiffness.yaml).
 PATIENT = {"half_stiffness_patient": {"resistive": 100.0, "passive": 10.0}}

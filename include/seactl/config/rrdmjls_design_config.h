@@ -8,6 +8,7 @@
 
 #include "seactl/config/config_node.h"
 #include "seactl/config/identification_file.h"
+#include "seactl/control/drive_lag_compensator.h"
 #include "seactl/control/rrdmjls_design.h"
 #include "seactl/model/patient.h"
 #include "seactl/model/srpar_design_model.h"
@@ -54,6 +55,10 @@ struct RrDmjlsDesign {
     /// The drive's lag after the delay (a design from an identification); none: the drive is a
     /// gain and a pure delay.
     std::optional<SrparDriveLag> drive;
+    /// A design from an identification whose drive lags the design file's
+    /// `drive_compensation.target` by more than kCompensatedLagExcess: the measured drive made
+    /// to answer as the target (DriveLagCompensator), and `drive` is the target's lag.
+    std::optional<DriveCompensation> compensation;
     int delay() const { return transport_delay + drive_delay; }
   };
   Rig rig;
@@ -109,9 +114,18 @@ inline constexpr double kIdentifiedDriveBandHz = 10.0;
 /// model of the drive as the identification measures it (e^{-j w (D + 1/2) T_s}, times the lag
 /// where there is one: unit gain), the complex error, phase included; plus the gain's own 95 %
 /// half-width.
+/// With `compensation`, the measured lines are those of the drive through its
+/// DriveLagCompensator (G C), held against the target's lag.
 double identified_drive_gain_range(const SrparIdentificationFile& id, int delay_samples,
                                    const std::optional<SrparDriveLag>& lag,
+                                   const std::optional<DriveCompensation>& compensation = {},
                                    double band_hz = kIdentifiedDriveBandHz);
+
+/// How much more the identified drive's lag may delay a slow command than the design file's
+/// `drive_compensation.target` (2 zeta / w_n, in samples) before `design rrdmjls --identified`
+/// compensates it to the target instead of designing for it: half a sample, the resolution of
+/// the design's delay split.
+inline constexpr double kCompensatedLagExcess = 0.5;
 
 /// FNV-1a 64-bit hash accumulator over numbers (printed with %.17g) and words.
 class InputsHash {

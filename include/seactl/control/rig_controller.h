@@ -55,6 +55,8 @@ struct RigControlOutput {
   /// rate through the velocity source): commanded motion, not feedback, so the supervisor's
   /// limit-cycle watchdog does not count it (a 5 N chirp to 100 Hz is not a buzz). 0 where the
   /// reference depends on the measurement (the impedance law) or the law has no feedforward.
+  /// With a drive compensation (DriveLagCompensator) its share of the command is added: the
+  /// motor moves as the design's drive under the command before it.
   double command_feedforward = 0.0;
   double force_reference = 0.0;   ///< SRPAR F_d [N]; rotary: spring-torque reference [N m]
   double spring_force = 0.0;      ///< measured F_s [N]; rotary: spring torque [N m]

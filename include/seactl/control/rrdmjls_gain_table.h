@@ -3,8 +3,10 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
+#include <optional>
 #include <string>
 
+#include "seactl/control/drive_lag_compensator.h"
 #include "seactl/model/operation_mode.h"
 #include "seactl/model/srpar_design_model.h"
 
@@ -38,6 +40,10 @@ struct RrDmjlsRigRows {
     Eigen::Matrix<double, 4, 2> a_v = Eigen::Matrix<double, 4, 2>::Zero();
   };
   std::array<Mode, kNumOperationModes> modes{};
+  /// The command through DriveLagCompensator(measured, target) before it is sent: the drive
+  /// measured is made to answer as the target, the drive lag above (a design from an
+  /// identification of a drive slower than the design file's). None: sent as computed.
+  std::optional<DriveCompensation> compensation;
   double velocity_source_gain = 0.0;  ///< a = K_s / (rho N_p) [N/rad], of u_r = dF_d/dt / a
   double delayed_radius = 0.0;        ///< mean-square radius with one more sample of delay
   const Mode& mode(OperationMode m) const { return modes[mode_index(m)]; }

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
+#include "seactl/control/drive_lag_compensator.h"
 #include "seactl/control/rrdmjls_gain_table.h"
 #include "seactl/model/operation_mode.h"
 
@@ -31,7 +33,11 @@ struct RrDmjlsRigForceControllerParams {
 ///      M_u or the drive's current is at its limit and the error would drive it further
 ///      (anti-windup on the limit that binds);
 ///   4. the filter predicts with the command the plant sees now, u_{k-D} (through the drive's
-///      lag where the table has one: its states simulated from the command history).
+///      lag where the table has one: its states simulated from the command history);
+///   5. where the table has a drive compensation, the command is sent through its
+///      DriveLagCompensator (the drive measured made to answer as the lag the rows are for);
+///      the rows, the filter and the history keep the command before it, the one the lag of
+///      the design sees. A compensated command beyond M_u is clamped and counts as limited.
 /// A mode change re-initialises x_int so that the command does not jump (bumpless transfer).
 /// Plain object: step() allocates nothing.
 class RrDmjlsRigForceController {
@@ -47,6 +53,9 @@ class RrDmjlsRigForceController {
               OperationMode mode, double load_rate_reference = 0.0);
 
   bool output_limited() const { return limited_; }
+  /// The drive compensation's share of the last command (sent less the command before the
+  /// compensator, the one the design's drive lag answers to); 0 without one.
+  double compensation() const { return compensation_; }
   bool integral_held() const { return held_; }
   double integral_state() const { return x_int_; }
   OperationMode active_mode() const { return mode_; }
@@ -65,7 +74,9 @@ class RrDmjlsRigForceController {
   /// The drive lag's states (rows.drive_states): driven by the feedback z_D (the regulator's
   /// v) and by the whole command u_{k-D} (the filter's).
   Eigen::Vector2d v_z_ = Eigen::Vector2d::Zero(), v_u_ = Eigen::Vector2d::Zero();
+  std::optional<DriveLagCompensator> compensator_;
   OperationMode mode_ = OperationMode::kFixed;
+  double compensation_ = 0.0;
   bool started_ = false;
   bool limited_ = false;
   bool held_ = false;
