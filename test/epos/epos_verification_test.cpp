@@ -91,14 +91,21 @@ TEST(EposVerification, OverCanopenTheDesignsRigPassesAsOnTheSimulator) {
   }
 }
 
-TEST(EposVerification, OverCanopenASlowDriveIsFlagged) {
-  // The drive's velocity loop at 0.3 times the modelled gains (21 Hz against 117 Hz): the
-  // shipped gains left in place. The simulated backend fails it by 9.1-9.3 dB at 48.3 Hz.
+/// run_default in lock-step on a plant whose drive's velocity loop is 0.3 times the modelled
+/// gains (21 Hz against 117 Hz).
+config::RunConfig slow_drive_run() {
   config::RunConfig base = test::lockstep_run_config("srpar/run_default.yaml", 1.0);
   SrparPlatform plant = base.srpar->platform;
   plant.rig_drive.velocity_kp *= 0.3;
   plant.rig_drive.velocity_ki *= 0.3;
   base.sim.platform = plant;
+  return base;
+}
+
+TEST(EposVerification, OverCanopenASlowDriveIsFlagged) {
+  // The drive's velocity loop at 0.3 times the modelled gains (21 Hz against 117 Hz): the
+  // shipped gains left in place. The simulated backend fails it by 9.1-9.3 dB at 48.3 Hz.
+  const config::RunConfig base = slow_drive_run();
   const VerificationReport epos = verify_over_canopen(base);
   print("EPOS backend, velocity loop x0.3", epos);
   EXPECT_FALSE(epos.pass);
@@ -114,11 +121,7 @@ TEST(EposVerification, OverCanopenASlowDriveIdentifiedAndCompensatedPasses) {
   // (its plate locked), designed from the identification (which compensates the slow drive to
   // the design file's drive_compensation target), then verified over CANopen against the
   // design's prediction.
-  config::RunConfig base = test::lockstep_run_config("srpar/run_default.yaml", 1.0);
-  SrparPlatform plant = base.srpar->platform;
-  plant.rig_drive.velocity_kp *= 0.3;
-  plant.rig_drive.velocity_ki *= 0.3;
-  base.sim.platform = plant;
+  config::RunConfig base = slow_drive_run();
   config::RunConfig locked = base;
   locked.sim.mode_switching.times = {0.0};
   locked.sim.mode_switching.modes = {OperationMode::kFixed};

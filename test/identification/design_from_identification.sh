@@ -6,38 +6,20 @@
 # The runtime refuses a table and an identification that do not belong together, either way,
 # and an identification edited after the design.
 # usage: design_from_identification.sh SEACTL REPO
-set -u
-seactl=$(realpath "$1")
-repo=$(realpath "$2")
-cfg=$repo/config/srpar
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/srpar_run.sh" "$@"
 
 # The plant: the shipped platform with K_s x1.4 (its URDF by absolute path).
 sed -e "s#stiffness: 320000.0#stiffness: 448000.0#" \
     -e "s#file: ../urdf/srpar.urdf#file: $repo/config/urdf/srpar.urdf#" \
     "$cfg/platform.yaml" > "$work/plant.yaml"
 grep -q "stiffness: 448000.0" "$work/plant.yaml" || fail "plant file"
-# The run: run_default on the simulated clock, no telemetry, its files by absolute path.
-# $1: the identification line (or nothing), $2: the gain table.
-make_run() {
-  sed -e "s#^platform: platform.yaml#platform: $cfg/platform.yaml$1#" \
-      -e "s#^patient: patients/#patient: $cfg/patients/#" \
-      -e "s#^prescription: prescriptions/#prescription: $cfg/prescriptions/#" \
-      -e "s#simulated_patient: simulated/#simulated_patient: $cfg/simulated/#" \
-      -e "s#design: design_rrdmjls_rig.yaml#design: $cfg/design_rrdmjls_rig.yaml#" \
-      -e "s#gains: gains_rrdmjls_rig.yaml#gains: $2#" \
-      -e "s#clock: realtime #clock: simulated#" \
-      -e "s#^  enabled: true#  enabled: false#" \
-      -e "s#^  seed: 1#  seed: 1\n  platform: $work/plant.yaml#" \
-      "$cfg/run_default.yaml"
-}
+# The run on that plant. $1: the identification line (or nothing), $2: the gain table.
+run() { make_run "$1" "$cfg/patients/table1_subject.yaml" "$2" "\n  platform: $work/plant.yaml"; }
 shipped=$cfg/gains_rrdmjls_rig.yaml
-make_run "" "$shipped" > "$work/run_shipped.yaml"
-make_run "\nidentification: $work/id.yaml" "$shipped" > "$work/run_id_shipped.yaml"
-make_run "\nidentification: $work/id.yaml" "$work/gains.yaml" > "$work/run_id.yaml"
-make_run "" "$work/gains.yaml" > "$work/run_no_id.yaml"
+run "" "$shipped" > "$work/run_shipped.yaml"
+run "\nidentification: $work/id.yaml" "$shipped" > "$work/run_id_shipped.yaml"
+run "\nidentification: $work/id.yaml" "$work/gains.yaml" > "$work/run_id.yaml"
+run "" "$work/gains.yaml" > "$work/run_no_id.yaml"
 grep -q "clock: simulated" "$work/run_id.yaml" && grep -q "^identification: " "$work/run_id.yaml" \
   || fail "run file"
 

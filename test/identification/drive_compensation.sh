@@ -4,33 +4,17 @@
 # drive to the design file's drive_compensation target), then the run and verify with that
 # table. The table carries the compensation under its digest: a hand edit of it is refused.
 # usage: drive_compensation.sh SEACTL REPO
-set -u
-seactl=$(realpath "$1")
-repo=$(realpath "$2")
-cfg=$repo/config/srpar
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/srpar_run.sh" "$@"
 
 sed -e "s#velocity_kp: 0.344#velocity_kp: 0.1032#" -e "s#velocity_ki: 32.4#velocity_ki: 9.72#" \
     -e "s#file: ../urdf/srpar.urdf#file: $repo/config/urdf/srpar.urdf#" \
     "$cfg/platform.yaml" > "$work/plant.yaml"
 grep -q "velocity_kp: 0.1032" "$work/plant.yaml" || fail "plant file"
-make_run() {
-  sed -e "s#^platform: platform.yaml#platform: $cfg/platform.yaml$1#" \
-      -e "s#^patient: patients/#patient: $cfg/patients/#" \
-      -e "s#^prescription: prescriptions/#prescription: $cfg/prescriptions/#" \
-      -e "s#simulated_patient: simulated/#simulated_patient: $cfg/simulated/#" \
-      -e "s#design: design_rrdmjls_rig.yaml#design: $cfg/design_rrdmjls_rig.yaml#" \
-      -e "s#gains: gains_rrdmjls_rig.yaml#gains: $2#" \
-      -e "s#clock: realtime #clock: simulated#" \
-      -e "s#^  enabled: true#  enabled: false#" \
-      -e "s#^  seed: 1#  seed: 1\n  platform: $work/plant.yaml#" \
-      "$cfg/run_default.yaml"
-}
-make_run "" "$cfg/gains_rrdmjls_rig.yaml" > "$work/run_shipped.yaml"
-make_run "\nidentification: $work/id.yaml" "$work/gains.yaml" > "$work/run_id.yaml"
-make_run "\nidentification: $work/id.yaml" "$work/edited.yaml" > "$work/run_edited.yaml"
+# The run on that plant. $1: the identification line (or nothing), $2: the gain table.
+run() { make_run "$1" "$cfg/patients/table1_subject.yaml" "$2" "\n  platform: $work/plant.yaml"; }
+run "" "$cfg/gains_rrdmjls_rig.yaml" > "$work/run_shipped.yaml"
+run "\nidentification: $work/id.yaml" "$work/gains.yaml" > "$work/run_id.yaml"
+run "\nidentification: $work/id.yaml" "$work/edited.yaml" > "$work/run_edited.yaml"
 
 "$seactl" identify --config "$work/run_shipped.yaml" --out "$work/id.yaml" > "$work/identify.txt" \
   || { cat "$work/identify.txt"; fail "identify"; }

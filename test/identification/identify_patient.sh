@@ -6,32 +6,14 @@
 # the table for another patient, and the file identify patient wrote may be replaced by it
 # again, where another file may not.
 # usage: identify_patient.sh SEACTL REPO
-set -u
-seactl=$(realpath "$1")
-repo=$(realpath "$2")
-cfg=$repo/config/srpar
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/srpar_run.sh" "$@"
 
-# The run: run_default on the simulated clock, no telemetry, its files by absolute path, the
-# simulated person half as stiff. $1: the patient file, $2: the gain table.
-make_run() {
-  sed -e "s#^platform: platform.yaml#platform: $cfg/platform.yaml#" \
-      -e "s#^patient: patients/table1_subject.yaml#patient: $1#" \
-      -e "s#^prescription: prescriptions/#prescription: $cfg/prescriptions/#" \
-      -e "s#simulated_patient: simulated/#simulated_patient: $cfg/simulated/#" \
-      -e "s#design: design_rrdmjls_rig.yaml#design: $cfg/design_rrdmjls_rig.yaml#" \
-      -e "s#gains: gains_rrdmjls_rig.yaml#gains: $2#" \
-      -e "s#clock: realtime #clock: simulated#" \
-      -e "s#^  enabled: true#  enabled: false#" \
-      -e "s#^  seed: 1#  seed: 1\n  patient: $cfg/simulated/table1_subject_half_stiffness.yaml#" \
-      "$cfg/run_default.yaml"
-}
+# The run with the simulated person half as stiff. $1: the patient file, $2: the gain table.
+run() { make_run "" "$1" "$2" "\n  patient: $cfg/simulated/table1_subject_half_stiffness.yaml"; }
 file_patient=$cfg/patients/table1_subject.yaml
-make_run "$file_patient" "$cfg/gains_rrdmjls_rig.yaml" > "$work/run_shipped.yaml"
-make_run "$work/patient.yaml" "$work/gains.yaml" > "$work/run_patient.yaml"
-make_run "$file_patient" "$work/gains.yaml" > "$work/run_wrong_patient.yaml"
+run "$file_patient" "$cfg/gains_rrdmjls_rig.yaml" > "$work/run_shipped.yaml"
+run "$work/patient.yaml" "$work/gains.yaml" > "$work/run_patient.yaml"
+run "$file_patient" "$work/gains.yaml" > "$work/run_wrong_patient.yaml"
 grep -q "^  patient: .*half_stiffness" "$work/run_patient.yaml" || fail "run file"
 
 "$seactl" identify patient --config "$work/run_shipped.yaml" --out "$work/patient.yaml" --json \
@@ -48,7 +30,7 @@ for mode, truth in (("resistive", 100.0), ("passive", 10.0)):
 PY
 # The file it wrote is the run's patient file: check-config reads it (with the shipped gains:
 # refused, they are for the patient file's modes, and the message says what to do).
-make_run "$work/patient.yaml" "$cfg/gains_rrdmjls_rig.yaml" > "$work/run_patient_shipped.yaml"
+run "$work/patient.yaml" "$cfg/gains_rrdmjls_rig.yaml" > "$work/run_patient_shipped.yaml"
 "$seactl" check-config --config "$work/run_patient_shipped.yaml" > "$work/e0.txt" 2>&1
 [[ $? -eq 2 ]] && grep -q -- "--patient PATIENT.yaml" "$work/e0.txt" \
   || { cat "$work/e0.txt"; fail "the shipped gains on the measured patient were not refused"; }
