@@ -2,8 +2,8 @@
 // maxon dictionary, the unix: hub), in lock-step, one virtual drive per mode with its user held
 // in that mode (as the simulated backend's verification holds its own). The shipped design on
 // the plant it was made for passes in every mode, as on the simulated backend; on a drive whose
-// velocity loop is 0.3 times the modelled one it is flagged, as there; identified over CANopen and
-// designed for with its drive compensated, it passes.
+// velocity loop is 0.3 times the modelled one it is flagged, as there. The plants of issue 21's
+// goal that the virtual drive can simulate, identified over CANopen and designed for, pass.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -116,38 +116,63 @@ TEST(EposVerification, OverCanopenASlowDriveIsFlagged) {
   }
 }
 
-TEST(EposVerification, OverCanopenASlowDriveIdentifiedAndCompensatedPasses) {
-  // The commissioning path over CANopen on that drive: identified against the virtual EPOS4
-  // (its plate locked), designed from the identification (which compensates the slow drive to
-  // the design file's drive_compensation target), then verified over CANopen against the
-  // design's prediction.
-  config::RunConfig base = slow_drive_run();
+/// A plant the shipped design has not seen (issue 21's goal), as the virtual EPOS4 simulates it.
+struct UnseenPlant {
+  const char* name;
+  double spring;         ///< K_s times the platform file's
+  double velocity_loop;  ///< the drive's velocity-loop gains times the modelled ones
+  bool compensated;      ///< the design compensates its drive to the design file's target
+};
+
+class EposCommissioning : public ::testing::TestWithParam<UnseenPlant> {};
+
+TEST_P(EposCommissioning, OverCanopenIdentifiedDesignedForAndVerified) {
+  // The commissioning path over CANopen: identified against the virtual EPOS4 (its plate
+  // locked), designed from that identification, then verified over CANopen against the
+  // design's prediction. The identification reads as the simulated backend's on the same plant
+  // (the goal's tolerances: the delay within 0.5 sample, K_s within 5 %, the bandwidth within
+  // 15 %). (The added samples of delay cannot be set on the virtual drive: the CANopen exchange
+  // is its delay.)
+  const UnseenPlant& u = GetParam();
+  config::RunConfig base = test::lockstep_run_config("srpar/run_default.yaml", 1.0);
+  SrparPlatform plant = base.srpar->platform;
+  plant.spring_stiffness *= u.spring;
+  plant.rig_drive.velocity_kp *= u.velocity_loop;
+  plant.rig_drive.velocity_ki *= u.velocity_loop;
+  base.sim.platform = plant;
   config::RunConfig locked = base;
   locked.sim.mode_switching.times = {0.0};
   locked.sim.mode_switching.modes = {OperationMode::kFixed};
   locked.sim.patient_voluntary_torque = false;
   const experiments::DriveIdentificationOptions o;
+  const experiments::SrparIdentification sim = experiments::identify_srpar(base, o);
   std::string text;
   {
     VirtualRig rig(locked);
     const experiments::SrparIdentification id =
         experiments::identify_srpar(test::epos_config(locked, rig.spec()), o);
     ASSERT_FALSE(id.record.limits_bound) << id.record.limits;
+    std::printf(
+        "[ measured ] %s over CANopen: %.3f samples, K_s %.0f N/m, bandwidth %.1f Hz (simulated "
+        "backend: %.3f, %.0f, %.1f)\n",
+        u.name, id.equivalent_delay_samples, id.spring_stiffness.value, id.drive.bandwidth.value,
+        sim.equivalent_delay_samples, sim.spring_stiffness.value, sim.drive.bandwidth.value);
+    EXPECT_NEAR(id.equivalent_delay_samples, sim.equivalent_delay_samples, 0.5);
+    EXPECT_NEAR(id.spring_stiffness.value, plant.spring_stiffness, 0.05 * plant.spring_stiffness);
+    EXPECT_NEAR(id.drive.bandwidth.value, sim.drive.bandwidth.value,
+                0.15 * sim.drive.bandwidth.value);
     text = experiments::identification_yaml(id, locked, o);
   }
   const std::filesystem::path file =
       std::filesystem::temp_directory_path() /
-      ("seactl_epos_slow_id_" + std::to_string(::getpid()) + ".yaml");
+      ("seactl_epos_id_" + std::to_string(::getpid()) + "_" + u.name + ".yaml");
   std::ofstream(file) << text;
   const config::SrparIdentificationFile idf =
       config::load_srpar_identification(file, base.srpar->platform);
   std::filesystem::remove(file);
   const config::RrDmjlsDesign d =
       config::load_rrdmjls_design(base.controller.rrdmjls_design, nullptr, nullptr, &idf);
-  ASSERT_TRUE(d.rig.compensation.has_value());
-  std::printf("[ measured ] over CANopen: lag %.1f Hz, zeta %.3f, compensated to %.1f Hz\n",
-              d.rig.compensation->measured.natural_frequency, d.rig.compensation->measured.damping,
-              d.rig.compensation->target.natural_frequency);
+  EXPECT_EQ(d.rig.compensation.has_value(), u.compensated);
   const RrDmjlsSolution sol = solve_rrdmjls(d.problem);
   bool converged = false;
   const std::vector<Eigen::MatrixXd> kalman = config::rig_kalman_gains(d, converged);
@@ -156,7 +181,7 @@ TEST(EposVerification, OverCanopenASlowDriveIdentifiedAndCompensatedPasses) {
   base.srpar->identification = idf;
   base.srpar->platform = config::identified_platform(base.srpar->platform, idf);
   const VerificationReport epos = verify_over_canopen(base);
-  print("EPOS backend, velocity loop x0.3 compensated", epos);
+  print((std::string("EPOS backend, ") + u.name + ", designed for").c_str(), epos);
   EXPECT_TRUE(epos.pass);
   ASSERT_EQ(epos.modes.size(), 3u);
   for (const ModeVerification& m : epos.modes) {
@@ -165,6 +190,14 @@ TEST(EposVerification, OverCanopenASlowDriveIdentifiedAndCompensatedPasses) {
     EXPECT_LT(std::abs(experiments::worst_phase_error_deg(m)), 15.0) << mode_name(m.mode);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(UnseenPlants, EposCommissioning,
+                         ::testing::Values(UnseenPlant{"ks_x1_4", 1.4, 1.0, false},
+                                           UnseenPlant{"velocity_loop_x0_3", 1.0, 0.3, true},
+                                           UnseenPlant{"velocity_loop_x3", 1.0, 3.0, false}),
+                         [](const ::testing::TestParamInfo<UnseenPlant>& i) {
+                           return std::string(i.param.name);
+                         });
 
 }  // namespace
 }  // namespace seactl
