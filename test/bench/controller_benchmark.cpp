@@ -48,6 +48,26 @@ void BM_RrDmjlsRigForceLawStep(benchmark::State& state) {
 }
 BENCHMARK(BM_RrDmjlsRigForceLawStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
+/// The same with a drive compensation (DriveLagCompensator, the velocity loop x0.3 made to
+/// answer as the modelled drive): the prefilter's cost on the law.
+void BM_RrDmjlsRigForceLawStepCompensated(benchmark::State& state) {
+  const config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  RrDmjlsRigRows rows = rc.controller.srpar.gain_table.rig;
+  rows.compensation = DriveCompensation{{0.960199, 68.8083, 1.77479}, {1.0, 115.5, 0.70}};
+  RrDmjlsRigForceController law({rows, 1e-3, 523.6, 25.0, 0.9});
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const double t = static_cast<double>(k) * 1e-3;
+    const SrparRigMeasurement y{40.0 * std::sin(3.0 * t), 0.5 * std::sin(t), 1.0};
+    benchmark::DoNotOptimize(
+        law.step(50.0 * std::sin(t), 50.0 * std::cos(t), y,
+                 (k / 1000) % 2 ? OperationMode::kPassive : OperationMode::kResistive));
+    ++k;
+  }
+}
+BENCHMARK(BM_RrDmjlsRigForceLawStepCompensated)->Repetitions(5)->ReportAggregatesOnly(true);
+
 }  // namespace
 
 // ---- The loop around the control law (issue: loop overhead < 2 us, telemetry push < 200 ns).
