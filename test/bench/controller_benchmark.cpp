@@ -30,12 +30,8 @@ void BM_RrDmjlsImpedanceStep(benchmark::State& state) {
 }
 BENCHMARK(BM_RrDmjlsImpedanceStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
-/// The rig design's force law alone (Kalman update and prediction, the gain row, the
-/// feedforward, anti-windup): what the force-control issue's 100 ns goal is about.
-void BM_RrDmjlsRigForceLawStep(benchmark::State& state) {
-  const config::RunConfig rc =
-      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
-  RrDmjlsRigForceController law({rc.controller.srpar.gain_table.rig, 1e-3, 523.6, 25.0, 0.9});
+/// `law` stepped on a sine of force and motion, the mode switching every second.
+void step_rig_force_law(benchmark::State& state, RrDmjlsRigForceController& law) {
   std::uint64_t k = 0;
   for (auto _ : state) {
     const double t = static_cast<double>(k) * 1e-3;
@@ -45,6 +41,15 @@ void BM_RrDmjlsRigForceLawStep(benchmark::State& state) {
                  (k / 1000) % 2 ? OperationMode::kPassive : OperationMode::kResistive));
     ++k;
   }
+}
+
+/// The rig design's force law alone (Kalman update and prediction, the gain row, the
+/// feedforward, anti-windup): what the force-control issue's 100 ns goal is about.
+void BM_RrDmjlsRigForceLawStep(benchmark::State& state) {
+  const config::RunConfig rc =
+      config::load_run_config(std::string(SEACTL_CONFIG_DIR) + "/srpar/run_default.yaml");
+  RrDmjlsRigForceController law({rc.controller.srpar.gain_table.rig, 1e-3, 523.6, 25.0, 0.9});
+  step_rig_force_law(state, law);
 }
 BENCHMARK(BM_RrDmjlsRigForceLawStep)->Repetitions(5)->ReportAggregatesOnly(true);
 
@@ -56,15 +61,7 @@ void BM_RrDmjlsRigForceLawStepCompensated(benchmark::State& state) {
   RrDmjlsRigRows rows = rc.controller.srpar.gain_table.rig;
   rows.compensation = DriveCompensation{{0.960199, 68.8083, 1.77479}, {1.0, 115.5, 0.70}};
   RrDmjlsRigForceController law({rows, 1e-3, 523.6, 25.0, 0.9});
-  std::uint64_t k = 0;
-  for (auto _ : state) {
-    const double t = static_cast<double>(k) * 1e-3;
-    const SrparRigMeasurement y{40.0 * std::sin(3.0 * t), 0.5 * std::sin(t), 1.0};
-    benchmark::DoNotOptimize(
-        law.step(50.0 * std::sin(t), 50.0 * std::cos(t), y,
-                 (k / 1000) % 2 ? OperationMode::kPassive : OperationMode::kResistive));
-    ++k;
-  }
+  step_rig_force_law(state, law);
 }
 BENCHMARK(BM_RrDmjlsRigForceLawStepCompensated)->Repetitions(5)->ReportAggregatesOnly(true);
 
