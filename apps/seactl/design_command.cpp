@@ -128,10 +128,7 @@ void print_identified(const config::RrDmjlsDesign& d) {
       if (g > peak) peak = g, at = hz;
     }
     const double gain_1hz = std::abs(comp.frequency_response(1.0));
-    const auto lag_delay = [](const DriveLagModel& m) {
-      return 2.0 * m.damping / (2.0 * std::numbers::pi * m.natural_frequency);
-    };
-    const double excess = (lag_delay(c->measured) - lag_delay(c->target)) / f.sample_time;
+    const double excess = (c->measured.lag_delay() - c->target.lag_delay()) / f.sample_time;
     std::printf(
         "    delay            %d transport + %d the drive's, then the drive's lag f_n %.1f Hz, "
         "zeta %.3f (equivalent %.3f samples; the design file's %d + %d and no lag)\n"

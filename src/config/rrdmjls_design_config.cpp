@@ -183,15 +183,9 @@ void load_rig_design(const Node& root, RrDmjlsDesign& d, const SrparPlatform& pl
       hash.add(std::string("drive_compensation"));
       hash.add(target.natural_frequency);
       hash.add(target.damping);
-      const auto lag_delay = [](double f_n, double zeta) {
-        return 2.0 * zeta / (2.0 * std::numbers::pi * f_n);
-      };
-      const double excess = (lag_delay(f.drive.natural_frequency, f.drive.damping) -
-                             lag_delay(target.natural_frequency, target.damping)) /
-                            f.sample_time;
+      const DriveCompensation c{{f.drive.gain, f.drive.natural_frequency, f.drive.damping}, target};
+      const double excess = (c.measured.lag_delay() - target.lag_delay()) / f.sample_time;
       if (excess > kCompensatedLagExcess) {
-        const DriveCompensation c{{f.drive.gain, f.drive.natural_frequency, f.drive.damping},
-                                  target};
         try {
           (void)DriveLagCompensator(c.measured, c.target, f.sample_time);
         } catch (const std::invalid_argument& e) {

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <complex>
+#include <numbers>
 
 namespace seactl {
 
@@ -11,6 +12,10 @@ struct DriveLagModel {
   double gain = 0.0;               ///< K [-]
   double natural_frequency = 0.0;  ///< w_n / 2 pi [Hz]
   double damping = 0.0;            ///< zeta [-]
+  /// How much later than the command the lag follows a slow one: 2 zeta / w_n [s].
+  double lag_delay() const noexcept {
+    return 2.0 * damping / (2.0 * std::numbers::pi * natural_frequency);
+  }
 };
 
 /// A measured drive and the drive a force design was made for: the command goes through
